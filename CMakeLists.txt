@@ -1,0 +1,48 @@
+cmake_minimum_required(VERSION 3.24)
+project(lookout VERSION 0.1.0 LANGUAGES C CXX)
+
+# Lookout: object search and localization for an indoor robot with a PTZ camera.
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "Build type" FORCE)
+endif()
+
+option(LOOKOUT_WERROR "Treat warnings as errors (on in CI)" OFF)
+option(LOOKOUT_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(LOOKOUT_BUILD_BENCHMARKS "Build the benchmarks" ON)
+
+# Warnings apply to our C++ only: idlc's generated C is not ours to fix.
+add_compile_options($<$<COMPILE_LANGUAGE:CXX>:-Wall> $<$<COMPILE_LANGUAGE:CXX>:-Wextra>
+                    $<$<COMPILE_LANGUAGE:CXX>:-Wpedantic>)
+if(LOOKOUT_WERROR)
+  add_compile_options($<$<COMPILE_LANGUAGE:CXX>:-Werror>)
+endif()
+if(LOOKOUT_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(CycloneDDS REQUIRED)
+find_package(spdlog REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(Threads REQUIRED)
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+
+enable_testing()
+include(cmake/LookoutTesting.cmake)
+
+# Project headers are included by their path from the repository root ("planning/views.hpp").
+include_directories(${PROJECT_SOURCE_DIR})
+
+add_subdirectory(idl)
+add_subdirectory(components)
+# Libraries that later work adds; each folder owns its CMakeLists.txt.
+foreach(dir planning vision drivers tools)
+  if(EXISTS ${PROJECT_SOURCE_DIR}/${dir}/CMakeLists.txt)
+    add_subdirectory(${dir})
+  endif()
+endforeach()
+add_subdirectory(tests)

@@ -1,0 +1,1 @@
+# Message types: see idl/README

@@ -1,0 +1,36 @@
+#!/usr/bin/env bash
+# Installs every Debian package Lookout needs (listed once, here), then configures and builds
+# into build/. Re-running it is cheap: apt is skipped when everything is installed, and the
+# build is incremental.
+#   LOOKOUT_BUILD_DIR   build folder (default: build)
+#   LOOKOUT_CMAKE_ARGS  extra CMake arguments (e.g. -DLOOKOUT_SANITIZE=ON)
+set -euo pipefail
+root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
+
+packages=(
+  build-essential cmake pkg-config python3 git
+  cyclonedds-dev cyclonedds-tools
+  libopencv-dev opencv-doc
+  libeigen3-dev liboctomap-dev
+  libspdlog-dev libfmt-dev libyaml-cpp-dev nlohmann-json3-dev
+  libgtest-dev googletest libgmock-dev libbenchmark-dev
+  clang-format
+)
+
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -gt 0 ]; then
+  echo "setup: installing ${missing[*]}"
+  sudo_cmd=""
+  [ "$(id -u)" -eq 0 ] || sudo_cmd="sudo"
+  $sudo_cmd apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive $sudo_cmd apt-get install -y -qq --no-install-recommends "${missing[@]}"
+fi
+
+build_dir=${LOOKOUT_BUILD_DIR:-$root/build}
+# shellcheck disable=SC2086
+cmake -S "$root" -B "$build_dir" -DCMAKE_BUILD_TYPE=RelWithDebInfo ${LOOKOUT_CMAKE_ARGS:-} >/dev/null
+jobs=$(nproc 2>/dev/null || echo 2)
+cmake --build "$build_dir" -j "$jobs"

@@ -1,0 +1,6 @@
+# Unit tests per library, integration tests over loopback DDS, benchmarks.
+foreach(dir runtime integration planning vision drivers components tools bench)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
+    add_subdirectory(${dir})
+  endif()
+endforeach()
