@@ -1,0 +1,20 @@
+# The simulator's pure world/rendering library: world files, the rendered PTZ camera, the laser,
+# the base and the PTZ motion model. No DDS here; the driver components wrap it.
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
+find_package(Eigen3 REQUIRED NO_MODULE)
+find_package(yaml-cpp REQUIRED)
+
+add_library(lookout_sim_world
+  options.cpp
+  texture.cpp
+  geometry.cpp
+  world.cpp
+  camera.cpp
+  laser.cpp
+  base.cpp
+  ptz.cpp
+  ground_truth.cpp)
+target_include_directories(lookout_sim_world PUBLIC ${PROJECT_SOURCE_DIR} ${OpenCV_INCLUDE_DIRS})
+target_link_libraries(lookout_sim_world PUBLIC ${OpenCV_LIBS} Eigen3::Eigen yaml-cpp)
+# The renderer's inner loops dominate a search's run time: optimise even in debug-ish builds.
+target_compile_options(lookout_sim_world PRIVATE $<$<CONFIG:RelWithDebInfo>:-O3>)

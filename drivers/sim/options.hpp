@@ -1,0 +1,63 @@
+// Parameters of the simulated robot's sensors and actuators (paper section 1.2): one plain struct
+// per piece with the paper's values as defaults, each validated in one place (`validate`), which
+// names the offending key and its allowed range. The world file may override any of them.
+#pragma once
+
+#include <optional>
+#include <string>
+
+namespace lookout::sim {
+
+// A validation failure of one option: `key` is the option's name as written in the world file.
+struct OptionError {
+  std::string key;
+  std::string message;
+};
+
+// The rendered camera (Canon VC-C4R on the paper's PeopleBot).
+struct CameraOptions {
+  int width = 320;                   // pixels
+  int height = 240;                  // pixels
+  double hfov_deg = 47.5;            // horizontal field of view at 1x zoom; vertical follows
+                                     // from the aspect ratio (square pixels)
+  double mount_height = 1.0;         // optical centre above the floor, metres
+  double mount_forward = 0.0;        // optical centre ahead of the base centre, metres
+  double noise_sigma = 2.0;          // Gaussian sensor noise, 8-bit grey levels
+  double blur_sigma = 0.5;           // Gaussian optical blur, pixels (0 disables)
+  double lighting_variation = 0.04;  // per-frame gain drawn uniformly in [1-v, 1+v]
+  std::optional<OptionError> validate() const;
+};
+
+// The pan/tilt/zoom head: limits and motion model.
+struct PtzOptions {
+  double pan_min_deg = -100.0;
+  double pan_max_deg = 100.0;
+  double tilt_min_deg = -30.0;
+  double tilt_max_deg = 90.0;
+  double zoom_min = 1.0;
+  double zoom_max = 13.0;
+  double pan_speed_deg_s = 90.0;
+  double tilt_speed_deg_s = 90.0;
+  double zoom_full_range_s = 2.0;  // time to go from zoom_min to zoom_max
+  std::optional<OptionError> validate() const;
+};
+
+// The SICK laser range finder.
+struct LaserOptions {
+  double fov_deg = 180.0;
+  int beams = 361;             // evenly spaced over fov, first beam at -fov/2 (right)
+  double mount_height = 0.30;  // metres above the floor
+  double mount_forward = 0.0;  // metres ahead of the base centre
+  double range_min = 0.02;     // metres
+  double range_max = 8.0;      // metres; no return beyond (reported as +inf)
+  double noise_sigma = 0.005;  // Gaussian range noise, metres
+  std::optional<OptionError> validate() const;
+};
+
+// The differential-drive base, driving along navigation graph edges.
+struct BaseOptions {
+  double speed = 0.5;  // metres per second along an edge
+  std::optional<OptionError> validate() const;
+};
+
+}  // namespace lookout::sim
