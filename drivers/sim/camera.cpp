@@ -1,5 +1,6 @@
 #include "drivers/sim/camera.hpp"
 
+#include <Eigen/Geometry>
 #include <opencv2/imgproc.hpp>
 
 #include <algorithm>

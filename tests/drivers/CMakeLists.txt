@@ -1,0 +1,24 @@
+# Tests of the simulator's world/rendering library and the lookout-render tool.
+lookout_add_gtest(sim_world_test SOURCES world_test.cpp LIBS lookout_sim_world)
+lookout_add_gtest(sim_camera_render_test SOURCES camera_render_test.cpp LIBS lookout_sim_world)
+lookout_add_gtest(sim_laser_test SOURCES laser_test.cpp LIBS lookout_sim_world)
+lookout_add_gtest(sim_base_test SOURCES base_test.cpp LIBS lookout_sim_world)
+lookout_add_gtest(sim_ptz_test SOURCES ptz_test.cpp LIBS lookout_sim_world)
+
+# tools/CMakeLists.txt adds tools/render; until it does, build the tool here for its test.
+if(NOT TARGET lookout-render)
+  add_subdirectory(${PROJECT_SOURCE_DIR}/tools/render ${PROJECT_BINARY_DIR}/tools/render)
+endif()
+add_test(NAME sim_render_tool_test
+         COMMAND ${CMAKE_COMMAND} -DRENDER=$<TARGET_FILE:lookout-render>
+                 -DWORLD=${PROJECT_SOURCE_DIR}/launch_scripts/worlds/office_room.yaml
+                 -DOUT=${CMAKE_CURRENT_BINARY_DIR}/render_tool_test.png
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/render_tool_test.cmake)
+
+if(LOOKOUT_BUILD_BENCHMARKS)
+  find_package(benchmark REQUIRED)
+  add_executable(sim_render_benchmark camera_render_benchmark.cpp)
+  target_link_libraries(sim_render_benchmark PRIVATE lookout_sim_world benchmark::benchmark)
+  target_compile_definitions(sim_render_benchmark
+                             PRIVATE LOOKOUT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endif()
