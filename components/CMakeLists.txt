@@ -1,1 +1,29 @@
-# Component runtime and components
+# The component runtime, the container, and the components.
+add_library(lookout_runtime STATIC
+  runtime/context.cpp
+  runtime/executor.cpp
+  runtime/launch.cpp
+  runtime/logging.cpp
+  runtime/names.cpp
+  runtime/node.cpp
+  runtime/parameters.cpp
+  runtime/qos.cpp
+  runtime/registry.cpp
+  runtime/timer.cpp)
+target_link_libraries(lookout_runtime PUBLIC lookout_idl CycloneDDS::ddsc spdlog::spdlog
+                                             yaml-cpp Threads::Threads)
+
+add_executable(lookout_container container_main.cpp)
+target_link_libraries(lookout_container PRIVATE lookout_runtime)
+
+# lookout_add_component_library(NAME SOURCES... [LIBS ...]): a library of components that
+# register themselves; it is linked whole into the container (and into tests that ask).
+function(lookout_add_component_library name)
+  cmake_parse_arguments(C "" "" "SOURCES;LIBS" ${ARGN})
+  add_library(${name} STATIC ${C_SOURCES})
+  target_link_libraries(${name} PUBLIC lookout_runtime ${C_LIBS})
+  target_link_libraries(lookout_container PRIVATE "$<LINK_LIBRARY:WHOLE_ARCHIVE,${name}>")
+endfunction()
+
+lookout_add_component_library(lookout_demo_components
+  SOURCES demo/synthetic_camera.cpp demo/frame_rate_monitor.cpp)

@@ -1,0 +1,267 @@
+// lookout_container: creates the components a launch file names and runs them.
+//
+//   lookout_container LAUNCH.yaml [--process NAME] [--only NAME] [--duration SECONDS]
+//                                 [--domain N] [--check]
+//   lookout_container --run CLASS [--name NAME] [--namespace NS] [-p key:=value]...
+//                                 [-r from:=to]... [--log-level LEVEL] [--duration SECONDS]
+//   lookout_container --list
+//
+// A launch file whose components name several processes starts one child process per
+// process (each `lookout_container LAUNCH --process NAME`) and supervises them; --process
+// runs only that one, --only a single component (standalone mode). The whole launch file is
+// validated before anything starts; a component that fails to start stops everything.
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstring>
+#include <iostream>
+#include <optional>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "components/runtime/executor.hpp"
+#include "components/runtime/launch.hpp"
+#include "components/runtime/logging.hpp"
+#include "components/runtime/registry.hpp"
+
+namespace {
+
+using namespace lookout::runtime;
+
+struct Args {
+  std::string launch;
+  std::string process;
+  bool process_given = false;
+  std::string only;
+  std::optional<double> duration;
+  std::optional<int> domain;
+  bool check = false;
+  bool list = false;
+  std::string run_class;
+  std::string run_name;
+  std::string run_namespace = "/";
+  std::string log_level = "info";
+  std::vector<std::string> params;
+  std::vector<std::string> remaps;
+};
+
+[[noreturn]] void usage_error(const std::string& what) {
+  std::cerr << "lookout_container: " << what << "\n"
+            << "usage: lookout_container LAUNCH.yaml [--process NAME] [--only NAME] "
+               "[--duration SECONDS] [--domain N] [--check]\n"
+            << "       lookout_container --run CLASS [--name NAME] [--namespace NS] "
+               "[-p key:=value]... [-r from:=to]... [--log-level LEVEL] [--duration SECONDS]\n"
+            << "       lookout_container --list\n";
+  std::exit(2);
+}
+
+Args parse_args(int argc, char** argv) {
+  Args a;
+  for (int i = 1; i < argc; ++i) {
+    std::string s = argv[i];
+    auto value = [&]() -> std::string {
+      if (i + 1 >= argc) usage_error(s + " needs a value");
+      return argv[++i];
+    };
+    auto number = [&](const std::string& v) {
+      char* end = nullptr;
+      double x = std::strtod(v.c_str(), &end);
+      if (*end != '\0' || !(x >= 0)) usage_error(s + " needs a non-negative number, got " + v);
+      return x;
+    };
+    if (s == "--process") {
+      a.process = value();
+      a.process_given = true;
+    } else if (s == "--only") {
+      a.only = value();
+    } else if (s == "--duration") {
+      a.duration = number(value());
+    } else if (s == "--domain") {
+      a.domain = static_cast<int>(number(value()));
+    } else if (s == "--check") {
+      a.check = true;
+    } else if (s == "--list") {
+      a.list = true;
+    } else if (s == "--run") {
+      a.run_class = value();
+    } else if (s == "--name") {
+      a.run_name = value();
+    } else if (s == "--namespace") {
+      a.run_namespace = value();
+    } else if (s == "-p" || s == "--param") {
+      a.params.push_back(value());
+    } else if (s == "-r" || s == "--remap") {
+      a.remaps.push_back(value());
+    } else if (s == "--log-level") {
+      a.log_level = value();
+    } else if (s == "-h" || s == "--help") {
+      usage_error("help");
+    } else if (!s.empty() && s[0] == '-') {
+      usage_error("unknown option " + s);
+    } else if (a.launch.empty()) {
+      a.launch = s;
+    } else {
+      usage_error("more than one launch file given");
+    }
+  }
+  if (!a.list && a.launch.empty() && a.run_class.empty()) usage_error("no launch file given");
+  return a;
+}
+
+// Creates every node first; only when all exist does anything run.
+int run_nodes(const std::shared_ptr<Context>& context,
+              const std::vector<std::pair<std::string, NodeOptions>>& specs, unsigned threads,
+              std::optional<double> duration, bool check_only) {
+  auto log = make_logger("container");
+  std::vector<std::shared_ptr<Node>> nodes;
+  try {
+    for (const auto& [cls, options] : specs) {
+      nodes.push_back(ComponentRegistry::instance().create(cls, options));
+      log->debug("created {} ({})", nodes.back()->fully_qualified_name(), cls);
+    }
+  } catch (const std::exception& e) {
+    std::cerr << "lookout_container: " << e.what() << "\n";
+    return 1;
+  }
+  if (check_only) {
+    std::cout << "launch file is valid: " << nodes.size() << " component(s)\n";
+    return 0;
+  }
+  Executor executor(context, threads);
+  for (const auto& n : nodes) executor.add_node(n);
+  std::thread stopper;
+  if (duration) {
+    stopper = std::thread([context, d = *duration] {
+      const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(d);
+      while (context->ok() && std::chrono::steady_clock::now() < until) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(20));
+      }
+      context->shutdown();
+    });
+  }
+  log->info("running {} component(s) on DDS domain {} with {} thread(s)", nodes.size(),
+            context->domain_id(), threads);
+  executor.spin();
+  log->info("shutting down");
+  if (stopper.joinable()) stopper.join();
+  for (const auto& n : nodes) executor.remove_node(n);
+  return 0;
+}
+
+std::vector<pid_t> g_children;
+
+extern "C" void forward_signal(int sig) {
+  for (pid_t pid : g_children) kill(pid, sig);
+}
+
+// One child per process of the launch file; any child failing stops the others.
+int supervise(const Args& a, const LaunchDescription& d, const char* self) {
+  struct sigaction sa {};
+  sa.sa_handler = forward_signal;
+  sigemptyset(&sa.sa_mask);
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
+  for (const auto& process : d.processes()) {
+    std::vector<std::string> args = {self, a.launch, "--process", process};
+    if (a.duration) args.insert(args.end(), {"--duration", std::to_string(*a.duration)});
+    if (a.domain) args.insert(args.end(), {"--domain", std::to_string(*a.domain)});
+    pid_t pid = fork();
+    if (pid < 0) {
+      std::perror("fork");
+      forward_signal(SIGTERM);
+      return 1;
+    }
+    if (pid == 0) {
+      std::vector<char*> argv;
+      for (auto& s : args) argv.push_back(s.data());
+      argv.push_back(nullptr);
+      execv(self, argv.data());
+      std::perror("execv");
+      _exit(127);
+    }
+    g_children.push_back(pid);
+  }
+  int result = 0;
+  std::size_t running = g_children.size();
+  while (running > 0) {
+    int status = 0;
+    pid_t pid = waitpid(-1, &status, 0);
+    if (pid < 0) {
+      if (errno == EINTR) continue;
+      break;
+    }
+    --running;
+    const bool ok = WIFEXITED(status) && WEXITSTATUS(status) == 0;
+    if (!ok && result == 0) {
+      result = WIFEXITED(status) ? WEXITSTATUS(status) : 1;
+      std::erase(g_children, pid);
+      forward_signal(SIGTERM);
+    } else {
+      std::erase(g_children, pid);
+    }
+  }
+  return result;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const Args a = parse_args(argc, argv);
+  auto& registry = ComponentRegistry::instance();
+  if (a.list) {
+    for (const auto& name : registry.class_names()) {
+      std::cout << name << "\n    " << registry.description(name) << "\n";
+    }
+    return 0;
+  }
+  try {
+    if (!a.run_class.empty()) {
+      NodeOptions o;
+      o.name = a.run_name.empty() ? "component" : a.run_name;
+      o.namespace_ = a.run_namespace;
+      o.log_level = parse_log_level(a.log_level);
+      for (const auto& p : a.params) o.parameters.insert(parse_parameter_argument(p));
+      for (const auto& r : a.remaps) {
+        auto [key, value] = parse_parameter_argument(r);
+        o.remappings[key] = value.value.Scalar();
+      }
+      o.where = SourceLocation{"command line", 0};
+      ContextOptions co;
+      if (a.domain) co.domain_id = *a.domain;
+      auto context = Context::create(co);
+      o.context = context;
+      install_signal_handlers(context);
+      return run_nodes(context, {{a.run_class, o}}, 2, a.duration, a.check);
+    }
+
+    const LaunchDescription d =
+        load_launch_file(a.launch, [&](const std::string& c) { return registry.contains(c); });
+    const auto processes = d.processes();
+    if (!a.process_given && a.only.empty() && processes.size() > 1 && !a.check) {
+      return supervise(a, d, "/proc/self/exe");
+    }
+    ContextOptions co;
+    co.domain_id = a.domain ? *a.domain : d.domain_id.value_or(-1);
+    auto context = Context::create(co);
+    install_signal_handlers(context);
+    std::vector<std::pair<std::string, NodeOptions>> specs;
+    for (const auto& c : d.components) {
+      if (!a.only.empty() ? c.name != a.only : (a.process_given && c.process != a.process)) {
+        continue;
+      }
+      specs.emplace_back(c.class_name, d.node_options(c, context));
+    }
+    if (specs.empty()) {
+      std::cerr << "lookout_container: " << a.launch << ": no component matches "
+                << (a.only.empty() ? "process '" + a.process + "'" : "'" + a.only + "'") << "\n";
+      return 2;
+    }
+    return run_nodes(context, specs, d.threads, a.duration, a.check);
+  } catch (const std::exception& e) {
+    std::cerr << "lookout_container: " << e.what() << "\n";
+    return 2;
+  }
+}

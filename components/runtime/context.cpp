@@ -1,0 +1,241 @@
+#include "components/runtime/context.hpp"
+
+#include <fcntl.h>
+#include <signal.h>
+#include <unistd.h>
+
+#include <cstdlib>
+#include <stdexcept>
+#include <thread>
+
+namespace lookout::runtime {
+
+dds_return_t check_dds(dds_return_t rc, const std::string& what) {
+  if (rc < 0) {
+    throw std::runtime_error(what + " failed: " + dds_strretcode(rc));
+  }
+  return rc;
+}
+
+namespace {
+
+int32_t default_domain_id() {
+  for (const char* var : {"LOOKOUT_DOMAIN_ID", "ROS_DOMAIN_ID"}) {
+    if (const char* v = std::getenv(var); v && *v) {
+      char* end = nullptr;
+      long id = std::strtol(v, &end, 10);
+      if (*end != '\0' || id < 0 || id > 230) {
+        throw std::invalid_argument(std::string("environment variable ") + var + "='" + v +
+                                    "' is not a DDS domain id (0 to 230)");
+      }
+      return static_cast<int32_t>(id);
+    }
+  }
+  return 0;
+}
+
+}  // namespace
+
+std::shared_ptr<Context> Context::create(const ContextOptions& options) {
+  const int32_t id = options.domain_id >= 0 ? options.domain_id : default_domain_id();
+  if (id > 230) throw std::invalid_argument("DDS domain id " + std::to_string(id) + " > 230");
+  return std::shared_ptr<Context>(new Context(id));
+}
+
+Context::Context(int32_t domain_id) : domain_id_(domain_id) {}
+
+Context::~Context() {
+  std::lock_guard lock(dds_mutex_);
+  if (participant_ > 0) dds_delete(participant_);
+  // The shutdown guard belongs to the participant when there is one.
+  if (shutdown_guard_ > 0 && participant_ <= 0) dds_delete(shutdown_guard_);
+}
+
+dds_entity_t Context::participant() {
+  std::lock_guard lock(dds_mutex_);
+  if (participant_ <= 0) {
+    participant_ =
+        dds_create_participant(static_cast<dds_domainid_t>(domain_id_), nullptr, nullptr);
+    check_dds(participant_, "creating the DDS participant on domain " + std::to_string(domain_id_));
+  }
+  return participant_;
+}
+
+dds_entity_t Context::topic(const std::string& dds_name, const dds_topic_descriptor_t* descriptor) {
+  const dds_entity_t pp = participant();
+  std::lock_guard lock(dds_mutex_);
+  auto key = std::make_pair(dds_name, std::string(descriptor->m_typename));
+  auto it = topics_.find(key);
+  if (it != topics_.end()) return it->second;
+  dds_entity_t t = dds_create_topic(pp, descriptor, dds_name.c_str(), nullptr, nullptr);
+  check_dds(t, "creating DDS topic '" + dds_name + "' of type " + descriptor->m_typename);
+  topics_[key] = t;
+  return t;
+}
+
+dds_entity_t Context::shutdown_guard() {
+  // A participant-less guard would outlive nothing; tie it to the participant.
+  const dds_entity_t pp = participant();
+  std::lock_guard lock(dds_mutex_);
+  if (shutdown_guard_ <= 0) {
+    shutdown_guard_ = dds_create_guardcondition(pp);
+    check_dds(shutdown_guard_, "creating the shutdown guard condition");
+    if (shutdown_) dds_set_guardcondition(shutdown_guard_, true);
+  }
+  return shutdown_guard_;
+}
+
+void Context::on_shutdown(std::function<void()> callback) {
+  std::lock_guard lock(shutdown_mutex_);
+  shutdown_callbacks_.push_back(std::move(callback));
+}
+
+void Context::shutdown() {
+  if (shutdown_.exchange(true)) return;
+  {
+    std::lock_guard lock(dds_mutex_);
+    if (shutdown_guard_ > 0) dds_set_guardcondition(shutdown_guard_, true);
+  }
+  std::vector<std::function<void()>> callbacks;
+  {
+    std::lock_guard lock(shutdown_mutex_);
+    callbacks.swap(shutdown_callbacks_);
+  }
+  for (auto& cb : callbacks) cb();
+}
+
+Context::LocalTopic& Context::local_topic(const std::string& topic, std::type_index type) {
+  LocalTopic& t = local_topics_[topic];
+  if (t.type == typeid(void)) {
+    t.type = type;
+  } else if (t.type != type) {
+    throw std::invalid_argument("topic '" + topic + "' is used with two message types in this " +
+                                "process (" + t.type.name() + " and " + type.name() + ")");
+  }
+  return t;
+}
+
+void Context::refresh_snapshot(LocalTopic& t) {
+  auto snap = std::make_shared<std::vector<std::shared_ptr<IntraProcessSink>>>();
+  std::vector<std::weak_ptr<IntraProcessSink>> alive;
+  for (auto& w : t.sinks) {
+    if (auto s = w.lock()) {
+      snap->push_back(std::move(s));
+      alive.push_back(w);
+    }
+  }
+  t.sinks.swap(alive);
+  t.snapshot = std::move(snap);
+}
+
+void Context::add_local_publisher(const std::string& topic, std::type_index type,
+                                  const void* publisher, bool latched, std::size_t depth) {
+  std::lock_guard lock(local_mutex_);
+  local_topic(topic, type).publishers.push_back(LocalPublisher{publisher, latched, depth, {}});
+}
+
+void Context::remove_local_publisher(const std::string& topic, const void* publisher) {
+  std::lock_guard lock(local_mutex_);
+  auto it = local_topics_.find(topic);
+  if (it == local_topics_.end()) return;
+  std::erase_if(it->second.publishers, [&](const LocalPublisher& p) { return p.id == publisher; });
+}
+
+void Context::add_local_subscription(const std::string& topic, std::type_index type,
+                                     const std::shared_ptr<IntraProcessSink>& sink,
+                                     bool wants_latched) {
+  std::vector<std::shared_ptr<const void>> backlog;
+  {
+    std::lock_guard lock(local_mutex_);
+    LocalTopic& t = local_topic(topic, type);
+    t.sinks.push_back(sink);
+    refresh_snapshot(t);
+    if (wants_latched) {
+      for (const auto& p : t.publishers) {
+        if (p.latched) backlog.insert(backlog.end(), p.last.begin(), p.last.end());
+      }
+    }
+  }
+  for (const auto& m : backlog) sink->deliver(m);
+}
+
+void Context::remove_local_subscription(const std::string& topic, const IntraProcessSink* sink) {
+  std::lock_guard lock(local_mutex_);
+  auto it = local_topics_.find(topic);
+  if (it == local_topics_.end()) return;
+  std::erase_if(it->second.sinks, [&](const std::weak_ptr<IntraProcessSink>& w) {
+    auto s = w.lock();
+    return !s || s.get() == sink;
+  });
+  refresh_snapshot(it->second);
+}
+
+std::size_t Context::publish_local(const std::string& topic, const void* publisher,
+                                   const std::shared_ptr<const void>& message) {
+  std::shared_ptr<const std::vector<std::shared_ptr<IntraProcessSink>>> sinks;
+  {
+    std::lock_guard lock(local_mutex_);
+    auto it = local_topics_.find(topic);
+    if (it == local_topics_.end()) return 0;
+    for (auto& p : it->second.publishers) {
+      if (p.id == publisher && p.latched) {
+        if (p.last.size() >= p.depth && !p.last.empty()) p.last.erase(p.last.begin());
+        p.last.push_back(message);
+      }
+    }
+    sinks = it->second.snapshot;
+  }
+  if (!sinks) return 0;
+  for (const auto& s : *sinks) s->deliver(message);
+  return sinks->size();
+}
+
+std::size_t Context::local_subscription_count(const std::string& topic) const {
+  std::lock_guard lock(local_mutex_);
+  auto it = local_topics_.find(topic);
+  return it == local_topics_.end() || !it->second.snapshot ? 0 : it->second.snapshot->size();
+}
+
+namespace {
+
+int g_signal_pipe[2] = {-1, -1};
+std::atomic<int> g_signal_count{0};
+
+extern "C" void on_signal(int) {
+  if (g_signal_count.fetch_add(1) > 0) _exit(130);
+  const char byte = 1;
+  [[maybe_unused]] ssize_t n = write(g_signal_pipe[1], &byte, 1);
+}
+
+}  // namespace
+
+void install_signal_handlers(const std::shared_ptr<Context>& context) {
+  static std::once_flag once;
+  static std::vector<std::weak_ptr<Context>>* contexts = new std::vector<std::weak_ptr<Context>>();
+  static std::mutex contexts_mutex;
+  {
+    std::lock_guard lock(contexts_mutex);
+    contexts->push_back(context);
+  }
+  std::call_once(once, [] {
+    if (pipe(g_signal_pipe) != 0) throw std::runtime_error("pipe() for signal handling failed");
+    fcntl(g_signal_pipe[1], F_SETFL, O_NONBLOCK);
+    struct sigaction sa {};
+    sa.sa_handler = on_signal;
+    sigemptyset(&sa.sa_mask);
+    sigaction(SIGINT, &sa, nullptr);
+    sigaction(SIGTERM, &sa, nullptr);
+    // A watcher thread turns the signal into a shutdown: nothing unsafe runs in the handler.
+    std::thread([] {
+      char byte;
+      while (read(g_signal_pipe[0], &byte, 1) != 1) {
+      }
+      std::lock_guard lock(contexts_mutex);
+      for (auto& w : *contexts) {
+        if (auto c = w.lock()) c->shutdown();
+      }
+    }).detach();
+  });
+}
+
+}  // namespace lookout::runtime

@@ -1,0 +1,276 @@
+#include "components/runtime/launch.hpp"
+
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+#include "components/runtime/logging.hpp"
+#include "components/runtime/names.hpp"
+
+namespace lookout::runtime {
+namespace {
+
+std::string at(const std::string& file, const YAML::Node& n) {
+  return SourceLocation{file, n.Mark().line + 1}.str();
+}
+
+[[noreturn]] void fail(const std::string& file, const YAML::Node& n, const std::string& what) {
+  throw LaunchError(at(file, n) + ": " + what);
+}
+
+void check_keys(const std::string& file, const YAML::Node& map, const std::set<std::string>& keys,
+                const std::string& what) {
+  for (const auto& kv : map) {
+    const std::string key = kv.first.as<std::string>();
+    if (!keys.count(key)) {
+      std::string known;
+      for (const auto& k : keys) known += (known.empty() ? "" : ", ") + k;
+      fail(file, kv.first, "unknown key '" + key + "' in " + what + " (known: " + known + ")");
+    }
+  }
+}
+
+std::string scalar(const std::string& file, const YAML::Node& n, const std::string& key) {
+  if (!n.IsScalar()) fail(file, n, "'" + key + "' must be a string");
+  return n.Scalar();
+}
+
+// "$(dirname)" in a string value is the launch file's folder, so paths travel with the file.
+void substitute(YAML::Node node, const std::string& dir) {
+  if (node.IsScalar()) {
+    std::string s = node.Scalar();
+    const std::string token = "$(dirname)";
+    bool changed = false;
+    for (std::size_t p; (p = s.find(token)) != std::string::npos; changed = true) {
+      s.replace(p, token.size(), dir);
+    }
+    if (changed) node = s;
+  } else if (node.IsSequence() || node.IsMap()) {
+    for (auto it = node.begin(); it != node.end(); ++it) {
+      substitute(node.IsMap() ? it->second : *it, dir);
+    }
+  }
+}
+
+}  // namespace
+
+QosProfile parse_qos(const YAML::Node& node, const std::string& where) {
+  if (node.IsScalar()) {
+    try {
+      return QosProfile::by_name(node.Scalar());
+    } catch (const std::invalid_argument& e) {
+      throw LaunchError(where + ": " + e.what());
+    }
+  }
+  if (!node.IsMap()) throw LaunchError(where + ": a QoS override is a profile name or a map");
+  QosProfile q;
+  if (node["profile"]) q = parse_qos(node["profile"], where);
+  for (const auto& kv : node) {
+    const std::string key = kv.first.as<std::string>();
+    const std::string value = kv.second.IsScalar() ? kv.second.Scalar() : "";
+    const std::string here = where + ": QoS '" + key + "'";
+    if (key == "profile") continue;
+    if (key == "reliability") {
+      if (value == "reliable")
+        q.reliability = Reliability::kReliable;
+      else if (value == "best_effort")
+        q.reliability = Reliability::kBestEffort;
+      else
+        throw LaunchError(here + ": expected reliable or best_effort, got '" + value + "'");
+    } else if (key == "durability") {
+      if (value == "volatile")
+        q.durability = Durability::kVolatile;
+      else if (value == "transient_local")
+        q.durability = Durability::kTransientLocal;
+      else
+        throw LaunchError(here + ": expected volatile or transient_local, got '" + value + "'");
+    } else if (key == "history") {
+      if (value == "keep_last")
+        q.history = History::kKeepLast;
+      else if (value == "keep_all")
+        q.history = History::kKeepAll;
+      else
+        throw LaunchError(here + ": expected keep_last or keep_all, got '" + value + "'");
+    } else if (key == "depth") {
+      int depth = 0;
+      try {
+        depth = kv.second.as<int>();
+      } catch (const YAML::Exception&) {
+        depth = 0;
+      }
+      if (depth < 1 || depth > 100000) {
+        throw LaunchError(here + ": expected an integer in [1, 100000], got '" + value + "'");
+      }
+      q.depth = depth;
+    } else {
+      throw LaunchError(here + ": unknown key (profile, reliability, durability, history, depth)");
+    }
+  }
+  return q;
+}
+
+LaunchDescription parse_launch(const std::string& text, const std::string& file,
+                               const std::function<bool(const std::string&)>& known_class) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(text);
+  } catch (const YAML::ParserException& e) {
+    throw LaunchError(SourceLocation{file, e.mark.line + 1}.str() + ": YAML error: " + e.msg);
+  }
+  LaunchDescription d;
+  d.file = file;
+  if (!root.IsMap()) throw LaunchError(file + ": a launch file is a map with a 'components' list");
+  check_keys(file, root, {"domain_id", "executor", "log_level", "components"}, "the launch file");
+  const std::string dir =
+      std::filesystem::absolute(std::filesystem::path(file)).parent_path().string();
+
+  if (auto n = root["domain_id"]) {
+    int id = -1;
+    try {
+      id = n.as<int>();
+    } catch (const YAML::Exception&) {
+    }
+    if (id < 0 || id > 230) fail(file, n, "'domain_id' must be an integer in [0, 230]");
+    d.domain_id = id;
+  }
+  if (auto n = root["executor"]) {
+    if (!n.IsMap()) fail(file, n, "'executor' must be a map, e.g. {threads: 2}");
+    check_keys(file, n, {"threads"}, "'executor'");
+    if (auto t = n["threads"]) {
+      int threads = 0;
+      try {
+        threads = t.as<int>();
+      } catch (const YAML::Exception&) {
+      }
+      if (threads < 1 || threads > 64) fail(file, t, "'executor.threads' must be in [1, 64]");
+      d.threads = static_cast<unsigned>(threads);
+    }
+  }
+  spdlog::level::level_enum default_level = spdlog::level::info;
+  if (auto n = root["log_level"]) {
+    try {
+      default_level = parse_log_level(scalar(file, n, "log_level"));
+    } catch (const std::invalid_argument& e) {
+      fail(file, n, std::string("'log_level': ") + e.what());
+    }
+  }
+  const YAML::Node list = root["components"];
+  if (!list || !list.IsSequence() || list.size() == 0) {
+    throw LaunchError(at(file, list ? list : root) + ": 'components' must be a non-empty list");
+  }
+  std::set<std::string> names;
+  for (const auto& c : list) {
+    if (!c.IsMap()) fail(file, c, "each component is a map with 'name' and 'class'");
+    check_keys(
+        file, c,
+        {"name", "class", "namespace", "process", "log_level", "parameters", "remappings", "qos"},
+        "a component");
+    ComponentSpec s;
+    s.where = SourceLocation{file, c.Mark().line + 1};
+    if (!c["name"]) fail(file, c, "component without 'name'");
+    if (!c["class"]) fail(file, c, "component without 'class'");
+    s.name = scalar(file, c["name"], "name");
+    s.class_name = scalar(file, c["class"], "class");
+    if (known_class && !known_class(s.class_name)) {
+      fail(file, c["class"], "component '" + s.name + "': unknown class '" + s.class_name + "'");
+    }
+    if (auto n = c["namespace"]) {
+      try {
+        s.namespace_ = normalize_namespace(scalar(file, n, "namespace"));
+      } catch (const std::invalid_argument& e) {
+        fail(file, n, std::string("component '") + s.name + "': " + e.what());
+      }
+    }
+    if (!names.insert(s.namespace_ + "/" + s.name).second) {
+      fail(file, c["name"], "component name '" + s.name + "' is used twice");
+    }
+    if (auto n = c["process"]) s.process = scalar(file, n, "process");
+    s.log_level = default_level;
+    if (auto n = c["log_level"]) {
+      try {
+        s.log_level = parse_log_level(scalar(file, n, "log_level"));
+      } catch (const std::invalid_argument& e) {
+        fail(file, n, "component '" + s.name + "': 'log_level': " + e.what());
+      }
+    }
+    if (auto n = c["parameters"]) {
+      YAML::Node copy = YAML::Clone(n);
+      substitute(copy, dir);
+      try {
+        s.parameters = flatten_parameters(copy, file);
+      } catch (const ParameterError& e) {
+        throw LaunchError(e.what());
+      }
+      // Clone loses marks: keep each value's line from the original.
+      const auto original = flatten_parameters(n, file);
+      for (auto& [k, v] : s.parameters) v.where = original.at(k).where;
+    }
+    if (auto n = c["remappings"]) {
+      if (!n.IsMap()) fail(file, n, "'remappings' must be a map of from: to");
+      for (const auto& kv : n) {
+        const std::string from = kv.first.as<std::string>();
+        const std::string to = scalar(file, kv.second, "remappings." + from);
+        try {
+          resolve_topic_name(from, s.namespace_, s.name);
+          resolve_topic_name(to, s.namespace_, s.name);
+        } catch (const std::invalid_argument& e) {
+          fail(file, kv.first, "component '" + s.name + "': remapping: " + e.what());
+        }
+        s.remappings[from] = to;
+      }
+    }
+    if (auto n = c["qos"]) {
+      if (!n.IsMap()) fail(file, n, "'qos' must be a map of topic: profile");
+      for (const auto& kv : n) {
+        s.qos_overrides[kv.first.as<std::string>()] =
+            parse_qos(kv.second, at(file, kv.first) + ": component '" + s.name + "'");
+      }
+    }
+    d.components.push_back(std::move(s));
+  }
+  return d;
+}
+
+LaunchDescription load_launch_file(const std::string& path,
+                                   const std::function<bool(const std::string&)>& known_class) {
+  std::ifstream in(path);
+  if (!in) throw LaunchError(path + ": cannot open the launch file");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return parse_launch(ss.str(), path, known_class);
+}
+
+std::vector<std::string> LaunchDescription::processes() const {
+  std::vector<std::string> out;
+  for (const auto& c : components) {
+    if (std::find(out.begin(), out.end(), c.process) == out.end()) out.push_back(c.process);
+  }
+  return out;
+}
+
+std::vector<const ComponentSpec*> LaunchDescription::components_of(
+    const std::string& process) const {
+  std::vector<const ComponentSpec*> out;
+  for (const auto& c : components) {
+    if (c.process == process) out.push_back(&c);
+  }
+  return out;
+}
+
+NodeOptions LaunchDescription::node_options(const ComponentSpec& spec,
+                                            std::shared_ptr<Context> context) const {
+  NodeOptions o;
+  o.context = std::move(context);
+  o.name = spec.name;
+  o.namespace_ = spec.namespace_;
+  o.class_name = spec.class_name;
+  o.parameters = spec.parameters;
+  o.remappings = spec.remappings;
+  o.qos_overrides = spec.qos_overrides;
+  o.where = spec.where;
+  o.log_level = spec.log_level;
+  return o;
+}
+
+}  // namespace lookout::runtime

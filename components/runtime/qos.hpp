@@ -1,0 +1,39 @@
+// Quality of service, as named profiles (ROS 2's): chosen by name in code, overridable per
+// topic in the launch file, mapped to Cyclone DDS QoS in one place.
+#pragma once
+
+#include <dds/dds.h>
+
+#include <cstdint>
+#include <string>
+
+namespace lookout::runtime {
+
+enum class Reliability { kReliable, kBestEffort };
+enum class Durability { kVolatile, kTransientLocal };
+enum class History { kKeepLast, kKeepAll };
+
+struct QosProfile {
+  Reliability reliability = Reliability::kReliable;
+  Durability durability = Durability::kVolatile;
+  History history = History::kKeepLast;
+  int32_t depth = 10;
+
+  // Sensor data: best effort, keep last 5; a late or lost frame is replaced by the next one.
+  static QosProfile sensor_data();
+  // Default: reliable, keep last 10.
+  static QosProfile defaults();
+  // Latched: reliable, transient local, keep last `depth`; late joiners get the last samples.
+  static QosProfile latched(int32_t depth = 1);
+
+  // "sensor_data", "default", "latched"; throws std::invalid_argument listing the names.
+  static QosProfile by_name(const std::string& name);
+
+  bool transient_local() const { return durability == Durability::kTransientLocal; }
+  // Readers and writers of this process ignore each other: local delivery is intra-process.
+  dds_qos_t* to_dds() const;
+  std::string describe() const;
+  bool operator==(const QosProfile&) const = default;
+};
+
+}  // namespace lookout::runtime

@@ -1,0 +1,180 @@
+// Subscription<T>: receives messages published in this process as the very buffer the
+// publisher made (std::shared_ptr<const T>), and messages from other processes through a DDS
+// reader that ignores this process's own writers. Samples from outside are validated first;
+// an invalid one is dropped with a rate-limited warning and never reaches the callback.
+#pragma once
+
+#include <spdlog/spdlog.h>
+
+#include <deque>
+#include <functional>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <type_traits>
+#include <variant>
+
+#include "components/runtime/context.hpp"
+#include "components/runtime/executable.hpp"
+#include "components/runtime/logging.hpp"
+#include "components/runtime/names.hpp"
+#include "components/runtime/qos.hpp"
+#include "idl/type_support.hpp"
+#include "idl/validation.hpp"
+
+namespace lookout::runtime {
+
+template <class T>
+class Subscription : public Executable, public IntraProcessSink {
+  using TS = idl::TypeSupport<T>;
+
+ public:
+  // Zero-copy: the callback shares the published buffer.
+  using SharedCallback = std::function<void(std::shared_ptr<const T>)>;
+  // Ownership: the callback may modify the message; a local message is copied for it.
+  using UniqueCallback = std::function<void(std::unique_ptr<T>)>;
+  using RefCallback = std::function<void(const T&)>;
+  using Callback = std::variant<SharedCallback, UniqueCallback, RefCallback>;
+
+  Subscription(std::shared_ptr<Context> context, std::string topic, QosProfile qos,
+               Callback callback, std::shared_ptr<spdlog::logger> logger)
+      : context_(std::move(context)),
+        topic_(std::move(topic)),
+        qos_(qos),
+        callback_(std::move(callback)),
+        logger_(std::move(logger)) {
+    dds_qos_t* q = qos_.to_dds();
+    reader_ =
+        dds_create_reader(context_->participant(),
+                          context_->topic(dds_topic_name(topic_), TS::descriptor()), q, nullptr);
+    dds_delete_qos(q);
+    check_dds(reader_, "creating a DDS reader for '" + topic_ + "'");
+    condition_ = dds_create_readcondition(reader_, DDS_ANY_STATE);
+    check_dds(condition_, "creating a read condition for '" + topic_ + "'");
+  }
+  // Registration needs shared_from_this-like ownership: the node calls it once owned.
+  void connect(const std::shared_ptr<Subscription>& self) {
+    context_->add_local_subscription(topic_, typeid(T), self, qos_.transient_local());
+  }
+  ~Subscription() override {
+    context_->remove_local_subscription(topic_, this);
+    dds_delete(reader_);
+  }
+
+  void deliver(const std::shared_ptr<const void>& message) override {
+    {
+      std::lock_guard lock(mutex_);
+      queue_.push_back(std::static_pointer_cast<const T>(message));
+      if (qos_.history == History::kKeepLast &&
+          queue_.size() > static_cast<std::size_t>(qos_.depth)) {
+        queue_.pop_front();
+        ++dropped_;
+      }
+    }
+    if (wake) wake();
+  }
+
+  bool ready(Clock::time_point) override {
+    {
+      std::lock_guard lock(mutex_);
+      if (!queue_.empty()) return true;
+    }
+    return dds_triggered(condition_) > 0;
+  }
+
+  void execute() override {
+    std::shared_ptr<const T> local;
+    {
+      std::lock_guard lock(mutex_);
+      if (!queue_.empty()) {
+        local = std::move(queue_.front());
+        queue_.pop_front();
+      }
+    }
+    if (local) {
+      dispatch_local(std::move(local));
+      return;
+    }
+    take_remote();
+  }
+
+  dds_entity_t condition() const override { return condition_; }
+  const std::string& topic_name() const { return topic_; }
+  const QosProfile& qos() const { return qos_; }
+  // Writers in other processes matched by DDS.
+  std::size_t remote_publisher_count() const {
+    dds_subscription_matched_status_t st{};
+    if (dds_get_subscription_matched_status(reader_, &st) < 0) return 0;
+    return st.current_count;
+  }
+  uint64_t rejected_count() const { return rejected_.load(); }
+  uint64_t dropped_count() const {
+    std::lock_guard lock(mutex_);
+    return dropped_;
+  }
+
+ private:
+  void dispatch_local(std::shared_ptr<const T> m) {
+    std::visit(
+        [&](auto& cb) {
+          using CB = std::decay_t<decltype(cb)>;
+          if constexpr (std::is_same_v<CB, SharedCallback>) {
+            cb(std::move(m));
+          } else if constexpr (std::is_same_v<CB, UniqueCallback>) {
+            cb(std::make_unique<T>(*m));
+          } else {
+            cb(*m);
+          }
+        },
+        callback_);
+  }
+
+  void take_remote() {
+    void* samples[1] = {nullptr};
+    dds_sample_info_t info[1];
+    const dds_return_t n = dds_take(reader_, samples, info, 1, 1);
+    if (n <= 0) return;
+    std::unique_ptr<T> m;
+    std::string problem;
+    if (info[0].valid_data) {
+      m = std::make_unique<T>();
+      TS::from_c(*static_cast<const typename TS::CType*>(samples[0]), *m);
+      problem = idl::validate(*m);
+    }
+    dds_return_loan(reader_, samples, n);
+    if (!m) return;  // disposal or unregistration: nothing for the callback
+    if (!problem.empty()) {
+      rejected_.fetch_add(1);
+      reject_log_.warn(*logger_, "dropped an invalid {} sample on '{}': {}", TS::kRosName, topic_,
+                       problem);
+      return;
+    }
+    std::visit(
+        [&](auto& cb) {
+          using CB = std::decay_t<decltype(cb)>;
+          if constexpr (std::is_same_v<CB, SharedCallback>) {
+            cb(std::shared_ptr<const T>(std::move(m)));
+          } else if constexpr (std::is_same_v<CB, UniqueCallback>) {
+            cb(std::move(m));
+          } else {
+            cb(*m);
+          }
+        },
+        callback_);
+  }
+
+  std::shared_ptr<Context> context_;
+  std::string topic_;
+  QosProfile qos_;
+  Callback callback_;
+  std::shared_ptr<spdlog::logger> logger_;
+  dds_entity_t reader_ = 0;
+  dds_entity_t condition_ = 0;
+  mutable std::mutex mutex_;
+  std::deque<std::shared_ptr<const T>> queue_;
+  uint64_t dropped_ = 0;
+  std::atomic<uint64_t> rejected_{0};
+  RateLimitedLog reject_log_;
+};
+
+}  // namespace lookout::runtime
