@@ -1,0 +1,22 @@
+# lookout_vision: the pure vision library of paper section 3 (OpenCV, Eigen; no DDS, no runtime).
+find_package(OpenCV REQUIRED COMPONENTS core imgproc features2d calib3d imgcodecs)
+find_package(Eigen3 REQUIRED NO_MODULE)
+
+add_library(lookout_vision
+  distance.cpp
+  localization.cpp
+  object_database.cpp
+  options.cpp
+  recognition.cpp
+  rfch.cpp
+  sift.cpp
+  threshold.cpp
+  visual_search.cpp
+  zoom.cpp
+  zoom_windows.cpp
+)
+target_link_libraries(lookout_vision PUBLIC ${OpenCV_LIBS} Eigen3::Eigen)
+# OpenCV's headers warn under C++20 (enum arithmetic): include them as system headers.
+target_include_directories(lookout_vision SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
+# The labelling and vote matrix loops are written to vectorize; -O3 lets GCC do it.
+set_source_files_properties(rfch.cpp PROPERTIES COMPILE_OPTIONS "-O3")

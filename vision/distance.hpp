@@ -1,0 +1,55 @@
+// Distance to an object (paper 3.3): from the vote matrix (3.3.1: the cells associated with the
+// strongest hypothesis by a monotonically increasing 8-connected path, their bounding box width)
+// and from SIFT scale ratios (3.3.2: median over matches; >= 10 adequate, >= 4 rough, fewer not
+// used).
+#pragma once
+
+#include <optional>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include "vision/options.hpp"
+#include "vision/rfch.hpp"
+#include "vision/sift.hpp"
+
+namespace lookout::vision {
+
+struct DistanceEstimate {
+  enum class Method { VoteMatrix, Sift };
+  enum class Quality { Adequate, Rough };
+  double distance_m = 0.0;
+  Method method = Method::VoteMatrix;
+  Quality quality = Quality::Rough;
+  int matches = 0;               // SIFT matches used (SIFT only)
+  double apparent_width_px = 0;  // D_vote, or W_tr * S_real / S_tr for the median match
+  cv::Rect bounding_box_px;      // associated cells (vote matrix only)
+};
+
+// D = W_real * (W_im / (2 * w_px)) / tan(alpha / 2): the pinhole depth at which an object of
+// width W_real spans w_px of an image W_im pixels wide with horizontal field of view alpha.
+double distance_from_apparent_width(double width_m, double apparent_width_px, int image_width_px,
+                                    double hfov_rad);
+
+// Cells (x = column, y = row) above `threshold` reachable from the hypothesis through
+// 8-connected steps that never increase in value away from it (so values increase monotonically
+// along the path towards the hypothesis).
+std::vector<cv::Point> associated_cells(const VoteMatrix& votes, const Hypothesis& hypothesis,
+                                        double threshold);
+
+// Bounding box in pixels of the cells, clipped to the image.
+cv::Rect cells_bounding_box(const VoteMatrix& votes, const std::vector<cv::Point>& cells);
+
+// Paper 3.3.1 with the strongest hypothesis.
+DistanceEstimate estimate_distance_from_votes(const VoteMatrix& votes, const Hypothesis& strongest,
+                                              double threshold, double width_m, double hfov_rad);
+
+// Paper 3.3.2: each match gives D = W_real * (W_im * S_tr / (2 * W_tr * S_real)) / tan(alpha/2);
+// the median is returned, Adequate with >= options.sift_adequate_matches, Rough with
+// >= options.sift_rough_matches, nullopt with fewer.
+std::optional<DistanceEstimate> estimate_distance_from_sift(const std::vector<SiftMatch>& matches,
+                                                            double width_m, int training_width_px,
+                                                            int image_width_px, double hfov_rad,
+                                                            const VisionOptions& options);
+
+}  // namespace lookout::vision

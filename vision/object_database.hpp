@@ -1,0 +1,81 @@
+// The object database: per object its name, training image and region of interest, real size,
+// RFCH model, detection threshold and SIFT features; trained from an image and saved to and
+// loaded from a directory.
+//
+// On-disk format (cv::FileStorage YAML, version 1), in directory DIR:
+//   DIR/objects.yaml      format: "lookout-object-database", version: 1, objects: [names]
+//   DIR/<name>.yaml       one entry per object:
+//     name (string), width_m, height_m (real, > 0), roi: [x, y, w, h] in the training image,
+//     threshold (real in [0, 1]), threshold_method ("automatic" | "manual"),
+//     rfch: { normalized_colour, intensity, gradient_magnitude, laplacian (int 0/1),
+//             scales_px (seq of real), derivative_weight (real), radius_px (int),
+//             rejection_distance (real), centres (K x D CV_32F matrix),
+//             histogram (1 x K(K+1)/2 CV_64F matrix, training pairs per pixel) },
+//     sift: { keypoints (OpenCV key point list), descriptors (N x 128 CV_32F matrix) }
+//   DIR/<name>.png        the training image (the region of interest is within it)
+// Loading checks every key and shape and throws DatabaseError naming the file and the key.
+#pragma once
+
+#include <filesystem>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include "vision/options.hpp"
+#include "vision/rfch.hpp"
+#include "vision/sift.hpp"
+
+namespace lookout::vision {
+
+class DatabaseError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+struct ObjectModel {
+  std::string name;
+  double width_m = 0.0;
+  double height_m = 0.0;
+  cv::Mat training_image;
+  cv::Rect roi;  // the object in training_image
+  RfchModel rfch;
+  double threshold = 0.0;
+  std::string threshold_method = "automatic";
+  SiftFeatures sift;  // of the region of interest, in training-image coordinates
+  cv::Size training_size_px() const { return roi.size(); }
+};
+
+struct ObjectTrainingInput {
+  std::string name;  // letters, digits, '_' and '-'
+  cv::Mat image;
+  std::optional<cv::Rect> roi;  // whole image when absent
+  double width_m = 0.0;
+  double height_m = 0.0;
+  std::vector<cv::Mat> backgrounds;        // negatives for the automatic threshold
+  std::optional<double> manual_threshold;  // overrides the automatic one
+};
+
+// Throws std::invalid_argument on bad input (empty image, ROI outside, non-positive size, a
+// training region with no SIFT features).
+ObjectModel train_object(const ObjectTrainingInput& input, const VisionOptions& options);
+
+class ObjectDatabase {
+ public:
+  void add(ObjectModel model);                            // replaces an object of the same name
+  const ObjectModel& get(const std::string& name) const;  // throws std::out_of_range
+  const ObjectModel* find(const std::string& name) const;
+  std::vector<std::string> names() const;
+  size_t size() const { return objects_.size(); }
+
+  void save(const std::filesystem::path& dir) const;
+  static ObjectDatabase load(const std::filesystem::path& dir);
+  static ObjectModel load_entry(const std::filesystem::path& file);
+
+ private:
+  std::vector<ObjectModel> objects_;
+};
+
+}  // namespace lookout::vision

@@ -1,0 +1,92 @@
+// Every tuning parameter of the vision library (paper section 3 and the RFCH notes), with the
+// paper's values as defaults, and their validation. Plain values: no DDS, no runtime.
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace lookout::vision {
+
+// Which receptive-field responses make up a pixel's descriptor (rfch_notes.md, step 1). Each
+// enabled response is computed at every scale in `scales_px` on a Gaussian-smoothed image.
+struct ReceptiveFieldOptions {
+  bool normalized_colour = true;   // r = R/(R+G+B), g = G/(R+G+B) (two components)
+  bool intensity = true;           // (R+G+B)/3 in [0, 1]; the only colour cue on grey images
+  bool gradient_magnitude = true;  // |grad| of the smoothed intensity
+  bool laplacian = true;           // Laplacian of the smoothed intensity
+  std::vector<double> scales_px = {1.0, 2.0};  // Gaussian sigma in pixels
+  // Weights that bring the derivative responses into the [0, 1]-ish range of colour values.
+  double derivative_weight = 4.0;
+};
+
+struct RfchOptions {
+  ReceptiveFieldOptions fields;
+  int clusters = 80;  // k-means centres learned from the training object
+  int kmeans_attempts = 3;
+  int kmeans_iterations = 30;
+  int max_training_samples = 20000;  // pixels sampled from the training region for k-means
+  // A pixel is unlabelled when its distance to the nearest centre exceeds this quantile of the
+  // training pixels' own nearest-centre distances times `rejection_factor` (rfch_notes.md,
+  // step 2). Learned per object and stored in its model.
+  double rejection_quantile = 0.95;
+  double rejection_factor = 1.0;
+  int radius_px = 10;  // cooccurrence neighbourhood: pairs within this Chebyshev distance
+};
+
+// How the detection threshold of an object is set (paper 5.1 asks for an automatic one).
+struct ThresholdOptions {
+  // Training image rescaled by these factors gives the positive cell similarities.
+  std::vector<double> positive_scales = {1.0, 0.6, 0.35};
+  double positive_quantile = 0.25;  // a low quantile: true hypotheses are rarely neglected
+  double negative_quantile = 0.99;  // of cell similarities on background images
+  // Threshold = negative + blend * (positive - negative) when positive > negative, else the
+  // positive quantile itself.
+  double blend = 0.35;
+};
+
+struct VisionOptions {
+  // Camera (paper 1.2; simulator card: about 47.5 degrees at 1x).
+  int image_width_px = 320;
+  int image_height_px = 240;
+  double hfov_at_1x_deg = 47.5;
+  double min_zoom = 1.0;
+  double max_zoom = 13.0;
+
+  // Detection (paper 3.2).
+  int vote_cell_px = 15;
+  // The histogram of a cell is taken over a square of this many cells centred on it (1: the cell
+  // alone). Pairs always reach `radius_px` beyond the region.
+  int vote_window_cells = 1;
+  RfchOptions rfch;
+  ThresholdOptions threshold;
+
+  // Distance estimation (paper 3.3.2).
+  int sift_adequate_matches = 10;
+  int sift_rough_matches = 4;
+
+  // Three-step search (paper 3.1).
+  double sift_distance_below_magnification = 3.0;  // SIFT when required zoom < 3x current
+  double middle_repeat_factor = 1.8;               // repeat middle when not within 1.8x
+  double recognition_skip_factor = 1.2;            // recognise now when within 1.2x of final
+  int max_middle_repeats = 2;                      // bound on repeated middle steps per window
+
+  // Zoom windows (paper 3.4).
+  double window_removal_overlap = 0.20;  // fraction of the smaller window's area
+  double window_removal_hypothesis_ratio = 3.0;
+  double middle_magnification_min = 0.70;  // fraction of the final magnification
+  double middle_magnification_max = 0.75;
+
+  // Recognition (paper 3.5).
+  double recognition_fraction = 0.05;  // of the object's training SIFT features
+  double sift_ratio = 0.8;             // Lowe's ratio test
+  // Sanity check: RFCH similarity of the whole zoomed image must reach this fraction of the
+  // object's threshold before SIFT is run.
+  double sanity_check_factor = 0.5;
+  bool geometric_check = false;  // beyond the paper: homography with RANSAC over the matches
+  double ransac_reprojection_px = 5.0;
+
+  // Throws std::invalid_argument naming the key and its allowed range.
+  void validate() const;
+};
+
+}  // namespace lookout::vision

@@ -1,0 +1,67 @@
+#include "vision/recognition.hpp"
+
+#include <opencv2/calib3d.hpp>
+
+#include "vision/rfch.hpp"
+
+namespace lookout::vision {
+
+Recognition recognize(const cv::Mat& image, double zoom, const ObjectModel& object,
+                      const CameraModel& camera, const VisionOptions& options,
+                      const SiftFeatures* image_features, bool skip_sanity) {
+  Recognition out;
+  out.training_features = static_cast<int>(object.sift.size());
+  out.sanity_similarity = image_similarity(image, object.rfch);
+  out.sanity_passed = out.sanity_similarity >= options.sanity_check_factor * object.threshold;
+  if (!out.sanity_passed && !skip_sanity) return out;
+  SiftFeatures own;
+  if (image_features == nullptr) {
+    own = extract_sift(image);
+    image_features = &own;
+  }
+  std::vector<SiftMatch> matches = match_sift(object.sift, *image_features, options.sift_ratio);
+  if (options.geometric_check && matches.size() >= 4) {
+    std::vector<cv::Point2f> src, dst;
+    for (const auto& m : matches) {
+      src.push_back(m.training_point);
+      dst.push_back(m.image_point);
+    }
+    std::vector<uint8_t> inlier;
+    const cv::Mat h =
+        cv::findHomography(src, dst, cv::RANSAC, options.ransac_reprojection_px, inlier);
+    std::vector<SiftMatch> kept;
+    if (!h.empty()) {
+      for (size_t i = 0; i < matches.size(); ++i) {
+        if (inlier[i]) kept.push_back(matches[i]);
+      }
+      const cv::Rect& r = object.roi;
+      std::vector<cv::Point2f> corners{{float(r.x), float(r.y)},
+                                       {float(r.x + r.width), float(r.y)},
+                                       {float(r.x + r.width), float(r.y + r.height)},
+                                       {float(r.x), float(r.y + r.height)}};
+      cv::perspectiveTransform(corners, out.outline, h);
+    }
+    matches = std::move(kept);
+  } else if (options.geometric_check) {
+    matches.clear();
+  }
+  out.matches = static_cast<int>(matches.size());
+  out.fraction =
+      out.training_features > 0 ? static_cast<double>(out.matches) / out.training_features : 0.0;
+  out.found = out.matches > 0 && out.fraction >= options.recognition_fraction;
+  if (!matches.empty()) {
+    cv::Point2d sum(0, 0);
+    for (const auto& m : matches) sum += cv::Point2d(m.image_point);
+    out.image_point = sum / static_cast<double>(matches.size());
+  }
+  if (!out.outline.empty()) {
+    cv::Point2d c(0, 0);
+    for (const auto& p : out.outline) c += cv::Point2d(p);
+    out.image_point = c / 4.0;
+  }
+  out.distance = estimate_distance_from_sift(matches, object.width_m, object.roi.width, image.cols,
+                                             camera.hfov_rad(zoom), options);
+  return out;
+}
+
+}  // namespace lookout::vision

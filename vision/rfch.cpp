@@ -1,0 +1,500 @@
+#include "vision/rfch.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numeric>
+#include <stdexcept>
+#include <string>
+#include <utility>
+
+#include <opencv2/core.hpp>
+#include <opencv2/imgproc.hpp>
+
+namespace lookout::vision {
+namespace {
+
+cv::Mat to_bgr_float(const cv::Mat& image) {
+  if (image.empty()) throw std::invalid_argument("RFCH: empty image");
+  if (image.depth() != CV_8U) {
+    throw std::invalid_argument("RFCH: image must be 8-bit, got depth " +
+                                std::to_string(image.depth()));
+  }
+  cv::Mat bgr;
+  switch (image.channels()) {
+    case 1:
+      cv::cvtColor(image, bgr, cv::COLOR_GRAY2BGR);
+      break;
+    case 3:
+      bgr = image;
+      break;
+    case 4:
+      cv::cvtColor(image, bgr, cv::COLOR_BGRA2BGR);
+      break;
+    default:
+      throw std::invalid_argument("RFCH: image must have 1, 3 or 4 channels, got " +
+                                  std::to_string(image.channels()));
+  }
+  cv::Mat f;
+  bgr.convertTo(f, CV_32F, 1.0 / 255.0);
+  return f;
+}
+
+}  // namespace
+
+int descriptor_length(const ReceptiveFieldOptions& fields) {
+  int per_scale = (fields.normalized_colour ? 2 : 0) + (fields.intensity ? 1 : 0) +
+                  (fields.gradient_magnitude ? 1 : 0) + (fields.laplacian ? 1 : 0);
+  return per_scale * static_cast<int>(fields.scales_px.size());
+}
+
+ReceptiveFields compute_receptive_fields(const cv::Mat& image,
+                                         const ReceptiveFieldOptions& fields) {
+  cv::Mat f = to_bgr_float(image);
+  const int n = f.rows * f.cols;
+  const int d = descriptor_length(fields);
+  if (d == 0 || d > CV_CN_MAX) throw std::invalid_argument("RFCH: no receptive field enabled");
+  ReceptiveFields out;
+  out.size = f.size();
+  std::vector<cv::Mat> planes;
+  planes.reserve(d);
+  auto put = [&](const cv::Mat& plane) { planes.push_back(plane); };
+  for (double sigma : fields.scales_px) {
+    cv::Mat smooth;
+    cv::GaussianBlur(f, smooth, cv::Size(), sigma, sigma, cv::BORDER_REFLECT);
+    std::vector<cv::Mat> ch;
+    cv::split(smooth, ch);
+    cv::Mat sum = ch[0] + ch[1] + ch[2];
+    cv::Mat intensity = sum / 3.0;
+    if (fields.normalized_colour) {
+      cv::Mat denom = sum + 1e-3;
+      put(ch[2] / denom);  // r
+      put(ch[1] / denom);  // g
+    }
+    if (fields.intensity) put(intensity);
+    if (fields.gradient_magnitude || fields.laplacian) {
+      // Scale-normalized derivatives (sigma * |grad|, sigma^2 * Laplacian) keep the responses
+      // comparable across scales; Sobel's 1/8 makes them per-pixel differences.
+      if (fields.gradient_magnitude) {
+        cv::Mat dx, dy, mag;
+        cv::Sobel(intensity, dx, CV_32F, 1, 0, 3, 1.0 / 8.0, 0, cv::BORDER_REFLECT);
+        cv::Sobel(intensity, dy, CV_32F, 0, 1, 3, 1.0 / 8.0, 0, cv::BORDER_REFLECT);
+        cv::magnitude(dx, dy, mag);
+        put(mag * (sigma * fields.derivative_weight));
+      }
+      if (fields.laplacian) {
+        cv::Mat lap;
+        cv::Laplacian(intensity, lap, CV_32F, 1, 1.0, 0, cv::BORDER_REFLECT);
+        put(lap * (sigma * sigma * fields.derivative_weight / 4.0));
+      }
+    }
+  }
+  cv::Mat interleaved;
+  cv::merge(planes, interleaved);
+  out.descriptors = interleaved.reshape(1, n);
+  return out;
+}
+
+namespace {
+
+// Nearest centre, exact. Dimensions are visited in decreasing order of the centres' spread; the
+// first few are summed for every centre in a contiguous, vectorizable loop over a transposed copy
+// of the centres. A centre whose partial sum already exceeds the rejection distance cannot label
+// the pixel, so only the survivors are finished, each stopping early once it is beaten.
+class NearestCentre {
+ public:
+  explicit NearestCentre(const RfchModel& model)
+      : k_(model.centres.rows), d_(model.centres.cols), dist_(model.centres.rows) {
+    const float r = model.rejection_distance;
+    reject_sq_ = std::isinf(r) ? r : r * r;
+    std::vector<std::pair<double, int>> spread;
+    for (int i = 0; i < d_; ++i) {
+      cv::Scalar mean, stddev;
+      cv::meanStdDev(model.centres.col(i), mean, stddev);
+      spread.push_back({-stddev[0], i});
+    }
+    std::sort(spread.begin(), spread.end());
+    for (const auto& [s, i] : spread) order_.push_back(i);
+    first_ = std::min(d_, 3);
+    transposed_.resize(static_cast<size_t>(k_) * d_);
+    for (int c = 0; c < k_; ++c) {
+      for (int j = 0; j < d_; ++j) transposed_[j * k_ + c] = model.centres.at<float>(c, order_[j]);
+    }
+  }
+
+  // Returns the label, or -1 when even the nearest centre is beyond the rejection distance.
+  int operator()(const float* x, float* distance_sq = nullptr) {
+    float* __restrict dist = dist_.data();
+    std::fill(dist_.begin(), dist_.end(), 0.0f);
+    for (int j = 0; j < first_; ++j) {
+      const float xj = x[order_[j]];
+      const float* __restrict c = &transposed_[static_cast<size_t>(j) * k_];
+      for (int k = 0; k < k_; ++k) {
+        const float t = xj - c[k];
+        dist[k] += t * t;
+      }
+    }
+    int best = -1;
+    float best_sq = std::numeric_limits<float>::infinity();
+    for (int k = 0; k < k_; ++k) {
+      float s = dist[k];
+      if (s > reject_sq_ || s >= best_sq) continue;
+      for (int j = first_; j < d_ && s < best_sq; ++j) {
+        const float t = x[order_[j]] - transposed_[static_cast<size_t>(j) * k_ + k];
+        s += t * t;
+      }
+      if (s < best_sq) {
+        best_sq = s;
+        best = k;
+      }
+    }
+    if (distance_sq != nullptr) *distance_sq = best_sq;
+    return best_sq <= reject_sq_ ? best : -1;
+  }
+
+ private:
+  int k_;
+  int d_;
+  int first_ = 0;
+  float reject_sq_ = 0.0f;
+  std::vector<int> order_;
+  std::vector<float> transposed_;
+  std::vector<float> dist_;
+};
+
+}  // namespace
+
+cv::Mat label_pixels(const ReceptiveFields& fields, const RfchModel& model) {
+  if (model.centres.empty()) throw std::invalid_argument("RFCH: model has no centres");
+  if (fields.descriptors.cols != model.centres.cols) {
+    throw std::invalid_argument("RFCH: descriptor length " +
+                                std::to_string(fields.descriptors.cols) + " does not match model " +
+                                std::to_string(model.centres.cols));
+  }
+  cv::Mat labels(fields.size, CV_16S);
+  NearestCentre nearest(model);
+  const int n = fields.descriptors.rows;
+  auto* out = labels.ptr<int16_t>();
+  for (int i = 0; i < n; ++i) {
+    out[i] = static_cast<int16_t>(nearest(fields.descriptors.ptr<float>(i)));
+  }
+  return labels;
+}
+
+RfchModel learn_rfch_model(const cv::Mat& image, const cv::Rect& roi, const RfchOptions& options) {
+  if (image.empty()) throw std::invalid_argument("RFCH training: empty image");
+  const cv::Rect bounds(0, 0, image.cols, image.rows);
+  if (roi.area() <= 0 || (roi & bounds) != roi) {
+    throw std::invalid_argument("RFCH training: region of interest outside the image");
+  }
+  const cv::Mat object = image(roi);
+  RfchModel model;
+  model.fields = options.fields;
+  model.radius_px = options.radius_px;
+  const ReceptiveFields rf = compute_receptive_fields(object, options.fields);
+  const int n = rf.descriptors.rows;
+  if (n < options.clusters) {
+    throw std::invalid_argument("RFCH training: region has fewer pixels (" + std::to_string(n) +
+                                ") than clusters (" + std::to_string(options.clusters) + ")");
+  }
+  // Deterministic sampling and k-means so that a database is reproducible.
+  cv::RNG rng(0x5eed);
+  cv::Mat samples;
+  if (n > options.max_training_samples) {
+    samples.create(options.max_training_samples, rf.descriptors.cols, CV_32F);
+    const double step = static_cast<double>(n) / options.max_training_samples;
+    for (int i = 0; i < options.max_training_samples; ++i) {
+      rf.descriptors.row(static_cast<int>(i * step)).copyTo(samples.row(i));
+    }
+  } else {
+    samples = rf.descriptors;
+  }
+  cv::Mat assignment;
+  cv::RNG saved = cv::theRNG();
+  cv::theRNG() = rng;
+  cv::kmeans(samples, options.clusters, assignment,
+             cv::TermCriteria(cv::TermCriteria::COUNT | cv::TermCriteria::EPS,
+                              options.kmeans_iterations, 1e-5),
+             options.kmeans_attempts, cv::KMEANS_PP_CENTERS, model.centres);
+  cv::theRNG() = saved;
+
+  // Rejection distance from the training pixels' own nearest-centre distances.
+  std::vector<float> nearest(n);
+  {
+    model.rejection_distance = std::numeric_limits<float>::infinity();
+    NearestCentre nc(model);
+    for (int i = 0; i < n; ++i) {
+      float d2 = 0.0f;
+      nc(rf.descriptors.ptr<float>(i), &d2);
+      nearest[i] = std::sqrt(d2);
+    }
+  }
+  const size_t q = std::min(n - 1, static_cast<int>(options.rejection_quantile * (n - 1)));
+  std::nth_element(nearest.begin(), nearest.begin() + q, nearest.end());
+  model.rejection_distance =
+      std::max(1e-4f, nearest[q] * static_cast<float>(options.rejection_factor));
+
+  const cv::Mat labels = label_pixels(rf, model);
+  CooccurrenceHistogram h = cooccurrence_histogram(labels, cv::Rect(0, 0, roi.width, roi.height),
+                                                   model.clusters(), model.radius_px);
+  for (double& v : h) v /= static_cast<double>(n);
+  model.histogram = std::move(h);
+  return model;
+}
+
+CooccurrenceHistogram cooccurrence_histogram(const cv::Mat& labels, const cv::Rect& region,
+                                             int clusters, int radius_px) {
+  CV_Assert(labels.type() == CV_16S);
+  CooccurrenceHistogram h(tri_size(clusters), 0.0);
+  const cv::Rect r = region & cv::Rect(0, 0, labels.cols, labels.rows);
+  for (int y = r.y; y < r.y + r.height; ++y) {
+    const auto* row = labels.ptr<int16_t>(y);
+    for (int x = r.x; x < r.x + r.width; ++x) {
+      const int a = row[x];
+      if (a < 0) continue;
+      const int y0 = std::max(0, y - radius_px), y1 = std::min(labels.rows - 1, y + radius_px);
+      const int x0 = std::max(0, x - radius_px), x1 = std::min(labels.cols - 1, x + radius_px);
+      for (int yy = y0; yy <= y1; ++yy) {
+        const auto* nrow = labels.ptr<int16_t>(yy);
+        for (int xx = x0; xx <= x1; ++xx) {
+          const int b = nrow[xx];
+          if (b < 0 || (yy == y && xx == x)) continue;
+          h[tri_index(a, b, clusters)] += 1.0;
+        }
+      }
+    }
+  }
+  return h;
+}
+
+double normalized_intersection(const CooccurrenceHistogram& region, int region_pixels,
+                               const RfchModel& model) {
+  CV_Assert(region.size() == model.histogram.size());
+  double inter = 0.0, mass = 0.0;
+  for (size_t i = 0; i < region.size(); ++i) {
+    const double e = model.histogram[i] * region_pixels;
+    inter += std::min(region[i], e);
+    mass += e;
+  }
+  return mass > 0.0 ? inter / mass : 0.0;
+}
+
+double image_similarity(const cv::Mat& image, const RfchModel& model) {
+  const ReceptiveFields rf = compute_receptive_fields(image, model.fields);
+  const cv::Mat labels = label_pixels(rf, model);
+  const auto h = cooccurrence_histogram(labels, cv::Rect(0, 0, labels.cols, labels.rows),
+                                        model.clusters(), model.radius_px);
+  return normalized_intersection(h, labels.rows * labels.cols, model);
+}
+
+cv::Rect VoteMatrix::cell_rect(int row, int col) const {
+  return cv::Rect(col * cell_px, row * cell_px, cell_px, cell_px) &
+         cv::Rect(0, 0, image_size.width, image_size.height);
+}
+
+cv::Point2d VoteMatrix::cell_centre(int row, int col) const {
+  const cv::Rect r = cell_rect(row, col);
+  return {r.x + r.width / 2.0, r.y + r.height / 2.0};
+}
+
+namespace {
+
+VoteMatrix empty_vote_matrix(const cv::Mat& labels, int cell_px) {
+  if (cell_px <= 0) throw std::invalid_argument("vote matrix: cell size must be positive");
+  VoteMatrix vm;
+  vm.cell_px = cell_px;
+  vm.image_size = labels.size();
+  const int rows = (labels.rows + cell_px - 1) / cell_px;
+  const int cols = (labels.cols + cell_px - 1) / cell_px;
+  vm.votes = cv::Mat::zeros(rows, cols, CV_32F);
+  return vm;
+}
+
+// Histograms of the windows of cells from the per-cell histograms (summed-area table over the
+// cell grid when the window is larger than one cell), then their intersections.
+void score_windows(VoteMatrix& vm, const std::vector<int32_t>& cells, const RfchModel& model,
+                   int window_cells) {
+  const int bins = tri_size(model.clusters());
+  const int rows = vm.rows(), cols = vm.cols();
+  auto cell_pixels = [&](int r, int c) { return vm.cell_rect(r, c).area(); };
+  if (window_cells == 1) {
+    for (int r = 0; r < rows; ++r) {
+      for (int c = 0; c < cols; ++c) {
+        const int32_t* h = &cells[(static_cast<size_t>(r) * cols + c) * bins];
+        double inter = 0.0, mass = 0.0;
+        const double px = cell_pixels(r, c);
+        for (int i = 0; i < bins; ++i) {
+          const double e = model.histogram[i] * px;
+          inter += std::min(static_cast<double>(h[i]), e);
+          mass += e;
+        }
+        vm.votes.at<float>(r, c) = mass > 0 ? static_cast<float>(inter / mass) : 0.0f;
+      }
+    }
+    return;
+  }
+  // sat[(r+1)*(cols+1)+(c+1)] = sum of cells [0..r] x [0..c].
+  const size_t stride = static_cast<size_t>(cols + 1);
+  std::vector<int64_t> sat((rows + 1) * stride * bins, 0);
+  std::vector<int64_t> sat_px((rows + 1) * stride, 0);
+  for (int r = 0; r < rows; ++r) {
+    for (int c = 0; c < cols; ++c) {
+      const int32_t* h = &cells[(static_cast<size_t>(r) * cols + c) * bins];
+      int64_t* o = &sat[((r + 1) * stride + (c + 1)) * bins];
+      const int64_t* up = &sat[(r * stride + (c + 1)) * bins];
+      const int64_t* left = &sat[((r + 1) * stride + c) * bins];
+      const int64_t* diag = &sat[(r * stride + c) * bins];
+      for (int i = 0; i < bins; ++i) o[i] = h[i] + up[i] + left[i] - diag[i];
+      sat_px[(r + 1) * stride + (c + 1)] = cell_pixels(r, c) + sat_px[r * stride + (c + 1)] +
+                                           sat_px[(r + 1) * stride + c] - sat_px[r * stride + c];
+    }
+  }
+  const int half = window_cells / 2;
+  for (int r = 0; r < rows; ++r) {
+    for (int c = 0; c < cols; ++c) {
+      const int r0 = std::max(0, r - half), r1 = std::min(rows, r + half + 1);
+      const int c0 = std::max(0, c - half), c1 = std::min(cols, c + half + 1);
+      const int64_t* a = &sat[(r1 * stride + c1) * bins];
+      const int64_t* b = &sat[(r0 * stride + c1) * bins];
+      const int64_t* d = &sat[(r1 * stride + c0) * bins];
+      const int64_t* e0 = &sat[(r0 * stride + c0) * bins];
+      const double px = static_cast<double>(sat_px[r1 * stride + c1] - sat_px[r0 * stride + c1] -
+                                            sat_px[r1 * stride + c0] + sat_px[r0 * stride + c0]);
+      double inter = 0.0, mass = 0.0;
+      for (int i = 0; i < bins; ++i) {
+        const double v = static_cast<double>(a[i] - b[i] - d[i] + e0[i]);
+        const double e = model.histogram[i] * px;
+        inter += std::min(v, e);
+        mass += e;
+      }
+      vm.votes.at<float>(r, c) = mass > 0 ? static_cast<float>(inter / mass) : 0.0f;
+    }
+  }
+}
+
+}  // namespace
+
+VoteMatrix compute_vote_matrix(const cv::Mat& labels, const RfchModel& model, int cell_px,
+                               int window_cells) {
+  CV_Assert(labels.type() == CV_16S);
+  VoteMatrix vm = empty_vote_matrix(labels, cell_px);
+  const int k = model.clusters();
+  const int bins = tri_size(k);
+  const int rows = vm.rows(), cols = vm.cols();
+  const int w = labels.cols, h = labels.rows, r = model.radius_px;
+  // Incremental histograms: `strip` holds, per image column, the label counts of the rows
+  // [y - r, y + r]; sliding along the row, `window` holds the counts of the (2r+1)^2 square
+  // around (x, y). Every labelled pixel adds its window to row a_p of its cell's full K x K
+  // histogram. Cost per pixel: O(K) contiguous additions, independent of the radius.
+  std::vector<int32_t> strip(static_cast<size_t>(w) * k, 0);
+  std::vector<int32_t> window(k);
+  std::vector<int32_t> cell_row(static_cast<size_t>(cols) * k * k);
+  std::vector<int32_t> folded(static_cast<size_t>(rows) * cols * bins, 0);
+  auto strip_add = [&](int y, int delta) {
+    if (y < 0 || y >= h) return;
+    const auto* row = labels.ptr<int16_t>(y);
+    for (int x = 0; x < w; ++x) {
+      if (row[x] >= 0) strip[static_cast<size_t>(x) * k + row[x]] += delta;
+    }
+  };
+  for (int y = 0; y < std::min(r, h); ++y) strip_add(y, +1);
+  for (int cr = 0; cr < rows; ++cr) {
+    std::fill(cell_row.begin(), cell_row.end(), 0);
+    for (int y = cr * cell_px; y < std::min(h, (cr + 1) * cell_px); ++y) {
+      strip_add(y + r, +1);
+      strip_add(y - r - 1, -1);
+      std::fill(window.begin(), window.end(), 0);
+      for (int x = 0; x < std::min(r, w); ++x) {
+        const int32_t* s = &strip[static_cast<size_t>(x) * k];
+        for (int b = 0; b < k; ++b) window[b] += s[b];
+      }
+      const auto* row = labels.ptr<int16_t>(y);
+      for (int x = 0; x < w; ++x) {
+        if (x + r < w) {
+          const int32_t* __restrict s = &strip[static_cast<size_t>(x + r) * k];
+          for (int b = 0; b < k; ++b) window[b] += s[b];
+        }
+        if (x - r - 1 >= 0) {
+          const int32_t* __restrict s = &strip[static_cast<size_t>(x - r - 1) * k];
+          for (int b = 0; b < k; ++b) window[b] -= s[b];
+        }
+        const int a = row[x];
+        if (a < 0) continue;
+        int32_t* __restrict hist = &cell_row[(static_cast<size_t>(x / cell_px) * k + a) * k];
+        const int32_t* __restrict win = window.data();
+        for (int b = 0; b < k; ++b) hist[b] += win[b];
+        hist[a] -= 1;  // the pixel is not its own neighbour
+      }
+    }
+    for (int c = 0; c < cols; ++c) {
+      const int32_t* full = &cell_row[static_cast<size_t>(c) * k * k];
+      int32_t* out = &folded[(static_cast<size_t>(cr) * cols + c) * bins];
+      for (int a = 0; a < k; ++a) {
+        for (int b = a; b < k; ++b) {
+          out[tri_index(a, b, k)] = a == b ? full[a * k + a] : full[a * k + b] + full[b * k + a];
+        }
+      }
+    }
+  }
+  score_windows(vm, folded, model, window_cells);
+  return vm;
+}
+
+VoteMatrix compute_vote_matrix_naive(const cv::Mat& labels, const RfchModel& model, int cell_px,
+                                     int window_cells) {
+  VoteMatrix vm = empty_vote_matrix(labels, cell_px);
+  const int half = window_cells / 2;
+  for (int r = 0; r < vm.rows(); ++r) {
+    for (int c = 0; c < vm.cols(); ++c) {
+      const cv::Rect region = cv::Rect((c - half) * cell_px, (r - half) * cell_px,
+                                       window_cells * cell_px, window_cells * cell_px) &
+                              cv::Rect(0, 0, labels.cols, labels.rows);
+      const auto h = cooccurrence_histogram(labels, region, model.clusters(), model.radius_px);
+      vm.votes.at<float>(r, c) =
+          static_cast<float>(normalized_intersection(h, region.area(), model));
+    }
+  }
+  return vm;
+}
+
+VoteMatrix compute_vote_matrix(const ReceptiveFields& fields, const RfchModel& model,
+                               const VisionOptions& options) {
+  return compute_vote_matrix(label_pixels(fields, model), model, options.vote_cell_px,
+                             options.vote_window_cells);
+}
+
+VoteMatrix compute_vote_matrix(const cv::Mat& image, const RfchModel& model,
+                               const VisionOptions& options) {
+  return compute_vote_matrix(compute_receptive_fields(image, model.fields), model, options);
+}
+
+std::vector<Hypothesis> find_hypotheses(const VoteMatrix& vm, double threshold) {
+  std::vector<Hypothesis> out;
+  for (int r = 0; r < vm.rows(); ++r) {
+    for (int c = 0; c < vm.cols(); ++c) {
+      const float v = vm.at(r, c);
+      if (v <= threshold) continue;
+      bool peak = true;
+      for (int dr = -1; dr <= 1 && peak; ++dr) {
+        for (int dc = -1; dc <= 1; ++dc) {
+          if (dr == 0 && dc == 0) continue;
+          const int rr = r + dr, cc = c + dc;
+          if (rr < 0 || cc < 0 || rr >= vm.rows() || cc >= vm.cols()) continue;
+          const float n = vm.at(rr, cc);
+          const bool earlier = dr < 0 || (dr == 0 && dc < 0);
+          // Strictly above earlier neighbours, at least equal to later ones: one peak per plateau.
+          if (n > v || (n == v && earlier)) {
+            peak = false;
+            break;
+          }
+        }
+      }
+      if (peak) out.push_back({r, c, v, vm.cell_centre(r, c)});
+    }
+  }
+  std::sort(out.begin(), out.end(),
+            [](const Hypothesis& a, const Hypothesis& b) { return a.score > b.score; });
+  return out;
+}
+
+}  // namespace lookout::vision

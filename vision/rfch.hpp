@@ -1,0 +1,108 @@
+// Receptive field cooccurrence histograms (RFCH, rfch_notes.md) and the per-object vote matrix
+// and hypotheses of paper section 3.2: receptive-field descriptors, k-means labelling with
+// rejection, cooccurrence counting within a radius, normalized histogram intersection, and an
+// efficient vote matrix (per-label box sums, one pass per label) with a naive reference.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include "vision/options.hpp"
+
+namespace lookout::vision {
+
+// Per-pixel receptive-field descriptors: `descriptors` has one row per pixel (row-major image
+// order) and one CV_32F column per response.
+struct ReceptiveFields {
+  cv::Size size;
+  cv::Mat descriptors;
+};
+
+// Number of responses per pixel for these options.
+int descriptor_length(const ReceptiveFieldOptions& fields);
+
+// Accepts 8-bit grey (1 channel), BGR (3) or BGRA (4) images. Throws std::invalid_argument on an
+// empty image or another type.
+ReceptiveFields compute_receptive_fields(const cv::Mat& image, const ReceptiveFieldOptions& fields);
+
+// Cooccurrence histogram over label pairs (a <= b): the upper triangle of the symmetric K x K
+// matrix, index tri_index(a, b, K).
+using CooccurrenceHistogram = std::vector<double>;
+inline int tri_index(int a, int b, int k) {
+  if (a > b) std::swap(a, b);
+  return a * k - a * (a - 1) / 2 + (b - a);
+}
+inline int tri_size(int k) {
+  return k * (k + 1) / 2;
+}
+
+// What is learned from one training image of an object.
+struct RfchModel {
+  ReceptiveFieldOptions fields;
+  int radius_px = 10;
+  cv::Mat centres;                  // K x D, CV_32F
+  float rejection_distance = 0.0f;  // pixels farther from every centre are unlabelled
+  CooccurrenceHistogram histogram;  // training pairs per training pixel (density)
+  int clusters() const { return centres.rows; }
+};
+
+// Learns centres, rejection distance and the training histogram from the pixels of `roi` (the
+// object). Throws std::invalid_argument on an empty image or ROI outside the image.
+RfchModel learn_rfch_model(const cv::Mat& image, const cv::Rect& roi, const RfchOptions& options);
+
+// Labels (CV_16S, -1 = rejected) by nearest centre.
+cv::Mat label_pixels(const ReceptiveFields& fields, const RfchModel& model);
+
+// Pairs (p, q), p labelled inside `region`, q labelled anywhere in the image, q != p, within the
+// model's radius (Chebyshev distance). Each pair inside the region is thus counted from both ends,
+// the same way for training and detection.
+CooccurrenceHistogram cooccurrence_histogram(const cv::Mat& labels, const cv::Rect& region,
+                                             int clusters, int radius_px);
+
+// Normalized intersection with the training histogram scaled to `region_pixels` pixels of object:
+// sum min(h, e) / sum e, so a region that is all object with the training statistics scores 1 and
+// rejected (background) pixels lower the score.
+double normalized_intersection(const CooccurrenceHistogram& region, int region_pixels,
+                               const RfchModel& model);
+
+// Similarity of a whole image (the recognition step's sanity check, paper 3.5).
+double image_similarity(const cv::Mat& image, const RfchModel& model);
+
+// The vote matrix of one object over an image (paper Figure 4).
+struct VoteMatrix {
+  int cell_px = 15;
+  cv::Size image_size;
+  cv::Mat votes;  // rows x cols of cells, CV_32F similarities in [0, 1]
+  int rows() const { return votes.rows; }
+  int cols() const { return votes.cols; }
+  float at(int row, int col) const { return votes.at<float>(row, col); }
+  cv::Rect cell_rect(int row, int col) const;  // clipped to the image
+  cv::Point2d cell_centre(int row, int col) const;
+};
+
+// Efficient: one box sum per present label over the label image, accumulated into per-cell
+// histograms, then summed over the window of cells with a summed-area table over the cell grid.
+VoteMatrix compute_vote_matrix(const cv::Mat& labels, const RfchModel& model, int cell_px,
+                               int window_cells);
+VoteMatrix compute_vote_matrix(const ReceptiveFields& fields, const RfchModel& model,
+                               const VisionOptions& options);
+VoteMatrix compute_vote_matrix(const cv::Mat& image, const RfchModel& model,
+                               const VisionOptions& options);
+// Reference: a fresh histogram per cell by visiting every neighbour of every pixel.
+VoteMatrix compute_vote_matrix_naive(const cv::Mat& labels, const RfchModel& model, int cell_px,
+                                     int window_cells);
+
+// A vote cell above the object's threshold that beats its 8 neighbours (paper 3.2).
+struct Hypothesis {
+  int row = 0;
+  int col = 0;
+  float score = 0.0f;
+  cv::Point2d image_point;  // centre of the cell, pixels
+};
+
+// Sorted by decreasing score. Ties between neighbours go to the earlier cell in raster order.
+std::vector<Hypothesis> find_hypotheses(const VoteMatrix& votes, double threshold);
+
+}  // namespace lookout::vision

@@ -1,0 +1,295 @@
+#include "vision/visual_search.hpp"
+
+#include <algorithm>
+#include <map>
+#include <memory>
+#include <stdexcept>
+
+#include "vision/rfch.hpp"
+#include "vision/zoom_windows.hpp"
+
+namespace lookout::vision {
+
+const char* to_string(SearchStep step) {
+  switch (step) {
+    case SearchStep::Initial:
+      return "initial";
+    case SearchStep::Middle:
+      return "middle";
+    case SearchStep::Final:
+      return "final";
+  }
+  return "?";
+}
+
+const char* to_string(Decision d) {
+  switch (d) {
+    case Decision::NoHypothesis:
+      return "no_hypothesis";
+    case Decision::RecognizeNow:
+      return "recognize_now";
+    case Decision::ToMiddle:
+      return "to_middle";
+    case Decision::ShortcutToFinal:
+      return "shortcut_to_final";
+    case Decision::RepeatMiddle:
+      return "repeat_middle";
+    case Decision::ToFinal:
+      return "to_final";
+    case Decision::SanityFailed:
+      return "sanity_failed";
+    case Decision::NotRecognized:
+      return "not_recognized";
+    case Decision::Recognized:
+      return "recognized";
+  }
+  return "?";
+}
+
+VisualSearch::VisualSearch(const ObjectDatabase& database, std::vector<std::string> objects,
+                           const CameraState& view, const RobotPose& robot, VisionOptions options,
+                           CameraMount mount)
+    : db_(database),
+      options_(std::move(options)),
+      camera_model_(options_),
+      robot_(robot),
+      mount_(std::move(mount)) {
+  options_.validate();
+  Task first;
+  first.request.camera = view;
+  first.request.camera.zoom = camera_model_.clamp_zoom(view.zoom);
+  first.request.step = SearchStep::Initial;
+  for (const auto& name : objects) {
+    db_.get(name);  // throws when unknown
+    first.objects.push_back({name, std::nullopt});
+  }
+  if (!first.objects.empty()) push_request(std::move(first));
+}
+
+void VisualSearch::push_request(Task task) {
+  task.request.id = next_id_++;
+  task.request.objects.clear();
+  for (const auto& o : task.objects) task.request.objects.push_back(o.name);
+  queue_.push_back(std::move(task));
+}
+
+std::optional<CameraRequest> VisualSearch::next_request() const {
+  if (queue_.empty()) return std::nullopt;
+  return queue_.front().request;
+}
+
+void VisualSearch::recognize_in(const Task& task, const PendingObject& object, const Frame& frame,
+                                const std::optional<DistanceEstimate>& estimate, double final_zoom,
+                                const SiftFeatures& features) {
+  const ObjectModel& model = db_.get(object.name);
+  Recognition rec =
+      recognize(frame.image, frame.camera.zoom, model, camera_model_, options_, &features);
+  Transition t{task.request.id,   task.request.step, object.name, Decision::Recognized,
+               frame.camera.zoom, final_zoom,        estimate};
+  if (!rec.sanity_passed) {
+    t.decision = Decision::SanityFailed;
+  } else if (!rec.found) {
+    t.decision = Decision::NotRecognized;
+  }
+  if (!rec.found) {
+    transitions_.push_back(t);
+    return;
+  }
+  // The most reliable distance: SIFT on this frame, else the vote matrix estimate, else the one
+  // that led here.
+  std::optional<DistanceEstimate> d = rec.distance;
+  if (!d) d = estimate;
+  if (!d) d = object.previous;
+  if (!d) {
+    const VoteMatrix vm = compute_vote_matrix(frame.image, model.rfch, options_);
+    const auto hyps = find_hypotheses(vm, model.threshold);
+    if (!hyps.empty()) {
+      d = estimate_distance_from_votes(vm, hyps.front(), model.threshold, model.width_m,
+                                       camera_model_.hfov_rad(frame.camera.zoom));
+    }
+  }
+  t.distance = d;
+  transitions_.push_back(t);
+  if (!d) return;  // recognized but not localizable: reported as not found
+  FoundObject f;
+  f.name = object.name;
+  f.distance = *d;
+  f.image_point = rec.image_point;
+  f.camera = frame.camera;
+  f.position_m =
+      localize_object(robot_, mount_, frame.camera, rec.image_point, d->distance_m, camera_model_);
+  f.recognition = std::move(rec);
+  found_.push_back(std::move(f));
+  // A found (unique) object is no longer looked for anywhere in this view.
+  for (auto& pending : queue_) {
+    auto& objs = pending.objects;
+    objs.erase(std::remove_if(objs.begin(), objs.end(),
+                              [&](const PendingObject& p) { return p.name == object.name; }),
+               objs.end());
+    pending.request.objects.clear();
+    for (const auto& o : objs) pending.request.objects.push_back(o.name);
+  }
+  queue_.erase(std::remove_if(queue_.begin(), queue_.end(),
+                              [](const Task& t2) { return t2.objects.empty(); }),
+               queue_.end());
+}
+
+void VisualSearch::process(const Frame& frame) {
+  if (queue_.empty()) throw std::invalid_argument("visual search: no request is pending");
+  if (frame.image.empty()) throw std::invalid_argument("visual search: empty frame");
+  if (frame.image.depth() != CV_8U ||
+      (frame.image.channels() != 1 && frame.image.channels() != 3 && frame.image.channels() != 4)) {
+    throw std::invalid_argument("visual search: frame must be 8-bit grey, BGR or BGRA");
+  }
+  if (!(frame.camera.zoom > 0.0)) throw std::invalid_argument("visual search: zoom must be > 0");
+  const Task task = queue_.front();
+  queue_.pop_front();
+  ++frames_;
+  const double zc = frame.camera.zoom;
+  const cv::Size image_size = frame.image.size();
+
+  // SIFT of the frame, extracted at most once and only when some object needs it.
+  std::unique_ptr<SiftFeatures> sift;
+  auto frame_sift = [&]() -> const SiftFeatures& {
+    if (!sift) sift = std::make_unique<SiftFeatures>(extract_sift(frame.image));
+    return *sift;
+  };
+  // Receptive fields shared by objects trained with the same fields.
+  std::vector<std::pair<ReceptiveFieldOptions, ReceptiveFields>> fields_cache;
+  auto fields_for = [&](const ReceptiveFieldOptions& f) -> const ReceptiveFields& {
+    for (const auto& [opts, rf] : fields_cache) {
+      if (opts.normalized_colour == f.normalized_colour && opts.intensity == f.intensity &&
+          opts.gradient_magnitude == f.gradient_magnitude && opts.laplacian == f.laplacian &&
+          opts.scales_px == f.scales_px && opts.derivative_weight == f.derivative_weight) {
+        return rf;
+      }
+    }
+    fields_cache.emplace_back(f, compute_receptive_fields(frame.image, f));
+    return fields_cache.back().second;
+  };
+
+  if (task.request.step == SearchStep::Final) {
+    for (const auto& o : task.objects) {
+      if (std::any_of(found_.begin(), found_.end(),
+                      [&](const auto& f) { return f.name == o.name; }))
+        continue;
+      recognize_in(task, o, frame, std::nullopt, zc, frame_sift());
+    }
+    return;
+  }
+
+  std::vector<ZoomWindow> middle_windows;
+  std::vector<Task> final_tasks;
+  for (const auto& o : task.objects) {
+    if (std::any_of(found_.begin(), found_.end(), [&](const auto& f) { return f.name == o.name; }))
+      continue;
+    const ObjectModel& model = db_.get(o.name);
+    const VoteMatrix vm = compute_vote_matrix(fields_for(model.rfch.fields), model.rfch, options_);
+    const auto hyps = find_hypotheses(vm, model.threshold);
+    Transition t{task.request.id, task.request.step, o.name, Decision::NoHypothesis, zc, 0.0,
+                 std::nullopt};
+    if (hyps.empty()) {
+      transitions_.push_back(t);
+      continue;
+    }
+    const double hfov = camera_model_.hfov_rad(zc);
+    DistanceEstimate d =
+        estimate_distance_from_votes(vm, hyps.front(), model.threshold, model.width_m, hfov);
+    ZoomRequirement zf = required_magnification(d.distance_m, model.width_m, model.height_m,
+                                                model.training_size_px(), camera_model_);
+    if (zf.unclamped < options_.sift_distance_below_magnification * zc) {
+      const auto matches = match_sift(model.sift, frame_sift(), options_.sift_ratio);
+      if (auto ds = estimate_distance_from_sift(matches, model.width_m, model.roi.width,
+                                                image_size.width, hfov, options_)) {
+        d = *ds;
+        zf = required_magnification(d.distance_m, model.width_m, model.height_m,
+                                    model.training_size_px(), camera_model_);
+      }
+    }
+    t.final_zoom = zf.magnification;
+    t.distance = d;
+    if (zc * options_.recognition_skip_factor >= zf.magnification) {
+      t.decision = Decision::RecognizeNow;
+      transitions_.push_back(t);
+      recognize_in(task, o, frame, d, zf.magnification, frame_sift());
+      continue;
+    }
+    const double desired_middle = options_.middle_magnification_max * zf.magnification;
+    const bool close_to_middle = zc * options_.middle_repeat_factor >= desired_middle;
+    bool to_final;
+    if (task.request.step == SearchStep::Initial) {
+      to_final = close_to_middle;
+      t.decision = to_final ? Decision::ShortcutToFinal : Decision::ToMiddle;
+    } else {
+      to_final = close_to_middle || task.middle_repeats >= options_.max_middle_repeats;
+      t.decision = to_final ? Decision::ToFinal : Decision::RepeatMiddle;
+    }
+    transitions_.push_back(t);
+    std::vector<cv::Point2d> points;
+    for (const auto& h : hyps) points.push_back(h.image_point);
+    const double w = image_size.width;
+    if (to_final) {
+      const double width = w * zc / zf.magnification;
+      auto windows = group_hypotheses(o.name, points, {width, width * image_size.height / w},
+                                      image_size, zf.magnification);
+      windows = reduce_zoom_windows(std::move(windows), options_.window_removal_overlap,
+                                    options_.window_removal_hypothesis_ratio);
+      for (const auto& win : windows) {
+        Task next;
+        const cv::Point2d centre(win.rect.x + win.rect.width / 2.0,
+                                 win.rect.y + win.rect.height / 2.0);
+        next.request.camera =
+            point_camera_at(frame.camera, centre, zf.magnification, camera_model_);
+        next.request.step = SearchStep::Final;
+        next.objects.push_back({o.name, d});
+        final_tasks.push_back(std::move(next));
+      }
+    } else {
+      const double zmax =
+          std::min(options_.max_zoom, options_.middle_magnification_max * zf.magnification);
+      const double zmin = std::min(zmax, options_.middle_magnification_min * zf.magnification);
+      const double min_width = std::min(w, w * zc / zmax);
+      const double max_width = std::min(w, w * zc / zmin);
+      auto windows =
+          group_hypotheses(o.name, points, {min_width, min_width * image_size.height / w},
+                           image_size, zf.magnification);
+      windows = reduce_zoom_windows(std::move(windows), options_.window_removal_overlap,
+                                    options_.window_removal_hypothesis_ratio);
+      for (auto& win : windows) {
+        win.min_width_px = min_width;
+        win.max_width_px = max_width;
+        middle_windows.push_back(std::move(win));
+      }
+    }
+  }
+  std::map<std::string, std::optional<DistanceEstimate>> estimates;
+  for (const auto& t : transitions_) {
+    if (t.request_id == task.request.id) estimates[t.object] = t.distance;
+  }
+  middle_windows = share_zoom_windows(std::move(middle_windows), image_size);
+  for (const auto& win : middle_windows) {
+    Task next;
+    const cv::Point2d centre(win.rect.x + win.rect.width / 2.0, win.rect.y + win.rect.height / 2.0);
+    const double zoom = zc * image_size.width / win.rect.width;
+    next.request.camera = point_camera_at(frame.camera, centre, zoom, camera_model_);
+    next.request.step = SearchStep::Middle;
+    next.middle_repeats = task.request.step == SearchStep::Middle ? task.middle_repeats + 1 : 0;
+    for (const auto& wo : win.objects) {
+      if (std::none_of(next.objects.begin(), next.objects.end(),
+                       [&](const PendingObject& p) { return p.name == wo.name; })) {
+        next.objects.push_back({wo.name, estimates[wo.name]});
+      }
+    }
+    push_request(std::move(next));
+  }
+  for (auto& t : final_tasks) push_request(std::move(t));
+}
+
+std::vector<FoundObject> run_visual_search(VisualSearch& search, Camera& camera) {
+  while (auto request = search.next_request()) {
+    search.process(camera.capture(request->camera));
+  }
+  return search.found();
+}
+
+}  // namespace lookout::vision

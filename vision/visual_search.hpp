@@ -1,0 +1,141 @@
+// The three-step visual search of one view (paper 3.1, Figure 3) as a pure state machine.
+//
+// It never captures an image itself: next_request() says where to point the camera (pan, tilt,
+// zoom), for which step and which objects; process() takes the frame taken there, together with
+// the camera state it was really taken with. The same code thus runs on the simulator, on the
+// robot and in tests; run_visual_search() drives it with any Camera.
+//
+// Per object and frame, in the initial and middle steps: vote matrix and hypotheses; distance from
+// the strongest hypothesis (vote matrix), refined with SIFT when the required magnification is
+// below 3x the current one; recognition on this frame when the current zoom is within 1.2x of the
+// final (Eq. 1) one; otherwise zoom windows: the initial step goes to the middle step, or straight
+// to the final one when its zoom is within 1.8x of the desired middle zoom (the short-cut); the
+// middle step is repeated while its zoom is not within 1.8x of the new desired middle zoom, and
+// otherwise moves on to the final step. Middle windows are grouped, reduced and shared across
+// objects (3.4); final windows are per object at the Eq. 1 zoom. The final step recognizes (3.5),
+// and a recognized object is localized in the map and dropped from every pending request.
+#pragma once
+
+#include <deque>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+#include <opencv2/core.hpp>
+
+#include "vision/distance.hpp"
+#include "vision/localization.hpp"
+#include "vision/object_database.hpp"
+#include "vision/options.hpp"
+#include "vision/recognition.hpp"
+#include "vision/zoom.hpp"
+
+namespace lookout::vision {
+
+enum class SearchStep { Initial, Middle, Final };
+const char* to_string(SearchStep step);
+
+struct CameraRequest {
+  int id = 0;
+  CameraState camera;
+  SearchStep step = SearchStep::Initial;
+  std::vector<std::string> objects;  // what to look for in the frame
+};
+
+// An image and the camera state it was taken with.
+struct Frame {
+  cv::Mat image;
+  CameraState camera;
+};
+
+// What the state machine decided for one object in one frame (for tests, logs and dashboards).
+enum class Decision {
+  NoHypothesis,     // nothing above the threshold: the object is not in this branch
+  RecognizeNow,     // current zoom within 1.2x of the final one
+  ToMiddle,         // initial -> middle
+  ShortcutToFinal,  // initial -> final: zoom already within 1.8x of the desired middle zoom
+  RepeatMiddle,     // middle -> middle: not within 1.8x of the new desired middle zoom
+  ToFinal,          // middle -> final
+  SanityFailed,     // recognition: RFCH check on the whole image failed, SIFT not run
+  NotRecognized,    // recognition: too few SIFT matches
+  Recognized,
+};
+const char* to_string(Decision decision);
+
+struct Transition {
+  int request_id = 0;
+  SearchStep step = SearchStep::Initial;
+  std::string object;
+  Decision decision = Decision::NoHypothesis;
+  double current_zoom = 1.0;
+  double final_zoom = 0.0;  // Eq. 1 from the distance estimate (0 when none)
+  std::optional<DistanceEstimate> distance;
+};
+
+struct FoundObject {
+  std::string name;
+  Eigen::Vector3d position_m = Eigen::Vector3d::Zero();  // map frame
+  DistanceEstimate distance;
+  cv::Point2d image_point;
+  CameraState camera;
+  Recognition recognition;
+};
+
+class Camera {
+ public:
+  virtual ~Camera() = default;
+  // Point the camera, wait for it, return the frame and the state it was taken with.
+  virtual Frame capture(const CameraState& requested) = 0;
+};
+
+class VisualSearch {
+ public:
+  // `view` is the camera direction of the view (zoom normally 1). Throws std::invalid_argument on
+  // invalid options or an object missing from the database.
+  VisualSearch(const ObjectDatabase& database, std::vector<std::string> objects,
+               const CameraState& view, const RobotPose& robot, VisionOptions options = {},
+               CameraMount mount = {});
+
+  // The request to answer next; nullopt when the search of this view is over.
+  std::optional<CameraRequest> next_request() const;
+  // The frame for next_request(). Throws std::invalid_argument (state unchanged) on an empty
+  // image, a wrong pixel type, or when no request is pending.
+  void process(const Frame& frame);
+  bool done() const { return queue_.empty(); }
+
+  const std::vector<FoundObject>& found() const { return found_; }
+  const std::vector<Transition>& transitions() const { return transitions_; }
+  int frames_processed() const { return frames_; }
+
+ private:
+  struct PendingObject {
+    std::string name;
+    std::optional<DistanceEstimate> previous;  // the estimate that led here
+  };
+  struct Task {
+    CameraRequest request;
+    std::vector<PendingObject> objects;
+    int middle_repeats = 0;
+  };
+  void recognize_in(const Task& task, const PendingObject& object, const Frame& frame,
+                    const std::optional<DistanceEstimate>& estimate, double final_zoom,
+                    const SiftFeatures& features);
+  void push_request(Task task);
+
+  const ObjectDatabase& db_;
+  VisionOptions options_;
+  CameraModel camera_model_;
+  RobotPose robot_;
+  CameraMount mount_;
+  std::deque<Task> queue_;
+  std::vector<FoundObject> found_;
+  std::vector<Transition> transitions_;
+  int next_id_ = 0;
+  int frames_ = 0;
+};
+
+// Answers every request with `camera` until the search is over; returns the objects found.
+std::vector<FoundObject> run_visual_search(VisualSearch& search, Camera& camera);
+
+}  // namespace lookout::vision
