@@ -1,0 +1,28 @@
+# Pure planning library (paper section 2): no DDS, no runtime; Eigen and the standard library.
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+
+add_library(lookout_planning STATIC
+  map.cpp
+  options.cpp
+  object_constraints.cpp
+  occupancy_grid.cpp
+  rooms.cpp
+  views.cpp
+  set_cover.cpp
+  view_plan.cpp
+  grid_planner.cpp)
+target_include_directories(lookout_planning PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(lookout_planning PUBLIC Eigen3::Eigen)
+target_compile_features(lookout_planning PUBLIC cxx_std_20)
+
+# Exact solver for comparison (libglpk-dev); optional so the library builds without it.
+find_path(GLPK_INCLUDE_DIR glpk.h)
+find_library(GLPK_LIBRARY glpk)
+if(GLPK_INCLUDE_DIR AND GLPK_LIBRARY)
+  add_library(lookout_planning_ilp STATIC ilp_cover.cpp)
+  target_include_directories(lookout_planning_ilp SYSTEM PUBLIC ${GLPK_INCLUDE_DIR})
+  target_link_libraries(lookout_planning_ilp PUBLIC lookout_planning ${GLPK_LIBRARY})
+  target_compile_definitions(lookout_planning_ilp PUBLIC LOOKOUT_HAVE_GLPK=1)
+else()
+  message(STATUS "GLPK not found (apt-get install libglpk-dev): no ILP solver, no --solver ilp")
+endif()

@@ -1,0 +1,178 @@
+#include "planning/rooms.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+namespace lookout::planning {
+
+RoomSegmentation split_rooms(const GraphIndex& graph) {
+  RoomSegmentation seg;
+  seg.room_of_node.assign(graph.size(), -1);
+  std::vector<std::size_t> stack;
+  for (std::size_t s = 0; s < graph.size(); ++s) {
+    if (graph.node(s).is_door || seg.room_of_node[s] != -1) continue;
+    Room room{static_cast<int>(seg.rooms.size()), {}};
+    seg.room_of_node[s] = room.id;
+    stack.push_back(s);
+    while (!stack.empty()) {
+      const std::size_t u = stack.back();
+      stack.pop_back();
+      room.nodes.push_back(u);
+      for (auto [v, w] : graph.neighbours(u)) {
+        (void)w;
+        if (graph.node(v).is_door || seg.room_of_node[v] != -1) continue;
+        seg.room_of_node[v] = room.id;
+        stack.push_back(v);
+      }
+    }
+    std::sort(room.nodes.begin(), room.nodes.end());
+    seg.rooms.push_back(std::move(room));
+  }
+  if (seg.rooms.empty())
+    throw std::invalid_argument("navigation graph: every node is a door node, no room remains");
+  return seg;
+}
+
+int room_of_point(const GraphIndex& graph, const RoomSegmentation& rooms,
+                  const Eigen::Vector2d& p) {
+  return rooms.room_of_node[graph.nearest_node(p, true)];
+}
+
+std::vector<int> assign_features(const LineMap& map, const GraphIndex& graph,
+                                 const RoomSegmentation& rooms) {
+  std::vector<int> out;
+  out.reserve(map.segments.size());
+  for (const auto& s : map.segments) {
+    double best = std::numeric_limits<double>::infinity();
+    int room = -1;
+    for (std::size_t n = 0; n < graph.size(); ++n) {
+      if (graph.node(n).is_door) continue;
+      const double d = distance_to_segment(graph.node(n).position(), s);
+      if (d < best) {
+        best = d;
+        room = rooms.room_of_node[n];
+      }
+    }
+    out.push_back(room);
+  }
+  return out;
+}
+
+std::vector<int> assign_cells(const OccupancyGrid& grid, const GraphIndex& graph,
+                              const RoomSegmentation& rooms) {
+  // Brute force over nodes per cell would be O(cells * nodes); a bucket grid keeps it near linear.
+  std::vector<std::size_t> room_nodes;
+  for (std::size_t n = 0; n < graph.size(); ++n)
+    if (!graph.node(n).is_door) room_nodes.push_back(n);
+  Eigen::Vector2d lo = graph.node(room_nodes[0]).position(), hi = lo;
+  for (std::size_t n : room_nodes) {
+    lo = lo.cwiseMin(graph.node(n).position());
+    hi = hi.cwiseMax(graph.node(n).position());
+  }
+  const double area = std::max((hi - lo).prod(), 1e-9);
+  const double bucket =
+      std::max(std::sqrt(area / static_cast<double>(room_nodes.size())) * 2.0, grid.resolution());
+  const int bw = static_cast<int>((hi.x() - lo.x()) / bucket) + 1;
+  const int bh = static_cast<int>((hi.y() - lo.y()) / bucket) + 1;
+  std::vector<std::vector<std::size_t>> buckets(static_cast<std::size_t>(bw) * bh);
+  auto bucket_of = [&](const Eigen::Vector2d& p, int& bx, int& by) {
+    bx = std::clamp(static_cast<int>(std::floor((p.x() - lo.x()) / bucket)), 0, bw - 1);
+    by = std::clamp(static_cast<int>(std::floor((p.y() - lo.y()) / bucket)), 0, bh - 1);
+  };
+  for (std::size_t n : room_nodes) {
+    int bx, by;
+    bucket_of(graph.node(n).position(), bx, by);
+    buckets[static_cast<std::size_t>(by) * bw + bx].push_back(n);
+  }
+  std::vector<int> out(grid.size(), -1);
+  for (std::size_t c = 0; c < grid.size(); ++c) {
+    const Eigen::Vector2d p = grid.centre(c);
+    int bx, by;
+    bucket_of(p, bx, by);
+    double best = std::numeric_limits<double>::infinity();
+    std::size_t best_node = room_nodes[0];
+    // Grow rings of buckets until no closer node can lie outside the searched square.
+    for (int ring = 0;; ++ring) {
+      for (int y = by - ring; y <= by + ring; ++y) {
+        for (int x = bx - ring; x <= bx + ring; ++x) {
+          if (x < 0 || y < 0 || x >= bw || y >= bh) continue;
+          if (std::max(std::abs(x - bx), std::abs(y - by)) != ring) continue;
+          for (std::size_t n : buckets[static_cast<std::size_t>(y) * bw + x]) {
+            const double d = (graph.node(n).position() - p).squaredNorm();
+            if (d < best || (d == best && n < best_node)) {
+              best = d;
+              best_node = n;
+            }
+          }
+        }
+      }
+      // Every node closer than `margin` has been seen; beyond the bucket grid there are none.
+      const double inf = std::numeric_limits<double>::infinity();
+      const double margin =
+          std::min({bx - ring <= 0 ? inf : p.x() - (lo.x() + (bx - ring) * bucket),
+                    bx + ring >= bw - 1 ? inf : (lo.x() + (bx + ring + 1) * bucket) - p.x(),
+                    by - ring <= 0 ? inf : p.y() - (lo.y() + (by - ring) * bucket),
+                    by + ring >= bh - 1 ? inf : (lo.y() + (by + ring + 1) * bucket) - p.y()});
+      if (std::isfinite(best) && std::sqrt(best) < margin) break;
+      if (margin == inf) break;
+    }
+    out[c] = rooms.room_of_node[best_node];
+  }
+  return out;
+}
+
+std::vector<RoomVisit> order_visits(const GraphIndex& graph,
+                                    const std::vector<std::vector<std::size_t>>& nodes_to_visit,
+                                    std::size_t start) {
+  const double inf = std::numeric_limits<double>::infinity();
+  std::vector<bool> room_done(nodes_to_visit.size(), false);
+  for (std::size_t r = 0; r < nodes_to_visit.size(); ++r) room_done[r] = nodes_to_visit[r].empty();
+  std::vector<RoomVisit> out;
+  std::size_t current = start;
+  for (;;) {
+    const auto dist = graph.path_distances(current);
+    std::size_t best_room = nodes_to_visit.size();
+    double best = inf;
+    for (std::size_t r = 0; r < nodes_to_visit.size(); ++r) {
+      if (room_done[r]) continue;
+      for (std::size_t n : nodes_to_visit[r]) {
+        if (dist[n] < best) {
+          best = dist[n];
+          best_room = r;
+        }
+      }
+    }
+    if (best_room == nodes_to_visit.size()) break;
+    room_done[best_room] = true;
+    RoomVisit visit{static_cast<int>(best_room), {}};
+    std::vector<std::size_t> left = nodes_to_visit[best_room];
+    auto d = dist;
+    while (!left.empty()) {
+      auto it = std::min_element(left.begin(), left.end(), [&](std::size_t a, std::size_t b) {
+        return d[a] < d[b] || (d[a] == d[b] && a < b);
+      });
+      if (!std::isfinite(d[*it])) break;
+      current = *it;
+      visit.nodes.push_back(current);
+      left.erase(it);
+      d = graph.path_distances(current);
+    }
+    // Nodes of a room that are unreachable from within it keep their given order.
+    visit.nodes.insert(visit.nodes.end(), left.begin(), left.end());
+    out.push_back(std::move(visit));
+  }
+  for (std::size_t r = 0; r < nodes_to_visit.size(); ++r)
+    if (!room_done[r]) out.push_back(RoomVisit{static_cast<int>(r), nodes_to_visit[r]});
+  return out;
+}
+
+std::vector<RoomVisit> order_rooms(const GraphIndex& graph, const RoomSegmentation& rooms,
+                                   std::size_t start) {
+  std::vector<std::vector<std::size_t>> all;
+  for (const auto& r : rooms.rooms) all.push_back(r.nodes);
+  return order_visits(graph, all, start);
+}
+
+}  // namespace lookout::planning
