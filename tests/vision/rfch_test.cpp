@@ -1,0 +1,131 @@
+#include "vision/rfch.hpp"
+
+#include <gtest/gtest.h>
+
+#include "tests/vision/vision_test_support.hpp"
+
+namespace lookout::vision {
+namespace {
+
+using testing::box_in_scene_rect;
+using testing::load_photo;
+using testing::to_camera_size;
+
+class BoxModel : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    const cv::Mat box = load_photo("box.png");
+    model_ = new RfchModel(learn_rfch_model(box, {0, 0, box.cols, box.rows}, VisionOptions{}.rfch));
+  }
+  static void TearDownTestSuite() { delete model_; }
+  static RfchModel* model_;
+};
+RfchModel* BoxModel::model_ = nullptr;
+
+TEST_F(BoxModel, LearnsTheConfiguredClustersAndADensityHistogram) {
+  EXPECT_EQ(model_->clusters(), 80);
+  EXPECT_EQ(model_->centres.cols, descriptor_length(VisionOptions{}.rfch.fields));
+  EXPECT_EQ(static_cast<int>(model_->histogram.size()), tri_size(80));
+  EXPECT_GT(model_->rejection_distance, 0.0f);
+}
+
+TEST_F(BoxModel, TrainingImageMatchesItselfPerfectly) {
+  EXPECT_NEAR(image_similarity(load_photo("box.png"), *model_), 1.0, 1e-9);
+}
+
+TEST_F(BoxModel, EfficientVoteMatrixEqualsNaivePerCellHistograms) {
+  const cv::Mat scene = to_camera_size(load_photo("box_in_scene.png"));
+  const cv::Mat labels = label_pixels(compute_receptive_fields(scene, model_->fields), *model_);
+  for (int window : {1, 3}) {
+    const VoteMatrix fast = compute_vote_matrix(labels, *model_, 15, window);
+    const VoteMatrix slow = compute_vote_matrix_naive(labels, *model_, 15, window);
+    ASSERT_EQ(fast.votes.size(), slow.votes.size());
+    EXPECT_EQ(fast.rows(), 16);
+    EXPECT_EQ(fast.cols(), 22);  // 320 / 15 rounded up: the last column is 5 px wide
+    EXPECT_LT(cv::norm(fast.votes, slow.votes, cv::NORM_INF), 1e-6) << "window " << window;
+  }
+}
+
+TEST_F(BoxModel, StrongestHypothesisInTheRealSceneFallsOnTheCarton) {
+  const cv::Mat scene = to_camera_size(load_photo("box_in_scene.png"));
+  const VoteMatrix vm = compute_vote_matrix(scene, *model_, VisionOptions{});
+  const auto hyps = find_hypotheses(vm, 0.0);
+  ASSERT_FALSE(hyps.empty());
+  EXPECT_TRUE(box_in_scene_rect().contains(cv::Point(hyps[0].image_point)))
+      << "strongest at " << hyps[0].image_point;
+}
+
+TEST_F(BoxModel, BackgroundScoresBelowTheObject) {
+  const VoteMatrix on_box =
+      compute_vote_matrix(to_camera_size(load_photo("box.png")), *model_, VisionOptions{});
+  const VoteMatrix white =
+      compute_vote_matrix(cv::Mat(240, 320, CV_8UC3, cv::Scalar::all(255)), *model_, {});
+  double box_max = 0, white_max = 0;
+  cv::minMaxLoc(on_box.votes, nullptr, &box_max);
+  cv::minMaxLoc(white.votes, nullptr, &white_max);
+  EXPECT_GT(box_max, 0.3);
+  EXPECT_LT(white_max, 0.05);  // a plain wall is rejected pixel by pixel
+}
+
+TEST(Rfch, CooccurrenceCountsPairsWithinTheRadiusFromBothEnds) {
+  cv::Mat labels(5, 5, CV_16S, cv::Scalar(-1));
+  labels.at<int16_t>(2, 2) = 0;
+  labels.at<int16_t>(2, 3) = 1;  // neighbour of (2,2)
+  labels.at<int16_t>(0, 0) = 1;  // two away from (2,2): outside radius 1
+  const auto h = cooccurrence_histogram(labels, {0, 0, 5, 5}, 2, 1);
+  EXPECT_EQ(h[tri_index(0, 1, 2)], 2.0);  // (2,2)-(2,3) seen from both pixels
+  EXPECT_EQ(h[tri_index(0, 0, 2)], 0.0);
+  EXPECT_EQ(h[tri_index(1, 1, 2)], 0.0);
+  // Region holding only (2,2): its pair still reaches out to (2,3).
+  const auto one = cooccurrence_histogram(labels, {2, 2, 1, 1}, 2, 1);
+  EXPECT_EQ(one[tri_index(0, 1, 2)], 1.0);
+}
+
+TEST(Rfch, IntersectionIsOneForTheTrainingDensityAndLowerForMissingPairs) {
+  RfchModel m;
+  m.centres = cv::Mat::zeros(2, 1, CV_32F);
+  m.histogram = {1.0, 2.0, 1.0};  // pairs per pixel
+  EXPECT_DOUBLE_EQ(normalized_intersection({10.0, 20.0, 10.0}, 10, m), 1.0);
+  EXPECT_DOUBLE_EQ(normalized_intersection({20.0, 40.0, 20.0}, 10, m), 1.0);  // capped by min
+  EXPECT_DOUBLE_EQ(normalized_intersection({10.0, 0.0, 0.0}, 10, m), 0.25);
+  EXPECT_DOUBLE_EQ(normalized_intersection({0.0, 0.0, 0.0}, 10, m), 0.0);
+}
+
+TEST(Rfch, HypothesesAreThresholdedLocalMaximaSortedByScore) {
+  VoteMatrix vm;
+  vm.cell_px = 10;
+  vm.image_size = {50, 40};
+  vm.votes = cv::Mat::zeros(4, 5, CV_32F);
+  vm.votes.at<float>(1, 1) = 0.9f;  // peak
+  vm.votes.at<float>(1, 2) = 0.5f;  // beaten by its neighbour
+  vm.votes.at<float>(3, 4) = 0.6f;  // peak in the corner
+  vm.votes.at<float>(0, 4) = 0.2f;  // peak below the threshold
+  vm.votes.at<float>(3, 0) = 0.4f;  // plateau of two: one hypothesis, the earlier cell
+  vm.votes.at<float>(3, 1) = 0.4f;
+  const auto h = find_hypotheses(vm, 0.3);
+  ASSERT_EQ(h.size(), 3u);
+  EXPECT_EQ(h[0].row, 1);
+  EXPECT_EQ(h[0].col, 1);
+  EXPECT_FLOAT_EQ(h[0].score, 0.9f);
+  EXPECT_EQ(h[0].image_point, cv::Point2d(15, 15));
+  EXPECT_EQ(h[1].row, 3);
+  EXPECT_EQ(h[1].col, 4);
+  EXPECT_EQ(h[2].row, 3);
+  EXPECT_EQ(h[2].col, 0);
+}
+
+TEST(Rfch, RejectsBadImages) {
+  const ReceptiveFieldOptions f;
+  EXPECT_THROW(compute_receptive_fields(cv::Mat(), f), std::invalid_argument);
+  EXPECT_THROW(compute_receptive_fields(cv::Mat(10, 10, CV_8UC2, cv::Scalar::all(0)), f),
+               std::invalid_argument);
+  EXPECT_THROW(compute_receptive_fields(cv::Mat(10, 10, CV_16UC3, cv::Scalar::all(0)), f),
+               std::invalid_argument);
+  EXPECT_NO_THROW(compute_receptive_fields(cv::Mat(10, 10, CV_8UC1, cv::Scalar::all(9)), f));
+  const cv::Mat img(20, 20, CV_8UC3, cv::Scalar(1, 2, 3));
+  EXPECT_THROW(learn_rfch_model(img, {15, 15, 10, 10}, RfchOptions{}), std::invalid_argument);
+  EXPECT_THROW(learn_rfch_model(img, {0, 0, 5, 5}, RfchOptions{}), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace lookout::vision
