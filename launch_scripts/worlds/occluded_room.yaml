@@ -1,0 +1,46 @@
+# A 7 x 5 m room where a tall shelf (2 m) and a cabinet (1.4 m) hide some object locations from
+# some nodes: the rice carton and the book sit on either side of the shelf, the trackball box
+# behind the cabinet; for the occlusion-aware 3D planner. Format: docs/world_format.md.
+name: occluded_room
+texture_dir: /usr/share/doc/opencv-doc/examples/data
+floor: {color: [120, 112, 104]}
+ceiling: {height: 2.6}
+
+walls:
+  - {id: south, from: [0, 0], to: [7, 0], color: [222, 218, 206]}
+  - {id: east, from: [7, 0], to: [7, 5], color: [205, 214, 222]}
+  - {id: north, from: [7, 5], to: [0, 5], color: [222, 218, 206]}
+  - {id: west, from: [0, 5], to: [0, 0], color: [214, 208, 196]}
+
+furniture:
+  - {id: tall_shelf, position: [3.5, 2.5, 0], yaw_deg: 90, width: 1.6, depth: 0.4, height: 2.0,
+     texture: left.jpg, color: [110, 85, 60]}
+  - {id: cabinet, position: [5.5, 1.2, 0], yaw_deg: 180, width: 0.8, depth: 0.5, height: 1.4,
+     color: [170, 170, 175]}
+  - {id: poster, position: [6.99, 3.5, 1.1], yaw_deg: 180, width: 0.8, depth: 0.01, height: 0.6,
+     texture: home.jpg}
+
+nodes:
+  - {id: 1, position: [1.0, 1.0]}
+  - {id: 2, position: [3.5, 0.8]}
+  - {id: 3, position: [6.3, 0.4]}
+  - {id: 4, position: [1.0, 4.0]}
+  - {id: 5, position: [3.5, 4.2]}
+  - {id: 6, position: [6.0, 4.0]}
+edges: [[1, 2], [2, 3], [1, 4], [4, 5], [5, 6], [3, 6]]
+
+objects:
+  - {name: rice, texture: box.png, width: 0.19, height: 0.13, depth: 0.07,
+     position: [3.5, 2.2, 0.0], yaw_deg: -90}
+  - {name: book, texture: starry_night.jpg, width: 0.25, height: 0.20, depth: 0.04,
+     position: [3.0, 2.9, 0.0], yaw_deg: 90}
+  - {name: trackball, texture: board.jpg, width: 0.20, height: 0.15, depth: 0.12,
+     position: [6.3, 1.2, 0.0], yaw_deg: -90}
+  - {name: mousepad, texture: baboon.jpg, texture_crop: [0, 46, 512, 420], width: 0.22,
+     height: 0.18, depth: 0.01, position: [5.5, 1.2, 1.4], yaw_deg: 180}
+  - {name: cup, texture: fruits.jpg, texture_crop: [86, 0, 340, 480], width: 0.10, height: 0.14,
+     depth: 0.10, position: [3.5, 2.5, 2.0], yaw_deg: 90}
+  - {name: robot, texture: ml.png, width: 0.55, height: 0.63, depth: 0.50,
+     position: [0.8, 2.5, 0.0], yaw_deg: 0}
+
+start: {node: 1, yaw_deg: 0}
