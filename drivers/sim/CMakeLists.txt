@@ -18,3 +18,9 @@ target_include_directories(lookout_sim_world PUBLIC ${PROJECT_SOURCE_DIR} ${Open
 target_link_libraries(lookout_sim_world PUBLIC ${OpenCV_LIBS} Eigen3::Eigen yaml-cpp)
 # The renderer's inner loops dominate a search's run time: optimise even in debug-ish builds.
 target_compile_options(lookout_sim_world PRIVATE $<$<CONFIG:RelWithDebInfo>:-O3>)
+
+# The world as the planner's input types, when the planning library is part of the build.
+if(TARGET lookout_planning)
+  add_library(lookout_sim_planning planning_map.cpp)
+  target_link_libraries(lookout_sim_planning PUBLIC lookout_sim_world lookout_planning)
+endif()

@@ -22,3 +22,7 @@ if(LOOKOUT_BUILD_BENCHMARKS)
   target_compile_definitions(sim_render_benchmark
                              PRIVATE LOOKOUT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endif()
+
+if(TARGET lookout_sim_planning)
+  lookout_add_gtest(sim_planning_map_test SOURCES planning_map_test.cpp LIBS lookout_sim_planning)
+endif()

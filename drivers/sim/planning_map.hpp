@@ -1,0 +1,19 @@
+// Converts a simulated world into the planner's input types (planning/map.hpp): the 2D line map a
+// robot would build with its laser, and the navigation graph with its door nodes.
+#pragma once
+
+#include "drivers/sim/world.hpp"
+#include "planning/map.hpp"
+
+namespace lookout::sim {
+
+struct PlanningInput {
+  planning::LineMap map;
+  planning::NavigationGraph graph;
+};
+
+// Line features: every wall, and the outline of every box (furniture, objects) that the laser
+// sees, i.e. whose vertical extent crosses world.laser.mount_height, as a laser-built map would.
+PlanningInput to_planning_input(const World& world);
+
+}  // namespace lookout::sim
