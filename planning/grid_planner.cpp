@@ -110,7 +110,11 @@ GridPlan plan_views(const PlanningProblem& problem, const PlannerOptions& option
     const CandidateViews cands =
         candidate_views(node_positions, room.nodes, centres, out.constraints, options);
     SetCoverInstance inst{n_obj * cells.size(), cands.pairs, options.views_per_pair};
-    const SetCoverResult cover = solver(inst);
+    SetCoverResult cover = solver(inst);
+    if (options.improve_by_swaps)
+      cover = improve_by_swaps(inst, cover);
+    else if (options.prune_redundant_views)
+      cover = prune_redundant(inst, cover);
     st.candidate_views = static_cast<int>(cands.views.size());
     st.pairs = static_cast<int>(inst.num_elements);
     auto pair_of = [&](std::uint32_t id) {

@@ -34,6 +34,12 @@ struct PlannerOptions {
   double horizontal_fov = 47.5 * std::numbers::pi / 180.0;
   // RFCH vote cell edge in pixels (3.2): the detection range ends where an object fills one cell.
   int vote_cell_pixels = 15;
+  // After the cover is chosen, drop views whose pairs all stay covered without them (a
+  // post-pass on top of the paper's greedy; never adds views, never uncovers a pair).
+  bool prune_redundant_views = true;
+  // Then local search: add an unchosen view when it makes two or more chosen ones redundant.
+  // Brings greedy to within a few percent of the ILP optimum (docs/BENCHMARKS.md).
+  bool improve_by_swaps = true;
   // Also cover free cells (not only occupied ones, where objects rest on structures).
   bool cover_free_cells = false;
 

@@ -1,5 +1,6 @@
 #include "planning/set_cover.hpp"
 
+#include <algorithm>
 #include <queue>
 #include <stdexcept>
 #include <string>
@@ -98,6 +99,77 @@ SetCoverResult naive_greedy_cover(const SetCoverInstance& inst) {
   }
   finish(inst, covers, result);
   return result;
+}
+
+namespace {
+
+// Removes, latest first, chosen sets whose elements all stay covered `required` times.
+void prune_in_place(const SetCoverInstance& inst, std::vector<std::size_t>& chosen,
+                    std::vector<int>& covers) {
+  std::vector<std::size_t> kept;
+  for (std::size_t k = chosen.size(); k-- > 0;) {
+    const auto& set = inst.sets[chosen[k]];
+    const bool redundant = std::all_of(set.begin(), set.end(),
+                                       [&](std::uint32_t e) { return covers[e] > inst.required; });
+    if (!redundant) {
+      kept.push_back(chosen[k]);
+      continue;
+    }
+    for (std::uint32_t e : set) --covers[e];
+  }
+  chosen.assign(kept.rbegin(), kept.rend());
+}
+
+}  // namespace
+
+SetCoverResult improve_by_swaps(const SetCoverInstance& inst, const SetCoverResult& result) {
+  validate(inst);
+  std::vector<std::size_t> chosen = result.chosen;
+  std::vector<int> covers(inst.num_elements, 0);
+  for (std::size_t s : chosen)
+    for (std::uint32_t e : inst.sets[s]) ++covers[e];
+  prune_in_place(inst, chosen, covers);
+  std::vector<bool> in(inst.sets.size(), false);
+  for (std::size_t s : chosen) in[s] = true;
+  for (bool improved = true; improved;) {
+    improved = false;
+    for (std::size_t c = 0; c < inst.sets.size(); ++c) {
+      if (in[c] || inst.sets[c].empty()) continue;
+      std::vector<std::size_t> trial = chosen;
+      std::vector<int> trial_covers = covers;
+      // First in the list so it is the last pruning considers: it must push others out.
+      trial.insert(trial.begin(), c);
+      for (std::uint32_t e : inst.sets[c]) ++trial_covers[e];
+      prune_in_place(inst, trial, trial_covers);
+      if (trial.size() >= chosen.size()) continue;
+      for (std::size_t s : chosen) in[s] = false;
+      chosen = std::move(trial);
+      covers = std::move(trial_covers);
+      for (std::size_t s : chosen) in[s] = true;
+      improved = true;
+    }
+  }
+  return account(inst, std::move(chosen));
+}
+
+SetCoverResult prune_redundant(const SetCoverInstance& inst, const SetCoverResult& result) {
+  validate(inst);
+  std::vector<int> covers(inst.num_elements, 0);
+  for (std::size_t s : result.chosen)
+    for (std::uint32_t e : inst.sets[s]) ++covers[e];
+  std::vector<bool> keep(result.chosen.size(), true);
+  for (std::size_t k = result.chosen.size(); k-- > 0;) {
+    const auto& set = inst.sets[result.chosen[k]];
+    const bool redundant = std::all_of(set.begin(), set.end(),
+                                       [&](std::uint32_t e) { return covers[e] > inst.required; });
+    if (!redundant) continue;
+    keep[k] = false;
+    for (std::uint32_t e : set) --covers[e];
+  }
+  std::vector<std::size_t> chosen;
+  for (std::size_t k = 0; k < result.chosen.size(); ++k)
+    if (keep[k]) chosen.push_back(result.chosen[k]);
+  return account(inst, std::move(chosen));
 }
 
 SetCoverResult account(const SetCoverInstance& inst, std::vector<std::size_t> chosen) {

@@ -41,6 +41,16 @@ SetCoverResult lazy_greedy_cover(const SetCoverInstance& instance);
 // Reference greedy that recounts every set's gain at every step (for tests and benchmarks).
 SetCoverResult naive_greedy_cover(const SetCoverInstance& instance);
 
+// Local search on a cover: tries adding each unchosen set and pruning what it makes redundant;
+// keeps the change when the cover shrinks, until no single addition helps. Never uncovers an
+// element.
+SetCoverResult improve_by_swaps(const SetCoverInstance& instance, const SetCoverResult& result);
+
+// Drops chosen sets whose every element stays covered `required` times without them, latest
+// chosen (smallest greedy gain) first, and recomputes the bookkeeping. Never adds a set and never
+// uncovers an element, so it can only shrink a plan.
+SetCoverResult prune_redundant(const SetCoverInstance& instance, const SetCoverResult& result);
+
 // Given chosen sets in some order, fills `contributed` and `uncovered` as greedy would report
 // them (used by exact solvers).
 SetCoverResult account(const SetCoverInstance& instance, std::vector<std::size_t> chosen);

@@ -12,3 +12,13 @@ lookout_add_gtest(planning_view_plan_test SOURCES view_plan_test.cpp LIBS lookou
 if(TARGET lookout_planning_ilp)
   lookout_add_gtest(planning_ilp_cover_test SOURCES ilp_cover_test.cpp LIBS lookout_planning_ilp)
 endif()
+
+if(LOOKOUT_BUILD_BENCHMARKS)
+  find_package(benchmark REQUIRED)
+  add_executable(bench_planning ${PROJECT_SOURCE_DIR}/tests/bench/bench_planner.cpp)
+  if(TARGET lookout_planning_ilp)
+    target_link_libraries(bench_planning PRIVATE lookout_planning_ilp benchmark::benchmark)
+  else()
+    target_link_libraries(bench_planning PRIVATE lookout_planning benchmark::benchmark)
+  endif()
+endif()

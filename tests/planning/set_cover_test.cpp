@@ -63,6 +63,37 @@ TEST(SetCoverTest, AccountMatchesGreedyBookkeeping) {
   EXPECT_EQ(again.uncovered, greedy.uncovered);
 }
 
+TEST(SetCoverTest, PruningDropsTheGreedyTrapsMiddleSet) {
+  // Greedy takes the big middle set first, then still needs both halves.
+  SetCoverInstance inst{6, {{0, 1, 2}, {3, 4, 5}, {1, 2, 3, 4}}, 1};
+  const SetCoverResult greedy = lazy_greedy_cover(inst);
+  EXPECT_EQ(greedy.chosen, (std::vector<std::size_t>{2, 0, 1}));
+  EXPECT_EQ(prune_redundant(inst, greedy).chosen, (std::vector<std::size_t>{0, 1}));
+}
+
+TEST(SetCoverTest, SwapsReplaceTwoSetsByOne) {
+  // {0,1} and {2,3} were chosen; {0,1,2,3} alone does the job.
+  SetCoverInstance inst{4, {{0, 1}, {2, 3}, {0, 1, 2, 3}}, 1};
+  const SetCoverResult start = account(inst, {0, 1});
+  EXPECT_EQ(prune_redundant(inst, start).chosen.size(), 2u);
+  EXPECT_EQ(improve_by_swaps(inst, start).chosen, (std::vector<std::size_t>{2}));
+}
+
+TEST(SetCoverTest, ImprovementsNeverGrowNorUncover) {
+  for (unsigned seed = 1; seed <= 60; ++seed) {
+    const auto inst = testing::random_instance(seed, 250, 100, 25, 1 + static_cast<int>(seed % 2));
+    const SetCoverResult greedy = lazy_greedy_cover(inst);
+    for (const SetCoverResult& better :
+         {prune_redundant(inst, greedy), improve_by_swaps(inst, greedy)}) {
+      EXPECT_LE(better.chosen.size(), greedy.chosen.size()) << seed;
+      EXPECT_EQ(better.uncovered, greedy.uncovered) << seed;
+    }
+    EXPECT_LE(improve_by_swaps(inst, greedy).chosen.size(),
+              prune_redundant(inst, greedy).chosen.size())
+        << seed;
+  }
+}
+
 TEST(SetCoverTest, BadInstancesAreRejected) {
   EXPECT_THROW(lazy_greedy_cover({2, {{0, 2}}, 1}), std::invalid_argument);
   EXPECT_THROW(lazy_greedy_cover({2, {{1, 1}}, 1}), std::invalid_argument);
