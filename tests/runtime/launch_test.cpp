@@ -1,0 +1,98 @@
+#include "components/runtime/launch.hpp"
+
+#include <gtest/gtest.h>
+
+using namespace lookout::runtime;
+
+namespace {
+
+std::string error_of(const std::string& text) {
+  try {
+    parse_launch(text, "/tmp/x.launch.yaml", [](const std::string& c) { return c == "Cam"; });
+  } catch (const LaunchError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+}  // namespace
+
+TEST(Launch, ParsesComponentsWithEverything) {
+  const auto d = parse_launch(R"(domain_id: 12
+executor: {threads: 3}
+log_level: warn
+components:
+  - name: cam
+    class: Cam
+    namespace: robot1
+    process: drivers
+    log_level: debug
+    parameters: {rate: 5, world: "$(dirname)/w.yaml", nested: {a: 1}}
+    remappings: {image_raw: /camera/image_raw}
+    qos: {/camera/image_raw: {profile: sensor_data, depth: 1}}
+  - name: mon
+    class: Cam
+)",
+                              "/tmp/x.launch.yaml");
+  EXPECT_EQ(d.domain_id, 12);
+  EXPECT_EQ(d.threads, 3u);
+  ASSERT_EQ(d.components.size(), 2u);
+  const auto& c = d.components[0];
+  EXPECT_EQ(c.name, "cam");
+  EXPECT_EQ(c.namespace_, "/robot1");
+  EXPECT_EQ(c.process, "drivers");
+  EXPECT_EQ(c.log_level, spdlog::level::debug);
+  EXPECT_EQ(d.components[1].log_level, spdlog::level::warn);
+  EXPECT_EQ(c.parameters.at("world").value.Scalar(), "/tmp/w.yaml");
+  EXPECT_EQ(c.parameters.at("world").where.line, 10);
+  EXPECT_EQ(c.parameters.at("nested.a").value.as<int>(), 1);
+  EXPECT_EQ(c.remappings.at("image_raw"), "/camera/image_raw");
+  EXPECT_EQ(c.qos_overrides.at("/camera/image_raw").depth, 1);
+  EXPECT_EQ(d.processes(), (std::vector<std::string>{"drivers", ""}));
+  EXPECT_EQ(d.components_of("drivers").size(), 1u);
+}
+
+TEST(Launch, YamlSyntaxErrorNamesTheLine) {
+  const auto e = error_of("components:\n  - name: cam\n    class: [Cam\n");
+  EXPECT_NE(e.find("/tmp/x.launch.yaml:"), std::string::npos) << e;
+  EXPECT_NE(e.find("YAML error"), std::string::npos) << e;
+}
+
+TEST(Launch, UnknownClassNamesLineAndComponent) {
+  const auto e = error_of("components:\n  - name: cam\n    class: Nope\n");
+  EXPECT_NE(e.find("/tmp/x.launch.yaml:3"), std::string::npos) << e;
+  EXPECT_NE(e.find("unknown class 'Nope'"), std::string::npos) << e;
+  EXPECT_NE(e.find("'cam'"), std::string::npos) << e;
+}
+
+TEST(Launch, UnknownKeysAreErrors) {
+  auto e = error_of("components:\n  - name: cam\n    class: Cam\n    params: {a: 1}\n");
+  EXPECT_NE(e.find(":4"), std::string::npos) << e;
+  EXPECT_NE(e.find("unknown key 'params'"), std::string::npos) << e;
+  e = error_of("component:\n  - name: cam\n");
+  EXPECT_NE(e.find("unknown key 'component'"), std::string::npos) << e;
+}
+
+TEST(Launch, StructuralErrors) {
+  EXPECT_NE(error_of("components: []").find("non-empty list"), std::string::npos);
+  EXPECT_NE(error_of("components:\n  - class: Cam\n").find("without 'name'"), std::string::npos);
+  EXPECT_NE(error_of("components:\n  - name: a\n    class: Cam\n  - name: a\n    class: Cam\n")
+                .find("used twice"),
+            std::string::npos);
+  EXPECT_NE(error_of("domain_id: 999\ncomponents:\n  - {name: a, class: Cam}\n").find("domain_id"),
+            std::string::npos);
+  EXPECT_NE(error_of("components:\n  - {name: a, class: Cam, log_level: loud}\n").find("loud"),
+            std::string::npos);
+  EXPECT_NE(error_of("components:\n  - {name: a, class: Cam, remappings: {x: 'a//b'}}\n")
+                .find("remapping"),
+            std::string::npos);
+  EXPECT_NE(error_of("components:\n  - {name: a, class: Cam, qos: {x: turbo}}\n").find("turbo"),
+            std::string::npos);
+  EXPECT_NE(
+      error_of("executor: {threads: 0}\ncomponents:\n  - {name: a, class: Cam}\n").find("threads"),
+      std::string::npos);
+}
+
+TEST(Launch, MissingFileIsAnError) {
+  EXPECT_THROW(load_launch_file("/nonexistent/x.yaml"), LaunchError);
+}
