@@ -1,0 +1,302 @@
+// lookout-plan: plans the views of a search in a world file and shows the plan (issue 3).
+//   lookout-plan --world FILE [--objects NAME,...] [--solver greedy|ilp] [--json OUT] [--png OUT]
+//                [--cell-size M] [--directions N] [--views-per-pair N] [--start NODE]
+// Prints one row per room like the paper's Table 1. Angles in the JSON are radians (map frame).
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <numbers>
+#include <set>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "drivers/sim/planning_map.hpp"
+#include "drivers/sim/world.hpp"
+#include "planning/grid_planner.hpp"
+#ifdef LOOKOUT_HAVE_GLPK
+#include "planning/ilp_cover.hpp"
+#endif
+
+namespace {
+
+using namespace lookout;
+
+struct Args {
+  std::string world, json, png, solver = "greedy";
+  std::vector<std::string> objects;
+  std::optional<int> start;
+  planning::PlannerOptions options;
+};
+
+[[noreturn]] void usage(const std::string& error) {
+  std::cerr << "lookout-plan: " << error << "\n"
+            << "usage: lookout-plan --world FILE [--objects NAME,...] [--solver greedy|ilp]\n"
+            << "                    [--json OUT] [--png OUT] [--cell-size M] [--directions N]\n"
+            << "                    [--views-per-pair N] [--start NODE]\n";
+  std::exit(2);
+}
+
+double number(const std::string& key, const std::string& text) {
+  try {
+    std::size_t used = 0;
+    const double v = std::stod(text, &used);
+    if (used == text.size()) return v;
+  } catch (const std::exception&) {
+  }
+  usage(key + ": '" + text + "' is not a number");
+}
+
+Args parse(int argc, char** argv) {
+  Args a;
+  for (int i = 1; i < argc; ++i) {
+    const std::string key = argv[i];
+    if (key == "-h" || key == "--help") usage("help");
+    if (i + 1 >= argc) usage(key + " needs a value");
+    const std::string value = argv[++i];
+    if (key == "--world") {
+      a.world = value;
+    } else if (key == "--objects") {
+      std::stringstream ss(value);
+      for (std::string name; std::getline(ss, name, ',');)
+        if (!name.empty()) a.objects.push_back(name);
+    } else if (key == "--solver") {
+      if (value != "greedy" && value != "ilp") usage("--solver must be greedy or ilp");
+      a.solver = value;
+    } else if (key == "--json") {
+      a.json = value;
+    } else if (key == "--png") {
+      a.png = value;
+    } else if (key == "--cell-size") {
+      a.options.cell_size = number(key, value);
+    } else if (key == "--directions") {
+      a.options.pan_directions = static_cast<int>(number(key, value));
+    } else if (key == "--views-per-pair") {
+      a.options.views_per_pair = static_cast<int>(number(key, value));
+    } else if (key == "--start") {
+      a.start = static_cast<int>(number(key, value));
+    } else {
+      usage("unknown option " + key);
+    }
+  }
+  if (a.world.empty()) usage("--world is required");
+  return a;
+}
+
+std::string initials(const std::vector<int>& objects, const std::vector<std::string>& names) {
+  std::string s;
+  for (int o : objects) s += static_cast<char>(std::toupper(names[o].empty() ? '?' : names[o][0]));
+  return s;
+}
+
+std::string objects_label(const std::vector<std::string>& names) {
+  std::string s;
+  for (const auto& n : names) s += static_cast<char>(std::toupper(n[0]));
+  return s;
+}
+
+std::string json_string(const std::string& s) {
+  std::string out = "\"";
+  for (char c : s) {
+    if (c == '"' || c == '\\') out += '\\';
+    out += c;
+  }
+  return out + "\"";
+}
+
+void write_json(const std::string& path, const planning::GridPlan& gp, const std::string& solver,
+                double seconds) {
+  std::ofstream out(path);
+  if (!out) throw std::runtime_error("cannot write " + path);
+  const auto& plan = gp.plan;
+  out << "{\n  \"solver\": " << json_string(solver) << ",\n  \"objects\": [";
+  for (std::size_t o = 0; o < plan.object_names().size(); ++o)
+    out << (o ? ", " : "") << json_string(plan.object_names()[o]);
+  out << "],\n  \"rooms\": [\n";
+  for (std::size_t r = 0; r < plan.room_stats.size(); ++r) {
+    const auto& st = plan.room_stats[r];
+    out << "    {\"id\": " << st.room << ", \"nodes\": [";
+    const auto& room = gp.rooms.rooms[r];
+    for (std::size_t k = 0; k < room.nodes.size(); ++k)
+      out << (k ? ", " : "") << gp.node_ids[room.nodes[k]];
+    out << "], \"area_m2\": " << st.area << ", \"nodes_used\": " << st.nodes_used
+        << ", \"searches\": " << st.searches << ", \"tilt_views\": " << st.tilt_views
+        << ", \"candidate_views\": " << st.candidate_views << ", \"pairs\": " << st.pairs
+        << ", \"uncovered_pairs\": " << st.uncovered_pairs
+        << ", \"plan_seconds\": " << st.plan_seconds << "}"
+        << (r + 1 < plan.room_stats.size() ? "," : "") << "\n";
+  }
+  out << "  ],\n  \"room_order\": [";
+  for (std::size_t k = 0; k < plan.room_order.size(); ++k)
+    out << (k ? ", " : "") << plan.room_order[k];
+  out << "],\n  \"node_order\": [";
+  const auto nodes = plan.node_order();
+  for (std::size_t k = 0; k < nodes.size(); ++k) out << (k ? ", " : "") << nodes[k];
+  out << "],\n  \"views\": [\n";
+  const auto active = plan.active_views();
+  for (std::size_t k = 0; k < active.size(); ++k) {
+    const auto& v = plan.views()[active[k]];
+    out << "    {\"node\": " << v.node_id << ", \"room\": " << v.room << ", \"pan\": " << v.pan
+        << ", \"tilt\": " << v.tilt << ", \"tilt_view\": " << (v.tilt_view ? "true" : "false")
+        << ", \"objects\": [";
+    for (std::size_t o = 0; o < v.objects.size(); ++o)
+      out << (o ? ", " : "") << json_string(plan.object_names()[v.objects[o]]);
+    out << "], \"pairs\": " << v.pairs.size() << "}" << (k + 1 < active.size() ? "," : "") << "\n";
+  }
+  out << "  ],\n  \"uncovered\": [";
+  for (std::size_t k = 0; k < plan.uncovered.size(); ++k) {
+    const auto& p = plan.uncovered[k];
+    const auto c = gp.grid.centre(p.cell);
+    out << (k ? ", " : "") << "{\"object\": " << json_string(plan.object_names()[p.object])
+        << ", \"x\": " << c.x() << ", \"y\": " << c.y() << "}";
+  }
+  out << "],\n  \"stats\": {\"views\": " << active.size() << ", \"nodes_used\": " << nodes.size()
+      << ", \"uncovered_pairs\": " << plan.uncovered.size() << ", \"seconds\": " << seconds
+      << "}\n}\n";
+}
+
+void write_png(const std::string& path, const planning::GridPlan& gp, const planning::LineMap& map,
+               const planning::NavigationGraph& graph, const planning::PlannerOptions& options) {
+  const double scale = 60.0;  // px per metre
+  const auto& g = gp.grid;
+  const int w = static_cast<int>(g.width() * g.resolution() * scale);
+  const int h = static_cast<int>(g.height() * g.resolution() * scale);
+  cv::Mat img(h, w, CV_8UC3, cv::Scalar(255, 255, 255));
+  auto px = [&](const Eigen::Vector2d& p) {
+    const Eigen::Vector2d q = (p - g.origin()) * scale;
+    return cv::Point(static_cast<int>(q.x()), h - 1 - static_cast<int>(q.y()));
+  };
+  const double r = g.resolution();
+  for (std::size_t c = 0; c < g.size(); ++c) {
+    const auto centre = g.centre(c);
+    const cv::Point a = px(centre - Eigen::Vector2d(r / 2, r / 2));
+    const cv::Point b = px(centre + Eigen::Vector2d(r / 2, r / 2));
+    const cv::Scalar colour = g.occupied(c) ? cv::Scalar(190, 190, 190)
+                              : g.state(c) == planning::CellState::kFree
+                                  ? cv::Scalar(250, 250, 250)
+                                  : cv::Scalar(230, 230, 230);
+    cv::rectangle(img, a, b, colour, cv::FILLED);
+    cv::rectangle(img, a, b, cv::Scalar(235, 235, 235), 1);
+  }
+  // Field-of-view wedges of the base views, reaching out to the farthest planned cell.
+  cv::Mat overlay = img.clone();
+  const std::vector<cv::Scalar> palette = {{60, 120, 230}, {60, 180, 60},  {200, 90, 60},
+                                           {40, 170, 200}, {170, 60, 170}, {120, 120, 40}};
+  const auto& plan = gp.plan;
+  for (std::size_t v : plan.active_views()) {
+    const auto& view = plan.views()[v];
+    if (view.tilt_view) continue;
+    const auto& node = graph.nodes[0];
+    (void)node;
+    Eigen::Vector2d origin{0, 0};
+    for (const auto& n : graph.nodes)
+      if (n.id == view.node_id) origin = n.position();
+    double reach = 0.5;
+    for (const auto& p : view.pairs) reach = std::max(reach, (g.centre(p.cell) - origin).norm());
+    const double half = options.horizontal_fov / 2;
+    std::vector<cv::Point> poly{px(origin)};
+    for (int k = 0; k <= 12; ++k) {
+      const double a = view.pan - half + 2 * half * k / 12;
+      poly.push_back(px(origin + reach * Eigen::Vector2d(std::cos(a), std::sin(a))));
+    }
+    const cv::Scalar colour =
+        palette[static_cast<std::size_t>(view.objects.front()) % palette.size()];
+    cv::fillConvexPoly(overlay, poly, colour);
+    const Eigen::Vector2d label =
+        origin + 0.7 * reach * Eigen::Vector2d(std::cos(view.pan), std::sin(view.pan));
+    cv::putText(img, initials(view.objects, plan.object_names()), px(label),
+                cv::FONT_HERSHEY_SIMPLEX, 0.4, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
+  }
+  cv::addWeighted(overlay, 0.25, img, 0.75, 0, img);
+  for (const auto& s : map.segments)
+    cv::line(img, px(s.a), px(s.b), cv::Scalar(0, 0, 0), 2, cv::LINE_AA);
+  for (const auto& e : graph.edges) {
+    Eigen::Vector2d a{0, 0}, b{0, 0};
+    for (const auto& n : graph.nodes) {
+      if (n.id == e.from) a = n.position();
+      if (n.id == e.to) b = n.position();
+    }
+    cv::line(img, px(a), px(b), cv::Scalar(150, 150, 150), 1, cv::LINE_AA);
+  }
+  std::set<int> used;
+  for (int id : plan.node_order()) used.insert(id);
+  for (const auto& n : graph.nodes) {
+    const cv::Point p = px(n.position());
+    const cv::Scalar colour = n.is_door          ? cv::Scalar(0, 140, 255)
+                              : used.count(n.id) ? cv::Scalar(0, 0, 200)
+                                                 : cv::Scalar(120, 120, 120);
+    cv::circle(img, p, 6, colour, cv::FILLED, cv::LINE_AA);
+    cv::putText(img, std::to_string(n.id), p + cv::Point(7, -7), cv::FONT_HERSHEY_SIMPLEX, 0.4,
+                cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
+  }
+  for (const auto& p : plan.uncovered)
+    cv::drawMarker(img, px(g.centre(p.cell)), cv::Scalar(0, 0, 255), cv::MARKER_TILTED_CROSS, 6);
+  if (!cv::imwrite(path, img)) throw std::runtime_error("cannot write " + path);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const Args args = parse(argc, argv);
+  try {
+    const sim::World world = sim::load_world(args.world);
+    const sim::PlanningInput input = sim::to_planning_input(world);
+    planning::PlanningProblem problem;
+    problem.map = input.map;
+    problem.graph = input.graph;
+    problem.start_node = args.start ? *args.start : world.start_node;
+    std::set<std::string> wanted(args.objects.begin(), args.objects.end());
+    for (const auto& o : world.objects) {
+      if (!wanted.empty() && !wanted.count(o.name)) continue;
+      problem.objects.push_back({o.name, o.box.width, o.box.height, o.unique, {}, {}, {}, {}});
+      wanted.erase(o.name);
+    }
+    if (!args.objects.empty() && !wanted.empty())
+      throw std::invalid_argument("--objects: no object named '" + *wanted.begin() + "' in " +
+                                  args.world);
+    planning::PlannerOptions options = args.options;
+    options.image_width = world.camera.width;
+    options.image_height = world.camera.height;
+    options.horizontal_fov = world.camera.hfov_deg * std::numbers::pi / 180.0;
+    options.camera_height = world.camera.mount_height;
+    options.zoom_min = world.ptz.zoom_min;
+    options.zoom_max = world.ptz.zoom_max;
+    options.tilt_min = std::max(world.ptz.tilt_min_deg, -90.0) * std::numbers::pi / 180.0;
+    options.tilt_max = std::min(world.ptz.tilt_max_deg, 90.0) * std::numbers::pi / 180.0;
+    planning::SetCoverSolver solver = planning::lazy_greedy_cover;
+    if (args.solver == "ilp") {
+#ifdef LOOKOUT_HAVE_GLPK
+      solver = [](const planning::SetCoverInstance& i) { return planning::ilp_cover(i); };
+#else
+      throw std::invalid_argument("--solver ilp: built without GLPK (apt-get install libglpk-dev)");
+#endif
+    }
+    const auto t0 = std::chrono::steady_clock::now();
+    const planning::GridPlan gp = planning::plan_views(problem, options, solver);
+    const double seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const auto& plan = gp.plan;
+    std::printf("%s (%s): %zu views at %zu nodes, %zu uncovered pairs, %.1f ms\n",
+                world.name.c_str(), args.solver.c_str(), plan.active_view_count(),
+                plan.node_order().size(), plan.uncovered.size(), seconds * 1e3);
+    std::printf("%-5s %-8s %9s %6s %11s %9s %6s %10s %8s\n", "room", "objects", "area_m2", "nodes",
+                "nodes_used", "searches", "tilt", "uncovered", "time_ms");
+    for (const auto& st : plan.room_stats) {
+      std::printf("%-5d %-8s %9.1f %6d %11d %9d %6d %10d %8.2f\n", st.room,
+                  objects_label(plan.object_names()).c_str(), st.area, st.nodes, st.nodes_used,
+                  st.searches, st.tilt_views, st.uncovered_pairs, st.plan_seconds * 1e3);
+    }
+    if (!args.json.empty()) write_json(args.json, gp, args.solver, seconds);
+    if (!args.png.empty()) write_png(args.png, gp, problem.map, problem.graph, options);
+  } catch (const std::exception& e) {
+    std::cerr << "lookout-plan: " << e.what() << "\n";
+    return 1;
+  }
+  return 0;
+}
