@@ -1,0 +1,9 @@
+# Command-line tools. `lookout VERB ...` runs the executable `lookout-VERB` beside it, so every
+# tool is built into one folder.
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/tools)
+add_executable(lookout lookout_main.cpp)
+foreach(tool topic plan train render octomap)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${tool}/CMakeLists.txt)
+    add_subdirectory(${tool})
+  endif()
+endforeach()
