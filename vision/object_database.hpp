@@ -9,6 +9,7 @@
 //     threshold (real in [0, 1]), threshold_method ("automatic" | "manual"),
 //     rfch: { normalized_colour, intensity, gradient_magnitude, laplacian (int 0/1),
 //             scales_px (seq of real), derivative_weight (real), radius_px (int),
+//             normalize_by_smaller_mass (int 0/1),
 //             rejection_distance (real), centres (K x D CV_32F matrix),
 //             histogram (1 x K(K+1)/2 CV_64F matrix, training pairs per pixel) },
 //     sift: { keypoints (OpenCV key point list), descriptors (N x 128 CV_32F matrix) }

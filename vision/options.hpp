@@ -31,6 +31,10 @@ struct RfchOptions {
   double rejection_quantile = 0.95;
   double rejection_factor = 1.0;
   int radius_px = 10;  // cooccurrence neighbourhood: pairs within this Chebyshev distance
+  // Intersection divided by the expected (training density) mass of the region, so that rejected
+  // pixels lower the score; or, when true, by the smaller of that and the region's own mass
+  // (rfch_notes.md step 4's alternative), so that a cell only partly on the object can score 1.
+  bool normalize_by_smaller_mass = false;
 };
 
 // How the detection threshold of an object is set (paper 5.1 asks for an automatic one).

@@ -191,6 +191,7 @@ RfchModel learn_rfch_model(const cv::Mat& image, const cv::Rect& roi, const Rfch
   RfchModel model;
   model.fields = options.fields;
   model.radius_px = options.radius_px;
+  model.normalize_by_smaller_mass = options.normalize_by_smaller_mass;
   const ReceptiveFields rf = compute_receptive_fields(object, options.fields);
   const int n = rf.descriptors.rows;
   if (n < options.clusters) {
@@ -267,16 +268,31 @@ CooccurrenceHistogram cooccurrence_histogram(const cv::Mat& labels, const cv::Re
   return h;
 }
 
+namespace {
+
+// sum min(h, e) over the training density e scaled to `pixels`, divided by the expected mass (or
+// by the smaller of the two masses when the model says so).
+template <typename T>
+double intersection_score(const T* h, double pixels, const RfchModel& model) {
+  double inter = 0.0, mass = 0.0, region_mass = 0.0;
+  const size_t n = model.histogram.size();
+  for (size_t i = 0; i < n; ++i) {
+    const double v = static_cast<double>(h[i]);
+    const double e = model.histogram[i] * pixels;
+    inter += std::min(v, e);
+    mass += e;
+    region_mass += v;
+  }
+  const double denom = model.normalize_by_smaller_mass ? std::min(mass, region_mass) : mass;
+  return denom > 0.0 ? inter / denom : 0.0;
+}
+
+}  // namespace
+
 double normalized_intersection(const CooccurrenceHistogram& region, int region_pixels,
                                const RfchModel& model) {
   CV_Assert(region.size() == model.histogram.size());
-  double inter = 0.0, mass = 0.0;
-  for (size_t i = 0; i < region.size(); ++i) {
-    const double e = model.histogram[i] * region_pixels;
-    inter += std::min(region[i], e);
-    mass += e;
-  }
-  return mass > 0.0 ? inter / mass : 0.0;
+  return intersection_score(region.data(), region_pixels, model);
 }
 
 double image_similarity(const cv::Mat& image, const RfchModel& model) {
@@ -321,14 +337,8 @@ void score_windows(VoteMatrix& vm, const std::vector<int32_t>& cells, const Rfch
     for (int r = 0; r < rows; ++r) {
       for (int c = 0; c < cols; ++c) {
         const int32_t* h = &cells[(static_cast<size_t>(r) * cols + c) * bins];
-        double inter = 0.0, mass = 0.0;
-        const double px = cell_pixels(r, c);
-        for (int i = 0; i < bins; ++i) {
-          const double e = model.histogram[i] * px;
-          inter += std::min(static_cast<double>(h[i]), e);
-          mass += e;
-        }
-        vm.votes.at<float>(r, c) = mass > 0 ? static_cast<float>(inter / mass) : 0.0f;
+        vm.votes.at<float>(r, c) =
+            static_cast<float>(intersection_score(h, cell_pixels(r, c), model));
       }
     }
     return;
@@ -350,6 +360,7 @@ void score_windows(VoteMatrix& vm, const std::vector<int32_t>& cells, const Rfch
     }
   }
   const int half = window_cells / 2;
+  std::vector<int64_t> window(bins);
   for (int r = 0; r < rows; ++r) {
     for (int c = 0; c < cols; ++c) {
       const int r0 = std::max(0, r - half), r1 = std::min(rows, r + half + 1);
@@ -360,14 +371,8 @@ void score_windows(VoteMatrix& vm, const std::vector<int32_t>& cells, const Rfch
       const int64_t* e0 = &sat[(r0 * stride + c0) * bins];
       const double px = static_cast<double>(sat_px[r1 * stride + c1] - sat_px[r0 * stride + c1] -
                                             sat_px[r1 * stride + c0] + sat_px[r0 * stride + c0]);
-      double inter = 0.0, mass = 0.0;
-      for (int i = 0; i < bins; ++i) {
-        const double v = static_cast<double>(a[i] - b[i] - d[i] + e0[i]);
-        const double e = model.histogram[i] * px;
-        inter += std::min(v, e);
-        mass += e;
-      }
-      vm.votes.at<float>(r, c) = mass > 0 ? static_cast<float>(inter / mass) : 0.0f;
+      for (int i = 0; i < bins; ++i) window[i] = a[i] - b[i] - d[i] + e0[i];
+      vm.votes.at<float>(r, c) = static_cast<float>(intersection_score(window.data(), px, model));
     }
   }
 }

@@ -42,9 +42,10 @@ inline int tri_size(int k) {
 struct RfchModel {
   ReceptiveFieldOptions fields;
   int radius_px = 10;
-  cv::Mat centres;                  // K x D, CV_32F
-  float rejection_distance = 0.0f;  // pixels farther from every centre are unlabelled
-  CooccurrenceHistogram histogram;  // training pairs per training pixel (density)
+  cv::Mat centres;                         // K x D, CV_32F
+  float rejection_distance = 0.0f;         // pixels farther from every centre are unlabelled
+  CooccurrenceHistogram histogram;         // training pairs per training pixel (density)
+  bool normalize_by_smaller_mass = false;  // see RfchOptions
   int clusters() const { return centres.rows; }
 };
 

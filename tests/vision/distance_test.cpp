@@ -1,0 +1,121 @@
+#include "vision/distance.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include "tests/vision/vision_test_support.hpp"
+
+namespace lookout::vision {
+namespace {
+
+VoteMatrix matrix(const std::vector<std::vector<float>>& v, int cell = 10) {
+  VoteMatrix vm;
+  vm.cell_px = cell;
+  vm.votes = cv::Mat(static_cast<int>(v.size()), static_cast<int>(v[0].size()), CV_32F);
+  for (size_t r = 0; r < v.size(); ++r) {
+    for (size_t c = 0; c < v[r].size(); ++c) vm.votes.at<float>(r, c) = v[r][c];
+  }
+  vm.image_size = {vm.cols() * cell, vm.rows() * cell};
+  return vm;
+}
+
+TEST(AssociatedCells, FollowMonotonicallyIncreasingPathsAboveTheThreshold) {
+  const VoteMatrix vm = matrix({
+      {0.1f, 0.3f, 0.4f, 0.1f, 0.1f, 0.1f},
+      {0.1f, 0.5f, 0.9f, 0.6f, 0.1f, 0.7f},  // 0.7 is above threshold but not connected
+      {0.1f, 0.2f, 0.8f, 0.7f, 0.8f, 0.1f},  // 0.8 at col 4 rises again away from the peak
+      {0.1f, 0.1f, 0.1f, 0.1f, 0.1f, 0.1f},
+  });
+  const Hypothesis peak{1, 2, 0.9f, {25, 15}};
+  auto cells = associated_cells(vm, peak, 0.25);
+  std::sort(cells.begin(), cells.end(),
+            [](cv::Point a, cv::Point b) { return a.y != b.y ? a.y < b.y : a.x < b.x; });
+  const std::vector<cv::Point> expected{{1, 0}, {2, 0}, {1, 1}, {2, 1}, {3, 1}, {2, 2}, {3, 2}};
+  EXPECT_EQ(cells, expected);
+  EXPECT_EQ(cells_bounding_box(vm, cells), cv::Rect(10, 0, 30, 30));
+}
+
+TEST(DistanceFromVotes, PaperEquationOnTheBoundingBoxWidth) {
+  const VoteMatrix vm = matrix({{0.0f, 0.6f, 0.9f, 0.6f, 0.0f}}, 15);
+  const double hfov = 0.8;
+  const auto d = estimate_distance_from_votes(vm, {0, 2, 0.9f, {37.5, 7.5}}, 0.5, 0.3, hfov);
+  EXPECT_EQ(d.method, DistanceEstimate::Method::VoteMatrix);
+  EXPECT_DOUBLE_EQ(d.apparent_width_px, 45.0);
+  // D = W_real * (W_im / (2 D_vote)) / tan(alpha / 2), W_im = 5 cells * 15 px.
+  EXPECT_NEAR(d.distance_m, 0.3 * (75.0 / (2 * 45.0)) / std::tan(hfov / 2), 1e-12);
+}
+
+SiftMatch match(float s_tr, float s_img) {
+  return {{0, 0}, {0, 0}, s_tr, s_img, 0};
+}
+
+TEST(DistanceFromSift, MedianOverMatchesWithAdequateAndRoughCounts) {
+  const VisionOptions o;
+  const double hfov = 0.8, w = 0.2;
+  auto expected = [&](double ratio) {  // S_real / S_tr
+    return w * (320.0 / (2.0 * 100.0 * ratio)) / std::tan(hfov / 2);
+  };
+  std::vector<SiftMatch> m;
+  for (int i = 0; i < 3; ++i) m.push_back(match(4.0f, 2.0f));          // ratio 0.5
+  EXPECT_FALSE(estimate_distance_from_sift(m, w, 100, 320, hfov, o));  // fewer than 4: unused
+  m.push_back(match(4.0f, 40.0f));  // one outlier (ratio 10) among four
+  auto rough = estimate_distance_from_sift(m, w, 100, 320, hfov, o);
+  ASSERT_TRUE(rough);
+  EXPECT_EQ(rough->quality, DistanceEstimate::Quality::Rough);
+  EXPECT_EQ(rough->matches, 4);
+  EXPECT_NEAR(rough->distance_m, expected(0.5), 1e-9);         // median of 3 equal and 1 outlier
+  for (int i = 0; i < 5; ++i) m.push_back(match(2.0f, 2.0f));  // ratio 1
+  m.push_back(match(2.0f, 2.0f));
+  auto adequate = estimate_distance_from_sift(m, w, 100, 320, hfov, o);
+  ASSERT_TRUE(adequate);
+  EXPECT_EQ(adequate->quality, DistanceEstimate::Quality::Adequate);
+  EXPECT_EQ(adequate->matches, 10);
+  // Sorted distances: 1 outlier (near), 6 at ratio 1, 3 at ratio 0.5: median between 5th and 6th.
+  EXPECT_NEAR(adequate->distance_m, expected(1.0), 1e-9);
+}
+
+TEST(DistanceFromSift, RejectsBadGeometry) {
+  EXPECT_THROW(distance_from_apparent_width(0.2, 0.0, 320, 0.8), std::invalid_argument);
+  EXPECT_THROW(distance_from_apparent_width(0.2, 10.0, 320, 0.0), std::invalid_argument);
+}
+
+// The carton of box.png pasted onto a white wall at known distances by the pinhole model.
+class CompositeDistance : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    model_ = new ObjectModel(train_object(testing::box_training_input(), VisionOptions{}));
+  }
+  static void TearDownTestSuite() { delete model_; }
+  static ObjectModel* model_;
+};
+ObjectModel* CompositeDistance::model_ = nullptr;
+
+TEST_F(CompositeDistance, SiftWithinFivePercentAndVotesWithinSeventyUpTo1p5m) {
+  const VisionOptions o;
+  const CameraModel cam(o);
+  const cv::Mat white(240, 320, CV_8UC3, cv::Scalar::all(255));
+  cv::RNG rng(7);
+  for (double d : {0.5, 0.75, 1.0, 1.5}) {
+    cv::Rect rect;
+    const cv::Mat img = testing::composite(model_->training_image, testing::kBoxWidthM, d, white,
+                                           {160, 120}, 1.0, 3.0, rng, o, &rect);
+    const auto sift =
+        estimate_distance_from_sift(match_sift(model_->sift, extract_sift(img), o.sift_ratio),
+                                    model_->width_m, model_->roi.width, 320, cam.hfov_rad(1.0), o);
+    ASSERT_TRUE(sift) << d;
+    EXPECT_EQ(sift->quality, DistanceEstimate::Quality::Adequate) << d;
+    EXPECT_NEAR(sift->distance_m, d, 0.05 * d);
+    const VoteMatrix vm = compute_vote_matrix(img, model_->rfch, o);
+    const auto hyps = find_hypotheses(vm, model_->threshold);
+    ASSERT_FALSE(hyps.empty()) << d;
+    EXPECT_TRUE(rect.contains(cv::Point(hyps[0].image_point))) << d;
+    const auto votes = estimate_distance_from_votes(vm, hyps[0], model_->threshold, model_->width_m,
+                                                    cam.hfov_rad(1.0));
+    EXPECT_NEAR(votes.distance_m, d, 0.7 * d);
+  }
+}
+
+}  // namespace
+}  // namespace lookout::vision

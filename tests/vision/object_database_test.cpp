@@ -1,0 +1,179 @@
+#include "vision/object_database.hpp"
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include <gtest/gtest.h>
+
+#include "tests/vision/vision_test_support.hpp"
+#include "vision/threshold.hpp"
+
+namespace lookout::vision {
+namespace {
+
+namespace fs = std::filesystem;
+
+class Database : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    model_ = new ObjectModel(train_object(testing::box_training_input(), VisionOptions{}));
+  }
+  static void TearDownTestSuite() { delete model_; }
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() /
+           ("lookout_vision_db_" + std::to_string(::getpid()) + "_" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(dir_);
+    ObjectDatabase db;
+    db.add(*model_);
+    db.save(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  void rewrite_entry(const std::string& from, const std::string& to) {
+    const fs::path p = dir_ / "box.yaml";
+    std::ifstream in(p);
+    std::stringstream ss;
+    ss << in.rdbuf();
+    std::string text = ss.str();
+    const size_t at = text.find(from);
+    ASSERT_NE(at, std::string::npos) << from;
+    text.replace(at, from.size(), to);
+    std::ofstream(p) << text;
+  }
+  std::string load_error() {
+    try {
+      ObjectDatabase::load(dir_);
+    } catch (const DatabaseError& e) {
+      return e.what();
+    }
+    return "";
+  }
+  static ObjectModel* model_;
+  fs::path dir_;
+};
+ObjectModel* Database::model_ = nullptr;
+
+TEST_F(Database, SavesAndLoadsEveryField) {
+  const ObjectDatabase db = ObjectDatabase::load(dir_);
+  ASSERT_EQ(db.names(), std::vector<std::string>{"box"});
+  const ObjectModel& m = db.get("box");
+  EXPECT_EQ(m.width_m, model_->width_m);
+  EXPECT_EQ(m.height_m, model_->height_m);
+  EXPECT_EQ(m.roi, model_->roi);
+  EXPECT_DOUBLE_EQ(m.threshold, model_->threshold);
+  EXPECT_EQ(m.threshold_method, "automatic");
+  EXPECT_EQ(cv::norm(m.rfch.centres, model_->rfch.centres, cv::NORM_INF), 0.0);
+  EXPECT_EQ(m.rfch.histogram, model_->rfch.histogram);
+  EXPECT_FLOAT_EQ(m.rfch.rejection_distance, model_->rfch.rejection_distance);
+  EXPECT_EQ(m.sift.size(), model_->sift.size());
+  EXPECT_EQ(cv::norm(m.sift.descriptors, model_->sift.descriptors, cv::NORM_INF), 0.0);
+  EXPECT_EQ(cv::norm(m.training_image, model_->training_image, cv::NORM_INF), 0.0);
+  // The loaded model votes exactly as the trained one.
+  const cv::Mat scene = testing::to_camera_size(testing::load_photo("box_in_scene.png"));
+  EXPECT_EQ(cv::norm(compute_vote_matrix(scene, m.rfch, {}).votes,
+                     compute_vote_matrix(scene, model_->rfch, {}).votes, cv::NORM_INF),
+            0.0);
+}
+
+TEST_F(Database, MissingKeyIsAClearError) {
+  rewrite_entry("width_m:", "widht_m:");
+  const std::string e = load_error();
+  EXPECT_NE(e.find("box.yaml"), std::string::npos) << e;
+  EXPECT_NE(e.find("'width_m' is missing"), std::string::npos) << e;
+}
+
+TEST_F(Database, OutOfRangeValueIsAClearError) {
+  rewrite_entry("threshold: ", "threshold: 7.5 #");
+  EXPECT_NE(load_error().find("'threshold'"), std::string::npos) << load_error();
+}
+
+TEST_F(Database, CentresNotMatchingTheReceptiveFieldsIsAClearError) {
+  rewrite_entry("intensity: 1", "intensity: 0");  // 2 responses fewer than the centres have
+  const std::string e = load_error();
+  EXPECT_NE(e.find("'rfch.centres' has 10 columns, the receptive fields give 8"), std::string::npos)
+      << e;
+}
+
+TEST_F(Database, GarbageMatrixIsAClearError) {
+  rewrite_entry("histogram: !!opencv-matrix", "histogram: [1, 2, 3]\n   old: !!opencv-matrix");
+  const std::string e = load_error();
+  EXPECT_NE(e.find("rfch.histogram"), std::string::npos) << e;
+}
+
+TEST_F(Database, TruncatedEntryIsAClearError) {
+  const fs::path p = dir_ / "box.yaml";
+  const auto size = fs::file_size(p);
+  fs::resize_file(p, size / 2);
+  const std::string e = load_error();
+  EXPECT_NE(e.find("box.yaml"), std::string::npos) << e;
+}
+
+TEST_F(Database, MissingTrainingImageIsAClearError) {
+  fs::remove(dir_ / "box.png");
+  EXPECT_NE(load_error().find("training image"), std::string::npos) << load_error();
+}
+
+TEST_F(Database, IndexNamingAMissingEntryIsAClearError) {
+  fs::remove(dir_ / "box.yaml");
+  EXPECT_NE(load_error().find("box.yaml"), std::string::npos);
+  EXPECT_THROW(ObjectDatabase::load(dir_ / "nowhere"), DatabaseError);
+}
+
+TEST(Training, RejectsBadInput) {
+  const VisionOptions o;
+  auto in = testing::box_training_input(false);
+  auto bad = in;
+  bad.name = "a/b";
+  EXPECT_THROW(train_object(bad, o), std::invalid_argument);
+  bad = in;
+  bad.width_m = 0;
+  EXPECT_THROW(train_object(bad, o), std::invalid_argument);
+  bad = in;
+  bad.roi = cv::Rect(300, 200, 100, 100);
+  EXPECT_THROW(train_object(bad, o), std::invalid_argument);
+  bad = in;
+  bad.image = cv::Mat();
+  EXPECT_THROW(train_object(bad, o), std::invalid_argument);
+  bad = in;  // a plain card has no SIFT features
+  bad.image = cv::Mat(200, 300, CV_8UC3, cv::Scalar(40, 120, 200));
+  try {
+    train_object(bad, o);
+    FAIL() << "expected an error";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("no SIFT features"), std::string::npos) << e.what();
+  }
+  bad = in;
+  bad.manual_threshold = 1.5;
+  EXPECT_THROW(train_object(bad, o), std::invalid_argument);
+}
+
+TEST(Training, ManualThresholdOverridesTheAutomaticOne) {
+  auto in = testing::box_training_input(false);
+  in.manual_threshold = 0.33;
+  const ObjectModel m = train_object(in, {});
+  EXPECT_DOUBLE_EQ(m.threshold, 0.33);
+  EXPECT_EQ(m.threshold_method, "manual");
+}
+
+TEST(AutomaticThreshold, FollowsTheDocumentedFormula) {
+  VisionOptions o;
+  const auto in = testing::box_training_input();
+  const ObjectModel m = train_object(in, o);
+  const ThresholdEstimate t = automatic_threshold(m.rfch, in.image, in.backgrounds, o);
+  EXPECT_DOUBLE_EQ(m.threshold, t.threshold);
+  EXPECT_GT(t.positive_cells, 100);
+  EXPECT_EQ(t.negative_cells, 6 * 16 * 22);
+  const double expected =
+      t.positive_quantile > t.negative_quantile
+          ? t.negative_quantile + o.threshold.blend * (t.positive_quantile - t.negative_quantile)
+          : t.positive_quantile;
+  EXPECT_DOUBLE_EQ(t.threshold, expected);
+  // Without backgrounds: the positive quantile lowered by the blend.
+  const ThresholdEstimate alone = automatic_threshold(m.rfch, in.image, {}, o);
+  EXPECT_DOUBLE_EQ(alone.threshold, (1 - o.threshold.blend) * alone.positive_quantile);
+  EXPECT_GT(alone.threshold, 0.0);
+}
+
+}  // namespace
+}  // namespace lookout::vision

@@ -1,0 +1,235 @@
+#include "vision/visual_search.hpp"
+
+#include <algorithm>
+#include <functional>
+#include <iostream>
+
+#include <gtest/gtest.h>
+
+#include "tests/vision/vision_test_support.hpp"
+
+namespace lookout::vision {
+namespace {
+
+using testing::composite;
+using testing::kBoxWidthM;
+
+class Search : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    db_ = new ObjectDatabase;
+    db_->add(train_object(testing::box_training_input(), VisionOptions{}));
+  }
+  static void TearDownTestSuite() { delete db_; }
+
+  // The carton straight ahead at `distance_m`, as seen at `zoom`, on a white wall.
+  cv::Mat box_at(double distance_m, double zoom) {
+    cv::RNG rng(11);
+    return composite(db_->get("box").training_image, kBoxWidthM, distance_m, white(), {160, 120},
+                     zoom, 2.0, rng, options_);
+  }
+  static cv::Mat white() { return cv::Mat(240, 320, CV_8UC3, cv::Scalar::all(255)); }
+  std::vector<Decision> decisions(const VisualSearch& s, int request) {
+    std::vector<Decision> out;
+    for (const auto& t : s.transitions()) {
+      if (t.request_id == request) out.push_back(t.decision);
+    }
+    return out;
+  }
+
+  static ObjectDatabase* db_;
+  VisionOptions options_;
+};
+ObjectDatabase* Search::db_ = nullptr;
+
+TEST_F(Search, StartsWithTheViewAtNoZoom) {
+  VisualSearch s(*db_, {"box"}, {0.4, -0.1, 1.0}, {}, options_);
+  const auto r = s.next_request();
+  ASSERT_TRUE(r);
+  EXPECT_EQ(r->step, SearchStep::Initial);
+  EXPECT_DOUBLE_EQ(r->camera.pan_rad, 0.4);
+  EXPECT_DOUBLE_EQ(r->camera.zoom, 1.0);
+  EXPECT_EQ(r->objects, std::vector<std::string>{"box"});
+  EXPECT_THROW(VisualSearch(*db_, {"unicorn"}, {}, {}, options_), std::out_of_range);
+}
+
+TEST_F(Search, NoHypothesisEndsTheSearch) {
+  VisualSearch s(*db_, {"box"}, {}, {}, options_);
+  s.process({white(), {0, 0, 1}});
+  EXPECT_TRUE(s.done());
+  EXPECT_EQ(decisions(s, 0), std::vector<Decision>{Decision::NoHypothesis});
+  EXPECT_TRUE(s.found().empty());
+}
+
+TEST_F(Search, CloseObjectIsRecognizedAtOnceAndLocalized) {
+  // At 0.25 m Eq. 1 asks for about 1.1x: within 1.2x of the current 1x.
+  VisualSearch close(*db_, {"box"}, {}, {}, options_);
+  close.process({box_at(0.25, 1.0), {0, 0, 1}});
+  ASSERT_GE(close.transitions().size(), 2u);
+  EXPECT_EQ(close.transitions()[0].decision, Decision::RecognizeNow);
+  EXPECT_EQ(close.transitions()[1].decision, Decision::Recognized);
+  EXPECT_TRUE(close.done());
+  ASSERT_EQ(close.found().size(), 1u);
+  const FoundObject& f = close.found()[0];
+  EXPECT_EQ(f.distance.method, DistanceEstimate::Method::Sift);
+  EXPECT_NEAR(f.distance.distance_m, 0.25, 0.025);
+  EXPECT_NEAR(f.position_m.x(), 0.25, 0.03);
+  EXPECT_NEAR(f.position_m.y(), 0.0, 0.02);
+  EXPECT_NEAR(f.position_m.z(), 1.0, 0.02);
+}
+
+TEST_F(Search, ShortCutGoesFromInitialStraightToFinal) {
+  VisualSearch s(*db_, {"box"}, {}, {}, options_);
+  s.process({box_at(0.5, 1.0), {0, 0, 1}});
+  EXPECT_EQ(decisions(s, 0), std::vector<Decision>{Decision::ShortcutToFinal});
+  const auto r = s.next_request();
+  ASSERT_TRUE(r);
+  EXPECT_EQ(r->step, SearchStep::Final);
+  // SIFT distance (needed zoom < 3x): Eq. 1 for 0.2 m at 0.5 m is about 2.2x.
+  const CameraModel cam(options_);
+  const double expected = required_magnification(0.5, kBoxWidthM, testing::kBoxHeightM,
+                                                 db_->get("box").training_size_px(), cam)
+                              .magnification;
+  EXPECT_NEAR(r->camera.zoom, expected, 0.1 * expected);
+  // The final frame: recognition.
+  s.process({box_at(0.5, r->camera.zoom), r->camera});
+  EXPECT_EQ(decisions(s, r->id), std::vector<Decision>{Decision::Recognized});
+  ASSERT_EQ(s.found().size(), 1u);
+  EXPECT_NEAR(s.found()[0].distance.distance_m, 0.5, 0.05);
+  EXPECT_TRUE(s.done());
+}
+
+TEST_F(Search, FarObjectGoesThroughTheMiddleStep) {
+  VisualSearch s(*db_, {"box"}, {}, {}, options_);
+  s.process({box_at(1.0, 1.0), {0, 0, 1}});
+  EXPECT_EQ(decisions(s, 0), std::vector<Decision>{Decision::ToMiddle});
+  const auto middle = s.next_request();
+  ASSERT_TRUE(middle);
+  EXPECT_EQ(middle->step, SearchStep::Middle);
+  EXPECT_GT(middle->camera.zoom, 1.8);  // desired middle zoom is beyond the short-cut range
+  EXPECT_EQ(middle->objects, std::vector<std::string>{"box"});
+  s.process({box_at(1.0, middle->camera.zoom), middle->camera});
+  const auto d = decisions(s, middle->id);
+  ASSERT_FALSE(d.empty());
+  // From the middle step either on to the final step or, already within 1.2x, recognition.
+  EXPECT_TRUE(d[0] == Decision::ToFinal || d[0] == Decision::RecognizeNow) << to_string(d[0]);
+  if (d[0] == Decision::ToFinal) {
+    const auto fin = s.next_request();
+    ASSERT_TRUE(fin);
+    EXPECT_EQ(fin->step, SearchStep::Final);
+    EXPECT_GT(fin->camera.zoom, middle->camera.zoom);
+    s.process({box_at(1.0, fin->camera.zoom), fin->camera});
+  }
+  ASSERT_EQ(s.found().size(), 1u);
+  EXPECT_NEAR(s.found()[0].distance.distance_m, 1.0, 0.1);
+}
+
+TEST_F(Search, MiddleStepRepeatsWhenTheCameraDidNotZoomEnough) {
+  VisualSearch s(*db_, {"box"}, {}, {}, options_);
+  s.process({box_at(1.0, 1.0), {0, 0, 1}});
+  const auto middle = s.next_request();
+  ASSERT_TRUE(middle && middle->step == SearchStep::Middle);
+  // The camera answers at 1x: the new desired middle zoom is not within 1.8x of it.
+  CameraState reported = middle->camera;
+  reported.zoom = 1.0;
+  s.process({box_at(1.0, 1.0), reported});
+  EXPECT_EQ(decisions(s, middle->id), std::vector<Decision>{Decision::RepeatMiddle});
+  const auto again = s.next_request();
+  ASSERT_TRUE(again);
+  EXPECT_EQ(again->step, SearchStep::Middle);
+  // Repeats are bounded: after max_middle_repeats the middle step moves on to the final one.
+  for (int i = 0; i < options_.max_middle_repeats; ++i) {
+    auto r = s.next_request();
+    ASSERT_TRUE(r && r->step == SearchStep::Middle);
+    CameraState at1 = r->camera;
+    at1.zoom = 1.0;
+    s.process({box_at(1.0, 1.0), at1});
+  }
+  const auto last = s.next_request();
+  ASSERT_TRUE(last);
+  EXPECT_EQ(last->step, SearchStep::Final);
+}
+
+TEST_F(Search, FinalStepSanityCheckAndSiftFailures) {
+  {
+    VisualSearch s(*db_, {"box"}, {}, {}, options_);
+    s.process({box_at(0.5, 1.0), {0, 0, 1}});
+    const auto fin = s.next_request();
+    ASSERT_TRUE(fin && fin->step == SearchStep::Final);
+    s.process({white(), fin->camera});  // nothing there after zooming
+    EXPECT_EQ(decisions(s, fin->id), std::vector<Decision>{Decision::SanityFailed});
+    EXPECT_TRUE(s.found().empty());
+  }
+  {
+    VisionOptions o = options_;
+    o.sanity_check_factor = 0.0;  // let SIFT run on a photo without the carton
+    VisualSearch s(*db_, {"box"}, {}, {}, o);
+    s.process({box_at(0.5, 1.0), {0, 0, 1}});
+    const auto fin = s.next_request();
+    ASSERT_TRUE(fin && fin->step == SearchStep::Final);
+    s.process({testing::to_camera_size(testing::load_photo("fruits.jpg")), fin->camera});
+    EXPECT_EQ(decisions(s, fin->id), std::vector<Decision>{Decision::NotRecognized});
+    EXPECT_TRUE(s.found().empty());
+  }
+}
+
+TEST_F(Search, BadFramesAreRejectedWithoutLosingTheRequest) {
+  VisualSearch s(*db_, {"box"}, {}, {}, options_);
+  EXPECT_THROW(s.process({cv::Mat(), {}}), std::invalid_argument);
+  EXPECT_THROW(s.process({cv::Mat(240, 320, CV_8UC2, cv::Scalar::all(0)), {}}),
+               std::invalid_argument);
+  EXPECT_THROW(s.process({cv::Mat(240, 320, CV_32FC3, cv::Scalar::all(0)), {}}),
+               std::invalid_argument);
+  ASSERT_TRUE(s.next_request());
+  EXPECT_EQ(s.next_request()->step, SearchStep::Initial);
+  s.process({white(), {0, 0, 1}});
+  EXPECT_THROW(s.process({white(), {0, 0, 1}}), std::invalid_argument);  // nothing pending
+}
+
+// A simulated PTZ camera over a textured wall: the whole search through the Camera interface.
+class WallCamera : public Camera {
+ public:
+  explicit WallCamera(const testing::PlaneScene& scene) : scene_(scene) {}
+  Frame capture(const CameraState& requested) override {
+    ++captures;
+    return {scene_.render(requested), requested};
+  }
+  int captures = 0;
+
+ private:
+  const testing::PlaneScene& scene_;
+};
+
+TEST_F(Search, FindsAndLocalizesTheCartonOnAWallThroughTheCameraInterface) {
+  // Wall 2 m ahead, 4 m x 3 m at 800 px/m; the carton's centre 0.3 m right of and 0.1 m above
+  // the camera axis.
+  const double depth = 2.0, px_per_m = 800;
+  cv::Mat wall(3 * 800, 4 * 800, CV_8UC3, cv::Scalar::all(255));
+  const cv::Mat box = db_->get("box").training_image;
+  cv::Mat scaled;
+  cv::resize(box, scaled, cv::Size(), kBoxWidthM * px_per_m / box.cols,
+             kBoxWidthM * px_per_m / box.cols, cv::INTER_AREA);
+  const cv::Point centre(wall.cols / 2 + static_cast<int>(0.3 * px_per_m),
+                         wall.rows / 2 - static_cast<int>(0.1 * px_per_m));
+  scaled.copyTo(wall(
+      cv::Rect(centre.x - scaled.cols / 2, centre.y - scaled.rows / 2, scaled.cols, scaled.rows)));
+  const testing::PlaneScene scene(wall, 4.0, depth, options_);
+  WallCamera camera(scene);
+  const RobotPose robot{5.0, 1.0, 0.0};
+  VisualSearch s(*db_, {"box"}, {0, 0, 1}, robot, options_);
+  const auto found = run_visual_search(s, camera);
+  ASSERT_EQ(found.size(), 1u) << "frames " << camera.captures;
+  std::cout << "frames " << camera.captures << " zoom " << found[0].camera.zoom << " distance "
+            << found[0].distance.distance_m << " position " << found[0].position_m.transpose()
+            << "\n";
+  EXPECT_EQ(found[0].name, "box");
+  EXPECT_GE(camera.captures, 2);  // it had to zoom
+  EXPECT_GT(found[0].camera.zoom, 3.0);
+  EXPECT_NEAR(found[0].position_m.x(), 5.0 + depth, 0.15 * depth);
+  EXPECT_NEAR(found[0].position_m.y(), 1.0 - 0.3, 0.05);
+  EXPECT_NEAR(found[0].position_m.z(), 1.0 + 0.1, 0.05);
+  EXPECT_TRUE(s.done());
+}
+
+}  // namespace
+}  // namespace lookout::vision
