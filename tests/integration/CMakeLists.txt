@@ -1,0 +1,18 @@
+# Integration tests: processes talking over loopback DDS, each test binary on its own domain.
+add_executable(lookout_test_raw_image_publisher raw_image_publisher.cpp)
+target_link_libraries(lookout_test_raw_image_publisher PRIVATE lookout_idl)
+
+set(tools_defs LOOKOUT_CONTAINER="$<TARGET_FILE:lookout_container>"
+               LOOKOUT_TOPIC_TOOL="$<TARGET_FILE:lookout-topic>"
+               LOOKOUT_RAW_PUBLISHER="$<TARGET_FILE:lookout_test_raw_image_publisher>")
+
+lookout_add_gtest(integration_dds_test SOURCES dds_test.cpp LIBS lookout_runtime TIMEOUT 400
+                  LABELS integration)
+target_compile_definitions(integration_dds_test PRIVATE ${tools_defs})
+add_dependencies(integration_dds_test lookout_container lookout-topic
+                 lookout_test_raw_image_publisher)
+
+lookout_add_gtest(integration_bad_launch_test SOURCES bad_launch_test.cpp LIBS lookout_runtime
+                  TIMEOUT 200 LABELS integration)
+target_compile_definitions(integration_bad_launch_test PRIVATE ${tools_defs})
+add_dependencies(integration_bad_launch_test lookout_container)

@@ -1,0 +1,151 @@
+// Integration over loopback DDS: the container in one process, subscribers and the
+// `lookout topic` tools in others. Each test binary runs on its own DDS domain (CTest sets
+// LOOKOUT_DOMAIN_ID and a loopback-only CYCLONEDDS_URI).
+#include <gtest/gtest.h>
+
+#include <atomic>
+
+#include "components/runtime/executor.hpp"
+#include "components/runtime/node.hpp"
+#include "msg/lookout_msgs.hpp"
+#include "msg/sensor_msgs.hpp"
+#include "msg/std_msgs.hpp"
+#include "tests/integration/child_process.hpp"
+
+using namespace lookout::runtime;
+using namespace lookout::testing;
+using namespace std::chrono_literals;
+
+namespace {
+
+const std::string kContainer = LOOKOUT_CONTAINER;
+const std::string kTopicTool = LOOKOUT_TOPIC_TOOL;
+
+std::filesystem::path camera_launch(const std::string& extra = "") {
+  const auto dir = make_temp_dir("lookout-launch");
+  write_file(dir / "camera.launch.yaml", R"(components:
+  - name: camera
+    class: lookout::demo::SyntheticCamera
+    parameters: {width: 320, height: 240, rate: 50.0}
+    remappings: {image_raw: /camera/image_raw}
+)" + extra);
+  return dir / "camera.launch.yaml";
+}
+
+std::shared_ptr<Node> make_node(const std::shared_ptr<Context>& c, const std::string& name) {
+  NodeOptions o;
+  o.context = c;
+  o.name = name;
+  return std::make_shared<Node>(o);
+}
+
+}  // namespace
+
+TEST(Dds, ContainerSendsImagesToAnotherProcess) {
+  ChildProcess container({kContainer, camera_launch().string()});
+  auto c = Context::create();
+  auto node = make_node(c, "viewer");
+  std::vector<std::shared_ptr<const sensor_msgs::msg::Image>> got;
+  auto sub = node->create_subscription<sensor_msgs::msg::Image>(
+      "/camera/image_raw", "sensor_data",
+      [&](std::shared_ptr<const sensor_msgs::msg::Image> m) { got.push_back(m); });
+  Executor ex(c);
+  ex.add_node(node);
+  EXPECT_TRUE(ex.spin_until([&] { return got.size() >= 5; }, 30s)) << container.err();
+  ASSERT_FALSE(got.empty());
+  EXPECT_EQ(got[0]->width, 320u);
+  EXPECT_EQ(got[0]->height, 240u);
+  EXPECT_EQ(got[0]->encoding, "rgb8");
+  EXPECT_EQ(got[0]->data.size(), 320u * 240u * 3u);
+  EXPECT_EQ(sub->rejected_count(), 0u);
+  EXPECT_EQ(container.stop(), 0) << container.err();
+  EXPECT_NE(container.err().find("shutting down"), std::string::npos) << container.err();
+}
+
+TEST(Dds, SmallMessagesReachTopicEcho) {
+  auto c = Context::create();
+  auto node = make_node(c, "talker");
+  auto pub = node->create_publisher<std_msgs::msg::String>("/chatter");
+  ChildProcess echo({kTopicTool, "echo", "/chatter", "--count", "3", "--timeout", "30"});
+  std::optional<int> code;
+  for (int i = 0; i < 3000 && !(code = echo.wait(10ms)); ++i) {
+    std_msgs::msg::String m;
+    m.data = "hello " + std::to_string(i);
+    pub->publish(m);
+  }
+  EXPECT_EQ(code, 0) << echo.err();
+  EXPECT_NE(echo.out().find("data: 'hello "), std::string::npos) << echo.out();
+  EXPECT_GE(pub->dds_write_count(), 3u);
+}
+
+TEST(Dds, LateJoinerGetsLatchedSampleOverDds) {
+  auto c = Context::create();
+  auto node = make_node(c, "mapper");
+  auto pub =
+      node->create_publisher<lookout_msgs::msg::NavGraph>("/nav_graph", QosProfile::latched());
+  lookout_msgs::msg::NavGraph g;
+  g.header.frame_id = "map";
+  g.nodes = {{17, 1.25, 2.5, true, -1}, {18, 3.0, 2.5, false, 0}};
+  g.edges = {{17, 18}};
+  pub->publish(g);
+  // The subscriber process starts only now, after the publication.
+  ChildProcess echo({kTopicTool, "echo", "/nav_graph", "--count", "1", "--timeout", "30"});
+  EXPECT_EQ(echo.wait(40s), 0) << echo.err();
+  const std::string out = echo.out();
+  EXPECT_NE(out.find("id: 17"), std::string::npos) << out;
+  EXPECT_NE(out.find("is_door: true"), std::string::npos) << out;
+  EXPECT_NE(out.find("frame_id: 'map'"), std::string::npos) << out;
+}
+
+TEST(Dds, TopicListAndHzSeeTheContainer) {
+  ChildProcess container({kContainer, camera_launch().string()});
+  ChildProcess hz({kTopicTool, "hz", "/camera/image_raw", "--count", "30", "--timeout", "40"});
+  EXPECT_EQ(hz.wait(45s), 0) << hz.err();
+  EXPECT_NE(hz.out().find("average rate:"), std::string::npos) << hz.out();
+  ChildProcess list({kTopicTool, "list", "-v", "--wait", "2"});
+  EXPECT_EQ(list.wait(20s), 0) << list.err();
+  EXPECT_NE(list.out().find("/camera/image_raw [sensor_msgs/msg/Image]"), std::string::npos)
+      << list.out();
+  EXPECT_EQ(container.stop(), 0);
+}
+
+TEST(Dds, SplitLaunchRunsEachProcessAndTheyTalk) {
+  const auto dir = make_temp_dir("lookout-split");
+  write_file(dir / "split.launch.yaml", R"(components:
+  - name: camera
+    class: lookout::demo::SyntheticCamera
+    process: drivers
+    parameters: {rate: 40.0}
+    remappings: {image_raw: /camera/image_raw}
+  - name: monitor
+    class: lookout::demo::FrameRateMonitor
+    process: consumers
+    parameters: {report_period: 0.5}
+    remappings: {image: /camera/image_raw}
+)");
+  ChildProcess container({kContainer, (dir / "split.launch.yaml").string(), "--duration", "6"});
+  EXPECT_EQ(container.wait(30s), 0) << container.err();
+  const std::string err = container.err();
+  // The monitor runs in another process than the camera: its frames came over DDS.
+  EXPECT_NE(err.find("Hz, 320x240 rgb8"), std::string::npos) << err;
+  EXPECT_NE(err.find("running 1 component(s)"), std::string::npos) << err;
+}
+
+TEST(Dds, InvalidSamplesFromOutsideAreDroppedBeforeTheCallback) {
+  auto c = Context::create();
+  auto node = make_node(c, "vision");
+  int valid = 0, invalid = 0;
+  auto sub = node->create_subscription<sensor_msgs::msg::Image>(
+      "/camera/image_raw", "default", [&](const sensor_msgs::msg::Image& m) {
+        const bool ok = m.encoding == "rgb8" && m.step == 12 && m.data.size() == 36;
+        (ok ? valid : invalid)++;
+      });
+  ChildProcess raw({LOOKOUT_RAW_PUBLISHER, "/camera/image_raw", "20"});
+  Executor ex(c);
+  ex.add_node(node);
+  EXPECT_TRUE(ex.spin_until([&] { return valid >= 5 && sub->rejected_count() >= 15; }, 30s))
+      << raw.err();
+  EXPECT_EQ(invalid, 0);
+  EXPECT_GE(sub->rejected_count(), 15u);
+  raw.signal(SIGKILL);
+}

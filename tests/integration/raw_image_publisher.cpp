@@ -1,0 +1,57 @@
+// Test helper: writes sensor_msgs/Image samples with the raw Cyclone DDS C API, as a foreign
+// (possibly buggy) publisher would: some malformed, some valid. Used to prove that invalid
+// samples are dropped before any callback sees them.
+//   lookout_test_raw_image_publisher TOPIC SECONDS
+#include <dds/dds.h>
+
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "sensor_msgs.h"
+
+int main(int argc, char** argv) {
+  if (argc != 3) {
+    std::fprintf(stderr, "usage: %s TOPIC SECONDS\n", argv[0]);
+    return 2;
+  }
+  const char* env = std::getenv("LOOKOUT_DOMAIN_ID");
+  const dds_domainid_t domain = env ? static_cast<dds_domainid_t>(std::atoi(env)) : 0;
+  const dds_entity_t pp = dds_create_participant(domain, nullptr, nullptr);
+  const std::string name = std::string("rt") + argv[1];
+  const dds_entity_t topic =
+      dds_create_topic(pp, &sensor_msgs_msg_dds__Image__desc, name.c_str(), nullptr, nullptr);
+  dds_qos_t* q = dds_create_qos();
+  dds_qset_reliability(q, DDS_RELIABILITY_RELIABLE, DDS_SECS(1));
+  const dds_entity_t writer = dds_create_writer(pp, topic, q, nullptr);
+  dds_delete_qos(q);
+  if (writer < 0) return 1;
+
+  std::vector<uint8_t> pixels(4 * 3 * 3, 0);
+  auto sample = [&](const char* encoding, uint32_t step, uint32_t bytes) {
+    sensor_msgs_msg_dds__Image_ m{};
+    m.header.frame_id = const_cast<char*>("camera");
+    m.height = 3;
+    m.width = 4;
+    m.encoding = const_cast<char*>(encoding);
+    m.step = step;
+    m.data._buffer = pixels.data();
+    m.data._length = m.data._maximum = bytes;
+    m.data._release = false;
+    dds_write(writer, &m);
+  };
+  const auto until =
+      std::chrono::steady_clock::now() + std::chrono::duration<double>(std::atof(argv[2]));
+  while (std::chrono::steady_clock::now() < until) {
+    sample("rgb8", 12, 20);  // data shorter than step x height
+    sample("rgb9", 12, 36);  // unknown encoding
+    sample("rgb8", 6, 18);   // step below width x 3
+    sample("rgb8", 12, 36);  // valid
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  dds_delete(pp);
+  return 0;
+}
