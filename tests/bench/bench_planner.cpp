@@ -116,9 +116,10 @@ void BM_RemoveObject(benchmark::State& state) {
     views[k].objects = {static_cast<int>(rng() % 4), 4 + static_cast<int>(rng() % 2), 6};
   }
   const ViewPlan plan({"a", "b", "c", "d", "e", "f", "g"}, views);
+  ViewPlan copy;
   for (auto _ : state) {
     state.PauseTiming();
-    ViewPlan copy = plan;
+    copy = plan;  // the previous copy is freed here too, outside the timed region
     state.ResumeTiming();
     benchmark::DoNotOptimize(copy.remove_object(0));
   }

@@ -22,3 +22,18 @@ if(LOOKOUT_BUILD_BENCHMARKS)
     target_link_libraries(bench_planning PRIVATE lookout_planning benchmark::benchmark)
   endif()
 endif()
+
+# The command-line tool on a shipped world: a plan with views and JSON, and clear errors.
+if(TARGET lookout-plan)
+  set(_world ${PROJECT_SOURCE_DIR}/launch_scripts/worlds/three_rooms.yaml)
+  add_test(NAME planning_lookout_plan_cli
+           COMMAND lookout-plan --world ${_world} --json ${CMAKE_CURRENT_BINARY_DIR}/plan.json
+                   --png ${CMAKE_CURRENT_BINARY_DIR}/plan.png)
+  set_tests_properties(planning_lookout_plan_cli PROPERTIES PASS_REGULAR_EXPRESSION
+                       "three_rooms \\(greedy\\): [1-9][0-9]* views at [1-9][0-9]* nodes")
+  add_test(NAME planning_lookout_plan_cli_unknown_object
+           COMMAND lookout-plan --world ${_world} --objects sofa)
+  set_tests_properties(planning_lookout_plan_cli_unknown_object PROPERTIES WILL_FAIL TRUE)
+  add_test(NAME planning_lookout_plan_cli_missing_world COMMAND lookout-plan --world /nonexistent.yaml)
+  set_tests_properties(planning_lookout_plan_cli_missing_world PROPERTIES WILL_FAIL TRUE)
+endif()

@@ -7,6 +7,7 @@
 #include <numbers>
 #include <set>
 
+#include "tests/planning/generated_maps.hpp"
 #include "tests/planning/test_maps.hpp"
 
 namespace lookout::planning {
@@ -241,6 +242,50 @@ TEST(GridPlannerTest, BadInputIsAClearError) {
   PlannerOptions o;
   o.cell_size = 0.0;
   EXPECT_NE(message(square_room(), o).find("cell_size"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace lookout::planning
+
+namespace lookout::planning {
+namespace {
+
+TEST(GridPlannerTest, GeneratedBuildingIsPlannedRoomByRoom) {
+  testing::BuildingSpec spec;
+  spec.rooms_x = 3;
+  spec.rooms_y = 3;
+  const PlanningProblem p = testing::generate_building(spec, 3);
+  const GridPlan gp = plan_views(p);
+  ASSERT_EQ(gp.rooms.rooms.size(), 9u);
+  std::vector<int> order = gp.plan.room_order;
+  std::sort(order.begin(), order.end());
+  EXPECT_EQ(order, (std::vector<int>{0, 1, 2, 3, 4, 5, 6, 7, 8}));
+  // Views of a node are consecutive, and of a room too.
+  std::set<int> finished_nodes, finished_rooms;
+  int node = -1, room = -1;
+  for (const View& v : gp.plan.views()) {
+    if (v.node_id != node) {
+      EXPECT_FALSE(finished_nodes.count(v.node_id)) << v.node_id;
+      if (node != -1) finished_nodes.insert(node);
+      node = v.node_id;
+    }
+    if (v.room != room) {
+      EXPECT_FALSE(finished_rooms.count(v.room)) << v.room;
+      if (room != -1) finished_rooms.insert(room);
+      room = v.room;
+    }
+    for (const auto& pair : v.pairs) EXPECT_EQ(gp.room_of_cell[pair.cell], v.room);
+  }
+  // Every pair is either planned or reported uncovered, never both.
+  std::size_t pairs = 0, planned = 0;
+  for (const auto& st : gp.plan.room_stats) pairs += static_cast<std::size_t>(st.pairs);
+  std::set<std::pair<int, std::size_t>> seen;
+  for (const View& v : gp.plan.views())
+    if (!v.tilt_view)
+      for (const auto& pair : v.pairs) seen.insert({pair.object, pair.cell});
+  planned = seen.size();
+  for (const auto& pair : gp.plan.uncovered) EXPECT_FALSE(seen.count({pair.object, pair.cell}));
+  EXPECT_EQ(planned + gp.plan.uncovered.size(), pairs);
 }
 
 }  // namespace

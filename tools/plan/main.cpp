@@ -251,15 +251,14 @@ int main(int argc, char** argv) {
     problem.map = input.map;
     problem.graph = input.graph;
     problem.start_node = args.start ? *args.start : world.start_node;
-    std::set<std::string> wanted(args.objects.begin(), args.objects.end());
+    const std::set<std::string> wanted(args.objects.begin(), args.objects.end());
+    for (const std::string& name : wanted)
+      if (!world.find_object(name))
+        throw std::invalid_argument("--objects: no object named '" + name + "' in " + args.world);
     for (const auto& o : world.objects) {
       if (!wanted.empty() && !wanted.count(o.name)) continue;
       problem.objects.push_back({o.name, o.box.width, o.box.height, o.unique, {}, {}, {}, {}});
-      wanted.erase(o.name);
     }
-    if (!args.objects.empty() && !wanted.empty())
-      throw std::invalid_argument("--objects: no object named '" + *wanted.begin() + "' in " +
-                                  args.world);
     planning::PlannerOptions options = args.options;
     options.image_width = world.camera.width;
     options.image_height = world.camera.height;
