@@ -157,9 +157,10 @@ void BM_GreedyVsIlpGap(benchmark::State& state) {
   double mean = 0, worst = 0, pruned_mean = 0, pruned_worst = 0, candidates = 0;
   double greedy_views = 0, pruned_views = 0, optimal_views = 0;
   const double n = static_cast<double>(instances.size());
-  double improved_mean = 0, improved_worst = 0;
+  double improved_mean = 0, improved_worst = 0, improved_views = 0;
   for (auto _ : state) {
-    mean = worst = pruned_mean = pruned_worst = candidates = improved_mean = improved_worst = 0;
+    mean = worst = pruned_mean = pruned_worst = candidates = improved_mean = improved_worst =
+        improved_views = 0;
     greedy_views = pruned_views = optimal_views = 0;
     for (const auto& inst : instances) {
       const SetCoverResult greedy = lazy_greedy_cover(inst);
@@ -168,6 +169,7 @@ void BM_GreedyVsIlpGap(benchmark::State& state) {
       const double opt = static_cast<double>(ilp_cover(inst).chosen.size());
       const double gi = static_cast<double>(improve_by_swaps(inst, greedy).chosen.size());
       improved_mean += (gi - opt) / opt / n;
+      improved_views += gi;
       improved_worst = std::max(improved_worst, (gi - opt) / opt);
       const double gap = opt > 0 ? (g - opt) / opt : 0.0;
       const double pgap = opt > 0 ? (gp - opt) / opt : 0.0;
@@ -182,6 +184,7 @@ void BM_GreedyVsIlpGap(benchmark::State& state) {
     }
   }
   state.counters["pruned_views"] = pruned_views;
+  state.counters["improved_views"] = improved_views;
   state.counters["improved_mean_gap_pct"] = 100.0 * improved_mean;
   state.counters["improved_worst_gap_pct"] = 100.0 * improved_worst;
   state.counters["pruned_mean_gap_pct"] = 100.0 * pruned_mean;
