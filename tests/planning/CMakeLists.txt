@@ -21,6 +21,9 @@ if(LOOKOUT_BUILD_BENCHMARKS)
   else()
     target_link_libraries(bench_planning PRIVATE lookout_planning benchmark::benchmark)
   endif()
+  # A smoke run so the benchmark cannot rot; its figures are not checked (tests never time).
+  add_test(NAME planning_bench_smoke COMMAND bench_planning --benchmark_filter=BM_PlanPaperRoom/2)
+  set_tests_properties(planning_bench_smoke PROPERTIES LABELS "bench")
 endif()
 
 # The command-line tool on a shipped world: a plan with views and JSON, and clear errors.
