@@ -124,11 +124,19 @@ class NearestCentre {
 
   // Returns the label, or -1 when even the nearest centre is beyond the rejection distance.
   int operator()(const float* x, float* distance_sq = nullptr) {
-    float* __restrict dist = dist_.data();
-    std::fill(dist_.begin(), dist_.end(), 0.0f);
+    return nearest(x, transposed_.data(), order_.data(), k_, d_, first_, reject_sq_, dist_.data(),
+                   distance_sq);
+  }
+
+ private:
+  // Cloned for AVX2 where the CPU has it (the loop over centres vectorizes 8 wide).
+  __attribute__((target_clones("avx2", "default"))) static int nearest(
+      const float* x, const float* transposed, const int* order, int k_, int d_, int first_,
+      float reject_sq_, float* __restrict dist, float* distance_sq) {
+    for (int k = 0; k < k_; ++k) dist[k] = 0.0f;
     for (int j = 0; j < first_; ++j) {
-      const float xj = x[order_[j]];
-      const float* __restrict c = &transposed_[static_cast<size_t>(j) * k_];
+      const float xj = x[order[j]];
+      const float* __restrict c = &transposed[static_cast<size_t>(j) * k_];
       for (int k = 0; k < k_; ++k) {
         const float t = xj - c[k];
         dist[k] += t * t;
@@ -140,7 +148,7 @@ class NearestCentre {
       float s = dist[k];
       if (s > reject_sq_ || s >= best_sq) continue;
       for (int j = first_; j < d_ && s < best_sq; ++j) {
-        const float t = x[order_[j]] - transposed_[static_cast<size_t>(j) * k_ + k];
+        const float t = x[order[j]] - transposed[static_cast<size_t>(j) * k_ + k];
         s += t * t;
       }
       if (s < best_sq) {
@@ -152,7 +160,6 @@ class NearestCentre {
     return best_sq <= reject_sq_ ? best : -1;
   }
 
- private:
   int k_;
   int d_;
   int first_ = 0;
@@ -295,14 +302,6 @@ double normalized_intersection(const CooccurrenceHistogram& region, int region_p
   return intersection_score(region.data(), region_pixels, model);
 }
 
-double image_similarity(const cv::Mat& image, const RfchModel& model) {
-  const ReceptiveFields rf = compute_receptive_fields(image, model.fields);
-  const cv::Mat labels = label_pixels(rf, model);
-  const auto h = cooccurrence_histogram(labels, cv::Rect(0, 0, labels.cols, labels.rows),
-                                        model.clusters(), model.radius_px);
-  return normalized_intersection(h, labels.rows * labels.cols, model);
-}
-
 cv::Rect VoteMatrix::cell_rect(int row, int col) const {
   return cv::Rect(col * cell_px, row * cell_px, cell_px, cell_px) &
          cv::Rect(0, 0, image_size.width, image_size.height);
@@ -379,13 +378,14 @@ void score_windows(VoteMatrix& vm, const std::vector<int32_t>& cells, const Rfch
 
 }  // namespace
 
-VoteMatrix compute_vote_matrix(const cv::Mat& labels, const RfchModel& model, int cell_px,
-                               int window_cells) {
+namespace {
+
+// Per-cell cooccurrence histograms (folded upper triangles, cell-major) of a label image.
+std::vector<int32_t> cell_histograms(const cv::Mat& labels, const RfchModel& model, int cell_px,
+                                     int rows, int cols) {
   CV_Assert(labels.type() == CV_16S);
-  VoteMatrix vm = empty_vote_matrix(labels, cell_px);
   const int k = model.clusters();
   const int bins = tri_size(k);
-  const int rows = vm.rows(), cols = vm.cols();
   const int w = labels.cols, h = labels.rows, r = model.radius_px;
   // Incremental histograms: `strip` holds, per image column, the label counts of the rows
   // [y - r, y + r]; sliding along the row, `window` holds the counts of the (2r+1)^2 square
@@ -441,7 +441,17 @@ VoteMatrix compute_vote_matrix(const cv::Mat& labels, const RfchModel& model, in
       }
     }
   }
-  score_windows(vm, folded, model, window_cells);
+  return folded;
+}
+
+}  // namespace
+
+VoteMatrix compute_vote_matrix(const cv::Mat& labels, const RfchModel& model, int cell_px,
+                               int window_cells) {
+  CV_Assert(labels.type() == CV_16S);
+  VoteMatrix vm = empty_vote_matrix(labels, cell_px);
+  score_windows(vm, cell_histograms(labels, model, cell_px, vm.rows(), vm.cols()), model,
+                window_cells);
   return vm;
 }
 
@@ -500,6 +510,15 @@ std::vector<Hypothesis> find_hypotheses(const VoteMatrix& vm, double threshold) 
   std::sort(out.begin(), out.end(),
             [](const Hypothesis& a, const Hypothesis& b) { return a.score > b.score; });
   return out;
+}
+
+double image_similarity(const cv::Mat& image, const RfchModel& model) {
+  const ReceptiveFields rf = compute_receptive_fields(image, model.fields);
+  const cv::Mat labels = label_pixels(rf, model);
+  // The whole image as a single cell of the efficient vote matrix.
+  const int side = std::max(labels.cols, labels.rows);
+  const std::vector<int32_t> h = cell_histograms(labels, model, side, 1, 1);
+  return intersection_score(h.data(), static_cast<double>(labels.total()), model);
 }
 
 }  // namespace lookout::vision
