@@ -24,3 +24,10 @@ if(TARGET lookout_planning)
   add_library(lookout_sim_planning planning_map.cpp)
   target_link_libraries(lookout_sim_planning PUBLIC lookout_sim_world lookout_planning)
 endif()
+
+# The driver components (camera, PTZ, laser, base, map) over the runtime; docs/simulator.md.
+if(COMMAND lookout_add_component_library)
+  lookout_add_component_library(lookout_sim_components
+    SOURCES components/simulated_robot.cpp components/messages.cpp components/simulator.cpp
+    LIBS lookout_sim_world)
+endif()

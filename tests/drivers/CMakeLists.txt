@@ -26,3 +26,20 @@ endif()
 if(TARGET lookout_sim_planning)
   lookout_add_gtest(sim_planning_map_test SOURCES planning_map_test.cpp LIBS lookout_sim_planning)
 endif()
+
+# The simulator's driver components (docs/simulator.md).
+if(TARGET lookout_sim_components)
+  lookout_add_gtest(sim_robot_test SOURCES simulated_robot_test.cpp LIBS lookout_sim_components)
+  target_compile_definitions(sim_robot_test PRIVATE LOOKOUT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  # Linked whole so the component's registration runs, as in the container.
+  lookout_add_gtest(sim_component_test SOURCES simulator_component_test.cpp
+                    LIBS "$<LINK_LIBRARY:WHOLE_ARCHIVE,lookout_sim_components>")
+  target_compile_definitions(sim_component_test PRIVATE LOOKOUT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  add_test(NAME sim_drivers_launch_test
+           COMMAND ${CMAKE_COMMAND} -DCONTAINER=$<TARGET_FILE:lookout_container>
+                   -DLAUNCH=${PROJECT_SOURCE_DIR}/launch_scripts/sim_drivers.launch.yaml
+                   -DWORK=${CMAKE_CURRENT_BINARY_DIR}/sim_drivers_launch_test
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/sim_drivers_launch_test.cmake)
+  lookout_dds_test_environment(sim_launch_env)
+  set_tests_properties(sim_drivers_launch_test PROPERTIES ENVIRONMENT "${sim_launch_env}")
+endif()

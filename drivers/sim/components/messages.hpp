@@ -1,0 +1,38 @@
+// The simulated world as ROS-style messages: modeled time as a stamp, the occupancy grid a
+// laser-built map would give, the navigation graph with its rooms, and the camera's intrinsics.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "drivers/sim/camera.hpp"
+#include "drivers/sim/world.hpp"
+#include "msg/builtin_interfaces.hpp"
+#include "msg/lookout_msgs.hpp"
+#include "msg/nav_msgs.hpp"
+#include "msg/sensor_msgs.hpp"
+
+namespace lookout::sim {
+
+// Modeled seconds since the simulation started, as a stamp (the epoch is the start).
+builtin_interfaces::msg::Time to_stamp(double seconds);
+double to_seconds(const builtin_interfaces::msg::Time& stamp);
+
+// What the laser sees, rasterized: walls at least as high as the laser and the footprints of the
+// boxes whose vertical extent crosses its height are occupied (100); cells reachable from a
+// navigation node without crossing them are free (0); the rest (outside the walls, inside
+// boxes the laser cannot see into) is unknown (-1). Row-major from the origin corner, as ROS.
+// Throws std::invalid_argument unless 0 < resolution.
+nav_msgs::msg::OccupancyGrid occupancy_grid(const World& world, double resolution,
+                                            const std::string& frame_id);
+
+// Room index per node after cutting the graph at door nodes (-1 for doors), in the order of
+// world.graph.nodes; rooms are numbered by their first node in that order.
+std::vector<int32_t> room_ids(const NavGraph& graph);
+lookout_msgs::msg::NavGraph nav_graph(const World& world, const std::string& frame_id);
+
+// Pinhole intrinsics at a zoom (no distortion; principal point at the image centre).
+sensor_msgs::msg::CameraInfo camera_info(const CameraRenderer& camera, double zoom);
+
+}  // namespace lookout::sim

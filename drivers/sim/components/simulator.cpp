@@ -1,0 +1,350 @@
+#include "drivers/sim/components/simulator.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <fstream>
+#include <limits>
+
+#include "components/runtime/registry.hpp"
+#include "drivers/sim/components/messages.hpp"
+#include "drivers/sim/ground_truth.hpp"
+
+namespace lookout::sim {
+namespace {
+
+using lookout_msgs::msg::BaseState;
+
+// Distinct, reproducible noise per frame and per scan from one seed.
+uint64_t mix(uint64_t seed, uint64_t salt, uint64_t seq) {
+  uint64_t z = seed * 0x9E3779B97F4A7C15ull + salt * 0xBF58476D1CE4E5B9ull + seq;
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+  return z ^ (z >> 31);
+}
+
+std::chrono::duration<double> period(double rate_hz) {
+  return std::chrono::duration<double>(1.0 / rate_hz);
+}
+
+}  // namespace
+
+Simulator::Simulator(const runtime::NodeOptions& options) : Node(options) {
+  const auto world_file = declare_parameter<std::string>(
+      "world", "", {"world file to simulate (docs/world_format.md); required"});
+  const double camera_rate = declare_parameter<double>(
+      "camera_rate", 10.0, {"free-running frames per wall-clock second; 0: none", 0.0, 200.0});
+  const double scan_rate = declare_parameter<double>(
+      "scan_rate", 5.0, {"free-running scans per wall-clock second; 0: none", 0.0, 200.0});
+  const double state_rate = declare_parameter<double>(
+      "state_rate", 5.0,
+      {"base and PTZ state republished per wall-clock second; 0: only on change", 0.0, 200.0});
+  frame_on_motion_ = declare_parameter<bool>(
+      "frame_on_motion", true,
+      {"publish a frame (and, after driving, a scan) as soon as a motion completes"});
+  noise_seed_ = static_cast<uint64_t>(declare_parameter<int64_t>(
+      "noise_seed", 1, {"seed of camera and laser noise", 0.0, 9.007199254740992e15}));
+  const double map_resolution = declare_parameter<double>(
+      "map_resolution", 0.05, {"occupancy grid cell size, metres", 0.01, 1.0});
+  pose_goal_tolerance_ = declare_parameter<double>(
+      "pose_goal_tolerance", 0.1,
+      {"a pose goal (node_id < 0) must be this close to a graph node, metres", 0.0, 10.0});
+  const bool publish_truth =
+      declare_parameter<bool>("publish_ground_truth", true,
+                              {"publish object poses on sim/ground_truth (evaluation tools only)"});
+  const auto truth_file = declare_parameter<std::string>(
+      "ground_truth_file", "", {"also write the object poses (YAML) to this file; empty: no"});
+  camera_frame_ = declare_parameter<std::string>("camera_frame", "camera", {"camera frame id"});
+  laser_frame_ = declare_parameter<std::string>("laser_frame", "laser", {"laser frame id"});
+  base_frame_ = declare_parameter<std::string>("base_frame", "base_link", {"base frame id"});
+  map_frame_ = declare_parameter<std::string>("map_frame", "map", {"map frame id"});
+  for (const auto* frame : {&camera_frame_, &laser_frame_, &base_frame_, &map_frame_}) {
+    if (frame->empty()) {
+      throw runtime::ParameterError(options.where.str() + ": component '" + name() +
+                                    "': frame ids must not be empty");
+    }
+  }
+  if (world_file.empty()) {
+    throw runtime::ParameterError(options.where.str() + ": component '" + name() + "' (" +
+                                  options.class_name +
+                                  "): parameter 'world' is required (a world file path)");
+  }
+  // A malformed world throws WorldError, whose message is file:line: key: problem.
+  robot_ = std::make_unique<SimulatedRobot>(world_file);
+  const World& w = robot_->world();
+
+  image_pub_ = create_publisher<sensor_msgs::msg::Image>("camera/image_raw", "sensor_data");
+  frame_info_pub_ =
+      create_publisher<lookout_msgs::msg::CameraFrameInfo>("camera/frame_info", "default");
+  camera_info_pub_ =
+      create_publisher<sensor_msgs::msg::CameraInfo>("camera/camera_info", "sensor_data");
+  ptz_state_pub_ = create_publisher<lookout_msgs::msg::PtzState>("ptz/state", "default");
+  ptz_error_pub_ = create_publisher<std_msgs::msg::String>("ptz/error", "default");
+  scan_pub_ = create_publisher<sensor_msgs::msg::LaserScan>("scan", "sensor_data");
+  base_state_pub_ = create_publisher<lookout_msgs::msg::BaseState>("base/state", "default");
+  map_pub_ = create_publisher<nav_msgs::msg::OccupancyGrid>("map", "latched");
+  graph_pub_ = create_publisher<lookout_msgs::msg::NavGraph>("nav_graph", "latched");
+
+  map_pub_->publish(occupancy_grid(w, map_resolution, map_frame_));
+  graph_pub_->publish(nav_graph(w, map_frame_));
+  if (publish_truth) {
+    ground_truth_pub_ = create_publisher<std_msgs::msg::String>("sim/ground_truth", "latched");
+    std_msgs::msg::String truth;
+    truth.data = ground_truth_yaml(w);
+    ground_truth_pub_->publish(std::move(truth));
+  }
+  if (!truth_file.empty()) {
+    std::ofstream out(truth_file);
+    out << ground_truth_yaml(w);
+    if (!out.flush()) {
+      throw std::runtime_error("component '" + name() + "': cannot write ground_truth_file '" +
+                               truth_file + "'");
+    }
+  }
+
+  ptz_sub_ = create_subscription<lookout_msgs::msg::PtzCommand>(
+      "ptz/command", "default",
+      [this](const lookout_msgs::msg::PtzCommand& c) { on_ptz_command(c); });
+  goal_sub_ = create_subscription<lookout_msgs::msg::NavGoal>(
+      "base/goal", "default", [this](const lookout_msgs::msg::NavGoal& g) { on_goal(g); });
+  if (camera_rate > 0) camera_timer_ = create_timer(period(camera_rate), [this] { capture(); });
+  if (scan_rate > 0) scan_timer_ = create_timer(period(scan_rate), [this] { scan(); });
+  if (state_rate > 0) state_timer_ = create_timer(period(state_rate), [this] { publish_states(); });
+
+  logger().info("simulating '{}' ({}): {} nodes, {} objects, start at node {}", w.name, w.source,
+                w.graph.nodes.size(), w.objects.size(), w.start_node);
+}
+
+double Simulator::robot_time() const {
+  std::lock_guard lock(mutex_);
+  return robot_->time();
+}
+
+RobotSnapshot Simulator::snapshot() const {
+  std::lock_guard lock(mutex_);
+  return robot_->snapshot();
+}
+
+uint64_t Simulator::frames_published() const {
+  std::lock_guard lock(mutex_);
+  return frame_seq_;
+}
+
+void Simulator::capture() {
+  std::lock_guard lock(mutex_);
+  try {
+    capture_locked();
+  } catch (const std::exception& e) {
+    logger().error("rendering a frame failed: {}", e.what());
+  }
+}
+
+void Simulator::scan() {
+  std::lock_guard lock(mutex_);
+  try {
+    scan_locked();
+  } catch (const std::exception& e) {
+    logger().error("a laser scan failed: {}", e.what());
+  }
+}
+
+void Simulator::publish_states() {
+  std::lock_guard lock(mutex_);
+  const RobotSnapshot s = robot_->snapshot();
+  publish_ptz_state_locked(s);
+  publish_base_state_locked(s);
+}
+
+void Simulator::capture_locked() {
+  const RobotSnapshot s = robot_->snapshot();
+  const uint64_t seq = ++frame_seq_;
+  const cv::Mat frame = robot_->render(s, mix(noise_seed_, 1, seq));
+
+  std_msgs::msg::Header header;
+  header.stamp = to_stamp(s.time);
+  header.frame_id = camera_frame_;
+
+  auto info = std::make_unique<lookout_msgs::msg::CameraFrameInfo>();
+  info->header = header;
+  info->frame_seq = seq;
+  info->ptz.header.stamp = header.stamp;
+  info->ptz.header.frame_id = base_frame_;
+  info->ptz.command_id = s.ptz_command_id;
+  info->ptz.pan = s.ptz.pan;
+  info->ptz.tilt = s.ptz.tilt;
+  info->ptz.zoom = s.ptz.zoom;
+  info->ptz.settled = s.ptz_settled;
+  info->ptz.horizontal_fov = s.horizontal_fov;
+  info->ptz.vertical_fov = s.vertical_fov;
+  info->base_pose.x = s.base.x;
+  info->base_pose.y = s.base.y;
+  info->base_pose.theta = s.base.theta;
+  info->camera_height = robot_->world().camera.mount_height;
+
+  auto cam =
+      std::make_unique<sensor_msgs::msg::CameraInfo>(camera_info(robot_->camera(), s.ptz.zoom));
+  cam->header = header;
+
+  auto image = std::make_unique<sensor_msgs::msg::Image>();
+  image->header = header;
+  image->width = static_cast<uint32_t>(frame.cols);
+  image->height = static_cast<uint32_t>(frame.rows);
+  image->encoding = "bgr8";
+  image->is_bigendian = 0;
+  image->step = static_cast<uint32_t>(frame.cols * 3);
+  image->data.resize(static_cast<std::size_t>(image->step) * image->height);
+  for (int r = 0; r < frame.rows; ++r) {
+    const uint8_t* src = frame.ptr<uint8_t>(r);
+    std::copy(src, src + image->step,
+              image->data.data() + static_cast<std::size_t>(r) * image->step);
+  }
+
+  // The info goes first: a consumer that gets the image can already pair it by stamp.
+  frame_info_pub_->publish(std::move(info));
+  camera_info_pub_->publish(std::move(cam));
+  image_pub_->publish(std::move(image));
+}
+
+void Simulator::scan_locked() {
+  const RobotSnapshot s = robot_->snapshot();
+  const uint64_t seq = ++scan_seq_;
+  const LaserScanner& laser = robot_->laser();
+  auto msg = std::make_unique<sensor_msgs::msg::LaserScan>();
+  msg->header.stamp = to_stamp(s.time);
+  msg->header.frame_id = laser_frame_;
+  msg->angle_min = static_cast<float>(laser.angle_min());
+  msg->angle_increment = static_cast<float>(laser.angle_increment());
+  msg->angle_max =
+      static_cast<float>(laser.angle_min() + (laser.options().beams - 1) * laser.angle_increment());
+  msg->range_min = static_cast<float>(laser.options().range_min);
+  msg->range_max = static_cast<float>(laser.options().range_max);
+  msg->ranges = robot_->scan(s, mix(noise_seed_, 2, seq));
+  scan_pub_->publish(std::move(msg));
+}
+
+void Simulator::publish_ptz_state_locked(const RobotSnapshot& s) {
+  lookout_msgs::msg::PtzState m;
+  m.header.stamp = to_stamp(s.time);
+  m.header.frame_id = base_frame_;
+  m.command_id = s.ptz_command_id;
+  m.pan = s.ptz.pan;
+  m.tilt = s.ptz.tilt;
+  m.zoom = s.ptz.zoom;
+  m.settled = s.ptz_settled;
+  m.horizontal_fov = s.horizontal_fov;
+  m.vertical_fov = s.vertical_fov;
+  ptz_state_pub_->publish(std::move(m));
+}
+
+void Simulator::publish_base_state_locked(const RobotSnapshot& s) {
+  lookout_msgs::msg::BaseState m;
+  m.header.stamp = to_stamp(s.time);
+  m.header.frame_id = map_frame_;
+  m.goal_id = goal_id_;
+  m.status = base_status_;
+  m.pose.x = s.base.x;
+  m.pose.y = s.base.y;
+  m.pose.theta = s.base.theta;
+  m.node_id = s.node;
+  m.distance_travelled = s.distance_travelled;
+  m.robot_time = s.time;
+  base_state_pub_->publish(std::move(m));
+}
+
+void Simulator::report_ptz_error_locked(uint32_t command_id, const std::string& what) {
+  logger().warn("PTZ command {} rejected: {}", command_id, what);
+  std_msgs::msg::String m;
+  m.data = "PTZ command " + std::to_string(command_id) + " rejected: " + what;
+  ptz_error_pub_->publish(std::move(m));
+}
+
+void Simulator::on_ptz_command(const lookout_msgs::msg::PtzCommand& c) {
+  std::lock_guard lock(mutex_);
+  try {
+    const RobotSnapshot before = robot_->snapshot();
+    const PtzOutcome out = robot_->command_ptz({c.pan, c.tilt, c.zoom}, c.command_id);
+    if (!out.accepted) {
+      report_ptz_error_locked(c.command_id, out.error);
+      publish_ptz_state_locked(before);  // where the head still is
+      return;
+    }
+    if (out.duration > 0) {
+      RobotSnapshot moving = before;
+      moving.ptz_command_id = c.command_id;
+      moving.ptz_settled = false;
+      publish_ptz_state_locked(moving);
+    }
+    const RobotSnapshot after = robot_->snapshot();
+    publish_ptz_state_locked(after);
+    logger().debug("PTZ command {}: pan {:.4f} tilt {:.4f} zoom {:.2f}, settled after {:.3f} s",
+                   c.command_id, c.pan, c.tilt, c.zoom, out.duration);
+    if (frame_on_motion_) capture_locked();
+  } catch (const std::exception& e) {
+    logger().error("PTZ command {} failed: {}", c.command_id, e.what());
+  }
+}
+
+std::optional<int> Simulator::goal_node_locked(const lookout_msgs::msg::NavGoal& g,
+                                               std::string& error) {
+  if (g.node_id >= 0) return g.node_id;
+  if (!std::isfinite(g.pose.x) || !std::isfinite(g.pose.y)) {
+    error = "the goal pose is not finite";
+    return std::nullopt;
+  }
+  // The simulated base drives along graph edges only: a pose goal must be at a node.
+  const NavNode* best = nullptr;
+  double best_d = std::numeric_limits<double>::infinity();
+  for (const auto& n : robot_->world().graph.nodes) {
+    const double d = (n.position - Eigen::Vector2d(g.pose.x, g.pose.y)).norm();
+    if (d < best_d) {
+      best_d = d;
+      best = &n;
+    }
+  }
+  if (!best || best_d > pose_goal_tolerance_) {
+    error = "pose (" + std::to_string(g.pose.x) + ", " + std::to_string(g.pose.y) +
+            ") is not within " + std::to_string(pose_goal_tolerance_) +
+            " m of a navigation graph node (the simulated base drives along graph edges only)";
+    return std::nullopt;
+  }
+  return best->id;
+}
+
+void Simulator::on_goal(const lookout_msgs::msg::NavGoal& g) {
+  std::lock_guard lock(mutex_);
+  try {
+    const RobotSnapshot before = robot_->snapshot();
+    std::string error;
+    const std::optional<int> node = goal_node_locked(g, error);
+    GoalOutcome out;
+    if (node) {
+      out = robot_->drive_to(*node);
+      error = out.error;
+    }
+    goal_id_ = g.goal_id;
+    if (!node || !out.accepted) {
+      logger().warn("base goal {} rejected: {}", g.goal_id, error);
+      base_status_ = BaseState::FAILED;
+      publish_base_state_locked(robot_->snapshot());
+      return;
+    }
+    if (out.duration > 0) {
+      base_status_ = BaseState::MOVING;
+      publish_base_state_locked(before);
+    }
+    base_status_ = BaseState::ARRIVED;
+    publish_base_state_locked(robot_->snapshot());
+    logger().debug("base goal {}: node {}, {:.3f} m in {:.3f} s", g.goal_id, *node, out.length,
+                   out.duration);
+    if (frame_on_motion_) {
+      scan_locked();
+      capture_locked();
+    }
+  } catch (const std::exception& e) {
+    logger().error("base goal {} failed: {}", g.goal_id, e.what());
+  }
+}
+
+}  // namespace lookout::sim
+
+LOOKOUT_REGISTER_COMPONENT(lookout::sim::Simulator, "lookout::sim::Simulator",
+                           "the simulated robot (camera, PTZ, laser, base, map) on modeled time")

@@ -1,0 +1,97 @@
+// Simulator: the simulated robot's drivers as one component, so camera, PTZ head, laser and base
+// share one world and one modeled clock (docs/simulator.md).
+//
+//   publishes   camera/image_raw    sensor_msgs/Image (bgr8)          sensor_data
+//               camera/frame_info   lookout_msgs/CameraFrameInfo      default (reliable)
+//               camera/camera_info  sensor_msgs/CameraInfo            sensor_data
+//               ptz/state           lookout_msgs/PtzState             default
+//               ptz/error           std_msgs/String                   default
+//               scan                sensor_msgs/LaserScan             sensor_data
+//               base/state          lookout_msgs/BaseState            default
+//               map                 nav_msgs/OccupancyGrid            latched
+//               nav_graph           lookout_msgs/NavGraph             latched
+//               sim/ground_truth    std_msgs/String (YAML)            latched; evaluation only
+//   subscribes  ptz/command         lookout_msgs/PtzCommand           default
+//               base/goal           lookout_msgs/NavGoal              default
+//
+// A frame and its CameraFrameInfo share the header stamp (modeled time); the info's
+// ptz.command_id and settled say which command the frame was taken after.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <string>
+
+#include "components/runtime/node.hpp"
+#include "drivers/sim/components/simulated_robot.hpp"
+#include "msg/lookout_msgs.hpp"
+#include "msg/nav_msgs.hpp"
+#include "msg/sensor_msgs.hpp"
+#include "msg/std_msgs.hpp"
+
+namespace lookout::sim {
+
+class Simulator : public runtime::Node {
+ public:
+  // Throws WorldError (file:line:key) for a malformed world file, ParameterError for a bad
+  // parameter.
+  explicit Simulator(const runtime::NodeOptions& options);
+
+  // Modeled time now, seconds since the start.
+  double robot_time() const;
+  RobotSnapshot snapshot() const;
+  uint64_t frames_published() const;
+  const World& world() const { return robot_->world(); }
+
+  // Takes and publishes one frame (image, frame info, camera info) of the current state.
+  void capture();
+  // Takes and publishes one laser scan of the current state.
+  void scan();
+
+ private:
+  void on_ptz_command(const lookout_msgs::msg::PtzCommand& command);
+  void on_goal(const lookout_msgs::msg::NavGoal& goal);
+  void publish_states();
+  // Callers hold mutex_.
+  void capture_locked();
+  void scan_locked();
+  void publish_ptz_state_locked(const RobotSnapshot& s);
+  void publish_base_state_locked(const RobotSnapshot& s);
+  void report_ptz_error_locked(uint32_t command_id, const std::string& what);
+  std::optional<int> goal_node_locked(const lookout_msgs::msg::NavGoal& goal, std::string& error);
+
+  std::string camera_frame_;
+  std::string laser_frame_;
+  std::string base_frame_;
+  std::string map_frame_;
+  uint64_t noise_seed_ = 1;
+  bool frame_on_motion_ = true;
+  double pose_goal_tolerance_ = 0.1;
+
+  mutable std::mutex mutex_;
+  std::unique_ptr<SimulatedRobot> robot_;
+  uint64_t frame_seq_ = 0;
+  uint64_t scan_seq_ = 0;
+  uint32_t goal_id_ = 0;
+  uint8_t base_status_ = lookout_msgs::msg::BaseState::IDLE;
+
+  std::shared_ptr<runtime::Publisher<sensor_msgs::msg::Image>> image_pub_;
+  std::shared_ptr<runtime::Publisher<lookout_msgs::msg::CameraFrameInfo>> frame_info_pub_;
+  std::shared_ptr<runtime::Publisher<sensor_msgs::msg::CameraInfo>> camera_info_pub_;
+  std::shared_ptr<runtime::Publisher<lookout_msgs::msg::PtzState>> ptz_state_pub_;
+  std::shared_ptr<runtime::Publisher<std_msgs::msg::String>> ptz_error_pub_;
+  std::shared_ptr<runtime::Publisher<sensor_msgs::msg::LaserScan>> scan_pub_;
+  std::shared_ptr<runtime::Publisher<lookout_msgs::msg::BaseState>> base_state_pub_;
+  std::shared_ptr<runtime::Publisher<nav_msgs::msg::OccupancyGrid>> map_pub_;
+  std::shared_ptr<runtime::Publisher<lookout_msgs::msg::NavGraph>> graph_pub_;
+  std::shared_ptr<runtime::Publisher<std_msgs::msg::String>> ground_truth_pub_;
+  std::shared_ptr<runtime::Subscription<lookout_msgs::msg::PtzCommand>> ptz_sub_;
+  std::shared_ptr<runtime::Subscription<lookout_msgs::msg::NavGoal>> goal_sub_;
+  std::shared_ptr<runtime::Timer> camera_timer_;
+  std::shared_ptr<runtime::Timer> scan_timer_;
+  std::shared_ptr<runtime::Timer> state_timer_;
+};
+
+}  // namespace lookout::sim
