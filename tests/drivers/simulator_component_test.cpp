@@ -8,6 +8,8 @@
 #include <cmath>
 #include <fstream>
 #include <limits>
+#include <map>
+#include <mutex>
 #include <numbers>
 
 #include "components/runtime/executor.hpp"
@@ -431,4 +433,79 @@ TEST(SimulatorComponentTest, RegisteredForLaunchFiles) {
   typo.parameters["camera_rat"] = ParameterOverride{YAML::Load("5"), typo.where};
   EXPECT_THROW(ComponentRegistry::instance().create("lookout::sim::Simulator", typo),
                ParameterError);
+}
+
+TEST(SimulatorComponentTest, WaitLetsModeledTimePassAndRejectsBadDurations) {
+  auto c = Context::create();
+  auto sim = std::make_shared<Simulator>(sim_options(c));
+  Client client(c);
+  auto wait = client.node->create_publisher<builtin_interfaces::msg::Duration>("/sim/wait");
+  Executor ex(c);
+  ex.add_node(sim);
+  ex.add_node(client.node);
+  builtin_interfaces::msg::Duration bad;
+  bad.sec = -1;
+  wait->publish(bad);
+  bad.sec = 0;
+  bad.nanosec = 2000000000u;
+  wait->publish(bad);
+  builtin_interfaces::msg::Duration d;
+  d.sec = 2;
+  d.nanosec = 500000000u;
+  wait->publish(d);
+  ASSERT_TRUE(ex.spin_until([&] { return !client.base_log.empty(); }, 10s));
+  EXPECT_EQ(client.base_log.size(), 1u);  // only the valid wait published a state
+  EXPECT_DOUBLE_EQ(client.base_log.back().robot_time, 2.5);
+  EXPECT_DOUBLE_EQ(sim->robot_time(), 2.5);
+  EXPECT_EQ(client.base_log.back().node_id, 1);
+}
+
+TEST(SimulatorComponentTest, FramesNeverShowAHalfAppliedCommandUnderAMultiThreadedExecutor) {
+  auto c = Context::create();
+  auto sim =
+      std::make_shared<Simulator>(sim_options(c, {{"camera_rate", "200"}, {"state_rate", "100"}}));
+  auto node = plain_node(c, "client");
+  std::mutex mutex;
+  std::vector<CameraFrameInfo> infos;
+  std::map<uint32_t, double> settled_pan;  // command id -> pan reported settled
+  auto s1 = node->create_subscription<CameraFrameInfo>("/camera/frame_info", "default",
+                                                       [&](const CameraFrameInfo& m) {
+                                                         std::lock_guard lock(mutex);
+                                                         infos.push_back(m);
+                                                       });
+  auto s2 = node->create_subscription<PtzState>("/ptz/state", "default", [&](const PtzState& m) {
+    std::lock_guard lock(mutex);
+    if (m.settled) settled_pan[m.command_id] = m.pan;
+  });
+  auto pub = node->create_publisher<PtzCommand>("/ptz/command");
+  Executor ex(c, 2);
+  ex.add_node(sim);
+  ex.add_node(node);
+  std::map<uint32_t, double> commanded{{0, 0.0}};
+  for (uint32_t id = 1; id <= 12; ++id) {
+    PtzCommand cmd;
+    cmd.command_id = id;
+    cmd.pan = (id % 2 ? 1.0 : -1.0) * static_cast<double>(id) * 7 * kDeg;
+    cmd.zoom = 1.0 + id % 4;
+    commanded[id] = cmd.pan;
+    pub->publish(cmd);
+    ASSERT_TRUE(ex.spin_until(
+        [&] {
+          std::lock_guard lock(mutex);
+          return settled_pan.count(id) > 0;
+        },
+        10s));
+  }
+  ex.spin_until([] { return false; }, 50ms);
+  std::lock_guard lock(mutex);
+  ASSERT_GE(infos.size(), 12u);
+  uint64_t last_seq = 0;
+  for (const auto& info : infos) {
+    ASSERT_TRUE(commanded.count(info.ptz.command_id)) << info.ptz.command_id;
+    EXPECT_TRUE(info.ptz.settled);
+    EXPECT_DOUBLE_EQ(info.ptz.pan, commanded[info.ptz.command_id]);
+    EXPECT_GT(info.frame_seq, last_seq);  // published in the order taken
+    last_seq = info.frame_seq;
+  }
+  for (const auto& [id, pan] : settled_pan) EXPECT_DOUBLE_EQ(pan, commanded[id]);
 }

@@ -106,6 +106,8 @@ Simulator::Simulator(const runtime::NodeOptions& options) : Node(options) {
       [this](const lookout_msgs::msg::PtzCommand& c) { on_ptz_command(c); });
   goal_sub_ = create_subscription<lookout_msgs::msg::NavGoal>(
       "base/goal", "default", [this](const lookout_msgs::msg::NavGoal& g) { on_goal(g); });
+  wait_sub_ = create_subscription<builtin_interfaces::msg::Duration>(
+      "sim/wait", "default", [this](const builtin_interfaces::msg::Duration& d) { on_wait(d); });
   if (camera_rate > 0) camera_timer_ = create_timer(period(camera_rate), [this] { capture(); });
   if (scan_rate > 0) scan_timer_ = create_timer(period(scan_rate), [this] { scan(); });
   if (state_rate > 0) state_timer_ = create_timer(period(state_rate), [this] { publish_states(); });
@@ -342,6 +344,19 @@ void Simulator::on_goal(const lookout_msgs::msg::NavGoal& g) {
   } catch (const std::exception& e) {
     logger().error("base goal {} failed: {}", g.goal_id, e.what());
   }
+}
+
+void Simulator::on_wait(const builtin_interfaces::msg::Duration& d) {
+  std::lock_guard lock(mutex_);
+  if (d.sec < 0 || d.nanosec >= 1000000000u) {
+    logger().warn("ignored a sim/wait of {} s {} ns: a duration is non-negative, nanosec < 1e9",
+                  d.sec, d.nanosec);
+    return;
+  }
+  robot_->wait(d.sec + d.nanosec * 1e-9);
+  const RobotSnapshot s = robot_->snapshot();
+  publish_ptz_state_locked(s);
+  publish_base_state_locked(s);
 }
 
 }  // namespace lookout::sim

@@ -13,6 +13,8 @@
 //               sim/ground_truth    std_msgs/String (YAML)            latched; evaluation only
 //   subscribes  ptz/command         lookout_msgs/PtzCommand           default
 //               base/goal           lookout_msgs/NavGoal              default
+//               sim/wait            builtin_interfaces/Duration       default: lets modeled
+//                                   time pass (processing a caller wants counted)
 //
 // A frame and its CameraFrameInfo share the header stamp (modeled time); the info's
 // ptz.command_id and settled say which command the frame was taken after.
@@ -26,6 +28,7 @@
 
 #include "components/runtime/node.hpp"
 #include "drivers/sim/components/simulated_robot.hpp"
+#include "msg/builtin_interfaces.hpp"
 #include "msg/lookout_msgs.hpp"
 #include "msg/nav_msgs.hpp"
 #include "msg/sensor_msgs.hpp"
@@ -53,6 +56,7 @@ class Simulator : public runtime::Node {
  private:
   void on_ptz_command(const lookout_msgs::msg::PtzCommand& command);
   void on_goal(const lookout_msgs::msg::NavGoal& goal);
+  void on_wait(const builtin_interfaces::msg::Duration& d);
   void publish_states();
   // Callers hold mutex_.
   void capture_locked();
@@ -89,6 +93,7 @@ class Simulator : public runtime::Node {
   std::shared_ptr<runtime::Publisher<std_msgs::msg::String>> ground_truth_pub_;
   std::shared_ptr<runtime::Subscription<lookout_msgs::msg::PtzCommand>> ptz_sub_;
   std::shared_ptr<runtime::Subscription<lookout_msgs::msg::NavGoal>> goal_sub_;
+  std::shared_ptr<runtime::Subscription<builtin_interfaces::msg::Duration>> wait_sub_;
   std::shared_ptr<runtime::Timer> camera_timer_;
   std::shared_ptr<runtime::Timer> scan_timer_;
   std::shared_ptr<runtime::Timer> state_timer_;
