@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 
 #include "vision/threshold.hpp"
 
@@ -40,10 +41,20 @@ ObjectModel train_object(const ObjectTrainingInput& input, const VisionOptions& 
   m.height_m = input.height_m;
   m.training_image = input.image.clone();
   m.roi = roi;
-  m.rfch = learn_rfch_model(input.image, roi, options.rfch);
-  cv::Mat mask = cv::Mat::zeros(input.image.size(), CV_8U);
-  mask(roi).setTo(255);
-  m.sift = extract_sift(input.image, mask);
+  const double fit = std::min({1.0, static_cast<double>(options.image_width_px) / roi.width,
+                               static_cast<double>(options.image_height_px) / roi.height});
+  if (options.training_fit_camera_image && fit < 1.0) {
+    cv::resize(input.image, m.training_image, cv::Size(), fit, fit, cv::INTER_AREA);
+    const cv::Rect scaled(static_cast<int>(std::floor(roi.x * fit)),
+                          static_cast<int>(std::floor(roi.y * fit)),
+                          std::max(1, static_cast<int>(std::lround(roi.width * fit))),
+                          std::max(1, static_cast<int>(std::lround(roi.height * fit))));
+    m.roi = scaled & cv::Rect(0, 0, m.training_image.cols, m.training_image.rows);
+  }
+  m.rfch = learn_rfch_model(m.training_image, m.roi, options.rfch);
+  cv::Mat mask = cv::Mat::zeros(m.training_image.size(), CV_8U);
+  mask(m.roi).setTo(255);
+  m.sift = extract_sift(m.training_image, mask);
   if (m.sift.size() == 0) {
     throw std::invalid_argument("training: no SIFT features in the training region of " +
                                 input.name);
@@ -56,7 +67,7 @@ ObjectModel train_object(const ObjectTrainingInput& input, const VisionOptions& 
     m.threshold_method = "manual";
   } else {
     m.threshold =
-        automatic_threshold(m.rfch, input.image(roi), input.backgrounds, options).threshold;
+        automatic_threshold(m.rfch, m.training_image(m.roi), input.backgrounds, options).threshold;
     m.threshold_method = "automatic";
   }
   return m;

@@ -40,8 +40,8 @@ struct ObjectModel {
   std::string name;
   double width_m = 0.0;
   double height_m = 0.0;
-  cv::Mat training_image;
-  cv::Rect roi;  // the object in training_image
+  cv::Mat training_image;  // as trained (scaled to fit the camera image, see VisionOptions)
+  cv::Rect roi;            // the object in training_image
   RfchModel rfch;
   double threshold = 0.0;
   std::string threshold_method = "automatic";

@@ -80,6 +80,11 @@ struct VisionOptions {
   double middle_magnification_min = 0.70;  // fraction of the final magnification
   double middle_magnification_max = 0.75;
 
+  // Training: the training image is first scaled down so its region of interest fits the camera
+  // image, as the object appears when it fills the image at the final zoom; a high-resolution
+  // photo would otherwise give far more SIFT features (and finer textures) than any frame can.
+  bool training_fit_camera_image = true;
+
   // Recognition (paper 3.5).
   double recognition_fraction = 0.05;  // of the object's training SIFT features
   double sift_ratio = 0.8;             // Lowe's ratio test

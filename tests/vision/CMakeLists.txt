@@ -14,3 +14,9 @@ if(LOOKOUT_BUILD_BENCHMARKS)
   add_executable(bench_vision vision_benchmark.cpp)
   target_link_libraries(bench_vision PRIVATE lookout_vision benchmark::benchmark)
 endif()
+
+# The paper's vision evaluation (4.1, 4.2) on the simulator's eval worlds, when it is built.
+if(TARGET lookout_sim_world)
+  add_executable(vision_eval vision_eval.cpp)
+  target_link_libraries(vision_eval PRIVATE lookout_vision lookout_sim_world)
+endif()

@@ -160,7 +160,8 @@ TEST(AutomaticThreshold, FollowsTheDocumentedFormula) {
   VisionOptions o;
   const auto in = testing::box_training_input();
   const ObjectModel m = train_object(in, o);
-  const ThresholdEstimate t = automatic_threshold(m.rfch, in.image, in.backgrounds, o);
+  const ThresholdEstimate t =
+      automatic_threshold(m.rfch, m.training_image(m.roi), in.backgrounds, o);
   EXPECT_DOUBLE_EQ(m.threshold, t.threshold);
   EXPECT_GT(t.positive_cells, 100);
   EXPECT_EQ(t.negative_cells, 6 * 16 * 22);
@@ -170,7 +171,7 @@ TEST(AutomaticThreshold, FollowsTheDocumentedFormula) {
           : t.positive_quantile;
   EXPECT_DOUBLE_EQ(t.threshold, expected);
   // Without backgrounds: the positive quantile lowered by the blend.
-  const ThresholdEstimate alone = automatic_threshold(m.rfch, in.image, {}, o);
+  const ThresholdEstimate alone = automatic_threshold(m.rfch, m.training_image(m.roi), {}, o);
   EXPECT_DOUBLE_EQ(alone.threshold, (1 - o.threshold.blend) * alone.positive_quantile);
   EXPECT_GT(alone.threshold, 0.0);
 }

@@ -62,18 +62,19 @@ TEST_F(Search, NoHypothesisEndsTheSearch) {
 }
 
 TEST_F(Search, CloseObjectIsRecognizedAtOnceAndLocalized) {
-  // At 0.25 m Eq. 1 asks for about 1.1x: within 1.2x of the current 1x.
+  // At 0.22 m the carton is wider than the image: Eq. 1 asks for less than 1.2x.
   VisualSearch close(*db_, {"box"}, {}, {}, options_);
-  close.process({box_at(0.25, 1.0), {0, 0, 1}});
-  ASSERT_GE(close.transitions().size(), 2u);
+  close.process({box_at(0.22, 1.0), {0, 0, 1}});
+  ASSERT_GE(close.transitions().size(), 2u)
+      << to_string(close.transitions()[0].decision) << " " << close.transitions()[0].final_zoom;
   EXPECT_EQ(close.transitions()[0].decision, Decision::RecognizeNow);
   EXPECT_EQ(close.transitions()[1].decision, Decision::Recognized);
   EXPECT_TRUE(close.done());
   ASSERT_EQ(close.found().size(), 1u);
   const FoundObject& f = close.found()[0];
   EXPECT_EQ(f.distance.method, DistanceEstimate::Method::Sift);
-  EXPECT_NEAR(f.distance.distance_m, 0.25, 0.025);
-  EXPECT_NEAR(f.position_m.x(), 0.25, 0.03);
+  EXPECT_NEAR(f.distance.distance_m, 0.22, 0.022);
+  EXPECT_NEAR(f.position_m.x(), 0.22, 0.03);
   EXPECT_NEAR(f.position_m.y(), 0.0, 0.02);
   EXPECT_NEAR(f.position_m.z(), 1.0, 0.02);
 }
