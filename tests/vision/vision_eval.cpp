@@ -23,6 +23,7 @@
 #include "vision/recognition.hpp"
 #include "vision/rfch.hpp"
 #include "vision/sift.hpp"
+#include "vision/visual_search.hpp"
 
 using namespace lookout;
 using namespace lookout::vision;
@@ -52,6 +53,29 @@ struct Stats {
     std::sort(c.begin(), c.end());
     return c.size() % 2 ? c[c.size() / 2] : 0.5 * (c[c.size() / 2 - 1] + c[c.size() / 2]);
   }
+};
+
+// The simulator's PTZ camera behind the vision library's Camera interface.
+class SimCamera : public Camera {
+ public:
+  SimCamera(const sim::CameraRenderer& r, sim::Pose2D robot, uint64_t seed)
+      : renderer_(r), robot_(robot), seed_(seed) {}
+  Frame capture(const CameraState& s) override {
+    ++frames;
+    sim::PtzPose ptz{s.pan_rad, s.tilt_rad, std::clamp(s.zoom, 1.0, 13.0)};
+    return {renderer_.render(robot_, ptz, seed_ + frames), {ptz.pan, ptz.tilt, ptz.zoom}};
+  }
+  int frames = 0;
+
+ private:
+  const sim::CameraRenderer& renderer_;
+  sim::Pose2D robot_;
+  uint64_t seed_;
+};
+
+struct SearchRow {
+  int searches = 0, found = 0, frames = 0;
+  Stats position_error, distance_error;
 };
 
 struct Row {
@@ -131,6 +155,7 @@ int main(int argc, char** argv) {
     sim::CameraRenderer renderer(world, world.camera);
     const auto truths = sim::ground_truth(world);
     std::map<int, Row> rows;
+    std::map<int, SearchRow> search_rows;
     cv::RNG rng(20260613);
     for (int node = 1; node <= 8; ++node) {
       const sim::NavNode* n = world.graph.find(node);
@@ -209,6 +234,24 @@ int main(int argc, char** argv) {
                 recognize(image, 1, om, camera_model, geometric, &features, true).found;
           }
         }
+        // The whole three-step search for this object, the camera pointed at it at 1x.
+        {
+          SimCamera cam(renderer, robot, static_cast<uint64_t>(node * 100000 + oi * 1000));
+          const CameraState view{std::atan2(d.y(), d.x()) + rng.uniform(-0.02, 0.02),
+                                 std::atan2(d.z(), std::hypot(d.x(), d.y())), 1.0};
+          VisualSearch search(
+              db, {model.name}, view, {robot.x, robot.y, robot.theta}, options,
+              CameraMount{{world.camera.mount_forward, 0.0, world.camera.mount_height}});
+          const auto found = run_visual_search(search, cam);
+          SearchRow& sr = search_rows[node];
+          ++sr.searches;
+          sr.frames += cam.frames;
+          if (!found.empty()) {
+            ++sr.found;
+            sr.position_error.add((found[0].position_m - fc).norm());
+            sr.distance_error.add(std::abs(found[0].distance.distance_m - truth_m) / truth_m);
+          }
+        }
       }
     }
     std::printf("\n## %s\n\n", world_name);
@@ -254,6 +297,17 @@ int main(int argc, char** argv) {
       std::printf("| %.1f | %.0f%% / %.0f%% | %d / %d of %d |\n", 0.5 * node,
                   100.0 * r.recognized / r.images, 100.0 * r.recognized_geo / r.images,
                   r.false_recognitions, r.false_recognitions_geo, r.wrong_object_trials);
+    }
+    std::printf(
+        "\nThe three-step search (initial, middle, final; this library's VisualSearch) for one "
+        "object, the simulated camera pointed at it at 1x: found share, frames per search, "
+        "median position error of the found object's front face and median relative distance "
+        "error.\n\n| distance m | searches | found | frames per search | median position error "
+        "m | median distance error |\n|---|---|---|---|---|---|\n");
+    for (const auto& [node, r] : search_rows) {
+      std::printf("| %.1f | %d | %.0f%% | %.1f | %.3f | %.0f%% |\n", 0.5 * node, r.searches,
+                  100.0 * r.found / r.searches, double(r.frames) / r.searches,
+                  r.position_error.median(), 100 * r.distance_error.median());
     }
     std::fflush(stdout);
   }
