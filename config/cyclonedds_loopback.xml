@@ -8,6 +8,9 @@
         <NetworkInterface address="127.0.0.1"/>
       </Interfaces>
       <AllowMulticast>false</AllowMulticast>
+      <!-- Loopback carries 64 kB datagrams: large fragments make images far cheaper to send. -->
+      <MaxMessageSize>65000B</MaxMessageSize>
+      <FragmentSize>16000B</FragmentSize>
     </General>
     <Discovery>
       <ParticipantIndex>auto</ParticipantIndex>
@@ -17,7 +20,8 @@
       </Peers>
     </Discovery>
     <Internal>
-      <SocketReceiveBufferSize min="8MB"/>
+      <!-- Room for a burst of image fragments; the kernel grants at most net.core.rmem_max. -->
+      <SocketReceiveBufferSize min="4MB"/>
     </Internal>
   </Domain>
 </CycloneDDS>

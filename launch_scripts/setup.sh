@@ -11,7 +11,7 @@ packages=(
   build-essential cmake pkg-config python3 git
   cyclonedds-dev cyclonedds-tools
   libopencv-dev opencv-doc
-  libeigen3-dev liboctomap-dev
+  libeigen3-dev liboctomap-dev libglpk-dev
   libspdlog-dev libfmt-dev libyaml-cpp-dev nlohmann-json3-dev
   libgtest-dev googletest libgmock-dev libbenchmark-dev
   clang-format

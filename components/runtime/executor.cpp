@@ -44,7 +44,7 @@ void Executor::remove_node(const std::shared_ptr<Node>& node) {
   dds_set_guardcondition(cancel_guard_, true);
   // Wait until no thread holds the scan lock, so the node's entities are detached.
   std::lock_guard lock(wait_mutex_);
-  sync_attachments();
+  refresh();
 }
 
 void Executor::cancel() {
@@ -52,20 +52,41 @@ void Executor::cancel() {
   dds_set_guardcondition(cancel_guard_, true);
 }
 
+// Rebuilds the cached view of nodes and executables when they changed, and re-syncs the
+// waitset when that or a released entity asks for it. Called with wait_mutex_ held.
+void Executor::refresh() {
+  bool rebuild = false;
+  {
+    std::lock_guard lock(nodes_mutex_);
+    if (nodes_changed_) {
+      scanned_nodes_ = nodes_;
+      nodes_changed_ = false;
+      rebuild = true;
+    }
+  }
+  uint64_t sum = 0;
+  for (const auto& n : scanned_nodes_) sum += n->generation();
+  if (rebuild || sum != generation_sum_) {
+    generation_sum_ = sum;
+    executables_.clear();
+    wake_guards_.clear();
+    for (const auto& n : scanned_nodes_) {
+      wake_guards_.push_back(n->wake_guard());
+      const auto list = n->executables();
+      executables_.insert(executables_.end(), list->begin(), list->end());
+    }
+    reattach_ = true;
+  }
+  if (reattach_.exchange(false)) sync_attachments();
+}
+
 // Attaches the wake guard of every node and the read condition of every idle entity; detaches
 // what is gone. Called with wait_mutex_ held.
 void Executor::sync_attachments() {
-  std::set<dds_entity_t> wanted;
-  {
-    std::lock_guard lock(nodes_mutex_);
-    for (const auto& n : nodes_) {
-      wanted.insert(n->wake_guard());
-      for (const auto& e : *n->executables()) {
-        // A busy entity's condition stays detached: its data waits for it, not for us.
-        if (e->condition() && !e->busy) wanted.insert(e->condition());
-      }
-    }
-    nodes_changed_ = false;
+  std::set<dds_entity_t> wanted(wake_guards_.begin(), wake_guards_.end());
+  for (const auto& e : executables_) {
+    // A busy entity's condition stays detached: its data waits for it, not for us.
+    if (e->condition() && !e->busy) wanted.insert(e->condition());
   }
   for (auto it = attached_.begin(); it != attached_.end();) {
     if (!wanted.count(*it)) {
@@ -86,27 +107,18 @@ std::shared_ptr<Executable> Executor::wait_for_work(Clock::time_point deadline) 
     // Reset the guards before scanning: a wake after this point makes the wait return.
     bool triggered;
     dds_take_guardcondition(cancel_guard_, &triggered);
-    std::vector<std::shared_ptr<Node>> nodes;
-    {
-      std::lock_guard nl(nodes_mutex_);
-      nodes = nodes_;
-    }
-    for (const auto& n : nodes) dds_take_guardcondition(n->wake_guard(), &triggered);
-    sync_attachments();
+    refresh();
+    for (dds_entity_t g : wake_guards_) dds_take_guardcondition(g, &triggered);
 
     const auto now = Clock::now();
     std::optional<Clock::time_point> next_deadline;
-    std::vector<std::shared_ptr<Executable>> all;
-    for (const auto& n : nodes) {
-      const auto list = n->executables();
-      all.insert(all.end(), list->begin(), list->end());
-    }
-    for (std::size_t k = 0; k < all.size(); ++k) {
+    const std::size_t count = executables_.size();
+    for (std::size_t k = 0; k < count; ++k) {
       // Round robin, so a flooded subscription cannot starve the others.
-      const auto& e = all[(round_robin_ + k) % all.size()];
+      const auto& e = executables_[(round_robin_ + k) % count];
       if (e->busy) continue;
       if (e->ready(now)) {
-        round_robin_ = (round_robin_ + k + 1) % all.size();
+        round_robin_ = (round_robin_ + k + 1) % count;
         e->busy = true;
         if (e->condition() && attached_.erase(e->condition())) {
           dds_waitset_detach(waitset_, e->condition());
@@ -115,8 +127,8 @@ std::shared_ptr<Executable> Executor::wait_for_work(Clock::time_point deadline) 
       }
       if (auto d = e->deadline(); d && (!next_deadline || *d < *next_deadline)) next_deadline = d;
     }
-    const auto until = next_deadline ? std::min(*next_deadline, deadline) : deadline;
     if (now >= deadline) return nullptr;
+    const auto until = next_deadline ? std::min(*next_deadline, deadline) : deadline;
     dds_duration_t timeout = DDS_INFINITY;
     if (until != Clock::time_point::max()) {
       timeout = std::max<dds_duration_t>(
@@ -130,8 +142,8 @@ std::shared_ptr<Executable> Executor::wait_for_work(Clock::time_point deadline) 
 void Executor::release(const std::shared_ptr<Executable>& e) {
   e->busy = false;
   // Whoever waits now rescans: this entity may have more work, and its condition is detached.
-  if (e->wake) e->wake();
-  dds_set_guardcondition(cancel_guard_, true);
+  if (e->condition()) reattach_ = true;
+  if (threads_ > 1 || e->condition()) dds_set_guardcondition(cancel_guard_, true);
 }
 
 void Executor::run(const std::shared_ptr<Executable>& e) {

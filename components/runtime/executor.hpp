@@ -51,6 +51,7 @@ class Executor {
   std::shared_ptr<Executable> wait_for_work(Clock::time_point deadline);
   void release(const std::shared_ptr<Executable>& e);
   void run(const std::shared_ptr<Executable>& e);
+  void refresh();
   void sync_attachments();
   void worker();
 
@@ -65,8 +66,15 @@ class Executor {
   std::vector<std::shared_ptr<Node>> nodes_;
   bool nodes_changed_ = true;
 
-  // One thread at a time scans and waits on the waitset (leader/followers).
+  // One thread at a time scans and waits on the waitset (leader/followers). What it scans is
+  // cached and rebuilt only when nodes or their executables change: the wake-up path of an
+  // intra-process message then allocates nothing.
   std::mutex wait_mutex_;
+  std::vector<std::shared_ptr<Node>> scanned_nodes_;
+  std::vector<std::shared_ptr<Executable>> executables_;
+  std::vector<dds_entity_t> wake_guards_;
+  uint64_t generation_sum_ = ~uint64_t{0};
+  std::atomic<bool> reattach_{true};
   std::set<dds_entity_t> attached_;
   std::size_t round_robin_ = 0;
 };

@@ -81,6 +81,7 @@ void Node::add_executable(const std::shared_ptr<Executable>& e) {
     auto next = std::make_shared<std::vector<std::shared_ptr<Executable>>>(*executables_);
     next->push_back(e);
     executables_ = std::move(next);
+    ++generation_;
   }
   // The executor re-reads the list (and attaches new conditions) when woken.
   dds_set_guardcondition(wake_guard_, true);
@@ -92,6 +93,7 @@ void Node::remove_executable(const std::shared_ptr<Executable>& e) {
     auto next = std::make_shared<std::vector<std::shared_ptr<Executable>>>(*executables_);
     std::erase(*next, e);
     executables_ = std::move(next);
+    ++generation_;
   }
   dds_set_guardcondition(wake_guard_, true);
 }

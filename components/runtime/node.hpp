@@ -127,6 +127,8 @@ class Node {
   // Executor interface: what this node has to run, and the guard condition that signals it.
   std::shared_ptr<const std::vector<std::shared_ptr<Executable>>> executables() const;
   dds_entity_t wake_guard() const { return wake_guard_; }
+  // Grows whenever the set of executables changes, so executors rebuild only then.
+  uint64_t generation() const { return generation_.load(); }
   // Removes an executable (a subscription or timer no longer wanted).
   void remove_executable(const std::shared_ptr<Executable>& e);
   // Throws ParameterError for a parameter given in the launch file that no one declared.
@@ -158,6 +160,7 @@ class Node {
   dds_entity_t wake_guard_ = 0;
   mutable std::mutex mutex_;
   std::shared_ptr<const std::vector<std::shared_ptr<Executable>>> executables_;
+  std::atomic<uint64_t> generation_{0};
 };
 
 }  // namespace lookout::runtime
