@@ -420,7 +420,7 @@ TEST(SimulatorComponentTest, BadParametersAreErrorsNamingTheKey) {
   EXPECT_NE(message({{"camera_rate", "-1"}}).find("camera_rate"), std::string::npos);
   EXPECT_NE(message({{"map_resolution", "0"}}).find("map_resolution"), std::string::npos);
   EXPECT_NE(message({{"noise_seed", "'abc'"}}).find("noise_seed"), std::string::npos);
-  EXPECT_NE(message({{"camera_frame", "''"}}).find("frame"), std::string::npos);
+  EXPECT_NE(message({{"laser_frame", "''"}}).find("laser_frame"), std::string::npos);
 }
 
 TEST(SimulatorComponentTest, RegisteredForLaunchFiles) {

@@ -57,10 +57,14 @@ Simulator::Simulator(const runtime::NodeOptions& options) : Node(options) {
   laser_frame_ = declare_parameter<std::string>("laser_frame", "laser", {"laser frame id"});
   base_frame_ = declare_parameter<std::string>("base_frame", "base_link", {"base frame id"});
   map_frame_ = declare_parameter<std::string>("map_frame", "map", {"map frame id"});
-  for (const auto* frame : {&camera_frame_, &laser_frame_, &base_frame_, &map_frame_}) {
+  const std::pair<const char*, const std::string*> frames[] = {{"camera_frame", &camera_frame_},
+                                                               {"laser_frame", &laser_frame_},
+                                                               {"base_frame", &base_frame_},
+                                                               {"map_frame", &map_frame_}};
+  for (const auto& [key, frame] : frames) {
     if (frame->empty()) {
       throw runtime::ParameterError(options.where.str() + ": component '" + name() +
-                                    "': frame ids must not be empty");
+                                    "': parameter '" + key + "' must not be empty");
     }
   }
   if (world_file.empty()) {
