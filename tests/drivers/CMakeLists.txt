@@ -43,3 +43,10 @@ if(TARGET lookout_sim_components)
   lookout_dds_test_environment(sim_launch_env)
   set_tests_properties(sim_drivers_launch_test PROPERTIES ENVIRONMENT "${sim_launch_env}")
 endif()
+if(TARGET lookout_sim_components AND TARGET lookout_container)
+  # The simulator in its own process, driven over loopback DDS.
+  lookout_add_gtest(sim_dds_test SOURCES simulator_dds_test.cpp LIBS lookout_runtime)
+  target_compile_definitions(sim_dds_test PRIVATE LOOKOUT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                                                  LOOKOUT_CONTAINER="$<TARGET_FILE:lookout_container>")
+  add_dependencies(sim_dds_test lookout_container)
+endif()
