@@ -149,3 +149,34 @@ TEST(Dds, InvalidSamplesFromOutsideAreDroppedBeforeTheCallback) {
   EXPECT_GE(sub->rejected_count(), 15u);
   raw.signal(SIGKILL);
 }
+
+TEST(Dds, LocalSubscriberGetsEachMessageOnceWhenARemoteReaderExists) {
+  auto c = Context::create();
+  auto node = make_node(c, "both");
+  QosProfile q = QosProfile::defaults();
+  q.history = History::kKeepAll;
+  std::vector<std::string> local;
+  auto sub = node->create_subscription<std_msgs::msg::String>(
+      "/once", q, [&](const std_msgs::msg::String& m) { local.push_back(m.data); });
+  auto pub = node->create_publisher<std_msgs::msg::String>("/once", q);
+  ChildProcess echo({kTopicTool, "echo", "/once", "--count", "1000", "--timeout", "60"});
+  Executor ex(c);
+  ex.add_node(node);
+  // Our own reader is ignored (ignore-local): only the other process counts as remote.
+  ASSERT_TRUE(ex.spin_until([&] { return pub->remote_subscription_count() > 0; }, 30s));
+  EXPECT_EQ(pub->remote_subscription_count(), 1u);
+  EXPECT_EQ(sub->remote_publisher_count(), 0u);
+  for (int i = 0; i < 20; ++i) {
+    std_msgs::msg::String m;
+    m.data = std::to_string(i);
+    pub->publish(m);
+  }
+  ex.spin_until([&] { return local.size() >= 20; }, 10s);
+  ex.spin_until([] { return false; }, 300ms);  // a duplicate via DDS would arrive by now
+  ASSERT_EQ(local.size(), 20u);
+  for (int i = 0; i < 20; ++i) EXPECT_EQ(local[i], std::to_string(i));
+  EXPECT_EQ(pub->dds_write_count(), 20u);
+  echo.stop();
+  const std::string out = echo.out();
+  EXPECT_NE(out.find("data: '19'"), std::string::npos) << out;
+}
