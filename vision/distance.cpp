@@ -16,13 +16,14 @@ double distance_from_apparent_width(double width_m, double apparent_width_px, in
 }
 
 std::vector<cv::Point> associated_cells(const VoteMatrix& votes, const Hypothesis& hypothesis,
-                                        double threshold) {
+                                        double threshold, double tolerance) {
   std::vector<cv::Point> out;
   if (hypothesis.row < 0 || hypothesis.col < 0 || hypothesis.row >= votes.rows() ||
       hypothesis.col >= votes.cols()) {
     throw std::invalid_argument("distance: hypothesis outside the vote matrix");
   }
   cv::Mat seen = cv::Mat::zeros(votes.rows(), votes.cols(), CV_8U);
+  const float slack = static_cast<float>(tolerance) * votes.at(hypothesis.row, hypothesis.col);
   std::deque<cv::Point> queue{{hypothesis.col, hypothesis.row}};
   seen.at<uint8_t>(hypothesis.row, hypothesis.col) = 1;
   while (!queue.empty()) {
@@ -36,7 +37,7 @@ std::vector<cv::Point> associated_cells(const VoteMatrix& votes, const Hypothesi
         if (q.x < 0 || q.y < 0 || q.x >= votes.cols() || q.y >= votes.rows()) continue;
         if (seen.at<uint8_t>(q.y, q.x)) continue;
         const float w = votes.at(q.y, q.x);
-        if (w <= threshold || w > v) continue;
+        if (w <= threshold || w > v + slack) continue;
         seen.at<uint8_t>(q.y, q.x) = 1;
         queue.push_back(q);
       }
@@ -52,8 +53,9 @@ cv::Rect cells_bounding_box(const VoteMatrix& votes, const std::vector<cv::Point
 }
 
 DistanceEstimate estimate_distance_from_votes(const VoteMatrix& votes, const Hypothesis& strongest,
-                                              double threshold, double width_m, double hfov_rad) {
-  const auto cells = associated_cells(votes, strongest, threshold);
+                                              double threshold, double width_m, double hfov_rad,
+                                              double tolerance) {
+  const auto cells = associated_cells(votes, strongest, threshold, tolerance);
   DistanceEstimate d;
   d.method = DistanceEstimate::Method::VoteMatrix;
   d.quality = DistanceEstimate::Quality::Rough;

@@ -34,15 +34,19 @@ double distance_from_apparent_width(double width_m, double apparent_width_px, in
 // Cells (x = column, y = row) above `threshold` reachable from the hypothesis through
 // 8-connected steps that never increase in value away from it (so values increase monotonically
 // along the path towards the hypothesis).
+// Beyond the paper, `tolerance` (a fraction of the hypothesis's score) lets a step rise by that
+// much away from the hypothesis, so that texture noise inside the object does not cut the region
+// short; 0 is the paper's strict rule.
 std::vector<cv::Point> associated_cells(const VoteMatrix& votes, const Hypothesis& hypothesis,
-                                        double threshold);
+                                        double threshold, double tolerance = 0.0);
 
 // Bounding box in pixels of the cells, clipped to the image.
 cv::Rect cells_bounding_box(const VoteMatrix& votes, const std::vector<cv::Point>& cells);
 
 // Paper 3.3.1 with the strongest hypothesis.
 DistanceEstimate estimate_distance_from_votes(const VoteMatrix& votes, const Hypothesis& strongest,
-                                              double threshold, double width_m, double hfov_rad);
+                                              double threshold, double width_m, double hfov_rad,
+                                              double tolerance = 0.0);
 
 // Paper 3.3.2: each match gives D = W_real * (W_im * S_tr / (2 * W_tr * S_real)) / tan(alpha/2);
 // the median is returned, Adequate with >= options.sift_adequate_matches, Rough with

@@ -56,6 +56,7 @@ void VisionOptions::validate() const {
   require_range("threshold.positive_quantile", threshold.positive_quantile, 0.0, 1.0);
   require_range("threshold.negative_quantile", threshold.negative_quantile, 0.0, 1.0);
   require_range("threshold.blend", threshold.blend, 0.0, 1.0);
+  require_range("association_tolerance", association_tolerance, 0.0, 1.0);
   require_range("sift_adequate_matches", sift_adequate_matches, 1, 10000);
   require_range("sift_rough_matches", sift_rough_matches, 1, sift_adequate_matches);
   require_range("sift_distance_below_magnification", sift_distance_below_magnification, 1.0, 100.0);

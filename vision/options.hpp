@@ -64,6 +64,9 @@ struct VisionOptions {
   RfchOptions rfch;
   ThresholdOptions threshold;
 
+  // Distance estimation (paper 3.3.1): a step of the monotone path may rise by this fraction of
+  // the hypothesis's score (0: the paper's strict rule).
+  double association_tolerance = 0.0;
   // Distance estimation (paper 3.3.2).
   int sift_adequate_matches = 10;
   int sift_rough_matches = 4;

@@ -105,7 +105,8 @@ void VisualSearch::recognize_in(const Task& task, const PendingObject& object, c
     const auto hyps = find_hypotheses(vm, model.threshold);
     if (!hyps.empty()) {
       d = estimate_distance_from_votes(vm, hyps.front(), model.threshold, model.width_m,
-                                       camera_model_.hfov_rad(frame.camera.zoom));
+                                       camera_model_.hfov_rad(frame.camera.zoom),
+                                       options_.association_tolerance);
     }
   }
   t.distance = d;
@@ -193,8 +194,8 @@ void VisualSearch::process(const Frame& frame) {
       continue;
     }
     const double hfov = camera_model_.hfov_rad(zc);
-    DistanceEstimate d =
-        estimate_distance_from_votes(vm, hyps.front(), model.threshold, model.width_m, hfov);
+    DistanceEstimate d = estimate_distance_from_votes(
+        vm, hyps.front(), model.threshold, model.width_m, hfov, options_.association_tolerance);
     ZoomRequirement zf = required_magnification(d.distance_m, model.width_m, model.height_m,
                                                 model.training_size_px(), camera_model_);
     if (zf.unclamped < options_.sift_distance_below_magnification * zc) {

@@ -37,6 +37,22 @@ TEST(AssociatedCells, FollowMonotonicallyIncreasingPathsAboveTheThreshold) {
   EXPECT_EQ(cells_bounding_box(vm, cells), cv::Rect(10, 0, 30, 30));
 }
 
+TEST(AssociatedCells, ToleranceLetsAStepRiseBySomeOfThePeak) {
+  const VoteMatrix vm = matrix({
+      {0.1f, 0.3f, 0.4f, 0.1f, 0.1f, 0.1f},
+      {0.1f, 0.5f, 0.9f, 0.6f, 0.1f, 0.7f},
+      {0.1f, 0.2f, 0.8f, 0.7f, 0.8f, 0.1f},
+      {0.1f, 0.1f, 0.1f, 0.1f, 0.1f, 0.1f},
+  });
+  const Hypothesis peak{1, 2, 0.9f, {25, 15}};
+  // 0.7 -> 0.8 rises by 0.1 <= 0.2 * 0.9: the cell at (col 4, row 2) joins, then 0.7 beyond it.
+  const auto cells = associated_cells(vm, peak, 0.25, 0.2);
+  EXPECT_EQ(cells.size(), 9u);
+  EXPECT_NE(std::find(cells.begin(), cells.end(), cv::Point(4, 2)), cells.end());
+  EXPECT_NE(std::find(cells.begin(), cells.end(), cv::Point(5, 1)), cells.end());
+  EXPECT_EQ(associated_cells(vm, peak, 0.25, 0.05).size(), 7u);  // 0.1 > 0.05 * 0.9
+}
+
 TEST(DistanceFromVotes, PaperEquationOnTheBoundingBoxWidth) {
   const VoteMatrix vm = matrix({{0.0f, 0.6f, 0.9f, 0.6f, 0.0f}}, 15);
   const double hfov = 0.8;

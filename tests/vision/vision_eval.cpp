@@ -6,6 +6,7 @@
 // ground-truth object labels. Prints Markdown tables (docs/BENCHMARKS.md, "## Vision").
 //
 // Usage: vision_eval WORLD_DIR [hand=0.20] [window=1] [cell=15] [smaller_mass=0|1]
+//                   [tolerance=0] [quick=1 (detection and distance tables only)]
 #include <cmath>
 #include <cstdio>
 #include <map>
@@ -92,12 +93,15 @@ struct Row {
 
 int main(int argc, char** argv) {
   if (argc < 2) {
-    std::fprintf(stderr, "usage: %s WORLD_DIR [hand=T] [window=N] [cell=PX] [smaller_mass=0|1]\n",
+    std::fprintf(stderr,
+                 "usage: %s WORLD_DIR [hand=T] [window=N] [cell=PX] [smaller_mass=0|1] "
+                 "[tolerance=F] [quick=1]\n",
                  argv[0]);
     return 2;
   }
   const std::string dir = argv[1];
   double hand_threshold = 0.20;
+  bool quick = false;  // detection and distance tables only
   VisionOptions options;
   for (int i = 2; i < argc; ++i) {
     const std::string a = argv[i];
@@ -110,6 +114,10 @@ int main(int argc, char** argv) {
       options.vote_window_cells = std::stoi(value);
     } else if (key == "cell") {
       options.vote_cell_px = std::stoi(value);
+    } else if (key == "tolerance") {
+      options.association_tolerance = std::stod(value);
+    } else if (key == "quick") {
+      quick = value == "1";
     } else if (key == "smaller_mass") {
       options.rfch.normalize_by_smaller_mass = value == "1";
     } else {
@@ -118,9 +126,11 @@ int main(int argc, char** argv) {
     }
   }
   options.validate();
-  std::printf("Options: vote cell %d px, window %d cells, smaller-mass normalization %d\n\n",
-              options.vote_cell_px, options.vote_window_cells,
-              static_cast<int>(options.rfch.normalize_by_smaller_mass));
+  std::printf(
+      "Options: vote cell %d px, window %d cells, smaller-mass normalization %d, association "
+      "tolerance %.2f\n\n",
+      options.vote_cell_px, options.vote_window_cells,
+      static_cast<int>(options.rfch.normalize_by_smaller_mass), options.association_tolerance);
   VisionOptions geometric = options;
   geometric.geometric_check = true;
   const CameraModel camera_model(options);
@@ -194,7 +204,8 @@ int main(int argc, char** argv) {
             if (any_true) ++row.detected[t];
             if (t == 0 && !hyps.empty()) {
               const auto e = estimate_distance_from_votes(vm, hyps[0], model.threshold,
-                                                          model.width_m, camera_model.hfov_rad(1));
+                                                          model.width_m, camera_model.hfov_rad(1),
+                                                          options.association_tolerance);
               row.rfch.add(e.distance_m);
               row.rfch_err.add(std::abs(e.distance_m - truth_m) / truth_m);
             }
@@ -210,11 +221,13 @@ int main(int argc, char** argv) {
           const auto hyps_auto = find_hypotheses(vm, model.threshold);
           if (s && !hyps_auto.empty()) {
             const double r = estimate_distance_from_votes(vm, hyps_auto[0], model.threshold,
-                                                          model.width_m, camera_model.hfov_rad(1))
+                                                          model.width_m, camera_model.hfov_rad(1),
+                                                          options.association_tolerance)
                                  .distance_m;
             ++row.both;
             if (std::abs(r - truth_m) < std::abs(s->distance_m - truth_m)) ++row.rfch_closer;
           }
+          if (quick) continue;
           // Recognition at 1x (skipping the sanity check, to measure SIFT alone), and false
           // recognitions of the objects that cover less than 1% of the frame.
           row.recognized +=
@@ -235,7 +248,7 @@ int main(int argc, char** argv) {
           }
         }
         // The whole three-step search for this object, the camera pointed at it at 1x.
-        {
+        if (!quick) {
           SimCamera cam(renderer, robot, static_cast<uint64_t>(node * 100000 + oi * 1000));
           const CameraState view{std::atan2(d.y(), d.x()) + rng.uniform(-0.02, 0.02),
                                  std::atan2(d.z(), std::hypot(d.x(), d.y())), 1.0};
