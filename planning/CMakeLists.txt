@@ -10,7 +10,8 @@ add_library(lookout_planning STATIC
   views.cpp
   set_cover.cpp
   view_plan.cpp
-  grid_planner.cpp)
+  grid_planner.cpp
+  view_planner.cpp)
 target_include_directories(lookout_planning PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(lookout_planning PUBLIC Eigen3::Eigen)
 target_compile_features(lookout_planning PUBLIC cxx_std_20)
@@ -26,3 +27,9 @@ if(GLPK_INCLUDE_DIR AND GLPK_LIBRARY)
 else()
   message(STATUS "GLPK not found (apt-get install libglpk-dev): no ILP solver, no --solver ilp")
 endif()
+
+# The OctoMap 3D-aware planner (issue 7), behind the same ViewPlanner interface.
+find_package(octomap REQUIRED)
+add_library(lookout_planning_octomap STATIC octomap_planner.cpp)
+target_include_directories(lookout_planning_octomap SYSTEM PUBLIC ${OCTOMAP_INCLUDE_DIRS})
+target_link_libraries(lookout_planning_octomap PUBLIC lookout_planning ${OCTOMAP_LIBRARIES})

@@ -1,0 +1,604 @@
+#include "planning/octomap_planner.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <fstream>
+#include <map>
+#include <set>
+#include <sstream>
+#include <tuple>
+
+namespace lookout::planning {
+namespace {
+
+std::string fmt(double v) {
+  std::ostringstream s;
+  s << v;
+  return s.str();
+}
+
+// Walks a .bt payload as OctoMap's binary writer lays it out: per inner node two bytes holding
+// 2 bits per child (00 none, 01 free leaf, 10 occupied leaf, 11 inner node), then the inner
+// children in order. Returns the node count, or nullopt when the data ends early or nests too
+// deep.
+std::optional<std::size_t> count_binary_nodes(const std::string& data, std::size_t& pos,
+                                              unsigned depth, unsigned max_depth) {
+  if (pos + 2 > data.size()) return std::nullopt;
+  const unsigned char b[2] = {static_cast<unsigned char>(data[pos]),
+                              static_cast<unsigned char>(data[pos + 1])};
+  pos += 2;
+  std::size_t count = 1;
+  for (int i = 0; i < 8; ++i) {
+    const unsigned bits = (b[i / 4] >> (2 * (i % 4))) & 3u;
+    if (bits == 0) continue;
+    if (bits != 3) {
+      ++count;
+      continue;
+    }
+    if (depth + 1 >= max_depth) return std::nullopt;
+    const auto sub = count_binary_nodes(data, pos, depth + 1, max_depth);
+    if (!sub) return std::nullopt;
+    count += *sub;
+  }
+  return count;
+}
+
+struct Header {
+  std::string id;
+  std::size_t size = 0;
+  double res = 0.0;
+  std::size_t data_pos = 0;
+};
+
+Header parse_header(const std::string& text, const std::string& magic, const std::string& file) {
+  std::istringstream in(text);
+  std::string line;
+  if (!std::getline(in, line) || line.rfind(magic, 0) != 0)
+    throw OctoMapError(file + ": not an OctoMap file (first line is not '" + magic + "')");
+  Header h;
+  bool have_size = false, have_res = false;
+  while (std::getline(in, line)) {
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (line.empty() || line[0] == '#') continue;
+    std::istringstream words(line);
+    std::string key;
+    words >> key;
+    if (key == "data") {
+      h.data_pos = static_cast<std::size_t>(in.tellg());
+      if (h.id.empty()) throw OctoMapError(file + ": header has no 'id' line");
+      if (!have_size) throw OctoMapError(file + ": header has no 'size' line");
+      if (!have_res || !(h.res > 0.0) || !std::isfinite(h.res))
+        throw OctoMapError(file + ": header has no positive 'res'");
+      return h;
+    }
+    if (key == "id") {
+      words >> h.id;
+    } else if (key == "size") {
+      have_size = static_cast<bool>(words >> h.size);
+    } else if (key == "res") {
+      have_res = static_cast<bool>(words >> h.res);
+    } else {
+      throw OctoMapError(file + ": unknown header line '" + line + "'");
+    }
+  }
+  throw OctoMapError(file + ": header ends before 'data'");
+}
+
+// Camera-frame coordinates of p for a camera at `camera`, panned and tilted (x forward).
+Eigen::Vector3d to_camera(const Eigen::Vector3d& camera, double pan, double tilt,
+                          const Eigen::Vector3d& p) {
+  const Eigen::Vector3d d = p - camera;
+  const double cp = std::cos(pan), sp = std::sin(pan);
+  const double fx = cp * d.x() + sp * d.y();  // along the pan bearing, horizontal
+  const double fy = -sp * d.x() + cp * d.y();
+  const double ct = std::cos(tilt), st = std::sin(tilt);
+  return {ct * fx + st * d.z(), fy, -st * fx + ct * d.z()};
+}
+
+double elevation(const Eigen::Vector3d& camera, const Eigen::Vector3d& p) {
+  const Eigen::Vector3d d = p - camera;
+  return std::atan2(d.z(), std::hypot(d.x(), d.y()));
+}
+
+double clamp_tilt(double t, const PlannerOptions& o) {
+  return std::clamp(t, o.tilt_min, o.tilt_max);
+}
+
+}  // namespace
+
+void OctoMapPlannerOptions::validate() const {
+  auto bad = [](const std::string& key, double v, const std::string& range) {
+    throw std::invalid_argument("octomap planner option " + key + " = " + fmt(v) + ": must be " +
+                                range);
+  };
+  if (!(location_cell_size > 0.0) || !std::isfinite(location_cell_size))
+    bad("location_cell_size", location_cell_size, "> 0 m");
+  if (!(height_band > 0.0) || !std::isfinite(height_band)) bad("height_band", height_band, "> 0 m");
+  if (target_height && (!(*target_height >= 0.0) || !std::isfinite(*target_height)))
+    bad("target_height", *target_height, ">= 0 m");
+  if (!(cell_visible_fraction > 0.0 && cell_visible_fraction <= 1.0))
+    bad("cell_visible_fraction", cell_visible_fraction, "in (0, 1]");
+}
+
+std::unique_ptr<octomap::OcTree> load_octomap(const std::filesystem::path& path) {
+  const std::string file = path.string();
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) throw OctoMapError(file + ": no such map file");
+  std::ifstream in(path, std::ios::binary);
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (!in.good() && !in.eof()) throw OctoMapError(file + ": cannot read");
+  const std::string ext = path.extension().string();
+  if (ext == ".bt") {
+    const Header h = parse_header(text, "# Octomap OcTree binary file", file);
+    if (h.id != "OcTree") throw OctoMapError(file + ": holds a '" + h.id + "', not an OcTree");
+    auto tree = std::make_unique<octomap::OcTree>(h.res);
+    if (h.size > 0) {
+      std::size_t pos = h.data_pos;
+      const auto nodes = count_binary_nodes(text, pos, 0, tree->getTreeDepth());
+      if (!nodes)
+        throw OctoMapError(file + ": corrupt data (ends early or nests too deep) for " +
+                           std::to_string(h.size) + " nodes");
+      if (*nodes != h.size)
+        throw OctoMapError(file + ": corrupt data: header says " + std::to_string(h.size) +
+                           " nodes, data holds " + std::to_string(*nodes));
+    }
+    std::istringstream s(text);
+    if (!tree->readBinary(s)) throw OctoMapError(file + ": OctoMap could not read it");
+    if (tree->size() != h.size)
+      throw OctoMapError(file + ": read " + std::to_string(tree->size()) + " nodes of " +
+                         std::to_string(h.size));
+    return tree;
+  }
+  if (ext == ".ot") {
+    const Header h = parse_header(text, "# Octomap OcTree file", file);
+    std::istringstream s(text);
+    std::unique_ptr<octomap::AbstractOcTree> any(octomap::AbstractOcTree::read(s));
+    if (!any) throw OctoMapError(file + ": OctoMap could not read it");
+    auto* tree = dynamic_cast<octomap::OcTree*>(any.get());
+    if (!tree) throw OctoMapError(file + ": holds a '" + any->getTreeType() + "', not an OcTree");
+    if (tree->size() != h.size)
+      throw OctoMapError(file + ": corrupt data: read " + std::to_string(tree->size()) +
+                         " nodes of " + std::to_string(h.size));
+    any.release();
+    return std::unique_ptr<octomap::OcTree>(tree);
+  }
+  throw OctoMapError(file + ": unknown map file type '" + ext + "' (expected .bt or .ot)");
+}
+
+std::vector<SupportLocation> support_locations(const octomap::OcTree& tree,
+                                               const PlannerOptions& options, double max_clearance,
+                                               const std::optional<BoundingBox>& bounds) {
+  const double res = tree.getResolution();
+  const int steps = std::max(1, static_cast<int>(std::ceil(max_clearance / res - 1e-9)));
+  auto occupied = [&](const octomap::OcTreeKey& k) {
+    const octomap::OcTreeNode* n = tree.search(k);
+    return n && tree.isNodeOccupied(n);
+  };
+  std::set<std::tuple<int, int, int>> seen;
+  std::vector<SupportLocation> out;
+  auto consider = [&](const octomap::OcTreeKey& key) {
+    if (!seen.insert({key[0], key[1], key[2]}).second) return;
+    const double x = tree.keyToCoord(key[0]), y = tree.keyToCoord(key[1]);
+    const double top = tree.keyToCoord(key[2]) + res / 2.0;
+    if (top < options.object_height_min - res / 2.0 || top > options.object_height_max + 1e-9)
+      return;
+    if (bounds && !bounds->contains({x, y}, res)) return;
+    int free_above = 0;
+    for (int k = 1; k <= steps; ++k) {
+      if (key[2] + k > 0xffff) break;
+      octomap::OcTreeKey up = key;
+      up[2] = static_cast<octomap::key_type>(key[2] + k);
+      if (occupied(up)) break;
+      ++free_above;
+    }
+    if (free_above == 0) return;
+    out.push_back({key, {x, y, top}, std::min(free_above * res, max_clearance)});
+  };
+  for (auto it = tree.begin_leafs(), end = tree.end_leafs(); it != end; ++it) {
+    if (!tree.isNodeOccupied(*it)) continue;
+    if (it.getDepth() == tree.getTreeDepth()) {
+      consider(it.getKey());
+      continue;
+    }
+    // A pruned block: its top layer of voxels.
+    const double size = it.getSize();
+    const octomap::point3d c = it.getCoordinate();
+    const int n = static_cast<int>(std::lround(size / res));
+    const double z = c.z() + size / 2.0 - res / 2.0;
+    for (int i = 0; i < n; ++i)
+      for (int j = 0; j < n; ++j)
+        consider(tree.coordToKey(c.x() - size / 2.0 + (i + 0.5) * res,
+                                 c.y() - size / 2.0 + (j + 0.5) * res, z));
+  }
+  std::sort(out.begin(), out.end(), [](const SupportLocation& a, const SupportLocation& b) {
+    return std::tie(a.support[0], a.support[1], a.support[2]) <
+           std::tie(b.support[0], b.support[1], b.support[2]);
+  });
+  return out;
+}
+
+std::vector<LocationCell> group_locations(const std::vector<SupportLocation>& locations,
+                                          const std::vector<std::size_t>& members, int room,
+                                          const OctoMapPlannerOptions& options) {
+  std::map<std::tuple<long, long, long>, LocationCell> cells;
+  for (std::size_t m : members) {
+    const auto& p = locations[m].top;
+    const auto key =
+        std::make_tuple(static_cast<long>(std::floor(p.x() / options.location_cell_size)),
+                        static_cast<long>(std::floor(p.y() / options.location_cell_size)),
+                        static_cast<long>(std::floor(p.z() / options.height_band + 1e-6)));
+    LocationCell& c = cells[key];
+    c.room = room;
+    c.locations.push_back(m);
+    c.centre += p;
+  }
+  std::vector<LocationCell> out;
+  out.reserve(cells.size());
+  for (auto& [key, c] : cells) {
+    (void)key;
+    std::sort(c.locations.begin(), c.locations.end());
+    c.centre /= static_cast<double>(c.locations.size());
+    out.push_back(std::move(c));
+  }
+  return out;
+}
+
+bool ray_visible(const octomap::OcTree& tree, const Eigen::Vector3d& origin,
+                 const Eigen::Vector3d& target, const octomap::OcTreeKey& target_voxel,
+                 bool unknown_blocks) {
+  auto blocks = [&](const octomap::OcTreeKey& k) {
+    if (k == target_voxel) return false;
+    const octomap::OcTreeNode* n = tree.search(k);
+    if (!n) return unknown_blocks;
+    return tree.isNodeOccupied(n);
+  };
+  const octomap::point3d o(static_cast<float>(origin.x()), static_cast<float>(origin.y()),
+                           static_cast<float>(origin.z()));
+  const octomap::point3d t(static_cast<float>(target.x()), static_cast<float>(target.y()),
+                           static_cast<float>(target.z()));
+  octomap::KeyRay ray;
+  if (!tree.computeRayKeys(o, t, ray)) return false;  // outside the tree's key range
+  for (const octomap::OcTreeKey& k : ray)
+    if (blocks(k)) return false;
+  // computeRayKeys stops before the voxel holding the end point.
+  octomap::OcTreeKey end;
+  if (!tree.coordToKeyChecked(t, end)) return false;
+  return !blocks(end);
+}
+
+bool in_camera_view(const Eigen::Vector3d& camera, double pan, double tilt,
+                    const Eigen::Vector3d& p, const PlannerOptions& options) {
+  const Eigen::Vector3d c = to_camera(camera, pan, tilt, p);
+  if (c.x() <= 0.0) return false;
+  const double th = std::tan(options.horizontal_fov / 2.0) + 1e-12;
+  const double tv = std::tan(options.vertical_fov() / 2.0) + 1e-12;
+  return std::abs(c.y()) <= th * c.x() && std::abs(c.z()) <= tv * c.x();
+}
+
+std::vector<double> select_tilts_for(const Eigen::Vector3d& camera, double pan,
+                                     const std::vector<Eigen::Vector3d>& points,
+                                     const PlannerOptions& options, std::vector<int>* covered_by) {
+  std::vector<std::size_t> order(points.size());
+  std::vector<double> elev(points.size());
+  for (std::size_t k = 0; k < points.size(); ++k) {
+    order[k] = k;
+    elev[k] = elevation(camera, points[k]);
+  }
+  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+    return elev[a] != elev[b] ? elev[a] < elev[b] : a < b;
+  });
+  std::vector<int> by(points.size(), -1);
+  std::vector<bool> tried(points.size(), false);
+  std::vector<double> tilts;
+  const double half_v = options.vertical_fov() / 2.0;
+  for (std::size_t lowest : order) {
+    if (by[lowest] >= 0 || tried[lowest]) continue;
+    tried[lowest] = true;
+    double tilt = clamp_tilt(elev[lowest] + half_v - 1e-3, options);
+    if (!in_camera_view(camera, pan, tilt, points[lowest], options)) {
+      tilt = clamp_tilt(elev[lowest], options);
+      if (!in_camera_view(camera, pan, tilt, points[lowest], options)) continue;
+    }
+    const int index = static_cast<int>(tilts.size());
+    tilts.push_back(tilt);
+    for (std::size_t k : order)
+      if (by[k] < 0 && in_camera_view(camera, pan, tilt, points[k], options)) by[k] = index;
+  }
+  if (covered_by) *covered_by = std::move(by);
+  return tilts;
+}
+
+OctoMapPlan plan_views_octomap(const PlanningProblem& problem, const octomap::OcTree& tree,
+                               const PlannerOptions& options,
+                               const OctoMapPlannerOptions& octomap_options,
+                               const SetCoverSolver& solver) {
+  options.validate();
+  octomap_options.validate();
+  validate(problem.graph, problem.map);
+  OctoMapPlan out;
+  out.constraints = compute_constraints(problem.objects, options);
+  const GraphIndex graph(problem.graph);
+  out.rooms = split_rooms(graph);
+  std::vector<Eigen::Vector3d> cameras;
+  for (std::size_t n = 0; n < graph.size(); ++n) {
+    const Eigen::Vector2d p = graph.node(n).position();
+    cameras.emplace_back(p.x(), p.y(), options.camera_height);
+    out.node_ids.push_back(graph.node(n).id);
+  }
+  std::size_t start = 0;
+  if (problem.start_node) {
+    if (!graph.contains(*problem.start_node))
+      throw std::invalid_argument("planning problem: start node " +
+                                  std::to_string(*problem.start_node) + " is not in the graph");
+    start = graph.index_of(*problem.start_node);
+  } else {
+    for (std::size_t n = 0; n < graph.size(); ++n) {
+      if (!graph.node(n).is_door) {
+        start = n;
+        break;
+      }
+    }
+  }
+
+  const std::size_t n_obj = problem.objects.size();
+  double max_height = 0.0, min_height = 0.0, max_reach = 0.0;
+  for (std::size_t o = 0; o < n_obj; ++o) {
+    max_height = std::max(max_height, problem.objects[o].height);
+    min_height =
+        o == 0 ? problem.objects[o].height : std::min(min_height, problem.objects[o].height);
+    max_reach = std::max(max_reach, out.constraints[o].max_distance());
+  }
+  out.target_height = octomap_options.target_height.value_or(min_height / 2.0);
+  std::optional<BoundingBox> bounds;
+  if (!problem.map.segments.empty()) bounds = problem.map.bounds();
+  out.locations =
+      support_locations(tree, options, std::max(max_height, tree.getResolution()), bounds);
+  std::vector<Eigen::Vector3d> targets;
+  targets.reserve(out.locations.size());
+  for (const auto& l : out.locations)
+    targets.push_back(l.top + Eigen::Vector3d(0, 0, out.target_height));
+
+  const std::size_t n_rooms = out.rooms.rooms.size();
+  std::vector<std::vector<std::size_t>> room_locations(n_rooms);
+  for (std::size_t k = 0; k < out.locations.size(); ++k)
+    room_locations[room_of_point(graph, out.rooms, out.locations[k].top.head<2>())].push_back(k);
+
+  const int n_dir = options.pan_directions;
+  const double half_h = options.horizontal_fov / 2.0;
+  std::vector<std::map<std::size_t, std::vector<View>>> views_by_node(n_rooms);
+  std::vector<RoomStats> stats(n_rooms);
+  std::vector<ObjectCellPair> uncovered;
+  const auto ray_t0 = std::chrono::steady_clock::now();
+  double ray_seconds = 0.0;
+
+  for (const Room& room : out.rooms.rooms) {
+    const auto t0 = std::chrono::steady_clock::now();
+    RoomStats& st = stats[room.id];
+    st.room = room.id;
+    st.nodes = static_cast<int>(room.nodes.size());
+    const auto& members = room_locations[room.id];
+    {
+      std::set<std::pair<int, int>> columns;
+      for (std::size_t m : members)
+        columns.insert({out.locations[m].support[0], out.locations[m].support[1]});
+      st.area = static_cast<double>(columns.size()) * tree.getResolution() * tree.getResolution();
+    }
+
+    // Per room node and location: whether the object could be seen there at all (ray free, in
+    // the frustum at the tilt that looks straight at it), its distance and its bearing.
+    struct Sight {
+      bool visible = false;
+      float distance = 0.0f;
+      float bearing = 0.0f;
+    };
+    std::vector<std::vector<Sight>> sight(room.nodes.size(), std::vector<Sight>(members.size()));
+    const auto rt0 = std::chrono::steady_clock::now();
+    for (std::size_t a = 0; a < room.nodes.size(); ++a) {
+      const Eigen::Vector3d& cam = cameras[room.nodes[a]];
+      for (std::size_t b = 0; b < members.size(); ++b) {
+        const Eigen::Vector3d& t = targets[members[b]];
+        const Eigen::Vector3d d = t - cam;
+        const double dist = d.norm();
+        Sight& s = sight[a][b];
+        s.distance = static_cast<float>(dist);
+        s.bearing = static_cast<float>(std::atan2(d.y(), d.x()));
+        if (dist == 0.0 || dist > max_reach) continue;
+        const double tilt = clamp_tilt(elevation(cam, t), options);
+        if (!in_camera_view(cam, s.bearing, tilt, t, options)) continue;
+        ++out.rays_cast;
+        s.visible = ray_visible(tree, cam, t, out.locations[members[b]].support,
+                                octomap_options.unknown_blocks);
+      }
+    }
+    ray_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - rt0).count();
+
+    // Member positions (into `members`) of each cell, per object the ones with room for it.
+    std::vector<std::size_t> pos_of(out.locations.size(), 0);
+    for (std::size_t b = 0; b < members.size(); ++b) pos_of[members[b]] = b;
+    std::vector<LocationCell> cells =
+        group_locations(out.locations, members, room.id, octomap_options);
+    // Whether view (node a, pan dir) sees every admissible member of a cell for object o.
+    auto eligible = [&](const LocationCell& c, std::size_t o) {
+      std::vector<std::size_t> e;
+      for (std::size_t m : c.locations)
+        if (out.locations[m].clearance + 1e-9 >= problem.objects[o].height) e.push_back(pos_of[m]);
+      return e;
+    };
+    auto sees = [&](std::size_t a, double pan, const std::vector<std::size_t>& e, std::size_t o) {
+      std::size_t ok = 0;
+      for (std::size_t b : e) {
+        const Sight& s = sight[a][b];
+        if (s.visible && out.constraints[o].admits(s.distance) &&
+            std::abs(wrap_angle(s.bearing - pan)) <= half_h + 1e-12)
+          ++ok;
+      }
+      return !e.empty() &&
+             static_cast<double>(ok) >= octomap_options.cell_visible_fraction * e.size() - 1e-9;
+    };
+    if (octomap_options.split_unseen_cells) {
+      std::vector<LocationCell> refined;
+      for (LocationCell& c : cells) {
+        bool whole = true;
+        for (std::size_t o = 0; o < n_obj && whole; ++o) {
+          const auto e = eligible(c, o);
+          if (e.empty()) continue;
+          bool any = false;
+          for (std::size_t a = 0; a < room.nodes.size() && !any; ++a)
+            for (int dir = 0; dir < n_dir && !any; ++dir)
+              any = sees(a, candidate_pan(dir, n_dir), e, o);
+          whole = any;
+        }
+        if (whole || c.locations.size() == 1) {
+          refined.push_back(std::move(c));
+          continue;
+        }
+        for (std::size_t m : c.locations) refined.push_back({room.id, {m}, out.locations[m].top});
+      }
+      cells = std::move(refined);
+    }
+    const std::size_t cell_base = out.cells.size();
+    const std::size_t n_cells = cells.size();
+    if (n_obj * n_cells > 0xffffffffULL)
+      throw std::invalid_argument("octomap planner: too many (object, cell) pairs for 32-bit ids");
+
+    // Candidate views: every room node and pan direction, with the pairs it sees whole. Pairs
+    // no location of which has room for the object do not exist.
+    std::vector<std::vector<std::vector<std::size_t>>> elig(n_cells);
+    std::vector<bool> exists(n_obj * n_cells, false);
+    for (std::size_t c = 0; c < n_cells; ++c) {
+      elig[c].resize(n_obj);
+      for (std::size_t o = 0; o < n_obj; ++o) {
+        elig[c][o] = eligible(cells[c], o);
+        exists[o * n_cells + c] = !elig[c][o].empty();
+      }
+    }
+    // Dense pair ids for the cover, object-major so each view's ids come out ascending.
+    std::vector<std::uint32_t> dense(n_obj * n_cells, 0);
+    std::vector<ObjectCellPair> pair_of;
+    for (std::size_t o = 0; o < n_obj; ++o)
+      for (std::size_t c = 0; c < n_cells; ++c)
+        if (exists[o * n_cells + c]) {
+          dense[o * n_cells + c] = static_cast<std::uint32_t>(pair_of.size());
+          pair_of.push_back({static_cast<int>(o), cell_base + c});
+        }
+    struct Candidate {
+      std::size_t a;
+      double pan;
+    };
+    std::vector<Candidate> cands;
+    SetCoverInstance inst{pair_of.size(), {}, options.views_per_pair};
+    for (std::size_t a = 0; a < room.nodes.size(); ++a) {
+      for (int dir = 0; dir < n_dir; ++dir) {
+        const double pan = candidate_pan(dir, n_dir);
+        std::vector<std::uint32_t> ids;
+        for (std::size_t o = 0; o < n_obj; ++o)
+          for (std::size_t c = 0; c < n_cells; ++c)
+            if (exists[o * n_cells + c] && sees(a, pan, elig[c][o], o))
+              ids.push_back(dense[o * n_cells + c]);
+        if (ids.empty()) continue;
+        cands.push_back({a, pan});
+        inst.sets.push_back(std::move(ids));
+      }
+    }
+    SetCoverResult cover = solver(inst);
+    if (options.improve_by_swaps)
+      cover = improve_by_swaps(inst, cover);
+    else if (options.prune_redundant_views)
+      cover = prune_redundant(inst, cover);
+    st.candidate_views = static_cast<int>(cands.size());
+    st.pairs = static_cast<int>(inst.num_elements);
+
+    // Tilts from the covered locations' real heights; each pair goes to every tilt seeing part
+    // of it.
+    for (std::size_t k = 0; k < cover.chosen.size(); ++k) {
+      const Candidate& cand = cands[cover.chosen[k]];
+      const std::size_t node = room.nodes[cand.a];
+      const Eigen::Vector3d& cam = cameras[node];
+      std::vector<Eigen::Vector3d> points;
+      std::vector<std::size_t> point_pair;  // index into contributed[k]
+      for (std::size_t q = 0; q < cover.contributed[k].size(); ++q) {
+        const ObjectCellPair& p = pair_of[cover.contributed[k][q]];
+        for (std::size_t b : elig[p.cell - cell_base][p.object]) {
+          points.push_back(targets[members[b]]);
+          point_pair.push_back(q);
+        }
+      }
+      std::vector<int> by;
+      const std::vector<double> tilts = select_tilts_for(cam, cand.pan, points, options, &by);
+      std::vector<View> views(tilts.size());
+      std::vector<std::set<std::size_t>> pairs_in(tilts.size());
+      for (std::size_t i = 0; i < points.size(); ++i)
+        if (by[i] >= 0) pairs_in[by[i]].insert(point_pair[i]);
+      std::size_t base = 0;
+      for (std::size_t t = 0; t < tilts.size(); ++t)
+        if (pairs_in[t].size() > pairs_in[base].size()) base = t;
+      auto& at_node = views_by_node[room.id][node];
+      for (std::size_t t = 0; t < tilts.size(); ++t) {
+        View& v = views[t];
+        v.node_id = graph.node(node).id;
+        v.room = room.id;
+        v.pan = cand.pan;
+        v.tilt = tilts[t];
+        v.tilt_view = t != base;
+        for (std::size_t q : pairs_in[t]) {
+          v.pairs.push_back(pair_of[cover.contributed[k][q]]);
+          v.objects.push_back(v.pairs.back().object);
+        }
+        std::sort(v.objects.begin(), v.objects.end());
+        v.objects.erase(std::unique(v.objects.begin(), v.objects.end()), v.objects.end());
+        if (v.tilt_view) ++st.tilt_views;
+        at_node.push_back(std::move(v));
+      }
+    }
+    for (std::uint32_t id : cover.uncovered) uncovered.push_back(pair_of[id]);
+    st.uncovered_pairs = static_cast<int>(cover.uncovered.size());
+    st.nodes_used = static_cast<int>(views_by_node[room.id].size());
+    for (auto& [node, vs] : views_by_node[room.id]) {
+      (void)node;
+      st.searches += static_cast<int>(vs.size());
+      std::stable_sort(vs.begin(), vs.end(), [](const View& a, const View& b) {
+        return a.pan != b.pan ? a.pan < b.pan : a.tilt < b.tilt;
+      });
+    }
+    for (LocationCell& c : cells) out.cells.push_back(std::move(c));
+    st.plan_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  }
+  (void)ray_t0;
+  out.ray_seconds = ray_seconds;
+
+  // The grid planner's execution order: next closest room, nearest node first.
+  std::vector<std::vector<std::size_t>> to_visit(n_rooms);
+  for (std::size_t r = 0; r < n_rooms; ++r)
+    for (const auto& [node, vs] : views_by_node[r]) to_visit[r].push_back(node);
+  std::vector<View> ordered;
+  std::vector<int> room_order;
+  for (const RoomVisit& visit : order_visits(graph, to_visit, start)) {
+    room_order.push_back(visit.room);
+    for (std::size_t node : visit.nodes)
+      for (View& v : views_by_node[visit.room][node]) ordered.push_back(std::move(v));
+  }
+  std::vector<std::string> names;
+  for (const auto& o : problem.objects) names.push_back(o.name);
+  out.plan = ViewPlan(std::move(names), std::move(ordered));
+  out.plan.room_stats = std::move(stats);
+  out.plan.room_order = std::move(room_order);
+  out.plan.uncovered = std::move(uncovered);
+  return out;
+}
+
+OctoMapViewPlanner::OctoMapViewPlanner(std::shared_ptr<const octomap::OcTree> tree,
+                                       PlannerOptions options,
+                                       OctoMapPlannerOptions octomap_options, SetCoverSolver solver)
+    : tree_(std::move(tree)),
+      options_(options),
+      octomap_options_(std::move(octomap_options)),
+      solver_(std::move(solver)) {
+  if (!tree_) throw std::invalid_argument("octomap planner: no OctoMap given");
+}
+
+ViewPlan OctoMapViewPlanner::plan(const PlanningProblem& problem) const {
+  return plan_views_octomap(problem, *tree_, options_, octomap_options_, solver_).plan;
+}
+
+}  // namespace lookout::planning
