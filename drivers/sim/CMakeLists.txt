@@ -31,3 +31,11 @@ if(COMMAND lookout_add_component_library)
     SOURCES components/simulated_robot.cpp components/messages.cpp components/simulator.cpp
     LIBS lookout_sim_world)
 endif()
+
+# A 3D OctoMap of a world by simulated depth sweeps from the nodes (issue 7).
+find_package(octomap QUIET)
+if(octomap_FOUND)
+  add_library(lookout_sim_octomap STATIC octomap_builder.cpp)
+  target_include_directories(lookout_sim_octomap SYSTEM PUBLIC ${OCTOMAP_INCLUDE_DIRS})
+  target_link_libraries(lookout_sim_octomap PUBLIC lookout_sim_world ${OCTOMAP_LIBRARIES})
+endif()

@@ -1,0 +1,158 @@
+#include "drivers/sim/octomap_builder.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <numbers>
+#include <stdexcept>
+
+namespace lookout::sim {
+namespace {
+
+// Ray against an axis-aligned box in the box's frame (slab method); entry distance if > 0.
+std::optional<double> ray_box(const Eigen::Vector3d& o, const Eigen::Vector3d& d,
+                              const Eigen::Vector3d& half) {
+  double t0 = -std::numeric_limits<double>::infinity();
+  double t1 = std::numeric_limits<double>::infinity();
+  for (int i = 0; i < 3; ++i) {
+    if (std::abs(d[i]) < 1e-15) {
+      if (o[i] < -half[i] || o[i] > half[i]) return std::nullopt;
+      continue;
+    }
+    double a = (-half[i] - o[i]) / d[i], b = (half[i] - o[i]) / d[i];
+    if (a > b) std::swap(a, b);
+    t0 = std::max(t0, a);
+    t1 = std::min(t1, b);
+    if (t0 > t1) return std::nullopt;
+  }
+  if (t1 <= 0.0) return std::nullopt;
+  return t0 > 0.0 ? t0 : 0.0;
+}
+
+}  // namespace
+
+WorldRayCaster::WorldRayCaster(const World& world, bool include_objects)
+    : walls_(world.walls), ceiling_(world.ceiling_height) {
+  auto add = [&](const Box& b) {
+    boxes_.push_back({b.position + Eigen::Vector3d(0, 0, b.height / 2.0), b.forward(),
+                      Eigen::Vector3d(b.depth / 2.0, b.width / 2.0, b.height / 2.0)});
+  };
+  for (const auto& f : world.furniture) add(f.box);
+  if (include_objects)
+    for (const auto& o : world.objects) add(o.box);
+}
+
+std::optional<double> WorldRayCaster::hit_structures(const Eigen::Vector3d& origin,
+                                                     const Eigen::Vector3d& dir,
+                                                     double max_range) const {
+  double best = max_range;
+  bool hit = false;
+  for (const Wall& w : walls_) {
+    // origin.xy + t dir.xy = a + s (b - a)
+    const Eigen::Vector2d e = w.b - w.a;
+    const double den = dir.x() * (-e.y()) - dir.y() * (-e.x());
+    if (std::abs(den) < 1e-15) continue;
+    const Eigen::Vector2d r = w.a - origin.head<2>();
+    const double t = (r.x() * (-e.y()) - r.y() * (-e.x())) / den;
+    const double s = (dir.x() * r.y() - dir.y() * r.x()) / den;
+    if (t <= 0.0 || t >= best || s < 0.0 || s > 1.0) continue;
+    const double z = origin.z() + t * dir.z();
+    if (z < 0.0 || z > w.height) continue;
+    best = t;
+    hit = true;
+  }
+  for (const Slab& b : boxes_) {
+    const Eigen::Vector2d f = b.forward, l(-f.y(), f.x());
+    const Eigen::Vector3d r = origin - b.centre;
+    const Eigen::Vector3d o(f.dot(r.head<2>()), l.dot(r.head<2>()), r.z());
+    const Eigen::Vector3d d(f.dot(dir.head<2>()), l.dot(dir.head<2>()), dir.z());
+    const auto t = ray_box(o, d, b.half);
+    if (t && *t < best) {
+      best = *t;
+      hit = true;
+    }
+  }
+  if (!hit) return std::nullopt;
+  return best;
+}
+
+std::optional<double> WorldRayCaster::first_hit(const Eigen::Vector3d& origin,
+                                                const Eigen::Vector3d& dir,
+                                                double max_range) const {
+  double best = max_range;
+  bool hit = false;
+  if (dir.z() < 0.0 && origin.z() > 0.0) {
+    best = std::min(best, -origin.z() / dir.z());
+    hit = best < max_range;
+  } else if (dir.z() > 0.0 && origin.z() < ceiling_) {
+    const double t = (ceiling_ - origin.z()) / dir.z();
+    if (t < best) {
+      best = t;
+      hit = true;
+    }
+  }
+  if (const auto t = hit_structures(origin, dir, best)) return t;
+  if (!hit) return std::nullopt;
+  return best;
+}
+
+bool WorldRayCaster::segment_blocked(const Eigen::Vector3d& a, const Eigen::Vector3d& b,
+                                     double margin) const {
+  const Eigen::Vector3d d = b - a;
+  const double len = d.norm();
+  if (len <= 2.0 * margin) return false;
+  const Eigen::Vector3d u = d / len;
+  return hit_structures(a + margin * u, u, len - 2.0 * margin).has_value();
+}
+
+std::unique_ptr<octomap::OcTree> build_octomap(const World& world,
+                                               const OctoMapBuildOptions& options,
+                                               OctoMapBuildStats* stats) {
+  if (!(options.resolution > 0.0) || !std::isfinite(options.resolution))
+    throw std::invalid_argument("octomap builder: resolution must be > 0 m");
+  if (!(options.angular_step_deg > 0.0) || options.angular_step_deg > 45.0)
+    throw std::invalid_argument("octomap builder: angular step must be in (0, 45] degrees");
+  if (!(options.max_range > 0.0)) throw std::invalid_argument("octomap builder: max range <= 0");
+  const auto t0 = std::chrono::steady_clock::now();
+  const WorldRayCaster caster(world, options.include_objects);
+  auto tree = std::make_unique<octomap::OcTree>(options.resolution);
+  const double height = options.sensor_height.value_or(world.camera.mount_height);
+  const double step = options.angular_step_deg * std::numbers::pi / 180.0;
+  const int n_az = static_cast<int>(std::lround(2.0 * std::numbers::pi / step));
+  const int n_el = static_cast<int>(std::lround(std::numbers::pi / step));
+  // A hit point is moved a little past the surface so it lands in the surface's voxel.
+  const double inside = std::min(1e-4, options.resolution / 100.0);
+  OctoMapBuildStats st;
+  for (const NavNode& node : world.graph.nodes) {
+    const Eigen::Vector3d origin(node.position.x(), node.position.y(), height);
+    octomap::Pointcloud cloud;
+    cloud.reserve(static_cast<std::size_t>(n_az) * n_el);
+    for (int i = 0; i < n_el; ++i) {
+      const double el = -std::numbers::pi / 2.0 + (i + 0.5) * std::numbers::pi / n_el;
+      for (int j = 0; j < n_az; ++j) {
+        const double az = 2.0 * std::numbers::pi * j / n_az;
+        const Eigen::Vector3d dir(std::cos(el) * std::cos(az), std::cos(el) * std::sin(az),
+                                  std::sin(el));
+        const auto t = caster.first_hit(origin, dir, options.max_range);
+        if (!t) continue;
+        const Eigen::Vector3d p = origin + (*t + inside) * dir;
+        cloud.push_back(static_cast<float>(p.x()), static_cast<float>(p.y()),
+                        static_cast<float>(p.z()));
+      }
+    }
+    st.points += cloud.size();
+    ++st.sweeps;
+    tree->insertPointCloud(
+        cloud,
+        octomap::point3d(static_cast<float>(origin.x()), static_cast<float>(origin.y()),
+                         static_cast<float>(origin.z())),
+        -1.0, false, true);
+  }
+  tree->prune();
+  st.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (stats) *stats = st;
+  return tree;
+}
+
+}  // namespace lookout::sim

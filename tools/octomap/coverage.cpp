@@ -1,0 +1,150 @@
+#include "tools/octomap/coverage.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <unordered_map>
+
+#include "drivers/sim/geometry.hpp"
+#include "drivers/sim/octomap_builder.hpp"
+#include "drivers/sim/planning_map.hpp"
+#include "planning/octomap_planner.hpp"
+
+namespace lookout::tools {
+
+planning::PlannerOptions planner_options(const sim::World& world, planning::PlannerOptions base) {
+  base.image_width = world.camera.width;
+  base.image_height = world.camera.height;
+  base.horizontal_fov = world.camera.hfov_deg * std::numbers::pi / 180.0;
+  base.camera_height = world.camera.mount_height;
+  base.zoom_min = world.ptz.zoom_min;
+  base.zoom_max = world.ptz.zoom_max;
+  base.tilt_min = std::max(world.ptz.tilt_min_deg, -90.0) * std::numbers::pi / 180.0;
+  base.tilt_max = std::min(world.ptz.tilt_max_deg, 90.0) * std::numbers::pi / 180.0;
+  return base;
+}
+
+planning::PlanningProblem planning_problem(const sim::World& world) {
+  const sim::PlanningInput input = sim::to_planning_input(world);
+  planning::PlanningProblem problem;
+  problem.map = input.map;
+  problem.graph = input.graph;
+  problem.start_node = world.start_node;
+  for (const auto& o : world.objects)
+    problem.objects.push_back({o.name, o.box.width, o.box.height, o.unique, {}, {}, {}, {}});
+  return problem;
+}
+
+std::vector<TrueLocation> true_locations(const sim::World& world,
+                                         const planning::PlannerOptions& options, double spacing) {
+  std::vector<TrueLocation> out;
+  auto inside_furniture = [&](const Eigen::Vector2d& p, double z) {
+    for (const auto& f : world.furniture)
+      if (z >= f.box.position.z() && z < f.box.position.z() + f.box.height &&
+          sim::point_in_polygon(p, f.box.footprint()))
+        return true;
+    return false;
+  };
+  if (options.object_height_min <= 0.0 && !world.walls.empty()) {
+    Eigen::Vector2d lo = world.walls[0].a, hi = world.walls[0].a;
+    for (const auto& w : world.walls)
+      for (const auto& p : {w.a, w.b}) {
+        lo = lo.cwiseMin(p);
+        hi = hi.cwiseMax(p);
+      }
+    for (double x = lo.x() + spacing / 2; x < hi.x(); x += spacing)
+      for (double y = lo.y() + spacing / 2; y < hi.y(); y += spacing)
+        if (!inside_furniture({x, y}, 1e-6)) out.push_back({{x, y, 0.0}, -1});
+  }
+  for (std::size_t i = 0; i < world.furniture.size(); ++i) {
+    const sim::Box& b = world.furniture[i].box;
+    const double top = b.position.z() + b.height;
+    if (top < options.object_height_min || top > options.object_height_max + 1e-9) continue;
+    const Eigen::Vector2d f = b.forward(), l(-f.y(), f.x());
+    for (double u = -b.depth / 2 + spacing / 2; u < b.depth / 2; u += spacing)
+      for (double v = -b.width / 2 + spacing / 2; v < b.width / 2; v += spacing) {
+        const Eigen::Vector2d p = b.position.head<2>() + u * f + v * l;
+        if (!inside_furniture(p, top + 1e-6))
+          out.push_back({{p.x(), p.y(), top}, static_cast<int>(i)});
+      }
+  }
+  return out;
+}
+
+CoverageResult true_coverage(const sim::World& world, const planning::ViewPlan& plan,
+                             const std::vector<planning::ObjectModel>& objects,
+                             const planning::PlannerOptions& options, double spacing) {
+  const sim::WorldRayCaster caster(world);
+  const auto constraints = planning::compute_constraints(objects, options);
+  const auto locations = true_locations(world, options, spacing);
+  std::unordered_map<int, Eigen::Vector3d> camera;
+  for (const auto& n : world.graph.nodes)
+    camera[n.id] = {n.position.x(), n.position.y(), options.camera_height};
+  // Index of each plan object among `objects`, by name.
+  std::vector<int> plan_object(objects.size(), -1);
+  for (std::size_t o = 0; o < objects.size(); ++o)
+    for (std::size_t k = 0; k < plan.object_names().size(); ++k)
+      if (plan.object_names()[k] == objects[o].name) plan_object[o] = static_cast<int>(k);
+  CoverageResult r;
+  const auto active = plan.active_views();
+  r.views = active.size();
+  for (std::size_t o = 0; o < objects.size(); ++o) {
+    const double h = objects[o].height;
+    std::vector<std::size_t> views_for;
+    for (std::size_t v : active) {
+      const auto& objs = plan.views()[v].objects;
+      if (plan_object[o] >= 0 && std::binary_search(objs.begin(), objs.end(), plan_object[o]))
+        views_for.push_back(v);
+    }
+    for (const TrueLocation& loc : locations) {
+      // The object's box must fit: nothing of the furniture in its height above the surface.
+      bool fits = true;
+      for (const auto& f : world.furniture) {
+        const double z0 = f.box.position.z(), z1 = z0 + f.box.height;
+        if (z1 > loc.surface.z() + 1e-6 && z0 < loc.surface.z() + h &&
+            sim::point_in_polygon(loc.surface.head<2>(), f.box.footprint()))
+          fits = false;
+      }
+      if (!fits || loc.surface.z() + h > world.ceiling_height) continue;
+      ++r.pairs;
+      const Eigen::Vector3d centre = loc.surface + Eigen::Vector3d(0, 0, h / 2);
+      bool coverable = false;
+      for (const auto& [id, cam] : camera) {
+        (void)id;
+        const Eigen::Vector3d d = centre - cam;
+        if (!constraints[o].admits(d.norm())) continue;
+        const double pan = std::atan2(d.y(), d.x());
+        const double tilt =
+            std::clamp(std::atan2(d.z(), d.head<2>().norm()), options.tilt_min, options.tilt_max);
+        if (!planning::in_camera_view(cam, pan, tilt, centre, options)) continue;
+        if (caster.segment_blocked(cam, centre)) continue;
+        coverable = true;
+        break;
+      }
+      if (!coverable) continue;
+      ++r.coverable;
+      bool covered = false, framed = false;
+      for (std::size_t v : views_for) {
+        const auto& view = plan.views()[v];
+        const Eigen::Vector3d& cam = camera.at(view.node_id);
+        if (!constraints[o].admits((centre - cam).norm())) continue;
+        if (!planning::in_camera_view(cam, view.pan, view.tilt, centre, options)) continue;
+        framed = true;
+        if (!caster.segment_blocked(cam, centre)) {
+          covered = true;
+          break;
+        }
+      }
+      if (covered) {
+        ++r.covered;
+      } else if (framed) {
+        ++r.missed_occluded;
+      } else {
+        ++r.missed_outside;
+      }
+    }
+  }
+  return r;
+}
+
+}  // namespace lookout::tools

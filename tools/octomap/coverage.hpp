@@ -1,0 +1,56 @@
+// True coverage of a view plan in a simulated world (issue 7, docs/EVALUATION.md): over every
+// (object, possible location) pair — the object standing on the floor or on a furniture top
+// within the planner's height bounds, where its box fits — the fraction that some planned view
+// searching for that object really sees: the segment from the camera to the object's centre is
+// free in the world's true geometry, the centre is inside the view's 1x frustum and its distance
+// is within the object's interval. Only pairs that some node can see at all (at some pan and
+// reachable tilt) count; the others are reported apart.
+#pragma once
+
+#include <Eigen/Core>
+#include <cstddef>
+#include <vector>
+
+#include "drivers/sim/world.hpp"
+#include "planning/grid_planner.hpp"
+#include "planning/options.hpp"
+#include "planning/view_plan.hpp"
+
+namespace lookout::tools {
+
+// The planner's options for a world's camera and PTZ (field of view, image, zoom, tilt range,
+// mount height), on top of `base`.
+planning::PlannerOptions planner_options(const sim::World& world,
+                                         planning::PlannerOptions base = {});
+// Line map, graph, every object (name, size, unique) and the start node of a world.
+planning::PlanningProblem planning_problem(const sim::World& world);
+
+struct TrueLocation {
+  Eigen::Vector3d surface{0, 0, 0};  // where the object's bottom centre would stand
+  int support = -1;                  // furniture index, -1 for the floor
+};
+
+// Sample points every `spacing` metres on the floor (inside the walls' bounding box, outside
+// furniture) and on furniture tops within the height bounds.
+std::vector<TrueLocation> true_locations(const sim::World& world,
+                                         const planning::PlannerOptions& options, double spacing);
+
+struct CoverageResult {
+  std::size_t pairs = 0;      // (object, location) pairs where the object fits
+  std::size_t coverable = 0;  // of those, visible from some node at all
+  std::size_t covered = 0;    // of those, seen by a planned view searching for the object
+  // Coverable but missed, by the first reason for the best view: not in any planned view's
+  // frustum or range, or in one's frustum and range but occluded.
+  std::size_t missed_occluded = 0;
+  std::size_t missed_outside = 0;
+  std::size_t views = 0;  // active views of the plan
+  double coverage() const {
+    return coverable ? static_cast<double>(covered) / static_cast<double>(coverable) : 1.0;
+  }
+};
+
+CoverageResult true_coverage(const sim::World& world, const planning::ViewPlan& plan,
+                             const std::vector<planning::ObjectModel>& objects,
+                             const planning::PlannerOptions& options, double spacing = 0.05);
+
+}  // namespace lookout::tools

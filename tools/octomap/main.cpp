@@ -1,0 +1,134 @@
+// lookout-octomap: builds the 3D OctoMap of a world file by simulated depth sweeps from its
+// navigation nodes, or evaluates the grid and OctoMap planners' true coverage on it (issue 7).
+//   lookout-octomap --world FILE --out FILE.bt [--resolution M] [--step DEG]
+//   lookout-octomap --world FILE --evaluate [--map FILE.bt|.ot] [--resolution M] [--step DEG]
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <iostream>
+#include <memory>
+#include <string>
+
+#include "drivers/sim/octomap_builder.hpp"
+#include "drivers/sim/world.hpp"
+#include "planning/octomap_planner.hpp"
+#include "planning/view_planner.hpp"
+#include "tools/octomap/coverage.hpp"
+
+namespace {
+
+using namespace lookout;
+
+struct Args {
+  std::string world, out, map;
+  bool evaluate = false;
+  sim::OctoMapBuildOptions build;
+};
+
+[[noreturn]] void usage(const std::string& error) {
+  std::cerr << "lookout-octomap: " << error << "\n"
+            << "usage: lookout-octomap --world FILE --out FILE.bt [--resolution M] [--step DEG]\n"
+            << "       lookout-octomap --world FILE --evaluate [--map FILE.bt|.ot]\n"
+            << "                       [--resolution M] [--step DEG]\n";
+  std::exit(2);
+}
+
+double number(const std::string& key, const std::string& text) {
+  try {
+    std::size_t used = 0;
+    const double v = std::stod(text, &used);
+    if (used == text.size()) return v;
+  } catch (const std::exception&) {
+  }
+  usage(key + ": '" + text + "' is not a number");
+}
+
+Args parse(int argc, char** argv) {
+  Args a;
+  for (int i = 1; i < argc; ++i) {
+    const std::string key = argv[i];
+    if (key == "-h" || key == "--help") usage("help");
+    if (key == "--evaluate") {
+      a.evaluate = true;
+      continue;
+    }
+    if (i + 1 >= argc) usage(key + " needs a value");
+    const std::string value = argv[++i];
+    if (key == "--world") {
+      a.world = value;
+    } else if (key == "--out") {
+      a.out = value;
+    } else if (key == "--map") {
+      a.map = value;
+    } else if (key == "--resolution") {
+      a.build.resolution = number(key, value);
+      if (!(a.build.resolution > 0.0)) usage("--resolution must be > 0");
+    } else if (key == "--step") {
+      a.build.angular_step_deg = number(key, value);
+    } else {
+      usage("unknown option " + key);
+    }
+  }
+  if (a.world.empty()) usage("--world is required");
+  if (!a.evaluate && a.out.empty()) usage("--out is required (or --evaluate)");
+  return a;
+}
+
+double since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+void print_coverage(const char* name, const tools::CoverageResult& c, double ms) {
+  std::printf("%-16s %6zu %8zu %10zu %8zu %9.2f%% %9zu %8zu %9.1f\n", name, c.views, c.pairs,
+              c.coverable, c.covered, 100.0 * c.coverage(), c.missed_occluded, c.missed_outside,
+              ms);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const Args args = parse(argc, argv);
+  try {
+    const sim::World world = sim::load_world(args.world);
+    std::shared_ptr<octomap::OcTree> tree;
+    sim::OctoMapBuildStats st;
+    const auto t0 = std::chrono::steady_clock::now();
+    if (!args.map.empty()) {
+      tree = planning::load_octomap(args.map);
+    } else {
+      tree = sim::build_octomap(world, args.build, &st);
+    }
+    const double build_s = since(t0);
+    if (!args.evaluate) {
+      if (!tree->writeBinary(args.out)) throw std::runtime_error("cannot write " + args.out);
+      std::printf("%s: %zu sweeps, %zu points, %zu leaf voxels at %.3f m, %.2f s -> %s\n",
+                  world.name.c_str(), st.sweeps, st.points, tree->getNumLeafNodes(),
+                  tree->getResolution(), build_s, args.out.c_str());
+      return 0;
+    }
+    const planning::PlanningProblem problem = tools::planning_problem(world);
+    const planning::PlannerOptions options = tools::planner_options(world);
+    std::printf("%s: octomap %zu leaf voxels at %.3f m (%s, %.2f s)\n", world.name.c_str(),
+                tree->getNumLeafNodes(), tree->getResolution(),
+                args.map.empty() ? "built" : args.map.c_str(), build_s);
+    std::printf("%-16s %6s %8s %10s %8s %10s %9s %8s %9s\n", "planner", "views", "pairs",
+                "coverable", "covered", "coverage", "occluded", "outside", "plan_ms");
+    planning::PlannerOptions free_cells = options;
+    free_cells.cover_free_cells = true;
+    const planning::GridViewPlanner grid(options), grid_free(free_cells);
+    const planning::OctoMapViewPlanner octo(tree, options);
+    for (const planning::ViewPlanner* p :
+         std::initializer_list<const planning::ViewPlanner*>{&grid, &grid_free, &octo}) {
+      const auto p0 = std::chrono::steady_clock::now();
+      const planning::ViewPlan plan = p->plan(problem);
+      const double ms = since(p0) * 1e3;
+      const auto c = tools::true_coverage(world, plan, problem.objects, options);
+      const std::string name = p == &grid_free ? "grid+free_cells" : p->name();
+      print_coverage(name.c_str(), c, ms);
+    }
+  } catch (const std::exception& e) {
+    std::cerr << "lookout-octomap: " << e.what() << "\n";
+    return 1;
+  }
+  return 0;
+}
