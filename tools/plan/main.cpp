@@ -1,6 +1,7 @@
 // lookout-plan: plans the views of a search in a world file and shows the plan (issue 3).
 //   lookout-plan --world FILE [--objects NAME,...] [--solver greedy|ilp] [--json OUT] [--png OUT]
 //                [--cell-size M] [--directions N] [--views-per-pair N] [--start NODE]
+//                [--planner grid|octomap] [--octomap FILE.bt|.ot] [--resolution M]
 // Prints one row per room like the paper's Table 1. Angles in the JSON are radians (map frame).
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
@@ -23,23 +24,30 @@
 #ifdef LOOKOUT_HAVE_GLPK
 #include "planning/ilp_cover.hpp"
 #endif
+#ifdef LOOKOUT_HAVE_OCTOMAP
+#include "drivers/sim/octomap_builder.hpp"
+#include "planning/octomap_planner.hpp"
+#endif
 
 namespace {
 
 using namespace lookout;
 
 struct Args {
-  std::string world, json, png, solver = "greedy";
+  std::string world, json, png, solver = "greedy", planner = "grid", octomap;
+  double resolution = 0.05;
   std::vector<std::string> objects;
   std::optional<int> start;
   planning::PlannerOptions options;
 };
 
 [[noreturn]] void usage(const std::string& error) {
-  std::cerr << "lookout-plan: " << error << "\n"
-            << "usage: lookout-plan --world FILE [--objects NAME,...] [--solver greedy|ilp]\n"
-            << "                    [--json OUT] [--png OUT] [--cell-size M] [--directions N]\n"
-            << "                    [--views-per-pair N] [--start NODE]\n";
+  std::cerr
+      << "lookout-plan: " << error << "\n"
+      << "usage: lookout-plan --world FILE [--objects NAME,...] [--solver greedy|ilp]\n"
+      << "                    [--json OUT] [--png OUT] [--cell-size M] [--directions N]\n"
+      << "                    [--views-per-pair N] [--start NODE]\n"
+      << "                    [--planner grid|octomap] [--octomap FILE.bt|.ot] [--resolution M]\n";
   std::exit(2);
 }
 
@@ -69,6 +77,13 @@ Args parse(int argc, char** argv) {
     } else if (key == "--solver") {
       if (value != "greedy" && value != "ilp") usage("--solver must be greedy or ilp");
       a.solver = value;
+    } else if (key == "--planner") {
+      if (value != "grid" && value != "octomap") usage("--planner must be grid or octomap");
+      a.planner = value;
+    } else if (key == "--octomap") {
+      a.octomap = value;
+    } else if (key == "--resolution") {
+      a.resolution = number(key, value);
     } else if (key == "--json") {
       a.json = value;
     } else if (key == "--png") {
@@ -274,6 +289,37 @@ int main(int argc, char** argv) {
       solver = [](const planning::SetCoverInstance& i) { return planning::ilp_cover(i); };
 #else
       throw std::invalid_argument("--solver ilp: built without GLPK (apt-get install libglpk-dev)");
+#endif
+    }
+    if (args.planner == "octomap") {
+#ifdef LOOKOUT_HAVE_OCTOMAP
+      if (!args.json.empty() || !args.png.empty())
+        throw std::invalid_argument("--json and --png are for --planner grid only");
+      std::unique_ptr<octomap::OcTree> tree;
+      if (!args.octomap.empty()) {
+        tree = planning::load_octomap(args.octomap);
+      } else {
+        sim::OctoMapBuildOptions build;
+        build.resolution = args.resolution;
+        tree = sim::build_octomap(world, build);
+      }
+      const auto t0 = std::chrono::steady_clock::now();
+      const auto op = planning::plan_views_octomap(problem, *tree, options, {}, solver);
+      const double seconds =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      std::printf(
+          "%s (%s, octomap): %zu views at %zu nodes, %zu uncovered pairs, %.1f ms; "
+          "%zu locations in %zu cells, %zu rays\n",
+          world.name.c_str(), args.solver.c_str(), op.plan.active_view_count(),
+          op.plan.node_order().size(), op.plan.uncovered.size(), seconds * 1e3, op.locations.size(),
+          op.cells.size(), op.rays_cast);
+      for (const auto& st : op.plan.room_stats)
+        std::printf("room %d: %d nodes, %d used, %d searches (%d tilt), %d pairs, %d uncovered\n",
+                    st.room, st.nodes, st.nodes_used, st.searches, st.tilt_views, st.pairs,
+                    st.uncovered_pairs);
+      return 0;
+#else
+      throw std::invalid_argument("--planner octomap: built without OctoMap");
 #endif
     }
     const auto t0 = std::chrono::steady_clock::now();
