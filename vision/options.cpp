@@ -47,6 +47,10 @@ void VisionOptions::validate() const {
   require_range("rfch.rejection_quantile", rfch.rejection_quantile, 0.5, 1.0);
   require_range("rfch.rejection_factor", rfch.rejection_factor, 0.1, 10.0);
   require_range("rfch.radius_px", rfch.radius_px, 1, 64);
+  if (rfch.training_scales.empty() || rfch.training_scales.size() > 8) {
+    throw std::invalid_argument("vision option 'rfch.training_scales' must hold 1 to 8 scales");
+  }
+  for (double s : rfch.training_scales) require_range("rfch.training_scales[]", s, 0.05, 4.0);
   if (threshold.positive_scales.empty()) {
     throw std::invalid_argument("vision option 'threshold.positive_scales' must not be empty");
   }

@@ -30,6 +30,12 @@ struct RfchOptions {
   // step 2). Learned per object and stored in its model.
   double rejection_quantile = 0.95;
   double rejection_factor = 1.0;
+  // Beyond the notes: the training region is also learned rescaled by these factors (centres from
+  // all scales' pixels, histogram averaged over scales), since an object is searched for at many
+  // distances. {1.0} (the default) learns from the training image alone; {1, 0.5, 0.25}
+  // detects more in the simulator evaluation but loses the carton to the book in the real grey
+  // box_in_scene.png (docs/BENCHMARKS.md, "## Vision").
+  std::vector<double> training_scales = {1.0};
   int radius_px = 10;  // cooccurrence neighbourhood: pairs within this Chebyshev distance
   // Intersection divided by the expected (training density) mass of the region, so that rejected
   // pixels lower the score; or, when true, by the smaller of that and the region's own mass

@@ -194,32 +194,47 @@ RfchModel learn_rfch_model(const cv::Mat& image, const cv::Rect& roi, const Rfch
   if (roi.area() <= 0 || (roi & bounds) != roi) {
     throw std::invalid_argument("RFCH training: region of interest outside the image");
   }
+  if (options.training_scales.empty()) {
+    throw std::invalid_argument("RFCH training: no training scales");
+  }
   const cv::Mat object = image(roi);
   RfchModel model;
   model.fields = options.fields;
   model.radius_px = options.radius_px;
   model.normalize_by_smaller_mass = options.normalize_by_smaller_mass;
-  const ReceptiveFields rf = compute_receptive_fields(object, options.fields);
-  const int n = rf.descriptors.rows;
-  if (n < options.clusters) {
-    throw std::invalid_argument("RFCH training: region has fewer pixels (" + std::to_string(n) +
-                                ") than clusters (" + std::to_string(options.clusters) + ")");
-  }
-  // Deterministic sampling and k-means so that a database is reproducible.
-  cv::RNG rng(0x5eed);
-  cv::Mat samples;
-  if (n > options.max_training_samples) {
-    samples.create(options.max_training_samples, rf.descriptors.cols, CV_32F);
-    const double step = static_cast<double>(n) / options.max_training_samples;
-    for (int i = 0; i < options.max_training_samples; ++i) {
-      rf.descriptors.row(static_cast<int>(i * step)).copyTo(samples.row(i));
+  // The object at each training scale: its receptive fields.
+  std::vector<ReceptiveFields> scaled;
+  int total = 0;
+  for (double s : options.training_scales) {
+    cv::Mat img = object;
+    if (s != 1.0) {
+      cv::resize(object, img, cv::Size(), s, s, s < 1.0 ? cv::INTER_AREA : cv::INTER_LINEAR);
     }
-  } else {
-    samples = rf.descriptors;
+    if (img.cols < 2 || img.rows < 2) continue;
+    scaled.push_back(compute_receptive_fields(img, options.fields));
+    total += scaled.back().descriptors.rows;
+  }
+  if (scaled.empty() || scaled.front().descriptors.rows < options.clusters) {
+    throw std::invalid_argument(
+        "RFCH training: region has fewer pixels (" +
+        std::to_string(scaled.empty() ? 0 : scaled.front().descriptors.rows) + ") than clusters (" +
+        std::to_string(options.clusters) + ")");
+  }
+  // Samples spread evenly over every scale's pixels; deterministic, so that a database is
+  // reproducible.
+  const int d = scaled.front().descriptors.cols;
+  const int wanted = std::min(total, options.max_training_samples);
+  cv::Mat samples(wanted, d, CV_32F);
+  const double step = static_cast<double>(total) / wanted;
+  for (int i = 0; i < wanted; ++i) {
+    int idx = static_cast<int>(i * step);
+    size_t k = 0;
+    while (idx >= scaled[k].descriptors.rows) idx -= scaled[k++].descriptors.rows;
+    scaled[k].descriptors.row(idx).copyTo(samples.row(i));
   }
   cv::Mat assignment;
   cv::RNG saved = cv::theRNG();
-  cv::theRNG() = rng;
+  cv::theRNG() = cv::RNG(0x5eed);
   cv::kmeans(samples, options.clusters, assignment,
              cv::TermCriteria(cv::TermCriteria::COUNT | cv::TermCriteria::EPS,
                               options.kmeans_iterations, 1e-5),
@@ -227,26 +242,34 @@ RfchModel learn_rfch_model(const cv::Mat& image, const cv::Rect& roi, const Rfch
   cv::theRNG() = saved;
 
   // Rejection distance from the training pixels' own nearest-centre distances.
-  std::vector<float> nearest(n);
+  std::vector<float> nearest;
+  nearest.reserve(total);
   {
     model.rejection_distance = std::numeric_limits<float>::infinity();
     NearestCentre nc(model);
-    for (int i = 0; i < n; ++i) {
-      float d2 = 0.0f;
-      nc(rf.descriptors.ptr<float>(i), &d2);
-      nearest[i] = std::sqrt(d2);
+    for (const auto& rf : scaled) {
+      for (int i = 0; i < rf.descriptors.rows; ++i) {
+        float d2 = 0.0f;
+        nc(rf.descriptors.ptr<float>(i), &d2);
+        nearest.push_back(std::sqrt(d2));
+      }
     }
   }
-  const size_t q = std::min(n - 1, static_cast<int>(options.rejection_quantile * (n - 1)));
+  const size_t q = std::min(nearest.size() - 1,
+                            static_cast<size_t>(options.rejection_quantile * (nearest.size() - 1)));
   std::nth_element(nearest.begin(), nearest.begin() + q, nearest.end());
   model.rejection_distance =
       std::max(1e-4f, nearest[q] * static_cast<float>(options.rejection_factor));
 
-  const cv::Mat labels = label_pixels(rf, model);
-  CooccurrenceHistogram h = cooccurrence_histogram(labels, cv::Rect(0, 0, roi.width, roi.height),
-                                                   model.clusters(), model.radius_px);
-  for (double& v : h) v /= static_cast<double>(n);
-  model.histogram = std::move(h);
+  // The training density: pairs per pixel, averaged over the scales.
+  model.histogram.assign(tri_size(model.clusters()), 0.0);
+  for (const auto& rf : scaled) {
+    const cv::Mat labels = label_pixels(rf, model);
+    const CooccurrenceHistogram h = cooccurrence_histogram(
+        labels, cv::Rect(0, 0, rf.size.width, rf.size.height), model.clusters(), model.radius_px);
+    const double per_pixel = 1.0 / (static_cast<double>(rf.descriptors.rows) * scaled.size());
+    for (size_t b = 0; b < h.size(); ++b) model.histogram[b] += h[b] * per_pixel;
+  }
   return model;
 }
 

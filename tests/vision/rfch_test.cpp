@@ -33,6 +33,22 @@ TEST_F(BoxModel, TrainingImageMatchesItselfPerfectly) {
   EXPECT_NEAR(image_similarity(load_photo("box.png"), *model_), 1.0, 1e-9);
 }
 
+TEST(Rfch, MultiScaleTrainingAveragesTheScalesHistograms) {
+  const cv::Mat box = load_photo("box.png");
+  RfchOptions o;
+  o.training_scales = {1.0, 0.5};
+  const RfchModel m = learn_rfch_model(box, {0, 0, box.cols, box.rows}, o);
+  // Neither scale alone reproduces the averaged density, but both are close to it.
+  const double full = image_similarity(box, m);
+  cv::Mat half;
+  cv::resize(box, half, cv::Size(), 0.5, 0.5, cv::INTER_AREA);
+  EXPECT_GT(full, 0.6);
+  EXPECT_LT(full, 0.999);
+  EXPECT_GT(image_similarity(half, m), 0.6);
+  o.training_scales.clear();
+  EXPECT_THROW(learn_rfch_model(box, {0, 0, box.cols, box.rows}, o), std::invalid_argument);
+}
+
 TEST_F(BoxModel, EfficientVoteMatrixEqualsNaivePerCellHistograms) {
   const cv::Mat scene = to_camera_size(load_photo("box_in_scene.png"));
   const cv::Mat labels = label_pixels(compute_receptive_fields(scene, model_->fields), *model_);

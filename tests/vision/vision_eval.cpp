@@ -6,11 +6,13 @@
 // ground-truth object labels. Prints Markdown tables (docs/BENCHMARKS.md, "## Vision").
 //
 // Usage: vision_eval WORLD_DIR [hand=0.20] [window=1] [cell=15] [smaller_mass=0|1]
-//                   [tolerance=0] [quick=1 (detection and distance tables only)]
+//                   [tolerance=0] [scales=1,0.5,0.25] [quick=1 (detection and distance tables
+//                   only)]
 #include <cmath>
 #include <cstdio>
 #include <map>
 #include <numbers>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -114,6 +116,11 @@ int main(int argc, char** argv) {
       options.vote_window_cells = std::stoi(value);
     } else if (key == "cell") {
       options.vote_cell_px = std::stoi(value);
+    } else if (key == "scales") {  // comma-separated RFCH training scales
+      options.rfch.training_scales.clear();
+      std::stringstream ss(value);
+      std::string part;
+      while (std::getline(ss, part, ',')) options.rfch.training_scales.push_back(std::stod(part));
     } else if (key == "tolerance") {
       options.association_tolerance = std::stod(value);
     } else if (key == "quick") {
@@ -128,9 +135,10 @@ int main(int argc, char** argv) {
   options.validate();
   std::printf(
       "Options: vote cell %d px, window %d cells, smaller-mass normalization %d, association "
-      "tolerance %.2f\n\n",
+      "tolerance %.2f, RFCH training scales %zu\n\n",
       options.vote_cell_px, options.vote_window_cells,
-      static_cast<int>(options.rfch.normalize_by_smaller_mass), options.association_tolerance);
+      static_cast<int>(options.rfch.normalize_by_smaller_mass), options.association_tolerance,
+      options.rfch.training_scales.size());
   VisionOptions geometric = options;
   geometric.geometric_check = true;
   const CameraModel camera_model(options);
