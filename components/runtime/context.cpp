@@ -4,6 +4,7 @@
 #include <signal.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <stdexcept>
 #include <thread>
@@ -116,16 +117,8 @@ Context::LocalTopic& Context::local_topic(const std::string& topic, std::type_in
 }
 
 void Context::refresh_snapshot(LocalTopic& t) {
-  auto snap = std::make_shared<std::vector<std::shared_ptr<IntraProcessSink>>>();
-  std::vector<std::weak_ptr<IntraProcessSink>> alive;
-  for (auto& w : t.sinks) {
-    if (auto s = w.lock()) {
-      snap->push_back(std::move(s));
-      alive.push_back(w);
-    }
-  }
-  t.sinks.swap(alive);
-  t.snapshot = std::move(snap);
+  std::erase_if(t.sinks, [](const std::weak_ptr<IntraProcessSink>& w) { return w.expired(); });
+  t.snapshot = std::make_shared<const std::vector<std::weak_ptr<IntraProcessSink>>>(t.sinks);
 }
 
 void Context::add_local_publisher(const std::string& topic, std::type_index type,
@@ -172,7 +165,7 @@ void Context::remove_local_subscription(const std::string& topic, const IntraPro
 
 std::size_t Context::publish_local(const std::string& topic, const void* publisher,
                                    const std::shared_ptr<const void>& message) {
-  std::shared_ptr<const std::vector<std::shared_ptr<IntraProcessSink>>> sinks;
+  std::shared_ptr<const std::vector<std::weak_ptr<IntraProcessSink>>> sinks;
   {
     std::lock_guard lock(local_mutex_);
     auto it = local_topics_.find(topic);
@@ -186,14 +179,23 @@ std::size_t Context::publish_local(const std::string& topic, const void* publish
     sinks = it->second.snapshot;
   }
   if (!sinks) return 0;
-  for (const auto& s : *sinks) s->deliver(message);
-  return sinks->size();
+  std::size_t delivered = 0;
+  for (const auto& w : *sinks) {
+    if (auto s = w.lock()) {
+      s->deliver(message);
+      ++delivered;
+    }
+  }
+  return delivered;
 }
 
 std::size_t Context::local_subscription_count(const std::string& topic) const {
   std::lock_guard lock(local_mutex_);
   auto it = local_topics_.find(topic);
-  return it == local_topics_.end() || !it->second.snapshot ? 0 : it->second.snapshot->size();
+  if (it == local_topics_.end()) return 0;
+  return static_cast<std::size_t>(
+      std::count_if(it->second.sinks.begin(), it->second.sinks.end(),
+                    [](const std::weak_ptr<IntraProcessSink>& w) { return !w.expired(); }));
 }
 
 namespace {

@@ -77,7 +77,8 @@ class Context : public std::enable_shared_from_this<Context> {
     std::vector<LocalPublisher> publishers;
     std::vector<std::weak_ptr<IntraProcessSink>> sinks;
     // Snapshot of `sinks` that publish_local can use without holding the lock while delivering.
-    std::shared_ptr<const std::vector<std::shared_ptr<IntraProcessSink>>> snapshot;
+    // Weak: a subscription holds the context, so a strong reference here would be a cycle.
+    std::shared_ptr<const std::vector<std::weak_ptr<IntraProcessSink>>> snapshot;
   };
   LocalTopic& local_topic(const std::string& topic, std::type_index type);
   void refresh_snapshot(LocalTopic& t);
