@@ -1,7 +1,11 @@
 #include "vision/options.hpp"
 
+#include <functional>
+#include <map>
 #include <sstream>
 #include <stdexcept>
+
+#include <opencv2/core.hpp>
 
 namespace lookout::vision {
 namespace {
@@ -76,6 +80,137 @@ void VisionOptions::validate() const {
   require_range("sift_ratio", sift_ratio, 0.1, 1.0);
   require_range("sanity_check_factor", sanity_check_factor, 0.0, 10.0);
   require_range("ransac_reprojection_px", ransac_reprojection_px, 0.1, 100.0);
+}
+
+namespace {
+
+class OptionsReader {
+ public:
+  explicit OptionsReader(std::string file) : file_(std::move(file)) {}
+  [[noreturn]] void fail(const std::string& key, const std::string& what) const {
+    throw std::invalid_argument(file_ + ": vision option '" + key + "' " + what);
+  }
+  using Setter = std::function<void(const cv::FileNode&, const std::string&)>;
+  void read_map(const cv::FileNode& node, const std::string& prefix,
+                const std::map<std::string, Setter>& setters) const {
+    if (!node.isMap()) fail(prefix.empty() ? "(root)" : prefix, "must be a map");
+    for (const auto& child : node) {
+      const std::string key = prefix + child.name();
+      const auto it = setters.find(child.name());
+      if (it == setters.end()) fail(key, "is not a known option");
+      it->second(child, key);
+    }
+  }
+  Setter real(double& out) const {
+    return [this, &out](const cv::FileNode& n, const std::string& key) {
+      if (!n.isReal() && !n.isInt()) fail(key, "must be a number");
+      out = static_cast<double>(n);
+    };
+  }
+  Setter integer(int& out) const {
+    return [this, &out](const cv::FileNode& n, const std::string& key) {
+      if (!n.isInt()) fail(key, "must be an integer");
+      out = static_cast<int>(n);
+    };
+  }
+  Setter boolean(bool& out) const {
+    return [this, &out](const cv::FileNode& n, const std::string& key) {
+      if (!n.isInt() || (static_cast<int>(n) != 0 && static_cast<int>(n) != 1)) {
+        fail(key, "must be 0 or 1");
+      }
+      out = static_cast<int>(n) == 1;
+    };
+  }
+  Setter reals(std::vector<double>& out) const {
+    return [this, &out](const cv::FileNode& n, const std::string& key) {
+      if (!n.isSeq()) fail(key, "must be a sequence of numbers");
+      out.clear();
+      for (const auto& v : n) {
+        if (!v.isReal() && !v.isInt()) fail(key, "must be a sequence of numbers");
+        out.push_back(static_cast<double>(v));
+      }
+    };
+  }
+
+ private:
+  std::string file_;
+};
+
+}  // namespace
+
+VisionOptions load_vision_options(const std::filesystem::path& path) {
+  const std::string file = path.string();
+  cv::FileStorage fs;
+  try {
+    if (!fs.open(file, cv::FileStorage::READ)) {
+      throw std::invalid_argument(file + ": cannot open vision options");
+    }
+  } catch (const cv::Exception& e) {
+    throw std::invalid_argument(file + ": not valid YAML (" + e.err + ")");
+  }
+  VisionOptions o;
+  const OptionsReader r(file);
+  auto& f = o.rfch.fields;
+  const std::map<std::string, OptionsReader::Setter> fields{
+      {"normalized_colour", r.boolean(f.normalized_colour)},
+      {"intensity", r.boolean(f.intensity)},
+      {"gradient_magnitude", r.boolean(f.gradient_magnitude)},
+      {"laplacian", r.boolean(f.laplacian)},
+      {"scales_px", r.reals(f.scales_px)},
+      {"derivative_weight", r.real(f.derivative_weight)}};
+  const std::map<std::string, OptionsReader::Setter> rfch{
+      {"fields",
+       [&](const cv::FileNode& n, const std::string& key) { r.read_map(n, key + ".", fields); }},
+      {"clusters", r.integer(o.rfch.clusters)},
+      {"kmeans_attempts", r.integer(o.rfch.kmeans_attempts)},
+      {"kmeans_iterations", r.integer(o.rfch.kmeans_iterations)},
+      {"max_training_samples", r.integer(o.rfch.max_training_samples)},
+      {"rejection_quantile", r.real(o.rfch.rejection_quantile)},
+      {"rejection_factor", r.real(o.rfch.rejection_factor)},
+      {"training_scales", r.reals(o.rfch.training_scales)},
+      {"radius_px", r.integer(o.rfch.radius_px)},
+      {"normalize_by_smaller_mass", r.boolean(o.rfch.normalize_by_smaller_mass)}};
+  const std::map<std::string, OptionsReader::Setter> threshold{
+      {"positive_scales", r.reals(o.threshold.positive_scales)},
+      {"positive_quantile", r.real(o.threshold.positive_quantile)},
+      {"negative_quantile", r.real(o.threshold.negative_quantile)},
+      {"blend", r.real(o.threshold.blend)}};
+  const std::map<std::string, OptionsReader::Setter> top{
+      {"image_width_px", r.integer(o.image_width_px)},
+      {"image_height_px", r.integer(o.image_height_px)},
+      {"hfov_at_1x_deg", r.real(o.hfov_at_1x_deg)},
+      {"min_zoom", r.real(o.min_zoom)},
+      {"max_zoom", r.real(o.max_zoom)},
+      {"vote_cell_px", r.integer(o.vote_cell_px)},
+      {"vote_window_cells", r.integer(o.vote_window_cells)},
+      {"rfch",
+       [&](const cv::FileNode& n, const std::string& key) { r.read_map(n, key + ".", rfch); }},
+      {"threshold",
+       [&](const cv::FileNode& n, const std::string& key) { r.read_map(n, key + ".", threshold); }},
+      {"association_tolerance", r.real(o.association_tolerance)},
+      {"sift_adequate_matches", r.integer(o.sift_adequate_matches)},
+      {"sift_rough_matches", r.integer(o.sift_rough_matches)},
+      {"sift_distance_below_magnification", r.real(o.sift_distance_below_magnification)},
+      {"middle_repeat_factor", r.real(o.middle_repeat_factor)},
+      {"recognition_skip_factor", r.real(o.recognition_skip_factor)},
+      {"max_middle_repeats", r.integer(o.max_middle_repeats)},
+      {"window_removal_overlap", r.real(o.window_removal_overlap)},
+      {"window_removal_hypothesis_ratio", r.real(o.window_removal_hypothesis_ratio)},
+      {"middle_magnification_min", r.real(o.middle_magnification_min)},
+      {"middle_magnification_max", r.real(o.middle_magnification_max)},
+      {"training_fit_camera_image", r.boolean(o.training_fit_camera_image)},
+      {"recognition_fraction", r.real(o.recognition_fraction)},
+      {"sift_ratio", r.real(o.sift_ratio)},
+      {"sanity_check_factor", r.real(o.sanity_check_factor)},
+      {"geometric_check", r.boolean(o.geometric_check)},
+      {"ransac_reprojection_px", r.real(o.ransac_reprojection_px)}};
+  r.read_map(fs.root(), "", top);
+  try {
+    o.validate();
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(file + ": " + e.what());
+  }
+  return o;
 }
 
 }  // namespace lookout::vision

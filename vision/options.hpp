@@ -2,6 +2,7 @@
 // paper's values as defaults, and their validation. Plain values: no DDS, no runtime.
 #pragma once
 
+#include <filesystem>
 #include <string>
 #include <vector>
 
@@ -106,5 +107,11 @@ struct VisionOptions {
   // Throws std::invalid_argument naming the key and its allowed range.
   void validate() const;
 };
+
+// Reads options from a YAML (or JSON/XML) file in cv::FileStorage syntax: the keys are the member
+// names above, `rfch`, `rfch.fields` and `threshold` as nested maps, booleans as 0/1, lists as
+// sequences; absent keys keep their defaults. Throws std::invalid_argument naming the file and the
+// key on an unknown key, a wrong type or a value out of range.
+VisionOptions load_vision_options(const std::filesystem::path& file);
 
 }  // namespace lookout::vision

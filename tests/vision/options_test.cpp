@@ -1,5 +1,8 @@
 #include "vision/options.hpp"
 
+#include <filesystem>
+#include <fstream>
+
 #include <gtest/gtest.h>
 
 namespace lookout::vision {
@@ -50,6 +53,50 @@ TEST(VisionOptions, ValidateNamesTheKeyAndTheRange) {
   VisionOptions r;
   r.sift_rough_matches = 11;  // above the adequate count
   EXPECT_THROW(r.validate(), std::invalid_argument);
+}
+
+std::filesystem::path write_yaml(const std::string& name, const std::string& text) {
+  const auto p = std::filesystem::temp_directory_path() /
+                 ("lookout_vision_options_" + std::to_string(::getpid()) + "_" + name + ".yaml");
+  std::ofstream(p) << "%YAML:1.0\n---\n" << text;
+  return p;
+}
+
+std::string load_error(const std::filesystem::path& p) {
+  try {
+    load_vision_options(p);
+  } catch (const std::invalid_argument& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(LoadVisionOptions, ReadsNestedKeysAndKeepsDefaults) {
+  const auto p = write_yaml("good",
+                            "vote_cell_px: 10\ngeometric_check: 1\nrfch:\n  clusters: 40\n"
+                            "  fields:\n    scales_px: [1.5]\nthreshold:\n  blend: 0.5\n");
+  const VisionOptions o = load_vision_options(p);
+  EXPECT_EQ(o.vote_cell_px, 10);
+  EXPECT_TRUE(o.geometric_check);
+  EXPECT_EQ(o.rfch.clusters, 40);
+  EXPECT_EQ(o.rfch.fields.scales_px, std::vector<double>{1.5});
+  EXPECT_DOUBLE_EQ(o.threshold.blend, 0.5);
+  EXPECT_DOUBLE_EQ(o.middle_repeat_factor, 1.8);  // default kept
+  std::filesystem::remove(p);
+}
+
+TEST(LoadVisionOptions, ErrorsNameTheFileAndTheKey) {
+  const auto unknown = write_yaml("unknown", "rfch:\n  clusterz: 40\n");
+  EXPECT_NE(load_error(unknown).find("'rfch.clusterz' is not a known option"), std::string::npos)
+      << load_error(unknown);
+  EXPECT_NE(load_error(unknown).find(unknown.string()), std::string::npos);
+  const auto type = write_yaml("type", "vote_cell_px: fifteen\n");
+  EXPECT_NE(load_error(type).find("'vote_cell_px' must be an integer"), std::string::npos);
+  const auto range = write_yaml("range", "max_zoom: 200\n");
+  EXPECT_NE(load_error(range).find("'max_zoom'"), std::string::npos) << load_error(range);
+  EXPECT_NE(load_error(range).find(range.string()), std::string::npos);
+  EXPECT_THROW(load_vision_options("/nonexistent/vision.yaml"), std::invalid_argument);
+  for (const auto& p : {unknown, type, range}) std::filesystem::remove(p);
 }
 
 }  // namespace
