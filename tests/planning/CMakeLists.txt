@@ -40,3 +40,37 @@ if(TARGET lookout-plan)
   add_test(NAME planning_lookout_plan_cli_missing_world COMMAND lookout-plan --world /nonexistent.yaml)
   set_tests_properties(planning_lookout_plan_cli_missing_world PROPERTIES WILL_FAIL TRUE)
 endif()
+
+# The OctoMap 3D-aware planner (issue 7): pieces on hand-made maps, and true coverage on the
+# shipped worlds (needs the simulator) as a regression of docs/EVALUATION.md.
+if(TARGET lookout_planning_octomap)
+  lookout_add_gtest(planning_octomap_planner_test SOURCES octomap_planner_test.cpp
+                    LIBS lookout_planning_octomap)
+endif()
+if(TARGET lookout_plan_coverage)
+  lookout_add_gtest(planning_octomap_coverage_test SOURCES octomap_coverage_test.cpp
+                    LIBS lookout_plan_coverage)
+  target_compile_definitions(planning_octomap_coverage_test PRIVATE
+                             LOOKOUT_SOURCE_DIR_DEFAULT="${PROJECT_SOURCE_DIR}")
+endif()
+if(LOOKOUT_BUILD_BENCHMARKS AND TARGET lookout_plan_coverage)
+  find_package(benchmark REQUIRED)
+  add_executable(bench_octomap_planner ${CMAKE_CURRENT_SOURCE_DIR}/bench_octomap_planner.cpp)
+  target_link_libraries(bench_octomap_planner PRIVATE lookout_plan_coverage benchmark::benchmark)
+  target_compile_definitions(bench_octomap_planner PRIVATE
+                             LOOKOUT_WORLDS_DIR="${PROJECT_SOURCE_DIR}/launch_scripts/worlds")
+  add_test(NAME planning_octomap_bench_smoke
+           COMMAND bench_octomap_planner --benchmark_filter=BM_PlanOctoMap)
+  set_tests_properties(planning_octomap_bench_smoke PROPERTIES LABELS "bench")
+endif()
+if(TARGET lookout-octomap)
+  add_test(NAME planning_lookout_octomap_cli
+           COMMAND lookout-octomap --world ${PROJECT_SOURCE_DIR}/launch_scripts/worlds/occluded_room.yaml
+                   --out ${CMAKE_CURRENT_BINARY_DIR}/occluded_room.bt --resolution 0.1 --step 2)
+  set_tests_properties(planning_lookout_octomap_cli PROPERTIES PASS_REGULAR_EXPRESSION
+                       "occluded_room: 6 sweeps, [1-9][0-9]* points")
+  add_test(NAME planning_lookout_plan_octomap_missing_map
+           COMMAND lookout-plan --world ${PROJECT_SOURCE_DIR}/launch_scripts/worlds/occluded_room.yaml
+                   --planner octomap --octomap /nonexistent.bt)
+  set_tests_properties(planning_lookout_plan_octomap_missing_map PROPERTIES WILL_FAIL TRUE)
+endif()

@@ -1,0 +1,88 @@
+// Regression of docs/EVALUATION.md "3D-aware planning": on the shipped occluded_room world the
+// OctoMap planner's plan really sees at least 98% of the (object, location) pairs a node can see
+// at all, and the grid planner's does not see them all (it ignores occlusion and heights); on
+// office_room the OctoMap planner is no worse. Also checks the world-to-OctoMap builder.
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <filesystem>
+
+#include "drivers/sim/octomap_builder.hpp"
+#include "planning/octomap_planner.hpp"
+#include "planning/view_planner.hpp"
+#include "tools/octomap/coverage.hpp"
+
+namespace lookout {
+namespace {
+
+std::filesystem::path world_file(const std::string& name) {
+  const char* dir = std::getenv("LOOKOUT_SOURCE_DIR");
+  return std::filesystem::path(dir ? dir : LOOKOUT_SOURCE_DIR_DEFAULT) / "launch_scripts" /
+         "worlds" / (name + ".yaml");
+}
+
+struct Figures {
+  tools::CoverageResult grid, grid_free, octo;
+};
+
+Figures evaluate(const std::string& name) {
+  const sim::World world = sim::load_world(world_file(name));
+  std::shared_ptr<octomap::OcTree> tree = sim::build_octomap(world);
+  const auto problem = tools::planning_problem(world);
+  const auto options = tools::planner_options(world);
+  auto free_cells = options;
+  free_cells.cover_free_cells = true;
+  Figures f;
+  f.grid = tools::true_coverage(world, planning::GridViewPlanner(options).plan(problem),
+                                problem.objects, options);
+  f.grid_free = tools::true_coverage(world, planning::GridViewPlanner(free_cells).plan(problem),
+                                     problem.objects, options);
+  f.octo = tools::true_coverage(world, planning::OctoMapViewPlanner(tree, options).plan(problem),
+                                problem.objects, options);
+  return f;
+}
+
+TEST(OctoMapCoverageTest, OccludedRoomOctoMapSeesAlmostAllGridDoesNot) {
+  const Figures f = evaluate("occluded_room");
+  EXPECT_GT(f.octo.coverable, 10000u);
+  EXPECT_GE(f.octo.coverage(), 0.98);
+  EXPECT_LT(f.grid.coverage(), 1.0);
+  EXPECT_LT(f.grid_free.coverage(), 1.0);
+  EXPECT_GT(f.grid.missed_occluded, 0u);  // views planned through the shelf or cabinet
+  EXPECT_GT(f.octo.coverage(), f.grid_free.coverage());
+}
+
+TEST(OctoMapCoverageTest, OfficeRoomOctoMapNoWorseThanGrid) {
+  const Figures f = evaluate("office_room");
+  EXPECT_GE(f.octo.coverage(), 0.98);
+  EXPECT_GE(f.octo.coverage(), f.grid_free.coverage());
+}
+
+TEST(OctoMapBuilderTest, SweepsMapTheFloorTheFurnitureAndFreeSpace) {
+  const sim::World world = sim::load_world(world_file("occluded_room"));
+  sim::OctoMapBuildOptions o;
+  o.angular_step_deg = 1.0;
+  sim::OctoMapBuildStats st;
+  const auto tree = sim::build_octomap(world, o, &st);
+  EXPECT_EQ(st.sweeps, world.graph.nodes.size());
+  auto occupied = [&](double x, double y, double z) {
+    const auto* n = tree->search(x, y, z);
+    return n && tree->isNodeOccupied(n);
+  };
+  auto free = [&](double x, double y, double z) {
+    const auto* n = tree->search(x, y, z);
+    return n && !tree->isNodeOccupied(n);
+  };
+  EXPECT_TRUE(occupied(1.5, 1.0, -0.025));  // floor near node 1
+  EXPECT_TRUE(free(1.5, 1.0, 0.5));         // open air
+  // Hit points land just inside the surface they hit.
+  EXPECT_TRUE(occupied(5.275, 1.2, 1.0));             // cabinet's west face (x = 5.25)
+  EXPECT_TRUE(occupied(3.5, 2.675, 1.0));             // tall shelf's front face (y = 2.7)
+  EXPECT_TRUE(occupied(7.025, 2.0, 1.0));             // east wall (x = 7)
+  EXPECT_EQ(tree->search(3.5, 2.5, 1.0), nullptr);    // inside the shelf: never seen
+  o.resolution = 0.0;
+  EXPECT_THROW(sim::build_octomap(world, o), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace lookout
