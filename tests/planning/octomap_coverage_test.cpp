@@ -76,10 +76,10 @@ TEST(OctoMapBuilderTest, SweepsMapTheFloorTheFurnitureAndFreeSpace) {
   EXPECT_TRUE(occupied(1.5, 1.0, -0.025));  // floor near node 1
   EXPECT_TRUE(free(1.5, 1.0, 0.5));         // open air
   // Hit points land just inside the surface they hit.
-  EXPECT_TRUE(occupied(5.275, 1.2, 1.0));             // cabinet's west face (x = 5.25)
-  EXPECT_TRUE(occupied(3.5, 2.675, 1.0));             // tall shelf's front face (y = 2.7)
-  EXPECT_TRUE(occupied(7.025, 2.0, 1.0));             // east wall (x = 7)
-  EXPECT_EQ(tree->search(3.5, 2.5, 1.0), nullptr);    // inside the shelf: never seen
+  EXPECT_TRUE(occupied(5.275, 1.2, 1.0));           // cabinet's west face (x = 5.25)
+  EXPECT_TRUE(occupied(3.5, 2.675, 1.0));           // tall shelf's front face (y = 2.7)
+  EXPECT_TRUE(occupied(7.025, 2.0, 1.0));           // east wall (x = 7)
+  EXPECT_EQ(tree->search(3.5, 2.5, 1.0), nullptr);  // inside the shelf: never seen
   o.resolution = 0.0;
   EXPECT_THROW(sim::build_octomap(world, o), std::invalid_argument);
 }
