@@ -8,6 +8,8 @@
 #include <string>
 #include <utility>
 
+#include <immintrin.h>
+
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
 
@@ -122,6 +124,8 @@ class NearestCentre {
     }
   }
 
+  const int* order() const { return order_.data(); }
+
   // Returns the label, or -1 when even the nearest centre is beyond the rejection distance.
   int operator()(const float* x, float* distance_sq = nullptr) {
     return nearest(x, transposed_.data(), order_.data(), k_, d_, first_, reject_sq_, dist_.data(),
@@ -171,6 +175,90 @@ class NearestCentre {
 
 }  // namespace
 
+namespace {
+
+constexpr int kMaxAvx2Dims = 32;  // descriptor_length() is at most 20 (5 responses x 4 scales)
+
+// Keeps, per lane, the smaller of the running best and the block's distances (strictly smaller:
+// blocks come in increasing index, so ties keep the lowest index).
+__attribute__((target("avx2"), always_inline)) inline void keep(__m256 acc, int block, __m256i lane,
+                                                                __m256& best, __m256i& best_index) {
+  const __m256 better = _mm256_cmp_ps(acc, best, _CMP_LT_OQ);
+  best = _mm256_blendv_ps(best, acc, better);
+  best_index = _mm256_blendv_epi8(best_index, _mm256_add_epi32(_mm256_set1_epi32(block * 8), lane),
+                                  _mm256_castps_si256(better));
+}
+
+// AVX2 labelling: eight centres per vector, the same dimension order and the same separate
+// multiply and add as NearestCentre, so the distances are bit-identical and so are the labels
+// (ties keep the lowest centre index).
+__attribute__((target("avx2"))) void label_pixels_avx2(const ReceptiveFields& fields,
+                                                       const RfchModel& model, const int* order,
+                                                       int16_t* out) {
+  const int n = fields.descriptors.rows, d = fields.descriptors.cols, k = model.centres.rows;
+  const int blocks = (k + 7) / 8, kpad = blocks * 8;
+  // Dimension-major centres, padded with far-away centres that never win.
+  std::vector<float> ct(static_cast<size_t>(d) * kpad, 1e18f);
+  for (int c = 0; c < k; ++c) {
+    for (int j = 0; j < d; ++j)
+      ct[static_cast<size_t>(j) * kpad + c] = model.centres.at<float>(c, order[j]);
+  }
+  const float r = model.rejection_distance;
+  const float reject_sq = std::isinf(r) ? r : r * r;
+  const __m256i lane = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
+  __m256 xb[kMaxAvx2Dims];
+  for (int i = 0; i < n; ++i) {
+    const float* x = fields.descriptors.ptr<float>(i);
+    for (int j = 0; j < d; ++j) xb[j] = _mm256_set1_ps(x[order[j]]);
+    __m256 best = _mm256_set1_ps(std::numeric_limits<float>::infinity());
+    __m256i best_index = _mm256_set1_epi32(-1);
+    // Four blocks at a time: independent addition chains instead of one latency-bound chain.
+    int b = 0;
+    for (; b + 4 <= blocks; b += 4) {
+      __m256 a0 = _mm256_setzero_ps(), a1 = a0, a2 = a0, a3 = a0;
+      for (int j = 0; j < d; ++j) {
+        const float* c = &ct[static_cast<size_t>(j) * kpad + b * 8];
+        const __m256 t0 = _mm256_sub_ps(xb[j], _mm256_loadu_ps(c));
+        const __m256 t1 = _mm256_sub_ps(xb[j], _mm256_loadu_ps(c + 8));
+        const __m256 t2 = _mm256_sub_ps(xb[j], _mm256_loadu_ps(c + 16));
+        const __m256 t3 = _mm256_sub_ps(xb[j], _mm256_loadu_ps(c + 24));
+        a0 = _mm256_add_ps(a0, _mm256_mul_ps(t0, t0));
+        a1 = _mm256_add_ps(a1, _mm256_mul_ps(t1, t1));
+        a2 = _mm256_add_ps(a2, _mm256_mul_ps(t2, t2));
+        a3 = _mm256_add_ps(a3, _mm256_mul_ps(t3, t3));
+      }
+      keep(a0, b, lane, best, best_index);  // in block order, so ties keep the lowest index
+      keep(a1, b + 1, lane, best, best_index);
+      keep(a2, b + 2, lane, best, best_index);
+      keep(a3, b + 3, lane, best, best_index);
+    }
+    for (; b < blocks; ++b) {
+      __m256 acc = _mm256_setzero_ps();
+      for (int j = 0; j < d; ++j) {
+        const __m256 t =
+            _mm256_sub_ps(xb[j], _mm256_loadu_ps(&ct[static_cast<size_t>(j) * kpad + b * 8]));
+        acc = _mm256_add_ps(acc, _mm256_mul_ps(t, t));
+      }
+      keep(acc, b, lane, best, best_index);
+    }
+    alignas(32) float bv[8];
+    alignas(32) int32_t bi[8];
+    _mm256_store_ps(bv, best);
+    _mm256_store_si256(reinterpret_cast<__m256i*>(bi), best_index);
+    float v = bv[0];
+    int idx = bi[0];
+    for (int l = 1; l < 8; ++l) {
+      if (bv[l] < v || (bv[l] == v && bi[l] < idx)) {
+        v = bv[l];
+        idx = bi[l];
+      }
+    }
+    out[i] = v <= reject_sq ? static_cast<int16_t>(idx) : int16_t{-1};
+  }
+}
+
+}  // namespace
+
 cv::Mat label_pixels(const ReceptiveFields& fields, const RfchModel& model) {
   if (model.centres.empty()) throw std::invalid_argument("RFCH: model has no centres");
   if (fields.descriptors.cols != model.centres.cols) {
@@ -180,9 +268,26 @@ cv::Mat label_pixels(const ReceptiveFields& fields, const RfchModel& model) {
   }
   cv::Mat labels(fields.size, CV_16S);
   NearestCentre nearest(model);
-  const int n = fields.descriptors.rows;
   auto* out = labels.ptr<int16_t>();
+  if (fields.descriptors.cols <= kMaxAvx2Dims && __builtin_cpu_supports("avx2")) {
+    label_pixels_avx2(fields, model, nearest.order(), out);
+    return labels;
+  }
+  const int n = fields.descriptors.rows;
   for (int i = 0; i < n; ++i) {
+    out[i] = static_cast<int16_t>(nearest(fields.descriptors.ptr<float>(i)));
+  }
+  return labels;
+}
+
+cv::Mat label_pixels_portable(const ReceptiveFields& fields, const RfchModel& model) {
+  if (fields.descriptors.cols != model.centres.cols || model.centres.empty()) {
+    throw std::invalid_argument("RFCH: descriptors do not match the model");
+  }
+  cv::Mat labels(fields.size, CV_16S);
+  NearestCentre nearest(model);
+  auto* out = labels.ptr<int16_t>();
+  for (int i = 0; i < fields.descriptors.rows; ++i) {
     out[i] = static_cast<int16_t>(nearest(fields.descriptors.ptr<float>(i)));
   }
   return labels;

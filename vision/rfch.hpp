@@ -53,8 +53,10 @@ struct RfchModel {
 // object). Throws std::invalid_argument on an empty image or ROI outside the image.
 RfchModel learn_rfch_model(const cv::Mat& image, const cv::Rect& roi, const RfchOptions& options);
 
-// Labels (CV_16S, -1 = rejected) by nearest centre.
+// Labels (CV_16S, -1 = rejected) by nearest centre (AVX2 when the CPU has it).
 cv::Mat label_pixels(const ReceptiveFields& fields, const RfchModel& model);
+// The same without AVX2 intrinsics; identical labels (for tests and benchmarks).
+cv::Mat label_pixels_portable(const ReceptiveFields& fields, const RfchModel& model);
 
 // Pairs (p, q), p labelled inside `region`, q labelled anywhere in the image, q != p, within the
 // model's radius (Chebyshev distance). Each pair inside the region is thus counted from both ends,

@@ -29,6 +29,18 @@ TEST_F(BoxModel, LearnsTheConfiguredClustersAndADensityHistogram) {
   EXPECT_GT(model_->rejection_distance, 0.0f);
 }
 
+TEST_F(BoxModel, FastLabellingEqualsThePortableSearch) {
+  for (const char* name : {"box_in_scene.png", "fruits.jpg", "baboon.jpg"}) {
+    const ReceptiveFields rf =
+        compute_receptive_fields(to_camera_size(load_photo(name)), model_->fields);
+    const cv::Mat fast = label_pixels(rf, *model_);
+    const cv::Mat portable = label_pixels_portable(rf, *model_);
+    EXPECT_EQ(cv::countNonZero(fast != portable), 0) << name;
+    EXPECT_GT(cv::countNonZero(fast >= 0), 0) << name;
+    EXPECT_GT(cv::countNonZero(fast < 0), 0) << name;  // some pixels are rejected
+  }
+}
+
 TEST_F(BoxModel, TrainingImageMatchesItselfPerfectly) {
   EXPECT_NEAR(image_similarity(load_photo("box.png"), *model_), 1.0, 1e-9);
 }

@@ -77,6 +77,12 @@ void BM_Labelling(benchmark::State& state) {
 }
 BENCHMARK(BM_Labelling)->Unit(benchmark::kMillisecond);
 
+void BM_LabellingPortable(benchmark::State& state) {
+  const ReceptiveFields rf = compute_receptive_fields(scene(), box_model().rfch.fields);
+  for (auto _ : state) benchmark::DoNotOptimize(label_pixels_portable(rf, box_model().rfch).data);
+}
+BENCHMARK(BM_LabellingPortable)->Unit(benchmark::kMillisecond);
+
 // Fields, labels and vote matrix: one object on a new frame.
 void BM_VoteMatrixFromImage(benchmark::State& state) {
   const VisionOptions o;
