@@ -20,3 +20,18 @@ if(TARGET lookout_sim_world)
   add_executable(vision_eval vision_eval.cpp)
   target_link_libraries(vision_eval PRIVATE lookout_vision lookout_sim_world)
 endif()
+
+# lookout-train end to end: a database entry from box.png, then a clear failure on a bad image.
+if(TARGET lookout-train)
+  set(_data /usr/share/doc/opencv-doc/examples/data)
+  add_test(NAME vision_train_tool_test
+           COMMAND lookout-train --name box --image ${_data}/box.png --width 0.2 --height 0.1376
+                   --background ${_data}/building.jpg --db ${CMAKE_CURRENT_BINARY_DIR}/train_tool_db)
+  set_tests_properties(vision_train_tool_test PROPERTIES
+                       PASS_REGULAR_EXPRESSION "box: 320x220 px region.*database .*: 1 objects")
+  add_test(NAME vision_train_tool_bad_image_test
+           COMMAND lookout-train --name box --image ${_data}/no_such_photo.png --width 0.2
+                   --height 0.1 --db ${CMAKE_CURRENT_BINARY_DIR}/train_tool_bad_db)
+  set_tests_properties(vision_train_tool_bad_image_test PROPERTIES
+                       PASS_REGULAR_EXPRESSION "lookout train: cannot read image")
+endif()
