@@ -45,4 +45,6 @@ foreach(dir planning vision drivers tools)
     add_subdirectory(${dir})
   endif()
 endforeach()
+# The search components wrap planning/, vision/ and the world parser, so they come after them.
+add_subdirectory(components/search)
 add_subdirectory(tests)

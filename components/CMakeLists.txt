@@ -27,3 +27,4 @@ endfunction()
 
 lookout_add_component_library(lookout_demo_components
   SOURCES demo/synthetic_camera.cpp demo/frame_rate_monitor.cpp)
+

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <limits>
 #include <map>
+#include <numbers>
 #include <queue>
 #include <stdexcept>
 
@@ -135,6 +136,11 @@ double SimBase::time_to_arrival() const {
     p = q;
   }
   return length / options_.speed;
+}
+
+void SimBase::face(double heading) {
+  if (route_.empty() && std::isfinite(heading))
+    pose_.theta = std::remainder(heading, 2 * std::numbers::pi);
 }
 
 }  // namespace lookout::sim

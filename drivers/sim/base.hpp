@@ -42,6 +42,9 @@ class SimBase {
   // Drives to `node` until arrival; returns the result with the modeled time taken.
   GoalResult drive_to(int node);
 
+  // Turns in place to `heading` (radians, map frame); instant, like every turn of this model.
+  // Ignored while driving.
+  void face(double heading);
   Pose2D pose() const { return pose_; }
   bool moving() const { return !route_.empty(); }
   // The last node reached (the start node at first).

@@ -71,6 +71,8 @@ class SimulatedRobot {
   PtzOutcome command_ptz(const PtzPose& target, uint32_t command_id);
   // Drives to a graph node along the shortest path and waits, in modeled time, until arrival.
   GoalOutcome drive_to(int node);
+  // Turns the base in place (a pose goal's heading).
+  void face(double heading) { base_.face(heading); }
   // Lets modeled time pass without motion (a pause, or processing a caller wants counted).
   void wait(double seconds);
 

@@ -325,6 +325,8 @@ void Simulator::on_goal(const lookout_msgs::msg::NavGoal& g) {
     if (node) {
       out = robot_->drive_to(*node);
       error = out.error;
+      // A pose goal's heading: the base turns in place once there.
+      if (out.accepted && g.node_id < 0) robot_->face(g.pose.theta);
     }
     goal_id_ = g.goal_id;
     if (!node || !out.accepted) {

@@ -1,0 +1,635 @@
+#include "components/search/search_manager.hpp"
+
+#include <yaml-cpp/yaml.h>
+#include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <numbers>
+
+#include "components/runtime/registry.hpp"
+#include "components/search/object_catalogue.hpp"
+
+namespace lookout::search {
+namespace {
+
+using lookout_msgs::msg::SearchStatus;
+
+double wrap(double a) {
+  return std::remainder(a, 2.0 * std::numbers::pi);
+}
+
+const char* method_name(uint8_t m) {
+  using H = lookout_msgs::msg::Hypothesis;
+  switch (m) {
+    case H::DISTANCE_VOTE_MATRIX:
+      return "vote matrix";
+    case H::DISTANCE_SIFT:
+      return "SIFT";
+    case H::DISTANCE_SIFT_ROUGH:
+      return "SIFT (rough)";
+    default:
+      return "none";
+  }
+}
+
+double seconds(const builtin_interfaces::msg::Time& t) {
+  return t.sec + t.nanosec * 1e-9;
+}
+
+// True positions (front face centre) by object name, from the simulator's ground-truth YAML.
+std::map<std::string, std::array<double, 3>> truth_positions(
+    const std::optional<std::string>& yaml) {
+  std::map<std::string, std::array<double, 3>> out;
+  if (!yaml) return out;
+  try {
+    const YAML::Node root = YAML::Load(*yaml);
+    for (const auto& o : root["objects"]) {
+      const auto p = o["front_centre"];
+      out[o["name"].as<std::string>()] = {p[0].as<double>(), p[1].as<double>(), p[2].as<double>()};
+    }
+  } catch (const YAML::Exception&) {
+    // The report only: a malformed ground truth leaves the error column empty.
+  }
+  return out;
+}
+
+}  // namespace
+
+SearchManager::SearchManager(const runtime::NodeOptions& o) : Node(o) {
+  const std::string models = declare_parameter<std::string>(
+      "object_models", "", {"file whose objects the robot knows (to check requests)"});
+  auto_start_ = declare_parameter<bool>("auto_start", true, {"search at start, without a request"});
+  auto_objects_ = declare_parameter<std::vector<std::string>>(
+      "objects", {}, {"objects the automatic search looks for (empty: all)"});
+  run_dir_ = declare_parameter<std::string>("run_dir", "", {"folder for results.json and map.png"});
+  shutdown_when_done_ = declare_parameter<bool>("shutdown_when_done", false,
+                                                {"stop the process when the search ends"});
+  result_timeout_ = declare_parameter<double>(
+      "view_timeout", 120.0, {"seconds to wait for vision's answer on a view", 0.1, 3600.0});
+  goal_timeout_ = declare_parameter<double>(
+      "goal_timeout", 60.0, {"seconds to wait for the base to arrive", 0.1, 3600.0});
+  pan_limit_ =
+      declare_parameter<double>("pan_limit_deg", 70.0,
+                                {"camera pan beyond which the base turns instead", 0, 180}) *
+      std::numbers::pi / 180.0;
+  if (models.empty()) {
+    throw runtime::ParameterError(o.where.str() + ": component '" + name() +
+                                  "': parameter 'object_models' is required");
+  }
+  for (const auto& k : load_catalogue(models)) {
+    known_objects_.push_back(k.name);
+    if (k.unique) unique_.insert(k.name);
+  }
+  if (auto_start_) select_objects(load_catalogue(models), auto_objects_);  // fail early on typos
+
+  planner_pub_ = create_publisher<lookout_msgs::msg::SearchRequest>("planner/request");
+  update_pub_ = create_publisher<lookout_msgs::msg::PlanUpdate>("search/plan_update");
+  goal_pub_ = create_publisher<lookout_msgs::msg::NavGoal>("base/goal");
+  look_pub_ = create_publisher<lookout_msgs::msg::LookRequest>("vision/look");
+  status_pub_ = create_publisher<lookout_msgs::msg::SearchStatus>("search/status");
+  runtime::QosProfile keep_all = runtime::QosProfile::latched();
+  keep_all.history = runtime::History::kKeepAll;
+  found_pub_ = create_publisher<lookout_msgs::msg::ObjectFound>("search/found", keep_all);
+
+  subscriptions_.push_back(create_subscription<lookout_msgs::msg::SearchRequest>(
+      "search/request", "default",
+      [this](const lookout_msgs::msg::SearchRequest& r) { on_request(r); }));
+  subscriptions_.push_back(create_subscription<lookout_msgs::msg::ViewPlan>(
+      "search/plan", runtime::QosProfile::latched(),
+      [this](const lookout_msgs::msg::ViewPlan& p) { on_plan(p); }));
+  subscriptions_.push_back(create_subscription<lookout_msgs::msg::BaseState>(
+      "base/state", "default", [this](const lookout_msgs::msg::BaseState& s) { on_base(s); }));
+  subscriptions_.push_back(create_subscription<lookout_msgs::msg::LookResult>(
+      "vision/result", "default",
+      [this](const lookout_msgs::msg::LookResult& r) { on_result(r); }));
+  subscriptions_.push_back(create_subscription<std_msgs::msg::String>(
+      "sim/ground_truth", runtime::QosProfile::latched(), [this](const std_msgs::msg::String& s) {
+        std::lock_guard lock(mutex_);
+        ground_truth_ = s.data;
+      }));
+  subscriptions_.push_back(create_subscription<nav_msgs::msg::OccupancyGrid>(
+      "map", runtime::QosProfile::latched(), [this](const nav_msgs::msg::OccupancyGrid& m) {
+        std::lock_guard lock(mutex_);
+        map_ = m;
+      }));
+  subscriptions_.push_back(create_subscription<lookout_msgs::msg::NavGraph>(
+      "nav_graph", runtime::QosProfile::latched(), [this](const lookout_msgs::msg::NavGraph& g) {
+        std::lock_guard lock(mutex_);
+        graph_ = g;
+      }));
+  tick_ = create_timer(std::chrono::milliseconds(100), [this] { on_tick(); });
+  started_ = runtime::Clock::now();
+}
+
+SearchManager::~SearchManager() {
+  // Stopped mid-search (SIGINT): what was found is already in results.json; say so.
+  if (state_ != State::kIdle && state_ != State::kDone) {
+    logger().warn("stopped during the search: {} object(s) found so far are in {}", found_.size(),
+                  run_dir_.empty() ? "the log" : run_dir_ + "/results.json");
+  }
+}
+
+double SearchManager::wall_time() const {
+  return std::chrono::duration<double>(runtime::Clock::now() - started_).count();
+}
+
+void SearchManager::on_request(const lookout_msgs::msg::SearchRequest& request) {
+  std::lock_guard lock(mutex_);
+  if (state_ != State::kIdle && state_ != State::kDone) {
+    lookout_msgs::msg::SearchStatus s;
+    publish_status("request " + std::to_string(request.request_id) +
+                   " rejected: a search is running (request " + std::to_string(request_id_) + ")");
+    return;
+  }
+  for (const auto& name : request.objects) {
+    if (std::find(known_objects_.begin(), known_objects_.end(), name) == known_objects_.end()) {
+      auto s = std::make_unique<SearchStatus>();
+      s->request_id = request.request_id;
+      s->state = SearchStatus::FAILED;
+      s->message = "request " + std::to_string(request.request_id) + " rejected: unknown object '" +
+                   name + "'";
+      logger().warn("{}", s->message);
+      status_pub_->publish(std::move(s));
+      return;
+    }
+  }
+  start(request.request_id, request.objects);
+}
+
+void SearchManager::start(uint32_t request_id, std::vector<std::string> objects) {
+  request_id_ = request_id;
+  requested_ = objects.empty() ? known_objects_ : objects;
+  sought_ = requested_;
+  plan_.reset();
+  min_revision_ = 0;
+  done_views_.clear();
+  skipped_views_.clear();
+  completed_nodes_.clear();
+  unreachable_nodes_.clear();
+  found_.clear();
+  views_done_ = images_ = zooms_ = 0;
+  started_ = runtime::Clock::now();
+  state_ = State::kPlanning;
+  last_request_sent_ = runtime::Clock::time_point{};
+  std::string list;
+  for (const auto& s : sought_) list += (list.empty() ? "" : ", ") + s;
+  logger().info("search {} for {}", request_id_, list);
+  write_results();
+  publish_status("planning");
+}
+
+void SearchManager::on_plan(const lookout_msgs::msg::ViewPlan& plan) {
+  std::lock_guard lock(mutex_);
+  if (state_ == State::kIdle || state_ == State::kDone || plan.request_id != request_id_) return;
+  if (plan.revision < min_revision_ || (plan_ && plan.revision < plan_->revision)) return;
+  const bool first = !plan_;
+  plan_ = plan;
+  if (first) {
+    std::size_t active = 0;
+    std::set<int> nodes;
+    for (const auto& v : plan.views) {
+      if (v.status == lookout_msgs::msg::PlannedView::PENDING) {
+        ++active;
+        nodes.insert(v.node_id);
+      }
+    }
+    logger().info("plan: {} views at {} nodes ({} of {} object-cell pairs uncovered)", active,
+                  nodes.size(), plan.uncovered_pairs, plan.total_pairs);
+  }
+  if (state_ == State::kPlanning) advance();
+}
+
+std::optional<lookout_msgs::msg::PlannedView> SearchManager::next_view() const {
+  if (!plan_) return std::nullopt;
+  std::optional<lookout_msgs::msg::PlannedView> elsewhere;
+  for (const auto& v : plan_->views) {
+    if (v.status != lookout_msgs::msg::PlannedView::PENDING) continue;
+    if (done_views_.count(v.view_id) || skipped_views_.count(v.view_id)) continue;
+    if (completed_nodes_.count(v.node_id) && v.node_id != current_node_) continue;
+    bool wanted = false;
+    for (const auto& o : v.objects) {
+      wanted |= std::find(sought_.begin(), sought_.end(), o) != sought_.end();
+    }
+    if (!wanted) continue;
+    if (v.node_id == current_node_) return v;  // finish this node before driving on
+    if (!elsewhere) elsewhere = v;
+  }
+  return elsewhere;
+}
+
+void SearchManager::advance() {
+  if (sought_.empty()) return finish("every object found");
+  const auto v = next_view();
+  if (!v) return finish("every planned view searched");
+  if (v->node_id != current_node_) {
+    if (current_node_ >= 0) completed_nodes_.insert(current_node_);
+    drive_to(v->node_id, std::nullopt);
+    return;
+  }
+  const double heading = base_ ? base_->pose.theta : 0.0;
+  if (std::fabs(wrap(v->pan - heading)) > pan_limit_) {
+    // Out of the head's comfortable range: turn the base on the spot to face the view.
+    current_view_ = v;
+    drive_to(v->node_id, v->pan);
+    state_ = State::kTurning;
+    return;
+  }
+  look(*v);
+}
+
+void SearchManager::drive_to(int node, std::optional<double> heading) {
+  auto goal = std::make_unique<lookout_msgs::msg::NavGoal>();
+  goal->header.frame_id = "map";
+  goal->goal_id = ++goal_id_;
+  goal->node_id = node;
+  if (heading) {
+    // A pose goal at the node's position: the base only turns.
+    goal->node_id = -1;
+    goal->pose.x = base_ ? base_->pose.x : 0.0;
+    goal->pose.y = base_ ? base_->pose.y : 0.0;
+    goal->pose.theta = *heading;
+  }
+  goal_node_ = node;
+  state_ = State::kDriving;
+  waiting_since_ = runtime::Clock::now();
+  if (!heading) {
+    int room = -1;
+    if (plan_) {
+      for (const auto& v : plan_->views) {
+        if (v.node_id == node) room = v.room_id;
+      }
+    }
+    logger().info("room {}, driving to node {} ({} object(s) left)", room, node, sought_.size());
+    publish_status("driving to node " + std::to_string(node));
+  }
+  goal_pub_->publish(std::move(goal));
+}
+
+void SearchManager::look(const lookout_msgs::msg::PlannedView& view) {
+  auto req = std::make_unique<lookout_msgs::msg::LookRequest>();
+  req->request_id = request_id_;
+  req->view_id = view.view_id;
+  const double heading = base_ ? base_->pose.theta : 0.0;
+  req->pan = wrap(view.pan - heading);
+  req->tilt = view.tilt;
+  req->node_id = view.node_id;
+  for (const auto& o : view.objects) {
+    if (std::find(sought_.begin(), sought_.end(), o) != sought_.end()) req->objects.push_back(o);
+  }
+  current_view_ = view;
+  state_ = State::kLooking;
+  waiting_since_ = runtime::Clock::now();
+  std::string list;
+  for (const auto& o : req->objects) list += (list.empty() ? "" : ", ") + o;
+  logger().info("node {}, view {}: pan {:.0f} deg, tilt {:.0f} deg, looking for {}", view.node_id,
+                view.view_id, view.pan * 180 / std::numbers::pi, view.tilt * 180 / std::numbers::pi,
+                list);
+  publish_status("looking");
+  look_pub_->publish(std::move(req));
+}
+
+void SearchManager::on_base(const lookout_msgs::msg::BaseState& state) {
+  std::lock_guard lock(mutex_);
+  base_ = state;
+  robot_time_ = std::max(robot_time_, state.robot_time);
+  if ((state_ != State::kDriving && state_ != State::kTurning) || state.goal_id != goal_id_) return;
+  using B = lookout_msgs::msg::BaseState;
+  if (state.status == B::ARRIVED) {
+    if (state_ == State::kTurning) {
+      look(*current_view_);
+      return;
+    }
+    current_node_ = goal_node_;
+    path_.emplace_back(state.pose.x, state.pose.y);
+    advance();
+  } else if (state.status == B::FAILED) {
+    if (state_ == State::kTurning) {
+      // Cannot turn: look as far as the head allows.
+      look(*current_view_);
+      return;
+    }
+    node_unreachable(goal_node_, state.error.empty() ? "the base failed" : state.error);
+  }
+}
+
+void SearchManager::node_unreachable(int node, const std::string& why) {
+  logger().warn("node {} cannot be reached ({}): repairing the plan from other nodes", node, why);
+  unreachable_nodes_.push_back(node);
+  completed_nodes_.insert(node);
+  auto u = std::make_unique<lookout_msgs::msg::PlanUpdate>();
+  u->request_id = request_id_;
+  u->unreachable_nodes = {node};
+  u->robot_node = current_node_;
+  min_revision_ = plan_ ? plan_->revision + 1 : 0;
+  state_ = State::kPlanning;
+  waiting_since_ = runtime::Clock::now();
+  update_pub_->publish(std::move(u));
+}
+
+void SearchManager::on_result(const lookout_msgs::msg::LookResult& result) {
+  std::lock_guard lock(mutex_);
+  if (state_ != State::kLooking || !current_view_ || result.view_id != current_view_->view_id ||
+      result.request_id != request_id_) {
+    return;
+  }
+  ++views_done_;
+  images_ += result.images;
+  zooms_ += result.zooms;
+  robot_time_ = std::max(robot_time_, seconds(result.header.stamp));
+  using L = lookout_msgs::msg::LookResult;
+  if (result.status == L::COMPLETED) {
+    done_views_.insert(result.view_id);
+  } else {
+    logger().warn("view {} skipped: {}", result.view_id, result.error);
+    skipped_views_.insert(result.view_id);
+  }
+  std::vector<std::string> removed;
+  for (const auto& f : result.found) {
+    auto it = std::find(sought_.begin(), sought_.end(), f.object);
+    if (it == sought_.end()) continue;
+    Found entry{f};
+    if (base_) entry.msg.robot_pose = base_->pose;
+    entry.msg.robot_time = robot_time_;
+    found_.push_back(entry);
+    logger().info("found '{}' at ({:.2f}, {:.2f}, {:.2f}) m, {:.2f} m away by {}", f.object,
+                  f.position.x, f.position.y, f.position.z, f.distance,
+                  method_name(f.distance_method));
+    found_pub_->publish(entry.msg);
+    if (unique_.count(f.object)) {
+      sought_.erase(it);
+      removed.push_back(f.object);
+    }
+  }
+  write_results();
+  if (!removed.empty()) {
+    auto u = std::make_unique<lookout_msgs::msg::PlanUpdate>();
+    u->request_id = request_id_;
+    u->found_objects = removed;
+    u->robot_node = current_node_;
+    update_pub_->publish(std::move(u));
+  }
+  current_view_.reset();
+  advance();
+}
+
+void SearchManager::on_tick() {
+  std::lock_guard lock(mutex_);
+  const auto now = runtime::Clock::now();
+  if (state_ == State::kIdle && auto_start_ && request_id_ == 0) {
+    start(1, auto_objects_);
+  }
+  const double waited = std::chrono::duration<double>(now - waiting_since_).count();
+  switch (state_) {
+    case State::kPlanning:
+      // Ask (again) until the planner answers: over DDS it may not have been matched yet.
+      if (!plan_ || plan_->revision < min_revision_) {
+        if (now - last_request_sent_ > std::chrono::seconds(1)) {
+          last_request_sent_ = now;
+          if (!plan_) {
+            lookout_msgs::msg::SearchRequest r;
+            r.request_id = request_id_;
+            r.objects = requested_;
+            planner_pub_->publish(std::move(r));
+          }
+        }
+      } else {
+        advance();
+      }
+      break;
+    case State::kDriving:
+    case State::kTurning:
+      if (waited > goal_timeout_) {
+        if (state_ == State::kTurning) {
+          look(*current_view_);
+        } else {
+          node_unreachable(goal_node_, "no arrival within " + std::to_string(goal_timeout_) + " s");
+        }
+      }
+      break;
+    case State::kLooking:
+      if (waited > result_timeout_) {
+        logger().warn("view {} skipped: vision did not answer within {:.0f} s",
+                      current_view_->view_id, result_timeout_);
+        skipped_views_.insert(current_view_->view_id);
+        ++views_done_;
+        current_view_.reset();
+        advance();
+      }
+      break;
+    default:
+      break;
+  }
+}
+
+void SearchManager::finish(const std::string& why) {
+  state_ = State::kDone;
+  end_reason_ = why;
+  logger().info("search {} done: {}", request_id_, why);
+  publish_status(why);
+  write_results();
+  write_map_png();
+  print_summary();
+  if (shutdown_when_done_) context()->shutdown();
+}
+
+void SearchManager::publish_status(const std::string& message) {
+  auto s = std::make_unique<SearchStatus>();
+  s->request_id = request_id_;
+  switch (state_) {
+    case State::kIdle:
+      s->state = SearchStatus::IDLE;
+      break;
+    case State::kPlanning:
+      s->state = SearchStatus::PLANNING;
+      break;
+    case State::kDriving:
+    case State::kTurning:
+      s->state = SearchStatus::MOVING;
+      break;
+    case State::kLooking:
+      s->state = SearchStatus::LOOKING;
+      break;
+    case State::kDone:
+      s->state = SearchStatus::DONE;
+      break;
+  }
+  s->node_id = current_node_;
+  if (current_view_) {
+    s->view_id = current_view_->view_id;
+    s->room_id = current_view_->room_id;
+  }
+  s->views_done = views_done_;
+  if (plan_) {
+    for (const auto& v : plan_->views) {
+      s->views_total += v.status == lookout_msgs::msg::PlannedView::PENDING ? 1 : 0;
+    }
+  }
+  s->objects_left = sought_;
+  for (const auto& f : found_) s->objects_found.push_back(f.msg.object);
+  s->images_taken = images_;
+  s->zooms = zooms_;
+  s->robot_time = robot_time_;
+  s->wall_time = wall_time();
+  s->message = message;
+  status_pub_->publish(std::move(s));
+}
+
+void SearchManager::write_results() const {
+  if (run_dir_.empty()) return;
+  namespace fs = std::filesystem;
+  const auto truth = truth_positions(ground_truth_);
+  nlohmann::json j;
+  j["request_id"] = request_id_;
+  j["state"] = state_ == State::kDone ? "done" : "running";
+  j["end_reason"] = end_reason_;
+  j["objects_requested"] = requested_;
+  j["objects_left"] = sought_;
+  j["views_processed"] = views_done_;
+  j["images_taken"] = images_;
+  j["zooms"] = zooms_;
+  j["robot_time_s"] = robot_time_;
+  j["wall_time_s"] = wall_time();
+  j["skipped_views"] = skipped_views_;
+  j["unreachable_nodes"] = unreachable_nodes_;
+  if (plan_) j["uncovered_pairs"] = plan_->uncovered_pairs;
+  j["found"] = nlohmann::json::array();
+  for (const auto& f : found_) {
+    nlohmann::json o;
+    o["object"] = f.msg.object;
+    o["position"] = {f.msg.position.x, f.msg.position.y, f.msg.position.z};
+    o["distance_m"] = f.msg.distance;
+    o["distance_method"] = method_name(f.msg.distance_method);
+    o["matched_features"] = f.msg.matched_features;
+    o["training_features"] = f.msg.training_features;
+    o["node"] = f.msg.node_id;
+    o["view"] = f.msg.view_id;
+    o["robot_time_s"] = f.msg.robot_time;
+    if (auto t = truth.find(f.msg.object); t != truth.end()) {
+      o["true_position"] = t->second;
+      o["error_m"] = std::hypot(f.msg.position.x - t->second[0], f.msg.position.y - t->second[1],
+                                f.msg.position.z - t->second[2]);
+    }
+    j["found"].push_back(o);
+  }
+  std::error_code ec;
+  fs::create_directories(run_dir_, ec);
+  // Write then rename: a run stopped at any instant leaves a whole file.
+  const fs::path tmp = fs::path(run_dir_) / "results.json.tmp";
+  {
+    std::ofstream out(tmp);
+    out << j.dump(2) << "\n";
+  }
+  fs::rename(tmp, fs::path(run_dir_) / "results.json", ec);
+}
+
+void SearchManager::write_map_png() const {
+  if (run_dir_.empty() || !map_) return;
+  const auto& info = map_->info;
+  const double px_per_m = 80.0;
+  const double res = info.resolution;
+  const int w = static_cast<int>(info.width * res * px_per_m) + 1;
+  const int h = static_cast<int>(info.height * res * px_per_m) + 1;
+  cv::Mat img(h, w, CV_8UC3, cv::Scalar(255, 255, 255));
+  const double ox = info.origin.position.x, oy = info.origin.position.y;
+  auto to_px = [&](double x, double y) {
+    return cv::Point(static_cast<int>((x - ox) * px_per_m),
+                     h - 1 - static_cast<int>((y - oy) * px_per_m));
+  };
+  for (uint32_t r = 0; r < info.height; ++r) {
+    for (uint32_t c = 0; c < info.width; ++c) {
+      const int8_t v = map_->data[r * info.width + c];
+      if (v == 0) continue;
+      const cv::Scalar colour = v > 50 ? cv::Scalar(40, 40, 40) : cv::Scalar(215, 215, 215);
+      cv::rectangle(img, to_px(ox + c * res, oy + (r + 1) * res),
+                    to_px(ox + (c + 1) * res, oy + r * res), colour, cv::FILLED);
+    }
+  }
+  std::map<int, cv::Point> nodes;
+  if (graph_) {
+    for (const auto& n : graph_->nodes) nodes[n.id] = to_px(n.x, n.y);
+    for (const auto& e : graph_->edges) {
+      if (nodes.count(e.source) && nodes.count(e.target)) {
+        cv::line(img, nodes[e.source], nodes[e.target], cv::Scalar(200, 170, 120), 1, cv::LINE_AA);
+      }
+    }
+  }
+  if (plan_) {
+    const double half = 47.5 / 2 * std::numbers::pi / 180.0;
+    for (const auto& v : plan_->views) {
+      if (!nodes.count(v.node_id) || v.status == lookout_msgs::msg::PlannedView::DROPPED) continue;
+      const cv::Point c = nodes[v.node_id];
+      const bool done = done_views_.count(v.view_id) > 0;
+      std::vector<cv::Point> wedge = {c};
+      for (double a : {v.pan - half, v.pan + half}) {
+        wedge.emplace_back(c.x + static_cast<int>(std::cos(a) * px_per_m * 0.8),
+                           c.y - static_cast<int>(std::sin(a) * px_per_m * 0.8));
+      }
+      cv::polylines(img, wedge, true, done ? cv::Scalar(60, 160, 60) : cv::Scalar(160, 160, 160), 1,
+                    cv::LINE_AA);
+    }
+  }
+  for (std::size_t i = 1; i < path_.size(); ++i) {
+    cv::line(img, to_px(path_[i - 1].first, path_[i - 1].second),
+             to_px(path_[i].first, path_[i].second), cv::Scalar(220, 120, 0), 2, cv::LINE_AA);
+  }
+  for (const auto& [id, p] : nodes) {
+    cv::circle(img, p, 4, cv::Scalar(200, 100, 0), cv::FILLED, cv::LINE_AA);
+    cv::putText(img, std::to_string(id), p + cv::Point(5, -5), cv::FONT_HERSHEY_SIMPLEX, 0.35,
+                cv::Scalar(120, 60, 0), 1, cv::LINE_AA);
+  }
+  for (const auto& [name, t] : truth_positions(ground_truth_)) {
+    cv::circle(img, to_px(t[0], t[1]), 6, cv::Scalar(0, 160, 0), 2, cv::LINE_AA);
+    cv::putText(img, name, to_px(t[0], t[1]) + cv::Point(8, 12), cv::FONT_HERSHEY_SIMPLEX, 0.4,
+                cv::Scalar(0, 120, 0), 1, cv::LINE_AA);
+  }
+  for (const auto& f : found_) {
+    const cv::Point p = to_px(f.msg.position.x, f.msg.position.y);
+    cv::drawMarker(img, p, cv::Scalar(0, 0, 220), cv::MARKER_TILTED_CROSS, 12, 2);
+  }
+  cv::imwrite((std::filesystem::path(run_dir_) / "map.png").string(), img);
+}
+
+void SearchManager::print_summary() const {
+  const auto truth = truth_positions(ground_truth_);
+  std::string table =
+      "\n  object      found  estimated (m)          true (m)               error   distance by\n";
+  for (const auto& name : requested_) {
+    auto f = std::find_if(found_.begin(), found_.end(),
+                          [&](const Found& x) { return x.msg.object == name; });
+    auto t = truth.find(name);
+    char line[256];
+    if (f == found_.end()) {
+      std::snprintf(line, sizeof line, "  %-11s no\n", name.c_str());
+    } else {
+      const auto& p = f->msg.position;
+      char true_text[64] = "-";
+      char error_text[32] = "-";
+      if (t != truth.end()) {
+        std::snprintf(true_text, sizeof true_text, "(%.2f, %.2f, %.2f)", t->second[0], t->second[1],
+                      t->second[2]);
+        std::snprintf(error_text, sizeof error_text, "%.2f",
+                      std::hypot(p.x - t->second[0], p.y - t->second[1], p.z - t->second[2]));
+      }
+      std::snprintf(line, sizeof line, "  %-11s yes    (%.2f, %.2f, %.2f)   %-22s %-7s %s\n",
+                    name.c_str(), p.x, p.y, p.z, true_text, error_text,
+                    method_name(f->msg.distance_method));
+    }
+    table += line;
+  }
+  char totals[256];
+  std::snprintf(totals, sizeof totals,
+                "  %zu of %zu found; %u views, %u images, %u zooms; robot time %.1f s, wall time "
+                "%.1f s\n",
+                found_.size(), requested_.size(), views_done_, images_, zooms_, robot_time_,
+                wall_time());
+  logger().info("summary:{}{}", table, totals);
+}
+
+}  // namespace lookout::search
+
+LOOKOUT_REGISTER_COMPONENT(lookout::search::SearchManager, "lookout::search::SearchManager",
+                           "runs a search: plan, drive, look, report")

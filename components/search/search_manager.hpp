@@ -1,0 +1,116 @@
+// Search manager: runs a search. It takes a request (objects, or all), has the planner plan it,
+// drives the base node by node in the plan's order (rooms next-closest-first, nodes nearest
+// first), has vision search each view, removes found unique objects from the plan, and reports
+// progress and results as they come.
+//
+//   subscribes  search/request     lookout_msgs/SearchRequest   default
+//               search/plan        lookout_msgs/ViewPlan        latched
+//               base/state         lookout_msgs/BaseState       default
+//               vision/result      lookout_msgs/LookResult      default
+//               map, nav_graph     for map.png (latched)
+//               sim/ground_truth   std_msgs/String (YAML); only for the report's error column
+//   publishes   planner/request    lookout_msgs/SearchRequest   default
+//               search/plan_update lookout_msgs/PlanUpdate      default
+//               base/goal          lookout_msgs/NavGoal         default
+//               vision/look        lookout_msgs/LookRequest     default
+//               search/status      lookout_msgs/SearchStatus    default
+//               search/found       lookout_msgs/ObjectFound     reliable, transient local, keep all
+//
+// With `run_dir` set it writes results.json (rewritten as each object is found, so a stopped
+// run loses nothing) and, at the end, map.png.
+#pragma once
+
+#include <map>
+#include <mutex>
+#include <optional>
+#include <set>
+
+#include "components/runtime/node.hpp"
+#include "msg/lookout_msgs.hpp"
+#include "msg/nav_msgs.hpp"
+#include "msg/std_msgs.hpp"
+
+namespace lookout::search {
+
+class SearchManager : public runtime::Node {
+ public:
+  explicit SearchManager(const runtime::NodeOptions& options);
+  ~SearchManager() override;
+
+  struct Found {
+    lookout_msgs::msg::ObjectFound msg;
+  };
+  enum class State { kIdle, kPlanning, kDriving, kTurning, kLooking, kDone };
+
+ private:
+  void on_request(const lookout_msgs::msg::SearchRequest& request);
+  void on_plan(const lookout_msgs::msg::ViewPlan& plan);
+  void on_base(const lookout_msgs::msg::BaseState& state);
+  void on_result(const lookout_msgs::msg::LookResult& result);
+  void on_tick();
+  void start(uint32_t request_id, std::vector<std::string> objects);
+  // Picks what to do next: the next view here, the next node, or the end.
+  void advance();
+  void drive_to(int node, std::optional<double> heading);
+  void look(const lookout_msgs::msg::PlannedView& view);
+  void node_unreachable(int node, const std::string& why);
+  void finish(const std::string& why);
+  void publish_status(const std::string& message);
+  void write_results() const;
+  void write_map_png() const;
+  void print_summary() const;
+  std::optional<lookout_msgs::msg::PlannedView> next_view() const;
+  double wall_time() const;
+
+  // Parameters.
+  std::vector<std::string> known_objects_;
+  bool auto_start_ = true;
+  std::vector<std::string> auto_objects_;
+  std::string run_dir_;
+  bool shutdown_when_done_ = false;
+  double result_timeout_ = 120.0;
+  double goal_timeout_ = 60.0;
+  double pan_limit_ = 1.2;
+
+  std::mutex mutex_;
+  State state_ = State::kIdle;
+  uint32_t request_id_ = 0;
+  std::vector<std::string> sought_;
+  std::set<std::string> unique_;
+  std::vector<std::string> requested_;
+  std::optional<lookout_msgs::msg::ViewPlan> plan_;
+  uint32_t min_revision_ = 0;
+  std::set<uint32_t> done_views_;
+  std::set<uint32_t> skipped_views_;
+  std::set<int> completed_nodes_;
+  std::vector<int> unreachable_nodes_;
+  std::vector<Found> found_;
+  std::optional<lookout_msgs::msg::BaseState> base_;
+  std::vector<std::pair<double, double>> path_;
+  int current_node_ = -1;
+  uint32_t goal_id_ = 0;
+  int goal_node_ = -1;
+  std::optional<lookout_msgs::msg::PlannedView> current_view_;
+  runtime::Clock::time_point waiting_since_;
+  runtime::Clock::time_point started_;
+  runtime::Clock::time_point last_request_sent_;
+  uint32_t views_done_ = 0;
+  uint32_t images_ = 0;
+  uint32_t zooms_ = 0;
+  double robot_time_ = 0.0;
+  std::string end_reason_;
+  std::optional<std::string> ground_truth_;
+  std::optional<nav_msgs::msg::OccupancyGrid> map_;
+  std::optional<lookout_msgs::msg::NavGraph> graph_;
+
+  std::shared_ptr<runtime::Publisher<lookout_msgs::msg::SearchRequest>> planner_pub_;
+  std::shared_ptr<runtime::Publisher<lookout_msgs::msg::PlanUpdate>> update_pub_;
+  std::shared_ptr<runtime::Publisher<lookout_msgs::msg::NavGoal>> goal_pub_;
+  std::shared_ptr<runtime::Publisher<lookout_msgs::msg::LookRequest>> look_pub_;
+  std::shared_ptr<runtime::Publisher<lookout_msgs::msg::SearchStatus>> status_pub_;
+  std::shared_ptr<runtime::Publisher<lookout_msgs::msg::ObjectFound>> found_pub_;
+  std::vector<std::shared_ptr<runtime::Executable>> subscriptions_;
+  std::shared_ptr<runtime::Timer> tick_;
+};
+
+}  // namespace lookout::search

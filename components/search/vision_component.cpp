@@ -1,0 +1,333 @@
+#include "components/search/vision_component.hpp"
+
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <numbers>
+
+#include "components/runtime/registry.hpp"
+#include "components/search/object_catalogue.hpp"
+
+namespace lookout::search {
+namespace {
+
+std::pair<int32_t, uint32_t> key(const builtin_interfaces::msg::Time& t) {
+  return {t.sec, t.nanosec};
+}
+
+uint8_t distance_method(const vision::DistanceEstimate& d) {
+  using H = lookout_msgs::msg::Hypothesis;
+  if (d.method == vision::DistanceEstimate::Method::VoteMatrix) return H::DISTANCE_VOTE_MATRIX;
+  return d.quality == vision::DistanceEstimate::Quality::Adequate ? H::DISTANCE_SIFT
+                                                                  : H::DISTANCE_SIFT_ROUGH;
+}
+
+}  // namespace
+
+VisionComponent::VisionComponent(const runtime::NodeOptions& o) : Node(o) {
+  const std::string models = declare_parameter<std::string>(
+      "object_models", "", {"file whose objects (name, size, photo) the robot knows"});
+  const std::string cache = declare_parameter<std::string>(
+      "database", "", {"object database folder: loaded if it exists, else written"});
+  const auto backgrounds = declare_parameter<std::vector<std::string>>(
+      "backgrounds",
+      {"/usr/share/doc/opencv-doc/examples/data/graf1.png",
+       "/usr/share/doc/opencv-doc/examples/data/leuvenA.jpg",
+       "/usr/share/doc/opencv-doc/examples/data/messi5.jpg",
+       "/usr/share/doc/opencv-doc/examples/data/stuff.jpg"},
+      {"photos without the objects, for the automatic thresholds"});
+  view_timeout_ = declare_parameter<double>("view_timeout", 5.0,
+                                            {"seconds to wait for a settled frame", 0.05, 600.0});
+  retries_ =
+      declare_parameter<int>("retries", 1, {"times a timed-out frame is asked again", 0, 10});
+  const auto pan_limits = declare_parameter<std::vector<double>>(
+      "pan_limits_deg", {-100.0, 100.0}, {"the head's pan range, degrees", -180.0, 180.0});
+  const auto tilt_limits = declare_parameter<std::vector<double>>(
+      "tilt_limits_deg", {-30.0, 90.0}, {"the head's tilt range, degrees", -90.0, 90.0});
+  for (const auto* l : {&pan_limits, &tilt_limits}) {
+    if (l->size() != 2 || (*l)[0] >= (*l)[1]) {
+      throw runtime::ParameterError(o.where.str() + ": component '" + name() +
+                                    "': head limits are [min, max] with min < max");
+    }
+  }
+  pan_limits_ = {pan_limits[0] * std::numbers::pi / 180.0,
+                 pan_limits[1] * std::numbers::pi / 180.0};
+  tilt_limits_ = {tilt_limits[0] * std::numbers::pi / 180.0,
+                  tilt_limits[1] * std::numbers::pi / 180.0};
+  options_.geometric_check = declare_parameter<bool>("geometric_check", options_.geometric_check,
+                                                     {"verify SIFT matches with a homography"});
+  options_.validate();
+  if (models.empty() && cache.empty()) {
+    throw runtime::ParameterError(o.where.str() + ": component '" + name() +
+                                  "': give 'object_models' or 'database'");
+  }
+  train(models, backgrounds, cache);
+
+  ptz_pub_ = create_publisher<lookout_msgs::msg::PtzCommand>("ptz/command");
+  result_pub_ = create_publisher<lookout_msgs::msg::LookResult>("vision/result");
+  detections_pub_ =
+      create_publisher<lookout_msgs::msg::Detections>("search/detections", "sensor_data");
+  look_sub_ = create_subscription<lookout_msgs::msg::LookRequest>(
+      "vision/look", "default", [this](const lookout_msgs::msg::LookRequest& r) { on_look(r); });
+  info_sub_ = create_subscription<lookout_msgs::msg::CameraFrameInfo>(
+      "camera/frame_info", "default",
+      [this](const lookout_msgs::msg::CameraFrameInfo& i) { on_frame_info(i); });
+  image_sub_ = create_subscription<sensor_msgs::msg::Image>(
+      "camera/image_raw", "sensor_data",
+      [this](std::shared_ptr<const sensor_msgs::msg::Image> img) { on_image(std::move(img)); });
+  watchdog_ = create_timer(std::chrono::milliseconds(50), [this] { on_watchdog(); });
+}
+
+void VisionComponent::train(const std::string& models, const std::vector<std::string>& backgrounds,
+                            const std::string& cache) {
+  if (!cache.empty() && std::filesystem::exists(std::filesystem::path(cache) / "objects.yaml")) {
+    db_ = vision::ObjectDatabase::load(cache);
+    logger().info("loaded {} objects from {}", db_.size(), cache);
+    return;
+  }
+  std::vector<cv::Mat> negatives;
+  for (const auto& path : backgrounds) {
+    cv::Mat m = cv::imread(path, cv::IMREAD_COLOR);
+    if (m.empty()) {
+      throw runtime::ParameterError("component '" + name() +
+                                    "': parameter 'backgrounds': cannot read '" + path + "'");
+    }
+    negatives.push_back(m);
+  }
+  const auto catalogue = load_catalogue(models);
+  std::size_t k = 0;
+  for (const auto& obj : catalogue) {
+    const auto t0 = std::chrono::steady_clock::now();
+    vision::ObjectTrainingInput in;
+    in.name = obj.name;
+    in.image = obj.photo;
+    in.width_m = obj.width_m;
+    in.height_m = obj.height_m;
+    in.backgrounds = negatives;
+    db_.add(vision::train_object(in, options_));
+    const auto& m = db_.get(obj.name);
+    logger().info("trained '{}' ({}/{}): {} SIFT features, threshold {:.3f}, {:.1f} s", obj.name,
+                  ++k, catalogue.size(), m.sift.size(), m.threshold,
+                  std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+  }
+  if (!cache.empty()) {
+    db_.save(cache);
+    logger().info("saved the object database to {}", cache);
+  }
+}
+
+void VisionComponent::on_look(const lookout_msgs::msg::LookRequest& request) {
+  std::lock_guard lock(mutex_);
+  auto reply_failed = [&](const std::string& why) {
+    lookout_msgs::msg::LookResult r;
+    r.request_id = request.request_id;
+    r.view_id = request.view_id;
+    r.status = lookout_msgs::msg::LookResult::FAILED;
+    r.error = why;
+    logger().warn("view {} rejected: {}", request.view_id, why);
+    result_pub_->publish(std::move(r));
+  };
+  if (active_)
+    return reply_failed("vision is busy with view " + std::to_string(active_->request.view_id));
+  for (const auto& name : request.objects) {
+    if (!db_.find(name)) return reply_failed("unknown object '" + name + "'");
+  }
+  if (request.objects.empty()) return reply_failed("no objects to look for");
+  if (!std::isfinite(request.pan) || !std::isfinite(request.tilt)) {
+    return reply_failed("pan and tilt must be finite");
+  }
+  active_.emplace();
+  active_->request = request;
+  command(vision::CameraState{request.pan, request.tilt, 1.0});
+}
+
+void VisionComponent::command(const vision::CameraState& wanted) {
+  Active& a = *active_;
+  // A window beyond the head's reach is looked at from as close as it goes: the frame then
+  // reports where the camera really pointed, and the search uses that.
+  vision::CameraState state = wanted;
+  state.pan_rad = std::clamp(state.pan_rad, pan_limits_.first, pan_limits_.second);
+  state.tilt_rad = std::clamp(state.tilt_rad, tilt_limits_.first, tilt_limits_.second);
+  a.pending = state;
+  a.command_id = next_command_id_++;
+  a.settled_info.reset();
+  a.sent = runtime::Clock::now();
+  if (state.zoom > 1.0 + 1e-9) ++a.zooms;
+  lookout_msgs::msg::PtzCommand c;
+  c.command_id = a.command_id;
+  c.pan = state.pan_rad;
+  c.tilt = state.tilt_rad;
+  c.zoom = state.zoom;
+  ptz_pub_->publish(std::move(c));
+}
+
+void VisionComponent::on_frame_info(const lookout_msgs::msg::CameraFrameInfo& info) {
+  std::lock_guard lock(mutex_);
+  if (!active_ || info.ptz.command_id != active_->command_id || !info.ptz.settled) return;
+  if (!active_->settled_info) active_->settled_info = info;
+  try_process();
+}
+
+void VisionComponent::on_image(std::shared_ptr<const sensor_msgs::msg::Image> image) {
+  std::lock_guard lock(mutex_);
+  images_[key(image->header.stamp)] = std::move(image);
+  while (images_.size() > 8) images_.erase(images_.begin());
+  try_process();
+}
+
+void VisionComponent::try_process() {
+  if (!active_ || !active_->settled_info) return;
+  Active& a = *active_;
+  const auto info = *a.settled_info;
+  auto it = images_.find(key(info.header.stamp));
+  if (it == images_.end()) return;
+  const auto image = it->second;
+  if (image->encoding != "bgr8" && image->encoding != "rgb8") {
+    finish(lookout_msgs::msg::LookResult::FAILED, "unsupported image encoding " + image->encoding);
+    return;
+  }
+  // The subscription's buffer, wrapped without a copy; vision only reads it.
+  cv::Mat view(static_cast<int>(image->height), static_cast<int>(image->width), CV_8UC3,
+               const_cast<uint8_t*>(image->data.data()), image->step);
+  vision::Frame frame;
+  if (image->encoding == "rgb8") {
+    cv::cvtColor(view, frame.image, cv::COLOR_RGB2BGR);
+  } else {
+    frame.image = view;
+  }
+  frame.camera = vision::CameraState{info.ptz.pan, info.ptz.tilt, info.ptz.zoom};
+  a.settled_info.reset();
+  ++a.images;
+  try {
+    if (!a.search) {
+      const vision::RobotPose robot{info.base_pose.x, info.base_pose.y, info.base_pose.theta};
+      vision::CameraMount mount;
+      mount.position_m.z() = info.camera_height > 0 ? info.camera_height : 1.0;
+      a.search = std::make_unique<vision::VisualSearch>(
+          db_, a.request.objects, vision::CameraState{a.request.pan, a.request.tilt, 1.0}, robot,
+          options_, mount);
+    }
+    const auto request = a.search->next_request();
+    const auto step = request ? request->step : vision::SearchStep::Initial;
+    a.search->process(frame);
+    publish_detections(frame, info, step);
+  } catch (const std::exception& e) {
+    finish(lookout_msgs::msg::LookResult::FAILED, std::string("visual search failed: ") + e.what());
+    return;
+  }
+  if (auto next = a.search->next_request()) {
+    a.attempts = 0;
+    command(next->camera);
+  } else {
+    finish(lookout_msgs::msg::LookResult::COMPLETED, "");
+  }
+}
+
+void VisionComponent::publish_detections(const vision::Frame& frame,
+                                         const lookout_msgs::msg::CameraFrameInfo& info,
+                                         vision::SearchStep step) {
+  Active& a = *active_;
+  auto d = std::make_unique<lookout_msgs::msg::Detections>();
+  d->header = info.header;
+  d->request_id = a.request.request_id;
+  d->view_id = a.request.view_id;
+  d->step = static_cast<uint8_t>(step);
+  d->pan = frame.camera.pan_rad;
+  d->tilt = frame.camera.tilt_rad;
+  d->zoom = frame.camera.zoom;
+  const auto& transitions = a.search->transitions();
+  for (std::size_t i = a.transitions_seen; i < transitions.size(); ++i) {
+    const auto& t = transitions[i];
+    if (!t.distance) continue;
+    lookout_msgs::msg::Hypothesis h;
+    h.object = t.object;
+    const cv::Rect& b = t.distance->bounding_box_px;
+    h.x = static_cast<uint32_t>(std::max(0, b.x));
+    h.y = static_cast<uint32_t>(std::max(0, b.y));
+    h.width = static_cast<uint32_t>(std::max(0, b.width));
+    h.height = static_cast<uint32_t>(std::max(0, b.height));
+    h.distance = static_cast<float>(t.distance->distance_m);
+    h.distance_method = distance_method(*t.distance);
+    d->hypotheses.push_back(std::move(h));
+  }
+  a.transitions_seen = transitions.size();
+  // The windows still to visit, drawn where they lie in this frame.
+  if (auto next = a.search->next_request()) {
+    const vision::CameraModel model(options_);
+    const double f = model.focal_px(frame.camera.zoom);
+    lookout_msgs::msg::ZoomWindow w;
+    w.objects = next->objects;
+    w.magnification = next->camera.zoom;
+    const double cx =
+        model.width_px() / 2.0 - f * std::tan(next->camera.pan_rad - frame.camera.pan_rad);
+    const double cy =
+        model.height_px() / 2.0 - f * std::tan(next->camera.tilt_rad - frame.camera.tilt_rad);
+    const double scale = frame.camera.zoom / std::max(1e-9, next->camera.zoom);
+    w.width = static_cast<uint32_t>(model.width_px() * scale);
+    w.height = static_cast<uint32_t>(model.height_px() * scale);
+    w.x = static_cast<uint32_t>(std::max(0.0, cx - w.width / 2.0));
+    w.y = static_cast<uint32_t>(std::max(0.0, cy - w.height / 2.0));
+    d->zoom_windows.push_back(std::move(w));
+  }
+  detections_pub_->publish(std::move(d));
+}
+
+void VisionComponent::finish(uint8_t status, const std::string& error) {
+  Active& a = *active_;
+  auto r = std::make_unique<lookout_msgs::msg::LookResult>();
+  r->request_id = a.request.request_id;
+  r->view_id = a.request.view_id;
+  r->status = status;
+  r->error = error;
+  r->images = a.images;
+  r->zooms = a.zooms;
+  if (a.search) {
+    for (const auto& f : a.search->found()) {
+      lookout_msgs::msg::ObjectFound m;
+      m.header.frame_id = "map";
+      m.request_id = a.request.request_id;
+      m.object = f.name;
+      m.position.x = f.position_m.x();
+      m.position.y = f.position_m.y();
+      m.position.z = f.position_m.z();
+      m.distance = f.distance.distance_m;
+      m.distance_method = distance_method(f.distance);
+      m.matched_features = static_cast<uint32_t>(f.recognition.matches);
+      m.training_features = static_cast<uint32_t>(f.recognition.training_features);
+      m.pan = f.camera.pan_rad;
+      m.tilt = f.camera.tilt_rad;
+      m.zoom = f.camera.zoom;
+      m.node_id = a.request.node_id;
+      m.view_id = a.request.view_id;
+      r->found.push_back(std::move(m));
+    }
+  }
+  if (!error.empty()) logger().warn("view {}: {}", a.request.view_id, error);
+  active_.reset();
+  result_pub_->publish(std::move(r));
+}
+
+void VisionComponent::on_watchdog() {
+  std::lock_guard lock(mutex_);
+  if (!active_) return;
+  const double waited =
+      std::chrono::duration<double>(runtime::Clock::now() - active_->sent).count();
+  if (waited < view_timeout_) return;
+  if (active_->attempts < retries_) {
+    ++active_->attempts;
+    logger().warn("view {}: no settled frame after {:.1f} s, asking again",
+                  active_->request.view_id, waited);
+    command(active_->pending);
+    return;
+  }
+  finish(lookout_msgs::msg::LookResult::TIMED_OUT,
+         "no settled frame from the camera after " + std::to_string(retries_ + 1) + " attempts");
+}
+
+}  // namespace lookout::search
+
+LOOKOUT_REGISTER_COMPONENT(lookout::search::VisionComponent, "lookout::search::Vision",
+                           "three-step visual search of one view: RFCH, zoom windows, SIFT")

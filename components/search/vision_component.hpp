@@ -1,0 +1,83 @@
+// Vision: the three-step visual search of one view at a time (paper section 3), driving the
+// camera itself: for each zoom window it commands pan, tilt and zoom, waits until the camera
+// reports the command settled, and uses only the frame taken after that.
+//
+//   subscribes  vision/look           lookout_msgs/LookRequest      default
+//               camera/image_raw      sensor_msgs/Image (zero-copy)  sensor_data
+//               camera/frame_info     lookout_msgs/CameraFrameInfo   default
+//   publishes   ptz/command           lookout_msgs/PtzCommand        default
+//               vision/result         lookout_msgs/LookResult        default
+//               search/detections     lookout_msgs/Detections        sensor_data (dashboards)
+//
+// Objects are trained at start from the photos of the known objects (object_catalogue.hpp),
+// against background photos for the automatic thresholds; `database` caches the result.
+// A view whose frame does not come within `view_timeout` is asked again `retries` times, then
+// ends as TIMED_OUT with whatever it had found.
+#pragma once
+
+#include <map>
+#include <mutex>
+#include <optional>
+
+#include "components/runtime/node.hpp"
+#include "msg/lookout_msgs.hpp"
+#include "msg/sensor_msgs.hpp"
+#include "vision/object_database.hpp"
+#include "vision/visual_search.hpp"
+
+namespace lookout::search {
+
+class VisionComponent : public runtime::Node {
+ public:
+  explicit VisionComponent(const runtime::NodeOptions& options);
+  const vision::ObjectDatabase& database() const { return db_; }
+
+ private:
+  struct Active {
+    lookout_msgs::msg::LookRequest request;
+    std::unique_ptr<vision::VisualSearch> search;  // made with the first frame's robot pose
+    vision::CameraState pending;                   // what the last command asked for
+    uint32_t command_id = 0;
+    std::optional<lookout_msgs::msg::CameraFrameInfo> settled_info;
+    runtime::Clock::time_point sent;
+    int attempts = 0;
+    uint32_t images = 0;
+    uint32_t zooms = 0;
+    std::size_t transitions_seen = 0;
+  };
+
+  void on_look(const lookout_msgs::msg::LookRequest& request);
+  void on_frame_info(const lookout_msgs::msg::CameraFrameInfo& info);
+  void on_image(std::shared_ptr<const sensor_msgs::msg::Image> image);
+  void on_watchdog();
+  void command(const vision::CameraState& state);
+  // With the lock held: pairs a settled frame_info with its image and runs one step.
+  void try_process();
+  void finish(uint8_t status, const std::string& error);
+  void publish_detections(const vision::Frame& frame,
+                          const lookout_msgs::msg::CameraFrameInfo& info, vision::SearchStep step);
+  void train(const std::string& models, const std::vector<std::string>& backgrounds,
+             const std::string& cache);
+
+  vision::VisionOptions options_;
+  vision::ObjectDatabase db_;
+  double view_timeout_ = 5.0;
+  std::pair<double, double> pan_limits_;
+  std::pair<double, double> tilt_limits_;
+  int retries_ = 1;
+  std::mutex mutex_;
+  std::optional<Active> active_;
+  uint32_t next_command_id_ = 1;
+  // The last few images by stamp, so a frame_info and its image pair whatever their order.
+  std::map<std::pair<int32_t, uint32_t>, std::shared_ptr<const sensor_msgs::msg::Image>> images_;
+
+  std::shared_ptr<runtime::Publisher<lookout_msgs::msg::PtzCommand>> ptz_pub_;
+  std::shared_ptr<runtime::Publisher<lookout_msgs::msg::LookResult>> result_pub_;
+  std::shared_ptr<runtime::Publisher<lookout_msgs::msg::Detections>> detections_pub_;
+  std::shared_ptr<runtime::Subscription<lookout_msgs::msg::LookRequest>> look_sub_;
+  std::shared_ptr<runtime::Subscription<sensor_msgs::msg::Image>> image_sub_;
+  std::shared_ptr<runtime::Subscription<lookout_msgs::msg::CameraFrameInfo>> info_sub_;
+  std::shared_ptr<runtime::Timer> watchdog_;
+};
+
+}  // namespace lookout::search

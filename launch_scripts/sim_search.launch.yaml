@@ -1,0 +1,26 @@
+# A whole search in the simulator, every component in one container (frames shared zero-copy):
+# the simulated robot, the planner, vision and the search manager. demo.sh runs this.
+executor: {threads: 2}
+log_level: info
+components:
+  - name: sim
+    class: lookout::sim::Simulator
+    parameters:
+      world: "$(dirname)/worlds/office_room.yaml"
+      camera_rate: 2.0
+      scan_rate: 1.0
+      state_rate: 5.0
+  - name: planner
+    class: lookout::search::Planner
+    parameters:
+      world: "$(dirname)/worlds/office_room.yaml"
+  - name: vision
+    class: lookout::search::Vision
+    parameters:
+      object_models: "$(dirname)/worlds/office_room.yaml"
+  - name: search
+    class: lookout::search::SearchManager
+    parameters:
+      object_models: "$(dirname)/worlds/office_room.yaml"
+      run_dir: ""
+      shutdown_when_done: true
