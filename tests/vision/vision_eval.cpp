@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "drivers/sim/camera.hpp"
@@ -91,6 +92,58 @@ struct Row {
   int false_recognitions = 0, false_recognitions_geo = 0, wrong_object_trials = 0;
 };
 
+// A small line chart: x = distance 0.5..4 m, y in [0, y_max]; each series (colour, values,
+// optional +- band) drawn as a polyline with markers, the legend in the top left.
+struct Series {
+  std::string name;
+  cv::Scalar colour;
+  std::vector<double> y, band;
+};
+
+void plot(const std::string& path, const std::string& title, const std::string& y_label,
+          double y_max, const std::vector<Series>& series, bool diagonal = false) {
+  const int w = 640, h = 420, left = 60, right = 20, top = 40, bottom = 50;
+  cv::Mat img(h, w, CV_8UC3, cv::Scalar::all(255));
+  auto px = [&](double x, double y) {
+    return cv::Point(
+        static_cast<int>(left + (x - 0.5) / 3.5 * (w - left - right)),
+        static_cast<int>(h - bottom - std::clamp(y / y_max, 0.0, 1.0) * (h - top - bottom)));
+  };
+  cv::rectangle(img, px(0.5, y_max), px(4.0, 0), cv::Scalar::all(0));
+  for (int i = 1; i <= 8; ++i) {
+    const double x = 0.5 * i;
+    cv::line(img, px(x, 0), px(x, 0) + cv::Point(0, 5), cv::Scalar::all(0));
+    cv::putText(img, cv::format("%.1f", x), px(x, 0) + cv::Point(-10, 20), cv::FONT_HERSHEY_SIMPLEX,
+                0.4, cv::Scalar::all(0));
+  }
+  for (int i = 0; i <= 4; ++i) {
+    const double y = y_max * i / 4;
+    cv::putText(img, cv::format(y_max >= 10 ? "%.0f" : "%.1f", y), px(0.5, y) + cv::Point(-45, 4),
+                cv::FONT_HERSHEY_SIMPLEX, 0.4, cv::Scalar::all(0));
+  }
+  cv::putText(img, title, {left, 25}, cv::FONT_HERSHEY_SIMPLEX, 0.55, cv::Scalar::all(0));
+  cv::putText(img, "distance (m); y: " + y_label, {left, h - 12}, cv::FONT_HERSHEY_SIMPLEX, 0.45,
+              cv::Scalar::all(0));
+  if (diagonal) cv::line(img, px(0.5, 0.5), px(4.0, 4.0), cv::Scalar::all(160), 1, cv::LINE_AA);
+  for (size_t k = 0; k < series.size(); ++k) {
+    const Series& sr = series[k];
+    std::vector<cv::Point> pts;
+    for (size_t i = 0; i < sr.y.size(); ++i) {
+      if (!std::isfinite(sr.y[i])) continue;
+      const double x = 0.5 * (i + 1) + 0.04 * (static_cast<double>(k) - 0.5);
+      pts.push_back(px(x, sr.y[i]));
+      cv::circle(img, pts.back(), 3, sr.colour, cv::FILLED, cv::LINE_AA);
+      if (i < sr.band.size() && std::isfinite(sr.band[i])) {
+        cv::line(img, px(x, sr.y[i] - sr.band[i]), px(x, sr.y[i] + sr.band[i]), sr.colour, 1);
+      }
+    }
+    cv::polylines(img, pts, false, sr.colour, 2, cv::LINE_AA);
+    cv::putText(img, sr.name, {left + 10, top + 18 + 18 * static_cast<int>(k)},
+                cv::FONT_HERSHEY_SIMPLEX, 0.45, sr.colour, 1, cv::LINE_AA);
+  }
+  if (!cv::imwrite(path, img)) std::fprintf(stderr, "cannot write %s\n", path.c_str());
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -103,7 +156,8 @@ int main(int argc, char** argv) {
   }
   const std::string dir = argv[1];
   double hand_threshold = 0.20;
-  bool quick = false;  // detection and distance tables only
+  bool quick = false;   // detection and distance tables only
+  std::string png_dir;  // plots of Figures 7 to 10 when set
   VisionOptions options;
   for (int i = 2; i < argc; ++i) {
     const std::string a = argv[i];
@@ -123,6 +177,8 @@ int main(int argc, char** argv) {
       while (std::getline(ss, part, ',')) options.rfch.training_scales.push_back(std::stod(part));
     } else if (key == "tolerance") {
       options.association_tolerance = std::stod(value);
+    } else if (key == "png") {
+      png_dir = value;
     } else if (key == "quick") {
       quick = value == "1";
     } else if (key == "smaller_mass") {
@@ -175,6 +231,7 @@ int main(int argc, char** argv) {
     std::map<int, Row> rows;
     std::map<int, SearchRow> search_rows;
     cv::RNG rng(20260613);
+    cv::RNG search_rng(7);  // separate, so quick runs perturb the images the same way
     for (int node = 1; node <= 8; ++node) {
       const sim::NavNode* n = world.graph.find(node);
       const sim::Pose2D robot{n->position.x(), n->position.y(), 0.0};
@@ -258,7 +315,7 @@ int main(int argc, char** argv) {
         // The whole three-step search for this object, the camera pointed at it at 1x.
         if (!quick) {
           SimCamera cam(renderer, robot, static_cast<uint64_t>(node * 100000 + oi * 1000));
-          const CameraState view{std::atan2(d.y(), d.x()) + rng.uniform(-0.02, 0.02),
+          const CameraState view{std::atan2(d.y(), d.x()) + search_rng.uniform(-0.02, 0.02),
                                  std::atan2(d.z(), std::hypot(d.x(), d.y())), 1.0};
           VisualSearch search(
               db, {model.name}, view, {robot.x, robot.y, robot.theta}, options,
@@ -329,6 +386,31 @@ int main(int argc, char** argv) {
       std::printf("| %.1f | %d | %.0f%% | %.1f | %.3f | %.0f%% |\n", 0.5 * node, r.searches,
                   100.0 * r.found / r.searches, double(r.frames) / r.searches,
                   r.position_error.median(), 100 * r.distance_error.median());
+    }
+    if (!png_dir.empty()) {
+      Series false_ratio{"false hypotheses (automatic)", {0, 0, 200}, {}, {}};
+      Series detected{"detected (automatic)", {0, 140, 0}, {}, {}};
+      Series strongest{"strongest on object (automatic)", {200, 0, 0}, {}, {}};
+      Series rfch{"RFCH mean +- sd", {0, 0, 200}, {}, {}},
+          sift{"SIFT mean +- sd", {200, 0, 0}, {}, {}};
+      Series rfch_closer{"RFCH closer", {0, 0, 200}, {}, {}};
+      for (const auto& [node, r] : rows) {
+        false_ratio.y.push_back(100.0 * r.false_hyps[0] / std::max(1, r.hyps[0]));
+        detected.y.push_back(100.0 * r.detected[0] / r.images);
+        strongest.y.push_back(100.0 * r.strongest_on[0] / r.images);
+        rfch.y.push_back(r.rfch.mean());
+        rfch.band.push_back(r.rfch.sd());
+        sift.y.push_back(r.sift.mean());
+        sift.band.push_back(r.sift.sd());
+        rfch_closer.y.push_back(r.both ? 100.0 * r.rfch_closer / r.both : NAN);
+      }
+      const std::string base = png_dir + "/" + world_name;
+      plot(base + "_detection.png", std::string(world_name) + ": Figures 7 and 8", "percent", 100,
+           {false_ratio, detected, strongest});
+      plot(base + "_distance.png", std::string(world_name) + ": Figure 9 (grey: truth)",
+           "estimate (m)", 6.5, {rfch, sift}, true);
+      plot(base + "_closer.png", std::string(world_name) + ": Figure 10", "percent of images", 100,
+           {rfch_closer});
     }
     std::fflush(stdout);
   }
