@@ -1,19 +1,21 @@
 // lookout_container: creates the components a launch file names and runs them.
 //
 //   lookout_container LAUNCH.yaml [--process NAME] [--only NAME] [--duration SECONDS]
-//                                 [--domain N] [--check]
+//                                 [--domain N] [--check] [--set COMPONENT.KEY:=VALUE]...
 //   lookout_container --run CLASS [--name NAME] [--namespace NS] [-p key:=value]...
 //                                 [-r from:=to]... [--log-level LEVEL] [--duration SECONDS]
 //   lookout_container --list
 //
 // A launch file whose components name several processes starts one child process per
-// process (each `lookout_container LAUNCH --process NAME`) and supervises them; --process
+// process (each `lookout_container LAUNCH --process NAME`) and supervises them: when one ends,
+// the others are stopped, and the exit code is the first failure's; --process
 // runs only that one, --only a single component (standalone mode). The whole launch file is
 // validated before anything starts; a component that fails to start stops everything.
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstring>
 #include <iostream>
@@ -46,12 +48,13 @@ struct Args {
   std::string log_level = "info";
   std::vector<std::string> params;
   std::vector<std::string> remaps;
+  std::vector<std::string> sets;
 };
 
 [[noreturn]] void usage_error(const std::string& what) {
   std::cerr << "lookout_container: " << what << "\n"
             << "usage: lookout_container LAUNCH.yaml [--process NAME] [--only NAME] "
-               "[--duration SECONDS] [--domain N] [--check]\n"
+               "[--duration SECONDS] [--domain N] [--check] [--set COMPONENT.KEY:=VALUE]...\n"
             << "       lookout_container --run CLASS [--name NAME] [--namespace NS] "
                "[-p key:=value]... [-r from:=to]... [--log-level LEVEL] [--duration SECONDS]\n"
             << "       lookout_container --list\n";
@@ -95,6 +98,8 @@ Args parse_args(int argc, char** argv) {
       a.params.push_back(value());
     } else if (s == "-r" || s == "--remap") {
       a.remaps.push_back(value());
+    } else if (s == "--set") {
+      a.sets.push_back(value());
     } else if (s == "--log-level") {
       a.log_level = value();
     } else if (s == "-h" || s == "--help") {
@@ -167,6 +172,7 @@ int supervise(const Args& a, const LaunchDescription& d, const char* self) {
   for (const auto& process : d.processes()) {
     std::vector<std::string> args = {self, a.launch, "--process", process};
     if (a.duration) args.insert(args.end(), {"--duration", std::to_string(*a.duration)});
+    for (const auto& set : a.sets) args.insert(args.end(), {"--set", set});
     if (a.domain) args.insert(args.end(), {"--domain", std::to_string(*a.domain)});
     pid_t pid = fork();
     if (pid < 0) {
@@ -195,13 +201,10 @@ int supervise(const Args& a, const LaunchDescription& d, const char* self) {
     }
     --running;
     const bool ok = WIFEXITED(status) && WEXITSTATUS(status) == 0;
-    if (!ok && result == 0) {
-      result = WIFEXITED(status) ? WEXITSTATUS(status) : 1;
-      std::erase(g_children, pid);
-      forward_signal(SIGTERM);
-    } else {
-      std::erase(g_children, pid);
-    }
+    if (!ok && result == 0) result = WIFEXITED(status) ? WEXITSTATUS(status) : 1;
+    std::erase(g_children, pid);
+    // One process ending ends the launch (a finished search, or a failure): stop the others.
+    forward_signal(SIGTERM);
   }
   return result;
 }
@@ -237,8 +240,24 @@ int main(int argc, char** argv) {
       return run_nodes(context, {{a.run_class, o}}, 2, a.duration, a.check);
     }
 
-    const LaunchDescription d =
+    LaunchDescription d =
         load_launch_file(a.launch, [&](const std::string& c) { return registry.contains(c); });
+    // Command-line overrides of launch-file parameters: --set camera.rate:=10.
+    for (const auto& set : a.sets) {
+      auto [key, value] = parse_parameter_argument(set);
+      const auto dot = key.find('.');
+      auto it =
+          dot == std::string::npos
+              ? d.components.end()
+              : std::find_if(d.components.begin(), d.components.end(),
+                             [&](const ComponentSpec& c) { return c.name == key.substr(0, dot); });
+      if (it == d.components.end()) {
+        std::cerr << "lookout_container: --set " << set << ": no component '" << key.substr(0, dot)
+                  << "' in " << a.launch << "\n";
+        return 2;
+      }
+      it->parameters[key.substr(dot + 1)] = value;
+    }
     const auto processes = d.processes();
     if (!a.process_given && a.only.empty() && processes.size() > 1 && !a.check) {
       return supervise(a, d, "/proc/self/exe");

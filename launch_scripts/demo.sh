@@ -1,18 +1,34 @@
 #!/usr/bin/env bash
-# Installs what is missing, builds, and runs Lookout on the default launch file.
-#   launch_scripts/demo.sh [--launch FILE] [extra lookout_container arguments]
-# It stops after $LOOKOUT_DEMO_SECONDS seconds (default 10; 0 runs until Ctrl-C).
+# Installs what is missing, builds, and runs a search in the simulator: the robot searches the
+# world for its objects, room by room, and reports where each one is.
+#   launch_scripts/demo.sh [--world FILE] [--objects A,B] [--split] [--launch FILE]
+# Writes runs/<date-time>/: results.json (as objects are found), search.log and map.png.
 set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
+world="$root/launch_scripts/worlds/office_room.yaml"
+objects=""
+launch="$root/launch_scripts/sim_search.launch.yaml"
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --world) world=$(realpath "$2"); shift 2 ;;
+    --objects) objects=$2; shift 2 ;;
+    --split) launch="$root/launch_scripts/sim_search_split.launch.yaml"; shift ;;
+    --launch) launch=$(realpath "$2"); shift 2 ;;
+    -h|--help) sed -n 2,5p "$0"; exit 0 ;;
+    *) echo "demo.sh: unknown argument $1" >&2; exit 2 ;;
+  esac
+done
+[ -f "$world" ] || { echo "demo.sh: no world file $world" >&2; exit 2; }
 "$root/launch_scripts/setup.sh"
 build_dir=${LOOKOUT_BUILD_DIR:-$root/build}
-launch="$root/launch_scripts/default.launch.yaml"
-if [ "${1:-}" = "--launch" ]; then
-  launch=$2
-  shift 2
-fi
+run_dir="$root/runs/$(date +%Y%m%d-%H%M%S)"
+mkdir -p "$run_dir"
 export CYCLONEDDS_URI=${CYCLONEDDS_URI:-file://$root/config/cyclonedds_loopback.xml}
-seconds=${LOOKOUT_DEMO_SECONDS:-10}
-duration=()
-[ "$seconds" != "0" ] && duration=(--duration "$seconds")
-exec "$build_dir/components/lookout_container" "$launch" "${duration[@]}" "$@"
+sets=(--set "sim.world:=$world" --set "planner.world:=$world"
+      --set "vision.object_models:=$world" --set "search.object_models:=$world"
+      --set "search.run_dir:=$run_dir"
+      --set "vision.database:=$build_dir/object_db/$(basename "$world" .yaml)")
+[ -n "$objects" ] && sets+=(--set "search.objects:=[$objects]")
+echo "demo: searching $(basename "$world") (run folder $run_dir)"
+"$build_dir/components/lookout_container" "$launch" "${sets[@]}" 2>&1 | tee "$run_dir/search.log"
+echo "demo: results in $run_dir/results.json, map in $run_dir/map.png"

@@ -18,6 +18,7 @@ components:
     class: lookout::search::Vision
     parameters:
       object_models: "$(dirname)/worlds/office_room.yaml"
+      geometric_check: true
   - name: search
     class: lookout::search::SearchManager
     parameters:
