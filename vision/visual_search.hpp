@@ -91,8 +91,9 @@ class Camera {
 
 class VisualSearch {
  public:
-  // `view` is the camera direction of the view (zoom normally 1). Throws std::invalid_argument on
-  // invalid options or an object missing from the database.
+  // `view` is the camera direction of the view (zoom normally 1); `database` must outlive the
+  // search. Throws std::invalid_argument on invalid options, std::out_of_range on an object
+  // missing from the database.
   VisualSearch(const ObjectDatabase& database, std::vector<std::string> objects,
                const CameraState& view, const RobotPose& robot, VisionOptions options = {},
                CameraMount mount = {});
