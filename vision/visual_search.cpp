@@ -143,6 +143,12 @@ void VisualSearch::process(const Frame& frame) {
     throw std::invalid_argument("visual search: frame must be 8-bit grey, BGR or BGRA");
   }
   if (!(frame.camera.zoom > 0.0)) throw std::invalid_argument("visual search: zoom must be > 0");
+  if (frame.image.cols != options_.image_width_px || frame.image.rows != options_.image_height_px) {
+    throw std::invalid_argument(
+        "visual search: frame is " + std::to_string(frame.image.cols) + "x" +
+        std::to_string(frame.image.rows) + ", the camera options say " +
+        std::to_string(options_.image_width_px) + "x" + std::to_string(options_.image_height_px));
+  }
   const Task task = queue_.front();
   queue_.pop_front();
   ++frames_;

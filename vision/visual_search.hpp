@@ -101,7 +101,8 @@ class VisualSearch {
   // The request to answer next; nullopt when the search of this view is over.
   std::optional<CameraRequest> next_request() const;
   // The frame for next_request(). Throws std::invalid_argument (state unchanged) on an empty
-  // image, a wrong pixel type, or when no request is pending.
+  // image, a wrong pixel type, a size other than the options' image size, or when no request is
+  // pending.
   void process(const Frame& frame);
   bool done() const { return queue_.empty(); }
 

@@ -181,6 +181,8 @@ TEST_F(Search, BadFramesAreRejectedWithoutLosingTheRequest) {
                std::invalid_argument);
   EXPECT_THROW(s.process({cv::Mat(240, 320, CV_32FC3, cv::Scalar::all(0)), {}}),
                std::invalid_argument);
+  EXPECT_THROW(s.process({cv::Mat(480, 640, CV_8UC3, cv::Scalar::all(0)), {}}),
+               std::invalid_argument);  // not the camera's 320x240
   ASSERT_TRUE(s.next_request());
   EXPECT_EQ(s.next_request()->step, SearchStep::Initial);
   s.process({white(), {0, 0, 1}});
