@@ -1,5 +1,4 @@
 # The search: planner, vision and search manager components.
-find_package(nlohmann_json REQUIRED)
 lookout_add_component_library(lookout_search_components
   SOURCES object_catalogue.cpp planner_component.cpp vision_component.cpp search_manager.cpp
   LIBS lookout_planning lookout_vision lookout_sim_planning lookout_sim_world

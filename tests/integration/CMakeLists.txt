@@ -16,3 +16,12 @@ lookout_add_gtest(integration_bad_launch_test SOURCES bad_launch_test.cpp LIBS l
                   TIMEOUT 200 LABELS integration)
 target_compile_definitions(integration_bad_launch_test PRIVATE ${tools_defs})
 add_dependencies(integration_bad_launch_test lookout_container)
+
+# The whole search, end to end (slow: vision trains its objects at start).
+if(TARGET lookout_search_components)
+  lookout_add_gtest(integration_search_test SOURCES search_test.cpp LIBS lookout_runtime
+                    nlohmann_json::nlohmann_json TIMEOUT 1500 LABELS "integration;slow")
+  target_compile_definitions(integration_search_test PRIVATE ${tools_defs}
+                             LOOKOUT_SOURCE_DIR_PATH="${PROJECT_SOURCE_DIR}")
+  add_dependencies(integration_search_test lookout_container)
+endif()
