@@ -21,12 +21,17 @@ Executor::Executor(std::shared_ptr<Context> context, unsigned threads)
 
 Executor::~Executor() {
   cancel();
+  {
+    std::lock_guard lock(nodes_mutex_);
+    for (const auto& n : nodes_) n->detach_executor(cancel_guard_);
+  }
   std::lock_guard lock(wait_mutex_);
   dds_delete(waitset_);
   dds_delete(cancel_guard_);
 }
 
 void Executor::add_node(std::shared_ptr<Node> node) {
+  node->attach_executor(cancel_guard_);
   {
     std::lock_guard lock(nodes_mutex_);
     if (std::find(nodes_.begin(), nodes_.end(), node) == nodes_.end()) nodes_.push_back(node);
@@ -36,6 +41,7 @@ void Executor::add_node(std::shared_ptr<Node> node) {
 }
 
 void Executor::remove_node(const std::shared_ptr<Node>& node) {
+  node->detach_executor(cancel_guard_);
   {
     std::lock_guard lock(nodes_mutex_);
     std::erase(nodes_, node);
@@ -69,9 +75,7 @@ void Executor::refresh() {
   if (rebuild || sum != generation_sum_) {
     generation_sum_ = sum;
     executables_.clear();
-    wake_guards_.clear();
     for (const auto& n : scanned_nodes_) {
-      wake_guards_.push_back(n->wake_guard());
       const auto list = n->executables();
       executables_.insert(executables_.end(), list->begin(), list->end());
     }
@@ -83,7 +87,7 @@ void Executor::refresh() {
 // Attaches the wake guard of every node and the read condition of every idle entity; detaches
 // what is gone. Called with wait_mutex_ held.
 void Executor::sync_attachments() {
-  std::set<dds_entity_t> wanted(wake_guards_.begin(), wake_guards_.end());
+  std::set<dds_entity_t> wanted;
   for (const auto& e : executables_) {
     // A busy entity's condition stays detached: its data waits for it, not for us.
     if (e->condition() && !e->busy) wanted.insert(e->condition());
@@ -104,11 +108,10 @@ void Executor::sync_attachments() {
 std::shared_ptr<Executable> Executor::wait_for_work(Clock::time_point deadline) {
   std::unique_lock lock(wait_mutex_);
   while (!cancelled_ && context_->ok()) {
-    // Reset the guards before scanning: a wake after this point makes the wait return.
+    // Reset the guard before scanning: a wake after this point makes the wait return.
     bool triggered;
     dds_take_guardcondition(cancel_guard_, &triggered);
     refresh();
-    for (dds_entity_t g : wake_guards_) dds_take_guardcondition(g, &triggered);
 
     const auto now = Clock::now();
     std::optional<Clock::time_point> next_deadline;

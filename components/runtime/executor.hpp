@@ -1,7 +1,7 @@
 // Executors run the callbacks of nodes: subscriptions (local and remote messages) and timers.
-// They wait on a Cyclone DDS waitset: each node's wake guard condition (triggered by local
-// delivery and by changes to the node), each subscription's read condition (remote data), the
-// executor's own guard (cancel) and the context's shutdown guard. No DDS listener is used: DDS
+// They wait on a Cyclone DDS waitset: the executor's guard condition (triggered by local
+// delivery to its nodes, by changes to them and by cancel), each subscription's read condition
+// (remote data) and the context's shutdown guard. No DDS listener is used: DDS
 // threads never run user code.
 //
 // The single-threaded executor runs everything on the thread that spins. The multi-threaded
@@ -72,7 +72,6 @@ class Executor {
   std::mutex wait_mutex_;
   std::vector<std::shared_ptr<Node>> scanned_nodes_;
   std::vector<std::shared_ptr<Executable>> executables_;
-  std::vector<dds_entity_t> wake_guards_;
   uint64_t generation_sum_ = ~uint64_t{0};
   std::atomic<bool> reattach_{true};
   std::set<dds_entity_t> attached_;

@@ -37,18 +37,24 @@ Node::Node(const NodeOptions& options)
       logger_(make_logger(namespace_ == "/" ? name_ : namespace_.substr(1) + "." + name_,
                           options.log_level)),
       parameters_(owner_text(options), options.parameters, options.where),
-      executables_(std::make_shared<const std::vector<std::shared_ptr<Executable>>>()) {
-  wake_guard_ = dds_create_guardcondition(context_->participant());
-  check_dds(wake_guard_, "creating the wake guard condition of " + name_);
-}
+      executables_(std::make_shared<const std::vector<std::shared_ptr<Executable>>>()) {}
 
 Node::~Node() {
   // Entities unregister themselves; the executor must have let go of this node already.
-  {
-    std::lock_guard lock(mutex_);
-    executables_.reset();
+  std::lock_guard lock(mutex_);
+  executables_.reset();
+}
+
+void Node::attach_executor(dds_entity_t guard) {
+  dds_entity_t expected = 0;
+  if (!wake_target_->compare_exchange_strong(expected, guard) && expected != guard) {
+    throw std::logic_error("component '" + name_ + "' is already run by another executor");
   }
-  dds_delete(wake_guard_);
+}
+
+void Node::detach_executor(dds_entity_t guard) {
+  dds_entity_t expected = guard;
+  wake_target_->compare_exchange_strong(expected, 0);
 }
 
 std::string Node::fully_qualified_name() const {
@@ -74,8 +80,9 @@ std::shared_ptr<Timer> Node::create_timer(Clock::duration period, std::function<
 }
 
 void Node::add_executable(const std::shared_ptr<Executable>& e) {
-  const dds_entity_t guard = wake_guard_;
-  e->wake = [guard] { dds_set_guardcondition(guard, true); };
+  e->wake = [target = wake_target_] {
+    if (const dds_entity_t guard = target->load()) dds_set_guardcondition(guard, true);
+  };
   {
     std::lock_guard lock(mutex_);
     auto next = std::make_shared<std::vector<std::shared_ptr<Executable>>>(*executables_);
@@ -84,7 +91,7 @@ void Node::add_executable(const std::shared_ptr<Executable>& e) {
     ++generation_;
   }
   // The executor re-reads the list (and attaches new conditions) when woken.
-  dds_set_guardcondition(wake_guard_, true);
+  e->wake();
 }
 
 void Node::remove_executable(const std::shared_ptr<Executable>& e) {
@@ -95,7 +102,7 @@ void Node::remove_executable(const std::shared_ptr<Executable>& e) {
     executables_ = std::move(next);
     ++generation_;
   }
-  dds_set_guardcondition(wake_guard_, true);
+  if (e->wake) e->wake();
 }
 
 std::shared_ptr<const std::vector<std::shared_ptr<Executable>>> Node::executables() const {

@@ -124,9 +124,12 @@ class Node {
     return create_timer(std::chrono::duration_cast<Clock::duration>(period), std::move(callback));
   }
 
-  // Executor interface: what this node has to run, and the guard condition that signals it.
+  // Executor interface: what this node has to run, and the guard condition of the executor
+  // that runs it, which local deliveries and changes to the node trigger (0: none yet).
   std::shared_ptr<const std::vector<std::shared_ptr<Executable>>> executables() const;
-  dds_entity_t wake_guard() const { return wake_guard_; }
+  // Throws std::logic_error when another executor already runs this node.
+  void attach_executor(dds_entity_t guard);
+  void detach_executor(dds_entity_t guard);
   // Grows whenever the set of executables changes, so executors rebuild only then.
   uint64_t generation() const { return generation_.load(); }
   // Removes an executable (a subscription or timer no longer wanted).
@@ -157,7 +160,9 @@ class Node {
   std::map<std::string, QosProfile> qos_overrides_;
   std::shared_ptr<spdlog::logger> logger_;
   ParameterStore parameters_;
-  dds_entity_t wake_guard_ = 0;
+  // Shared with the executables' wake functions, which may outlive the node.
+  std::shared_ptr<std::atomic<dds_entity_t>> wake_target_ =
+      std::make_shared<std::atomic<dds_entity_t>>(0);
   mutable std::mutex mutex_;
   std::shared_ptr<const std::vector<std::shared_ptr<Executable>>> executables_;
   std::atomic<uint64_t> generation_{0};
