@@ -89,8 +89,8 @@ void Executor::refresh() {
 void Executor::sync_attachments() {
   std::set<dds_entity_t> wanted;
   for (const auto& e : executables_) {
-    // A busy entity's condition stays detached: its data waits for it, not for us.
-    if (e->condition() && !e->busy) wanted.insert(e->condition());
+    // A busy entity's condition stays detached (multi-threaded): its data waits for it.
+    if (e->condition() && !(threads_ > 1 && e->busy)) wanted.insert(e->condition());
   }
   for (auto it = attached_.begin(); it != attached_.end();) {
     if (!wanted.count(*it)) {
@@ -123,7 +123,9 @@ std::shared_ptr<Executable> Executor::wait_for_work(Clock::time_point deadline) 
       if (e->ready(now)) {
         round_robin_ = (round_robin_ + k + 1) % count;
         e->busy = true;
-        if (e->condition() && attached_.erase(e->condition())) {
+        // With other threads waiting, a busy entity's data must not wake them again and again;
+        // a single thread never waits while it runs, so it keeps the condition attached.
+        if (threads_ > 1 && e->condition() && attached_.erase(e->condition())) {
           dds_waitset_detach(waitset_, e->condition());
         }
         return e;
@@ -145,8 +147,10 @@ std::shared_ptr<Executable> Executor::wait_for_work(Clock::time_point deadline) 
 void Executor::release(const std::shared_ptr<Executable>& e) {
   e->busy = false;
   // Whoever waits now rescans: this entity may have more work, and its condition is detached.
-  if (e->condition()) reattach_ = true;
-  if (threads_ > 1 || e->condition()) dds_set_guardcondition(cancel_guard_, true);
+  if (threads_ > 1) {
+    if (e->condition()) reattach_ = true;
+    dds_set_guardcondition(cancel_guard_, true);
+  }
 }
 
 void Executor::run(const std::shared_ptr<Executable>& e) {
