@@ -96,12 +96,13 @@ struct Client {
     c.zoom = zoom;
     ptz->publish(c);
   }
-  void go(uint32_t id, int node_id, double x = 0, double y = 0) {
+  void go(uint32_t id, int node_id, double x = 0, double y = 0, double theta = 0) {
     NavGoal g;
     g.goal_id = id;
     g.node_id = node_id;
     g.pose.x = x;
     g.pose.y = y;
+    g.pose.theta = theta;
     goal->publish(g);
   }
   const BaseState* last_base(uint32_t goal_id, uint8_t status) const {
@@ -282,10 +283,22 @@ TEST(SimulatorComponentTest, BadGoalsFailWithoutMovingAndTheNextGoalWorks) {
   EXPECT_TRUE(client.last_base(2, BaseState::FAILED));
   EXPECT_EQ(sim->robot_time(), 0.0);
   EXPECT_EQ(client.last_base(3, BaseState::FAILED)->node_id, 1);
-  // A pose goal at a node is driven to.
+  // The state says why.
+  EXPECT_NE(client.last_base(1, BaseState::FAILED)->error.find("goal 1 rejected"),
+            std::string::npos);
+  EXPECT_NE(client.last_base(3, BaseState::FAILED)->error.find("goal 3 rejected"),
+            std::string::npos);
+  // A pose goal at a node is driven to, and the base turns to its heading.
   client.go(4, -1, 3.0, 1.2);
   ASSERT_TRUE(ex.spin_until([&] { return client.last_base(4, BaseState::ARRIVED); }, 10s));
   EXPECT_EQ(client.last_base(4, BaseState::ARRIVED)->node_id, 2);
+  EXPECT_TRUE(client.last_base(4, BaseState::ARRIVED)->error.empty());
+  // Turning in place on the spot is instant in this model.
+  const double t = sim->robot_time();
+  client.go(5, -1, 3.0, 1.2, 1.0);
+  ASSERT_TRUE(ex.spin_until([&] { return client.last_base(5, BaseState::ARRIVED); }, 10s));
+  EXPECT_NEAR(client.last_base(5, BaseState::ARRIVED)->pose.theta, 1.0, 1e-9);
+  EXPECT_EQ(sim->robot_time(), t);
 }
 
 TEST(SimulatorComponentTest, NanAndOutOfRangePtzCommandsAreRejectedWithoutACrash) {
@@ -314,6 +327,10 @@ TEST(SimulatorComponentTest, NanAndOutOfRangePtzCommandsAreRejectedWithoutACrash
   EXPECT_TRUE(state.settled);
   EXPECT_NEAR(state.pan, 20 * kDeg, 1e-12);
   EXPECT_EQ(client.info_log.size(), 1u);  // no frame for a rejected command
+  // The state names the rejection too.
+  EXPECT_TRUE(ex.spin_until(
+      [&] { return client.ptz_log.back().error.find("command 4 rejected") != std::string::npos; },
+      10s));
 
   client.command(5, -20 * kDeg, 0, 1.0);
   ASSERT_TRUE(ex.spin_until([&] { return client.info_log.size() == 2; }, 10s));

@@ -238,6 +238,7 @@ void Simulator::publish_ptz_state_locked(const RobotSnapshot& s) {
   m.settled = s.ptz_settled;
   m.horizontal_fov = s.horizontal_fov;
   m.vertical_fov = s.vertical_fov;
+  m.error = ptz_error_;
   ptz_state_pub_->publish(std::move(m));
 }
 
@@ -253,6 +254,7 @@ void Simulator::publish_base_state_locked(const RobotSnapshot& s) {
   m.node_id = s.node;
   m.distance_travelled = s.distance_travelled;
   m.robot_time = s.time;
+  if (base_status_ == lookout_msgs::msg::BaseState::FAILED) m.error = base_error_;
   base_state_pub_->publish(std::move(m));
 }
 
@@ -270,9 +272,11 @@ void Simulator::on_ptz_command(const lookout_msgs::msg::PtzCommand& c) {
     const PtzOutcome out = robot_->command_ptz({c.pan, c.tilt, c.zoom}, c.command_id);
     if (!out.accepted) {
       report_ptz_error_locked(c.command_id, out.error);
+      ptz_error_ = "PTZ command " + std::to_string(c.command_id) + " rejected: " + out.error;
       publish_ptz_state_locked(before);  // where the head still is
       return;
     }
+    ptz_error_.clear();
     if (out.duration > 0) {
       RobotSnapshot moving = before;
       moving.ptz_command_id = c.command_id;
@@ -332,6 +336,7 @@ void Simulator::on_goal(const lookout_msgs::msg::NavGoal& g) {
     if (!node || !out.accepted) {
       logger().warn("base goal {} rejected: {}", g.goal_id, error);
       base_status_ = BaseState::FAILED;
+      base_error_ = "goal " + std::to_string(g.goal_id) + " rejected: " + error;
       publish_base_state_locked(robot_->snapshot());
       return;
     }

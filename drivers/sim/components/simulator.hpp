@@ -97,6 +97,8 @@ class Simulator : public runtime::Node {
   std::shared_ptr<runtime::Timer> camera_timer_;
   std::shared_ptr<runtime::Timer> scan_timer_;
   std::shared_ptr<runtime::Timer> state_timer_;
+  std::string ptz_error_;   // why the last PTZ command was rejected; empty once one is taken
+  std::string base_error_;  // why the last goal failed
 };
 
 }  // namespace lookout::sim
