@@ -157,35 +157,45 @@ GridPlan plan_views(const PlanningProblem& problem, const PlannerOptions& option
     }
     for (std::uint32_t id : cover.uncovered) uncovered.push_back(pair_of(id));
     st.uncovered_pairs = static_cast<int>(cover.uncovered.size());
-    st.nodes_used = static_cast<int>(views_by_node[room.id].size());
-    for (auto& [node, vs] : views_by_node[room.id]) {
-      (void)node;
-      st.searches += static_cast<int>(vs.size());
+    st.plan_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  }
+
+  out.plan = assemble_plan(graph, std::move(views_by_node), start, problem.objects,
+                           std::move(stats), std::move(uncovered));
+  return out;
+}
+
+ViewPlan assemble_plan(const GraphIndex& graph, RoomNodeViews views_by_node, std::size_t start,
+                       const std::vector<ObjectModel>& objects, std::vector<RoomStats> stats,
+                       std::vector<ObjectCellPair> uncovered) {
+  const std::size_t n_rooms = views_by_node.size();
+  std::vector<std::vector<std::size_t>> to_visit(n_rooms);
+  for (std::size_t r = 0; r < n_rooms; ++r) {
+    if (r < stats.size()) stats[r].nodes_used = static_cast<int>(views_by_node[r].size());
+    for (auto& [node, vs] : views_by_node[r]) {
+      to_visit[r].push_back(node);
+      if (r < stats.size()) stats[r].searches += static_cast<int>(vs.size());
       // Sweep the pan once per node: by pan, then tilt.
       std::stable_sort(vs.begin(), vs.end(), [](const View& a, const View& b) {
         return a.pan != b.pan ? a.pan < b.pan : a.tilt < b.tilt;
       });
     }
-    st.plan_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   }
-
-  std::vector<std::vector<std::size_t>> to_visit(n_rooms);
-  for (std::size_t r = 0; r < n_rooms; ++r)
-    for (const auto& [node, vs] : views_by_node[r]) to_visit[r].push_back(node);
   std::vector<View> ordered;
   std::vector<int> room_order;
   for (const RoomVisit& visit : order_visits(graph, to_visit, start)) {
     room_order.push_back(visit.room);
-    for (std::size_t node : visit.nodes)
+    for (std::size_t node : visit.nodes) {
       for (View& v : views_by_node[visit.room][node]) ordered.push_back(std::move(v));
+    }
   }
   std::vector<std::string> names;
-  for (const auto& o : problem.objects) names.push_back(o.name);
-  out.plan = ViewPlan(std::move(names), std::move(ordered));
-  out.plan.room_stats = std::move(stats);
-  out.plan.room_order = std::move(room_order);
-  out.plan.uncovered = std::move(uncovered);
-  return out;
+  for (const auto& o : objects) names.push_back(o.name);
+  ViewPlan plan(std::move(names), std::move(ordered));
+  plan.room_stats = std::move(stats);
+  plan.room_order = std::move(room_order);
+  plan.uncovered = std::move(uncovered);
+  return plan;
 }
 
 }  // namespace lookout::planning

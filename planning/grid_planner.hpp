@@ -3,6 +3,7 @@
 // add tilt views for near cells, and order them for execution room by room, node by node.
 #pragma once
 
+#include <map>
 #include <optional>
 #include <vector>
 
@@ -43,6 +44,16 @@ std::vector<std::size_t> target_cells(const OccupancyGrid& grid,
                                       const std::vector<int>& room_of_cell, const GraphIndex& graph,
                                       const Room& room, const PlannerOptions& options,
                                       double* area = nullptr);
+
+// Views chosen per room and node, in the order a planner made them.
+using RoomNodeViews = std::vector<std::map<std::size_t, std::vector<View>>>;
+
+// The plan both planners return: each node's views swept by pan then tilt, nodes visited next
+// closest room first and nearest node first from `start` (a GraphIndex position), and each
+// room's searches counted into `stats`.
+ViewPlan assemble_plan(const GraphIndex& graph, RoomNodeViews views_by_node, std::size_t start,
+                       const std::vector<ObjectModel>& objects, std::vector<RoomStats> stats,
+                       std::vector<ObjectCellPair> uncovered);
 
 // Plans every room. Throws std::invalid_argument (naming what is wrong) on bad options, a bad
 // graph, a node outside the map, a bad object or an unknown start node.

@@ -553,14 +553,6 @@ OctoMapPlan plan_views_octomap(const PlanningProblem& problem, const octomap::Oc
     }
     for (std::uint32_t id : cover.uncovered) uncovered.push_back(pair_of[id]);
     st.uncovered_pairs = static_cast<int>(cover.uncovered.size());
-    st.nodes_used = static_cast<int>(views_by_node[room.id].size());
-    for (auto& [node, vs] : views_by_node[room.id]) {
-      (void)node;
-      st.searches += static_cast<int>(vs.size());
-      std::stable_sort(vs.begin(), vs.end(), [](const View& a, const View& b) {
-        return a.pan != b.pan ? a.pan < b.pan : a.tilt < b.tilt;
-      });
-    }
     for (LocationCell& c : cells) out.cells.push_back(std::move(c));
     st.plan_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   }
@@ -568,22 +560,8 @@ OctoMapPlan plan_views_octomap(const PlanningProblem& problem, const octomap::Oc
   out.ray_seconds = ray_seconds;
 
   // The grid planner's execution order: next closest room, nearest node first.
-  std::vector<std::vector<std::size_t>> to_visit(n_rooms);
-  for (std::size_t r = 0; r < n_rooms; ++r)
-    for (const auto& [node, vs] : views_by_node[r]) to_visit[r].push_back(node);
-  std::vector<View> ordered;
-  std::vector<int> room_order;
-  for (const RoomVisit& visit : order_visits(graph, to_visit, start)) {
-    room_order.push_back(visit.room);
-    for (std::size_t node : visit.nodes)
-      for (View& v : views_by_node[visit.room][node]) ordered.push_back(std::move(v));
-  }
-  std::vector<std::string> names;
-  for (const auto& o : problem.objects) names.push_back(o.name);
-  out.plan = ViewPlan(std::move(names), std::move(ordered));
-  out.plan.room_stats = std::move(stats);
-  out.plan.room_order = std::move(room_order);
-  out.plan.uncovered = std::move(uncovered);
+  out.plan = assemble_plan(graph, std::move(views_by_node), start, problem.objects,
+                           std::move(stats), std::move(uncovered));
   return out;
 }
 
