@@ -4,8 +4,10 @@
 #include <numbers>
 
 #include "components/runtime/registry.hpp"
+#include "drivers/sim/octomap_builder.hpp"
 #include "drivers/sim/planning_map.hpp"
 #include "drivers/sim/world.hpp"
+#include "planning/octomap_planner.hpp"
 
 namespace lookout::search {
 
@@ -20,6 +22,13 @@ PlannerComponent::PlannerComponent(const runtime::NodeOptions& o) : Node(o) {
                                                    {"candidate pan directions per node", 1, 360});
   options_.views_per_pair = declare_parameter<int>("views_per_pair", options_.views_per_pair,
                                                    {"views that must see each pair", 1, 10});
+  const std::string which = declare_parameter<std::string>(
+      "planner", "grid",
+      {"which planner: the 2D grid or the 3D-aware OctoMap one", {"grid", "octomap"}});
+  const std::string octomap_file = declare_parameter<std::string>(
+      "octomap", "", {"OctoMap (.bt/.ot) for the octomap planner; empty: built from the world"});
+  const double resolution = declare_parameter<double>("octomap_resolution", 0.05,
+                                                      {"voxel size when building, m", 0.01, 1.0});
   if (world.empty()) {
     throw runtime::ParameterError(o.where.str() + ": component '" + name() +
                                   "': parameter 'world' is required");
@@ -39,6 +48,22 @@ PlannerComponent::PlannerComponent(const runtime::NodeOptions& o) : Node(o) {
   problem_.graph = input.graph;
   problem_.start_node = w.start_node;
   catalogue_ = load_catalogue(models);
+  if (which == "octomap") {
+    std::shared_ptr<const octomap::OcTree> tree;
+    if (!octomap_file.empty()) {
+      tree = planning::load_octomap(octomap_file);
+    } else {
+      sim::OctoMapBuildOptions b;
+      b.resolution = resolution;
+      sim::OctoMapBuildStats stats;
+      tree = sim::build_octomap(w, b, &stats);
+      logger().info("built an OctoMap of the world: {} sweeps, {} points, {:.1f} s", stats.sweeps,
+                    stats.points, stats.seconds);
+    }
+    planner_ = std::make_unique<planning::OctoMapViewPlanner>(tree, options_);
+  } else {
+    planner_ = std::make_unique<planning::GridViewPlanner>(options_);
+  }
   plan_pub_ =
       create_publisher<lookout_msgs::msg::ViewPlan>("search/plan", runtime::QosProfile::latched());
   request_sub_ = create_subscription<lookout_msgs::msg::SearchRequest>(
@@ -89,13 +114,13 @@ void PlannerComponent::replan(int start) {
   }
   if (start >= 0 && !excluded_nodes_.count(start)) p.start_node = start;
   const auto t0 = std::chrono::steady_clock::now();
-  plan_ = planning::plan_views(p, options_);
+  plan_ = planner_->plan(p);
   const double ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   have_plan_ = true;
-  logger().info("planned {} views at {} nodes for {} objects in {:.1f} ms ({} pairs uncovered)",
-                plan_.plan.active_view_count(), plan_.plan.node_order().size(), p.objects.size(),
-                ms, plan_.plan.uncovered.size());
+  logger().info("{} planner: {} views at {} nodes for {} objects in {:.1f} ms ({} pairs uncovered)",
+                planner_->name(), plan_.active_view_count(), plan_.node_order().size(),
+                p.objects.size(), ms, plan_.uncovered.size());
   publish_plan(revision_ == 0 ? "new request" : "repaired");
 }
 
@@ -108,7 +133,7 @@ void PlannerComponent::on_update(const lookout_msgs::msg::PlanUpdate& update) {
     const auto known = select_objects(catalogue_, {name});
     if (!known.front().unique) continue;
     objects_.erase(it);
-    const auto removal = plan_.plan.remove_object(name);
+    const auto removal = plan_.remove_object(name);
     logger().info("'{}' found: removed from {} views, {} dropped", name, removal.touched.size(),
                   removal.dropped.size());
     changed = true;
@@ -132,8 +157,8 @@ void PlannerComponent::publish_plan(const std::string& why) {
   msg->header.frame_id = "map";
   msg->request_id = request_id_;
   msg->revision = revision_;
-  msg->planner = "grid";
-  const auto& plan = plan_.plan;
+  msg->planner = planner_->name();
+  const auto& plan = plan_;
   std::map<int, int> room_of_node;
   for (std::size_t i = 0; i < plan.views().size(); ++i) {
     room_of_node[plan.views()[i].node_id] = plan.views()[i].room;

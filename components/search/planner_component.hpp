@@ -8,6 +8,10 @@
 // an unreachable node is cut out of the graph and the rest of the search is re-planned from the
 // robot's node, so other nodes cover what they can. Planned views carry their pan as a bearing
 // in the map frame; views come in execution order (room by room, node by node).
+//
+// `planner: grid` is the paper's 2D grid planner; `planner: octomap` the 3D-aware one, over the
+// OctoMap file `octomap` or, when none is given, one built from the world by simulated depth
+// sweeps from the navigation nodes (the room as mapped, without the objects).
 #pragma once
 
 #include <set>
@@ -16,6 +20,7 @@
 #include "components/search/object_catalogue.hpp"
 #include "msg/lookout_msgs.hpp"
 #include "planning/grid_planner.hpp"
+#include "planning/view_planner.hpp"
 
 namespace lookout::search {
 
@@ -32,10 +37,11 @@ class PlannerComponent : public runtime::Node {
 
   planning::PlanningProblem problem_;  // map, full graph, every known object
   planning::PlannerOptions options_;
+  std::unique_ptr<planning::ViewPlanner> planner_;
   std::vector<KnownObject> catalogue_;
   std::vector<std::string> objects_;  // still sought
   std::set<int> excluded_nodes_;
-  planning::GridPlan plan_;
+  planning::ViewPlan plan_;
   uint32_t request_id_ = 0;
   uint32_t revision_ = 0;
   uint32_t view_id_base_ = 0;
