@@ -11,7 +11,8 @@ add_library(lookout_planning STATIC
   set_cover.cpp
   view_plan.cpp
   grid_planner.cpp
-  view_planner.cpp)
+  view_planner.cpp
+  exhaustive_planner.cpp)
 target_include_directories(lookout_planning PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(lookout_planning PUBLIC Eigen3::Eigen)
 target_compile_features(lookout_planning PUBLIC cxx_std_20)

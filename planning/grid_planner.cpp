@@ -79,20 +79,7 @@ GridPlan plan_views(const PlanningProblem& problem, const PlannerOptions& option
     node_positions.push_back(graph.node(n).position());
     out.node_ids.push_back(graph.node(n).id);
   }
-  std::size_t start = graph.nearest_node(node_positions[0], true);
-  if (problem.start_node) {
-    if (!graph.contains(*problem.start_node))
-      throw std::invalid_argument("planning problem: start node " +
-                                  std::to_string(*problem.start_node) + " is not in the graph");
-    start = graph.index_of(*problem.start_node);
-  } else {
-    for (std::size_t n = 0; n < graph.size(); ++n) {
-      if (!graph.node(n).is_door) {
-        start = n;
-        break;
-      }
-    }
-  }
+  const std::size_t start = start_index(graph, problem);
 
   const std::size_t n_rooms = out.rooms.rooms.size();
   std::vector<std::map<std::size_t, std::vector<View>>> views_by_node(n_rooms);
@@ -163,6 +150,20 @@ GridPlan plan_views(const PlanningProblem& problem, const PlannerOptions& option
   out.plan = assemble_plan(graph, std::move(views_by_node), start, problem.objects,
                            std::move(stats), std::move(uncovered));
   return out;
+}
+
+std::size_t start_index(const GraphIndex& graph, const PlanningProblem& problem) {
+  if (problem.start_node) {
+    if (!graph.contains(*problem.start_node)) {
+      throw std::invalid_argument("planning problem: start node " +
+                                  std::to_string(*problem.start_node) + " is not in the graph");
+    }
+    return graph.index_of(*problem.start_node);
+  }
+  for (std::size_t n = 0; n < graph.size(); ++n) {
+    if (!graph.node(n).is_door) return n;
+  }
+  return 0;
 }
 
 ViewPlan assemble_plan(const GraphIndex& graph, RoomNodeViews views_by_node, std::size_t start,

@@ -45,6 +45,10 @@ std::vector<std::size_t> target_cells(const OccupancyGrid& grid,
                                       const Room& room, const PlannerOptions& options,
                                       double* area = nullptr);
 
+// GraphIndex position the robot starts from: problem.start_node, else the first non-door node.
+// Throws std::invalid_argument when the start node is not in the graph.
+std::size_t start_index(const GraphIndex& graph, const PlanningProblem& problem);
+
 // Views chosen per room and node, in the order a planner made them.
 using RoomNodeViews = std::vector<std::map<std::size_t, std::vector<View>>>;
 

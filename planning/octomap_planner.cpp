@@ -326,20 +326,7 @@ OctoMapPlan plan_views_octomap(const PlanningProblem& problem, const octomap::Oc
     cameras.emplace_back(p.x(), p.y(), options.camera_height);
     out.node_ids.push_back(graph.node(n).id);
   }
-  std::size_t start = 0;
-  if (problem.start_node) {
-    if (!graph.contains(*problem.start_node))
-      throw std::invalid_argument("planning problem: start node " +
-                                  std::to_string(*problem.start_node) + " is not in the graph");
-    start = graph.index_of(*problem.start_node);
-  } else {
-    for (std::size_t n = 0; n < graph.size(); ++n) {
-      if (!graph.node(n).is_door) {
-        start = n;
-        break;
-      }
-    }
-  }
+  const std::size_t start = start_index(graph, problem);
 
   const std::size_t n_obj = problem.objects.size();
   double max_height = 0.0, min_height = 0.0, max_reach = 0.0;

@@ -7,6 +7,7 @@
 #include "drivers/sim/octomap_builder.hpp"
 #include "drivers/sim/planning_map.hpp"
 #include "drivers/sim/world.hpp"
+#include "planning/exhaustive_planner.hpp"
 #include "planning/octomap_planner.hpp"
 
 namespace lookout::search {
@@ -24,7 +25,8 @@ PlannerComponent::PlannerComponent(const runtime::NodeOptions& o) : Node(o) {
                                                    {"views that must see each pair", 1, 10});
   const std::string which = declare_parameter<std::string>(
       "planner", "grid",
-      {"which planner: the 2D grid or the 3D-aware OctoMap one", {"grid", "octomap"}});
+      {"grid (paper 2.1), octomap (3D-aware) or exhaustive (every node, direction, object)",
+       {"grid", "octomap", "exhaustive"}});
   const std::string octomap_file = declare_parameter<std::string>(
       "octomap", "", {"OctoMap (.bt/.ot) for the octomap planner; empty: built from the world"});
   const double resolution = declare_parameter<double>("octomap_resolution", 0.05,
@@ -61,6 +63,8 @@ PlannerComponent::PlannerComponent(const runtime::NodeOptions& o) : Node(o) {
                     stats.points, stats.seconds);
     }
     planner_ = std::make_unique<planning::OctoMapViewPlanner>(tree, options_);
+  } else if (which == "exhaustive") {
+    planner_ = std::make_unique<planning::ExhaustiveViewPlanner>(options_);
   } else {
     planner_ = std::make_unique<planning::GridViewPlanner>(options_);
   }
