@@ -140,7 +140,6 @@ double SearchManager::wall_time() const {
 void SearchManager::on_request(const lookout_msgs::msg::SearchRequest& request) {
   std::lock_guard lock(mutex_);
   if (state_ != State::kIdle && state_ != State::kDone) {
-    lookout_msgs::msg::SearchStatus s;
     publish_status("request " + std::to_string(request.request_id) +
                    " rejected: a search is running (request " + std::to_string(request_id_) + ")");
     return;

@@ -144,7 +144,7 @@ void VisionComponent::on_look(const lookout_msgs::msg::LookRequest& request) {
   command(vision::CameraState{request.pan, request.tilt, 1.0});
 }
 
-void VisionComponent::command(const vision::CameraState& wanted) {
+void VisionComponent::command(const vision::CameraState& wanted, bool retry) {
   Active& a = *active_;
   // A window beyond the head's reach is looked at from as close as it goes: the frame then
   // reports where the camera really pointed, and the search uses that.
@@ -155,7 +155,7 @@ void VisionComponent::command(const vision::CameraState& wanted) {
   a.command_id = next_command_id_++;
   a.settled_info.reset();
   a.sent = runtime::Clock::now();
-  if (state.zoom > 1.0 + 1e-9) ++a.zooms;
+  if (!retry && state.zoom > 1.0 + 1e-9) ++a.zooms;
   lookout_msgs::msg::PtzCommand c;
   c.command_id = a.command_id;
   c.pan = state.pan_rad;
@@ -200,6 +200,7 @@ void VisionComponent::try_process() {
   }
   frame.camera = vision::CameraState{info.ptz.pan, info.ptz.tilt, info.ptz.zoom};
   a.settled_info.reset();
+  a.last_stamp = info.header.stamp;
   ++a.images;
   try {
     if (!a.search) {
@@ -282,6 +283,7 @@ void VisionComponent::finish(uint8_t status, const std::string& error) {
   r->view_id = a.request.view_id;
   r->status = status;
   r->error = error;
+  r->header.stamp = a.last_stamp;
   r->images = a.images;
   r->zooms = a.zooms;
   if (a.search) {
@@ -300,6 +302,7 @@ void VisionComponent::finish(uint8_t status, const std::string& error) {
       m.pan = f.camera.pan_rad;
       m.tilt = f.camera.tilt_rad;
       m.zoom = f.camera.zoom;
+      m.header.stamp = a.last_stamp;
       m.node_id = a.request.node_id;
       m.view_id = a.request.view_id;
       r->found.push_back(std::move(m));
@@ -320,7 +323,7 @@ void VisionComponent::on_watchdog() {
     ++active_->attempts;
     logger().warn("view {}: no settled frame after {:.1f} s, asking again",
                   active_->request.view_id, waited);
-    command(active_->pending);
+    command(active_->pending, true);
     return;
   }
   finish(lookout_msgs::msg::LookResult::TIMED_OUT,

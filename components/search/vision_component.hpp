@@ -44,13 +44,15 @@ class VisionComponent : public runtime::Node {
     uint32_t images = 0;
     uint32_t zooms = 0;
     std::size_t transitions_seen = 0;
+    builtin_interfaces::msg::Time last_stamp;  // of the last frame used: the robot's time
   };
 
   void on_look(const lookout_msgs::msg::LookRequest& request);
   void on_frame_info(const lookout_msgs::msg::CameraFrameInfo& info);
   void on_image(std::shared_ptr<const sensor_msgs::msg::Image> image);
   void on_watchdog();
-  void command(const vision::CameraState& state);
+  // `retry`: the same request again after a timeout (not another zoom).
+  void command(const vision::CameraState& state, bool retry = false);
   // With the lock held: pairs a settled frame_info with its image and runs one step.
   void try_process();
   void finish(uint8_t status, const std::string& error);
