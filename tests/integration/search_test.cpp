@@ -5,8 +5,6 @@
 
 #include <nlohmann/json.hpp>
 
-#include <regex>
-
 #include "components/runtime/executor.hpp"
 #include "components/runtime/node.hpp"
 #include "msg/lookout_msgs.hpp"
@@ -62,11 +60,13 @@ TEST(Search, ThreeRoomsAreVisitedNextClosestFirst) {
   ASSERT_EQ(p.wait(600s), 0) << p.err();
   // Rooms in the order the robot drove to them: each room is entered once, all of it searched.
   const std::string log = p.err();
-  const std::regex drive("room (-?\\d+), driving to node (\\d+)");
+  const std::string marker = "[search] room ";
   std::vector<int> rooms;
-  for (auto it = std::sregex_iterator(log.begin(), log.end(), drive); it != std::sregex_iterator();
-       ++it) {
-    const int room = std::stoi((*it)[1]);
+  for (auto at = log.find(marker); at != std::string::npos; at = log.find(marker, at + 1)) {
+    const std::size_t start = at + marker.size();
+    const std::size_t comma = log.find(", driving to node", start);
+    if (comma == std::string::npos || comma - start > 4) continue;
+    const int room = std::stoi(log.substr(start, comma - start));
     if (rooms.empty() || rooms.back() != room) rooms.push_back(room);
   }
   ASSERT_GE(rooms.size(), 2u) << log;
