@@ -292,6 +292,12 @@ void VisualSearch::process(const Frame& frame) {
   for (auto& t : final_tasks) push_request(std::move(t));
 }
 
+std::vector<CameraRequest> VisualSearch::pending_requests() const {
+  std::vector<CameraRequest> out;
+  for (const auto& task : queue_) out.push_back(task.request);
+  return out;
+}
+
 std::vector<FoundObject> run_visual_search(VisualSearch& search, Camera& camera) {
   while (auto request = search.next_request()) {
     search.process(camera.capture(request->camera));

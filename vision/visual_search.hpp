@@ -105,6 +105,8 @@ class VisualSearch {
   // pending.
   void process(const Frame& frame);
   bool done() const { return queue_.empty(); }
+  // Every request still to answer, next first (the zoom windows of the frames so far).
+  std::vector<CameraRequest> pending_requests() const;
 
   const std::vector<FoundObject>& found() const { return found_; }
   const std::vector<Transition>& transitions() const { return transitions_; }

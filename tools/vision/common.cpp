@@ -1,0 +1,74 @@
+#include "tools/vision/common.hpp"
+
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include <iostream>
+#include <sstream>
+#include <stdexcept>
+
+namespace lookout::tools {
+
+VisionToolArgs parse_vision_args(int argc, char** argv, const std::string& tool) {
+  auto usage = [&](const std::string& error) {
+    std::cerr << "lookout " << tool << ": " << error << "\nusage: lookout " << tool
+              << " --db DIR --image FILE [--objects A,B] [--hfov DEG] [--json OUT] [--png OUT]\n"
+              << "  --hfov: horizontal field of view of the camera at 1x, degrees\n";
+    std::exit(error == "help" ? 0 : 2);
+  };
+  VisionToolArgs a;
+  for (int i = 1; i < argc; ++i) {
+    const std::string key = argv[i];
+    if (key == "-h" || key == "--help") usage("help");
+    if (i + 1 >= argc) usage(key + " needs a value");
+    const std::string value = argv[++i];
+    if (key == "--db") {
+      a.db = value;
+    } else if (key == "--image") {
+      a.image = value;
+    } else if (key == "--json") {
+      a.json = value;
+    } else if (key == "--png") {
+      a.png = value;
+    } else if (key == "--objects") {
+      std::stringstream ss(value);
+      for (std::string name; std::getline(ss, name, ',');) {
+        if (!name.empty()) a.objects.push_back(name);
+      }
+    } else if (key == "--hfov") {
+      char* end = nullptr;
+      const double v = std::strtod(value.c_str(), &end);
+      if (*end != '\0' || !(v > 0 && v < 180)) usage("--hfov needs degrees in (0, 180)");
+      a.hfov_deg = v;
+    } else {
+      usage("unknown option " + key);
+    }
+  }
+  if (a.db.empty() || a.image.empty()) usage("--db and --image are required");
+  return a;
+}
+
+VisionInput load_vision_input(const VisionToolArgs& args) {
+  VisionInput in;
+  in.db = vision::ObjectDatabase::load(args.db);
+  if (args.hfov_deg) in.options.hfov_at_1x_deg = *args.hfov_deg;
+  in.options.validate();
+  cv::Mat image = cv::imread(args.image, cv::IMREAD_COLOR);
+  if (image.empty()) throw std::runtime_error(args.image + ": not an image OpenCV can read");
+  const cv::Size size(in.options.image_width_px, in.options.image_height_px);
+  if (image.size() != size) cv::resize(image, image, size, 0, 0, cv::INTER_AREA);
+  in.image = image;
+  in.objects = args.objects.empty() ? in.db.names() : args.objects;
+  for (const auto& name : in.objects) {
+    if (!in.db.find(name)) throw std::runtime_error(args.db + ": no object '" + name + "'");
+  }
+  return in;
+}
+
+cv::Scalar object_colour(std::size_t index) {
+  static const cv::Scalar colours[] = {{0, 0, 230},   {0, 170, 0},   {230, 80, 0}, {0, 190, 230},
+                                       {200, 0, 200}, {230, 200, 0}, {90, 90, 90}};
+  return colours[index % (sizeof colours / sizeof colours[0])];
+}
+
+}  // namespace lookout::tools

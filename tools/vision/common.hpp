@@ -1,0 +1,37 @@
+// What `lookout detect` and `lookout recognize` share: arguments, the database and image they
+// read, and the colours they draw with.
+#pragma once
+
+#include <opencv2/core.hpp>
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "vision/object_database.hpp"
+#include "vision/options.hpp"
+
+namespace lookout::tools {
+
+struct VisionToolArgs {
+  std::string db, image, json, png;
+  std::vector<std::string> objects;  // empty: every object of the database
+  std::optional<double> hfov_deg;
+};
+
+// Parses --db --image [--objects A,B] [--hfov DEG] [--json OUT] [--png OUT]; exits with a usage
+// message (status 2) on bad arguments.
+VisionToolArgs parse_vision_args(int argc, char** argv, const std::string& tool);
+
+struct VisionInput {
+  vision::ObjectDatabase db;
+  cv::Mat image;  // BGR, resized to the options' image size when it differs
+  vision::VisionOptions options;
+  std::vector<std::string> objects;
+};
+// Throws std::runtime_error naming the file (unreadable image, corrupt database, unknown object).
+VisionInput load_vision_input(const VisionToolArgs& args);
+
+cv::Scalar object_colour(std::size_t index);
+
+}  // namespace lookout::tools
