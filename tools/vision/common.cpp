@@ -3,6 +3,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include <fstream>
 #include <iostream>
 #include <sstream>
 #include <stdexcept>
@@ -69,6 +70,18 @@ cv::Scalar object_colour(std::size_t index) {
   static const cv::Scalar colours[] = {{0, 0, 230},   {0, 170, 0},   {230, 80, 0}, {0, 190, 230},
                                        {200, 0, 200}, {230, 200, 0}, {90, 90, 90}};
   return colours[index % (sizeof colours / sizeof colours[0])];
+}
+
+void write_outputs(const VisionToolArgs& args, const nlohmann::json& json, const cv::Mat& png) {
+  const std::string text = json.dump(2);
+  if (args.json.empty()) {
+    std::cout << text << "\n";
+  } else if (!(std::ofstream(args.json) << text << "\n")) {
+    throw std::runtime_error(args.json + ": cannot write the JSON");
+  }
+  if (!args.png.empty() && !cv::imwrite(args.png, png)) {
+    throw std::runtime_error(args.png + ": cannot write the image");
+  }
 }
 
 }  // namespace lookout::tools

@@ -2,6 +2,7 @@
 // read, and the colours they draw with.
 #pragma once
 
+#include <nlohmann/json.hpp>
 #include <opencv2/core.hpp>
 
 #include <optional>
@@ -33,5 +34,9 @@ struct VisionInput {
 VisionInput load_vision_input(const VisionToolArgs& args);
 
 cv::Scalar object_colour(std::size_t index);
+
+// Writes the JSON to --json (else standard output) and the overlay to --png if asked; throws
+// std::runtime_error naming a file it cannot write.
+void write_outputs(const VisionToolArgs& args, const nlohmann::json& json, const cv::Mat& png);
 
 }  // namespace lookout::tools

@@ -15,7 +15,6 @@
 #include <opencv2/imgproc.hpp>
 
 #include <cmath>
-#include <fstream>
 #include <iostream>
 
 #include "tools/vision/common.hpp"
@@ -101,15 +100,7 @@ int main(int argc, char** argv) {
                                    {"zoom", r.camera.zoom}});
       cv::rectangle(png, cv::Rect2d(cx - w / 2, cy - h / 2, w, h), cv::Scalar(255, 255, 255), 1);
     }
-    const std::string text = j.dump(2);
-    if (!args.json.empty()) {
-      std::ofstream(args.json) << text << "\n";
-    } else {
-      std::cout << text << "\n";
-    }
-    if (!args.png.empty() && !cv::imwrite(args.png, png)) {
-      throw std::runtime_error(args.png + ": cannot write the image");
-    }
+    tools::write_outputs(args, j, png);
     return 0;
   } catch (const std::exception& e) {
     std::cerr << "lookout detect: " << e.what() << "\n";

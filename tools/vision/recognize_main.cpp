@@ -11,7 +11,6 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
-#include <fstream>
 #include <iostream>
 
 #include "tools/vision/common.hpp"
@@ -61,15 +60,7 @@ int main(int argc, char** argv) {
       }
       j["objects"].push_back(o);
     }
-    const std::string text = j.dump(2);
-    if (!args.json.empty()) {
-      std::ofstream(args.json) << text << "\n";
-    } else {
-      std::cout << text << "\n";
-    }
-    if (!args.png.empty() && !cv::imwrite(args.png, png)) {
-      throw std::runtime_error(args.png + ": cannot write the image");
-    }
+    tools::write_outputs(args, j, png);
     return 0;
   } catch (const std::exception& e) {
     std::cerr << "lookout recognize: " << e.what() << "\n";
