@@ -10,6 +10,7 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <functional>
 #include <iostream>
 #include <map>
 #include <numbers>
@@ -125,27 +126,40 @@ std::string json_string(const std::string& s) {
   return out + "\"";
 }
 
-void write_json(const std::string& path, const planning::GridPlan& gp, const std::string& solver,
+// What the JSON and PNG writers need of a plan, whichever planner made it.
+struct PlanReport {
+  const planning::ViewPlan& plan;
+  const planning::RoomSegmentation& rooms;
+  const std::vector<int>& node_ids;     // GraphIndex position -> node id
+  const planning::OccupancyGrid& grid;  // background of the PNG
+  std::string planner;                  // grid | octomap
+  // Where ObjectCellPair::cell lies (map frame, metres); z only for 3D locations.
+  std::function<Eigen::Vector3d(std::size_t)> cell_position;
+  bool has_height = false;
+};
+
+void write_json(const std::string& path, const PlanReport& r, const std::string& solver,
                 double seconds) {
   std::ofstream out(path);
   if (!out) throw std::runtime_error("cannot write " + path);
-  const auto& plan = gp.plan;
-  out << "{\n  \"solver\": " << json_string(solver) << ",\n  \"objects\": [";
+  const auto& plan = r.plan;
+  out << "{\n  \"planner\": " << json_string(r.planner)
+      << ",\n  \"solver\": " << json_string(solver) << ",\n  \"objects\": [";
   for (std::size_t o = 0; o < plan.object_names().size(); ++o)
     out << (o ? ", " : "") << json_string(plan.object_names()[o]);
   out << "],\n  \"rooms\": [\n";
-  for (std::size_t r = 0; r < plan.room_stats.size(); ++r) {
-    const auto& st = plan.room_stats[r];
+  for (std::size_t k = 0; k < plan.room_stats.size(); ++k) {
+    const auto& st = plan.room_stats[k];
     out << "    {\"id\": " << st.room << ", \"nodes\": [";
-    const auto& room = gp.rooms.rooms[r];
-    for (std::size_t k = 0; k < room.nodes.size(); ++k)
-      out << (k ? ", " : "") << gp.node_ids[room.nodes[k]];
+    const auto& room = r.rooms.rooms[k];
+    for (std::size_t n = 0; n < room.nodes.size(); ++n)
+      out << (n ? ", " : "") << r.node_ids[room.nodes[n]];
     out << "], \"area_m2\": " << st.area << ", \"nodes_used\": " << st.nodes_used
         << ", \"searches\": " << st.searches << ", \"tilt_views\": " << st.tilt_views
         << ", \"candidate_views\": " << st.candidate_views << ", \"pairs\": " << st.pairs
         << ", \"uncovered_pairs\": " << st.uncovered_pairs
         << ", \"plan_seconds\": " << st.plan_seconds << "}"
-        << (r + 1 < plan.room_stats.size() ? "," : "") << "\n";
+        << (k + 1 < plan.room_stats.size() ? "," : "") << "\n";
   }
   out << "  ],\n  \"room_order\": [";
   for (std::size_t k = 0; k < plan.room_order.size(); ++k)
@@ -167,19 +181,21 @@ void write_json(const std::string& path, const planning::GridPlan& gp, const std
   out << "  ],\n  \"uncovered\": [";
   for (std::size_t k = 0; k < plan.uncovered.size(); ++k) {
     const auto& p = plan.uncovered[k];
-    const auto c = gp.grid.centre(p.cell);
+    const Eigen::Vector3d c = r.cell_position(p.cell);
     out << (k ? ", " : "") << "{\"object\": " << json_string(plan.object_names()[p.object])
-        << ", \"x\": " << c.x() << ", \"y\": " << c.y() << "}";
+        << ", \"x\": " << c.x() << ", \"y\": " << c.y();
+    if (r.has_height) out << ", \"z\": " << c.z();
+    out << "}";
   }
   out << "],\n  \"stats\": {\"views\": " << active.size() << ", \"nodes_used\": " << nodes.size()
       << ", \"uncovered_pairs\": " << plan.uncovered.size() << ", \"seconds\": " << seconds
       << "}\n}\n";
 }
 
-void write_png(const std::string& path, const planning::GridPlan& gp, const planning::LineMap& map,
+void write_png(const std::string& path, const PlanReport& r, const planning::LineMap& map,
                const planning::NavigationGraph& graph, const planning::PlannerOptions& options) {
   const double scale = 60.0;  // px per metre
-  const auto& g = gp.grid;
+  const auto& g = r.grid;
   const int w = static_cast<int>(g.width() * g.resolution() * scale);
   const int h = static_cast<int>(g.height() * g.resolution() * scale);
   cv::Mat img(h, w, CV_8UC3, cv::Scalar(255, 255, 255));
@@ -187,11 +203,11 @@ void write_png(const std::string& path, const planning::GridPlan& gp, const plan
     const Eigen::Vector2d q = (p - g.origin()) * scale;
     return cv::Point(static_cast<int>(q.x()), h - 1 - static_cast<int>(q.y()));
   };
-  const double r = g.resolution();
+  const double res = g.resolution();
   for (std::size_t c = 0; c < g.size(); ++c) {
     const auto centre = g.centre(c);
-    const cv::Point a = px(centre - Eigen::Vector2d(r / 2, r / 2));
-    const cv::Point b = px(centre + Eigen::Vector2d(r / 2, r / 2));
+    const cv::Point a = px(centre - Eigen::Vector2d(res / 2, res / 2));
+    const cv::Point b = px(centre + Eigen::Vector2d(res / 2, res / 2));
     const cv::Scalar colour = g.occupied(c) ? cv::Scalar(190, 190, 190)
                               : g.state(c) == planning::CellState::kFree
                                   ? cv::Scalar(250, 250, 250)
@@ -199,21 +215,28 @@ void write_png(const std::string& path, const planning::GridPlan& gp, const plan
     cv::rectangle(img, a, b, colour, cv::FILLED);
     cv::rectangle(img, a, b, cv::Scalar(235, 235, 235), 1);
   }
+  const auto& plan = r.plan;
+  // 3D candidate locations (octomap planner): the cells some planned view covers, as dots.
+  if (r.has_height) {
+    std::set<std::size_t> cells;
+    for (std::size_t v : plan.active_views())
+      for (const auto& p : plan.views()[v].pairs) cells.insert(p.cell);
+    for (std::size_t c : cells)
+      cv::circle(img, px(r.cell_position(c).head<2>()), 2, cv::Scalar(120, 170, 120), cv::FILLED);
+  }
   // Field-of-view wedges of the base views, reaching out to the farthest planned cell.
   cv::Mat overlay = img.clone();
   const std::vector<cv::Scalar> palette = {{60, 120, 230}, {60, 180, 60},  {200, 90, 60},
                                            {40, 170, 200}, {170, 60, 170}, {120, 120, 40}};
-  const auto& plan = gp.plan;
   for (std::size_t v : plan.active_views()) {
     const auto& view = plan.views()[v];
     if (view.tilt_view) continue;
-    const auto& node = graph.nodes[0];
-    (void)node;
     Eigen::Vector2d origin{0, 0};
     for (const auto& n : graph.nodes)
       if (n.id == view.node_id) origin = n.position();
     double reach = 0.5;
-    for (const auto& p : view.pairs) reach = std::max(reach, (g.centre(p.cell) - origin).norm());
+    for (const auto& p : view.pairs)
+      reach = std::max(reach, (r.cell_position(p.cell).head<2>() - origin).norm());
     const double half = options.horizontal_fov / 2;
     std::vector<cv::Point> poly{px(origin)};
     for (int k = 0; k <= 12; ++k) {
@@ -250,9 +273,20 @@ void write_png(const std::string& path, const planning::GridPlan& gp, const plan
     cv::putText(img, std::to_string(n.id), p + cv::Point(7, -7), cv::FONT_HERSHEY_SIMPLEX, 0.4,
                 cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
   }
-  for (const auto& p : plan.uncovered)
-    cv::drawMarker(img, px(g.centre(p.cell)), cv::Scalar(0, 0, 255), cv::MARKER_TILTED_CROSS, 6);
+  // One mark per uncovered cell, whatever the number of objects left uncovered there.
+  std::set<std::size_t> uncovered_cells;
+  for (const auto& p : plan.uncovered) uncovered_cells.insert(p.cell);
+  for (std::size_t c : uncovered_cells)
+    cv::drawMarker(img, px(r.cell_position(c).head<2>()), cv::Scalar(0, 0, 255),
+                   cv::MARKER_TILTED_CROSS, r.has_height ? 4 : 6);
   if (!cv::imwrite(path, img)) throw std::runtime_error("cannot write " + path);
+}
+
+void write_outputs(const Args& args, const PlanReport& report, const planning::LineMap& map,
+                   const planning::NavigationGraph& graph, const planning::PlannerOptions& options,
+                   double seconds) {
+  if (!args.json.empty()) write_json(args.json, report, args.solver, seconds);
+  if (!args.png.empty()) write_png(args.png, report, map, graph, options);
 }
 
 }  // namespace
@@ -293,8 +327,6 @@ int main(int argc, char** argv) {
     }
     if (args.planner == "octomap") {
 #ifdef LOOKOUT_HAVE_OCTOMAP
-      if (!args.json.empty() || !args.png.empty())
-        throw std::invalid_argument("--json and --png are for --planner grid only");
       std::unique_ptr<octomap::OcTree> tree;
       if (!args.octomap.empty()) {
         tree = planning::load_octomap(args.octomap);
@@ -317,6 +349,13 @@ int main(int argc, char** argv) {
         std::printf("room %d: %d nodes, %d used, %d searches (%d tilt), %d pairs, %d uncovered\n",
                     st.room, st.nodes, st.nodes_used, st.searches, st.tilt_views, st.pairs,
                     st.uncovered_pairs);
+      const planning::OccupancyGrid background =
+          planning::rasterize(problem.map, options.cell_size);
+      const PlanReport report{op.plan,     op.rooms,
+                              op.node_ids, background,
+                              "octomap",   [&op](std::size_t c) { return op.cells.at(c).centre; },
+                              true};
+      write_outputs(args, report, problem.map, problem.graph, options, seconds);
       return 0;
 #else
       throw std::invalid_argument("--planner octomap: built without OctoMap");
@@ -337,8 +376,17 @@ int main(int argc, char** argv) {
                   objects_label(plan.object_names()).c_str(), st.area, st.nodes, st.nodes_used,
                   st.searches, st.tilt_views, st.uncovered_pairs, st.plan_seconds * 1e3);
     }
-    if (!args.json.empty()) write_json(args.json, gp, args.solver, seconds);
-    if (!args.png.empty()) write_png(args.png, gp, problem.map, problem.graph, options);
+    const PlanReport report{gp.plan,
+                            gp.rooms,
+                            gp.node_ids,
+                            gp.grid,
+                            "grid",
+                            [&gp](std::size_t c) {
+                              const Eigen::Vector2d p = gp.grid.centre(c);
+                              return Eigen::Vector3d(p.x(), p.y(), 0.0);
+                            },
+                            false};
+    write_outputs(args, report, problem.map, problem.graph, options, seconds);
   } catch (const std::exception& e) {
     std::cerr << "lookout-plan: " << e.what() << "\n";
     return 1;
