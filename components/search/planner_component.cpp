@@ -37,13 +37,8 @@ PlannerComponent::PlannerComponent(const runtime::NodeOptions& o) : Node(o) {
   }
   if (models.empty()) models = world;
   const sim::World w = sim::load_world(world);
-  options_.horizontal_fov = w.camera.hfov_deg * std::numbers::pi / 180.0;
-  options_.camera_height = w.camera.mount_height;
-  // Tilt views must stay within what the head can do.
-  options_.tilt_min = w.ptz.tilt_min_deg * std::numbers::pi / 180.0;
-  options_.tilt_max = w.ptz.tilt_max_deg * std::numbers::pi / 180.0;
-  options_.image_width = w.camera.width;
-  options_.image_height = w.camera.height;
+  // The camera and head of the world (tilt views must stay within what the head can do).
+  options_ = sim::planner_options(w, options_);
   options_.validate();
   const auto input = sim::to_planning_input(w);
   problem_.map = input.map;

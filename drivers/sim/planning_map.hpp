@@ -4,6 +4,7 @@
 
 #include "drivers/sim/world.hpp"
 #include "planning/map.hpp"
+#include "planning/options.hpp"
 
 namespace lookout::sim {
 
@@ -15,5 +16,9 @@ struct PlanningInput {
 // Line features: every wall, and the outline of every box (furniture, objects) that the laser
 // sees, i.e. whose vertical extent crosses world.laser.mount_height, as a laser-built map would.
 PlanningInput to_planning_input(const World& world);
+
+// The planner's options for this world's camera and head: image size, field of view, camera
+// height, zoom range and tilt limits (clamped to +-90 deg) replace those of `base`.
+planning::PlannerOptions planner_options(const World& world, planning::PlannerOptions base = {});
 
 }  // namespace lookout::sim

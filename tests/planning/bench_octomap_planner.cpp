@@ -39,7 +39,7 @@ void BM_PlanOctoMap(benchmark::State& state) {
   sim::OctoMapBuildOptions o;
   const auto tree = sim::build_octomap(occluded_room(), o);
   const auto problem = tools::planning_problem(occluded_room());
-  const auto options = tools::planner_options(occluded_room());
+  const auto options = sim::planner_options(occluded_room());
   planning::OctoMapPlan op;
   for (auto _ : state) {
     op = planning::plan_views_octomap(problem, *tree, options);
@@ -56,7 +56,7 @@ BENCHMARK(BM_PlanOctoMap)->Unit(benchmark::kMillisecond)->Iterations(5);
 
 void BM_PlanGrid(benchmark::State& state) {
   const auto problem = tools::planning_problem(occluded_room());
-  const planning::GridViewPlanner grid(tools::planner_options(occluded_room()));
+  const planning::GridViewPlanner grid(sim::planner_options(occluded_room()));
   std::size_t views = 0;
   for (auto _ : state) {
     const auto plan = grid.plan(problem);

@@ -29,7 +29,7 @@ Figures evaluate(const std::string& name) {
   const sim::World world = sim::load_world(world_file(name));
   std::shared_ptr<octomap::OcTree> tree = sim::build_octomap(world);
   const auto problem = tools::planning_problem(world);
-  const auto options = tools::planner_options(world);
+  const auto options = sim::planner_options(world);
   auto free_cells = options;
   free_cells.cover_free_cells = true;
   Figures f;

@@ -12,18 +12,6 @@
 
 namespace lookout::tools {
 
-planning::PlannerOptions planner_options(const sim::World& world, planning::PlannerOptions base) {
-  base.image_width = world.camera.width;
-  base.image_height = world.camera.height;
-  base.horizontal_fov = world.camera.hfov_deg * std::numbers::pi / 180.0;
-  base.camera_height = world.camera.mount_height;
-  base.zoom_min = world.ptz.zoom_min;
-  base.zoom_max = world.ptz.zoom_max;
-  base.tilt_min = std::max(world.ptz.tilt_min_deg, -90.0) * std::numbers::pi / 180.0;
-  base.tilt_max = std::min(world.ptz.tilt_max_deg, 90.0) * std::numbers::pi / 180.0;
-  return base;
-}
-
 planning::PlanningProblem planning_problem(const sim::World& world) {
   const sim::PlanningInput input = sim::to_planning_input(world);
   planning::PlanningProblem problem;

@@ -11,6 +11,7 @@
 #include <cstddef>
 #include <vector>
 
+#include "drivers/sim/planning_map.hpp"
 #include "drivers/sim/world.hpp"
 #include "planning/grid_planner.hpp"
 #include "planning/options.hpp"
@@ -18,10 +19,6 @@
 
 namespace lookout::tools {
 
-// The planner's options for a world's camera and PTZ (field of view, image, zoom, tilt range,
-// mount height), on top of `base`.
-planning::PlannerOptions planner_options(const sim::World& world,
-                                         planning::PlannerOptions base = {});
 // Line map, graph, every object (name, size, unique) and the start node of a world.
 planning::PlanningProblem planning_problem(const sim::World& world);
 

@@ -107,7 +107,7 @@ int main(int argc, char** argv) {
       return 0;
     }
     const planning::PlanningProblem problem = tools::planning_problem(world);
-    const planning::PlannerOptions options = tools::planner_options(world);
+    const planning::PlannerOptions options = sim::planner_options(world);
     std::printf("%s: octomap %zu leaf voxels at %.3f m (%s, %.2f s)\n", world.name.c_str(),
                 tree->getNumLeafNodes(), tree->getResolution(),
                 args.map.empty() ? "built" : args.map.c_str(), build_s);

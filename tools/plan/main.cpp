@@ -308,15 +308,7 @@ int main(int argc, char** argv) {
       if (!wanted.empty() && !wanted.count(o.name)) continue;
       problem.objects.push_back({o.name, o.box.width, o.box.height, o.unique, {}, {}, {}, {}});
     }
-    planning::PlannerOptions options = args.options;
-    options.image_width = world.camera.width;
-    options.image_height = world.camera.height;
-    options.horizontal_fov = world.camera.hfov_deg * std::numbers::pi / 180.0;
-    options.camera_height = world.camera.mount_height;
-    options.zoom_min = world.ptz.zoom_min;
-    options.zoom_max = world.ptz.zoom_max;
-    options.tilt_min = std::max(world.ptz.tilt_min_deg, -90.0) * std::numbers::pi / 180.0;
-    options.tilt_max = std::min(world.ptz.tilt_max_deg, 90.0) * std::numbers::pi / 180.0;
+    const planning::PlannerOptions options = sim::planner_options(world, args.options);
     planning::SetCoverSolver solver = planning::lazy_greedy_cover;
     if (args.solver == "ilp") {
 #ifdef LOOKOUT_HAVE_GLPK
