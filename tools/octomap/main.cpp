@@ -13,6 +13,7 @@
 #include "drivers/sim/world.hpp"
 #include "planning/octomap_planner.hpp"
 #include "planning/view_planner.hpp"
+#include "tools/cli.hpp"
 #include "tools/octomap/coverage.hpp"
 
 namespace {
@@ -35,12 +36,10 @@ struct Args {
 
 double number(const std::string& key, const std::string& text) {
   try {
-    std::size_t used = 0;
-    const double v = std::stod(text, &used);
-    if (used == text.size()) return v;
-  } catch (const std::exception&) {
+    return tools::parse_number(key, text);
+  } catch (const std::invalid_argument& e) {
+    usage(e.what());
   }
-  usage(key + ": '" + text + "' is not a number");
 }
 
 Args parse(int argc, char** argv) {

@@ -22,6 +22,7 @@
 #include "drivers/sim/planning_map.hpp"
 #include "drivers/sim/world.hpp"
 #include "planning/grid_planner.hpp"
+#include "tools/cli.hpp"
 #ifdef LOOKOUT_HAVE_GLPK
 #include "planning/ilp_cover.hpp"
 #endif
@@ -54,12 +55,18 @@ struct Args {
 
 double number(const std::string& key, const std::string& text) {
   try {
-    std::size_t used = 0;
-    const double v = std::stod(text, &used);
-    if (used == text.size()) return v;
-  } catch (const std::exception&) {
+    return tools::parse_number(key, text);
+  } catch (const std::invalid_argument& e) {
+    usage(e.what());
   }
-  usage(key + ": '" + text + "' is not a number");
+}
+
+int integer(const std::string& key, const std::string& text) {
+  try {
+    return static_cast<int>(tools::parse_integer(key, text, 0, 1 << 30));
+  } catch (const std::invalid_argument& e) {
+    usage(e.what());
+  }
 }
 
 Args parse(int argc, char** argv) {
@@ -92,11 +99,11 @@ Args parse(int argc, char** argv) {
     } else if (key == "--cell-size") {
       a.options.cell_size = number(key, value);
     } else if (key == "--directions") {
-      a.options.pan_directions = static_cast<int>(number(key, value));
+      a.options.pan_directions = integer(key, value);
     } else if (key == "--views-per-pair") {
-      a.options.views_per_pair = static_cast<int>(number(key, value));
+      a.options.views_per_pair = integer(key, value);
     } else if (key == "--start") {
-      a.start = static_cast<int>(number(key, value));
+      a.start = integer(key, value);
     } else {
       usage("unknown option " + key);
     }

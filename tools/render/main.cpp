@@ -2,6 +2,7 @@
 // robot sees. Angles on the command line are in degrees (for people); the library uses radians.
 #include "drivers/sim/camera.hpp"
 #include "drivers/sim/world.hpp"
+#include "tools/cli.hpp"
 
 #include <opencv2/imgcodecs.hpp>
 
@@ -31,15 +32,6 @@ Renders one 320x240 frame of the simulated pan/tilt/zoom camera and writes it as
   --out FILE.png    where to write the image
 )";
 
-double parse_number(const std::string& flag, const std::string& text) {
-  char* end = nullptr;
-  const double v = std::strtod(text.c_str(), &end);
-  if (text.empty() || *end != '\0' || !std::isfinite(v)) {
-    throw std::invalid_argument(flag + ": '" + text + "' is not a number");
-  }
-  return v;
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -68,17 +60,17 @@ int main(int argc, char** argv) {
       } else if (flag == "--out") {
         out_path = value;
       } else if (flag == "--node") {
-        node = static_cast<int>(parse_number(flag, value));
+        node = static_cast<int>(lookout::tools::parse_integer(flag, value, 0, 1 << 30));
       } else if (flag == "--pose") {
         pose_text = value;
       } else if (flag == "--pan") {
-        ptz.pan = parse_number(flag, value) * deg;
+        ptz.pan = lookout::tools::parse_number(flag, value) * deg;
       } else if (flag == "--tilt") {
-        ptz.tilt = parse_number(flag, value) * deg;
+        ptz.tilt = lookout::tools::parse_number(flag, value) * deg;
       } else if (flag == "--zoom") {
-        ptz.zoom = parse_number(flag, value);
+        ptz.zoom = lookout::tools::parse_number(flag, value);
       } else if (flag == "--seed") {
-        seed = static_cast<std::uint64_t>(parse_number(flag, value));
+        seed = static_cast<std::uint64_t>(lookout::tools::parse_integer(flag, value, 0));
       } else {
         throw std::invalid_argument("unknown option " + flag);
       }
@@ -99,7 +91,7 @@ int main(int argc, char** argv) {
       double v[3];
       for (int k = 0; k < 3; ++k) {
         if (!std::getline(in, part, ',')) throw std::invalid_argument("--pose needs X,Y,YAW_DEG");
-        v[k] = parse_number("--pose", part);
+        v[k] = lookout::tools::parse_number("--pose", part);
       }
       robot = {v[0], v[1], v[2] * deg};
     }

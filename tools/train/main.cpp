@@ -15,6 +15,7 @@
 
 #include <opencv2/imgcodecs.hpp>
 
+#include "tools/cli.hpp"
 #include "vision/object_database.hpp"
 #include "vision/options.hpp"
 
@@ -25,13 +26,6 @@ int usage(const std::string& error) {
             << "\nusage: lookout train --name N --image FILE [--roi x,y,w,h] --width M --height M"
                " --db DIR [--background FILE]... [--threshold T]\n";
   return 2;
-}
-
-double parse_number(const std::string& flag, const std::string& text) {
-  size_t used = 0;
-  const double v = std::stod(text, &used);
-  if (used != text.size()) throw std::invalid_argument(flag + ": '" + text + "' is not a number");
-  return v;
 }
 
 cv::Mat read_image(const std::string& path) {
@@ -64,21 +58,22 @@ int main(int argc, char** argv) {
         std::vector<int> v;
         std::stringstream ss(value);
         std::string part;
-        while (std::getline(ss, part, ',')) v.push_back(static_cast<int>(parse_number(flag, part)));
+        while (std::getline(ss, part, ','))
+          v.push_back(static_cast<int>(lookout::tools::parse_integer(flag, part, 0, 1 << 30)));
         if (v.size() != 4) return usage("--roi must be x,y,w,h");
         in.roi = cv::Rect(v[0], v[1], v[2], v[3]);
       } else if (flag == "--width") {
-        in.width_m = parse_number(flag, value);
+        in.width_m = lookout::tools::parse_number(flag, value);
         have_width = true;
       } else if (flag == "--height") {
-        in.height_m = parse_number(flag, value);
+        in.height_m = lookout::tools::parse_number(flag, value);
         have_height = true;
       } else if (flag == "--db") {
         db_dir = value;
       } else if (flag == "--background") {
         in.backgrounds.push_back(read_image(value));
       } else if (flag == "--threshold") {
-        in.manual_threshold = parse_number(flag, value);
+        in.manual_threshold = lookout::tools::parse_number(flag, value);
       } else {
         return usage("unknown option " + flag);
       }

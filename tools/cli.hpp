@@ -1,0 +1,32 @@
+// Argument parsing shared by the command-line tools.
+#pragma once
+
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
+#include <stdexcept>
+#include <string>
+
+namespace lookout::tools {
+
+// The number `text` spells, all of it and finite; otherwise std::invalid_argument naming `flag`.
+inline double parse_number(const std::string& flag, const std::string& text) {
+  char* end = nullptr;
+  errno = 0;
+  const double v = std::strtod(text.c_str(), &end);
+  if (text.empty() || *end != '\0' || errno == ERANGE || !std::isfinite(v))
+    throw std::invalid_argument(flag + ": '" + text + "' is not a number");
+  return v;
+}
+
+// A whole number (node ids, counts, seeds), within [lo, hi].
+inline long long parse_integer(const std::string& flag, const std::string& text,
+                               long long lo = -(1LL << 53), long long hi = 1LL << 53) {
+  const double v = parse_number(flag, text);
+  if (v != std::floor(v) || v < static_cast<double>(lo) || v > static_cast<double>(hi))
+    throw std::invalid_argument(flag + ": '" + text + "' is not a whole number in [" +
+                                std::to_string(lo) + ", " + std::to_string(hi) + "]");
+  return static_cast<long long>(v);
+}
+
+}  // namespace lookout::tools
