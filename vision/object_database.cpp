@@ -137,8 +137,9 @@ void ObjectDatabase::save(const std::filesystem::path& dir) const {
     fs << "]";
     fs << "normalize_by_smaller_mass" << static_cast<int>(r.normalize_by_smaller_mass);
     fs << "derivative_weight" << r.fields.derivative_weight << "radius_px" << r.radius_px
-       << "rejection_distance" << static_cast<double>(r.rejection_distance) << "centres"
-       << r.centres << "histogram" << cv::Mat(r.histogram, true).reshape(1, 1);
+       << "label_stride_px" << r.label_stride << "rejection_distance"
+       << static_cast<double>(r.rejection_distance) << "centres" << r.centres << "histogram"
+       << cv::Mat(r.histogram, true).reshape(1, 1);
     fs << "}";
     fs << "sift"
        << "{";
@@ -257,6 +258,10 @@ ObjectModel ObjectDatabase::load_entry(const std::filesystem::path& path) {
   }
   r.fields.derivative_weight = in.real(rfch, "rfch.", "derivative_weight", 0.0, 100.0);
   r.radius_px = in.integer(rfch, "rfch.", "radius_px", 1, 64);
+  // Absent in entries written before the lattice existed: they labelled every pixel.
+  r.label_stride = rfch["label_stride_px"].empty()
+                       ? 1
+                       : in.integer(rfch, "rfch.", "label_stride_px", 1, std::min(8, r.radius_px));
   r.normalize_by_smaller_mass = in.integer(rfch, "rfch.", "normalize_by_smaller_mass", 0, 1) != 0;
   r.rejection_distance = static_cast<float>(in.real(rfch, "rfch.", "rejection_distance", 0.0, 1e6));
   r.centres = in.matrix(rfch, "rfch.", "centres", CV_32F);

@@ -9,9 +9,9 @@
 //     threshold (real in [0, 1]), threshold_method ("automatic" | "manual"),
 //     rfch: { normalized_colour, intensity, gradient_magnitude, laplacian (int 0/1),
 //             scales_px (seq of real), derivative_weight (real), radius_px (int),
-//             normalize_by_smaller_mass (int 0/1),
+//             label_stride_px (int, optional, 1 when absent), normalize_by_smaller_mass (int 0/1),
 //             rejection_distance (real), centres (K x D CV_32F matrix),
-//             histogram (1 x K(K+1)/2 CV_64F matrix, training pairs per pixel) },
+//             histogram (1 x K(K+1)/2 CV_64F matrix, training pairs per lattice pixel) },
 //     sift: { keypoints (OpenCV key point list), descriptors (N x 128 CV_32F matrix) }
 //   DIR/<name>.png        the training image (the region of interest is within it)
 // Loading checks every key and shape and throws DatabaseError naming the file and the key.

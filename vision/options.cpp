@@ -1,5 +1,6 @@
 #include "vision/options.hpp"
 
+#include <algorithm>
 #include <functional>
 #include <map>
 #include <sstream>
@@ -51,6 +52,7 @@ void VisionOptions::validate() const {
   require_range("rfch.rejection_quantile", rfch.rejection_quantile, 0.5, 1.0);
   require_range("rfch.rejection_factor", rfch.rejection_factor, 0.1, 10.0);
   require_range("rfch.radius_px", rfch.radius_px, 1, 64);
+  require_range("rfch.label_stride_px", rfch.label_stride_px, 1, std::min(8, rfch.radius_px));
   if (rfch.training_scales.empty() || rfch.training_scales.size() > 8) {
     throw std::invalid_argument("vision option 'rfch.training_scales' must hold 1 to 8 scales");
   }
@@ -169,6 +171,7 @@ VisionOptions load_vision_options(const std::filesystem::path& path) {
       {"rejection_factor", r.real(o.rfch.rejection_factor)},
       {"training_scales", r.reals(o.rfch.training_scales)},
       {"radius_px", r.integer(o.rfch.radius_px)},
+      {"label_stride_px", r.integer(o.rfch.label_stride_px)},
       {"normalize_by_smaller_mass", r.boolean(o.rfch.normalize_by_smaller_mass)}};
   const std::map<std::string, OptionsReader::Setter> threshold{
       {"positive_scales", r.reals(o.threshold.positive_scales)},

@@ -38,6 +38,10 @@ struct RfchOptions {
   // box_in_scene.png (docs/BENCHMARKS.md, "## Vision").
   std::vector<double> training_scales = {1.0};
   int radius_px = 10;  // cooccurrence neighbourhood: pairs within this Chebyshev distance
+  // Beyond the notes, for speed: pixels are labelled, and pairs counted, only on the lattice of
+  // every label_stride_px-th pixel in x and y (the filters still see every pixel; the radius stays
+  // in image pixels). 1 labels every pixel.
+  int label_stride_px = 1;
   // Intersection divided by the expected (training density) mass of the region, so that rejected
   // pixels lower the score; or, when true, by the smaller of that and the region's own mass
   // (rfch_notes.md step 4's alternative), so that a cell only partly on the object can score 1.

@@ -44,56 +44,75 @@ cv::Mat to_bgr_float(const cv::Mat& image) {
 
 }  // namespace
 
+cv::Size lattice_size(cv::Size image_size, int stride) {
+  return {(image_size.width + stride - 1) / stride, (image_size.height + stride - 1) / stride};
+}
+
 int descriptor_length(const ReceptiveFieldOptions& fields) {
   int per_scale = (fields.normalized_colour ? 2 : 0) + (fields.intensity ? 1 : 0) +
                   (fields.gradient_magnitude ? 1 : 0) + (fields.laplacian ? 1 : 0);
   return per_scale * static_cast<int>(fields.scales_px.size());
 }
 
-ReceptiveFields compute_receptive_fields(const cv::Mat& image,
-                                         const ReceptiveFieldOptions& fields) {
+ReceptiveFields compute_receptive_fields(const cv::Mat& image, const ReceptiveFieldOptions& fields,
+                                         int stride) {
+  if (stride < 1) throw std::invalid_argument("RFCH: stride must be at least 1");
   cv::Mat f = to_bgr_float(image);
-  const int n = f.rows * f.cols;
   const int d = descriptor_length(fields);
   if (d == 0 || d > CV_CN_MAX) throw std::invalid_argument("RFCH: no receptive field enabled");
   ReceptiveFields out;
   out.size = f.size();
-  std::vector<cv::Mat> planes;
-  planes.reserve(d);
-  auto put = [&](const cv::Mat& plane) { planes.push_back(plane); };
+  out.stride = stride;
+  const cv::Size lattice = lattice_size(out.size, stride);
+  out.descriptors.create(lattice.area(), d, CV_32F);
+  const int w = f.cols, h = f.rows;
+  // The smoothing sees every pixel (so responses do not depend on the stride); the responses are
+  // evaluated only on the lattice, written straight into each pixel's descriptor.
+  cv::Mat smooth, intensity(f.size(), CV_32F);
+  int column = 0;
   for (double sigma : fields.scales_px) {
-    cv::Mat smooth;
     cv::GaussianBlur(f, smooth, cv::Size(), sigma, sigma, cv::BORDER_REFLECT);
-    std::vector<cv::Mat> ch;
-    cv::split(smooth, ch);
-    cv::Mat sum = ch[0] + ch[1] + ch[2];
-    cv::Mat intensity = sum / 3.0;
-    if (fields.normalized_colour) {
-      cv::Mat denom = sum + 1e-3;
-      put(ch[2] / denom);  // r
-      put(ch[1] / denom);  // g
+    for (int y = 0; y < h; ++y) {
+      const float* bgr = smooth.ptr<float>(y);
+      float* i = intensity.ptr<float>(y);
+      for (int x = 0; x < w; ++x) i[x] = (bgr[3 * x] + bgr[3 * x + 1] + bgr[3 * x + 2]) / 3.0f;
     }
-    if (fields.intensity) put(intensity);
-    if (fields.gradient_magnitude || fields.laplacian) {
-      // Scale-normalized derivatives (sigma * |grad|, sigma^2 * Laplacian) keep the responses
-      // comparable across scales; Sobel's 1/8 makes them per-pixel differences.
-      if (fields.gradient_magnitude) {
-        cv::Mat dx, dy, mag;
-        cv::Sobel(intensity, dx, CV_32F, 1, 0, 3, 1.0 / 8.0, 0, cv::BORDER_REFLECT);
-        cv::Sobel(intensity, dy, CV_32F, 0, 1, 3, 1.0 / 8.0, 0, cv::BORDER_REFLECT);
-        cv::magnitude(dx, dy, mag);
-        put(mag * (sigma * fields.derivative_weight));
-      }
-      if (fields.laplacian) {
-        cv::Mat lap;
-        cv::Laplacian(intensity, lap, CV_32F, 1, 1.0, 0, cv::BORDER_REFLECT);
-        put(lap * (sigma * sigma * fields.derivative_weight / 4.0));
+    // Scale-normalized derivatives (sigma * |grad|, sigma^2 * Laplacian) keep the responses
+    // comparable across scales; Sobel's 1/8 makes them per-pixel differences.
+    const float grad_weight = static_cast<float>(sigma * fields.derivative_weight);
+    const float lap_weight = static_cast<float>(sigma * sigma * fields.derivative_weight / 4.0);
+    for (int ly = 0; ly < lattice.height; ++ly) {
+      const int y = ly * stride;
+      // Reflected borders (cv::BORDER_REFLECT: -1 -> 0, h -> h - 1).
+      const float* up = intensity.ptr<float>(y > 0 ? y - 1 : 0);
+      const float* mid = intensity.ptr<float>(y);
+      const float* down = intensity.ptr<float>(y + 1 < h ? y + 1 : h - 1);
+      const float* bgr = smooth.ptr<float>(y);
+      for (int lx = 0; lx < lattice.width; ++lx) {
+        const int x = lx * stride;
+        const int xl = x > 0 ? x - 1 : 0, xr = x + 1 < w ? x + 1 : w - 1;
+        float* o = out.descriptors.ptr<float>(ly * lattice.width + lx) + column;
+        const float sum = bgr[3 * x] + bgr[3 * x + 1] + bgr[3 * x + 2];
+        if (fields.normalized_colour) {
+          const float denom = sum + 1e-3f;
+          *o++ = bgr[3 * x + 2] / denom;  // r
+          *o++ = bgr[3 * x + 1] / denom;  // g
+        }
+        if (fields.intensity) *o++ = mid[x];
+        if (fields.gradient_magnitude) {
+          const float dx =
+              ((up[xr] - up[xl]) + 2.0f * (mid[xr] - mid[xl]) + (down[xr] - down[xl])) / 8.0f;
+          const float dy =
+              ((down[xl] - up[xl]) + 2.0f * (down[x] - up[x]) + (down[xr] - up[xr])) / 8.0f;
+          *o++ = std::sqrt(dx * dx + dy * dy) * grad_weight;
+        }
+        if (fields.laplacian) {
+          *o++ = (up[x] + down[x] + mid[xl] + mid[xr] - 4.0f * mid[x]) * lap_weight;
+        }
       }
     }
+    column += d / static_cast<int>(fields.scales_px.size());
   }
-  cv::Mat interleaved;
-  cv::merge(planes, interleaved);
-  out.descriptors = interleaved.reshape(1, n);
   return out;
 }
 
@@ -192,10 +211,10 @@ __attribute__((target("avx2"), always_inline)) inline void keep(__m256 acc, int 
 // AVX2 labelling: eight centres per vector, the same dimension order and the same separate
 // multiply and add as NearestCentre, so the distances are bit-identical and so are the labels
 // (ties keep the lowest centre index).
-__attribute__((target("avx2"))) void label_pixels_avx2(const ReceptiveFields& fields,
+__attribute__((target("avx2"))) void label_pixels_avx2(const std::vector<const float*>& rows,
                                                        const RfchModel& model, const int* order,
                                                        int16_t* out) {
-  const int n = fields.descriptors.rows, d = fields.descriptors.cols, k = model.centres.rows;
+  const int n = static_cast<int>(rows.size()), d = model.centres.cols, k = model.centres.rows;
   const int blocks = (k + 7) / 8, kpad = blocks * 8;
   // Dimension-major centres, padded with far-away centres that never win.
   std::vector<float> ct(static_cast<size_t>(d) * kpad, 1e18f);
@@ -208,7 +227,7 @@ __attribute__((target("avx2"))) void label_pixels_avx2(const ReceptiveFields& fi
   const __m256i lane = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
   __m256 xb[kMaxAvx2Dims];
   for (int i = 0; i < n; ++i) {
-    const float* x = fields.descriptors.ptr<float>(i);
+    const float* x = rows[i];
     for (int j = 0; j < d; ++j) xb[j] = _mm256_set1_ps(x[order[j]]);
     __m256 best = _mm256_set1_ps(std::numeric_limits<float>::infinity());
     __m256i best_index = _mm256_set1_epi32(-1);
@@ -259,37 +278,59 @@ __attribute__((target("avx2"))) void label_pixels_avx2(const ReceptiveFields& fi
 
 }  // namespace
 
-cv::Mat label_pixels(const ReceptiveFields& fields, const RfchModel& model) {
+namespace {
+
+// The descriptor of every pixel of the model's lattice, in lattice order.
+std::vector<const float*> lattice_descriptors(const ReceptiveFields& fields,
+                                              const RfchModel& model) {
   if (model.centres.empty()) throw std::invalid_argument("RFCH: model has no centres");
   if (fields.descriptors.cols != model.centres.cols) {
     throw std::invalid_argument("RFCH: descriptor length " +
                                 std::to_string(fields.descriptors.cols) + " does not match model " +
                                 std::to_string(model.centres.cols));
   }
-  cv::Mat labels(fields.size, CV_16S);
+  const int s = model.label_stride;
+  if (fields.stride != s && fields.stride != 1) {
+    throw std::invalid_argument("RFCH: fields on a stride-" + std::to_string(fields.stride) +
+                                " lattice, the model labels every " + std::to_string(s) +
+                                " pixels");
+  }
+  const cv::Size lattice = lattice_size(fields.size, s);
+  std::vector<const float*> rows(static_cast<size_t>(lattice.area()));
+  if (fields.stride == s) {
+    for (int i = 0; i < lattice.area(); ++i) rows[i] = fields.descriptors.ptr<float>(i);
+    return rows;
+  }
+  for (int y = 0; y < lattice.height; ++y) {
+    for (int x = 0; x < lattice.width; ++x) {
+      rows[static_cast<size_t>(y) * lattice.width + x] =
+          fields.descriptors.ptr<float>(y * s * fields.size.width + x * s);
+    }
+  }
+  return rows;
+}
+
+}  // namespace
+
+cv::Mat label_pixels(const ReceptiveFields& fields, const RfchModel& model) {
+  const std::vector<const float*> rows = lattice_descriptors(fields, model);
+  cv::Mat labels(lattice_size(fields.size, model.label_stride), CV_16S);
   NearestCentre nearest(model);
   auto* out = labels.ptr<int16_t>();
-  if (fields.descriptors.cols <= kMaxAvx2Dims && __builtin_cpu_supports("avx2")) {
-    label_pixels_avx2(fields, model, nearest.order(), out);
+  if (model.centres.cols <= kMaxAvx2Dims && __builtin_cpu_supports("avx2")) {
+    label_pixels_avx2(rows, model, nearest.order(), out);
     return labels;
   }
-  const int n = fields.descriptors.rows;
-  for (int i = 0; i < n; ++i) {
-    out[i] = static_cast<int16_t>(nearest(fields.descriptors.ptr<float>(i)));
-  }
+  for (size_t i = 0; i < rows.size(); ++i) out[i] = static_cast<int16_t>(nearest(rows[i]));
   return labels;
 }
 
 cv::Mat label_pixels_portable(const ReceptiveFields& fields, const RfchModel& model) {
-  if (fields.descriptors.cols != model.centres.cols || model.centres.empty()) {
-    throw std::invalid_argument("RFCH: descriptors do not match the model");
-  }
-  cv::Mat labels(fields.size, CV_16S);
+  const std::vector<const float*> rows = lattice_descriptors(fields, model);
+  cv::Mat labels(lattice_size(fields.size, model.label_stride), CV_16S);
   NearestCentre nearest(model);
   auto* out = labels.ptr<int16_t>();
-  for (int i = 0; i < fields.descriptors.rows; ++i) {
-    out[i] = static_cast<int16_t>(nearest(fields.descriptors.ptr<float>(i)));
-  }
+  for (size_t i = 0; i < rows.size(); ++i) out[i] = static_cast<int16_t>(nearest(rows[i]));
   return labels;
 }
 
@@ -306,6 +347,10 @@ RfchModel learn_rfch_model(const cv::Mat& image, const cv::Rect& roi, const Rfch
   RfchModel model;
   model.fields = options.fields;
   model.radius_px = options.radius_px;
+  model.label_stride = options.label_stride_px;
+  if (model.label_stride < 1 || model.label_stride > model.radius_px) {
+    throw std::invalid_argument("RFCH training: label stride must be in [1, radius_px]");
+  }
   model.normalize_by_smaller_mass = options.normalize_by_smaller_mass;
   // The object at each training scale: its receptive fields.
   std::vector<ReceptiveFields> scaled;
@@ -366,13 +411,14 @@ RfchModel learn_rfch_model(const cv::Mat& image, const cv::Rect& roi, const Rfch
   model.rejection_distance =
       std::max(1e-4f, nearest[q] * static_cast<float>(options.rejection_factor));
 
-  // The training density: pairs per pixel, averaged over the scales.
+  // The training density: pairs per lattice pixel, averaged over the scales.
   model.histogram.assign(tri_size(model.clusters()), 0.0);
   for (const auto& rf : scaled) {
     const cv::Mat labels = label_pixels(rf, model);
-    const CooccurrenceHistogram h = cooccurrence_histogram(
-        labels, cv::Rect(0, 0, rf.size.width, rf.size.height), model.clusters(), model.radius_px);
-    const double per_pixel = 1.0 / (static_cast<double>(rf.descriptors.rows) * scaled.size());
+    const CooccurrenceHistogram h =
+        cooccurrence_histogram(labels, cv::Rect(0, 0, labels.cols, labels.rows), model.clusters(),
+                               model.radius_px / model.label_stride);
+    const double per_pixel = 1.0 / (static_cast<double>(labels.total()) * scaled.size());
     for (size_t b = 0; b < h.size(); ++b) model.histogram[b] += h[b] * per_pixel;
   }
   return model;
@@ -442,34 +488,46 @@ cv::Point2d VoteMatrix::cell_centre(int row, int col) const {
 
 namespace {
 
-VoteMatrix empty_vote_matrix(const cv::Mat& labels, int cell_px) {
+VoteMatrix empty_vote_matrix(cv::Size image_size, int cell_px) {
   if (cell_px <= 0) throw std::invalid_argument("vote matrix: cell size must be positive");
   VoteMatrix vm;
   vm.cell_px = cell_px;
-  vm.image_size = labels.size();
-  const int rows = (labels.rows + cell_px - 1) / cell_px;
-  const int cols = (labels.cols + cell_px - 1) / cell_px;
+  vm.image_size = image_size;
+  const int rows = (image_size.height + cell_px - 1) / cell_px;
+  const int cols = (image_size.width + cell_px - 1) / cell_px;
   vm.votes = cv::Mat::zeros(rows, cols, CV_32F);
   return vm;
 }
 
-// Histograms of the windows of cells from the per-cell histograms (summed-area table over the
-// cell grid when the window is larger than one cell), then their intersections.
+// The image size of a label image on the model's lattice, checked against the given one.
+cv::Size labelled_image_size(const cv::Mat& labels, const RfchModel& model, cv::Size image_size) {
+  CV_Assert(labels.type() == CV_16S);
+  const int s = model.label_stride;
+  if (image_size.empty()) return {labels.cols * s, labels.rows * s};
+  if (lattice_size(image_size, s) != labels.size()) {
+    throw std::invalid_argument("vote matrix: labels are not the stride-" + std::to_string(s) +
+                                " lattice of the image size");
+  }
+  return image_size;
+}
+
+// The lattice pixels (x = i * stride) inside the image rectangle `r`.
+cv::Rect lattice_rect(const cv::Rect& r, int stride) {
+  auto first = [&](int v) { return (v + stride - 1) / stride; };  // smallest i with i*s >= v
+  const int x0 = first(r.x), y0 = first(r.y);
+  return {x0, y0, first(r.x + r.width) - x0, first(r.y + r.height) - y0};
+}
+
+// Histograms of windows of several cells from the per-cell histograms (summed-area table over
+// the cell grid), then their intersections.
 void score_windows(VoteMatrix& vm, const std::vector<int32_t>& cells, const RfchModel& model,
                    int window_cells) {
   const int bins = tri_size(model.clusters());
   const int rows = vm.rows(), cols = vm.cols();
-  auto cell_pixels = [&](int r, int c) { return vm.cell_rect(r, c).area(); };
-  if (window_cells == 1) {
-    for (int r = 0; r < rows; ++r) {
-      for (int c = 0; c < cols; ++c) {
-        const int32_t* h = &cells[(static_cast<size_t>(r) * cols + c) * bins];
-        vm.votes.at<float>(r, c) =
-            static_cast<float>(intersection_score(h, cell_pixels(r, c), model));
-      }
-    }
-    return;
-  }
+  // The training density is per labelled lattice pixel.
+  auto cell_pixels = [&](int r, int c) {
+    return lattice_rect(vm.cell_rect(r, c), model.label_stride).area();
+  };
   // sat[(r+1)*(cols+1)+(c+1)] = sum of cells [0..r] x [0..c].
   const size_t stride = static_cast<size_t>(cols + 1);
   std::vector<int64_t> sat((rows + 1) * stride * bins, 0);
@@ -508,21 +566,47 @@ void score_windows(VoteMatrix& vm, const std::vector<int32_t>& cells, const Rfch
 
 namespace {
 
-// Per-cell cooccurrence histograms (folded upper triangles, cell-major) of a label image.
-std::vector<int32_t> cell_histograms(const cv::Mat& labels, const RfchModel& model, int cell_px,
-                                     int rows, int cols) {
+// The labels present in one cell and its full K x K pair counts (row a: pairs from pixels
+// labelled a). Rows of absent labels are zero, so a cell's nonzero bins are all in present rows.
+struct CellCounts {
+  const int32_t* full;
+  const std::vector<int>& present;
+  const uint8_t* is_present;  // K flags
+};
+
+// Calls `visit(bin, count)` once for every nonzero bin {a, b} of the folded (a <= b) histogram.
+template <typename Visit>
+void for_each_bin(const CellCounts& cell, int k, Visit&& visit) {
+  for (const int a : cell.present) {
+    const int32_t* row = &cell.full[static_cast<size_t>(a) * k];
+    for (int b = 0; b < k; ++b) {
+      if (b < a && cell.is_present[b]) continue;  // bin {b, a} was visited from row b
+      const int32_t v = b == a ? row[a] : row[b] + cell.full[static_cast<size_t>(b) * k + a];
+      if (v != 0) visit(tri_index(a, b, k), v);
+    }
+  }
+}
+
+// Per-cell cooccurrence counts of a label image on the model's lattice, cells of `cell_px` image
+// pixels over an image of `image_size`: `on_cell(row, col, counts)` for every cell, row by row.
+template <typename OnCell>
+void accumulate_cells(const cv::Mat& labels, const RfchModel& model, int cell_px,
+                      cv::Size image_size, int rows, int cols, OnCell&& on_cell) {
   CV_Assert(labels.type() == CV_16S);
   const int k = model.clusters();
-  const int bins = tri_size(k);
-  const int w = labels.cols, h = labels.rows, r = model.radius_px;
-  // Incremental histograms: `strip` holds, per image column, the label counts of the rows
-  // [y - r, y + r]; sliding along the row, `window` holds the counts of the (2r+1)^2 square
+  const int s = model.label_stride;
+  const int w = labels.cols, h = labels.rows, r = model.radius_px / s;
+  // Incremental histograms: `strip` holds, per lattice column, the label counts of the lattice
+  // rows [y - r, y + r]; sliding along the row, `window` holds the counts of the (2r+1)^2 square
   // around (x, y). Every labelled pixel adds its window to row a_p of its cell's full K x K
   // histogram. Cost per pixel: O(K) contiguous additions, independent of the radius.
   std::vector<int32_t> strip(static_cast<size_t>(w) * k, 0);
   std::vector<int32_t> window(k);
-  std::vector<int32_t> cell_row(static_cast<size_t>(cols) * k * k);
-  std::vector<int32_t> folded(static_cast<size_t>(rows) * cols * bins, 0);
+  std::vector<int32_t> cell_row(static_cast<size_t>(cols) * k * k, 0);
+  std::vector<std::vector<int>> present(cols);
+  std::vector<uint8_t> is_present(static_cast<size_t>(cols) * k, 0);
+  std::vector<int> cell_col(w);
+  for (int x = 0; x < w; ++x) cell_col[x] = std::min(cols - 1, x * s / cell_px);
   auto strip_add = [&](int y, int delta) {
     if (y < 0 || y >= h) return;
     const auto* row = labels.ptr<int16_t>(y);
@@ -532,69 +616,117 @@ std::vector<int32_t> cell_histograms(const cv::Mat& labels, const RfchModel& mod
   };
   for (int y = 0; y < std::min(r, h); ++y) strip_add(y, +1);
   for (int cr = 0; cr < rows; ++cr) {
-    std::fill(cell_row.begin(), cell_row.end(), 0);
-    for (int y = cr * cell_px; y < std::min(h, (cr + 1) * cell_px); ++y) {
+    const cv::Rect band = lattice_rect(cv::Rect(0, cr * cell_px, image_size.width, cell_px) &
+                                           cv::Rect(0, 0, image_size.width, image_size.height),
+                                       s);
+    for (int y = band.y; y < std::min(h, band.y + band.height); ++y) {
       strip_add(y + r, +1);
       strip_add(y - r - 1, -1);
       std::fill(window.begin(), window.end(), 0);
       for (int x = 0; x < std::min(r, w); ++x) {
-        const int32_t* s = &strip[static_cast<size_t>(x) * k];
-        for (int b = 0; b < k; ++b) window[b] += s[b];
+        const int32_t* src = &strip[static_cast<size_t>(x) * k];
+        for (int b = 0; b < k; ++b) window[b] += src[b];
       }
       const auto* row = labels.ptr<int16_t>(y);
       for (int x = 0; x < w; ++x) {
         if (x + r < w) {
-          const int32_t* __restrict s = &strip[static_cast<size_t>(x + r) * k];
-          for (int b = 0; b < k; ++b) window[b] += s[b];
+          const int32_t* __restrict src = &strip[static_cast<size_t>(x + r) * k];
+          for (int b = 0; b < k; ++b) window[b] += src[b];
         }
         if (x - r - 1 >= 0) {
-          const int32_t* __restrict s = &strip[static_cast<size_t>(x - r - 1) * k];
-          for (int b = 0; b < k; ++b) window[b] -= s[b];
+          const int32_t* __restrict src = &strip[static_cast<size_t>(x - r - 1) * k];
+          for (int b = 0; b < k; ++b) window[b] -= src[b];
         }
         const int a = row[x];
         if (a < 0) continue;
-        int32_t* __restrict hist = &cell_row[(static_cast<size_t>(x / cell_px) * k + a) * k];
+        const int c = cell_col[x];
+        if (!is_present[static_cast<size_t>(c) * k + a]) {
+          is_present[static_cast<size_t>(c) * k + a] = 1;
+          present[c].push_back(a);
+        }
+        int32_t* __restrict hist = &cell_row[(static_cast<size_t>(c) * k + a) * k];
         const int32_t* __restrict win = window.data();
         for (int b = 0; b < k; ++b) hist[b] += win[b];
         hist[a] -= 1;  // the pixel is not its own neighbour
       }
     }
     for (int c = 0; c < cols; ++c) {
-      const int32_t* full = &cell_row[static_cast<size_t>(c) * k * k];
-      int32_t* out = &folded[(static_cast<size_t>(cr) * cols + c) * bins];
-      for (int a = 0; a < k; ++a) {
-        for (int b = a; b < k; ++b) {
-          out[tri_index(a, b, k)] = a == b ? full[a * k + a] : full[a * k + b] + full[b * k + a];
-        }
+      int32_t* full = &cell_row[static_cast<size_t>(c) * k * k];
+      uint8_t* flags = &is_present[static_cast<size_t>(c) * k];
+      on_cell(cr, c, CellCounts{full, present[c], flags});
+      // Only present rows were written: clear them for the next row of cells.
+      for (const int a : present[c]) {
+        std::fill(full + static_cast<size_t>(a) * k, full + static_cast<size_t>(a + 1) * k, 0);
+        flags[a] = 0;
       }
+      present[c].clear();
     }
   }
+}
+
+// Folded upper-triangle histograms, cell-major.
+std::vector<int32_t> cell_histograms(const cv::Mat& labels, const RfchModel& model, int cell_px,
+                                     cv::Size image_size, int rows, int cols) {
+  const int k = model.clusters(), bins = tri_size(k);
+  std::vector<int32_t> folded(static_cast<size_t>(rows) * cols * bins, 0);
+  accumulate_cells(labels, model, cell_px, image_size, rows, cols,
+                   [&](int r, int c, const CellCounts& cell) {
+                     int32_t* out = &folded[(static_cast<size_t>(r) * cols + c) * bins];
+                     for_each_bin(cell, k, [&](int bin, int32_t v) { out[bin] = v; });
+                   });
   return folded;
+}
+
+// One-cell regions scored straight from the counts: only nonzero bins add to the intersection, and
+// the expected mass is the cell's lattice pixels times the training density's mass.
+void score_cells(VoteMatrix& vm, const cv::Mat& labels, const RfchModel& model) {
+  const int k = model.clusters();
+  double density_mass = 0.0;
+  for (double e : model.histogram) density_mass += e;
+  accumulate_cells(
+      labels, model, vm.cell_px, vm.image_size, vm.rows(), vm.cols(),
+      [&](int r, int c, const CellCounts& cell) {
+        const double pixels = lattice_rect(vm.cell_rect(r, c), model.label_stride).area();
+        double inter = 0.0, region_mass = 0.0;
+        for_each_bin(cell, k, [&](int bin, int32_t v) {
+          inter += std::min<double>(v, model.histogram[bin] * pixels);
+          region_mass += v;
+        });
+        const double mass = density_mass * pixels;
+        const double denom = model.normalize_by_smaller_mass ? std::min(mass, region_mass) : mass;
+        vm.votes.at<float>(r, c) = static_cast<float>(denom > 0.0 ? inter / denom : 0.0);
+      });
 }
 
 }  // namespace
 
 VoteMatrix compute_vote_matrix(const cv::Mat& labels, const RfchModel& model, int cell_px,
-                               int window_cells) {
-  CV_Assert(labels.type() == CV_16S);
-  VoteMatrix vm = empty_vote_matrix(labels, cell_px);
-  score_windows(vm, cell_histograms(labels, model, cell_px, vm.rows(), vm.cols()), model,
-                window_cells);
+                               int window_cells, cv::Size image_size) {
+  VoteMatrix vm = empty_vote_matrix(labelled_image_size(labels, model, image_size), cell_px);
+  if (window_cells == 1) {
+    score_cells(vm, labels, model);
+    return vm;
+  }
+  score_windows(vm, cell_histograms(labels, model, cell_px, vm.image_size, vm.rows(), vm.cols()),
+                model, window_cells);
   return vm;
 }
 
 VoteMatrix compute_vote_matrix_naive(const cv::Mat& labels, const RfchModel& model, int cell_px,
-                                     int window_cells) {
-  VoteMatrix vm = empty_vote_matrix(labels, cell_px);
+                                     int window_cells, cv::Size image_size) {
+  VoteMatrix vm = empty_vote_matrix(labelled_image_size(labels, model, image_size), cell_px);
   const int half = window_cells / 2;
+  const cv::Rect image(0, 0, vm.image_size.width, vm.image_size.height);
   for (int r = 0; r < vm.rows(); ++r) {
     for (int c = 0; c < vm.cols(); ++c) {
       const cv::Rect region = cv::Rect((c - half) * cell_px, (r - half) * cell_px,
                                        window_cells * cell_px, window_cells * cell_px) &
-                              cv::Rect(0, 0, labels.cols, labels.rows);
-      const auto h = cooccurrence_histogram(labels, region, model.clusters(), model.radius_px);
+                              image;
+      const cv::Rect lattice = lattice_rect(region, model.label_stride);
+      const auto h = cooccurrence_histogram(labels, lattice, model.clusters(),
+                                            model.radius_px / model.label_stride);
       vm.votes.at<float>(r, c) =
-          static_cast<float>(normalized_intersection(h, region.area(), model));
+          static_cast<float>(normalized_intersection(h, lattice.area(), model));
     }
   }
   return vm;
@@ -603,12 +735,13 @@ VoteMatrix compute_vote_matrix_naive(const cv::Mat& labels, const RfchModel& mod
 VoteMatrix compute_vote_matrix(const ReceptiveFields& fields, const RfchModel& model,
                                const VisionOptions& options) {
   return compute_vote_matrix(label_pixels(fields, model), model, options.vote_cell_px,
-                             options.vote_window_cells);
+                             options.vote_window_cells, fields.size);
 }
 
 VoteMatrix compute_vote_matrix(const cv::Mat& image, const RfchModel& model,
                                const VisionOptions& options) {
-  return compute_vote_matrix(compute_receptive_fields(image, model.fields), model, options);
+  return compute_vote_matrix(compute_receptive_fields(image, model.fields, model.label_stride),
+                             model, options);
 }
 
 std::vector<Hypothesis> find_hypotheses(const VoteMatrix& vm, double threshold) {
@@ -641,11 +774,11 @@ std::vector<Hypothesis> find_hypotheses(const VoteMatrix& vm, double threshold) 
 }
 
 double image_similarity(const cv::Mat& image, const RfchModel& model) {
-  const ReceptiveFields rf = compute_receptive_fields(image, model.fields);
+  const ReceptiveFields rf = compute_receptive_fields(image, model.fields, model.label_stride);
   const cv::Mat labels = label_pixels(rf, model);
   // The whole image as a single cell of the efficient vote matrix.
-  const int side = std::max(labels.cols, labels.rows);
-  const std::vector<int32_t> h = cell_histograms(labels, model, side, 1, 1);
+  const int side = std::max(rf.size.width, rf.size.height);
+  const std::vector<int32_t> h = cell_histograms(labels, model, side, rf.size, 1, 1);
   return intersection_score(h.data(), static_cast<double>(labels.total()), model);
 }
 

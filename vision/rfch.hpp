@@ -13,19 +13,26 @@
 
 namespace lookout::vision {
 
-// Per-pixel receptive-field descriptors: `descriptors` has one row per pixel (row-major image
-// order) and one CV_32F column per response.
+// Receptive-field descriptors on the labelling lattice: every `stride`-th pixel in x and y of an
+// image of `size` pixels (stride 1: every pixel). `descriptors` has one row per lattice pixel
+// (row-major lattice order) and one CV_32F column per response.
 struct ReceptiveFields {
-  cv::Size size;
+  cv::Size size;  // of the image, pixels
+  int stride = 1;
   cv::Mat descriptors;
 };
+
+// Lattice of an image labelled on every `stride`-th pixel: ceil(size / stride) in each direction.
+cv::Size lattice_size(cv::Size image_size, int stride);
 
 // Number of responses per pixel for these options.
 int descriptor_length(const ReceptiveFieldOptions& fields);
 
-// Accepts 8-bit grey (1 channel), BGR (3) or BGRA (4) images. Throws std::invalid_argument on an
-// empty image or another type.
-ReceptiveFields compute_receptive_fields(const cv::Mat& image, const ReceptiveFieldOptions& fields);
+// Accepts 8-bit grey (1 channel), BGR (3) or BGRA (4) images. The filters run on the whole image;
+// only the lattice of `stride` keeps descriptors. Throws std::invalid_argument on an empty image,
+// another type or a stride below 1.
+ReceptiveFields compute_receptive_fields(const cv::Mat& image, const ReceptiveFieldOptions& fields,
+                                         int stride = 1);
 
 // Cooccurrence histogram over label pairs (a <= b): the upper triangle of the symmetric K x K
 // matrix, index tri_index(a, b, K).
@@ -41,10 +48,11 @@ inline int tri_size(int k) {
 // What is learned from one training image of an object.
 struct RfchModel {
   ReceptiveFieldOptions fields;
-  int radius_px = 10;
-  cv::Mat centres;                         // K x D, CV_32F
-  float rejection_distance = 0.0f;         // pixels farther from every centre are unlabelled
-  CooccurrenceHistogram histogram;         // training pairs per training pixel (density)
+  int radius_px = 10;               // in image pixels, whatever the stride
+  int label_stride = 1;             // labels and pairs on every label_stride-th pixel (RfchOptions)
+  cv::Mat centres;                  // K x D, CV_32F
+  float rejection_distance = 0.0f;  // pixels farther from every centre are unlabelled
+  CooccurrenceHistogram histogram;  // training pairs per labelled lattice pixel (density)
   bool normalize_by_smaller_mass = false;  // see RfchOptions
   int clusters() const { return centres.rows; }
 };
@@ -53,14 +61,18 @@ struct RfchModel {
 // object). Throws std::invalid_argument on an empty image or ROI outside the image.
 RfchModel learn_rfch_model(const cv::Mat& image, const cv::Rect& roi, const RfchOptions& options);
 
-// Labels (CV_16S, -1 = rejected) by nearest centre (AVX2 when the CPU has it).
+// Labels (CV_16S, -1 = rejected) by nearest centre (AVX2 when the CPU has it) on the model's
+// lattice: one label per lattice pixel, lattice_size(fields.size, model.label_stride). Fields
+// computed with stride 1 are sampled on the lattice; another stride that differs from the model's
+// throws std::invalid_argument.
 cv::Mat label_pixels(const ReceptiveFields& fields, const RfchModel& model);
 // The same without AVX2 intrinsics; identical labels (for tests and benchmarks).
 cv::Mat label_pixels_portable(const ReceptiveFields& fields, const RfchModel& model);
 
-// Pairs (p, q), p labelled inside `region`, q labelled anywhere in the image, q != p, within the
-// model's radius (Chebyshev distance). Each pair inside the region is thus counted from both ends,
-// the same way for training and detection.
+// Pairs (p, q), p labelled inside `region`, q labelled anywhere in the label image, q != p, within
+// `radius_px` label steps (Chebyshev distance; on a lattice of stride s the model's radius is
+// radius_px / s steps). Each pair inside the region is thus counted from both ends, the same way
+// for training and detection.
 CooccurrenceHistogram cooccurrence_histogram(const cv::Mat& labels, const cv::Rect& region,
                                              int clusters, int radius_px);
 
@@ -85,17 +97,19 @@ struct VoteMatrix {
   cv::Point2d cell_centre(int row, int col) const;
 };
 
-// Efficient: one box sum per present label over the label image, accumulated into per-cell
+// Efficient: incremental label histograms slid along each lattice row, accumulated into per-cell
 // histograms, then summed over the window of cells with a summed-area table over the cell grid.
+// `labels` are on the model's lattice; `image_size` (pixels) defaults to the lattice size times
+// the stride. Cells are in image pixels; a lattice pixel belongs to the cell of its image pixel.
 VoteMatrix compute_vote_matrix(const cv::Mat& labels, const RfchModel& model, int cell_px,
-                               int window_cells);
+                               int window_cells, cv::Size image_size = {});
 VoteMatrix compute_vote_matrix(const ReceptiveFields& fields, const RfchModel& model,
                                const VisionOptions& options);
 VoteMatrix compute_vote_matrix(const cv::Mat& image, const RfchModel& model,
                                const VisionOptions& options);
 // Reference: a fresh histogram per cell by visiting every neighbour of every pixel.
 VoteMatrix compute_vote_matrix_naive(const cv::Mat& labels, const RfchModel& model, int cell_px,
-                                     int window_cells);
+                                     int window_cells, cv::Size image_size = {});
 
 // A vote cell above the object's threshold that beats its 8 neighbours (paper 3.2).
 struct Hypothesis {

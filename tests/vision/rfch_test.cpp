@@ -74,6 +74,35 @@ TEST_F(BoxModel, EfficientVoteMatrixEqualsNaivePerCellHistograms) {
   }
 }
 
+TEST(Rfch, LabelStrideSamplesTheFullLabelsAndKeepsEfficientEqualToNaive) {
+  const cv::Mat box = load_photo("box.png");
+  RfchOptions o;
+  o.label_stride_px = 2;
+  const RfchModel strided = learn_rfch_model(box, {0, 0, box.cols, box.rows}, o);
+  EXPECT_EQ(strided.label_stride, 2);
+  const cv::Mat scene = to_camera_size(load_photo("box_in_scene.png"));
+  // Fields on the lattice and full fields sampled on it label the same lattice pixels.
+  const cv::Mat on_lattice =
+      label_pixels(compute_receptive_fields(scene, strided.fields, 2), strided);
+  const cv::Mat sampled = label_pixels(compute_receptive_fields(scene, strided.fields), strided);
+  ASSERT_EQ(on_lattice.size(), cv::Size(160, 120));
+  EXPECT_EQ(cv::countNonZero(on_lattice != sampled), 0);
+  EXPECT_THROW(label_pixels(compute_receptive_fields(scene, strided.fields, 3), strided),
+               std::invalid_argument);
+  for (int window : {1, 3}) {
+    const VoteMatrix fast = compute_vote_matrix(on_lattice, strided, 15, window, scene.size());
+    const VoteMatrix slow = compute_vote_matrix_naive(on_lattice, strided, 15, window);
+    EXPECT_EQ(fast.cols(), 22);
+    EXPECT_EQ(fast.image_size, scene.size());
+    EXPECT_LT(cv::norm(fast.votes, slow.votes, cv::NORM_INF), 1e-6) << "window " << window;
+  }
+  // The lattice model still finds the carton and matches its own training image.
+  const auto hyps = find_hypotheses(compute_vote_matrix(scene, strided, VisionOptions{}), 0.0);
+  ASSERT_FALSE(hyps.empty());
+  EXPECT_TRUE(box_in_scene_rect().contains(cv::Point(hyps[0].image_point)));
+  EXPECT_NEAR(image_similarity(box, strided), 1.0, 1e-9);
+}
+
 TEST_F(BoxModel, StrongestHypothesisInTheRealSceneFallsOnTheCarton) {
   const cv::Mat scene = to_camera_size(load_photo("box_in_scene.png"));
   const VoteMatrix vm = compute_vote_matrix(scene, *model_, VisionOptions{});

@@ -4,6 +4,8 @@
 // with the camera's rendering time excluded.
 #include <benchmark/benchmark.h>
 
+#include <map>
+
 #include "tests/vision/vision_test_support.hpp"
 #include "vision/recognition.hpp"
 #include "vision/rfch.hpp"
@@ -15,9 +17,21 @@ namespace {
 using testing::load_photo;
 using testing::to_camera_size;
 
-const ObjectModel& box_model() {
-  static const ObjectModel m = train_object(testing::box_training_input(), VisionOptions{});
-  return m;
+// Options with the paper's full-resolution labelling (stride 1) or a coarser lattice.
+VisionOptions with_stride(int stride) {
+  VisionOptions o;
+  o.rfch.label_stride_px = stride;
+  return o;
+}
+
+const ObjectModel& box_model(int stride = 1) {
+  static std::map<int, ObjectModel> models;
+  auto it = models.find(stride);
+  if (it == models.end()) {
+    it = models.emplace(stride, train_object(testing::box_training_input(), with_stride(stride)))
+             .first;
+  }
+  return it->second;
 }
 
 const cv::Mat& scene() {
@@ -25,19 +39,26 @@ const cv::Mat& scene() {
   return s;
 }
 
-const cv::Mat& scene_labels() {
-  static const cv::Mat l =
-      label_pixels(compute_receptive_fields(scene(), box_model().rfch.fields), box_model().rfch);
-  return l;
+const cv::Mat& scene_labels(int stride = 1) {
+  static std::map<int, cv::Mat> labels;
+  auto it = labels.find(stride);
+  if (it == labels.end()) {
+    const auto& m = box_model(stride).rfch;
+    it = labels.emplace(stride, label_pixels(compute_receptive_fields(scene(), m.fields), m)).first;
+  }
+  return it->second;
 }
 
+// Argument: label stride.
 void BM_VoteMatrixEfficient(benchmark::State& state) {
-  const auto& m = box_model().rfch;
+  const int stride = static_cast<int>(state.range(0));
+  const auto& m = box_model(stride).rfch;
+  const cv::Mat& labels = scene_labels(stride);
   for (auto _ : state) {
-    benchmark::DoNotOptimize(compute_vote_matrix(scene_labels(), m, 15, 1).votes.data);
+    benchmark::DoNotOptimize(compute_vote_matrix(labels, m, 15, 1, scene().size()).votes.data);
   }
 }
-BENCHMARK(BM_VoteMatrixEfficient)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_VoteMatrixEfficient)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
 
 void BM_VoteMatrixNaive(benchmark::State& state) {
   const auto& m = box_model().rfch;
@@ -64,18 +85,21 @@ void BM_VoteMatrixNaive3x3Window(benchmark::State& state) {
 BENCHMARK(BM_VoteMatrixNaive3x3Window)->Unit(benchmark::kMillisecond);
 
 void BM_ReceptiveFields(benchmark::State& state) {
+  const int stride = static_cast<int>(state.range(0));
+  const auto& fields = box_model().rfch.fields;
   for (auto _ : state) {
-    benchmark::DoNotOptimize(
-        compute_receptive_fields(scene(), box_model().rfch.fields).descriptors.data);
+    benchmark::DoNotOptimize(compute_receptive_fields(scene(), fields, stride).descriptors.data);
   }
 }
-BENCHMARK(BM_ReceptiveFields)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ReceptiveFields)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
 
 void BM_Labelling(benchmark::State& state) {
-  const ReceptiveFields rf = compute_receptive_fields(scene(), box_model().rfch.fields);
-  for (auto _ : state) benchmark::DoNotOptimize(label_pixels(rf, box_model().rfch).data);
+  const int stride = static_cast<int>(state.range(0));
+  const auto& m = box_model(stride).rfch;
+  const ReceptiveFields rf = compute_receptive_fields(scene(), m.fields, stride);
+  for (auto _ : state) benchmark::DoNotOptimize(label_pixels(rf, m).data);
 }
-BENCHMARK(BM_Labelling)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Labelling)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
 
 void BM_LabellingPortable(benchmark::State& state) {
   const ReceptiveFields rf = compute_receptive_fields(scene(), box_model().rfch.fields);
@@ -83,20 +107,21 @@ void BM_LabellingPortable(benchmark::State& state) {
 }
 BENCHMARK(BM_LabellingPortable)->Unit(benchmark::kMillisecond);
 
-// Fields, labels and vote matrix: one object on a new frame.
+// Fields, labels and vote matrix: one object on a new frame. Argument: label stride.
 void BM_VoteMatrixFromImage(benchmark::State& state) {
-  const VisionOptions o;
-  for (auto _ : state) {
-    benchmark::DoNotOptimize(compute_vote_matrix(scene(), box_model().rfch, o).votes.data);
-  }
+  const int stride = static_cast<int>(state.range(0));
+  const VisionOptions o = with_stride(stride);
+  const auto& m = box_model(stride).rfch;
+  for (auto _ : state) benchmark::DoNotOptimize(compute_vote_matrix(scene(), m, o).votes.data);
 }
-BENCHMARK(BM_VoteMatrixFromImage)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_VoteMatrixFromImage)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
 
 void BM_SiftExtractAndMatch(benchmark::State& state) {
   const VisionOptions o;
+  const SiftFeatures& training = box_model().sift;
   for (auto _ : state) {
     const SiftFeatures f = extract_sift(scene());
-    benchmark::DoNotOptimize(match_sift(box_model().sift, f, o.sift_ratio).size());
+    benchmark::DoNotOptimize(match_sift(training, f, o.sift_ratio).size());
   }
 }
 BENCHMARK(BM_SiftExtractAndMatch)->Unit(benchmark::kMillisecond);
@@ -104,8 +129,9 @@ BENCHMARK(BM_SiftExtractAndMatch)->Unit(benchmark::kMillisecond);
 void BM_Recognize(benchmark::State& state) {
   const VisionOptions o;
   const CameraModel cam(o);
+  const ObjectModel& model = box_model();
   for (auto _ : state) {
-    benchmark::DoNotOptimize(recognize(scene(), 1.0, box_model(), cam, o).found);
+    benchmark::DoNotOptimize(recognize(scene(), 1.0, model, cam, o).found);
   }
 }
 BENCHMARK(BM_Recognize)->Unit(benchmark::kMillisecond);
@@ -115,8 +141,8 @@ struct FiveObjectWorld {
   ObjectDatabase db;
   std::vector<std::string> names;
   std::unique_ptr<testing::PlaneScene> scene;
-  FiveObjectWorld() {
-    const VisionOptions o;
+  VisionOptions options;
+  explicit FiveObjectWorld(VisionOptions o) : options(o) {
     auto box = testing::box_training_input();
     db.add(train_object(box, o));
     names.push_back("box");
@@ -169,19 +195,23 @@ class PausingCamera : public Camera {
   benchmark::State& state_;
 };
 
+// Argument: label stride.
 void BM_ThreeStepSearchFiveObjects(benchmark::State& state) {
-  static const FiveObjectWorld world;
+  static std::map<int, std::unique_ptr<FiveObjectWorld>> worlds;
+  const int stride = static_cast<int>(state.range(0));
+  auto& world = worlds[stride];
+  if (!world) world = std::make_unique<FiveObjectWorld>(with_stride(stride));
   int frames = 0, found = 0;
   for (auto _ : state) {
-    PausingCamera camera(*world.scene, state);
-    VisualSearch search(world.db, world.names, {0, 0, 1}, {});
+    PausingCamera camera(*world->scene, state);
+    VisualSearch search(world->db, world->names, {0, 0, 1}, {}, world->options);
     found = static_cast<int>(run_visual_search(search, camera).size());
     frames = camera.frames;
   }
   state.counters["frames"] = frames;
   state.counters["found"] = found;
 }
-BENCHMARK(BM_ThreeStepSearchFiveObjects)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ThreeStepSearchFiveObjects)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace lookout::vision

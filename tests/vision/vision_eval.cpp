@@ -175,6 +175,8 @@ int main(int argc, char** argv) {
       std::stringstream ss(value);
       std::string part;
       while (std::getline(ss, part, ',')) options.rfch.training_scales.push_back(std::stod(part));
+    } else if (key == "stride") {
+      options.rfch.label_stride_px = std::stoi(value);
     } else if (key == "tolerance") {
       options.association_tolerance = std::stod(value);
     } else if (key == "png") {
