@@ -29,9 +29,20 @@ struct Recognition {
 };
 
 // `image_features` may be given when already extracted from `image`. Set `skip_sanity` to run
-// SIFT regardless of the RFCH check (it is still computed and reported).
+// SIFT regardless of the RFCH check (it is still computed and reported). With the geometric
+// check, the distance comes from the size of the mapped outline (distance_from_outline) when
+// enough matches agree; `tilt_rad` is the camera's tilt for it.
 Recognition recognize(const cv::Mat& image, double zoom, const ObjectModel& object,
                       const CameraModel& camera, const VisionOptions& options,
-                      const SiftFeatures* image_features = nullptr, bool skip_sanity = false);
+                      const SiftFeatures* image_features = nullptr, bool skip_sanity = false,
+                      double tilt_rad = 0.0);
+
+// Depth of an upright object's front face from its outline in the image (corners top-left,
+// top-right, bottom-right, bottom-left): f * H * cos(tilt) / mean vertical edge, or
+// f * W / mean horizontal edge when smaller (an outline foreshortened by yaw or tilt only ever
+// looks farther). nullopt for a degenerate (non-convex, tiny, non-finite) outline.
+std::optional<double> distance_from_outline(const std::vector<cv::Point2f>& outline,
+                                            const ObjectModel& object, double focal_px,
+                                            double tilt_rad);
 
 }  // namespace lookout::vision

@@ -82,15 +82,16 @@ void VisualSearch::recognize_in(const Task& task, const PendingObject& object, c
                                 const std::optional<DistanceEstimate>& estimate, double final_zoom,
                                 const SiftFeatures& features) {
   const ObjectModel& model = db_.get(object.name);
-  Recognition rec =
-      recognize(frame.image, frame.camera.zoom, model, camera_model_, options_, &features);
+  Recognition rec = recognize(frame.image, frame.camera.zoom, model, camera_model_, options_,
+                              &features, false, frame.camera.tilt_rad);
   Transition t{task.request.id,   task.request.step, object.name, Decision::Recognized,
-               frame.camera.zoom, final_zoom,        estimate};
+               frame.camera.zoom, final_zoom,        estimate,    std::nullopt};
   if (!rec.sanity_passed) {
     t.decision = Decision::SanityFailed;
   } else if (!rec.found) {
     t.decision = Decision::NotRecognized;
   }
+  t.recognition = rec;
   if (!rec.found) {
     transitions_.push_back(t);
     return;
@@ -194,7 +195,7 @@ void VisualSearch::process(const Frame& frame) {
     const VoteMatrix vm = compute_vote_matrix(fields_for(model.rfch.fields), model.rfch, options_);
     const auto hyps = find_hypotheses(vm, model.threshold);
     Transition t{task.request.id, task.request.step, o.name, Decision::NoHypothesis, zc, 0.0,
-                 std::nullopt};
+                 std::nullopt,    std::nullopt};
     if (hyps.empty()) {
       transitions_.push_back(t);
       continue;

@@ -71,6 +71,7 @@ struct Transition {
   double current_zoom = 1.0;
   double final_zoom = 0.0;  // Eq. 1 from the distance estimate (0 when none)
   std::optional<DistanceEstimate> distance;
+  std::optional<Recognition> recognition;  // the recognition decisions' evidence
 };
 
 struct FoundObject {
