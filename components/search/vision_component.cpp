@@ -43,6 +43,11 @@ VisionComponent::VisionComponent(const runtime::NodeOptions& o) : Node(o) {
                                             {"seconds to wait for a settled frame", 0.05, 600.0});
   retries_ =
       declare_parameter<int>("retries", 1, {"times a timed-out frame is asked again", 0, 10});
+  processing_per_object_s_ = declare_parameter<double>(
+      "processing_time_per_object", 2.0,
+      {"modeled seconds of processing per image and object sought in it (paper 4.5), added to "
+       "the simulator's clock; 0: none",
+       0.0, 60.0});
   const auto pan_limits = declare_parameter<std::vector<double>>(
       "pan_limits_deg", {-100.0, 100.0}, {"the head's pan range, degrees", -180.0, 180.0});
   const auto tilt_limits = declare_parameter<std::vector<double>>(
@@ -70,6 +75,7 @@ VisionComponent::VisionComponent(const runtime::NodeOptions& o) : Node(o) {
   result_pub_ = create_publisher<lookout_msgs::msg::LookResult>("vision/result");
   detections_pub_ =
       create_publisher<lookout_msgs::msg::Detections>("search/detections", "sensor_data");
+  wait_pub_ = create_publisher<builtin_interfaces::msg::Duration>("sim/wait");
   look_sub_ = create_subscription<lookout_msgs::msg::LookRequest>(
       "vision/look", "default", [this](const lookout_msgs::msg::LookRequest& r) { on_look(r); });
   info_sub_ = create_subscription<lookout_msgs::msg::CameraFrameInfo>(
@@ -213,8 +219,10 @@ void VisionComponent::try_process() {
     }
     const auto request = a.search->next_request();
     const auto step = request ? request->step : vision::SearchStep::Initial;
+    const std::size_t objects = request ? request->objects.size() : 0;
     a.search->process(frame);
     publish_detections(frame, info, step);
+    model_processing(objects);
   } catch (const std::exception& e) {
     finish(lookout_msgs::msg::LookResult::FAILED, std::string("visual search failed: ") + e.what());
     return;
@@ -225,6 +233,38 @@ void VisionComponent::try_process() {
   } else {
     finish(lookout_msgs::msg::LookResult::COMPLETED, "");
   }
+}
+
+void VisionComponent::model_processing(std::size_t objects) {
+  Active& a = *active_;
+  a.last_processing_s = processing_per_object_s_ * static_cast<double>(objects);
+  if (a.last_processing_s <= 0.0) return;
+  auto d = std::make_unique<builtin_interfaces::msg::Duration>();
+  d->sec = static_cast<int32_t>(std::floor(a.last_processing_s));
+  d->nanosec = static_cast<uint32_t>(
+      std::min(999999999.0, std::round((a.last_processing_s - d->sec) * 1e9)));
+  wait_pub_->publish(std::move(d));
+}
+
+void VisionComponent::log_transition(const vision::Frame& frame, const vision::Transition& t) {
+  if (!logger().should_log(spdlog::level::debug)) return;
+  std::string what = fmt::format(
+      "view {} frame {} ({}, pan {:.1f} tilt {:.1f} deg, zoom {:.2f}): "
+      "'{}' {}",
+      active_->request.view_id, active_->images, to_string(t.step),
+      frame.camera.pan_rad * 180 / std::numbers::pi, frame.camera.tilt_rad * 180 / std::numbers::pi,
+      frame.camera.zoom, t.object, to_string(t.decision));
+  if (t.distance) {
+    what += fmt::format(
+        ", {:.2f} m by {}", t.distance->distance_m,
+        t.distance->method == vision::DistanceEstimate::Method::Sift ? "SIFT" : "vote matrix");
+  }
+  if (t.final_zoom > 0) what += fmt::format(", final zoom {:.2f}", t.final_zoom);
+  if (t.recognition) {
+    what += fmt::format(", sanity {:.3f}, {} of {} SIFT matches", t.recognition->sanity_similarity,
+                        t.recognition->matches, t.recognition->training_features);
+  }
+  logger().debug("{}", what);
 }
 
 void VisionComponent::publish_detections(const vision::Frame& frame,
@@ -242,6 +282,7 @@ void VisionComponent::publish_detections(const vision::Frame& frame,
   const auto& transitions = a.search->transitions();
   for (std::size_t i = a.transitions_seen; i < transitions.size(); ++i) {
     const auto& t = transitions[i];
+    log_transition(frame, t);
     if (!t.distance) continue;
     lookout_msgs::msg::Hypothesis h;
     h.object = t.object;
@@ -283,7 +324,11 @@ void VisionComponent::finish(uint8_t status, const std::string& error) {
   r->view_id = a.request.view_id;
   r->status = status;
   r->error = error;
-  r->header.stamp = a.last_stamp;
+  // The robot time when the view ends: after the last frame and its processing.
+  const double end = a.last_stamp.sec + a.last_stamp.nanosec * 1e-9 + a.last_processing_s;
+  r->header.stamp.sec = static_cast<int32_t>(std::floor(end));
+  r->header.stamp.nanosec =
+      static_cast<uint32_t>(std::min(999999999.0, std::round((end - std::floor(end)) * 1e9)));
   r->images = a.images;
   r->zooms = a.zooms;
   if (a.search) {

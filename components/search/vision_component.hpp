@@ -8,6 +8,13 @@
 //   publishes   ptz/command           lookout_msgs/PtzCommand        default
 //               vision/result         lookout_msgs/LookResult        default
 //               search/detections     lookout_msgs/Detections        sensor_data (dashboards)
+//               sim/wait              builtin_interfaces/Duration    default: the modeled
+//                                     processing time of each image (simulator only)
+//
+// Robot time counts image processing as the paper's does (4.5: "a couple of seconds" per
+// acquired image per object sought in it): after each image, `processing_time_per_object`
+// seconds per object processed in it are asked of the simulator's clock, and the view's result is
+// stamped after them. 0 turns this off (a real robot's clock counts the real processing).
 //
 // Objects are trained at start from the photos of the known objects (object_catalogue.hpp),
 // against background photos for the automatic thresholds; `database` caches the result.
@@ -20,6 +27,7 @@
 #include <optional>
 
 #include "components/runtime/node.hpp"
+#include "msg/builtin_interfaces.hpp"
 #include "msg/lookout_msgs.hpp"
 #include "msg/sensor_msgs.hpp"
 #include "vision/object_database.hpp"
@@ -45,6 +53,7 @@ class VisionComponent : public runtime::Node {
     uint32_t zooms = 0;
     std::size_t transitions_seen = 0;
     builtin_interfaces::msg::Time last_stamp;  // of the last frame used: the robot's time
+    double last_processing_s = 0.0;            // modeled processing of that frame
   };
 
   void on_look(const lookout_msgs::msg::LookRequest& request);
@@ -58,6 +67,10 @@ class VisionComponent : public runtime::Node {
   void finish(uint8_t status, const std::string& error);
   void publish_detections(const vision::Frame& frame,
                           const lookout_msgs::msg::CameraFrameInfo& info, vision::SearchStep step);
+  // Asks the simulator's clock for the modeled processing of the frame just processed.
+  void model_processing(std::size_t objects);
+  // Debug log of one decision of the visual search, for diagnosing a missed object.
+  void log_transition(const vision::Frame& frame, const vision::Transition& t);
   void train(const std::string& models, const std::vector<std::string>& backgrounds,
              const std::string& cache);
 
@@ -67,6 +80,7 @@ class VisionComponent : public runtime::Node {
   std::pair<double, double> pan_limits_;
   std::pair<double, double> tilt_limits_;
   int retries_ = 1;
+  double processing_per_object_s_ = 2.0;
   std::mutex mutex_;
   std::optional<Active> active_;
   uint32_t next_command_id_ = 1;
@@ -76,6 +90,7 @@ class VisionComponent : public runtime::Node {
   std::shared_ptr<runtime::Publisher<lookout_msgs::msg::PtzCommand>> ptz_pub_;
   std::shared_ptr<runtime::Publisher<lookout_msgs::msg::LookResult>> result_pub_;
   std::shared_ptr<runtime::Publisher<lookout_msgs::msg::Detections>> detections_pub_;
+  std::shared_ptr<runtime::Publisher<builtin_interfaces::msg::Duration>> wait_pub_;
   std::shared_ptr<runtime::Subscription<lookout_msgs::msg::LookRequest>> look_sub_;
   std::shared_ptr<runtime::Subscription<sensor_msgs::msg::Image>> image_sub_;
   std::shared_ptr<runtime::Subscription<lookout_msgs::msg::CameraFrameInfo>> info_sub_;
