@@ -48,4 +48,6 @@ foreach(dir planning vision drivers tools)
 endforeach()
 # The search components wrap planning/, vision/ and the world parser, so they come after them.
 add_subdirectory(components/search)
+# The remote dashboard: watches a search over DDS, serves a live web page.
+add_subdirectory(dashboard)
 add_subdirectory(tests)

@@ -15,10 +15,14 @@ packages=(
   libspdlog-dev libfmt-dev libyaml-cpp-dev nlohmann-json3-dev
   libgtest-dev googletest libgmock-dev libbenchmark-dev
   clang-format
+  libcivetweb-dev chromium nodejs npm
 )
 
 missing=()
 for p in "${packages[@]}"; do
+  # NodeSource's nodejs package carries npm itself (and conflicts with Debian's): a working npm
+  # counts as installed.
+  if [ "$p" = npm ] && command -v npm > /dev/null 2>&1; then continue; fi
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
 done
 if [ ${#missing[@]} -gt 0 ]; then

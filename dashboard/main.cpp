@@ -1,0 +1,237 @@
+// lookout_dashboard: watches a search over DDS and serves a live web page of it.
+//
+//   lookout_dashboard [--domain N] [--listen 127.0.0.1:8080] [--token T] [--frame-rate HZ]
+//
+// It subscribes to the search's topics (any process layout: they are found by DDS discovery)
+// and never publishes anything, so the search never waits for it.
+#include <signal.h>
+
+#include <atomic>
+#include <cstdlib>
+#include <iostream>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <thread>
+
+#include "components/runtime/context.hpp"
+#include "components/runtime/executor.hpp"
+#include "components/runtime/logging.hpp"
+#include "components/runtime/node.hpp"
+#include "dashboard/auth.hpp"
+#include "dashboard/dashboard_state.hpp"
+#include "dashboard/images.hpp"
+#include "dashboard/server.hpp"
+#include "msg/all_types.hpp"
+
+namespace {
+
+using namespace lookout;
+using namespace lookout::dashboard;
+
+struct Args {
+  int domain = -1;
+  std::string listen = "127.0.0.1:8080";
+  std::optional<std::string> token;
+  double frame_rate = 5.0;
+  double event_rate = 5.0;
+  std::string log_level = "info";
+};
+
+constexpr const char* kUsage =
+    "usage: lookout_dashboard [--domain N] [--listen HOST:PORT] [--token T] [--frame-rate HZ]\n"
+    "                         [--event-rate HZ] [--log-level LEVEL]\n"
+    "  --domain N        DDS domain (default: $LOOKOUT_DOMAIN_ID, else $ROS_DOMAIN_ID, else 0)\n"
+    "  --listen H:P      address to serve the page on (default 127.0.0.1:8080; port 0: any)\n"
+    "  --token T         token every request must carry (?token=T or 'Authorization: Bearer T');\n"
+    "                    default $LOOKOUT_DASHBOARD_TOKEN; required off loopback\n"
+    "  --frame-rate HZ   camera frames re-encoded per second at most (default 5)\n"
+    "  --event-rate HZ   live updates pushed to each page per second at most (default 5)\n"
+    "  --log-level L     trace, debug, info, warn, error (default info)\n";
+
+[[noreturn]] void usage_error(const std::string& what) {
+  std::cerr << "lookout_dashboard: " << what << "\n" << kUsage;
+  std::exit(2);
+}
+
+double positive(const std::string& flag, const std::string& text, double max) {
+  char* end = nullptr;
+  const double v = std::strtod(text.c_str(), &end);
+  if (text.empty() || *end != '\0' || !(v > 0) || v > max) {
+    usage_error(flag + " '" + text + "': expected a number above 0 and at most " +
+                std::to_string(static_cast<int>(max)));
+  }
+  return v;
+}
+
+Args parse(int argc, char** argv) {
+  Args a;
+  for (int i = 1; i < argc; ++i) {
+    const std::string flag = argv[i];
+    auto value = [&]() -> std::string {
+      if (i + 1 >= argc) usage_error(flag + " needs a value");
+      return argv[++i];
+    };
+    if (flag == "-h" || flag == "--help") {
+      std::cout << kUsage;
+      std::exit(0);
+    } else if (flag == "--domain") {
+      const std::string v = value();
+      char* end = nullptr;
+      const long d = std::strtol(v.c_str(), &end, 10);
+      if (v.empty() || *end != '\0' || d < 0 || d > 232) {
+        usage_error("--domain '" + v + "': expected a number from 0 to 232");
+      }
+      a.domain = static_cast<int>(d);
+    } else if (flag == "--listen") {
+      a.listen = value();
+    } else if (flag == "--token") {
+      a.token = value();
+    } else if (flag == "--frame-rate") {
+      a.frame_rate = positive(flag, value(), 60);
+    } else if (flag == "--event-rate") {
+      a.event_rate = positive(flag, value(), 60);
+    } else if (flag == "--log-level") {
+      a.log_level = value();
+    } else {
+      usage_error("unknown argument '" + flag + "'");
+    }
+  }
+  return a;
+}
+
+// Drops a rejected sample with a warning, at most once a second per topic.
+class Rejections {
+ public:
+  explicit Rejections(spdlog::logger& log) : log_(log) {}
+  void operator()(const std::string& topic, const std::string& why) {
+    if (why.empty()) return;
+    std::lock_guard lock(mutex_);
+    limits_[topic].warn(log_, "dropped a sample of {}: {}", topic, why);
+  }
+
+ private:
+  spdlog::logger& log_;
+  std::mutex mutex_;
+  std::map<std::string, runtime::RateLimitedLog> limits_;
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const Args args = parse(argc, argv);
+  spdlog::level::level_enum level{};
+  ListenAddress listen;
+  std::string token;
+  try {
+    level = runtime::parse_log_level(args.log_level);
+    listen = parse_listen_address(args.listen);
+    token = resolve_token(listen, args.token, std::getenv("LOOKOUT_DASHBOARD_TOKEN"));
+  } catch (const std::exception& e) {
+    std::cerr << "lookout_dashboard: " << e.what() << "\n";
+    return 2;
+  }
+
+  // Signals are taken by one thread (sigwait) that shuts the context down; every other
+  // thread, started below, inherits the blocked mask.
+  sigset_t signals;
+  sigemptyset(&signals);
+  sigaddset(&signals, SIGINT);
+  sigaddset(&signals, SIGTERM);
+  pthread_sigmask(SIG_BLOCK, &signals, nullptr);
+  signal(SIGPIPE, SIG_IGN);  // a browser that goes away is a failed write, not a crash
+
+  try {
+    runtime::ContextOptions co;
+    co.domain_id = args.domain;
+    auto context = runtime::Context::create(co);
+    runtime::NodeOptions no;
+    no.context = context;
+    no.name = "dashboard";
+    no.log_level = level;
+    auto node = std::make_shared<runtime::Node>(no);
+    auto& log = node->logger();
+    auto state = std::make_shared<DashboardState>();
+    Rejections reject(log);
+
+    ServerOptions so;
+    so.listen = listen;
+    so.token = token;
+    so.event_rate_hz = args.event_rate;
+    DashboardServer server(so, state, node->logger_ptr());
+    FrameEncoder encoder(
+        args.frame_rate, [state](EncodedFrame f) { state->on_frame(std::move(f)); },
+        node->logger_ptr());
+
+    using namespace lookout_msgs::msg;
+    namespace rt = lookout::runtime;
+    auto keep_all = rt::QosProfile::latched();
+    keep_all.history = rt::History::kKeepAll;
+    std::vector<std::shared_ptr<void>> subs;
+    subs.push_back(node->create_subscription<nav_msgs::msg::OccupancyGrid>(
+        "/map", rt::QosProfile::latched(), [&](const nav_msgs::msg::OccupancyGrid& m) {
+          try {
+            reject("/map", state->on_map(m, encode_map_png(m)));
+          } catch (const std::exception& e) {
+            reject("/map", e.what());
+          }
+        }));
+    subs.push_back(node->create_subscription<NavGraph>(
+        "/nav_graph", rt::QosProfile::latched(),
+        [&](const NavGraph& g) { reject("/nav_graph", state->on_graph(g)); }));
+    subs.push_back(node->create_subscription<ViewPlan>(
+        "/search/plan", rt::QosProfile::latched(),
+        [&](const ViewPlan& p) { reject("/search/plan", state->on_plan(p)); }));
+    subs.push_back(node->create_subscription<BaseState>(
+        "/base/state", "default",
+        [&](const BaseState& b) { reject("/base/state", state->on_base(b)); }));
+    subs.push_back(node->create_subscription<PtzState>(
+        "/ptz/state", "default",
+        [&](const PtzState& p) { reject("/ptz/state", state->on_ptz(p)); }));
+    subs.push_back(node->create_subscription<SearchStatus>(
+        "/search/status", "default",
+        [&](const SearchStatus& s) { reject("/search/status", state->on_status(s)); }));
+    subs.push_back(node->create_subscription<ObjectFound>(
+        "/search/found", keep_all, [&](const ObjectFound& f) {
+          const std::string why = state->on_found(f);
+          reject("/search/found", why);
+          if (why.empty()) {
+            log.info("found '{}' at ({:.2f}, {:.2f}, {:.2f}) m", f.object, f.position.x,
+                     f.position.y, f.position.z);
+          }
+        }));
+    subs.push_back(node->create_subscription<Detections>(
+        "/search/detections", "sensor_data",
+        [&](const Detections& d) { reject("/search/detections", state->on_detections(d)); }));
+    subs.push_back(node->create_subscription<sensor_msgs::msg::Image>(
+        "/camera/image_raw", "sensor_data",
+        [&](std::shared_ptr<const sensor_msgs::msg::Image> image) {
+          encoder.submit(std::move(image));
+        }));
+
+    std::atomic<bool> signalled{false};
+    std::thread signal_waiter([&] {
+      int sig = 0;
+      sigwait(&signals, &sig);
+      signalled = true;
+      context->shutdown();
+    });
+    log.info("serving {} (DDS domain {}){}", server.url(), context->domain_id(),
+             token.empty() ? "" : ", token required");
+    runtime::Executor executor(context);
+    executor.add_node(node);
+    executor.spin();
+    log.info("stopping: {} camera frame(s) received, {} shown, {} dropped", encoder.submitted(),
+             encoder.encoded(), encoder.dropped());
+    executor.remove_node(node);
+    // The waiter may still be in sigwait: wake it with a signal it is waiting for.
+    if (!signalled) pthread_kill(signal_waiter.native_handle(), SIGTERM);
+    signal_waiter.join();
+    return 0;
+  } catch (const std::exception& e) {
+    std::cerr << "lookout_dashboard: " << e.what() << "\n";
+    return 1;
+  }
+}
