@@ -242,19 +242,30 @@ std::string DashboardState::on_plan(const ViewPlan& p) {
       return "view " + std::to_string(v.view_id) + " has a pan or tilt that is not finite";
     }
   }
-  // A late, older revision of the same plan says nothing new.
-  if (plan_ && plan_->request_id == p.request_id && p.revision < plan_->revision &&
-      request_id_ == p.request_id) {
-    ++rejected_["plan"];
-    return "plan revision " + std::to_string(p.revision) + " is older than revision " +
-           std::to_string(plan_->revision);
-  }
   ++received_["plan"];
-  if (request_id_ && *request_id_ != p.request_id && status_ &&
-      status_->request_id != p.request_id) {
-    new_search_locked(p.request_id);
-  }
+  // One planner sends its revisions in order (reliable DDS), so an older revision of the same
+  // request comes from another planner: the search was restarted.
+  const bool restarted = plan_ && plan_->request_id == p.request_id && p.revision < plan_->revision;
+  const bool other_request = request_id_ && *request_id_ != p.request_id &&
+                             (!status_ || status_->request_id != p.request_id);
+  if (restarted || other_request) new_search_locked(p.request_id);
   if (!request_id_) request_id_ = p.request_id;
+  // Known views keep their place and take the revision's status; those it leaves out are
+  // dropped from the plan; new ones follow.
+  std::map<uint32_t, const PlannedView*> in_revision;
+  for (const auto& v : p.views) in_revision[v.view_id] = &v;
+  for (auto& v : views_) {
+    const auto it = in_revision.find(v.view_id);
+    if (it == in_revision.end()) {
+      v.status = PlannedView::DROPPED;
+    } else {
+      v = *it->second;
+      in_revision.erase(it);
+    }
+  }
+  for (const auto& v : p.views) {
+    if (in_revision.count(v.view_id)) views_.push_back(v);
+  }
   plan_ = p;
   changed_locked();
   return {};
@@ -378,7 +389,10 @@ void DashboardState::new_search_locked(uint32_t request_id) {
   path_.clear();
   if (base_) path_.emplace_back(base_->pose.x, base_->pose.y);
   detections_.clear();
-  if (plan_ && plan_->request_id != request_id) plan_.reset();
+  plan_.reset();
+  views_.clear();
+  // What the old search said is no yardstick for the new one.
+  status_.reset();
 }
 
 nlohmann::json DashboardState::to_json() const {
@@ -402,14 +416,12 @@ nlohmann::json DashboardState::to_json() const {
   if (plan_) {
     json views = json::array();
     std::size_t pending = 0, done = 0, dropped = 0;
-    for (const auto& v : plan_->views) {
+    for (const auto& v : views_) {
       std::string state = view_status_name(v.status);
-      if (v.status == PlannedView::PENDING) {
-        if (looking_at_ && *looking_at_ == v.view_id) {
-          state = "current";
-        } else if (done_views_.count(v.view_id)) {
-          state = "done";
-        }
+      if (looking_at_ && *looking_at_ == v.view_id) {
+        state = "current";
+      } else if (done_views_.count(v.view_id)) {
+        state = "done";
       }
       pending += state == "pending" || state == "current";
       done += state == "done";

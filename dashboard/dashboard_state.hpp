@@ -82,6 +82,9 @@ class DashboardState {
   std::shared_ptr<const std::string> map_png_;
   std::optional<lookout_msgs::msg::NavGraph> graph_;
   std::optional<lookout_msgs::msg::ViewPlan> plan_;
+  // Every view of this search's plan revisions, in plan order: a later revision leaves out the
+  // views it no longer needs (objects found), which the page still shows, done or dropped.
+  std::vector<lookout_msgs::msg::PlannedView> views_;
   std::optional<lookout_msgs::msg::BaseState> base_;
   std::optional<lookout_msgs::msg::PtzState> ptz_;
   std::optional<lookout_msgs::msg::SearchStatus> status_;

@@ -18,7 +18,7 @@ constexpr const char* kCommonHeaders =
     "Cache-Control: no-store\r\n"
     "X-Content-Type-Options: nosniff\r\n"
     "Content-Security-Policy: default-src 'none'; script-src 'unsafe-inline'; "
-    "style-src 'unsafe-inline'; img-src 'self'; connect-src 'self'\r\n"
+    "style-src 'unsafe-inline'; img-src 'self' data:; connect-src 'self'\r\n"
     "Connection: close\r\n";
 
 void send(mg_connection* conn, int code, const char* reason, const char* type,

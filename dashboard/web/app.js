@@ -75,7 +75,6 @@
     const oy = pad + ((h - 2 * pad) - scale * (b.hi[1] - b.lo[1])) / 2;
     const X = (x) => ox + (x - b.lo[0]) * scale;
     const Y = (y) => h - oy - (y - b.lo[1]) * scale;
-    const px = 1 / scale;  // one pixel in metres
 
     if (s.map && mapImage.complete && mapImage.naturalWidth > 0 && mapImageSeq === s.map.seq) {
       // Row 0 of the grid is at the origin (the bottom): draw in world coordinates, y up.
@@ -187,7 +186,6 @@
     ctx.fillRect(12, h - 14, scale, 3);
     ctx.font = "11px sans-serif";
     ctx.fillText("1 m", 12, h - 18);
-    void px;
   }
 
   // ---- camera ----------------------------------------------------------------------------
@@ -196,14 +194,13 @@
     const s = state;
     const f = s && s.frame;
     const fw = (f && f.width) || 320, fh = (f && f.height) || 240;
-    const w = Math.max(320, canvas.clientWidth || 320);
-    const h = Math.round(w * fh / fw);
+    const w = 2 * fw, h = 2 * fh;
     if (canvas.width !== w || canvas.height !== h) { canvas.width = w; canvas.height = h; }
     ctx.fillStyle = "#222";
     ctx.fillRect(0, 0, w, h);
     if (!f || frameSeqShown < 0 || !frameImage.complete || frameImage.naturalWidth === 0) {
       ctx.fillStyle = "#adb5bd";
-      ctx.font = "14px sans-serif";
+      ctx.font = "20px sans-serif";
       ctx.fillText("waiting for /camera/image_raw…", 16, 24);
       return;
     }
@@ -211,8 +208,8 @@
     canvas.dataset.frameSeq = String(frameSeqShown);
     const d = s.frame_detections;
     const k = w / fw;
-    ctx.lineWidth = 2;
-    ctx.font = "12px sans-serif";
+    ctx.lineWidth = 3;
+    ctx.font = "16px sans-serif";
     if (d) {
       ctx.setLineDash([6, 4]);
       ctx.strokeStyle = "#22b8cf";
@@ -227,9 +224,9 @@
         ctx.strokeRect(hy.x * k, hy.y * k, hy.width * k, hy.height * k);
         const label = hy.object + (hy.distance !== null && hy.distance > 0 ? " " + fmt(hy.distance, 1) + " m" : "");
         ctx.fillStyle = "#000a";
-        ctx.fillRect(hy.x * k, hy.y * k - 15, ctx.measureText(label).width + 6, 15);
+        ctx.fillRect(hy.x * k, Math.max(0, hy.y * k - 20), ctx.measureText(label).width + 6, 20);
         ctx.fillStyle = "#fcc419";
-        ctx.fillText(label, hy.x * k + 3, hy.y * k - 3);
+        ctx.fillText(label, hy.x * k + 3, Math.max(16, hy.y * k - 4));
       }
     }
     let caption = "frame " + f.seq;
@@ -251,7 +248,7 @@
     setText("st-node", st && st.node >= 0 ? String(st.node) : (s.robot && s.robot.node >= 0 ? String(s.robot.node) : "–"));
     setText("st-view", st && st.state === "looking" ? String(st.view) : "–");
     const p = s.plan;
-    let views = st ? st.views_done + " (" + st.views_total + " to do in the plan)" : "–";
+    let views = st ? st.views_done + " of " + st.views_total + " planned" : "–";
     if (p) views += " · shown: " + p.views_done + " done, " + p.views_pending + " to do, " + p.views_dropped + " dropped";
     setText("st-views", views);
     setText("st-left", st ? (st.objects_left.length ? st.objects_left.join(", ") : "none") : "–");

@@ -165,10 +165,42 @@ TEST(DashboardJson, ViewsAreMarkedCurrentThenDone) {
   EXPECT_EQ(j["plan"]["views_done"], 2);
   EXPECT_EQ(j["plan"]["views_pending"], 0);
   EXPECT_EQ(j["plan"]["views_dropped"], 1);
-  // An older revision arriving late is refused; a newer one replaces the plan.
-  ASSERT_EQ(s.on_plan(plan(1, 3)), "");
-  EXPECT_NE(s.on_plan(plan(1, 2)), "");
-  EXPECT_EQ(s.to_json()["plan"]["revision"], 3);
+  // A later revision that no longer needs view 1 (its objects were found): still shown, done.
+  auto revised = plan(1, 3);
+  revised.views.erase(revised.views.begin() + 1);
+  ASSERT_EQ(s.on_plan(revised), "");
+  j = s.to_json();
+  EXPECT_EQ(j["plan"]["revision"], 3);
+  EXPECT_EQ(j["plan"]["views"].size(), 3u);
+  EXPECT_EQ(view_state(j, 1), "done");
+  // The last revision of a finished search has no views left; what was seen stays.
+  auto last = plan(1, 4);
+  last.views.clear();
+  ASSERT_EQ(s.on_plan(last), "");
+  j = s.to_json();
+  EXPECT_EQ(view_state(j, 0), "done");
+  EXPECT_EQ(view_state(j, 1), "done");
+  EXPECT_EQ(view_state(j, 2), "dropped");
+}
+
+TEST(DashboardJson, AnOlderRevisionMeansTheSearchWasRestarted) {
+  DashboardState s;
+  ASSERT_EQ(s.on_status(status(1, SearchStatus::LOOKING, 0, 50)), "");
+  ASSERT_EQ(s.on_plan(plan(1, 2)), "");
+  ASSERT_EQ(s.on_found(found(1, "book")), "");
+  ASSERT_EQ(s.on_status(status(1, SearchStatus::LOOKING, 1, 51)), "");
+  // A restarted planner (same request id, revision 0) comes before the new search's status.
+  ASSERT_EQ(s.on_plan(plan(1, 0)), "");
+  json j = s.to_json();
+  EXPECT_EQ(j["search_epoch"], 1);
+  EXPECT_TRUE(j["found"].empty());
+  EXPECT_EQ(j["plan"]["revision"], 0);
+  EXPECT_EQ(view_state(j, 0), "pending");
+  // Its status, robot time starting over, does not reset the search a second time.
+  ASSERT_EQ(s.on_status(status(1, SearchStatus::PLANNING, 0, 0)), "");
+  j = s.to_json();
+  EXPECT_EQ(j["search_epoch"], 1);
+  EXPECT_EQ(j["plan"]["revision"], 0);
 }
 
 TEST(DashboardJson, FoundObjectsRobotAndPath) {
@@ -257,7 +289,9 @@ TEST(DashboardJson, ANewSearchClearsTheOldOne) {
   j = s.to_json();
   EXPECT_EQ(j["search_epoch"], 2);
   EXPECT_TRUE(j["found"].empty());
-  EXPECT_EQ(view_state(j, 0), "pending");
+  EXPECT_TRUE(j["plan"].is_null());
+  ASSERT_EQ(s.on_plan(plan(2, 0)), "");
+  EXPECT_EQ(view_state(s.to_json(), 0), "pending");
 }
 
 TEST(DashboardJson, ARejectedRequestLeavesTheRunningSearchAlone) {
