@@ -9,6 +9,35 @@
 
 namespace lookout::vision {
 
+std::vector<SiftMatch> geometric_inliers(const std::vector<SiftMatch>& matches,
+                                         const ObjectModel& object, const VisionOptions& options,
+                                         std::vector<cv::Point2f>* outline) {
+  if (outline) outline->clear();
+  if (matches.size() < 4) return {};
+  std::vector<cv::Point2f> src, dst;
+  for (const auto& m : matches) {
+    src.push_back(m.training_point);
+    dst.push_back(m.image_point);
+  }
+  std::vector<uint8_t> inlier;
+  const cv::Mat h =
+      cv::findHomography(src, dst, cv::RANSAC, options.ransac_reprojection_px, inlier);
+  std::vector<SiftMatch> kept;
+  if (h.empty()) return kept;
+  for (size_t i = 0; i < matches.size(); ++i) {
+    if (inlier[i]) kept.push_back(matches[i]);
+  }
+  if (outline) {
+    const cv::Rect& r = object.roi;
+    std::vector<cv::Point2f> corners{{float(r.x), float(r.y)},
+                                     {float(r.x + r.width), float(r.y)},
+                                     {float(r.x + r.width), float(r.y + r.height)},
+                                     {float(r.x), float(r.y + r.height)}};
+    cv::perspectiveTransform(corners, *outline, h);
+  }
+  return kept;
+}
+
 std::optional<double> distance_from_outline(const std::vector<cv::Point2f>& outline,
                                             const ObjectModel& object, double focal_px,
                                             double tilt_rad) {
@@ -45,31 +74,7 @@ Recognition recognize(const cv::Mat& image, double zoom, const ObjectModel& obje
     image_features = &own;
   }
   std::vector<SiftMatch> matches = match_sift(object.sift, *image_features, options.sift_ratio);
-  if (options.geometric_check && matches.size() >= 4) {
-    std::vector<cv::Point2f> src, dst;
-    for (const auto& m : matches) {
-      src.push_back(m.training_point);
-      dst.push_back(m.image_point);
-    }
-    std::vector<uint8_t> inlier;
-    const cv::Mat h =
-        cv::findHomography(src, dst, cv::RANSAC, options.ransac_reprojection_px, inlier);
-    std::vector<SiftMatch> kept;
-    if (!h.empty()) {
-      for (size_t i = 0; i < matches.size(); ++i) {
-        if (inlier[i]) kept.push_back(matches[i]);
-      }
-      const cv::Rect& r = object.roi;
-      std::vector<cv::Point2f> corners{{float(r.x), float(r.y)},
-                                       {float(r.x + r.width), float(r.y)},
-                                       {float(r.x + r.width), float(r.y + r.height)},
-                                       {float(r.x), float(r.y + r.height)}};
-      cv::perspectiveTransform(corners, out.outline, h);
-    }
-    matches = std::move(kept);
-  } else if (options.geometric_check) {
-    matches.clear();
-  }
+  if (options.geometric_check) matches = geometric_inliers(matches, object, options, &out.outline);
   out.matches = static_cast<int>(matches.size());
   out.fraction =
       out.training_features > 0 ? static_cast<double>(out.matches) / out.training_features : 0.0;

@@ -37,6 +37,12 @@ Recognition recognize(const cv::Mat& image, double zoom, const ObjectModel& obje
                       const SiftFeatures* image_features = nullptr, bool skip_sanity = false,
                       double tilt_rad = 0.0);
 
+// The matches consistent with one homography (RANSAC, options.ransac_reprojection_px), and the
+// training region's outline mapped by it when `outline` is given; empty below 4 matches.
+std::vector<SiftMatch> geometric_inliers(const std::vector<SiftMatch>& matches,
+                                         const ObjectModel& object, const VisionOptions& options,
+                                         std::vector<cv::Point2f>* outline = nullptr);
+
 // Depth of an upright object's front face from its outline in the image (corners top-left,
 // top-right, bottom-right, bottom-left): f * H * cos(tilt) / mean vertical edge, or
 // f * W / mean horizontal edge when smaller (an outline foreshortened by yaw or tilt only ever

@@ -206,7 +206,10 @@ void VisualSearch::process(const Frame& frame) {
     ZoomRequirement zf = required_magnification(d.distance_m, model.width_m, model.height_m,
                                                 model.training_size_px(), camera_model_);
     if (zf.unclamped < options_.sift_distance_below_magnification * zc) {
-      const auto matches = match_sift(model.sift, frame_sift(), options_.sift_ratio);
+      auto matches = match_sift(model.sift, frame_sift(), options_.sift_ratio);
+      // With the geometric check, only matches that agree on one plane give a distance: a few
+      // chance matches on a small, far object are otherwise taken for a close one.
+      if (options_.geometric_check) matches = geometric_inliers(matches, model, options_);
       if (auto ds = estimate_distance_from_sift(matches, model.width_m, model.roi.width,
                                                 image_size.width, hfov, options_)) {
         d = *ds;
