@@ -12,7 +12,8 @@ struct PlannerOptions {
   double cell_size = 0.5;
   // Candidate pan directions per node, evenly spaced over a full turn (2.1.2).
   int pan_directions = 16;
-  // Views that must cover each (object, cell) pair before it is removed (2.1.4).
+  // Views that must cover each (object, cell) pair before it is removed (2.1.4). Above 1 they
+  // come from as many different nodes, so the pair is seen from several directions (5.4).
   int views_per_pair = 1;
   // Cells closer than this to a view's node get tilt views (2.1.5).
   double tilt_distance = 2.0;

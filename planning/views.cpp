@@ -48,6 +48,22 @@ CandidateViews candidate_views(const std::vector<Eigen::Vector2d>& node_position
         if (dist == 0.0 || !objects[o].admits(dist)) continue;
         const double bearing = std::atan2(d.y(), d.x());
         const auto id = static_cast<std::uint32_t>(o * n_cells + k);
+        if (options.views_per_pair > 1) {
+          // Several views of a pair must come from different nodes (paper 5.4: a face is seen
+          // from some directions only), so each node offers the pair in one direction only: the
+          // one it is most central in.
+          int best = -1;
+          double best_off = half_fov + 1e-12;
+          for (int dir = 0; dir < n_dir; ++dir) {
+            const double off = std::abs(wrap_angle(bearing - candidate_pan(dir, n_dir)));
+            if (off <= best_off) {
+              best_off = off;
+              best = dir;
+            }
+          }
+          if (best >= 0) per_dir[best].push_back(id);
+          continue;
+        }
         for (int dir = 0; dir < n_dir; ++dir) {
           if (std::abs(wrap_angle(bearing - candidate_pan(dir, n_dir))) <= half_fov + 1e-12)
             per_dir[dir].push_back(id);

@@ -43,7 +43,9 @@ struct CandidateViews {
 };
 
 // For every node position in `nodes` and every pan direction, the pairs (object, cell) such that
-// the cell centre is in the field of view and at a distance the object admits.
+// the cell centre is in the field of view and at a distance the object admits. With
+// views_per_pair > 1 a node offers each pair in its most central direction only, so that a
+// pair's views come from different nodes.
 CandidateViews candidate_views(const std::vector<Eigen::Vector2d>& node_positions,
                                const std::vector<std::size_t>& nodes,
                                const std::vector<Eigen::Vector2d>& cell_centres,
