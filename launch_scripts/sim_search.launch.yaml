@@ -14,6 +14,9 @@ components:
     class: lookout::search::Planner
     parameters:
       world: "$(dirname)/worlds/office_room.yaml"
+      # Each (object, cell) pair from two different nodes: a face is seen from some directions
+      # only (paper 5.4); with one view the cup, facing away from the view chosen, was never found.
+      views_per_pair: 2
   - name: vision
     class: lookout::search::Vision
     parameters:
