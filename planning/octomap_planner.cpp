@@ -476,16 +476,39 @@ OctoMapPlan plan_views_octomap(const PlanningProblem& problem, const octomap::Oc
     std::vector<Candidate> cands;
     SetCoverInstance inst{pair_of.size(), {}, options.views_per_pair};
     for (std::size_t a = 0; a < room.nodes.size(); ++a) {
+      std::vector<std::vector<std::uint32_t>> per_dir(n_dir);
       for (int dir = 0; dir < n_dir; ++dir) {
         const double pan = candidate_pan(dir, n_dir);
-        std::vector<std::uint32_t> ids;
         for (std::size_t o = 0; o < n_obj; ++o)
           for (std::size_t c = 0; c < n_cells; ++c)
             if (exists[o * n_cells + c] && sees(a, pan, elig[c][o], o))
-              ids.push_back(dense[o * n_cells + c]);
-        if (ids.empty()) continue;
-        cands.push_back({a, pan});
-        inst.sets.push_back(std::move(ids));
+              per_dir[dir].push_back(dense[o * n_cells + c]);
+      }
+      if (options.views_per_pair > 1) {
+        // As in the grid planner: a pair's several views come from different nodes, so a node
+        // offers each pair in one direction only, the middle one of those that see it.
+        std::map<std::uint32_t, std::vector<int>> dirs_of;
+        for (int dir = 0; dir < n_dir; ++dir)
+          for (std::uint32_t id : per_dir[dir]) dirs_of[id].push_back(dir);
+        for (auto& ids : per_dir) ids.clear();
+        for (const auto& [id, dirs] : dirs_of) {
+          // The directions seeing a pair form one run around the circle; find where it starts.
+          std::size_t start = 0;
+          for (std::size_t k = 0; k < dirs.size(); ++k) {
+            const int prev = dirs[(k + dirs.size() - 1) % dirs.size()];
+            if (dirs.size() == 1 || (dirs[k] - prev + n_dir) % n_dir != 1) {
+              start = k;
+              break;
+            }
+          }
+          per_dir[dirs[(start + dirs.size() / 2) % dirs.size()]].push_back(id);
+        }
+        for (auto& ids : per_dir) std::sort(ids.begin(), ids.end());
+      }
+      for (int dir = 0; dir < n_dir; ++dir) {
+        if (per_dir[dir].empty()) continue;
+        cands.push_back({a, candidate_pan(dir, n_dir)});
+        inst.sets.push_back(std::move(per_dir[dir]));
       }
     }
     SetCoverResult cover = solver(inst);
