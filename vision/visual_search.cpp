@@ -208,8 +208,12 @@ void VisualSearch::process(const Frame& frame) {
     if (zf.unclamped < options_.sift_distance_below_magnification * zc) {
       auto matches = match_sift(model.sift, frame_sift(), options_.sift_ratio);
       // With the geometric check, only matches that agree on one plane give a distance: a few
-      // chance matches on a small, far object are otherwise taken for a close one.
-      if (options_.geometric_check) matches = geometric_inliers(matches, model, options_);
+      // chance matches on a small, far object are otherwise taken for a close one. A homography
+      // fits any four matches, so it is evidence only with an adequate number of inliers.
+      if (options_.geometric_check) {
+        matches = geometric_inliers(matches, model, options_);
+        if (static_cast<int>(matches.size()) < options_.sift_adequate_matches) matches.clear();
+      }
       if (auto ds = estimate_distance_from_sift(matches, model.width_m, model.roi.width,
                                                 image_size.width, hfov, options_)) {
         d = *ds;
