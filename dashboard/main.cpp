@@ -81,8 +81,8 @@ Args parse(int argc, char** argv) {
       const std::string v = value();
       char* end = nullptr;
       const long d = std::strtol(v.c_str(), &end, 10);
-      if (v.empty() || *end != '\0' || d < 0 || d > 232) {
-        usage_error("--domain '" + v + "': expected a number from 0 to 232");
+      if (v.empty() || *end != '\0' || d < 0 || d > 230) {
+        usage_error("--domain '" + v + "': expected a number from 0 to 230");
       }
       a.domain = static_cast<int>(d);
     } else if (flag == "--listen") {

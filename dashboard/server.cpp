@@ -73,7 +73,8 @@ DashboardServer::DashboardServer(ServerOptions options, std::shared_ptr<Dashboar
   if (ctx_ == nullptr) {
     mg_exit_library();
     throw std::runtime_error("cannot listen on " + ports + ": " +
-                             (error_text[0] ? std::string(error_text) : "civetweb failed"));
+                             (error_text[0] ? std::string(error_text) : "civetweb failed") +
+                             " (is the port in use, or the address not this machine's?)");
   }
   mg_server_port bound[4] = {};
   const int n = mg_get_server_ports(ctx_, 4, bound);

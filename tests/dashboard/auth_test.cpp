@@ -1,16 +1,13 @@
 // Who may talk to the dashboard: listen addresses, tokens, and the server refusing requests
 // without the right token (a real civetweb server on a loopback port the system picks).
-#include <arpa/inet.h>
 #include <gtest/gtest.h>
-#include <netinet/in.h>
-#include <sys/socket.h>
-#include <unistd.h>
 
 #include <nlohmann/json.hpp>
 
 #include "components/runtime/logging.hpp"
 #include "dashboard/auth.hpp"
 #include "dashboard/server.hpp"
+#include "tests/dashboard/http_get.hpp"
 
 using namespace lookout::dashboard;
 
@@ -93,42 +90,13 @@ TEST(Token, RequiredOffLoopback) {
   }
 }
 
+using lookout::testing::http_get;
+
 namespace {
 
-struct Response {
-  int code = 0;
-  std::string headers;
-  std::string body;
-};
-
-// A plain HTTP/1.0 request over a socket, so the test depends on nothing but the server.
-Response get(int port, const std::string& target, const std::string& extra_headers = "") {
-  Response r;
-  const int fd = socket(AF_INET, SOCK_STREAM, 0);
-  sockaddr_in addr{};
-  addr.sin_family = AF_INET;
-  addr.sin_port = htons(static_cast<uint16_t>(port));
-  addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-  if (connect(fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr) != 0) {
-    close(fd);
-    return r;
-  }
-  const std::string request =
-      "GET " + target + " HTTP/1.0\r\nHost: localhost\r\n" + extra_headers + "\r\n";
-  if (write(fd, request.data(), request.size()) != static_cast<ssize_t>(request.size())) {
-    close(fd);
-    return r;
-  }
-  std::string all;
-  char buffer[4096];
-  for (ssize_t n; (n = read(fd, buffer, sizeof buffer)) > 0;) all.append(buffer, n);
-  close(fd);
-  const auto end = all.find("\r\n\r\n");
-  if (all.rfind("HTTP/1.", 0) != 0 || end == std::string::npos) return r;
-  r.code = std::stoi(all.substr(9, 3));
-  r.headers = all.substr(0, end);
-  r.body = all.substr(end + 4);
-  return r;
+lookout::testing::HttpResponse get(int port, const std::string& target,
+                                   const std::string& extra_headers = "") {
+  return http_get(port, target, extra_headers);
 }
 
 }  // namespace
