@@ -240,9 +240,9 @@
   function drawStatus() {
     const s = state, st = s.status;
     const badge = $("search-state");
-    const name = st ? st.state : (s.plan ? "running" : "waiting");
+    const name = st ? st.state : "no status yet";
     badge.textContent = name;
-    badge.className = "badge " + name;
+    badge.className = "badge " + name.replace(/ /g, "-");
     setText("st-request", s.request_id === null ? "–" : String(s.request_id));
     setText("st-room", st && st.room >= 0 ? String(st.room) : "–");
     setText("st-node", st && st.node >= 0 ? String(st.node) : (s.robot && s.robot.node >= 0 ? String(s.robot.node) : "–"));
@@ -255,7 +255,8 @@
     setText("st-images", st ? st.images + " / " + st.zooms : "–");
     const rt = st ? st.robot_time : (s.robot ? s.robot.robot_time : null);
     setText("st-robot-time", duration(rt));
-    setText("st-message", st ? st.message || "–" : "–");
+    setText("st-message", st ? st.message || "–" :
+      "none yet: /search/status is not latched, it comes with the search's next step");
     let headline = "";
     if (st) headline = "room " + (st.room >= 0 ? st.room : "–") + ", node " + (st.node >= 0 ? st.node : "–") +
       (st.state === "looking" ? ", view " + st.view : "") + " · " + st.objects_left.length + " object(s) left · robot time " + fmt(rt, 0) + " s";
