@@ -136,6 +136,7 @@ async function fetchState(url, token) {
 }
 
 let browser = null;
+let profile = null;
 async function main() {
   const token = randomBytes(16).toString("hex");
   const a = await startDashboard("dashboard", token);
@@ -148,7 +149,8 @@ async function main() {
   }
   log("requests without the right token are refused (401 / 403)");
 
-  const profile = fs.mkdtempSync(path.join(os.tmpdir(), "lookout-chromium-"));
+  // A fresh profile (Chromium's --user-data-dir) for every run.
+  profile = fs.mkdtempSync(path.join(os.tmpdir(), "lookout-chromium-"));
   browser = await chromium.launchPersistentContext(profile, {
     executablePath: args.chromium,
     headless: true,
@@ -248,5 +250,6 @@ try {
 } finally {
   if (browser) await browser.close().catch(() => {});
   for (const c of children) await stop(c);
+  if (profile) fs.rmSync(profile, { recursive: true, force: true });
 }
 process.exit(failed ? 1 : 0);
