@@ -5,6 +5,8 @@
 #include <deque>
 #include <stdexcept>
 
+#include <opencv2/calib3d.hpp>
+
 namespace lookout::vision {
 
 double distance_from_apparent_width(double width_m, double apparent_width_px, int image_width_px,
@@ -52,14 +54,56 @@ cv::Rect cells_bounding_box(const VoteMatrix& votes, const std::vector<cv::Point
   return box;
 }
 
+cv::Rect snap_box_to_labels(const VoteMatrix& votes, const cv::Rect& box, double min_fraction) {
+  const cv::Mat& labels = votes.labels;
+  if (labels.empty() || box.area() <= 0) return box;
+  CV_Assert(labels.type() == CV_16S);
+  const int s = votes.label_stride;
+  // Lattice bounds [x0, x1) x [y0, y1) of the box.
+  int x0 = std::min(labels.cols - 1, (box.x + s - 1) / s);
+  int y0 = std::min(labels.rows - 1, (box.y + s - 1) / s);
+  int x1 = std::max(x0 + 1, std::min(labels.cols, (box.x + box.width + s - 1) / s));
+  int y1 = std::max(y0 + 1, std::min(labels.rows, (box.y + box.height + s - 1) / s));
+  auto column = [&](int x) {
+    int n = 0;
+    for (int y = y0; y < y1; ++y) n += labels.at<int16_t>(y, x) >= 0;
+    return n >= min_fraction * (y1 - y0);
+  };
+  auto row = [&](int y) {
+    const auto* r = labels.ptr<int16_t>(y);
+    int n = 0;
+    for (int x = x0; x < x1; ++x) n += r[x] >= 0;
+    return n >= min_fraction * (x1 - x0);
+  };
+  // Grow one lattice step at a time on every side that qualifies, until none does (a grown row
+  // changes the columns' fractions and the other way round).
+  for (bool grown = true; grown;) {
+    const int before = (x1 - x0) + (y1 - y0);
+    if (x0 > 0 && column(x0 - 1)) --x0;
+    if (x1 < labels.cols && column(x1)) ++x1;
+    if (y0 > 0 && row(y0 - 1)) --y0;
+    if (y1 < labels.rows && row(y1)) ++y1;
+    grown = (x1 - x0) + (y1 - y0) > before;
+  }
+  while (x1 - x0 > 1 && !column(x0)) ++x0;
+  while (x1 - x0 > 1 && !column(x1 - 1)) --x1;
+  while (y1 - y0 > 1 && !row(y0)) ++y0;
+  while (y1 - y0 > 1 && !row(y1 - 1)) --y1;
+  return cv::Rect(x0 * s, y0 * s, (x1 - x0) * s, (y1 - y0) * s) &
+         cv::Rect(0, 0, votes.image_size.width, votes.image_size.height);
+}
+
 DistanceEstimate estimate_distance_from_votes(const VoteMatrix& votes, const Hypothesis& strongest,
                                               double threshold, double width_m, double hfov_rad,
-                                              double tolerance) {
+                                              double tolerance, double label_fraction) {
   const auto cells = associated_cells(votes, strongest, threshold, tolerance);
   DistanceEstimate d;
   d.method = DistanceEstimate::Method::VoteMatrix;
   d.quality = DistanceEstimate::Quality::Rough;
   d.bounding_box_px = cells_bounding_box(votes, cells);
+  if (label_fraction > 0.0) {
+    d.bounding_box_px = snap_box_to_labels(votes, d.bounding_box_px, label_fraction);
+  }
   d.apparent_width_px = d.bounding_box_px.width;
   d.distance_m =
       distance_from_apparent_width(width_m, d.apparent_width_px, votes.image_size.width, hfov_rad);
@@ -70,12 +114,27 @@ std::optional<DistanceEstimate> estimate_distance_from_sift(const std::vector<Si
                                                             double width_m, int training_width_px,
                                                             int image_width_px, double hfov_rad,
                                                             const VisionOptions& options) {
-  const int n = static_cast<int>(matches.size());
-  if (n < options.sift_rough_matches) return std::nullopt;
   if (training_width_px <= 0) throw std::invalid_argument("distance: training width must be > 0");
+  std::vector<SiftMatch> inliers;
+  if (options.sift_distance_inliers && matches.size() >= 4) {
+    std::vector<cv::Point2f> src, dst;
+    for (const auto& m : matches) {
+      src.push_back(m.training_point);
+      dst.push_back(m.image_point);
+    }
+    std::vector<uint8_t> keep;
+    if (!cv::findHomography(src, dst, cv::RANSAC, options.ransac_reprojection_px, keep).empty()) {
+      for (size_t i = 0; i < matches.size(); ++i) {
+        if (keep[i]) inliers.push_back(matches[i]);
+      }
+    }
+  }
+  const std::vector<SiftMatch>& used = options.sift_distance_inliers ? inliers : matches;
+  const int n = static_cast<int>(used.size());
+  if (n < options.sift_rough_matches) return std::nullopt;
   std::vector<double> distances;
   distances.reserve(n);
-  for (const SiftMatch& m : matches) {
+  for (const SiftMatch& m : used) {
     if (m.training_scale <= 0.0f || m.image_scale <= 0.0f) continue;
     const double w = training_width_px * static_cast<double>(m.image_scale) / m.training_scale;
     distances.push_back(distance_from_apparent_width(width_m, w, image_width_px, hfov_rad));

@@ -43,14 +43,22 @@ std::vector<cv::Point> associated_cells(const VoteMatrix& votes, const Hypothesi
 // Bounding box in pixels of the cells, clipped to the image.
 cv::Rect cells_bounding_box(const VoteMatrix& votes, const std::vector<cv::Point>& cells);
 
-// Paper 3.3.1 with the strongest hypothesis.
+// The box snapped to the extent of the vote matrix's labelled pixels (see
+// VisionOptions::distance_label_fraction): grown while the lattice column or row just outside
+// has at least `min_fraction` labelled, edge columns and rows with less trimmed. The box itself
+// when the vote matrix carries no labels.
+cv::Rect snap_box_to_labels(const VoteMatrix& votes, const cv::Rect& box, double min_fraction);
+
+// Paper 3.3.1 with the strongest hypothesis; with `label_fraction` > 0 the box is snapped to the
+// labelled pixels first (beyond the paper).
 DistanceEstimate estimate_distance_from_votes(const VoteMatrix& votes, const Hypothesis& strongest,
                                               double threshold, double width_m, double hfov_rad,
-                                              double tolerance = 0.0);
+                                              double tolerance = 0.0, double label_fraction = 0.0);
 
 // Paper 3.3.2: each match gives D = W_real * (W_im * S_tr / (2 * W_tr * S_real)) / tan(alpha/2);
 // the median is returned, Adequate with >= options.sift_adequate_matches, Rough with
-// >= options.sift_rough_matches, nullopt with fewer.
+// >= options.sift_rough_matches, nullopt with fewer. With options.sift_distance_inliers, only
+// the matches consistent with one RANSAC homography count.
 std::optional<DistanceEstimate> estimate_distance_from_sift(const std::vector<SiftMatch>& matches,
                                                             double width_m, int training_width_px,
                                                             int image_width_px, double hfov_rad,

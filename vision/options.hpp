@@ -40,8 +40,9 @@ struct RfchOptions {
   int radius_px = 10;  // cooccurrence neighbourhood: pairs within this Chebyshev distance
   // Beyond the notes, for speed: pixels are labelled, and pairs counted, only on the lattice of
   // every label_stride_px-th pixel in x and y (the filters still see every pixel; the radius stays
-  // in image pixels). 1 labels every pixel.
-  int label_stride_px = 1;
+  // in image pixels). 1 labels every pixel; 2 is about 2.5x faster per object and frame with the
+  // same detection rates within noise (docs/BENCHMARKS.md, docs/EVALUATION.md).
+  int label_stride_px = 2;
   // Intersection divided by the expected (training density) mass of the region, so that rejected
   // pixels lower the score; or, when true, by the smaller of that and the region's own mass
   // (rfch_notes.md step 4's alternative), so that a cell only partly on the object can score 1.
@@ -78,9 +79,18 @@ struct VisionOptions {
   // Distance estimation (paper 3.3.1): a step of the monotone path may rise by this fraction of
   // the hypothesis's score (0: the paper's strict rule).
   double association_tolerance = 0.0;
+  // Beyond the paper: the associated cells' bounding box is snapped to the extent of labelled
+  // pixels (the object's own colours and textures), grown while the lattice column or row just
+  // outside it has at least this fraction labelled and trimmed where an edge column or row has
+  // less, so that the box is not cut to whole cells nor to the part of the object whose votes
+  // rise monotonically. 0: the paper's box of cells.
+  double distance_label_fraction = 0.0;
   // Distance estimation (paper 3.3.2).
   int sift_adequate_matches = 10;
   int sift_rough_matches = 4;
+  // Beyond the paper: the median is taken only over the matches that agree with one homography
+  // (RANSAC, ransac_reprojection_px), so that mismatches with random scale ratios do not count.
+  bool sift_distance_inliers = false;
 
   // Three-step search (paper 3.1).
   double sift_distance_below_magnification = 3.0;  // SIFT when required zoom < 3x current

@@ -703,6 +703,8 @@ void score_cells(VoteMatrix& vm, const cv::Mat& labels, const RfchModel& model) 
 VoteMatrix compute_vote_matrix(const cv::Mat& labels, const RfchModel& model, int cell_px,
                                int window_cells, cv::Size image_size) {
   VoteMatrix vm = empty_vote_matrix(labelled_image_size(labels, model, image_size), cell_px);
+  vm.labels = labels;
+  vm.label_stride = model.label_stride;
   if (window_cells == 1) {
     score_cells(vm, labels, model);
     return vm;

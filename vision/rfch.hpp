@@ -89,7 +89,9 @@ double image_similarity(const cv::Mat& image, const RfchModel& model);
 struct VoteMatrix {
   int cell_px = 15;
   cv::Size image_size;
-  cv::Mat votes;  // rows x cols of cells, CV_32F similarities in [0, 1]
+  cv::Mat votes;   // rows x cols of cells, CV_32F similarities in [0, 1]
+  cv::Mat labels;  // the labels the votes came from (CV_16S, on the lattice of label_stride)
+  int label_stride = 1;
   int rows() const { return votes.rows; }
   int cols() const { return votes.cols; }
   float at(int row, int col) const { return votes.at<float>(row, col); }

@@ -15,10 +15,18 @@ if(LOOKOUT_BUILD_BENCHMARKS)
   target_link_libraries(bench_vision PRIVATE lookout_vision benchmark::benchmark)
 endif()
 
-# The paper's vision evaluation (4.1, 4.2) on the simulator's eval worlds, when it is built.
-if(TARGET lookout_sim_world)
-  add_executable(vision_eval vision_eval.cpp)
-  target_link_libraries(vision_eval PRIVATE lookout_vision lookout_sim_world)
+# `lookout eval vision` (tools/eval/) on a tiny subset, so that the entry point cannot rot: one
+# object, two distances, one image, every output (tables, PNG plots, JSON).
+if(TARGET lookout-eval AND TARGET lookout)
+  add_test(NAME vision_eval_smoke_test
+           COMMAND lookout eval vision --world eval_wall --objects cup --nodes 2,4 --images 1
+                   --png ${CMAKE_CURRENT_BINARY_DIR}/eval_smoke
+                   --json ${CMAKE_CURRENT_BINARY_DIR}/eval_smoke/vision.json)
+  set_tests_properties(vision_eval_smoke_test PROPERTIES
+                       PASS_REGULAR_EXPRESSION "\\| 2\\.0 \\| 1 \\| .*\\] done" TIMEOUT 120)
+  add_test(NAME vision_eval_bad_node_test COMMAND lookout eval vision --nodes 9)
+  set_tests_properties(vision_eval_bad_node_test PROPERTIES
+                       PASS_REGULAR_EXPRESSION "--nodes: '9' is not a whole number in \\[1, 8\\]")
 endif()
 
 # lookout-train end to end: a database entry from box.png, then a clear failure on a bad image.

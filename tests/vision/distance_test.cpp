@@ -92,6 +92,52 @@ TEST(DistanceFromSift, MedianOverMatchesWithAdequateAndRoughCounts) {
   EXPECT_NEAR(adequate->distance_m, expected(1.0), 1e-9);
 }
 
+TEST(DistanceFromSift, InliersOnlyIgnoresMatchesOffTheHomography) {
+  VisionOptions o;
+  const double hfov = 0.8, w = 0.2;
+  // Ten matches of a carton seen at half size (image = training / 2 + offset, ratio 0.5) and
+  // eleven mismatches scattered at random with ratio 2: the plain median is a mismatch's.
+  std::vector<SiftMatch> m;
+  for (int i = 0; i < 10; ++i) {
+    const cv::Point2f t(10.0f + 20.0f * (i % 5), 10.0f + 30.0f * (i / 5));
+    m.push_back({t, t * 0.5f + cv::Point2f(40, 30), 4.0f, 2.0f, 1.0f});
+  }
+  cv::RNG rng(3);
+  for (int i = 0; i < 11; ++i) {
+    m.push_back({{rng.uniform(0.0f, 100.0f), rng.uniform(0.0f, 80.0f)},
+                 {rng.uniform(0.0f, 320.0f), rng.uniform(0.0f, 240.0f)},
+                 2.0f,
+                 4.0f,
+                 1.0f});
+  }
+  const double half = w * (320.0 / (2.0 * 100.0 * 0.5)) / std::tan(hfov / 2);
+  const auto plain = estimate_distance_from_sift(m, w, 100, 320, hfov, o);
+  ASSERT_TRUE(plain);
+  EXPECT_NEAR(plain->distance_m, half / 4.0, 1e-9);
+  o.sift_distance_inliers = true;
+  const auto inliers = estimate_distance_from_sift(m, w, 100, 320, hfov, o);
+  ASSERT_TRUE(inliers);
+  EXPECT_NEAR(inliers->distance_m, half, 1e-9);
+  EXPECT_GE(inliers->matches, 10);
+  EXPECT_LE(inliers->matches, 12);  // RANSAC may keep a mismatch that happens to fit
+}
+
+TEST(DistanceFromVotes, BoxSnapsToTheLabelledPixels) {
+  // A 60x60 image, 15 px cells; the object's labelled pixels cover x 12..41, y 12..31, and the
+  // only associated cell is (1, 1): its box [15, 30) is snapped to the labels' extent.
+  for (int stride : {1, 2}) {
+    VoteMatrix vm = matrix({{0, 0, 0, 0}, {0, 0.9f, 0, 0}, {0, 0, 0, 0}, {0, 0, 0, 0}}, 15);
+    vm.label_stride = stride;
+    vm.labels = cv::Mat(60 / stride, 60 / stride, CV_16S, cv::Scalar(-1));
+    vm.labels(cv::Rect(12 / stride, 12 / stride, 30 / stride, 20 / stride)).setTo(3);
+    EXPECT_EQ(snap_box_to_labels(vm, {15, 15, 15, 15}, 0.5), cv::Rect(12, 12, 30, 20))
+        << "stride " << stride;
+    const Hypothesis h{1, 1, 0.9f, vm.cell_centre(1, 1)};
+    EXPECT_EQ(estimate_distance_from_votes(vm, h, 0.5, 0.2, 0.8).apparent_width_px, 15);
+    EXPECT_EQ(estimate_distance_from_votes(vm, h, 0.5, 0.2, 0.8, 0.0, 0.5).apparent_width_px, 30);
+  }
+}
+
 TEST(DistanceFromSift, RejectsBadGeometry) {
   EXPECT_THROW(distance_from_apparent_width(0.2, 0.0, 320, 0.8), std::invalid_argument);
   EXPECT_THROW(distance_from_apparent_width(0.2, 10.0, 320, 0.0), std::invalid_argument);

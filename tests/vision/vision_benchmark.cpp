@@ -126,6 +126,16 @@ void BM_SiftExtractAndMatch(benchmark::State& state) {
 }
 BENCHMARK(BM_SiftExtractAndMatch)->Unit(benchmark::kMillisecond);
 
+void BM_SiftMatch(benchmark::State& state) {
+  const VisionOptions o;
+  const SiftFeatures& training = box_model().sift;
+  const SiftFeatures f = extract_sift(scene());
+  state.counters["image_features"] = static_cast<double>(f.size());
+  state.counters["training_features"] = static_cast<double>(training.size());
+  for (auto _ : state) benchmark::DoNotOptimize(match_sift(training, f, o.sift_ratio).size());
+}
+BENCHMARK(BM_SiftMatch)->Unit(benchmark::kMillisecond);
+
 void BM_Recognize(benchmark::State& state) {
   const VisionOptions o;
   const CameraModel cam(o);
@@ -216,4 +226,13 @@ BENCHMARK(BM_ThreeStepSearchFiveObjects)->Arg(1)->Arg(2)->Unit(benchmark::kMilli
 }  // namespace
 }  // namespace lookout::vision
 
-BENCHMARK_MAIN();
+// OpenCV single-threaded, so that CPU time is all the work (its worker threads are not counted
+// otherwise) and wall time equals CPU time on a quiet core.
+int main(int argc, char** argv) {
+  cv::setNumThreads(1);
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}

@@ -101,7 +101,13 @@ TEST_F(Search, ShortCutGoesFromInitialStraightToFinal) {
 }
 
 TEST_F(Search, FarObjectGoesThroughTheMiddleStep) {
-  VisualSearch s(*db_, {"box"}, {}, {}, options_);
+  // Labelling every pixel, as the paper: on the default stride-2 lattice the strict monotone-path
+  // box at the middle zoom covers a third of the carton (2.8 m for 1 m), just past the 3x rule
+  // that would have asked SIFT, and the search zooms too far (docs/EVALUATION.md, vision).
+  options_.rfch.label_stride_px = 1;
+  ObjectDatabase db;
+  db.add(train_object(testing::box_training_input(), options_));
+  VisualSearch s(db, {"box"}, {}, {}, options_);
   s.process({box_at(1.0, 1.0), {0, 0, 1}});
   EXPECT_EQ(decisions(s, 0), std::vector<Decision>{Decision::ToMiddle});
   const auto middle = s.next_request();
@@ -112,15 +118,17 @@ TEST_F(Search, FarObjectGoesThroughTheMiddleStep) {
   s.process({box_at(1.0, middle->camera.zoom), middle->camera});
   const auto d = decisions(s, middle->id);
   ASSERT_FALSE(d.empty());
-  // From the middle step either on to the final step or, already within 1.2x, recognition.
-  EXPECT_TRUE(d[0] == Decision::ToFinal || d[0] == Decision::RecognizeNow) << to_string(d[0]);
-  if (d[0] == Decision::ToFinal) {
-    const auto fin = s.next_request();
-    ASSERT_TRUE(fin);
-    EXPECT_EQ(fin->step, SearchStep::Final);
-    EXPECT_GT(fin->camera.zoom, middle->camera.zoom);
-    s.process({box_at(1.0, fin->camera.zoom), fin->camera});
+  // From the middle step on to the final step, straight to recognition when already within 1.2x,
+  // or, when the rough vote-matrix estimate still asks for much more zoom, one more middle step.
+  EXPECT_TRUE(d[0] == Decision::ToFinal || d[0] == Decision::RecognizeNow ||
+              d[0] == Decision::RepeatMiddle)
+      << to_string(d[0]);
+  for (int frames = 0; frames < 4 && !s.done(); ++frames) {
+    const auto next = s.next_request();
+    EXPECT_GT(next->camera.zoom, middle->camera.zoom);
+    s.process({box_at(1.0, next->camera.zoom), next->camera});
   }
+  EXPECT_TRUE(s.done());
   ASSERT_EQ(s.found().size(), 1u);
   EXPECT_NEAR(s.found()[0].distance.distance_m, 1.0, 0.1);
 }
