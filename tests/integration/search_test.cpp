@@ -5,6 +5,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include <set>
+
 #include "components/runtime/executor.hpp"
 #include "components/runtime/node.hpp"
 #include "msg/lookout_msgs.hpp"
@@ -42,14 +44,27 @@ TEST(Search, OfficeRoomFindsObjectsAndLocalizesThem) {
   const auto j = results(run);
   EXPECT_EQ(j["state"], "done");
   const auto& found = j["found"];
-  // Vision finds four of the six in most runs (see the issue notes for the figures); the
-  // test holds the search to at least three and to no gross false positive.
-  EXPECT_GE(found.size(), 3u) << j.dump(2);
+  // Every object but the trackball, in every run measured (docs/EVALUATION.md, "The whole
+  // search"): the trackball is out of reach of the head's tilt from the only node close enough
+  // for RFCH to detect it. No false positive: every result within 0.30 m of the truth, and the
+  // mean error at most 0.15 m.
+  EXPECT_GE(found.size(), 5u) << j.dump(2);
+  double sum = 0.0;
+  std::set<std::string> names;
   for (const auto& f : found) {
-    EXPECT_LE(f["error_m"].get<double>(), 1.0) << f.dump();
+    EXPECT_LE(f["error_m"].get<double>(), 0.30) << f.dump();
+    sum += f["error_m"].get<double>();
+    EXPECT_TRUE(names.insert(f["object"].get<std::string>()).second) << "reported twice";
+  }
+  if (!found.empty()) {
+    EXPECT_LE(sum / static_cast<double>(found.size()), 0.15) << j.dump(2);
+  }
+  for (const std::string name : {"book", "rice", "mousepad", "cup", "robot"}) {
+    EXPECT_TRUE(names.count(name)) << name << " not found: " << j.dump(2);
   }
   EXPECT_GT(j["views_processed"].get<int>(), 0);
-  EXPECT_GT(j["robot_time_s"].get<double>(), 0.0);
+  // Robot time counts processing: at least 2 s (processing_time_per_object) per image.
+  EXPECT_GE(j["robot_time_s"].get<double>(), 2.0 * j["images_taken"].get<double>());
   EXPECT_TRUE(std::filesystem::exists(run / "map.png"));
   EXPECT_NE(p.err().find("summary:"), std::string::npos);
 }
