@@ -43,6 +43,21 @@ TEST(ViewsTest, CandidatesRespectDistanceAndDirection) {
   EXPECT_EQ(c.pairs[1], (std::vector<std::uint32_t>{3}));  // far@cell1 only: near cannot reach
 }
 
+TEST(ViewsTest, SeveralViewsPerPairComeFromDifferentNodes) {
+  PlannerOptions opt;  // 16 directions, 47.5 degrees: every bearing is in two or three of them
+  ObjectConstraints any{0.0, 10.0, 0.0, 10.0};
+  const std::vector<Eigen::Vector2d> cell{{2, 0.3}};
+  const auto one = candidate_views({{0, 0}}, {0}, cell, {any}, opt);
+  EXPECT_GE(one.views.size(), 2u);  // views_per_pair 1: every direction that sees the cell
+  opt.views_per_pair = 2;
+  const auto two = candidate_views({{0, 0}, {4, 0}}, {0, 1}, cell, {any}, opt);
+  // Each node offers the pair once, in its most central direction.
+  ASSERT_EQ(two.views.size(), 2u);
+  EXPECT_NE(two.views[0].node, two.views[1].node);
+  EXPECT_EQ(two.views[0].direction, 0);  // the cell lies at 8.5 degrees: 0 is nearer than 22.5
+  EXPECT_EQ(two.views[1].direction, 8);  // from (4, 0) at 171.5 degrees: 180 is nearest
+}
+
 TEST(ViewsTest, TiltsCoverTheHeightBoundsWithoutOverlap) {
   const PlannerOptions opt;
   const double v = opt.vertical_fov();
