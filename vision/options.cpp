@@ -68,6 +68,7 @@ void VisionOptions::validate() const {
   require_range("threshold.blend", threshold.blend, 0.0, 1.0);
   require_range("association_tolerance", association_tolerance, 0.0, 1.0);
   require_range("distance_label_fraction", distance_label_fraction, 0.0, 1.0);
+  require_range("sift_distance_window", sift_distance_window, 0.0, 100.0);
   require_range("sift_adequate_matches", sift_adequate_matches, 1, 10000);
   require_range("sift_rough_matches", sift_rough_matches, 1, sift_adequate_matches);
   require_range("sift_distance_below_magnification", sift_distance_below_magnification, 1.0, 100.0);
@@ -196,6 +197,7 @@ VisionOptions load_vision_options(const std::filesystem::path& path) {
       {"sift_adequate_matches", r.integer(o.sift_adequate_matches)},
       {"sift_rough_matches", r.integer(o.sift_rough_matches)},
       {"sift_distance_inliers", r.boolean(o.sift_distance_inliers)},
+      {"sift_distance_window", r.real(o.sift_distance_window)},
       {"sift_distance_below_magnification", r.real(o.sift_distance_below_magnification)},
       {"middle_repeat_factor", r.real(o.middle_repeat_factor)},
       {"recognition_skip_factor", r.real(o.recognition_skip_factor)},

@@ -91,6 +91,11 @@ struct VisionOptions {
   // Beyond the paper: the median is taken only over the matches that agree with one homography
   // (RANSAC, ransac_reprojection_px), so that mismatches with random scale ratios do not count.
   bool sift_distance_inliers = false;
+  // Beyond the paper, for speed: SIFT for a distance estimate in the initial and middle steps is
+  // extracted only in a window this many times the object's expected size (from the vote-matrix
+  // estimate) around its strongest hypothesis, or in the whole frame when that window would
+  // cover half of it. 0: always the whole frame.
+  double sift_distance_window = 2.0;
 
   // Three-step search (paper 3.1).
   double sift_distance_below_magnification = 3.0;  // SIFT when required zoom < 3x current

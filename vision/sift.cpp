@@ -33,6 +33,16 @@ SiftFeatures extract_sift(const cv::Mat& image, const cv::Mat& mask) {
   return out;
 }
 
+SiftFeatures extract_sift_in(const cv::Mat& image, const cv::Rect& region) {
+  if (image.empty()) throw std::invalid_argument("SIFT: empty image");
+  const cv::Rect r = region & cv::Rect(0, 0, image.cols, image.rows);
+  if (r.area() <= 0) return {};
+  SiftFeatures out = extract_sift(image(r));
+  for (auto& k : out.keypoints)
+    k.pt += cv::Point2f(static_cast<float>(r.x), static_cast<float>(r.y));
+  return out;
+}
+
 std::vector<SiftMatch> match_sift(const SiftFeatures& training, const SiftFeatures& image,
                                   double ratio) {
   std::vector<SiftMatch> out;

@@ -16,6 +16,9 @@ struct SiftFeatures {
 
 // Throws std::invalid_argument on an empty image or one that is not 8-bit with 1, 3 or 4 channels.
 SiftFeatures extract_sift(const cv::Mat& image, const cv::Mat& mask = cv::Mat());
+// SIFT of the part of `image` inside `region` (clipped to the image), key points in image
+// coordinates: the scale space is built for the region only, so a small region costs little.
+SiftFeatures extract_sift_in(const cv::Mat& image, const cv::Rect& region);
 
 struct SiftMatch {
   cv::Point2f training_point;

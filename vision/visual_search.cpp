@@ -162,17 +162,18 @@ void VisualSearch::process(const Frame& frame) {
     if (!sift) sift = std::make_unique<SiftFeatures>(extract_sift(frame.image));
     return *sift;
   };
-  // Receptive fields shared by objects trained with the same fields.
+  // Receptive fields shared by objects trained with the same fields and labelling stride.
   std::vector<std::pair<ReceptiveFieldOptions, ReceptiveFields>> fields_cache;
-  auto fields_for = [&](const ReceptiveFieldOptions& f) -> const ReceptiveFields& {
+  auto fields_for = [&](const ReceptiveFieldOptions& f, int stride) -> const ReceptiveFields& {
     for (const auto& [opts, rf] : fields_cache) {
-      if (opts.normalized_colour == f.normalized_colour && opts.intensity == f.intensity &&
-          opts.gradient_magnitude == f.gradient_magnitude && opts.laplacian == f.laplacian &&
-          opts.scales_px == f.scales_px && opts.derivative_weight == f.derivative_weight) {
+      if (rf.stride == stride && opts.normalized_colour == f.normalized_colour &&
+          opts.intensity == f.intensity && opts.gradient_magnitude == f.gradient_magnitude &&
+          opts.laplacian == f.laplacian && opts.scales_px == f.scales_px &&
+          opts.derivative_weight == f.derivative_weight) {
         return rf;
       }
     }
-    fields_cache.emplace_back(f, compute_receptive_fields(frame.image, f));
+    fields_cache.emplace_back(f, compute_receptive_fields(frame.image, f, stride));
     return fields_cache.back().second;
   };
 
@@ -192,7 +193,8 @@ void VisualSearch::process(const Frame& frame) {
     if (std::any_of(found_.begin(), found_.end(), [&](const auto& f) { return f.name == o.name; }))
       continue;
     const ObjectModel& model = db_.get(o.name);
-    const VoteMatrix vm = compute_vote_matrix(fields_for(model.rfch.fields), model.rfch, options_);
+    const VoteMatrix vm = compute_vote_matrix(
+        fields_for(model.rfch.fields, model.rfch.label_stride), model.rfch, options_);
     const auto hyps = find_hypotheses(vm, model.threshold);
     Transition t{task.request.id, task.request.step, o.name, Decision::NoHypothesis, zc, 0.0,
                  std::nullopt,    std::nullopt};
@@ -206,7 +208,20 @@ void VisualSearch::process(const Frame& frame) {
     ZoomRequirement zf = required_magnification(d.distance_m, model.width_m, model.height_m,
                                                 model.training_size_px(), camera_model_);
     if (zf.unclamped < options_.sift_distance_below_magnification * zc) {
-      auto matches = match_sift(model.sift, frame_sift(), options_.sift_ratio);
+      // SIFT around the object only, when it is small in the frame (sift_distance_window).
+      const double f = camera_model_.focal_px(zc), k = options_.sift_distance_window;
+      const cv::Point2d c = hyps.front().image_point;
+      const cv::Size2d window(
+          std::max<double>(d.bounding_box_px.width, f * model.width_m / d.distance_m) * k,
+          std::max<double>(d.bounding_box_px.height, f * model.height_m / d.distance_m) * k);
+      std::unique_ptr<SiftFeatures> local;
+      if (k > 0 && window.area() < 0.5 * image_size.area()) {
+        local = std::make_unique<SiftFeatures>(extract_sift_in(
+            frame.image,
+            cv::Rect(cv::Point(cv::Point2d(c.x - window.width / 2, c.y - window.height / 2)),
+                     cv::Size(window))));
+      }
+      auto matches = match_sift(model.sift, local ? *local : frame_sift(), options_.sift_ratio);
       // With the geometric check, only matches that agree on one plane give a distance: a few
       // chance matches on a small, far object are otherwise taken for a close one. A homography
       // fits any four matches, so it is evidence only with an adequate number of inliers.

@@ -205,12 +205,17 @@ class PausingCamera : public Camera {
   benchmark::State& state_;
 };
 
-// Argument: label stride.
+// Arguments: label stride, SIFT distance window (vision/options.hpp; 0: whole frame).
 void BM_ThreeStepSearchFiveObjects(benchmark::State& state) {
-  static std::map<int, std::unique_ptr<FiveObjectWorld>> worlds;
+  static std::map<std::pair<int, int>, std::unique_ptr<FiveObjectWorld>> worlds;
   const int stride = static_cast<int>(state.range(0));
-  auto& world = worlds[stride];
-  if (!world) world = std::make_unique<FiveObjectWorld>(with_stride(stride));
+  const int window = static_cast<int>(state.range(1));
+  auto& world = worlds[{stride, window}];
+  if (!world) {
+    VisionOptions o = with_stride(stride);
+    o.sift_distance_window = window;
+    world = std::make_unique<FiveObjectWorld>(o);
+  }
   int frames = 0, found = 0;
   for (auto _ : state) {
     PausingCamera camera(*world->scene, state);
@@ -221,7 +226,11 @@ void BM_ThreeStepSearchFiveObjects(benchmark::State& state) {
   state.counters["frames"] = frames;
   state.counters["found"] = found;
 }
-BENCHMARK(BM_ThreeStepSearchFiveObjects)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ThreeStepSearchFiveObjects)
+    ->Args({1, 0})
+    ->Args({2, 0})
+    ->Args({2, 2})
+    ->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace lookout::vision
