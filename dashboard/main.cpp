@@ -191,7 +191,7 @@ int main(int argc, char** argv) {
         "/ptz/state", "default",
         [&](const PtzState& p) { reject("/ptz/state", state->on_ptz(p)); }));
     subs.push_back(node->create_subscription<SearchStatus>(
-        "/search/status", "default",
+        "/search/status", rt::QosProfile::latched(),
         [&](const SearchStatus& s) { reject("/search/status", state->on_status(s)); }));
     subs.push_back(node->create_subscription<ObjectFound>(
         "/search/found", keep_all, [&](const ObjectFound& f) {

@@ -89,6 +89,7 @@ void PlannerComponent::on_request(const lookout_msgs::msg::SearchRequest& reques
   }
   request_id_ = request.request_id;
   excluded_nodes_.clear();
+  done_views_.clear();
   revision_ = 0;
   view_id_base_ = 0;
   replan(problem_.start_node.value_or(-1));
@@ -137,6 +138,7 @@ void PlannerComponent::on_update(const lookout_msgs::msg::PlanUpdate& update) {
                   removal.dropped.size());
     changed = true;
   }
+  for (uint32_t view : update.done_views) changed |= done_views_.insert(view).second;
   bool repair = false;
   for (int node : update.unreachable_nodes) repair |= excluded_nodes_.insert(node).second;
   if (repair) {
@@ -147,7 +149,7 @@ void PlannerComponent::on_update(const lookout_msgs::msg::PlanUpdate& update) {
   }
   if (changed) {
     ++revision_;
-    publish_plan("object removed");
+    publish_plan("views done or object removed");
   }
 }
 
@@ -158,27 +160,24 @@ void PlannerComponent::publish_plan(const std::string& why) {
   msg->revision = revision_;
   msg->planner = planner_->name();
   const auto& plan = plan_;
-  std::map<int, int> room_of_node;
+  // Every view in execution order (the plan keeps a node's views together), dropped and done
+  // ones too, so that a dashboard joining late sees the whole plan.
   for (std::size_t i = 0; i < plan.views().size(); ++i) {
-    room_of_node[plan.views()[i].node_id] = plan.views()[i].room;
-  }
-  for (int node : plan.node_order()) {
-    for (std::size_t i = 0; i < plan.views().size(); ++i) {
-      const auto& v = plan.views()[i];
-      if (v.node_id != node) continue;
-      lookout_msgs::msg::PlannedView pv;
-      pv.view_id = view_id_base_ + static_cast<uint32_t>(i);
-      pv.node_id = v.node_id;
-      pv.room_id = v.room;
-      pv.pan = v.pan;
-      pv.tilt = v.tilt;
-      for (int o : v.objects)
-        pv.objects.push_back(plan.object_names()[static_cast<std::size_t>(o)]);
-      pv.covered_pairs = static_cast<uint32_t>(v.pairs.size());
-      pv.status = plan.dropped(i) ? lookout_msgs::msg::PlannedView::DROPPED
-                                  : lookout_msgs::msg::PlannedView::PENDING;
-      msg->views.push_back(std::move(pv));
-    }
+    const auto& v = plan.views()[i];
+    lookout_msgs::msg::PlannedView pv;
+    pv.view_id = view_id_base_ + static_cast<uint32_t>(i);
+    pv.node_id = v.node_id;
+    pv.room_id = v.room;
+    pv.pan = v.pan;
+    pv.tilt = v.tilt;
+    for (int o : v.objects) pv.objects.push_back(plan.object_names()[static_cast<std::size_t>(o)]);
+    pv.covered_pairs = static_cast<uint32_t>(v.pairs.size());
+    using PV = lookout_msgs::msg::PlannedView;
+    // A searched view stays done even when a later find leaves it with nothing to look for.
+    pv.status = done_views_.count(pv.view_id) ? PV::DONE
+                : plan.dropped(i)             ? PV::DROPPED
+                                              : PV::PENDING;
+    msg->views.push_back(std::move(pv));
   }
   std::size_t pairs = plan.uncovered.size();
   for (const auto& v : plan.views()) pairs += v.pairs.size();

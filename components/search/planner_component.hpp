@@ -41,6 +41,7 @@ class PlannerComponent : public runtime::Node {
   std::vector<KnownObject> catalogue_;
   std::vector<std::string> objects_;  // still sought
   std::set<int> excluded_nodes_;
+  std::set<uint32_t> done_views_;  // view ids the search manager has searched
   planning::ViewPlan plan_;
   uint32_t request_id_ = 0;
   uint32_t revision_ = 0;

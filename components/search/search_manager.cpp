@@ -90,7 +90,9 @@ SearchManager::SearchManager(const runtime::NodeOptions& o) : Node(o) {
   update_pub_ = create_publisher<lookout_msgs::msg::PlanUpdate>("search/plan_update");
   goal_pub_ = create_publisher<lookout_msgs::msg::NavGoal>("base/goal");
   look_pub_ = create_publisher<lookout_msgs::msg::LookRequest>("vision/look");
-  status_pub_ = create_publisher<lookout_msgs::msg::SearchStatus>("search/status");
+  // Latched, so a dashboard that joins mid-search sees where it stands at once.
+  status_pub_ = create_publisher<lookout_msgs::msg::SearchStatus>("search/status",
+                                                                  runtime::QosProfile::latched());
   runtime::QosProfile keep_all = runtime::QosProfile::latched();
   keep_all.history = runtime::History::kKeepAll;
   found_pub_ = create_publisher<lookout_msgs::msg::ObjectFound>("search/found", keep_all);
@@ -364,10 +366,11 @@ void SearchManager::on_result(const lookout_msgs::msg::LookResult& result) {
     }
   }
   write_results();
-  if (!removed.empty()) {
+  if (!removed.empty() || result.status == L::COMPLETED) {
     auto u = std::make_unique<lookout_msgs::msg::PlanUpdate>();
     u->request_id = request_id_;
     u->found_objects = removed;
+    if (result.status == L::COMPLETED) u->done_views = {result.view_id};
     u->robot_node = current_node_;
     update_pub_->publish(std::move(u));
   }
@@ -464,7 +467,7 @@ void SearchManager::publish_status(const std::string& message) {
   s->views_done = views_done_;
   if (plan_) {
     for (const auto& v : plan_->views) {
-      s->views_total += v.status == lookout_msgs::msg::PlannedView::PENDING ? 1 : 0;
+      s->views_total += v.status != lookout_msgs::msg::PlannedView::DROPPED ? 1 : 0;
     }
   }
   s->objects_left = sought_;

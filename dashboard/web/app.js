@@ -256,7 +256,7 @@
     const rt = st ? st.robot_time : (s.robot ? s.robot.robot_time : null);
     setText("st-robot-time", duration(rt));
     setText("st-message", st ? st.message || "–" :
-      "none yet: /search/status is not latched, it comes with the search's next step");
+      "none yet: no search has reported its status");
     let headline = "";
     if (st) headline = "room " + (st.room >= 0 ? st.room : "–") + ", node " + (st.node >= 0 ? st.node : "–") +
       (st.state === "looking" ? ", view " + st.view : "") + " · " + st.objects_left.length + " object(s) left · robot time " + fmt(rt, 0) + " s";

@@ -124,7 +124,9 @@ function checkDrawn(view, what) {
     throw new Error(`${what}: the map canvas looks blank: ${JSON.stringify(view.map)}`);
   }
   if (!view.frameSeq) throw new Error(`${what}: no camera frame was drawn`);
-  if (!(view.camera.colors >= 50 && view.camera.differing > 0.05)) {
+  // A frame zoomed onto a plain wall is nearly uniform, so only the colour count is asked: the
+  // sensor noise of a real frame gives many, an undrawn canvas has one.
+  if (!(view.camera.colors >= 50)) {
     throw new Error(`${what}: the camera canvas looks blank: ${JSON.stringify(view.camera)}`);
   }
 }
@@ -203,6 +205,13 @@ async function main() {
   const lateState = await fetchState(b.url, token);
   if (!lateState.map || !lateState.graph || !lateState.plan) {
     throw new Error("the late dashboard lacks the map, graph or plan");
+  }
+  // Status and the views searched are latched too (the plan marks them done).
+  if (!lateState.status || lateState.status.state !== "done") {
+    throw new Error("the late dashboard lacks the final status: " + JSON.stringify(lateState.status));
+  }
+  if (!(lateState.plan.views_done > 0)) {
+    throw new Error("the late dashboard shows no views done: " + JSON.stringify(lateState.plan.views_done));
   }
   await waitFor("the late page to draw the map", async () => {
     const v = await pageView(late);

@@ -64,7 +64,8 @@ TEST(DashboardProcess, ShowsLatchedAndLiveTopicsAndSurvivesBadSamples) {
   auto plan_pub = node->create_publisher<lookout_msgs::msg::ViewPlan>("/search/plan", "latched");
   auto found_pub =
       node->create_publisher<lookout_msgs::msg::ObjectFound>("/search/found", keep_all);
-  auto status_pub = node->create_publisher<lookout_msgs::msg::SearchStatus>("/search/status");
+  auto status_pub = node->create_publisher<lookout_msgs::msg::SearchStatus>("/search/status",
+                                                                            QosProfile::latched());
   auto image_pub =
       node->create_publisher<sensor_msgs::msg::Image>("/camera/image_raw", "sensor_data");
 
