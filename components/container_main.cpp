@@ -12,6 +12,7 @@
 // runs only that one, --only a single component (standalone mode). The whole launch file is
 // validated before anything starts; a component that fails to start stops everything.
 #include <signal.h>
+#include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -169,6 +170,7 @@ int supervise(const Args& a, const LaunchDescription& d, const char* self) {
   sigemptyset(&sa.sa_mask);
   sigaction(SIGINT, &sa, nullptr);
   sigaction(SIGTERM, &sa, nullptr);
+  const pid_t supervisor = getpid();
   for (const auto& process : d.processes()) {
     std::vector<std::string> args = {self, a.launch, "--process", process};
     if (a.duration) args.insert(args.end(), {"--duration", std::to_string(*a.duration)});
@@ -181,6 +183,10 @@ int supervise(const Args& a, const LaunchDescription& d, const char* self) {
       return 1;
     }
     if (pid == 0) {
+      // The children end with the supervisor even when it is killed outright (SIGKILL), so no
+      // orphan goes on publishing on the domain.
+      prctl(PR_SET_PDEATHSIG, SIGTERM);
+      if (getppid() != supervisor) _exit(1);
       std::vector<char*> argv;
       for (auto& s : args) argv.push_back(s.data());
       argv.push_back(nullptr);

@@ -3,7 +3,12 @@
 // LOOKOUT_DOMAIN_ID and a loopback-only CYCLONEDDS_URI).
 #include <gtest/gtest.h>
 
+#include <signal.h>
+
 #include <atomic>
+#include <fstream>
+#include <thread>
+#include <vector>
 
 #include "components/runtime/executor.hpp"
 #include "components/runtime/node.hpp"
@@ -129,6 +134,48 @@ TEST(Dds, SplitLaunchRunsEachProcessAndTheyTalk) {
   // The monitor runs in another process than the camera: its frames came over DDS.
   EXPECT_NE(err.find("Hz, 320x240 rgb8"), std::string::npos) << err;
   EXPECT_NE(err.find("running 1 component(s)"), std::string::npos) << err;
+}
+
+// The pids of `pid`'s children (Linux /proc).
+std::vector<pid_t> children_of(pid_t pid) {
+  std::ifstream in("/proc/" + std::to_string(pid) + "/task/" + std::to_string(pid) + "/children");
+  std::vector<pid_t> out;
+  for (pid_t c; in >> c;) out.push_back(c);
+  return out;
+}
+
+bool alive(pid_t pid) {
+  return kill(pid, 0) == 0;
+}
+
+TEST(Dds, SplitLaunchChildrenEndWhenTheSupervisorIsKilled) {
+  const auto dir = make_temp_dir("lookout-split-kill");
+  write_file(dir / "split.launch.yaml", R"(components:
+  - name: camera
+    class: lookout::demo::SyntheticCamera
+    process: drivers
+    parameters: {rate: 10.0}
+  - name: monitor
+    class: lookout::demo::FrameRateMonitor
+    process: consumers
+)");
+  ChildProcess container({kContainer, (dir / "split.launch.yaml").string()});
+  std::vector<pid_t> children;
+  const auto until = std::chrono::steady_clock::now() + 20s;
+  while ((children = children_of(container.pid())).size() < 2 &&
+         std::chrono::steady_clock::now() < until) {
+    std::this_thread::sleep_for(20ms);
+  }
+  ASSERT_EQ(children.size(), 2u) << container.err();
+  // No chance to forward a signal: the children must notice on their own.
+  container.signal(SIGKILL);
+  EXPECT_EQ(container.wait(5s), 128 + SIGKILL);
+  for (pid_t c : children) {
+    const auto deadline = std::chrono::steady_clock::now() + 10s;
+    while (alive(c) && std::chrono::steady_clock::now() < deadline)
+      std::this_thread::sleep_for(20ms);
+    EXPECT_FALSE(alive(c)) << "process " << c << " outlived its supervisor";
+  }
 }
 
 TEST(Dds, InvalidSamplesFromOutsideAreDroppedBeforeTheCallback) {
