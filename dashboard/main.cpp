@@ -25,6 +25,7 @@
 #include "dashboard/images.hpp"
 #include "dashboard/server.hpp"
 #include "msg/all_types.hpp"
+#include "tools/cli.hpp"
 
 namespace {
 
@@ -57,9 +58,13 @@ constexpr const char* kUsage =
 }
 
 double positive(const std::string& flag, const std::string& text, double max) {
-  char* end = nullptr;
-  const double v = std::strtod(text.c_str(), &end);
-  if (text.empty() || *end != '\0' || !(v > 0) || v > max) {
+  double v = 0;
+  try {
+    v = lookout::tools::parse_number(flag, text);
+  } catch (const std::invalid_argument& e) {
+    usage_error(e.what());
+  }
+  if (!(v > 0) || v > max) {
     usage_error(flag + " '" + text + "': expected a number above 0 and at most " +
                 std::to_string(static_cast<int>(max)));
   }
@@ -78,13 +83,11 @@ Args parse(int argc, char** argv) {
       std::cout << kUsage;
       std::exit(0);
     } else if (flag == "--domain") {
-      const std::string v = value();
-      char* end = nullptr;
-      const long d = std::strtol(v.c_str(), &end, 10);
-      if (v.empty() || *end != '\0' || d < 0 || d > 230) {
-        usage_error("--domain '" + v + "': expected a number from 0 to 230");
+      try {
+        a.domain = static_cast<int>(lookout::tools::parse_integer(flag, value(), 0, 230));
+      } catch (const std::invalid_argument& e) {
+        usage_error(e.what());
       }
-      a.domain = static_cast<int>(d);
     } else if (flag == "--listen") {
       a.listen = value();
     } else if (flag == "--token") {
