@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "idl/names.hpp"
 #include "idl/validation.hpp"
 
 namespace lookout::dashboard {
@@ -65,20 +66,6 @@ const char* search_state_name(uint8_t state) {
   return "unknown";
 }
 
-const char* distance_method_name(uint8_t method) {
-  switch (method) {
-    case Hypothesis::DISTANCE_NONE:
-      return "none";
-    case Hypothesis::DISTANCE_VOTE_MATRIX:
-      return "vote matrix";
-    case Hypothesis::DISTANCE_SIFT_ROUGH:
-      return "SIFT (rough)";
-    case Hypothesis::DISTANCE_SIFT:
-      return "SIFT";
-  }
-  return "unknown";
-}
-
 const char* view_status_name(uint8_t status) {
   switch (status) {
     case PlannedView::PENDING:
@@ -111,7 +98,7 @@ json to_json(const ObjectFound& f) {
       {"object", f.object},
       {"position", {number(f.position.x), number(f.position.y), number(f.position.z)}},
       {"distance", number(f.distance)},
-      {"distance_method", distance_method_name(f.distance_method)},
+      {"distance_method", idl::distance_method_name(f.distance_method)},
       {"matched_features", f.matched_features},
       {"training_features", f.training_features},
       {"pan", number(f.pan)},
@@ -133,7 +120,7 @@ json to_json(const Detections& d) {
                     {"height", h.height},
                     {"score", number(h.score)},
                     {"distance", number(h.distance)},
-                    {"distance_method", distance_method_name(h.distance_method)}});
+                    {"distance_method", idl::distance_method_name(h.distance_method)}});
   }
   json windows = json::array();
   for (const auto& w : d.zoom_windows) {

@@ -3,6 +3,7 @@
 #include <chrono>
 
 #include "components/runtime/registry.hpp"
+#include "components/runtime/time.hpp"
 
 namespace lookout::demo {
 
@@ -17,7 +18,7 @@ FrameRateMonitor::FrameRateMonitor(const runtime::NodeOptions& options) : Node(o
 
 void FrameRateMonitor::on_image(std::shared_ptr<const sensor_msgs::msg::Image> image) {
   const auto now = std::chrono::system_clock::now().time_since_epoch();
-  const double stamp = image->header.stamp.sec + image->header.stamp.nanosec * 1e-9;
+  const double stamp = runtime::to_seconds(image->header.stamp);
   const double latency = std::chrono::duration<double>(now).count() - stamp;
   std::lock_guard lock(mutex_);
   ++total_;

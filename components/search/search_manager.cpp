@@ -11,7 +11,9 @@
 #include <numbers>
 
 #include "components/runtime/registry.hpp"
+#include "components/runtime/time.hpp"
 #include "components/search/object_catalogue.hpp"
+#include "idl/names.hpp"
 
 namespace lookout::search {
 namespace {
@@ -20,24 +22,6 @@ using lookout_msgs::msg::SearchStatus;
 
 double wrap(double a) {
   return std::remainder(a, 2.0 * std::numbers::pi);
-}
-
-const char* method_name(uint8_t m) {
-  using H = lookout_msgs::msg::Hypothesis;
-  switch (m) {
-    case H::DISTANCE_VOTE_MATRIX:
-      return "vote matrix";
-    case H::DISTANCE_SIFT:
-      return "SIFT";
-    case H::DISTANCE_SIFT_ROUGH:
-      return "SIFT (rough)";
-    default:
-      return "none";
-  }
-}
-
-double seconds(const builtin_interfaces::msg::Time& t) {
-  return t.sec + t.nanosec * 1e-9;
 }
 
 // True positions (front face centre) by object name, from the simulator's ground-truth YAML.
@@ -340,7 +324,7 @@ void SearchManager::on_result(const lookout_msgs::msg::LookResult& result) {
   ++views_done_;
   images_ += result.images;
   zooms_ += result.zooms;
-  robot_time_ = std::max(robot_time_, seconds(result.header.stamp));
+  robot_time_ = std::max(robot_time_, runtime::to_seconds(result.header.stamp));
   using L = lookout_msgs::msg::LookResult;
   if (result.status == L::COMPLETED) {
     done_views_.insert(result.view_id);
@@ -358,7 +342,7 @@ void SearchManager::on_result(const lookout_msgs::msg::LookResult& result) {
     found_.push_back(entry);
     logger().info("found '{}' at ({:.2f}, {:.2f}, {:.2f}) m, {:.2f} m away by {}", f.object,
                   f.position.x, f.position.y, f.position.z, f.distance,
-                  method_name(f.distance_method));
+                  idl::distance_method_name(f.distance_method));
     found_pub_->publish(entry.msg);
     if (unique_.count(f.object)) {
       sought_.erase(it);
@@ -504,7 +488,7 @@ void SearchManager::write_results() const {
     o["object"] = f.msg.object;
     o["position"] = {f.msg.position.x, f.msg.position.y, f.msg.position.z};
     o["distance_m"] = f.msg.distance;
-    o["distance_method"] = method_name(f.msg.distance_method);
+    o["distance_method"] = idl::distance_method_name(f.msg.distance_method);
     o["matched_features"] = f.msg.matched_features;
     o["training_features"] = f.msg.training_features;
     o["node"] = f.msg.node_id;
@@ -618,7 +602,7 @@ void SearchManager::print_summary() const {
       }
       std::snprintf(line, sizeof line, "  %-11s yes    (%.2f, %.2f, %.2f)   %-22s %-7s %s\n",
                     name.c_str(), p.x, p.y, p.z, true_text, error_text,
-                    method_name(f->msg.distance_method));
+                    idl::distance_method_name(f->msg.distance_method));
     }
     table += line;
   }

@@ -9,6 +9,7 @@
 #include <numbers>
 
 #include "components/runtime/registry.hpp"
+#include "components/runtime/time.hpp"
 #include "components/search/object_catalogue.hpp"
 
 namespace lookout::search {
@@ -239,11 +240,7 @@ void VisionComponent::model_processing(std::size_t objects) {
   Active& a = *active_;
   a.last_processing_s = processing_per_object_s_ * static_cast<double>(objects);
   if (a.last_processing_s <= 0.0) return;
-  auto d = std::make_unique<builtin_interfaces::msg::Duration>();
-  d->sec = static_cast<int32_t>(std::floor(a.last_processing_s));
-  d->nanosec = static_cast<uint32_t>(
-      std::min(999999999.0, std::round((a.last_processing_s - d->sec) * 1e9)));
-  wait_pub_->publish(std::move(d));
+  wait_pub_->publish(runtime::to_stamp<builtin_interfaces::msg::Duration>(a.last_processing_s));
 }
 
 void VisionComponent::log_transition(const vision::Frame& frame, const vision::Transition& t) {
@@ -325,10 +322,7 @@ void VisionComponent::finish(uint8_t status, const std::string& error) {
   r->status = status;
   r->error = error;
   // The robot time when the view ends: after the last frame and its processing.
-  const double end = a.last_stamp.sec + a.last_stamp.nanosec * 1e-9 + a.last_processing_s;
-  r->header.stamp.sec = static_cast<int32_t>(std::floor(end));
-  r->header.stamp.nanosec =
-      static_cast<uint32_t>(std::min(999999999.0, std::round((end - std::floor(end)) * 1e9)));
+  r->header.stamp = runtime::to_stamp(runtime::to_seconds(a.last_stamp) + a.last_processing_s);
   r->images = a.images;
   r->zooms = a.zooms;
   if (a.search) {

@@ -9,24 +9,6 @@
 
 namespace lookout::sim {
 
-builtin_interfaces::msg::Time to_stamp(double seconds) {
-  builtin_interfaces::msg::Time t;
-  if (!(seconds > 0)) return t;
-  double whole = std::floor(seconds);
-  auto nanos = static_cast<int64_t>(std::llround((seconds - whole) * 1e9));
-  if (nanos >= 1000000000) {
-    whole += 1;
-    nanos -= 1000000000;
-  }
-  t.sec = static_cast<int32_t>(whole);
-  t.nanosec = static_cast<uint32_t>(nanos);
-  return t;
-}
-
-double to_seconds(const builtin_interfaces::msg::Time& stamp) {
-  return stamp.sec + stamp.nanosec * 1e-9;
-}
-
 namespace {
 
 bool inside(const std::vector<Eigen::Vector2d>& polygon, const Eigen::Vector2d& p) {

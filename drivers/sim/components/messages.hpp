@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "components/runtime/time.hpp"
 #include "drivers/sim/camera.hpp"
 #include "drivers/sim/world.hpp"
 #include "msg/builtin_interfaces.hpp"
@@ -16,8 +17,8 @@
 namespace lookout::sim {
 
 // Modeled seconds since the simulation started, as a stamp (the epoch is the start).
-builtin_interfaces::msg::Time to_stamp(double seconds);
-double to_seconds(const builtin_interfaces::msg::Time& stamp);
+using runtime::to_seconds;
+using runtime::to_stamp;
 
 // What the laser sees, rasterized: walls at least as high as the laser and the footprints of the
 // boxes whose vertical extent crosses its height are occupied (100); cells reachable from a

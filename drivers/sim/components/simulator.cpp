@@ -364,7 +364,7 @@ void Simulator::on_wait(const builtin_interfaces::msg::Duration& d) {
                   d.sec, d.nanosec);
     return;
   }
-  robot_->wait(d.sec + d.nanosec * 1e-9);
+  robot_->wait(to_seconds(d));
   const RobotSnapshot s = robot_->snapshot();
   publish_ptz_state_locked(s);
   publish_base_state_locked(s);
