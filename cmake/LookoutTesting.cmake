@@ -39,3 +39,30 @@ function(lookout_add_gtest name)
   set_tests_properties(${name} PROPERTIES ENVIRONMENT "${env}" TIMEOUT ${T_TIMEOUT}
                                           LABELS "${T_LABELS}")
 endfunction()
+
+# lookout_add_cli_test(NAME COMMAND cmd args... [OUTPUT regex] [FAILS] [TIMEOUT s] [LABELS ...])
+# A command-line tool run: passes when the output (stdout and stderr) matches OUTPUT and the tool
+# exited 0, or with FAILS, exited with an error code (1..125, not a crash by signal). CTest's own
+# PASS_REGULAR_EXPRESSION ignores the exit code and WILL_FAIL accepts a crash, so neither alone
+# says the tool behaved.
+function(lookout_add_cli_test name)
+  cmake_parse_arguments(T "FAILS" "OUTPUT;TIMEOUT" "COMMAND;LABELS" ${ARGN})
+  list(POP_FRONT T_COMMAND program)
+  if(TARGET ${program})
+    set(program $<TARGET_FILE:${program}>)
+  endif()
+  if(T_FAILS)
+    set(exit_code "([1-9]|[1-9][0-9]|1[01][0-9]|12[0-5])")
+  else()
+    set(exit_code "0")
+  endif()
+  if(NOT T_TIMEOUT)
+    set(T_TIMEOUT 300)
+  endif()
+  add_test(NAME ${name} COMMAND sh -c "\"$0\" \"$@\" 2>&1; echo \"[exit code $?]\"" ${program}
+                                      ${T_COMMAND})
+  lookout_dds_test_environment(env)
+  set_tests_properties(${name} PROPERTIES PASS_REGULAR_EXPRESSION "${T_OUTPUT}.*\\[exit code ${exit_code}\\]"
+                                          ENVIRONMENT "${env}" TIMEOUT ${T_TIMEOUT}
+                                          LABELS "${T_LABELS}")
+endfunction()
