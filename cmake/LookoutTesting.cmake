@@ -44,7 +44,7 @@ endfunction()
 # A command-line tool run: passes when the output (stdout and stderr) matches OUTPUT and the tool
 # exited 0, or with FAILS, exited with an error code (1..125, not a crash by signal). CTest's own
 # PASS_REGULAR_EXPRESSION ignores the exit code and WILL_FAIL accepts a crash, so neither alone
-# says the tool behaved.
+# says the tool behaved. Put OUTPUT last: an unbalanced ] in it would swallow the keywords after.
 function(lookout_add_cli_test name)
   cmake_parse_arguments(T "FAILS" "OUTPUT;TIMEOUT" "COMMAND;LABELS" ${ARGN})
   list(POP_FRONT T_COMMAND program)

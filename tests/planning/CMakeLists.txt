@@ -29,16 +29,17 @@ endif()
 # The command-line tool on a shipped world: a plan with views and JSON, and clear errors.
 if(TARGET lookout-plan)
   set(_world ${PROJECT_SOURCE_DIR}/launch_scripts/worlds/three_rooms.yaml)
-  add_test(NAME planning_lookout_plan_cli
-           COMMAND lookout-plan --world ${_world} --json ${CMAKE_CURRENT_BINARY_DIR}/plan.json
-                   --png ${CMAKE_CURRENT_BINARY_DIR}/plan.png)
-  set_tests_properties(planning_lookout_plan_cli PROPERTIES PASS_REGULAR_EXPRESSION
-                       "three_rooms \\(greedy\\): [1-9][0-9]* views at [1-9][0-9]* nodes")
-  add_test(NAME planning_lookout_plan_cli_unknown_object
-           COMMAND lookout-plan --world ${_world} --objects sofa)
-  set_tests_properties(planning_lookout_plan_cli_unknown_object PROPERTIES WILL_FAIL TRUE)
-  add_test(NAME planning_lookout_plan_cli_missing_world COMMAND lookout-plan --world /nonexistent.yaml)
-  set_tests_properties(planning_lookout_plan_cli_missing_world PROPERTIES WILL_FAIL TRUE)
+  lookout_add_cli_test(planning_lookout_plan_cli
+                       COMMAND lookout-plan --world ${_world}
+                               --json ${CMAKE_CURRENT_BINARY_DIR}/plan.json
+                               --png ${CMAKE_CURRENT_BINARY_DIR}/plan.png
+                       OUTPUT "three_rooms \\(greedy\\): [1-9][0-9]* views at [1-9][0-9]* nodes")
+  lookout_add_cli_test(planning_lookout_plan_cli_unknown_object
+                       COMMAND lookout-plan --world ${_world} --objects sofa
+                       OUTPUT "--objects: no object named 'sofa' in .*three_rooms.yaml" FAILS)
+  lookout_add_cli_test(planning_lookout_plan_cli_missing_world
+                       COMMAND lookout-plan --world /nonexistent.yaml
+                       OUTPUT "/nonexistent.yaml.*cannot open the world file" FAILS)
 endif()
 
 # The OctoMap 3D-aware planner (issue 7): pieces on hand-made maps, and true coverage on the
@@ -64,19 +65,21 @@ if(LOOKOUT_BUILD_BENCHMARKS AND TARGET lookout_plan_coverage)
   set_tests_properties(planning_octomap_bench_smoke PROPERTIES LABELS "bench")
 endif()
 if(TARGET lookout-octomap)
-  add_test(NAME planning_lookout_octomap_cli
-           COMMAND lookout-octomap --world ${PROJECT_SOURCE_DIR}/launch_scripts/worlds/occluded_room.yaml
-                   --out ${CMAKE_CURRENT_BINARY_DIR}/occluded_room.bt --resolution 0.1 --step 2)
-  set_tests_properties(planning_lookout_octomap_cli PROPERTIES PASS_REGULAR_EXPRESSION
-                       "occluded_room: 6 sweeps, [1-9][0-9]* points")
+  lookout_add_cli_test(planning_lookout_octomap_cli
+                       COMMAND lookout-octomap
+                               --world ${PROJECT_SOURCE_DIR}/launch_scripts/worlds/occluded_room.yaml
+                               --out ${CMAKE_CURRENT_BINARY_DIR}/occluded_room.bt --resolution 0.1
+                               --step 2
+                       OUTPUT "occluded_room: 6 sweeps, [1-9][0-9]* points")
   # The OctoMap plan as JSON and PNG, like the grid plan's; the JSON must parse and name the planner.
   add_test(NAME planning_lookout_plan_octomap_outputs
            COMMAND sh -c "\"$1\" --world \"$2\" --planner octomap --resolution 0.1 --json \"$3/plan_octomap.json\" --png \"$3/plan_octomap.png\" && \"$4\" -c 'import json,sys; d=json.load(open(sys.argv[1])); assert d[\"planner\"]==\"octomap\" and d[\"stats\"][\"views\"]>0 and all(\"z\" in u for u in d[\"uncovered\"]), d[\"stats\"]' \"$3/plan_octomap.json\" && test -s \"$3/plan_octomap.png\""
                    sh $<TARGET_FILE:lookout-plan> ${PROJECT_SOURCE_DIR}/launch_scripts/worlds/occluded_room.yaml
                    ${CMAKE_CURRENT_BINARY_DIR} ${Python3_EXECUTABLE})
-  add_test(NAME planning_lookout_plan_octomap_missing_map
-           COMMAND lookout-plan --world ${PROJECT_SOURCE_DIR}/launch_scripts/worlds/occluded_room.yaml
-                   --planner octomap --octomap /nonexistent.bt)
-  set_tests_properties(planning_lookout_plan_octomap_missing_map PROPERTIES WILL_FAIL TRUE)
+  lookout_add_cli_test(planning_lookout_plan_octomap_missing_map
+                       COMMAND lookout-plan
+                               --world ${PROJECT_SOURCE_DIR}/launch_scripts/worlds/occluded_room.yaml
+                               --planner octomap --octomap /nonexistent.bt
+                       OUTPUT "/nonexistent.bt: no such map file" FAILS)
 endif()
 lookout_add_gtest(planning_exhaustive_planner_test SOURCES exhaustive_planner_test.cpp LIBS lookout_planning)

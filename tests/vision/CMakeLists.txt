@@ -18,28 +18,26 @@ endif()
 # `lookout eval vision` (tools/eval/) on a tiny subset, so that the entry point cannot rot: one
 # object, two distances, one image, every output (tables, PNG plots, JSON).
 if(TARGET lookout-eval AND TARGET lookout)
-  add_test(NAME vision_eval_smoke_test
-           COMMAND lookout eval vision --world eval_wall --objects cup --nodes 2,4 --images 1
-                   --png ${CMAKE_CURRENT_BINARY_DIR}/eval_smoke
-                   --json ${CMAKE_CURRENT_BINARY_DIR}/eval_smoke/vision.json)
-  set_tests_properties(vision_eval_smoke_test PROPERTIES
-                       PASS_REGULAR_EXPRESSION "\\| 2\\.0 \\| 1 \\| .*\\] done" TIMEOUT 120)
-  add_test(NAME vision_eval_bad_node_test COMMAND lookout eval vision --nodes 9)
-  set_tests_properties(vision_eval_bad_node_test PROPERTIES
-                       PASS_REGULAR_EXPRESSION "--nodes: '9' is not a whole number in \\[1, 8\\]")
+  lookout_add_cli_test(vision_eval_smoke_test
+                       COMMAND lookout eval vision --world eval_wall --objects cup --nodes 2,4
+                               --images 1 --png ${CMAKE_CURRENT_BINARY_DIR}/eval_smoke
+                               --json ${CMAKE_CURRENT_BINARY_DIR}/eval_smoke/vision.json
+                       TIMEOUT 120 OUTPUT "\\| 2\\.0 \\| 1 \\| .*\\] done")
+  lookout_add_cli_test(vision_eval_bad_node_test COMMAND lookout eval vision --nodes 9
+                       OUTPUT "--nodes: '9' is not a whole number in \\[1, 8\\]" FAILS)
 endif()
 
 # lookout-train end to end: a database entry from box.png, then a clear failure on a bad image.
 if(TARGET lookout-train)
   set(_data /usr/share/doc/opencv-doc/examples/data)
-  add_test(NAME vision_train_tool_test
-           COMMAND lookout-train --name box --image ${_data}/box.png --width 0.2 --height 0.1376
-                   --background ${_data}/building.jpg --db ${CMAKE_CURRENT_BINARY_DIR}/train_tool_db)
-  set_tests_properties(vision_train_tool_test PROPERTIES
-                       PASS_REGULAR_EXPRESSION "box: 320x220 px region.*database .*: 1 objects")
-  add_test(NAME vision_train_tool_bad_image_test
-           COMMAND lookout-train --name box --image ${_data}/no_such_photo.png --width 0.2
-                   --height 0.1 --db ${CMAKE_CURRENT_BINARY_DIR}/train_tool_bad_db)
-  set_tests_properties(vision_train_tool_bad_image_test PROPERTIES
-                       PASS_REGULAR_EXPRESSION "lookout train: cannot read image")
+  lookout_add_cli_test(vision_train_tool_test
+                       COMMAND lookout-train --name box --image ${_data}/box.png --width 0.2
+                               --height 0.1376 --background ${_data}/building.jpg
+                               --db ${CMAKE_CURRENT_BINARY_DIR}/train_tool_db
+                       OUTPUT "box: 320x220 px region.*database .*: 1 objects")
+  lookout_add_cli_test(vision_train_tool_bad_image_test
+                       COMMAND lookout-train --name box --image ${_data}/no_such_photo.png
+                               --width 0.2 --height 0.1
+                               --db ${CMAKE_CURRENT_BINARY_DIR}/train_tool_bad_db
+                       OUTPUT "lookout train: cannot read image.*no_such_photo.png" FAILS)
 endif()
