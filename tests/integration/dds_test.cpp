@@ -114,13 +114,14 @@ TEST(Dds, TopicListAndHzSeeTheContainer) {
   EXPECT_EQ(container.stop(), 0);
 }
 
-TEST(Dds, SplitLaunchRunsEachProcessAndTheyTalk) {
-  const auto dir = make_temp_dir("lookout-split");
+// A split launch: the synthetic camera in process "drivers", the frame monitor in "consumers".
+std::filesystem::path write_split_launch(const std::filesystem::path& dir, double camera_rate) {
   write_file(dir / "split.launch.yaml", R"(components:
   - name: camera
     class: lookout::demo::SyntheticCamera
     process: drivers
-    parameters: {rate: 40.0}
+    parameters: {rate: )" + std::to_string(camera_rate) +
+                                            R"(}
     remappings: {image_raw: /camera/image_raw}
   - name: monitor
     class: lookout::demo::FrameRateMonitor
@@ -128,7 +129,12 @@ TEST(Dds, SplitLaunchRunsEachProcessAndTheyTalk) {
     parameters: {report_period: 0.5}
     remappings: {image: /camera/image_raw}
 )");
-  ChildProcess container({kContainer, (dir / "split.launch.yaml").string(), "--duration", "6"});
+  return dir / "split.launch.yaml";
+}
+
+TEST(Dds, SplitLaunchRunsEachProcessAndTheyTalk) {
+  const auto launch = write_split_launch(make_temp_dir("lookout-split"), 40.0);
+  ChildProcess container({kContainer, launch.string(), "--duration", "6"});
   EXPECT_EQ(container.wait(30s), 0) << container.err();
   const std::string err = container.err();
   // The monitor runs in another process than the camera: its frames came over DDS.
@@ -149,17 +155,8 @@ bool alive(pid_t pid) {
 }
 
 TEST(Dds, SplitLaunchChildrenEndWhenTheSupervisorIsKilled) {
-  const auto dir = make_temp_dir("lookout-split-kill");
-  write_file(dir / "split.launch.yaml", R"(components:
-  - name: camera
-    class: lookout::demo::SyntheticCamera
-    process: drivers
-    parameters: {rate: 10.0}
-  - name: monitor
-    class: lookout::demo::FrameRateMonitor
-    process: consumers
-)");
-  ChildProcess container({kContainer, (dir / "split.launch.yaml").string()});
+  const auto launch = write_split_launch(make_temp_dir("lookout-split-kill"), 10.0);
+  ChildProcess container({kContainer, launch.string()});
   std::vector<pid_t> children;
   const auto until = std::chrono::steady_clock::now() + 20s;
   while ((children = children_of(container.pid())).size() < 2 &&
