@@ -140,6 +140,14 @@ void ObjectDatabase::save(const std::filesystem::path& dir) const {
        << "label_stride_px" << r.label_stride << "rejection_distance"
        << static_cast<double>(r.rejection_distance) << "centres" << r.centres << "histogram"
        << cv::Mat(r.histogram, true).reshape(1, 1);
+    if (!r.scale_histograms.empty()) {
+      cv::Mat scales(static_cast<int>(r.scale_histograms.size()),
+                     static_cast<int>(r.histogram.size()), CV_64F);
+      for (size_t i = 0; i < r.scale_histograms.size(); ++i) {
+        cv::Mat(r.scale_histograms[i], true).reshape(1, 1).copyTo(scales.row(static_cast<int>(i)));
+      }
+      fs << "scale_histograms" << scales;
+    }
     fs << "}";
     fs << "sift"
        << "{";
@@ -279,6 +287,23 @@ ObjectModel ObjectDatabase::load_entry(const std::filesystem::path& path) {
   r.histogram.assign(hist.ptr<double>(), hist.ptr<double>() + hist.total());
   for (double v : r.histogram) {
     if (!(v >= 0.0) || !std::isfinite(v)) in.fail("rfch.histogram", "holds a negative value");
+  }
+  // Absent in entries of one histogram (averaged over the training scales).
+  if (!rfch["scale_histograms"].empty()) {
+    const cv::Mat scales = in.matrix(rfch, "rfch.", "scale_histograms", CV_64F);
+    if (scales.cols != hist.cols * hist.rows || scales.rows < 1 || scales.rows > 8) {
+      in.fail("rfch.scale_histograms",
+              "needs 1 to 8 rows of " + std::to_string(hist.total()) + " bins");
+    }
+    for (int i = 0; i < scales.rows; ++i) {
+      const double* row = scales.ptr<double>(i);
+      r.scale_histograms.emplace_back(row, row + scales.cols);
+      for (double v : r.scale_histograms.back()) {
+        if (!(v >= 0.0) || !std::isfinite(v)) {
+          in.fail("rfch.scale_histograms", "holds a negative value");
+        }
+      }
+    }
   }
   const cv::FileNode sift = in.require(root, "", "sift");
   if (!sift.isMap()) in.fail("sift", "must be a map");

@@ -11,7 +11,9 @@
 //             scales_px (seq of real), derivative_weight (real), radius_px (int),
 //             label_stride_px (int, optional, 1 when absent), normalize_by_smaller_mass (int 0/1),
 //             rejection_distance (real), centres (K x D CV_32F matrix),
-//             histogram (1 x K(K+1)/2 CV_64F matrix, training pairs per lattice pixel) },
+//             histogram (1 x K(K+1)/2 CV_64F matrix, training pairs per lattice pixel),
+//             scale_histograms (optional, S x K(K+1)/2 CV_64F: the other training scales'
+//             densities with rfch.best_training_scale) },
 //     sift: { keypoints (OpenCV key point list), descriptors (N x 128 CV_32F matrix) }
 //   DIR/<name>.png        the training image (the region of interest is within it)
 // Loading checks every key and shape and throws DatabaseError naming the file and the key.

@@ -172,6 +172,7 @@ VisionOptions load_vision_options(const std::filesystem::path& path) {
       {"rejection_quantile", r.real(o.rfch.rejection_quantile)},
       {"rejection_factor", r.real(o.rfch.rejection_factor)},
       {"training_scales", r.reals(o.rfch.training_scales)},
+      {"best_training_scale", r.boolean(o.rfch.best_training_scale)},
       {"radius_px", r.integer(o.rfch.radius_px)},
       {"label_stride_px", r.integer(o.rfch.label_stride_px)},
       {"normalize_by_smaller_mass", r.boolean(o.rfch.normalize_by_smaller_mass)}};

@@ -36,7 +36,11 @@ struct RfchOptions {
   // distances. {1.0} (the default) learns from the training image alone; {1, 0.5, 0.25}
   // detects more in the simulator evaluation but loses the carton to the book in the real grey
   // box_in_scene.png (docs/BENCHMARKS.md, "## Vision").
-  std::vector<double> training_scales = {1.0};
+  std::vector<double> training_scales = {1.0, 0.25};
+  // Beyond the notes: with several training scales, keep one histogram per scale and let a region
+  // score its best match over them (the object at the distance that fits it best), instead of
+  // one histogram averaged over the scales. The centres are learned from all scales either way.
+  bool best_training_scale = true;
   int radius_px = 10;  // cooccurrence neighbourhood: pairs within this Chebyshev distance
   // Beyond the notes, for speed: pixels are labelled, and pairs counted, only on the lattice of
   // every label_stride_px-th pixel in x and y (the filters still see every pixel; the radius stays

@@ -411,15 +411,20 @@ RfchModel learn_rfch_model(const cv::Mat& image, const cv::Rect& roi, const Rfch
   model.rejection_distance =
       std::max(1e-4f, nearest[q] * static_cast<float>(options.rejection_factor));
 
-  // The training density: pairs per lattice pixel, averaged over the scales.
+  // The training density: pairs per lattice pixel, averaged over the scales or one per scale.
   model.histogram.assign(tri_size(model.clusters()), 0.0);
+  const bool per_scale = options.best_training_scale && scaled.size() > 1;
   for (const auto& rf : scaled) {
     const cv::Mat labels = label_pixels(rf, model);
     const CooccurrenceHistogram h =
         cooccurrence_histogram(labels, cv::Rect(0, 0, labels.cols, labels.rows), model.clusters(),
                                model.radius_px / model.label_stride);
-    const double per_pixel = 1.0 / (static_cast<double>(labels.total()) * scaled.size());
-    for (size_t b = 0; b < h.size(); ++b) model.histogram[b] += h[b] * per_pixel;
+    const double per_pixel =
+        1.0 / (static_cast<double>(labels.total()) * (per_scale ? 1.0 : scaled.size()));
+    CooccurrenceHistogram& out = !per_scale || &rf == &scaled.front()
+                                     ? model.histogram
+                                     : model.scale_histograms.emplace_back(h.size(), 0.0);
+    for (size_t b = 0; b < h.size(); ++b) out[b] += h[b] * per_pixel;
   }
   return model;
 }
@@ -454,18 +459,28 @@ namespace {
 // sum min(h, e) over the training density e scaled to `pixels`, divided by the expected mass (or
 // by the smaller of the two masses when the model says so).
 template <typename T>
-double intersection_score(const T* h, double pixels, const RfchModel& model) {
+double intersection_score(const T* h, double pixels, const RfchModel& model,
+                          const CooccurrenceHistogram& density) {
   double inter = 0.0, mass = 0.0, region_mass = 0.0;
-  const size_t n = model.histogram.size();
+  const size_t n = density.size();
   for (size_t i = 0; i < n; ++i) {
     const double v = static_cast<double>(h[i]);
-    const double e = model.histogram[i] * pixels;
+    const double e = density[i] * pixels;
     inter += std::min(v, e);
     mass += e;
     region_mass += v;
   }
   const double denom = model.normalize_by_smaller_mass ? std::min(mass, region_mass) : mass;
   return denom > 0.0 ? inter / denom : 0.0;
+}
+
+template <typename T>
+double intersection_score(const T* h, double pixels, const RfchModel& model) {
+  double best = intersection_score(h, pixels, model, model.histogram);
+  for (const auto& d : model.scale_histograms) {
+    best = std::max(best, intersection_score(h, pixels, model, d));
+  }
+  return best;
 }
 
 }  // namespace
@@ -681,20 +696,31 @@ std::vector<int32_t> cell_histograms(const cv::Mat& labels, const RfchModel& mod
 // the expected mass is the cell's lattice pixels times the training density's mass.
 void score_cells(VoteMatrix& vm, const cv::Mat& labels, const RfchModel& model) {
   const int k = model.clusters();
-  double density_mass = 0.0;
-  for (double e : model.histogram) density_mass += e;
+  std::vector<const CooccurrenceHistogram*> densities{&model.histogram};
+  for (const auto& d : model.scale_histograms) densities.push_back(&d);
+  std::vector<double> density_mass(densities.size(), 0.0), inter(densities.size());
+  for (size_t s = 0; s < densities.size(); ++s) {
+    for (double e : *densities[s]) density_mass[s] += e;
+  }
   accumulate_cells(
       labels, model, vm.cell_px, vm.image_size, vm.rows(), vm.cols(),
       [&](int r, int c, const CellCounts& cell) {
         const double pixels = lattice_rect(vm.cell_rect(r, c), model.label_stride).area();
-        double inter = 0.0, region_mass = 0.0;
+        double region_mass = 0.0;
+        std::fill(inter.begin(), inter.end(), 0.0);
         for_each_bin(cell, k, [&](int bin, int32_t v) {
-          inter += std::min<double>(v, model.histogram[bin] * pixels);
+          for (size_t s = 0; s < densities.size(); ++s) {
+            inter[s] += std::min<double>(v, (*densities[s])[bin] * pixels);
+          }
           region_mass += v;
         });
-        const double mass = density_mass * pixels;
-        const double denom = model.normalize_by_smaller_mass ? std::min(mass, region_mass) : mass;
-        vm.votes.at<float>(r, c) = static_cast<float>(denom > 0.0 ? inter / denom : 0.0);
+        double best = 0.0;
+        for (size_t s = 0; s < densities.size(); ++s) {
+          const double mass = density_mass[s] * pixels;
+          const double denom = model.normalize_by_smaller_mass ? std::min(mass, region_mass) : mass;
+          if (denom > 0.0) best = std::max(best, inter[s] / denom);
+        }
+        vm.votes.at<float>(r, c) = static_cast<float>(best);
       });
 }
 

@@ -53,6 +53,9 @@ struct RfchModel {
   cv::Mat centres;                  // K x D, CV_32F
   float rejection_distance = 0.0f;  // pixels farther from every centre are unlabelled
   CooccurrenceHistogram histogram;  // training pairs per labelled lattice pixel (density)
+  // With RfchOptions::best_training_scale: `histogram` is the first training scale's density and
+  // these are the other scales'; a region scores the best of its intersections with them all.
+  std::vector<CooccurrenceHistogram> scale_histograms;
   bool normalize_by_smaller_mass = false;  // see RfchOptions
   int clusters() const { return centres.rows; }
 };
@@ -78,7 +81,7 @@ CooccurrenceHistogram cooccurrence_histogram(const cv::Mat& labels, const cv::Re
 
 // Normalized intersection with the training histogram scaled to `region_pixels` pixels of object:
 // sum min(h, e) / sum e, so a region that is all object with the training statistics scores 1 and
-// rejected (background) pixels lower the score.
+// rejected (background) pixels lower the score. The best over the model's scale histograms.
 double normalized_intersection(const CooccurrenceHistogram& region, int region_pixels,
                                const RfchModel& model);
 

@@ -65,6 +65,8 @@ TEST_F(Database, SavesAndLoadsEveryField) {
   EXPECT_EQ(m.threshold_method, "automatic");
   EXPECT_EQ(cv::norm(m.rfch.centres, model_->rfch.centres, cv::NORM_INF), 0.0);
   EXPECT_EQ(m.rfch.histogram, model_->rfch.histogram);
+  ASSERT_EQ(model_->rfch.scale_histograms.size(), 1u);  // the default second training scale
+  EXPECT_EQ(m.rfch.scale_histograms, model_->rfch.scale_histograms);
   EXPECT_FLOAT_EQ(m.rfch.rejection_distance, model_->rfch.rejection_distance);
   EXPECT_EQ(m.sift.size(), model_->sift.size());
   EXPECT_EQ(cv::norm(m.sift.descriptors, model_->sift.descriptors, cv::NORM_INF), 0.0);
@@ -99,6 +101,13 @@ TEST_F(Database, GarbageMatrixIsAClearError) {
   rewrite_entry("histogram: !!opencv-matrix", "histogram: [1, 2, 3]\n   old: !!opencv-matrix");
   const std::string e = load_error();
   EXPECT_NE(e.find("rfch.histogram"), std::string::npos) << e;
+}
+
+TEST_F(Database, ScaleHistogramsOfTheWrongLengthAreAClearError) {
+  rewrite_entry("scale_histograms: !!opencv-matrix\n      rows: 1\n      cols: ",
+                "scale_histograms: !!opencv-matrix\n      rows: 1\n      cols: 1\n      old: ");
+  const std::string e = load_error();
+  EXPECT_NE(e.find("rfch.scale_histograms"), std::string::npos) << e;
 }
 
 TEST_F(Database, TruncatedEntryIsAClearError) {

@@ -74,11 +74,13 @@ std::string load_error(const std::filesystem::path& p) {
 TEST(LoadVisionOptions, ReadsNestedKeysAndKeepsDefaults) {
   const auto p = write_yaml("good",
                             "vote_cell_px: 10\ngeometric_check: 1\nrfch:\n  clusters: 40\n"
+                            "  best_training_scale: 0\n"
                             "  fields:\n    scales_px: [1.5]\nthreshold:\n  blend: 0.5\n");
   const VisionOptions o = load_vision_options(p);
   EXPECT_EQ(o.vote_cell_px, 10);
   EXPECT_TRUE(o.geometric_check);
   EXPECT_EQ(o.rfch.clusters, 40);
+  EXPECT_FALSE(o.rfch.best_training_scale);
   EXPECT_EQ(o.rfch.fields.scales_px, std::vector<double>{1.5});
   EXPECT_DOUBLE_EQ(o.threshold.blend, 0.5);
   EXPECT_DOUBLE_EQ(o.middle_repeat_factor, 1.8);  // default kept

@@ -49,7 +49,9 @@ TEST(Rfch, MultiScaleTrainingAveragesTheScalesHistograms) {
   const cv::Mat box = load_photo("box.png");
   RfchOptions o;
   o.training_scales = {1.0, 0.5};
+  o.best_training_scale = false;
   const RfchModel m = learn_rfch_model(box, {0, 0, box.cols, box.rows}, o);
+  EXPECT_TRUE(m.scale_histograms.empty());
   // Neither scale alone reproduces the averaged density, but both are close to it.
   const double full = image_similarity(box, m);
   cv::Mat half;
@@ -59,6 +61,34 @@ TEST(Rfch, MultiScaleTrainingAveragesTheScalesHistograms) {
   EXPECT_GT(image_similarity(half, m), 0.6);
   o.training_scales.clear();
   EXPECT_THROW(learn_rfch_model(box, {0, 0, box.cols, box.rows}, o), std::invalid_argument);
+}
+
+TEST(Rfch, BestTrainingScaleKeepsEachScalesHistogramAndScoresTheBest) {
+  const cv::Mat box = load_photo("box.png");
+  RfchOptions o;
+  o.training_scales = {1.0, 0.25};
+  o.best_training_scale = true;
+  const RfchModel best = learn_rfch_model(box, {0, 0, box.cols, box.rows}, o);
+  ASSERT_EQ(best.scale_histograms.size(), 1u);
+  o.best_training_scale = false;
+  const RfchModel averaged = learn_rfch_model(box, {0, 0, box.cols, box.rows}, o);
+  // Same centres; each scale matches its own histogram, the average matches neither exactly.
+  EXPECT_EQ(cv::norm(best.centres, averaged.centres, cv::NORM_INF), 0.0);
+  cv::Mat quarter;
+  cv::resize(box, quarter, cv::Size(), 0.25, 0.25, cv::INTER_AREA);
+  EXPECT_NEAR(image_similarity(box, best), 1.0, 1e-9);
+  EXPECT_NEAR(image_similarity(quarter, best), 1.0, 1e-9);
+  EXPECT_LT(image_similarity(box, averaged), 0.999);
+  EXPECT_LT(image_similarity(quarter, averaged), 0.999);
+  // The efficient vote matrix still equals the naive one with several densities.
+  const cv::Mat scene = to_camera_size(load_photo("box_in_scene.png"));
+  const cv::Mat labels =
+      label_pixels(compute_receptive_fields(scene, best.fields, best.label_stride), best);
+  for (int window : {1, 3}) {
+    const VoteMatrix fast = compute_vote_matrix(labels, best, 15, window, scene.size());
+    const VoteMatrix slow = compute_vote_matrix_naive(labels, best, 15, window, scene.size());
+    EXPECT_LT(cv::norm(fast.votes, slow.votes, cv::NORM_INF), 1e-6) << "window " << window;
+  }
 }
 
 TEST_F(BoxModel, EfficientVoteMatrixEqualsNaivePerCellHistograms) {

@@ -5,6 +5,7 @@
 #include <benchmark/benchmark.h>
 
 #include <map>
+#include <tuple>
 
 #include "tests/vision/vision_test_support.hpp"
 #include "vision/recognition.hpp"
@@ -205,15 +206,18 @@ class PausingCamera : public Camera {
   benchmark::State& state_;
 };
 
-// Arguments: label stride, SIFT distance window (vision/options.hpp; 0: whole frame).
+// Arguments: label stride, SIFT distance window (vision/options.hpp; 0: whole frame), training
+// scales (1: the default best of {1, 0.25}; 0: the training image alone, the earlier default).
 void BM_ThreeStepSearchFiveObjects(benchmark::State& state) {
-  static std::map<std::pair<int, int>, std::unique_ptr<FiveObjectWorld>> worlds;
+  static std::map<std::tuple<int, int, int>, std::unique_ptr<FiveObjectWorld>> worlds;
   const int stride = static_cast<int>(state.range(0));
   const int window = static_cast<int>(state.range(1));
-  auto& world = worlds[{stride, window}];
+  const int scales = static_cast<int>(state.range(2));
+  auto& world = worlds[{stride, window, scales}];
   if (!world) {
     VisionOptions o = with_stride(stride);
     o.sift_distance_window = window;
+    if (scales == 0) o.rfch.training_scales = {1.0};
     world = std::make_unique<FiveObjectWorld>(o);
   }
   int frames = 0, found = 0;
@@ -227,9 +231,10 @@ void BM_ThreeStepSearchFiveObjects(benchmark::State& state) {
   state.counters["found"] = found;
 }
 BENCHMARK(BM_ThreeStepSearchFiveObjects)
-    ->Args({1, 0})
-    ->Args({2, 0})
-    ->Args({2, 2})
+    ->Args({1, 0, 1})
+    ->Args({2, 0, 1})
+    ->Args({2, 2, 1})
+    ->Args({2, 2, 0})
     ->Unit(benchmark::kMillisecond);
 
 }  // namespace

@@ -216,13 +216,15 @@ void run_vision_eval(const VisionEvalConfig& config, std::ostream& out, std::ost
                      {"normalize_by_smaller_mass", options.rfch.normalize_by_smaller_mass},
                      {"association_tolerance", options.association_tolerance},
                      {"distance_label_fraction", options.distance_label_fraction},
-                     {"training_scales", options.rfch.training_scales}};
+                     {"training_scales", options.rfch.training_scales},
+                     {"best_training_scale", options.rfch.best_training_scale}};
   out << format(
       "Options: vote cell %d px, window %d cells, label stride %d px, smaller-mass normalization "
-      "%d, association tolerance %.2f, RFCH training scales %zu\n\n",
+      "%d, association tolerance %.2f, RFCH training scales %zu%s\n\n",
       options.vote_cell_px, options.vote_window_cells, options.rfch.label_stride_px,
       static_cast<int>(options.rfch.normalize_by_smaller_mass), options.association_tolerance,
-      options.rfch.training_scales.size());
+      options.rfch.training_scales.size(),
+      options.rfch.best_training_scale ? " (best scale)" : " (averaged)");
   VisionOptions geometric = options;
   geometric.geometric_check = true;
   VisionOptions inlier_distance = options;
