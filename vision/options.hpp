@@ -92,9 +92,11 @@ struct VisionOptions {
   // Distance estimation (paper 3.3.2).
   int sift_adequate_matches = 10;
   int sift_rough_matches = 4;
-  // Beyond the paper: the median is taken only over the matches that agree with one homography
-  // (RANSAC, ransac_reprojection_px), so that mismatches with random scale ratios do not count.
-  bool sift_distance_inliers = false;
+  // Beyond the paper (whose median is over all matches: false): the median is taken only over
+  // the matches that agree with one homography (RANSAC, ransac_reprojection_px), so that
+  // mismatches with random scale ratios do not count; the match counts above are then of inliers.
+  // Median error at 1.5 m 13-14% -> 6-7% in the simulator evaluation (docs/EVALUATION.md).
+  bool sift_distance_inliers = true;
   // Beyond the paper, for speed: SIFT for a distance estimate in the initial and middle steps is
   // extracted only in a window this many times the object's expected size (from the vote-matrix
   // estimate) around its strongest hypothesis, or in the whole frame when that window would

@@ -68,7 +68,8 @@ SiftMatch match(float s_tr, float s_img) {
 }
 
 TEST(DistanceFromSift, MedianOverMatchesWithAdequateAndRoughCounts) {
-  const VisionOptions o;
+  VisionOptions o;
+  o.sift_distance_inliers = false;  // the paper's median over all matches
   const double hfov = 0.8, w = 0.2;
   auto expected = [&](double ratio) {  // S_real / S_tr
     return w * (320.0 / (2.0 * 100.0 * ratio)) / std::tan(hfov / 2);
@@ -94,6 +95,7 @@ TEST(DistanceFromSift, MedianOverMatchesWithAdequateAndRoughCounts) {
 
 TEST(DistanceFromSift, InliersOnlyIgnoresMatchesOffTheHomography) {
   VisionOptions o;
+  o.sift_distance_inliers = false;  // the paper's median over all matches
   const double hfov = 0.8, w = 0.2;
   // Ten matches of a carton seen at half size (image = training / 2 + offset, ratio 0.5) and
   // eleven mismatches scattered at random with ratio 2: the plain median is a mismatch's.

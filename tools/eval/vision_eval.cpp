@@ -227,6 +227,10 @@ void run_vision_eval(const VisionEvalConfig& config, std::ostream& out, std::ost
       options.rfch.best_training_scale ? " (best scale)" : " (averaged)");
   VisionOptions geometric = options;
   geometric.geometric_check = true;
+  // The paper's SIFT median over all matches and the median over homography inliers, whatever
+  // the options' default, so that both columns keep their meaning.
+  VisionOptions paper_distance = options;
+  paper_distance.sift_distance_inliers = false;
   VisionOptions inlier_distance = options;
   inlier_distance.sift_distance_inliers = true;
   const CameraModel camera_model(options);
@@ -339,8 +343,9 @@ void run_vision_eval(const VisionEvalConfig& config, std::ostream& out, std::ost
           }
           const SiftFeatures features = extract_sift(image);
           const auto matches = match_sift(model.sift, features, options.sift_ratio);
-          const auto s = estimate_distance_from_sift(matches, model.width_m, model.roi.width,
-                                                     image.cols, camera_model.hfov_rad(1), options);
+          const auto s =
+              estimate_distance_from_sift(matches, model.width_m, model.roi.width, image.cols,
+                                          camera_model.hfov_rad(1), paper_distance);
           if (s) {
             row.sift.add(s->distance_m);
             row.sift_err.add(std::abs(s->distance_m - truth_m) / truth_m);
@@ -421,7 +426,8 @@ void run_vision_eval(const VisionEvalConfig& config, std::ostream& out, std::ost
           100.0 * r.strongest_on[1] / r.images);
     }
     out << "\nDistance estimates at 1x (Figures 9 and 10): RFCH from the strongest hypothesis "
-           "(automatic threshold), SIFT when >= 4 matches. mean +- sd [min, max] in metres; "
+           "(automatic threshold), SIFT (the paper's median over all matches) when >= 4 matches. "
+           "mean +- sd [min, max] in metres; "
            "median relative error; RFCH closer: share of images with both estimates where "
            "RFCH's error is smaller.\n\n";
     out << "| distance m | RFCH n | RFCH m | RFCH median err | SIFT n | SIFT m | SIFT median err "
@@ -437,8 +443,8 @@ void run_vision_eval(const VisionEvalConfig& config, std::ostream& out, std::ost
     }
     out << "\nBeyond the paper: the RFCH error over the images whose strongest hypothesis is on "
            "the object (the estimator itself, without detection's mistakes), and SIFT with the "
-           "median over the matches that agree with one homography (sift_distance_inliers, "
-           "RANSAC "
+           "median over the matches that agree with one homography (sift_distance_inliers, the "
+           "default, RANSAC "
         << options.ransac_reprojection_px << " px).\n\n";
     out << "| distance m | RFCH on object n | RFCH on object median err | SIFT inliers n | SIFT "
            "inliers m | SIFT inliers median err |\n|---|---|---|---|---|---|\n";
