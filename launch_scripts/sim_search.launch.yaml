@@ -17,6 +17,16 @@ components:
       # Each (object, cell) pair from two different nodes: a face is seen from some directions
       # only (paper 5.4); with one view the cup, facing away from the view chosen, was never found.
       views_per_pair: 2
+      # What this robot's vision really detects: RFCH finds the trackball to about 1.8 m and the
+      # cup to about 1.2 m, where their smaller side spans two 15 px vote cells, not one (paper
+      # 3.2); beyond that a planned view only costs time (docs/EVALUATION.md).
+      detection_vote_cells: 2
+      # The head tilts down to -30 degrees only: with the octomap planner, a floor location 37
+      # degrees below the camera does not count as seen (its final zoom's frame misses it).
+      tilt_at_final_zoom: true
+      # Grid planner: objects lie on open floor too (office_room's trackball, 0.5 m from any
+      # wall), so cover free cells as well, not only the paper's occupied ones.
+      cover_free_cells: true
   - name: vision
     class: lookout::search::Vision
     parameters:

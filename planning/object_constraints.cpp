@@ -33,6 +33,19 @@ double ObjectConstraints::max_distance() const {
   return std::min(detection_max, recognition_max);
 }
 
+double ObjectConstraints::final_zoom(double distance, const PlannerOptions& options) const {
+  if (recognition_min <= 0.0) return options.zoom_max;
+  return std::clamp(options.zoom_min * distance / recognition_min, options.zoom_min,
+                    options.zoom_max);
+}
+
+bool ObjectConstraints::tilt_reachable(double elevation, double distance,
+                                       const PlannerOptions& options) const {
+  const double half = options.vertical_fov_at(final_zoom(distance, options)) / 2.0;
+  return elevation >= options.tilt_min - half - 1e-12 &&
+         elevation <= options.tilt_max + half + 1e-12;
+}
+
 double fill_image_distance(double width, double height, double zoom,
                            const PlannerOptions& options) {
   const double f = options.focal_length_pixels() * zoom / options.zoom_min;
@@ -51,7 +64,7 @@ ObjectConstraints compute_constraints(const ObjectModel& object, const PlannerOp
   // RFCH needs the whole object in the unzoomed image, and at least one vote cell of it.
   c.detection_min = c.recognition_min;
   c.detection_max = std::min(object.width, object.height) * options.focal_length_pixels() /
-                    options.vote_cell_pixels;
+                    (options.vote_cell_pixels * options.detection_vote_cells);
   if (object.detection_min) c.detection_min = *object.detection_min;
   if (object.detection_max) c.detection_max = *object.detection_max;
   if (object.recognition_min) c.recognition_min = *object.recognition_min;

@@ -39,6 +39,12 @@ struct ObjectConstraints {
   bool admits(double distance) const {
     return distance >= min_distance() && distance <= max_distance();
   }
+  // The zoom at which the object fills the image at `distance` (the final zoom of 3.4): distance
+  // over recognition_min times zoom_min, within the zoom range.
+  double final_zoom(double distance, const PlannerOptions& options) const;
+  // Whether a head within [tilt_min, tilt_max] can hold the object's centre, at `elevation` (rad,
+  // above the camera's horizontal plane) and `distance`, in the frame at its final zoom.
+  bool tilt_reachable(double elevation, double distance, const PlannerOptions& options) const;
 };
 
 // Distance at which an object of the given size just fills the image at magnification `zoom`

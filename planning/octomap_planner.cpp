@@ -378,6 +378,8 @@ OctoMapPlan plan_views_octomap(const PlanningProblem& problem, const octomap::Oc
       bool visible = false;
       float distance = 0.0f;
       float bearing = 0.0f;
+      float horizontal = 0.0f;  // horizontal distance to the location
+      float rise = 0.0f;        // height of the location's top above the camera
     };
     std::vector<std::vector<Sight>> sight(room.nodes.size(), std::vector<Sight>(members.size()));
     const auto rt0 = std::chrono::steady_clock::now();
@@ -390,6 +392,8 @@ OctoMapPlan plan_views_octomap(const PlanningProblem& problem, const octomap::Oc
         Sight& s = sight[a][b];
         s.distance = static_cast<float>(dist);
         s.bearing = static_cast<float>(std::atan2(d.y(), d.x()));
+        s.horizontal = static_cast<float>(d.head<2>().norm());
+        s.rise = static_cast<float>(out.locations[members[b]].top.z() - cam.z());
         if (dist == 0.0 || dist > max_reach) continue;
         const double tilt = clamp_tilt(elevation(cam, t), options);
         if (!in_camera_view(cam, s.bearing, tilt, t, options)) continue;
@@ -417,7 +421,11 @@ OctoMapPlan plan_views_octomap(const PlanningProblem& problem, const octomap::Oc
       for (std::size_t b : e) {
         const Sight& s = sight[a][b];
         if (s.visible && out.constraints[o].admits(s.distance) &&
-            std::abs(wrap_angle(s.bearing - pan)) <= half_h + 1e-12)
+            std::abs(wrap_angle(s.bearing - pan)) <= half_h + 1e-12 &&
+            (!options.tilt_at_final_zoom ||
+             out.constraints[o].tilt_reachable(
+                 std::atan2(s.rise + problem.objects[o].height / 2.0, s.horizontal), s.distance,
+                 options)))
           ++ok;
       }
       return !e.empty() &&

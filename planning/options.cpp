@@ -42,6 +42,9 @@ void PlannerOptions::validate() const {
   require(
       vote_cell_pixels >= 1 && vote_cell_pixels <= image_width && vote_cell_pixels <= image_height,
       "vote_cell_pixels", vote_cell_pixels, "[1, min(image_width, image_height)] px");
+  require(std::isfinite(detection_vote_cells) && detection_vote_cells >= 1.0 &&
+              detection_vote_cells <= 16.0,
+          "detection_vote_cells", detection_vote_cells, "[1, 16]");
 }
 
 }  // namespace lookout::planning

@@ -2,6 +2,7 @@
 // Angles in radians, lengths in metres.
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -35,6 +36,16 @@ struct PlannerOptions {
   double horizontal_fov = 47.5 * std::numbers::pi / 180.0;
   // RFCH vote cell edge in pixels (3.2): the detection range ends where an object fills one cell.
   int vote_cell_pixels = 15;
+  // How many vote cells the object's smaller side must span to be detected at 1x: the paper's 1
+  // (3.2) by default. Lookout's RFCH detects the trackball to about 1.8 m and the cup to about
+  // 1.2 m in the simulator (docs/EVALUATION.md), where each spans two cells (30 px).
+  double detection_vote_cells = 1.0;
+  // Beyond the paper: a location counts as seen from a node only if the head can hold the
+  // object's centre in the frame at its final zoom (the one at which it fills the image, 3.4):
+  // its elevation within [tilt_min - v/2, tilt_max + v/2], v that zoom's vertical field of view.
+  // Needs the location's height, so only the OctoMap planner applies it (the grid planner's 2D
+  // cells have none). Off by default (the paper assumes a head that reaches every tilt).
+  bool tilt_at_final_zoom = false;
   // After the cover is chosen, drop views whose pairs all stay covered without them (a
   // post-pass on top of the paper's greedy; never adds views, never uncovers a pair).
   bool prune_redundant_views = true;
@@ -47,6 +58,10 @@ struct PlannerOptions {
   // Vertical field of view at zoom_min, from the horizontal one and the image aspect ratio.
   double vertical_fov() const {
     return 2.0 * std::atan(std::tan(horizontal_fov / 2.0) * image_height / image_width);
+  }
+  // Vertical field of view at magnification `zoom` (at least zoom_min).
+  double vertical_fov_at(double zoom) const {
+    return 2.0 * std::atan(std::tan(vertical_fov() / 2.0) * zoom_min / std::max(zoom, zoom_min));
   }
   // Focal length in pixels at zoom_min (square pixels).
   double focal_length_pixels() const {

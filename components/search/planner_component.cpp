@@ -23,6 +23,16 @@ PlannerComponent::PlannerComponent(const runtime::NodeOptions& o) : Node(o) {
                                                    {"candidate pan directions per node", 1, 360});
   options_.views_per_pair = declare_parameter<int>("views_per_pair", options_.views_per_pair,
                                                    {"views that must see each pair", 1, 10});
+  options_.detection_vote_cells = declare_parameter<double>(
+      "detection_vote_cells", options_.detection_vote_cells,
+      {"vote cells the object's smaller side must span to be detected (paper: 1)", 1.0, 16.0});
+  options_.cover_free_cells = declare_parameter<bool>(
+      "cover_free_cells", options_.cover_free_cells,
+      {"grid planner: also cover free cells, not only occupied ones (objects on open floor)"});
+  options_.tilt_at_final_zoom = declare_parameter<bool>(
+      "tilt_at_final_zoom", options_.tilt_at_final_zoom,
+      {"octomap planner: a location counts only if the head's tilt range holds it in the frame "
+       "at its final zoom"});
   const std::string which = declare_parameter<std::string>(
       "planner", "grid",
       {"grid (paper 2.1), octomap (3D-aware) or exhaustive (every node, direction, object)",

@@ -1,4 +1,4 @@
-# The default world: one office room of 6.0 x 5.5 m (33 m2) like the paper's Figure 1, with eight
+# The default world: one office room of 6.0 x 5.5 m (33 m2) like the paper's Figure 1, with nine
 # navigation nodes and the paper's test objects (section 4) at floor, table and shelf heights.
 # Format: docs/world_format.md. Textures: Debian's opencv-doc photographs.
 name: office_room
@@ -35,7 +35,12 @@ nodes:
   - {id: 6, position: [4.8, 3.2]}
   - {id: 7, position: [2.2, 4.8]}
   - {id: 8, position: [3.3, 4.6]}
-edges: [[1, 2], [2, 3], [1, 4], [2, 5], [3, 6], [4, 5], [5, 6], [4, 7], [5, 8], [7, 8]]
+  # Dropped half way along the 2-3 corridor, as the robot drops nodes every metre or so while
+  # mapping; without it the trackball on the floor was 1.21 m from node 3 (37 degrees below the
+  # camera, beyond the head's -30 degree tilt) and at least 2.55 m from every other node.
+  - {id: 9, position: [4.0, 1.5]}
+edges: [[1, 2], [2, 9], [9, 3], [1, 4], [2, 5], [3, 6], [4, 5], [5, 6], [4, 7], [5, 8],
+        [7, 8]]
 
 objects:
   - {name: book, texture: starry_night.jpg, width: 0.25, height: 0.20, depth: 0.04,

@@ -364,8 +364,8 @@ TEST(SimulatorComponentTest, LatchedMapGraphAndGroundTruthReachALateSubscriber) 
   // 6 x 5.5 m room plus margins.
   EXPECT_GE(map->info.width, 120u);
   EXPECT_GE(map->info.height, 110u);
-  EXPECT_EQ(graph->nodes.size(), 8u);
-  EXPECT_EQ(graph->edges.size(), 10u);
+  EXPECT_EQ(graph->nodes.size(), 9u);
+  EXPECT_EQ(graph->edges.size(), 11u);
   EXPECT_TRUE(lookout::idl::validate(*graph).empty());
   for (const auto& n : graph->nodes) EXPECT_EQ(n.room_id, 0);  // one room, no doors
   EXPECT_NE(truth.find("rice"), std::string::npos);

@@ -186,11 +186,12 @@ TEST(Search, UnreachableNodeIsSkippedAndThePlanRepaired) {
   const auto dir = make_temp_dir("lookout-world");
   std::string world = read_file(kSource + "/launch_scripts/worlds/office_room.yaml");
   const std::string edges =
-      "edges: [[1, 2], [2, 3], [1, 4], [2, 5], [3, 6], [4, 5], [5, 6], [4, 7], [5, 8], [7, 8]]";
+      "edges: [[1, 2], [2, 9], [9, 3], [1, 4], [2, 5], [3, 6], [4, 5], [5, 6], [4, 7], [5, 8],\n"
+      "        [7, 8]]";
   const auto at = world.find(edges);
   ASSERT_NE(at, std::string::npos) << "office_room.yaml's edges changed; update this test";
   world.replace(at, edges.size(),
-                "edges: [[1, 2], [2, 3], [1, 4], [2, 5], [4, 5], [4, 7], [5, 8], [7, 8]]");
+                "edges: [[1, 2], [2, 9], [9, 3], [1, 4], [2, 5], [4, 5], [4, 7], [5, 8], [7, 8]]");
   write_file(dir / "cut.yaml", world);
   const auto run = make_temp_dir("lookout-search");
   auto args = search_args("sim_search.launch.yaml", "office_room.yaml", run);

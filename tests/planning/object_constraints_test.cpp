@@ -50,6 +50,37 @@ TEST(ObjectConstraintsTest, LargerVoteCellsShortenDetection) {
   EXPECT_NEAR(compute_constraints(book(), o).detection_max, at15 / 2.0, 1e-12);
 }
 
+TEST(ObjectConstraintsTest, DetectionVoteCellsScaleTheDetectionRange) {
+  PlannerOptions o;
+  const double one = compute_constraints(book(), o).detection_max;
+  o.detection_vote_cells = 2.0;
+  EXPECT_NEAR(compute_constraints(book(), o).detection_max, one / 2.0, 1e-12);
+  EXPECT_NEAR(compute_constraints(book(), o).detection_max, 0.20 * o.focal_length_pixels() / 30.0,
+              1e-12);
+  o.detection_vote_cells = 0.5;
+  EXPECT_THROW(o.validate(), std::invalid_argument);
+}
+
+TEST(ObjectConstraintsTest, FinalZoomFillsTheImageAndBoundsTheReachableTilt) {
+  PlannerOptions o;
+  o.tilt_min = -30.0 * std::numbers::pi / 180.0;
+  const ObjectConstraints c = compute_constraints(book(), o);
+  EXPECT_NEAR(c.final_zoom(2.0 * c.recognition_min, o), 2.0, 1e-12);
+  EXPECT_DOUBLE_EQ(c.final_zoom(0.1, o), o.zoom_min);
+  EXPECT_DOUBLE_EQ(c.final_zoom(100.0, o), o.zoom_max);
+  const double deg = std::numbers::pi / 180.0;
+  // At zoom 4 the vertical field is about +-4.6 degrees: -33 is held at tilt -30, -36 is not.
+  const double d = 4.0 * c.recognition_min;
+  const double half = o.vertical_fov_at(4.0) / 2.0;
+  EXPECT_NEAR(half, std::atan(std::tan(o.vertical_fov() / 2.0) / 4.0), 1e-12);
+  EXPECT_TRUE(c.tilt_reachable(-33.0 * deg, d, o));
+  EXPECT_FALSE(c.tilt_reachable(-36.0 * deg, d, o));
+  EXPECT_TRUE(c.tilt_reachable(-30.0 * deg - half + 1e-6, d, o));
+  // At 1x the whole +-18 degree field helps: -45 is still in the frame.
+  EXPECT_TRUE(c.tilt_reachable(-45.0 * deg, c.recognition_min, o));
+  EXPECT_TRUE(c.tilt_reachable(80.0 * deg, d, o));
+}
+
 TEST(ObjectConstraintsTest, UserOverridesWin) {
   ObjectModel b = book();
   b.detection_max = 3.0;

@@ -221,6 +221,37 @@ TEST(OctoMapPlannerTest, EveryPlannedLocationIsSeenByItsViewAtItsChosenTilt) {
   EXPECT_GT(op.rays_cast, 0u);
 }
 
+TEST(OctoMapPlannerTest, TiltAtFinalZoomDropsLocationsTheHeadCannotHoldInTheFrame) {
+  const PlanningProblem problem = square_room_problem();
+  const auto tree = square_room_tree();
+  PlannerOptions o;
+  o.tilt_min = -30.0 * std::numbers::pi / 180.0;
+  std::map<int, Eigen::Vector3d> cam = {{1, {2, 2, 1}}, {2, {1, 1, 1}}};
+  // Pairs planned at a location whose object centre the head cannot hold at the final zoom.
+  auto steep_pairs = [&](const OctoMapPlan& op) {
+    const auto constraints = compute_constraints(problem.objects, o);
+    int steep = 0;
+    for (const View& v : op.plan.views())
+      for (const auto& p : v.pairs)
+        for (std::size_t m : op.cells[p.cell].locations) {
+          const auto& loc = op.locations[m];
+          if (loc.clearance + 1e-9 < problem.objects[p.object].height) continue;
+          const Eigen::Vector3d c =
+              loc.top + Eigen::Vector3d(0, 0, problem.objects[p.object].height / 2.0);
+          const Eigen::Vector3d d = c - cam.at(v.node_id);
+          const double elevation = std::atan2(d.z(), d.head<2>().norm());
+          if (!constraints[p.object].tilt_reachable(elevation, d.norm(), o)) ++steep;
+        }
+    return steep;
+  };
+  const OctoMapPlan paper = plan_views_octomap(problem, *tree, o);
+  EXPECT_GT(steep_pairs(paper), 0);  // the floor around a node is planned from that node
+  o.tilt_at_final_zoom = true;
+  const OctoMapPlan held = plan_views_octomap(problem, *tree, o);
+  EXPECT_EQ(steep_pairs(held), 0);
+  EXPECT_GE(held.plan.uncovered.size(), paper.plan.uncovered.size());
+}
+
 std::filesystem::path temp_file(const std::string& name) {
   return std::filesystem::temp_directory_path() /
          ("lookout_octomap_test_" +
