@@ -93,9 +93,36 @@ cv::Rect snap_box_to_labels(const VoteMatrix& votes, const cv::Rect& box, double
          cv::Rect(0, 0, votes.image_size.width, votes.image_size.height);
 }
 
+std::optional<double> vote_mass_width(const VoteMatrix& votes, const std::vector<cv::Point>& cells,
+                                      double peak, double aspect, int max_cells) {
+  if (cells.empty() || !(aspect > 0.0)) return std::nullopt;
+  int c0 = cells.front().x, c1 = c0, r0 = cells.front().y, r1 = r0;
+  for (const cv::Point& c : cells) {
+    c0 = std::min(c0, c.x), c1 = std::max(c1, c.x), r0 = std::min(r0, c.y), r1 = std::max(r1, c.y);
+  }
+  if (c1 - c0 + 1 > max_cells || r1 - r0 + 1 > max_cells) return std::nullopt;
+  // The background's level: the median vote of the frame (most cells are not the object).
+  std::vector<float> all(votes.votes.begin<float>(), votes.votes.end<float>());
+  std::nth_element(all.begin(), all.begin() + all.size() / 2, all.end());
+  const double background = all[all.size() / 2];
+  if (!(peak > background)) return std::nullopt;
+  // A cell partly on the object votes about in proportion to the part (rejected background pixels
+  // add nothing), so its share of the peak's vote above the background is its covered fraction.
+  double area = 0.0;
+  for (int r = std::max(0, r0 - 1); r <= std::min(votes.rows() - 1, r1 + 1); ++r) {
+    for (int c = std::max(0, c0 - 1); c <= std::min(votes.cols() - 1, c1 + 1); ++c) {
+      const double f = std::clamp((votes.at(r, c) - background) / (peak - background), 0.0, 1.0);
+      area += f * votes.cell_rect(r, c).area();
+    }
+  }
+  if (!(area > 0.0)) return std::nullopt;
+  return std::sqrt(area * aspect);
+}
+
 DistanceEstimate estimate_distance_from_votes(const VoteMatrix& votes, const Hypothesis& strongest,
                                               double threshold, double width_m, double hfov_rad,
-                                              double tolerance, double label_fraction) {
+                                              double tolerance, double label_fraction,
+                                              double height_m, int vote_mass_cells) {
   const auto cells = associated_cells(votes, strongest, threshold, tolerance);
   DistanceEstimate d;
   d.method = DistanceEstimate::Method::VoteMatrix;
@@ -105,6 +132,12 @@ DistanceEstimate estimate_distance_from_votes(const VoteMatrix& votes, const Hyp
     d.bounding_box_px = snap_box_to_labels(votes, d.bounding_box_px, label_fraction);
   }
   d.apparent_width_px = d.bounding_box_px.width;
+  if (vote_mass_cells > 0 && height_m > 0.0) {
+    if (const auto w =
+            vote_mass_width(votes, cells, strongest.score, width_m / height_m, vote_mass_cells)) {
+      d.apparent_width_px = *w;
+    }
+  }
   d.distance_m =
       distance_from_apparent_width(width_m, d.apparent_width_px, votes.image_size.width, hfov_rad);
   return d;

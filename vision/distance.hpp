@@ -49,11 +49,22 @@ cv::Rect cells_bounding_box(const VoteMatrix& votes, const std::vector<cv::Point
 // when the vote matrix carries no labels.
 cv::Rect snap_box_to_labels(const VoteMatrix& votes, const cv::Rect& box, double min_fraction);
 
+// Beyond the paper, for objects a few cells wide, whose box of whole cells quantizes the width
+// (one 15 px cell is 4.8 m for a 0.2 m object): the object's area from the votes of the
+// associated cells and their 8 neighbours, each cell counted by its vote above the frame's median
+// as a fraction of the peak's (clamped to [0, 1]), and the width of a box of that area with the
+// object's aspect (width / height). nullopt when the associated box is more than `max_cells`
+// cells wide or high, or the peak is not above the median.
+std::optional<double> vote_mass_width(const VoteMatrix& votes, const std::vector<cv::Point>& cells,
+                                      double peak, double aspect, int max_cells);
+
 // Paper 3.3.1 with the strongest hypothesis; with `label_fraction` > 0 the box is snapped to the
-// labelled pixels first (beyond the paper).
+// labelled pixels first (beyond the paper); with `vote_mass_cells` > 0 and the object's height,
+// the width is vote_mass_width()'s when it applies (beyond the paper).
 DistanceEstimate estimate_distance_from_votes(const VoteMatrix& votes, const Hypothesis& strongest,
                                               double threshold, double width_m, double hfov_rad,
-                                              double tolerance = 0.0, double label_fraction = 0.0);
+                                              double tolerance = 0.0, double label_fraction = 0.0,
+                                              double height_m = 0.0, int vote_mass_cells = 0);
 
 // Paper 3.3.2: each match gives D = W_real * (W_im * S_tr / (2 * W_tr * S_real)) / tan(alpha/2);
 // the median is returned, Adequate with >= options.sift_adequate_matches, Rough with

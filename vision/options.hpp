@@ -89,6 +89,12 @@ struct VisionOptions {
   // less, so that the box is not cut to whole cells nor to the part of the object whose votes
   // rise monotonically. 0: the paper's box of cells.
   double distance_label_fraction = 0.0;
+  // Beyond the paper: when the associated cells span at most this many cells in width and height,
+  // the apparent width is from the vote mass around them (vote_mass_width in distance.hpp), not
+  // from the box of whole cells. 0: the paper's box. 3 brings the median error over images whose
+  // strongest hypothesis is on the object to 7-32% at 1.5-4 m (paper's box: 12-84%;
+  // docs/EVALUATION.md); larger boxes undercount textured objects close by.
+  int distance_vote_mass_cells = 3;
   // Distance estimation (paper 3.3.2).
   int sift_adequate_matches = 10;
   int sift_rough_matches = 4;

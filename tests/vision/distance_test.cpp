@@ -124,6 +124,29 @@ TEST(DistanceFromSift, InliersOnlyIgnoresMatchesOffTheHomography) {
   EXPECT_LE(inliers->matches, 12);  // RANSAC may keep a mismatch that happens to fit
 }
 
+TEST(DistanceFromVotes, VoteMassMeasuresAnObjectSmallerThanItsCells) {
+  // 15 px cells, background votes 0.1 (the median); a 4:3 object covering the peak cell (0.5) and
+  // half of its right and a quarter of its lower neighbour: 1.75 cells of area.
+  std::vector<std::vector<float>> v(5, std::vector<float>(5, 0.1f));
+  v[2][2] = 0.5f;
+  v[2][3] = 0.3f;
+  v[3][2] = 0.2f;
+  const VoteMatrix vm = matrix(v, 15);
+  const Hypothesis h{2, 2, 0.5f, vm.cell_centre(2, 2)};
+  const auto cells = associated_cells(vm, h, 0.15, 0.0);
+  const auto w = vote_mass_width(vm, cells, 0.5, 4.0 / 3.0, 3);
+  ASSERT_TRUE(w);
+  EXPECT_NEAR(*w, std::sqrt(1.75 * 225 * 4.0 / 3.0), 1e-3);
+  // The estimate uses it only with the object's height and when the cells are few enough.
+  const double hfov = 0.8;
+  EXPECT_NEAR(
+      estimate_distance_from_votes(vm, h, 0.15, 0.2, hfov, 0.0, 0.0, 0.15, 3).apparent_width_px, *w,
+      1e-9);
+  EXPECT_EQ(estimate_distance_from_votes(vm, h, 0.15, 0.2, hfov).apparent_width_px, 30);
+  EXPECT_FALSE(vote_mass_width(vm, cells, 0.5, 4.0 / 3.0, 1));   // 2 cells wide: the paper's box
+  EXPECT_FALSE(vote_mass_width(vm, cells, 0.05, 4.0 / 3.0, 3));  // peak not above the median
+}
+
 TEST(DistanceFromVotes, BoxSnapsToTheLabelledPixels) {
   // A 60x60 image, 15 px cells; the object's labelled pixels cover x 12..41, y 12..31, and the
   // only associated cell is (1, 1): its box [15, 30) is snapped to the labels' extent.

@@ -36,7 +36,7 @@ constexpr const char* kUsage =
     "  --hand T        hand-set threshold compared with the automatic one (default 0.20)\n"
     "  --stride PX, --scales S,.., --tolerance F, --label-fraction F: rfch.label_stride_px,\n"
     "                  rfch.training_scales, association_tolerance, distance_label_fraction\n"
-    "  --best-scale 0|1 rfch.best_training_scale\n"
+    "  --best-scale 0|1 rfch.best_training_scale; --vote-mass N: distance_vote_mass_cells\n"
     "  --quick         detection and distance only (no recognition, no whole search)\n"
     "  --from-nodes    robot at the nodes (centre line), not straight in front of each object\n";
 
@@ -122,6 +122,9 @@ int main(int argc, char** argv) {
         for (const auto& s : split(flag, value)) {
           config.options.rfch.training_scales.push_back(parse_number(flag, s));
         }
+      } else if (flag == "--vote-mass") {
+        config.options.distance_vote_mass_cells =
+            static_cast<int>(parse_integer(flag, value, 0, 100));
       } else if (flag == "--best-scale") {
         config.options.rfch.best_training_scale = parse_integer(flag, value, 0, 1) != 0;
       } else if (flag == "--label-fraction") {

@@ -332,7 +332,8 @@ void run_vision_eval(const VisionEvalConfig& config, std::ostream& out, std::ost
             if (t == 0 && !hyps.empty()) {
               rfch_m = estimate_distance_from_votes(
                            vm, hyps[0], model.threshold, model.width_m, camera_model.hfov_rad(1),
-                           options.association_tolerance, options.distance_label_fraction)
+                           options.association_tolerance, options.distance_label_fraction,
+                           model.height_m, options.distance_vote_mass_cells)
                            .distance_m;
               row.rfch.add(*rfch_m);
               row.rfch_err.add(std::abs(*rfch_m - truth_m) / truth_m);
