@@ -105,6 +105,11 @@ CoverageResult true_coverage(const sim::World& world, const planning::ViewPlan& 
         const double tilt =
             std::clamp(std::atan2(d.z(), d.head<2>().norm()), options.tilt_min, options.tilt_max);
         if (!planning::in_camera_view(cam, pan, tilt, centre, options)) continue;
+        // A head that cannot hold the centre in its final zoom's frame does not recognize it.
+        if (options.tilt_at_final_zoom &&
+            !constraints[o].tilt_reachable(std::atan2(d.z(), d.head<2>().norm()), d.norm(),
+                                           options))
+          continue;
         if (caster.segment_blocked(cam, centre)) continue;
         coverable = true;
         break;
@@ -117,6 +122,12 @@ CoverageResult true_coverage(const sim::World& world, const planning::ViewPlan& 
         const Eigen::Vector3d& cam = camera.at(view.node_id);
         if (!constraints[o].admits((centre - cam).norm())) continue;
         if (!planning::in_camera_view(cam, view.pan, view.tilt, centre, options)) continue;
+        if (options.tilt_at_final_zoom) {
+          const Eigen::Vector3d d = centre - cam;
+          if (!constraints[o].tilt_reachable(std::atan2(d.z(), d.head<2>().norm()), d.norm(),
+                                             options))
+            continue;
+        }
         framed = true;
         if (!caster.segment_blocked(cam, centre)) {
           covered = true;

@@ -2,6 +2,7 @@
 // navigation nodes, or evaluates the grid and OctoMap planners' true coverage on it (issue 7).
 //   lookout-octomap --world FILE --out FILE.bt [--resolution M] [--step DEG]
 //   lookout-octomap --world FILE --evaluate [--map FILE.bt|.ot] [--resolution M] [--step DEG]
+//                   [--detection-vote-cells N] [--tilt-at-final-zoom] [--views-per-pair N]
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -24,13 +25,19 @@ struct Args {
   std::string world, out, map;
   bool evaluate = false;
   sim::OctoMapBuildOptions build;
+  // The robot model of the launch files (planner and evaluation alike); defaults: the paper's.
+  double detection_vote_cells = 1.0;
+  bool tilt_at_final_zoom = false;
+  int views_per_pair = 1;
 };
 
 [[noreturn]] void usage(const std::string& error) {
   std::cerr << "lookout-octomap: " << error << "\n"
             << "usage: lookout-octomap --world FILE --out FILE.bt [--resolution M] [--step DEG]\n"
             << "       lookout-octomap --world FILE --evaluate [--map FILE.bt|.ot]\n"
-            << "                       [--resolution M] [--step DEG]\n";
+            << "                       [--resolution M] [--step DEG]\n"
+            << "                       [--detection-vote-cells N] [--tilt-at-final-zoom]\n"
+            << "                       [--views-per-pair N]\n";
   std::exit(2);
 }
 
@@ -51,6 +58,10 @@ Args parse(int argc, char** argv) {
       a.evaluate = true;
       continue;
     }
+    if (key == "--tilt-at-final-zoom") {
+      a.tilt_at_final_zoom = true;
+      continue;
+    }
     if (i + 1 >= argc) usage(key + " needs a value");
     const std::string value = argv[++i];
     if (key == "--world") {
@@ -64,6 +75,10 @@ Args parse(int argc, char** argv) {
       if (!(a.build.resolution > 0.0)) usage("--resolution must be > 0");
     } else if (key == "--step") {
       a.build.angular_step_deg = number(key, value);
+    } else if (key == "--detection-vote-cells") {
+      a.detection_vote_cells = number(key, value);
+    } else if (key == "--views-per-pair") {
+      a.views_per_pair = static_cast<int>(number(key, value));
     } else {
       usage("unknown option " + key);
     }
@@ -106,7 +121,11 @@ int main(int argc, char** argv) {
       return 0;
     }
     const planning::PlanningProblem problem = tools::planning_problem(world);
-    const planning::PlannerOptions options = sim::planner_options(world);
+    planning::PlannerOptions options = sim::planner_options(world);
+    options.detection_vote_cells = args.detection_vote_cells;
+    options.tilt_at_final_zoom = args.tilt_at_final_zoom;
+    options.views_per_pair = args.views_per_pair;
+    options.validate();
     std::printf("%s: octomap %zu leaf voxels at %.3f m (%s, %.2f s)\n", world.name.c_str(),
                 tree->getNumLeafNodes(), tree->getResolution(),
                 args.map.empty() ? "built" : args.map.c_str(), build_s);
