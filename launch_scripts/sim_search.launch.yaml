@@ -17,9 +17,11 @@ components:
       # Each (object, cell) pair from two different nodes: a face is seen from some directions
       # only (paper 5.4); with one view the cup, facing away from the view chosen, was never found.
       views_per_pair: 2
-      # What this robot's vision really detects: RFCH finds the trackball to about 1.8 m and the
-      # cup to about 1.2 m, where their smaller side spans two 15 px vote cells, not one (paper
-      # 3.2); beyond that a planned view only costs time (docs/EVALUATION.md).
+      # Plan views only where this robot's vision is reliable: the object's smaller side at least
+      # two 15 px vote cells (paper 3.2: one). RFCH before 9c88dc5 detected the trackball to about
+      # 1.8 m and the cup to 1.2 m (two cells); since then it detects to about 1.15 cells head-on,
+      # but views planned that far (1.2 cells) localized the robot 0.36 m off and cost the OctoMap
+      # planner 180 views instead of 103 on office_room (docs/EVALUATION.md).
       detection_vote_cells: 2
       # The head tilts down to -30 degrees only: with the octomap planner, a floor location 37
       # degrees below the camera does not count as seen (its final zoom's frame misses it).

@@ -37,8 +37,8 @@ struct PlannerOptions {
   // RFCH vote cell edge in pixels (3.2): the detection range ends where an object fills one cell.
   int vote_cell_pixels = 15;
   // How many vote cells the object's smaller side must span to be detected at 1x: the paper's 1
-  // (3.2) by default. Lookout's RFCH detects the trackball to about 1.8 m and the cup to about
-  // 1.2 m in the simulator (docs/EVALUATION.md), where each spans two cells (30 px).
+  // (3.2) by default. The launch files set 2, where Lookout's vision detects and localizes
+  // reliably in the simulator (docs/EVALUATION.md, "The whole search").
   double detection_vote_cells = 1.0;
   // Beyond the paper: a location counts as seen from a node only if the head can hold the
   // object's centre in the frame at its final zoom (the one at which it fills the image, 3.4):

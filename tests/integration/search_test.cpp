@@ -44,11 +44,9 @@ TEST(Search, OfficeRoomFindsObjectsAndLocalizesThem) {
   const auto j = results(run);
   EXPECT_EQ(j["state"], "done");
   const auto& found = j["found"];
-  // Every object but the trackball, in every run measured (docs/EVALUATION.md, "The whole
-  // search"): the trackball is out of reach of the head's tilt from the only node close enough
-  // for RFCH to detect it. No false positive: every result within 0.30 m of the truth, and the
-  // mean error at most 0.15 m.
-  EXPECT_GE(found.size(), 5u) << j.dump(2);
+  // Every object (docs/EVALUATION.md, "The whole search"). No false positive: every result
+  // within 0.30 m of the truth, and the mean error at most 0.15 m.
+  EXPECT_EQ(found.size(), 6u) << j.dump(2);
   double sum = 0.0;
   std::set<std::string> names;
   for (const auto& f : found) {
@@ -59,7 +57,7 @@ TEST(Search, OfficeRoomFindsObjectsAndLocalizesThem) {
   if (!found.empty()) {
     EXPECT_LE(sum / static_cast<double>(found.size()), 0.15) << j.dump(2);
   }
-  for (const std::string name : {"book", "rice", "mousepad", "cup", "robot"}) {
+  for (const std::string name : {"book", "rice", "mousepad", "cup", "robot", "trackball"}) {
     EXPECT_TRUE(names.count(name)) << name << " not found: " << j.dump(2);
   }
   EXPECT_GT(j["views_processed"].get<int>(), 0);
@@ -87,7 +85,19 @@ TEST(Search, ThreeRoomsAreVisitedNextClosestFirst) {
   ASSERT_GE(rooms.size(), 2u) << log;
   std::set<int> distinct(rooms.begin(), rooms.end());
   EXPECT_EQ(distinct.size(), rooms.size()) << "a room was entered twice";
-  EXPECT_EQ(results(run)["state"], "done");
+  const auto j = results(run);
+  EXPECT_EQ(j["state"], "done");
+  // What every measured run found, each within 0.30 m (docs/EVALUATION.md, "The whole search"):
+  // not the robot, whose RFCH score in this room stays below its threshold at 1.5-3.5 m, and
+  // not the trackball, detected there at 2.1 m, beyond its measured range.
+  std::set<std::string> names;
+  for (const auto& f : j["found"]) {
+    EXPECT_LE(f["error_m"].get<double>(), 0.30) << f.dump();
+    EXPECT_TRUE(names.insert(f["object"].get<std::string>()).second) << "reported twice";
+  }
+  for (const std::string name : {"book", "rice", "mousepad", "cup"}) {
+    EXPECT_TRUE(names.count(name)) << name << " not found: " << j.dump(2);
+  }
 }
 
 TEST(Search, SplitLaunchFindsWhatTheSingleContainerFinds) {
@@ -182,7 +192,8 @@ TEST(Search, CameraThatStopsPublishingSkipsViewsAndTheSearchEnds) {
 }
 
 TEST(Search, UnreachableNodeIsSkippedAndThePlanRepaired) {
-  // The robot's world has node 6 cut off; the planner's map still shows its edges.
+  // The robot's world has node 4 cut off (the first node it drives to from node 1, so it is tried
+  // before every object is found); the planner's map still shows its edges.
   const auto dir = make_temp_dir("lookout-world");
   std::string world = read_file(kSource + "/launch_scripts/worlds/office_room.yaml");
   const std::string edges =
@@ -191,7 +202,7 @@ TEST(Search, UnreachableNodeIsSkippedAndThePlanRepaired) {
   const auto at = world.find(edges);
   ASSERT_NE(at, std::string::npos) << "office_room.yaml's edges changed; update this test";
   world.replace(at, edges.size(),
-                "edges: [[1, 2], [2, 9], [9, 3], [1, 4], [2, 5], [4, 5], [4, 7], [5, 8], [7, 8]]");
+                "edges: [[1, 2], [2, 9], [9, 3], [2, 5], [3, 6], [5, 6], [5, 8], [7, 8]]");
   write_file(dir / "cut.yaml", world);
   const auto run = make_temp_dir("lookout-search");
   auto args = search_args("sim_search.launch.yaml", "office_room.yaml", run);
@@ -200,7 +211,7 @@ TEST(Search, UnreachableNodeIsSkippedAndThePlanRepaired) {
   ASSERT_EQ(p.wait(600s), 0) << p.err();
   const auto j = results(run);
   EXPECT_EQ(j["state"], "done");
-  EXPECT_EQ(j["unreachable_nodes"], nlohmann::json::array({6})) << j.dump(2);
+  EXPECT_EQ(j["unreachable_nodes"], nlohmann::json::array({4})) << j.dump(2);
   EXPECT_NE(p.err().find("repairing the plan"), std::string::npos);
   EXPECT_GE(j["found"].size(), 1u);
 }
