@@ -122,8 +122,10 @@ std::optional<double> vote_mass_width(const VoteMatrix& votes, const std::vector
 DistanceEstimate estimate_distance_from_votes(const VoteMatrix& votes, const Hypothesis& strongest,
                                               double threshold, double width_m, double hfov_rad,
                                               double tolerance, double label_fraction,
-                                              double height_m, int vote_mass_cells) {
-  const auto cells = associated_cells(votes, strongest, threshold, tolerance);
+                                              double height_m, int vote_mass_cells,
+                                              double peak_fraction) {
+  const auto cells = associated_cells(
+      votes, strongest, std::max(threshold, peak_fraction * strongest.score), tolerance);
   DistanceEstimate d;
   d.method = DistanceEstimate::Method::VoteMatrix;
   d.quality = DistanceEstimate::Quality::Rough;
@@ -132,6 +134,12 @@ DistanceEstimate estimate_distance_from_votes(const VoteMatrix& votes, const Hyp
     d.bounding_box_px = snap_box_to_labels(votes, d.bounding_box_px, label_fraction);
   }
   d.apparent_width_px = d.bounding_box_px.width;
+  // A snapped box that grew along labelled background (a table edge, a wall of the object's
+  // colour) grows in one direction: the side that fits the object's aspect less gives the width.
+  if (label_fraction > 0.0 && height_m > 0.0) {
+    d.apparent_width_px =
+        std::min<double>(d.apparent_width_px, d.bounding_box_px.height * width_m / height_m);
+  }
   if (vote_mass_cells > 0 && height_m > 0.0) {
     if (const auto w =
             vote_mass_width(votes, cells, strongest.score, width_m / height_m, vote_mass_cells)) {

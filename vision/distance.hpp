@@ -58,13 +58,16 @@ cv::Rect snap_box_to_labels(const VoteMatrix& votes, const cv::Rect& box, double
 std::optional<double> vote_mass_width(const VoteMatrix& votes, const std::vector<cv::Point>& cells,
                                       double peak, double aspect, int max_cells);
 
-// Paper 3.3.1 with the strongest hypothesis; with `label_fraction` > 0 the box is snapped to the
-// labelled pixels first (beyond the paper); with `vote_mass_cells` > 0 and the object's height,
-// the width is vote_mass_width()'s when it applies (beyond the paper).
+// Paper 3.3.1 with the strongest hypothesis; beyond the paper: associated cells must also reach
+// `peak_fraction` of its score; with `label_fraction` > 0 the box is snapped to the labelled
+// pixels, and with the object's height its width is at most its height times the object's
+// aspect; with `vote_mass_cells` > 0 and the object's height, the width is vote_mass_width()'s
+// when it applies.
 DistanceEstimate estimate_distance_from_votes(const VoteMatrix& votes, const Hypothesis& strongest,
                                               double threshold, double width_m, double hfov_rad,
                                               double tolerance = 0.0, double label_fraction = 0.0,
-                                              double height_m = 0.0, int vote_mass_cells = 0);
+                                              double height_m = 0.0, int vote_mass_cells = 0,
+                                              double peak_fraction = 0.0);
 
 // Paper 3.3.2: each match gives D = W_real * (W_im * S_tr / (2 * W_tr * S_real)) / tan(alpha/2);
 // the median is returned, Adequate with >= options.sift_adequate_matches, Rough with

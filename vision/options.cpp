@@ -67,6 +67,7 @@ void VisionOptions::validate() const {
   require_range("threshold.negative_quantile", threshold.negative_quantile, 0.0, 1.0);
   require_range("threshold.blend", threshold.blend, 0.0, 1.0);
   require_range("association_tolerance", association_tolerance, 0.0, 1.0);
+  require_range("association_peak_fraction", association_peak_fraction, 0.0, 1.0);
   require_range("distance_label_fraction", distance_label_fraction, 0.0, 1.0);
   require_range("distance_vote_mass_cells", distance_vote_mass_cells, 0, 100);
   require_range("sift_distance_window", sift_distance_window, 0.0, 100.0);
@@ -195,6 +196,7 @@ VisionOptions load_vision_options(const std::filesystem::path& path) {
       {"threshold",
        [&](const cv::FileNode& n, const std::string& key) { r.read_map(n, key + ".", threshold); }},
       {"association_tolerance", r.real(o.association_tolerance)},
+      {"association_peak_fraction", r.real(o.association_peak_fraction)},
       {"distance_label_fraction", r.real(o.distance_label_fraction)},
       {"distance_vote_mass_cells", r.integer(o.distance_vote_mass_cells)},
       {"sift_adequate_matches", r.integer(o.sift_adequate_matches)},

@@ -83,12 +83,21 @@ struct VisionOptions {
   // Distance estimation (paper 3.3.1): a step of the monotone path may rise by this fraction of
   // the hypothesis's score (0: the paper's strict rule).
   double association_tolerance = 0.0;
+  // Beyond the paper: associated cells must also reach this fraction of the hypothesis's score, so
+  // that the region does not run along background just above a low threshold (the cup's cells
+  // along the office table's edge: 0.11-0.48 m for a cup 1.2-2 m away). 0: the paper's rule.
+  double association_peak_fraction = 0.5;
   // Beyond the paper: the associated cells' bounding box is snapped to the extent of labelled
   // pixels (the object's own colours and textures), grown while the lattice column or row just
   // outside it has at least this fraction labelled and trimmed where an edge column or row has
   // less, so that the box is not cut to whole cells nor to the part of the object whose votes
-  // rise monotonically. 0: the paper's box of cells.
-  double distance_label_fraction = 0.0;
+  // rise monotonically; its width is then at most its height times the object's aspect (a box
+  // grown along a table edge grows one way). 0: the paper's box of cells. 0.7 with the vote mass
+  // below (which sets the
+  // width of objects at most 3 cells wide, where the snap grows into background): median error
+  // at 0.5-1 m 20-29% -> 4-12%, and the evaluation's whole search needs 2.2-2.4 frames per
+  // search at 0.5 m instead of 8.6-11 (docs/EVALUATION.md).
+  double distance_label_fraction = 0.7;
   // Beyond the paper: when the associated cells span at most this many cells in width and height,
   // the apparent width is from the vote mass around them (vote_mass_width in distance.hpp), not
   // from the box of whole cells. 0: the paper's box. 3 brings the median error over images whose

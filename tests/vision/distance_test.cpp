@@ -147,6 +147,32 @@ TEST(DistanceFromVotes, VoteMassMeasuresAnObjectSmallerThanItsCells) {
   EXPECT_FALSE(vote_mass_width(vm, cells, 0.05, 4.0 / 3.0, 3));  // peak not above the median
 }
 
+TEST(DistanceFromVotes, PeakFractionStopsTheRegionAtBackgroundJustAboveTheThreshold) {
+  // The peak 0.8 and a row of 0.3 cells decreasing away from it (a table edge above a 0.2
+  // threshold): the paper's rule takes the whole row, half the peak only the peak's cell.
+  const VoteMatrix vm = matrix({{0.8f, 0.3f, 0.29f, 0.28f}}, 15);
+  const Hypothesis h{0, 0, 0.8f, vm.cell_centre(0, 0)};
+  EXPECT_EQ(estimate_distance_from_votes(vm, h, 0.2, 0.2, 0.8).apparent_width_px, 60);
+  EXPECT_EQ(
+      estimate_distance_from_votes(vm, h, 0.2, 0.2, 0.8, 0.0, 0.0, 0.0, 0, 0.5).apparent_width_px,
+      15);
+}
+
+TEST(DistanceFromVotes, SnappedBoxIsNoWiderThanItsHeightTimesTheAspect) {
+  // Labels over a 60x15 strip (an object on a labelled table edge): the snapped box is 60 px wide
+  // and 15 high, so a square object is taken as 15 px wide.
+  VoteMatrix vm = matrix({{0, 0, 0, 0}, {0, 0.9f, 0, 0}, {0, 0, 0, 0}, {0, 0, 0, 0}}, 15);
+  vm.label_stride = 1;
+  vm.labels = cv::Mat(60, 60, CV_16S, cv::Scalar(-1));
+  vm.labels(cv::Rect(0, 15, 60, 15)).setTo(3);
+  const Hypothesis h{1, 1, 0.9f, vm.cell_centre(1, 1)};
+  const auto d = estimate_distance_from_votes(vm, h, 0.5, 0.2, 0.8, 0.0, 0.5, 0.2);
+  EXPECT_EQ(d.bounding_box_px, cv::Rect(0, 15, 60, 15));
+  EXPECT_DOUBLE_EQ(d.apparent_width_px, 15.0);
+  EXPECT_DOUBLE_EQ(estimate_distance_from_votes(vm, h, 0.5, 0.2, 0.8, 0.0, 0.5).apparent_width_px,
+                   60.0);  // without the height: the box's width
+}
+
 TEST(DistanceFromVotes, BoxSnapsToTheLabelledPixels) {
   // A 60x60 image, 15 px cells; the object's labelled pixels cover x 12..41, y 12..31, and the
   // only associated cell is (1, 1): its box [15, 30) is snapped to the labels' extent.

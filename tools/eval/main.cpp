@@ -37,6 +37,7 @@ constexpr const char* kUsage =
     "  --stride PX, --scales S,.., --tolerance F, --label-fraction F: rfch.label_stride_px,\n"
     "                  rfch.training_scales, association_tolerance, distance_label_fraction\n"
     "  --best-scale 0|1 rfch.best_training_scale; --vote-mass N: distance_vote_mass_cells\n"
+    "  --peak-fraction F association_peak_fraction\n"
     "  --quick         detection and distance only (no recognition, no whole search)\n"
     "  --from-nodes    robot at the nodes (centre line), not straight in front of each object\n";
 
@@ -122,6 +123,8 @@ int main(int argc, char** argv) {
         for (const auto& s : split(flag, value)) {
           config.options.rfch.training_scales.push_back(parse_number(flag, s));
         }
+      } else if (flag == "--peak-fraction") {
+        config.options.association_peak_fraction = parse_number(flag, value);
       } else if (flag == "--vote-mass") {
         config.options.distance_vote_mass_cells =
             static_cast<int>(parse_integer(flag, value, 0, 100));

@@ -216,6 +216,8 @@ void run_vision_eval(const VisionEvalConfig& config, std::ostream& out, std::ost
                      {"normalize_by_smaller_mass", options.rfch.normalize_by_smaller_mass},
                      {"association_tolerance", options.association_tolerance},
                      {"distance_label_fraction", options.distance_label_fraction},
+                     {"distance_vote_mass_cells", options.distance_vote_mass_cells},
+                     {"association_peak_fraction", options.association_peak_fraction},
                      {"training_scales", options.rfch.training_scales},
                      {"best_training_scale", options.rfch.best_training_scale}};
   out << format(
@@ -333,7 +335,8 @@ void run_vision_eval(const VisionEvalConfig& config, std::ostream& out, std::ost
               rfch_m = estimate_distance_from_votes(
                            vm, hyps[0], model.threshold, model.width_m, camera_model.hfov_rad(1),
                            options.association_tolerance, options.distance_label_fraction,
-                           model.height_m, options.distance_vote_mass_cells)
+                           model.height_m, options.distance_vote_mass_cells,
+                           options.association_peak_fraction)
                            .distance_m;
               row.rfch.add(*rfch_m);
               row.rfch_err.add(std::abs(*rfch_m - truth_m) / truth_m);
