@@ -57,7 +57,11 @@ struct RfchOptions {
 struct ThresholdOptions {
   // Training image rescaled by these factors gives the positive cell similarities.
   std::vector<double> positive_scales = {1.0, 0.6, 0.35};
-  double positive_quantile = 0.25;  // a low quantile: true hypotheses are rarely neglected
+  // A low quantile: true hypotheses are rarely neglected. 0.15 rather than 0.25: a far object's
+  // cells, partly background, score below most of its training cells; in the evaluation the wall's
+  // 3-4 m detection rates go 28-4% -> 44-12%, the whole search finds 61 of 80 instead of 53, false
+  // hypotheses rise by about a tenth (docs/EVALUATION.md).
+  double positive_quantile = 0.15;
   double negative_quantile = 0.99;  // of cell similarities on background images
   // Threshold = negative + blend * (positive - negative) when positive > negative, else the
   // positive quantile itself.
