@@ -33,9 +33,10 @@ struct RfchOptions {
   double rejection_factor = 1.0;
   // Beyond the notes: the training region is also learned rescaled by these factors (centres from
   // all scales' pixels, histogram averaged over scales), since an object is searched for at many
-  // distances. {1.0} (the default) learns from the training image alone; {1, 0.5, 0.25}
-  // detects more in the simulator evaluation but loses the carton to the book in the real grey
-  // box_in_scene.png (docs/BENCHMARKS.md, "## Vision").
+  // distances. {1.0} learns from the training image alone (the notes); {1, 0.25} (the default)
+  // with best_training_scale detects small objects farther in the simulator evaluation and keeps
+  // the carton strongest in the real grey box_in_scene.png, which {1, 0.5, 0.25} with one
+  // averaged histogram loses to the book (docs/EVALUATION.md, "## Vision").
   std::vector<double> training_scales = {1.0, 0.25};
   // Beyond the notes: with several training scales, keep one histogram per scale and let a region
   // score its best match over them (the object at the distance that fits it best), instead of
@@ -97,16 +98,16 @@ struct VisionOptions {
   // less, so that the box is not cut to whole cells nor to the part of the object whose votes
   // rise monotonically; its width is then at most its height times the object's aspect (a box
   // grown along a table edge grows one way). 0: the paper's box of cells. 0.7 with the vote mass
-  // below (which sets the
-  // width of objects at most 3 cells wide, where the snap grows into background): median error
-  // at 0.5-1 m 20-29% -> 4-12%, and the evaluation's whole search needs 2.2-2.4 frames per
-  // search at 0.5 m instead of 8.6-11 (docs/EVALUATION.md).
+  // below (which sets the width of objects at most 3 cells wide, where the snap grows into
+  // background) and association_peak_fraction: median error at 0.5-1 m 19-29% -> 4-12%, and the
+  // evaluation's whole search needs 2.2-2.4 frames per search at 0.5 m instead of 6-11
+  // (docs/EVALUATION.md).
   double distance_label_fraction = 0.7;
   // Beyond the paper: when the associated cells span at most this many cells in width and height,
   // the apparent width is from the vote mass around them (vote_mass_width in distance.hpp), not
-  // from the box of whole cells. 0: the paper's box. 3 brings the median error over images whose
+  // from the box of whole cells. 0: the paper's box. 3 brought the median error over images whose
   // strongest hypothesis is on the object to 7-32% at 1.5-4 m (paper's box: 12-84%;
-  // docs/EVALUATION.md); larger boxes undercount textured objects close by.
+  // docs/EVALUATION.md); larger limits undercount textured objects close by.
   int distance_vote_mass_cells = 3;
   // Distance estimation (paper 3.3.2).
   int sift_adequate_matches = 10;
