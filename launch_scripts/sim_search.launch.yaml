@@ -14,6 +14,10 @@ components:
     class: lookout::search::Planner
     parameters:
       world: "$(dirname)/worlds/office_room.yaml"
+      # The OctoMap planner (issue 7): on office_room it found all six objects in every run with a
+      # third of the grid planner's images; the grid planner missed the cup once in six
+      # (docs/EVALUATION.md). `--set planner.planner:=grid` for the paper's planner.
+      planner: octomap
       # Each (object, cell) pair from two different nodes: a face is seen from some directions
       # only (paper 5.4); with one view the cup, facing away from the view chosen, was never found.
       views_per_pair: 2
