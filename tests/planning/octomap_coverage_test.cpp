@@ -25,11 +25,20 @@ struct Figures {
   tools::CoverageResult grid, grid_free, octo;
 };
 
-Figures evaluate(const std::string& name) {
+// The launch files' robot model (launch_scripts/sim_search.launch.yaml) on top of the world's.
+planning::PlannerOptions robot_model(planning::PlannerOptions o) {
+  o.detection_vote_cells = 2.0;
+  o.tilt_at_final_zoom = true;
+  o.views_per_pair = 2;
+  return o;
+}
+
+Figures evaluate(const std::string& name, bool launch_model = false) {
   const sim::World world = sim::load_world(world_file(name));
   std::shared_ptr<octomap::OcTree> tree = sim::build_octomap(world);
   const auto problem = tools::planning_problem(world);
-  const auto options = sim::planner_options(world);
+  const auto options =
+      launch_model ? robot_model(sim::planner_options(world)) : sim::planner_options(world);
   auto free_cells = options;
   free_cells.cover_free_cells = true;
   Figures f;
@@ -50,6 +59,16 @@ TEST(OctoMapCoverageTest, OccludedRoomOctoMapSeesAlmostAllGridDoesNot) {
   EXPECT_LT(f.grid_free.coverage(), 1.0);
   EXPECT_GT(f.grid.missed_occluded, 0u);  // views planned through the shelf or cabinet
   EXPECT_GT(f.octo.coverage(), f.grid_free.coverage());
+}
+
+TEST(OctoMapCoverageTest, OccludedRoomUnderTheLaunchRobotModel) {
+  // Fewer pairs are recognizable at all (two vote cells, the head's tilt at the final zoom); the
+  // OctoMap planner still covers nearly all of them, the grid planner on occupied cells does not.
+  const Figures f = evaluate("occluded_room", true);
+  EXPECT_LT(f.octo.coverable, 50000u);  // 29,166 of 83,744 pairs; 77,245 under the paper's model
+  EXPECT_GT(f.octo.coverable, 10000u);
+  EXPECT_GE(f.octo.coverage(), 0.98);
+  EXPECT_LT(f.grid.coverage(), f.octo.coverage());
 }
 
 TEST(OctoMapCoverageTest, OfficeRoomOctoMapNoWorseThanGrid) {
