@@ -2,6 +2,13 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <map>
+#include <tuple>
+#include <vector>
+
+#include <opencv2/features2d.hpp>
+
 #include "tests/vision/vision_test_support.hpp"
 
 namespace lookout::vision {
@@ -71,6 +78,67 @@ TEST_F(BoxRecognition, SanityCheckStopsSiftOnAPlainImage) {
   EXPECT_FALSE(r.sanity_passed);
   EXPECT_FALSE(r.found);
   EXPECT_EQ(r.matches, 0);
+}
+
+// (training point, image point, distance) of every match, sorted: SIFT gives several keys at one
+// point (one per orientation), so matches are compared as a whole.
+using MatchList = std::vector<std::tuple<float, float, float, float, float>>;
+
+MatchList sorted(MatchList m) {
+  std::sort(m.begin(), m.end());
+  return m;
+}
+
+// What match_sift must return: cv::BFMatcher's two nearest neighbours, Lowe's ratio, the closest
+// image key per training key.
+MatchList reference_matches(const SiftFeatures& training, const SiftFeatures& image, double ratio) {
+  std::vector<std::vector<cv::DMatch>> knn;
+  cv::BFMatcher(cv::NORM_L2).knnMatch(image.descriptors, training.descriptors, knn, 2);
+  std::map<int, cv::DMatch> best;
+  for (const auto& m : knn) {
+    if (m.size() < 2 || m[0].distance >= ratio * m[1].distance) continue;
+    auto it = best.find(m[0].trainIdx);
+    if (it == best.end() || it->second.distance > m[0].distance) best[m[0].trainIdx] = m[0];
+  }
+  MatchList out;
+  for (const auto& [t, m] : best) {
+    const cv::Point2f tp = training.keypoints[t].pt, ip = image.keypoints[m.queryIdx].pt;
+    out.emplace_back(tp.x, tp.y, ip.x, ip.y, m.distance);
+  }
+  return sorted(out);
+}
+
+void expect_same_matches(const SiftFeatures& training, const SiftFeatures& image) {
+  const MatchList reference = reference_matches(training, image, 0.8);
+  MatchList matches;
+  for (const auto& m : match_sift(training, image, 0.8)) {
+    matches.emplace_back(m.training_point.x, m.training_point.y, m.image_point.x, m.image_point.y,
+                         m.descriptor_distance);
+  }
+  matches = sorted(matches);
+  ASSERT_EQ(matches.size(), reference.size());
+  for (size_t i = 0; i < matches.size(); ++i) {
+    const auto& [tx, ty, ix, iy, d] = matches[i];
+    const auto& [rtx, rty, rix, riy, rd] = reference[i];
+    EXPECT_EQ(cv::Point2f(tx, ty), cv::Point2f(rtx, rty)) << i;
+    EXPECT_EQ(cv::Point2f(ix, iy), cv::Point2f(rix, riy)) << i;
+    EXPECT_NEAR(d, rd, 1e-3f * rd) << i;
+  }
+}
+
+TEST(Sift, MatchingFindsWhatTheBruteForceMatcherFinds) {
+  const SiftFeatures training = extract_sift(load_photo("box.png"));
+  const SiftFeatures scene = extract_sift(load_photo("box_in_scene.png"));
+  ASSERT_GT(training.size(), 100u);
+  ASSERT_GT(scene.size(), 100u);
+  expect_same_matches(training, scene);
+  // Image key counts that are not a multiple of the four compared at once.
+  for (int n : {1, 2, 3, 5, 7}) {
+    SiftFeatures few;
+    few.keypoints.assign(scene.keypoints.begin(), scene.keypoints.begin() + n);
+    few.descriptors = scene.descriptors.rowRange(0, n).clone();
+    expect_same_matches(training, few);
+  }
 }
 
 TEST(Sift, RejectsBadImages) {

@@ -4,6 +4,8 @@
 // with the camera's rendering time excluded.
 #include <benchmark/benchmark.h>
 
+#include <opencv2/features2d.hpp>
+
 #include <map>
 #include <tuple>
 
@@ -136,6 +138,18 @@ void BM_SiftMatch(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(match_sift(training, f, o.sift_ratio).size());
 }
 BENCHMARK(BM_SiftMatch)->Unit(benchmark::kMillisecond);
+
+// The same two-nearest search by cv::BFMatcher (what match_sift used before), for the ratio.
+void BM_SiftMatchBruteForceMatcher(benchmark::State& state) {
+  const SiftFeatures& training = box_model().sift;
+  const SiftFeatures f = extract_sift(scene());
+  for (auto _ : state) {
+    std::vector<std::vector<cv::DMatch>> knn;
+    cv::BFMatcher(cv::NORM_L2).knnMatch(f.descriptors, training.descriptors, knn, 2);
+    benchmark::DoNotOptimize(knn.size());
+  }
+}
+BENCHMARK(BM_SiftMatchBruteForceMatcher)->Unit(benchmark::kMillisecond);
 
 void BM_Recognize(benchmark::State& state) {
   const VisionOptions o;
