@@ -87,15 +87,14 @@ TEST(Search, ThreeRoomsAreVisitedNextClosestFirst) {
   EXPECT_EQ(distinct.size(), rooms.size()) << "a room was entered twice";
   const auto j = results(run);
   EXPECT_EQ(j["state"], "done");
-  // What every measured run found, each within 0.30 m (docs/EVALUATION.md, "The whole search"):
-  // not the robot, whose RFCH score in this room stays below its threshold at 1.5-3.5 m, and
-  // not the trackball, detected there at 2.1 m, beyond its measured range.
+  // Every object, each within 0.30 m, none twice (docs/EVALUATION.md, "The whole search").
+  EXPECT_EQ(j["found"].size(), 6u) << j.dump(2);
   std::set<std::string> names;
   for (const auto& f : j["found"]) {
     EXPECT_LE(f["error_m"].get<double>(), 0.30) << f.dump();
     EXPECT_TRUE(names.insert(f["object"].get<std::string>()).second) << "reported twice";
   }
-  for (const std::string name : {"book", "rice", "mousepad", "cup"}) {
+  for (const std::string name : {"book", "rice", "mousepad", "cup", "robot", "trackball"}) {
     EXPECT_TRUE(names.count(name)) << name << " not found: " << j.dump(2);
   }
 }
