@@ -1,6 +1,8 @@
 # A 7 x 5 m room where a tall shelf (2 m) and a cabinet (1.4 m) hide some object locations from
-# some nodes: the rice carton and the book sit on either side of the shelf, the trackball box
-# behind the cabinet; for the occlusion-aware 3D planner. Format: docs/world_format.md.
+# some nodes: the rice carton on a low table before the shelf's south face, the book at its north
+# face, the trackball box on a side table behind the cabinet, the cup on a table east of the
+# shelf; for the occlusion-aware 3D planner. Every object is recognizable from some node by this
+# robot (head tilt down to -30 degrees, docs/EVALUATION.md). Format: docs/world_format.md.
 name: occluded_room
 texture_dir: /usr/share/doc/opencv-doc/examples/data
 floor: {color: [120, 112, 104]}
@@ -19,6 +21,14 @@ furniture:
      color: [170, 170, 175]}
   - {id: poster, position: [6.99, 3.5, 1.1], yaw_deg: 180, width: 0.8, depth: 0.01, height: 0.6,
      texture: home.jpg}
+  # Low tables the head can look down on: in front of the shelf's south face, behind the cabinet,
+  # and east of the shelf.
+  - {id: south_table, position: [3.5, 1.9, 0], yaw_deg: -90, width: 0.8, depth: 0.4, height: 0.5,
+     color: [150, 110, 70]}
+  - {id: side_table, position: [6.5, 1.5, 0], yaw_deg: -90, width: 0.6, depth: 0.5, height: 0.6,
+     color: [150, 110, 70]}
+  - {id: east_table, position: [4.7, 2.5, 0], yaw_deg: 0, width: 0.6, depth: 0.4, height: 0.75,
+     color: [150, 110, 70]}
 
 nodes:
   - {id: 1, position: [1.0, 1.0]}
@@ -27,19 +37,20 @@ nodes:
   - {id: 4, position: [1.0, 4.0]}
   - {id: 5, position: [3.5, 4.2]}
   - {id: 6, position: [6.0, 4.0]}
-edges: [[1, 2], [2, 3], [1, 4], [4, 5], [5, 6], [3, 6]]
+  - {id: 7, position: [5.9, 2.3]}
+edges: [[1, 2], [2, 3], [1, 4], [4, 5], [5, 6], [3, 7], [7, 6]]
 
 objects:
   - {name: rice, texture: box.png, width: 0.19, height: 0.13, depth: 0.07,
-     position: [3.5, 2.2, 0.0], yaw_deg: -90}
+     position: [3.5, 1.75, 0.5], yaw_deg: -90}
   - {name: book, texture: starry_night.jpg, width: 0.25, height: 0.20, depth: 0.04,
      position: [3.0, 2.9, 0.0], yaw_deg: 90}
   - {name: trackball, texture: board.jpg, width: 0.20, height: 0.15, depth: 0.12,
-     position: [6.3, 1.2, 0.0], yaw_deg: -90}
+     position: [6.5, 1.32, 0.6], yaw_deg: -90}
   - {name: mousepad, texture: baboon.jpg, texture_crop: [0, 46, 512, 420], width: 0.22,
      height: 0.18, depth: 0.01, position: [5.5, 1.2, 1.4], yaw_deg: 180}
   - {name: cup, texture: fruits.jpg, texture_crop: [86, 0, 340, 480], width: 0.10, height: 0.14,
-     depth: 0.10, position: [3.5, 2.5, 2.0], yaw_deg: 90}
+     depth: 0.10, position: [4.8, 2.5, 0.75], yaw_deg: 0}
   - {name: robot, texture: ml.png, width: 0.55, height: 0.63, depth: 0.50,
      position: [0.8, 2.5, 0.0], yaw_deg: 0}
 

@@ -35,6 +35,31 @@ nlohmann::json results(const std::filesystem::path& run_dir) {
   return nlohmann::json::parse(read_file(run_dir / "results.json"));
 }
 
+const std::vector<std::string> kAllObjects{"book", "rice", "mousepad", "cup", "robot", "trackball"};
+
+// The names found; every result within 0.30 m of the truth (no false positive), none twice, and
+// the mean error at most 0.15 m.
+std::set<std::string> expect_localized(const nlohmann::json& j) {
+  std::set<std::string> names;
+  double sum = 0.0;
+  for (const auto& f : j["found"]) {
+    EXPECT_LE(f["error_m"].get<double>(), 0.30) << f.dump();
+    sum += f["error_m"].get<double>();
+    EXPECT_TRUE(names.insert(f["object"].get<std::string>()).second) << "reported twice";
+  }
+  if (!names.empty()) {
+    EXPECT_LE(sum / static_cast<double>(names.size()), 0.15) << j.dump(2);
+  }
+  return names;
+}
+
+void expect_every_object(const nlohmann::json& j) {
+  const auto names = expect_localized(j);
+  for (const auto& name : kAllObjects) {
+    EXPECT_TRUE(names.count(name)) << name << " not found: " << j.dump(2);
+  }
+}
+
 }  // namespace
 
 TEST(Search, OfficeRoomFindsObjectsAndLocalizesThem) {
@@ -43,23 +68,9 @@ TEST(Search, OfficeRoomFindsObjectsAndLocalizesThem) {
   ASSERT_EQ(p.wait(600s), 0) << p.err();
   const auto j = results(run);
   EXPECT_EQ(j["state"], "done");
-  const auto& found = j["found"];
-  // Every object (docs/EVALUATION.md, "The whole search"). No false positive: every result
-  // within 0.30 m of the truth, and the mean error at most 0.15 m.
-  EXPECT_EQ(found.size(), 6u) << j.dump(2);
-  double sum = 0.0;
-  std::set<std::string> names;
-  for (const auto& f : found) {
-    EXPECT_LE(f["error_m"].get<double>(), 0.30) << f.dump();
-    sum += f["error_m"].get<double>();
-    EXPECT_TRUE(names.insert(f["object"].get<std::string>()).second) << "reported twice";
-  }
-  if (!found.empty()) {
-    EXPECT_LE(sum / static_cast<double>(found.size()), 0.15) << j.dump(2);
-  }
-  for (const std::string name : {"book", "rice", "mousepad", "cup", "robot", "trackball"}) {
-    EXPECT_TRUE(names.count(name)) << name << " not found: " << j.dump(2);
-  }
+  // Every object (docs/EVALUATION.md, "The whole search"), localized within bounds.
+  EXPECT_EQ(j["found"].size(), 6u) << j.dump(2);
+  expect_every_object(j);
   EXPECT_GT(j["views_processed"].get<int>(), 0);
   // Robot time counts processing: at least 2 s (processing_time_per_object) per image.
   EXPECT_GE(j["robot_time_s"].get<double>(), 2.0 * j["images_taken"].get<double>());
@@ -87,16 +98,34 @@ TEST(Search, ThreeRoomsAreVisitedNextClosestFirst) {
   EXPECT_EQ(distinct.size(), rooms.size()) << "a room was entered twice";
   const auto j = results(run);
   EXPECT_EQ(j["state"], "done");
-  // Every object, each within 0.30 m, none twice (docs/EVALUATION.md, "The whole search").
+  // Every object, localized within bounds (docs/EVALUATION.md, "The whole search").
   EXPECT_EQ(j["found"].size(), 6u) << j.dump(2);
-  std::set<std::string> names;
-  for (const auto& f : j["found"]) {
-    EXPECT_LE(f["error_m"].get<double>(), 0.30) << f.dump();
-    EXPECT_TRUE(names.insert(f["object"].get<std::string>()).second) << "reported twice";
+  expect_every_object(j);
+}
+
+// Issue 7 end to end: the OctoMap planner (the launch default) finds every object of the room
+// whose shelf and cabinet hide them from some nodes; the paper's grid planner (occupied cells,
+// one view per pair, detection to one vote cell), which plans views through the furniture, misses
+// some (docs/EVALUATION.md, "3D-aware planning").
+TEST(Search, OccludedRoomOctoMapPlannerFindsWhatThePaperGridPlannerMisses) {
+  const auto octo = make_temp_dir("lookout-search");
+  ChildProcess a(search_args("sim_search.launch.yaml", "occluded_room.yaml", octo));
+  ASSERT_EQ(a.wait(600s), 0) << a.err();
+  const auto j = results(octo);
+  EXPECT_EQ(j["found"].size(), 6u) << j.dump(2);
+  expect_every_object(j);
+
+  const auto grid = make_temp_dir("lookout-search");
+  auto args = search_args("sim_search.launch.yaml", "occluded_room.yaml", grid);
+  for (const char* set : {"planner.planner:=grid", "planner.views_per_pair:=1",
+                          "planner.detection_vote_cells:=1", "planner.cover_free_cells:=false"}) {
+    args.insert(args.end(), {"--set", set});
   }
-  for (const std::string name : {"book", "rice", "mousepad", "cup", "robot", "trackball"}) {
-    EXPECT_TRUE(names.count(name)) << name << " not found: " << j.dump(2);
-  }
+  ChildProcess b(args);
+  ASSERT_EQ(b.wait(600s), 0) << b.err();
+  const auto g = results(grid);
+  EXPECT_EQ(g["state"], "done");
+  EXPECT_LT(expect_localized(g).size(), 6u) << g.dump(2);
 }
 
 TEST(Search, SplitLaunchFindsWhatTheSingleContainerFinds) {

@@ -70,7 +70,7 @@ if(TARGET lookout-octomap)
                                --world ${PROJECT_SOURCE_DIR}/launch_scripts/worlds/occluded_room.yaml
                                --out ${CMAKE_CURRENT_BINARY_DIR}/occluded_room.bt --resolution 0.1
                                --step 2
-                       OUTPUT "occluded_room: 6 sweeps, [1-9][0-9]* points")
+                       OUTPUT "occluded_room: 7 sweeps, [1-9][0-9]* points")
   # The OctoMap plan as JSON and PNG, like the grid plan's; the JSON must parse and name the planner.
   add_test(NAME planning_lookout_plan_octomap_outputs
            COMMAND sh -c "\"$1\" --world \"$2\" --planner octomap --resolution 0.1 --json \"$3/plan_octomap.json\" --png \"$3/plan_octomap.png\" && \"$4\" -c 'import json,sys; d=json.load(open(sys.argv[1])); assert d[\"planner\"]==\"octomap\" and d[\"stats\"][\"views\"]>0 and all(\"z\" in u for u in d[\"uncovered\"]), d[\"stats\"]' \"$3/plan_octomap.json\" && test -s \"$3/plan_octomap.png\""

@@ -65,7 +65,7 @@ TEST(OctoMapCoverageTest, OccludedRoomUnderTheLaunchRobotModel) {
   // Fewer pairs are recognizable at all (two vote cells, the head's tilt at the final zoom); the
   // OctoMap planner still covers nearly all of them, the grid planner on occupied cells does not.
   const Figures f = evaluate("occluded_room", true);
-  EXPECT_LT(f.octo.coverable, 50000u);  // 29,166 of 83,744 pairs; 77,245 under the paper's model
+  EXPECT_LT(f.octo.coverable, 50000u);  // 32,131 of 83,744 pairs; 78,379 under the paper's model
   EXPECT_GT(f.octo.coverable, 10000u);
   EXPECT_GE(f.octo.coverage(), 0.98);
   EXPECT_LT(f.grid.coverage(), f.octo.coverage());
