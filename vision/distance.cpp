@@ -193,4 +193,13 @@ std::optional<DistanceEstimate> estimate_distance_from_sift(const std::vector<Si
   return d;
 }
 
+DistanceEstimate estimate_distance_from_votes(const VoteMatrix& votes, const Hypothesis& strongest,
+                                              double threshold, double width_m, double height_m,
+                                              double hfov_rad, const VisionOptions& options) {
+  return estimate_distance_from_votes(
+      votes, strongest, threshold, width_m, hfov_rad, options.association_tolerance,
+      options.distance_label_fraction, height_m, options.distance_vote_mass_cells,
+      options.association_peak_fraction);
+}
+
 }  // namespace lookout::vision

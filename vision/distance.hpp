@@ -68,6 +68,12 @@ DistanceEstimate estimate_distance_from_votes(const VoteMatrix& votes, const Hyp
                                               double tolerance = 0.0, double label_fraction = 0.0,
                                               double height_m = 0.0, int vote_mass_cells = 0,
                                               double peak_fraction = 0.0);
+// The same with the options' association and box rules (association_tolerance,
+// distance_label_fraction, distance_vote_mass_cells, association_peak_fraction): what the search,
+// `lookout detect` and the evaluation use.
+DistanceEstimate estimate_distance_from_votes(const VoteMatrix& votes, const Hypothesis& strongest,
+                                              double threshold, double width_m, double height_m,
+                                              double hfov_rad, const VisionOptions& options);
 
 // Paper 3.3.2: each match gives D = W_real * (W_im * S_tr / (2 * W_tr * S_real)) / tan(alpha/2);
 // the median is returned, Adequate with >= options.sift_adequate_matches, Rough with

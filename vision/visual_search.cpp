@@ -105,11 +105,9 @@ void VisualSearch::recognize_in(const Task& task, const PendingObject& object, c
     const VoteMatrix vm = compute_vote_matrix(frame.image, model.rfch, options_);
     const auto hyps = find_hypotheses(vm, model.threshold);
     if (!hyps.empty()) {
-      d = estimate_distance_from_votes(
-          vm, hyps.front(), model.threshold, model.width_m,
-          camera_model_.hfov_rad(frame.camera.zoom), options_.association_tolerance,
-          options_.distance_label_fraction, model.height_m, options_.distance_vote_mass_cells,
-          options_.association_peak_fraction);
+      d = estimate_distance_from_votes(vm, hyps.front(), model.threshold, model.width_m,
+                                       model.height_m, camera_model_.hfov_rad(frame.camera.zoom),
+                                       options_);
     }
   }
   t.distance = d;
@@ -206,9 +204,7 @@ void VisualSearch::process(const Frame& frame) {
     }
     const double hfov = camera_model_.hfov_rad(zc);
     DistanceEstimate d = estimate_distance_from_votes(
-        vm, hyps.front(), model.threshold, model.width_m, hfov, options_.association_tolerance,
-        options_.distance_label_fraction, model.height_m, options_.distance_vote_mass_cells,
-        options_.association_peak_fraction);
+        vm, hyps.front(), model.threshold, model.width_m, model.height_m, hfov, options_);
     ZoomRequirement zf = required_magnification(d.distance_m, model.width_m, model.height_m,
                                                 model.training_size_px(), camera_model_);
     if (zf.unclamped < options_.sift_distance_below_magnification * zc) {

@@ -332,12 +332,10 @@ void run_vision_eval(const VisionEvalConfig& config, std::ostream& out, std::ost
             }
             if (any_true) ++row.detected[t];
             if (t == 0 && !hyps.empty()) {
-              rfch_m = estimate_distance_from_votes(
-                           vm, hyps[0], model.threshold, model.width_m, camera_model.hfov_rad(1),
-                           options.association_tolerance, options.distance_label_fraction,
-                           model.height_m, options.distance_vote_mass_cells,
-                           options.association_peak_fraction)
-                           .distance_m;
+              rfch_m =
+                  estimate_distance_from_votes(vm, hyps[0], model.threshold, model.width_m,
+                                               model.height_m, camera_model.hfov_rad(1), options)
+                      .distance_m;
               row.rfch.add(*rfch_m);
               row.rfch_err.add(std::abs(*rfch_m - truth_m) / truth_m);
               if (cv::countNonZero(on_object(vm.cell_rect(hyps[0].row, hyps[0].col))) > 0) {

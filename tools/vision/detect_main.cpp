@@ -65,9 +65,7 @@ int main(int argc, char** argv) {
       o["distance_vote_matrix_m"] = nullptr;
       if (!hyps.empty()) {
         const auto d = vision::estimate_distance_from_votes(
-            vm, hyps.front(), model.threshold, model.width_m, hfov,
-            in.options.association_tolerance, in.options.distance_label_fraction, model.height_m,
-            in.options.distance_vote_mass_cells, in.options.association_peak_fraction);
+            vm, hyps.front(), model.threshold, model.width_m, model.height_m, hfov, in.options);
         o["distance_vote_matrix_m"] = d.distance_m;
         cv::putText(png, model.name, hyps.front().image_point + cv::Point2d(6, -6),
                     cv::FONT_HERSHEY_SIMPLEX, 0.35, tools::object_colour(k), 1, cv::LINE_AA);
