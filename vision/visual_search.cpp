@@ -207,13 +207,25 @@ void VisualSearch::process(const Frame& frame) {
         vm, hyps.front(), model.threshold, model.width_m, model.height_m, hfov, options_);
     ZoomRequirement zf = required_magnification(d.distance_m, model.width_m, model.height_m,
                                                 model.training_size_px(), camera_model_);
-    if (zf.unclamped < options_.sift_distance_below_magnification * zc) {
+    // SIFT refines the distance when the object is big enough in this frame for it, by this
+    // frame's votes or by the estimate that led here: an object larger than the training image
+    // (a middle window zoomed on a close one) splits into several vote clusters, and the
+    // strongest one alone puts it many times too far.
+    double sift_distance_m = d.distance_m;
+    if (o.previous && o.previous->distance_m < d.distance_m &&
+        required_magnification(o.previous->distance_m, model.width_m, model.height_m,
+                               model.training_size_px(), camera_model_)
+                .unclamped < options_.sift_distance_below_magnification * zc) {
+      sift_distance_m = o.previous->distance_m;
+    }
+    if (sift_distance_m < d.distance_m ||
+        zf.unclamped < options_.sift_distance_below_magnification * zc) {
       // SIFT around the object only, when it is small in the frame (sift_distance_window).
       const double f = camera_model_.focal_px(zc), k = options_.sift_distance_window;
       const cv::Point2d c = hyps.front().image_point;
       const cv::Size2d window(
-          std::max<double>(d.bounding_box_px.width, f * model.width_m / d.distance_m) * k,
-          std::max<double>(d.bounding_box_px.height, f * model.height_m / d.distance_m) * k);
+          std::max<double>(d.bounding_box_px.width, f * model.width_m / sift_distance_m) * k,
+          std::max<double>(d.bounding_box_px.height, f * model.height_m / sift_distance_m) * k);
       std::unique_ptr<SiftFeatures> local;
       if (k > 0 && window.area() < 0.5 * image_size.area()) {
         local = std::make_unique<SiftFeatures>(extract_sift_in(

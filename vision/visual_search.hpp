@@ -6,14 +6,15 @@
 // robot and in tests; run_visual_search() drives it with any Camera.
 //
 // Per object and frame, in the initial and middle steps: vote matrix and hypotheses; distance from
-// the strongest hypothesis (vote matrix), refined with SIFT when the required magnification is
-// below 3x the current one; recognition on this frame when the current zoom is within 1.2x of the
-// final (Eq. 1) one; otherwise zoom windows: the initial step goes to the middle step, or straight
-// to the final one when its zoom is within 1.8x of the desired middle zoom (the short-cut); the
-// middle step is repeated while its zoom is not within 1.8x of the new desired middle zoom, and
-// otherwise moves on to the final step. Middle windows are grouped, reduced and shared across
-// objects (3.4); final windows are per object at the Eq. 1 zoom. The final step recognizes (3.5),
-// and a recognized object is localized in the map and dropped from every pending request.
+// the strongest hypothesis (vote matrix), refined with SIFT when the required magnification, by
+// this estimate or the one that led here, is below 3x the current one; recognition on this frame
+// when the current zoom is within 1.2x of the final (Eq. 1) one; otherwise zoom windows: the
+// initial step goes to the middle step, or straight to the final one when its zoom is within 1.8x
+// of the desired middle zoom (the short-cut); the middle step is repeated while its zoom is not
+// within 1.8x of the new desired middle zoom, and otherwise moves on to the final step. Middle
+// windows are grouped, reduced and shared across objects (3.4); final windows are per object at the
+// Eq. 1 zoom. The final step recognizes (3.5), and a recognized object is localized in the map and
+// dropped from every pending request.
 #pragma once
 
 #include <deque>

@@ -133,6 +133,27 @@ TEST_F(Search, FarObjectGoesThroughTheMiddleStep) {
   EXPECT_NEAR(s.found()[0].distance.distance_m, 1.0, 0.1);
 }
 
+TEST_F(Search, MiddleFrameOfAnObjectLargerThanTrainedIsMeasuredBySift) {
+  // The initial estimate put the carton at 1 m; the middle frame is zoomed twice past its final
+  // zoom (three_rooms' robot, closer than its first estimate). The carton, twice its training
+  // size, splits into vote clusters and the strongest alone puts it several times too far; the
+  // estimate that led here says it is big enough for SIFT, and SIFT measures it.
+  VisualSearch s(*db_, {"box"}, {}, {}, options_);
+  s.process({box_at(1.0, 1.0), {0, 0, 1}});
+  const auto middle = s.next_request();
+  ASSERT_TRUE(middle && middle->step == SearchStep::Middle);
+  const double final_zoom = s.transitions().back().final_zoom;
+  CameraState over = middle->camera;
+  over.zoom = 2.0 * final_zoom;
+  s.process({box_at(1.0, over.zoom), over});
+  const auto& t = s.transitions().back();
+  ASSERT_EQ(t.request_id, middle->id);
+  ASSERT_TRUE(t.distance);
+  EXPECT_EQ(t.distance->method, DistanceEstimate::Method::Sift);
+  EXPECT_NEAR(t.distance->distance_m, 1.0, 0.25);
+  EXPECT_LT(t.final_zoom, over.zoom);
+}
+
 TEST_F(Search, MiddleStepRepeatsWhenTheCameraDidNotZoomEnough) {
   VisualSearch s(*db_, {"box"}, {}, {}, options_);
   s.process({box_at(1.0, 1.0), {0, 0, 1}});
