@@ -214,6 +214,7 @@ VisionOptions load_vision_options(const std::filesystem::path& path) {
       {"training_fit_camera_image", r.boolean(o.training_fit_camera_image)},
       {"recognition_fraction", r.real(o.recognition_fraction)},
       {"sift_ratio", r.real(o.sift_ratio)},
+      {"sift_coarse_frames", r.boolean(o.sift_coarse_frames)},
       {"sanity_check_factor", r.real(o.sanity_check_factor)},
       {"geometric_check", r.boolean(o.geometric_check)},
       {"ransac_reprojection_px", r.real(o.ransac_reprojection_px)}};

@@ -143,6 +143,13 @@ struct VisionOptions {
   // Recognition (paper 3.5).
   double recognition_fraction = 0.05;  // of the object's training SIFT features
   double sift_ratio = 0.8;             // Lowe's ratio test
+  // Beyond the paper, for speed: the three-step search describes a frame by SIFT from the frame's
+  // own resolution (a quarter of the cost of Lowe's doubled image, extract_sift) for its distance
+  // estimates and recognition; the doubled frame decides a recognition with fewer than twice the
+  // matches it needs. Five-object search 80 ms instead of 290 (docs/BENCHMARKS.md); off by
+  // default: in whole searches it changes zooms and which views recognize, and three_rooms' cup
+  // (recognized by 10-14 of 200 features) was missed in one of four runs with it.
+  bool sift_coarse_frames = false;
   // Sanity check: RFCH similarity of the whole zoomed image must reach this fraction of the
   // object's threshold before SIFT is run.
   double sanity_check_factor = 0.5;

@@ -13,7 +13,7 @@
 
 namespace lookout::vision {
 
-SiftFeatures extract_sift(const cv::Mat& image, const cv::Mat& mask) {
+SiftFeatures extract_sift(const cv::Mat& image, const cv::Mat& mask, bool double_image) {
   if (image.empty()) throw std::invalid_argument("SIFT: empty image");
   if (image.depth() != CV_8U) throw std::invalid_argument("SIFT: image must be 8-bit");
   cv::Mat grey;
@@ -33,15 +33,32 @@ SiftFeatures extract_sift(const cv::Mat& image, const cv::Mat& mask) {
   }
   SiftFeatures out;
   cv::Ptr<cv::SIFT> sift = cv::SIFT::create();
-  sift->detectAndCompute(grey, mask, out.keypoints, out.descriptors);
+  if (double_image || grey.cols < 2 || grey.rows < 2) {
+    sift->detectAndCompute(grey, mask, out.keypoints, out.descriptors);
+    return out;
+  }
+  // cv::SIFT always doubles its input. Halved by area averaging (the blur of 0.5 px that SIFT
+  // assumes of any input, at half size) and doubled again, the image gives the scale space of
+  // the original starting at its own resolution; the keys are then mapped back to full size.
+  cv::Mat half, half_mask;
+  cv::resize(grey, half, cv::Size(grey.cols / 2, grey.rows / 2), 0, 0, cv::INTER_AREA);
+  if (!mask.empty()) cv::resize(mask, half_mask, half.size(), 0, 0, cv::INTER_NEAREST);
+  sift->detectAndCompute(half, half_mask, out.keypoints, out.descriptors);
+  const float sx = static_cast<float>(grey.cols) / static_cast<float>(half.cols);
+  const float sy = static_cast<float>(grey.rows) / static_cast<float>(half.rows);
+  for (auto& k : out.keypoints) {
+    k.pt.x *= sx;
+    k.pt.y *= sy;
+    k.size *= 0.5f * (sx + sy);
+  }
   return out;
 }
 
-SiftFeatures extract_sift_in(const cv::Mat& image, const cv::Rect& region) {
+SiftFeatures extract_sift_in(const cv::Mat& image, const cv::Rect& region, bool double_image) {
   if (image.empty()) throw std::invalid_argument("SIFT: empty image");
   const cv::Rect r = region & cv::Rect(0, 0, image.cols, image.rows);
   if (r.area() <= 0) return {};
-  SiftFeatures out = extract_sift(image(r));
+  SiftFeatures out = extract_sift(image(r), cv::Mat(), double_image);
   for (auto& k : out.keypoints)
     k.pt += cv::Point2f(static_cast<float>(r.x), static_cast<float>(r.y));
   return out;

@@ -15,10 +15,15 @@ struct SiftFeatures {
 };
 
 // Throws std::invalid_argument on an empty image or one that is not 8-bit with 1, 3 or 4 channels.
-SiftFeatures extract_sift(const cv::Mat& image, const cv::Mat& mask = cv::Mat());
+// With `double_image` (Lowe's, and OpenCV's only choice) the scale space starts from the image
+// doubled in size; without it from the image's own resolution (Lowe's first octave 0): a quarter
+// of the pixels to blur and search, without the finest-scale keys.
+SiftFeatures extract_sift(const cv::Mat& image, const cv::Mat& mask = cv::Mat(),
+                          bool double_image = true);
 // SIFT of the part of `image` inside `region` (clipped to the image), key points in image
 // coordinates: the scale space is built for the region only, so a small region costs little.
-SiftFeatures extract_sift_in(const cv::Mat& image, const cv::Rect& region);
+SiftFeatures extract_sift_in(const cv::Mat& image, const cv::Rect& region,
+                             bool double_image = true);
 
 struct SiftMatch {
   cv::Point2f training_point;

@@ -80,10 +80,15 @@ std::optional<CameraRequest> VisualSearch::next_request() const {
 
 void VisualSearch::recognize_in(const Task& task, const PendingObject& object, const Frame& frame,
                                 const std::optional<DistanceEstimate>& estimate, double final_zoom,
-                                const SiftFeatures& features) {
+                                const FrameSift& features) {
   const ObjectModel& model = db_.get(object.name);
   Recognition rec = recognize(frame.image, frame.camera.zoom, model, camera_model_, options_,
-                              &features, false, frame.camera.tilt_rad);
+                              &features(false), false, frame.camera.tilt_rad);
+  if (rec.sanity_passed && !rec.found && options_.sift_coarse_frames) {
+    // The finest keys are only in the doubled frame: an object they alone recognize.
+    rec = recognize(frame.image, frame.camera.zoom, model, camera_model_, options_, &features(true),
+                    false, frame.camera.tilt_rad);
+  }
   Transition t{task.request.id,   task.request.step, object.name, Decision::Recognized,
                frame.camera.zoom, final_zoom,        estimate,    std::nullopt};
   if (!rec.sanity_passed) {
@@ -156,11 +161,14 @@ void VisualSearch::process(const Frame& frame) {
   const double zc = frame.camera.zoom;
   const cv::Size image_size = frame.image.size();
 
-  // SIFT of the frame, extracted at most once and only when some object needs it.
-  std::unique_ptr<SiftFeatures> sift;
-  auto frame_sift = [&]() -> const SiftFeatures& {
-    if (!sift) sift = std::make_unique<SiftFeatures>(extract_sift(frame.image));
-    return *sift;
+  // SIFT of the frame, from its own resolution (sift_coarse_frames) or doubled, each extracted at
+  // most once and only when some object needs it.
+  std::unique_ptr<SiftFeatures> coarse_sift, doubled_sift;
+  const FrameSift frame_sift = [&](bool doubled) -> const SiftFeatures& {
+    doubled = doubled || !options_.sift_coarse_frames;
+    auto& f = doubled ? doubled_sift : coarse_sift;
+    if (!f) f = std::make_unique<SiftFeatures>(extract_sift(frame.image, cv::Mat(), doubled));
+    return *f;
   };
   // Receptive fields shared by objects trained with the same fields and labelling stride.
   std::vector<std::pair<ReceptiveFieldOptions, ReceptiveFields>> fields_cache;
@@ -182,7 +190,7 @@ void VisualSearch::process(const Frame& frame) {
       if (std::any_of(found_.begin(), found_.end(),
                       [&](const auto& f) { return f.name == o.name; }))
         continue;
-      recognize_in(task, o, frame, std::nullopt, zc, frame_sift());
+      recognize_in(task, o, frame, std::nullopt, zc, frame_sift);
     }
     return;
   }
@@ -231,9 +239,11 @@ void VisualSearch::process(const Frame& frame) {
         local = std::make_unique<SiftFeatures>(extract_sift_in(
             frame.image,
             cv::Rect(cv::Point(cv::Point2d(c.x - window.width / 2, c.y - window.height / 2)),
-                     cv::Size(window))));
+                     cv::Size(window)),
+            !options_.sift_coarse_frames));
       }
-      auto matches = match_sift(model.sift, local ? *local : frame_sift(), options_.sift_ratio);
+      auto matches =
+          match_sift(model.sift, local ? *local : frame_sift(false), options_.sift_ratio);
       // With the geometric check, only matches that agree on one plane give a distance: a few
       // chance matches on a small, far object are otherwise taken for a close one. A homography
       // fits any four matches, so it is evidence only with an adequate number of inliers.
@@ -253,7 +263,7 @@ void VisualSearch::process(const Frame& frame) {
     if (zc * options_.recognition_skip_factor >= zf.magnification) {
       t.decision = Decision::RecognizeNow;
       transitions_.push_back(t);
-      recognize_in(task, o, frame, d, zf.magnification, frame_sift());
+      recognize_in(task, o, frame, d, zf.magnification, frame_sift);
       continue;
     }
     const double desired_middle = options_.middle_magnification_max * zf.magnification;

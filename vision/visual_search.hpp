@@ -18,6 +18,7 @@
 #pragma once
 
 #include <deque>
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -124,9 +125,11 @@ class VisualSearch {
     std::vector<PendingObject> objects;
     int middle_repeats = 0;
   };
+  // The frame's SIFT features, from its own resolution or (true) doubled.
+  using FrameSift = std::function<const SiftFeatures&(bool doubled)>;
   void recognize_in(const Task& task, const PendingObject& object, const Frame& frame,
                     const std::optional<DistanceEstimate>& estimate, double final_zoom,
-                    const SiftFeatures& features);
+                    const FrameSift& features);
   void push_request(Task task);
 
   const ObjectDatabase& db_;

@@ -141,6 +141,25 @@ TEST(Sift, MatchingFindsWhatTheBruteForceMatcherFinds) {
   }
 }
 
+TEST(Sift, FromTheImagesOwnResolutionKeepsTheCoarserKeysInImageCoordinates) {
+  const cv::Mat scene = load_photo("box_in_scene.png");
+  const SiftFeatures doubled = extract_sift(scene);
+  const SiftFeatures own = extract_sift(scene, cv::Mat(), false);
+  // Lowe's first octave (the doubled image) holds most keys; the rest are found again.
+  ASSERT_GT(own.size(), 50u);
+  EXPECT_LT(own.size(), doubled.size() / 2);
+  EXPECT_EQ(own.descriptors.rows, static_cast<int>(own.size()));
+  int near_a_doubled_key = 0;
+  for (const auto& k : own.keypoints) {
+    EXPECT_TRUE(cv::Rect(0, 0, scene.cols, scene.rows).contains(k.pt)) << k.pt;
+    near_a_doubled_key +=
+        std::any_of(doubled.keypoints.begin(), doubled.keypoints.end(), [&](const cv::KeyPoint& d) {
+          return cv::norm(d.pt - k.pt) < 0.25 * k.size && std::abs(d.size - k.size) < 0.3 * k.size;
+        });
+  }
+  EXPECT_GT(near_a_doubled_key, static_cast<int>(0.6 * own.size()));
+}
+
 TEST(Sift, RejectsBadImages) {
   EXPECT_THROW(extract_sift(cv::Mat()), std::invalid_argument);
   EXPECT_THROW(extract_sift(cv::Mat(20, 20, CV_8UC2, cv::Scalar::all(0))), std::invalid_argument);

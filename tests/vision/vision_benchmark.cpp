@@ -119,15 +119,19 @@ void BM_VoteMatrixFromImage(benchmark::State& state) {
 }
 BENCHMARK(BM_VoteMatrixFromImage)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
 
+// Argument: 1: Lowe's doubled image; 0: from the frame's own resolution (sift_coarse_frames).
 void BM_SiftExtractAndMatch(benchmark::State& state) {
   const VisionOptions o;
   const SiftFeatures& training = box_model().sift;
+  size_t keys = 0;
   for (auto _ : state) {
-    const SiftFeatures f = extract_sift(scene());
+    const SiftFeatures f = extract_sift(scene(), cv::Mat(), state.range(0) != 0);
+    keys = f.size();
     benchmark::DoNotOptimize(match_sift(training, f, o.sift_ratio).size());
   }
+  state.counters["image_features"] = static_cast<double>(keys);
 }
-BENCHMARK(BM_SiftExtractAndMatch)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_SiftExtractAndMatch)->Arg(1)->Arg(0)->Unit(benchmark::kMillisecond);
 
 void BM_SiftMatch(benchmark::State& state) {
   const VisionOptions o;
@@ -221,17 +225,21 @@ class PausingCamera : public Camera {
 };
 
 // Arguments: label stride, SIFT distance window (vision/options.hpp; 0: whole frame), training
-// scales (1: the default best of {1, 0.25}; 0: the training image alone, the earlier default).
+// scales (1: the default best of {1, 0.25}; 0: the training image alone, the earlier default),
+// sift_coarse_frames (0: the default, Lowe's doubled frame; 1: from the frame's own resolution,
+// the doubled frame deciding unclear recognitions).
 void BM_ThreeStepSearchFiveObjects(benchmark::State& state) {
-  static std::map<std::tuple<int, int, int>, std::unique_ptr<FiveObjectWorld>> worlds;
+  static std::map<std::tuple<int, int, int, int>, std::unique_ptr<FiveObjectWorld>> worlds;
   const int stride = static_cast<int>(state.range(0));
   const int window = static_cast<int>(state.range(1));
   const int scales = static_cast<int>(state.range(2));
-  auto& world = worlds[{stride, window, scales}];
+  const int coarse = static_cast<int>(state.range(3));
+  auto& world = worlds[{stride, window, scales, coarse}];
   if (!world) {
     VisionOptions o = with_stride(stride);
     o.sift_distance_window = window;
     if (scales == 0) o.rfch.training_scales = {1.0};
+    o.sift_coarse_frames = coarse != 0;
     world = std::make_unique<FiveObjectWorld>(o);
   }
   int frames = 0, found = 0;
@@ -245,10 +253,11 @@ void BM_ThreeStepSearchFiveObjects(benchmark::State& state) {
   state.counters["found"] = found;
 }
 BENCHMARK(BM_ThreeStepSearchFiveObjects)
-    ->Args({1, 0, 1})
-    ->Args({2, 0, 1})
-    ->Args({2, 2, 1})
-    ->Args({2, 2, 0})
+    ->Args({1, 0, 1, 0})
+    ->Args({2, 0, 1, 0})
+    ->Args({2, 2, 1, 0})
+    ->Args({2, 2, 0, 0})
+    ->Args({2, 2, 1, 1})
     ->Unit(benchmark::kMillisecond);
 
 }  // namespace

@@ -246,21 +246,27 @@ TEST_F(Search, FindsAndLocalizesTheCartonOnAWallThroughTheCameraInterface) {
   scaled.copyTo(wall(
       cv::Rect(centre.x - scaled.cols / 2, centre.y - scaled.rows / 2, scaled.cols, scaled.rows)));
   const testing::PlaneScene scene(wall, 4.0, depth, options_);
-  WallCamera camera(scene);
-  const RobotPose robot{5.0, 1.0, 0.0};
-  VisualSearch s(*db_, {"box"}, {0, 0, 1}, robot, options_);
-  const auto found = run_visual_search(s, camera);
-  ASSERT_EQ(found.size(), 1u) << "frames " << camera.captures;
-  std::cout << "frames " << camera.captures << " zoom " << found[0].camera.zoom << " distance "
-            << found[0].distance.distance_m << " position " << found[0].position_m.transpose()
-            << "\n";
-  EXPECT_EQ(found[0].name, "box");
-  EXPECT_GE(camera.captures, 2);  // it had to zoom
-  EXPECT_GT(found[0].camera.zoom, 3.0);
-  EXPECT_NEAR(found[0].position_m.x(), 5.0 + depth, 0.15 * depth);
-  EXPECT_NEAR(found[0].position_m.y(), 1.0 - 0.3, 0.05);
-  EXPECT_NEAR(found[0].position_m.z(), 1.0 + 0.1, 0.05);
-  EXPECT_TRUE(s.done());
+  // Lowe's doubled frames (the default), and from the frames' own resolution (sift_coarse_frames).
+  for (const bool coarse : {false, true}) {
+    SCOPED_TRACE(coarse ? "coarse frames" : "doubled frames");
+    VisionOptions o = options_;
+    o.sift_coarse_frames = coarse;
+    WallCamera camera(scene);
+    const RobotPose robot{5.0, 1.0, 0.0};
+    VisualSearch s(*db_, {"box"}, {0, 0, 1}, robot, o);
+    const auto found = run_visual_search(s, camera);
+    ASSERT_EQ(found.size(), 1u) << "frames " << camera.captures;
+    std::cout << "frames " << camera.captures << " zoom " << found[0].camera.zoom << " distance "
+              << found[0].distance.distance_m << " position " << found[0].position_m.transpose()
+              << "\n";
+    EXPECT_EQ(found[0].name, "box");
+    EXPECT_GE(camera.captures, 2);  // it had to zoom
+    EXPECT_GT(found[0].camera.zoom, 3.0);
+    EXPECT_NEAR(found[0].position_m.x(), 5.0 + depth, 0.15 * depth);
+    EXPECT_NEAR(found[0].position_m.y(), 1.0 - 0.3, 0.05);
+    EXPECT_NEAR(found[0].position_m.z(), 1.0 + 0.1, 0.05);
+    EXPECT_TRUE(s.done());
+  }
 }
 
 }  // namespace
