@@ -146,10 +146,9 @@ struct VisionOptions {
   // Beyond the paper, for speed: the three-step search describes a frame by SIFT from the frame's
   // own resolution (a quarter of the cost of Lowe's doubled image, extract_sift) for its distance
   // estimates and recognition; the doubled frame decides a recognition with fewer than twice the
-  // matches it needs. Five-object search 80 ms instead of 290 (docs/BENCHMARKS.md); off by
-  // default: in whole searches it changes zooms and which views recognize, and three_rooms' cup
-  // (recognized by 10-14 of 200 features) was missed in one of four runs with it.
-  bool sift_coarse_frames = false;
+  // matches it needs. Five-object search 79 ms instead of 266 (docs/BENCHMARKS.md); office_room
+  // and three_rooms found all six objects in 12 of 12 runs with it. false: Lowe's doubled frame.
+  bool sift_coarse_frames = true;
   // Sanity check: RFCH similarity of the whole zoomed image must reach this fraction of the
   // object's threshold before SIFT is run.
   double sanity_check_factor = 0.5;

@@ -234,25 +234,28 @@ void VisualSearch::process(const Frame& frame) {
       const cv::Size2d window(
           std::max<double>(d.bounding_box_px.width, f * model.width_m / sift_distance_m) * k,
           std::max<double>(d.bounding_box_px.height, f * model.height_m / sift_distance_m) * k);
-      std::unique_ptr<SiftFeatures> local;
-      if (k > 0 && window.area() < 0.5 * image_size.area()) {
-        local = std::make_unique<SiftFeatures>(extract_sift_in(
-            frame.image,
-            cv::Rect(cv::Point(cv::Point2d(c.x - window.width / 2, c.y - window.height / 2)),
-                     cv::Size(window)),
-            !options_.sift_coarse_frames));
-      }
-      auto matches =
-          match_sift(model.sift, local ? *local : frame_sift(false), options_.sift_ratio);
-      // With the geometric check, only matches that agree on one plane give a distance: a few
-      // chance matches on a small, far object are otherwise taken for a close one. A homography
-      // fits any four matches, so it is evidence only with an adequate number of inliers.
-      if (options_.geometric_check) {
-        matches = geometric_inliers(matches, model, options_);
-        if (static_cast<int>(matches.size()) < options_.sift_adequate_matches) matches.clear();
-      }
-      if (auto ds = estimate_distance_from_sift(matches, model.width_m, model.roi.width,
-                                                image_size.width, hfov, options_)) {
+      const bool in_window = k > 0 && window.area() < 0.5 * image_size.area();
+      const cv::Rect window_px(
+          cv::Point(cv::Point2d(c.x - window.width / 2, c.y - window.height / 2)),
+          cv::Size(window));
+      auto sift_distance = [&] {
+        SiftFeatures local;
+        if (in_window)
+          local = extract_sift_in(frame.image, window_px, !options_.sift_coarse_frames);
+        const SiftFeatures& features = in_window ? local : frame_sift(false);
+        auto matches = match_sift(model.sift, features, options_.sift_ratio);
+        // With the geometric check, only matches that agree on one plane give a distance: a few
+        // chance matches on a small, far object are otherwise taken for a close one. A
+        // homography fits any four matches, so it is evidence only with an adequate number of
+        // inliers.
+        if (options_.geometric_check) {
+          matches = geometric_inliers(matches, model, options_);
+          if (static_cast<int>(matches.size()) < options_.sift_adequate_matches) matches.clear();
+        }
+        return estimate_distance_from_sift(matches, model.width_m, model.roi.width,
+                                           image_size.width, hfov, options_);
+      };
+      if (const auto ds = sift_distance()) {
         d = *ds;
         zf = required_magnification(d.distance_m, model.width_m, model.height_m,
                                     model.training_size_px(), camera_model_);

@@ -65,6 +65,10 @@ VisionComponent::VisionComponent(const runtime::NodeOptions& o) : Node(o) {
                   tilt_limits[1] * std::numbers::pi / 180.0};
   options_.geometric_check = declare_parameter<bool>("geometric_check", options_.geometric_check,
                                                      {"verify SIFT matches with a homography"});
+  options_.sift_coarse_frames =
+      declare_parameter<bool>("sift_coarse_frames", options_.sift_coarse_frames,
+                              {"SIFT of frames from their own resolution, the doubled frame "
+                               "deciding unclear recognitions"});
   options_.validate();
   if (models.empty() && cache.empty()) {
     throw runtime::ParameterError(o.where.str() + ": component '" + name() +

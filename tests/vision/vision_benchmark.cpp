@@ -226,8 +226,8 @@ class PausingCamera : public Camera {
 
 // Arguments: label stride, SIFT distance window (vision/options.hpp; 0: whole frame), training
 // scales (1: the default best of {1, 0.25}; 0: the training image alone, the earlier default),
-// sift_coarse_frames (0: the default, Lowe's doubled frame; 1: from the frame's own resolution,
-// the doubled frame deciding unclear recognitions).
+// sift_coarse_frames (1: the default, from the frame's own resolution, the doubled frame deciding
+// unclear recognitions; 0: Lowe's doubled frame only).
 void BM_ThreeStepSearchFiveObjects(benchmark::State& state) {
   static std::map<std::tuple<int, int, int, int>, std::unique_ptr<FiveObjectWorld>> worlds;
   const int stride = static_cast<int>(state.range(0));
@@ -253,11 +253,11 @@ void BM_ThreeStepSearchFiveObjects(benchmark::State& state) {
   state.counters["found"] = found;
 }
 BENCHMARK(BM_ThreeStepSearchFiveObjects)
-    ->Args({1, 0, 1, 0})
-    ->Args({2, 0, 1, 0})
-    ->Args({2, 2, 1, 0})
-    ->Args({2, 2, 0, 0})
+    ->Args({1, 0, 1, 1})
+    ->Args({2, 0, 1, 1})
     ->Args({2, 2, 1, 1})
+    ->Args({2, 2, 0, 1})
+    ->Args({2, 2, 1, 0})
     ->Unit(benchmark::kMillisecond);
 
 }  // namespace
