@@ -145,9 +145,10 @@ struct VisionOptions {
   double sift_ratio = 0.8;             // Lowe's ratio test
   // Beyond the paper, for speed: the three-step search describes a frame by SIFT from the frame's
   // own resolution (a quarter of the cost of Lowe's doubled image, extract_sift) for its distance
-  // estimates and recognition; the doubled frame decides a recognition with fewer than twice the
-  // matches it needs. Five-object search 79 ms instead of 266 (docs/BENCHMARKS.md); office_room
-  // and three_rooms found all six objects in 12 of 12 runs with it. false: Lowe's doubled frame.
+  // estimates and recognition; the doubled frame is described too only when the coarse one does
+  // not recognize an object that passed the sanity check. Five-object search 79 ms instead of 266
+  // (docs/BENCHMARKS.md); office_room and three_rooms found all six objects in 12 of 12 runs with
+  // it. false: Lowe's doubled frame.
   bool sift_coarse_frames = true;
   // Sanity check: RFCH similarity of the whole zoomed image must reach this fraction of the
   // object's threshold before SIFT is run.

@@ -68,7 +68,7 @@ VisionComponent::VisionComponent(const runtime::NodeOptions& o) : Node(o) {
   options_.sift_coarse_frames =
       declare_parameter<bool>("sift_coarse_frames", options_.sift_coarse_frames,
                               {"SIFT of frames from their own resolution, the doubled frame "
-                               "deciding unclear recognitions"});
+                               "when they do not recognize"});
   options_.validate();
   if (models.empty() && cache.empty()) {
     throw runtime::ParameterError(o.where.str() + ": component '" + name() +

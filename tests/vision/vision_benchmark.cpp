@@ -226,8 +226,8 @@ class PausingCamera : public Camera {
 
 // Arguments: label stride, SIFT distance window (vision/options.hpp; 0: whole frame), training
 // scales (1: the default best of {1, 0.25}; 0: the training image alone, the earlier default),
-// sift_coarse_frames (1: the default, from the frame's own resolution, the doubled frame deciding
-// unclear recognitions; 0: Lowe's doubled frame only).
+// sift_coarse_frames (1: the default, from the frame's own resolution, the doubled frame when
+// that does not recognize; 0: Lowe's doubled frame only).
 void BM_ThreeStepSearchFiveObjects(benchmark::State& state) {
   static std::map<std::tuple<int, int, int, int>, std::unique_ptr<FiveObjectWorld>> worlds;
   const int stride = static_cast<int>(state.range(0));
