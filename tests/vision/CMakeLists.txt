@@ -25,6 +25,12 @@ if(TARGET lookout-eval AND TARGET lookout)
                        TIMEOUT 120 OUTPUT "\\| 2\\.0 \\| 1 \\| .*\\] done")
   lookout_add_cli_test(vision_eval_bad_node_test COMMAND lookout eval vision --nodes 9
                        OUTPUT "--nodes: '9' is not a whole number in \\[1, 8\\]" FAILS)
+  lookout_add_cli_test(vision_eval_seed_test
+                       COMMAND lookout eval vision --world eval_wall --objects cup --nodes 2
+                               --images 1 --quick --seed 3
+                       TIMEOUT 120 OUTPUT "\\| 1\\.0 \\| 1 \\| .*\\] done")
+  lookout_add_cli_test(vision_eval_bad_seed_test COMMAND lookout eval vision --seed -1
+                       OUTPUT "--seed: '-1' is not a whole number in \\[0, 1000000\\]" FAILS)
 endif()
 
 # lookout-train end to end: a database entry from box.png, then a clear failure on a bad image.

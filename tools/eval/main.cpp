@@ -5,7 +5,7 @@
 //   lookout eval vision [--worlds DIR] [--png DIR] [--json FILE] [--options FILE]
 //                       [--world NAME]... [--objects A,B] [--nodes 1,2] [--images N]
 //                       [--hand T] [--stride PX] [--scales 1,0.5] [--tolerance F]
-//                       [--label-fraction F] [--quick]
+//                       [--label-fraction F] [--seed N] [--quick]
 //                       [--from-nodes]
 #include <exception>
 #include <iostream>
@@ -23,7 +23,7 @@ constexpr const char* kUsage =
     "usage: lookout eval vision [--worlds DIR] [--png DIR] [--json FILE] [--options FILE]\n"
     "                           [--world NAME]... [--objects A,B] [--nodes 1,..,8] [--images N]\n"
     "                           [--hand T] [--stride PX] [--scales 1,0.5,0.25] [--tolerance F]\n"
-    "                           [--label-fraction F]\n"
+    "                           [--label-fraction F] [--seed N]\n"
     "                           [--quick] [--from-nodes]\n"
     "  --worlds DIR    folder of eval_wall.yaml and eval_office.yaml (default " LOOKOUT_WORLDS_DIR
     ")\n"
@@ -38,6 +38,7 @@ constexpr const char* kUsage =
     "                  rfch.training_scales, association_tolerance, distance_label_fraction\n"
     "  --best-scale 0|1 rfch.best_training_scale; --vote-mass N: distance_vote_mass_cells\n"
     "  --peak-fraction F association_peak_fraction\n"
+    "  --seed N        perturbation seed (default 0, the figures in docs/EVALUATION.md)\n"
     "  --quick         detection and distance only (no recognition, no whole search)\n"
     "  --from-nodes    robot at the nodes (centre line), not straight in front of each object\n";
 
@@ -114,6 +115,8 @@ int main(int argc, char** argv) {
         }
       } else if (flag == "--images") {
         config.images_per_position = static_cast<int>(parse_integer(flag, value, 1, 100));
+      } else if (flag == "--seed") {
+        config.seed = static_cast<uint64_t>(parse_integer(flag, value, 0, 1000000));
       } else if (flag == "--hand") {
         config.hand_threshold = parse_number(flag, value);
       } else if (flag == "--stride") {

@@ -210,6 +210,7 @@ void run_vision_eval(const VisionEvalConfig& config, std::ostream& out, std::ost
   nlohmann::json json;
   json["hand_threshold"] = config.hand_threshold;
   json["images_per_position"] = config.images_per_position;
+  json["seed"] = config.seed;
   json["options"] = {{"vote_cell_px", options.vote_cell_px},
                      {"vote_window_cells", options.vote_window_cells},
                      {"label_stride_px", options.rfch.label_stride_px},
@@ -283,8 +284,8 @@ void run_vision_eval(const VisionEvalConfig& config, std::ostream& out, std::ost
     const auto truths = sim::ground_truth(world);
     std::map<int, Row> rows;
     std::map<int, SearchRow> search_rows;
-    cv::RNG rng(20260613);
-    cv::RNG search_rng(7);  // separate, so quick runs perturb the images the same way
+    cv::RNG rng(20260613 + config.seed);
+    cv::RNG search_rng(7 + config.seed);  // separate, so quick runs perturb the images the same way
     for (int node : config.nodes) {
       const sim::NavNode* n = world.graph.find(node);
       if (n == nullptr) {
@@ -313,7 +314,8 @@ void run_vision_eval(const VisionEvalConfig& config, std::ostream& out, std::ost
           ptz.zoom = 1.0;
           cv::Mat labels;
           const cv::Mat image = renderer.render(
-              robot, ptz, static_cast<uint64_t>(node * 1000 + oi * 10 + rep), &labels);
+              robot, ptz,
+              config.seed * 1000003 + static_cast<uint64_t>(node * 1000 + oi * 10 + rep), &labels);
           const cv::Mat on_object = labels == static_cast<int>(oi);
           ++row.images;
           const VoteMatrix vm = compute_vote_matrix(image, model.rfch, options);
@@ -385,7 +387,8 @@ void run_vision_eval(const VisionEvalConfig& config, std::ostream& out, std::ost
         std::string search_note;
         // The whole three-step search for this object, the camera pointed at it at 1x.
         if (!config.quick) {
-          SimCamera cam(renderer, robot, static_cast<uint64_t>(node * 100000 + oi * 1000));
+          SimCamera cam(renderer, robot,
+                        config.seed * 1000003 + static_cast<uint64_t>(node * 100000 + oi * 1000));
           const CameraState view{std::atan2(d.y(), d.x()) + search_rng.uniform(-0.02, 0.02),
                                  std::atan2(d.z(), std::hypot(d.x(), d.y())), 1.0};
           VisualSearch search(

@@ -23,6 +23,10 @@ struct VisionEvalConfig {
   std::vector<std::string> objects;  // empty: every object of the world
   std::vector<int> nodes = {1, 2, 3, 4, 5, 6, 7, 8};
   int images_per_position = 5;
+  // Perturbation seed: pan/tilt jitter, sensor noise and lighting of every image; 0 gives the
+  // figures in docs/EVALUATION.md. Far cells hold few images, so compare seeds before reading
+  // a single cell.
+  uint64_t seed = 0;
   double hand_threshold = 0.20;  // compared with the automatic one
   bool quick = false;            // detection and distance only (no recognition, no search)
   // The robot at the nodes themselves (on the worlds' centre line) instead of straight in front
