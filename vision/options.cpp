@@ -76,6 +76,7 @@ void VisionOptions::validate() const {
   require_range("sift_distance_below_magnification", sift_distance_below_magnification, 1.0, 100.0);
   require_range("middle_repeat_factor", middle_repeat_factor, 1.0, 10.0);
   require_range("recognition_skip_factor", recognition_skip_factor, 1.0, 10.0);
+  require_range("retake_zoom_factor", retake_zoom_factor, 1.0, 100.0);
   require_range("max_middle_repeats", max_middle_repeats, 0, 10);
   require_range("window_removal_overlap", window_removal_overlap, 0.0, 1.0);
   require_range("window_removal_hypothesis_ratio", window_removal_hypothesis_ratio, 1.0, 1000.0);
@@ -206,6 +207,7 @@ VisionOptions load_vision_options(const std::filesystem::path& path) {
       {"sift_distance_below_magnification", r.real(o.sift_distance_below_magnification)},
       {"middle_repeat_factor", r.real(o.middle_repeat_factor)},
       {"recognition_skip_factor", r.real(o.recognition_skip_factor)},
+      {"retake_zoom_factor", r.real(o.retake_zoom_factor)},
       {"max_middle_repeats", r.integer(o.max_middle_repeats)},
       {"window_removal_overlap", r.real(o.window_removal_overlap)},
       {"window_removal_hypothesis_ratio", r.real(o.window_removal_hypothesis_ratio)},

@@ -128,6 +128,11 @@ struct VisionOptions {
   double middle_repeat_factor = 1.8;               // repeat middle when not within 1.8x
   double recognition_skip_factor = 1.2;            // recognise now when within 1.2x of final
   int max_middle_repeats = 2;                      // bound on repeated middle steps per window
+  // Beyond the paper: an object recognized in a frame zoomed more than this many times past the
+  // final zoom of its recognition's distance showed only a part of it (an estimate that put it
+  // too far); it is localized from that part, then taken once more at that final zoom, and the
+  // new recognition, when there is one, replaces the first.
+  double retake_zoom_factor = 1.5;
 
   // Zoom windows (paper 3.4).
   double window_removal_overlap = 0.20;  // fraction of the smaller window's area

@@ -126,7 +126,23 @@ void VisualSearch::recognize_in(const Task& task, const PendingObject& object, c
   f.position_m =
       localize_object(robot_, mount_, frame.camera, rec.image_point, d->distance_m, camera_model_);
   f.recognition = std::move(rec);
-  found_.push_back(std::move(f));
+  const double fit_zoom = required_magnification(d->distance_m, model.width_m, model.height_m,
+                                                 model.training_size_px(), camera_model_)
+                              .magnification;
+  Task retake;
+  retake.retake = !task.retake && frame.camera.zoom > options_.retake_zoom_factor * fit_zoom;
+  if (retake.retake) {
+    retake.request.camera = point_camera_at(frame.camera, f.image_point, fit_zoom, camera_model_);
+    retake.request.step = SearchStep::Final;
+    retake.objects.push_back({object.name, d});
+  }
+  auto earlier = std::find_if(found_.begin(), found_.end(),
+                              [&](const FoundObject& e) { return e.name == object.name; });
+  if (earlier != found_.end()) {
+    *earlier = std::move(f);  // a retake's recognition
+  } else {
+    found_.push_back(std::move(f));
+  }
   // A found (unique) object is no longer looked for anywhere in this view.
   for (auto& pending : queue_) {
     auto& objs = pending.objects;
@@ -139,6 +155,7 @@ void VisualSearch::recognize_in(const Task& task, const PendingObject& object, c
   queue_.erase(std::remove_if(queue_.begin(), queue_.end(),
                               [](const Task& t2) { return t2.objects.empty(); }),
                queue_.end());
+  if (retake.retake) push_request(std::move(retake));
 }
 
 void VisualSearch::process(const Frame& frame) {
@@ -187,8 +204,8 @@ void VisualSearch::process(const Frame& frame) {
 
   if (task.request.step == SearchStep::Final) {
     for (const auto& o : task.objects) {
-      if (std::any_of(found_.begin(), found_.end(),
-                      [&](const auto& f) { return f.name == o.name; }))
+      if (!task.retake && std::any_of(found_.begin(), found_.end(),
+                                      [&](const auto& f) { return f.name == o.name; }))
         continue;
       recognize_in(task, o, frame, std::nullopt, zc, frame_sift);
     }

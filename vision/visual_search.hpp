@@ -14,7 +14,9 @@
 // within 1.8x of the new desired middle zoom, and otherwise moves on to the final step. Middle
 // windows are grouped, reduced and shared across objects (3.4); final windows are per object at the
 // Eq. 1 zoom. The final step recognizes (3.5), and a recognized object is localized in the map and
-// dropped from every pending request.
+// dropped from every pending request. Beyond the paper, an object recognized in a frame zoomed
+// past 1.5x the Eq. 1 zoom of its distance (retake_zoom_factor) is taken once more at that zoom,
+// and that recognition, when there is one, replaces the first.
 #pragma once
 
 #include <deque>
@@ -124,6 +126,7 @@ class VisualSearch {
     CameraRequest request;
     std::vector<PendingObject> objects;
     int middle_repeats = 0;
+    bool retake = false;  // a final frame again, at the zoom the recognition's distance asks for
   };
   // The frame's SIFT features, from its own resolution or (true) doubled.
   using FrameSift = std::function<const SiftFeatures&(bool doubled)>;

@@ -152,6 +152,37 @@ TEST_F(Search, MiddleFrameOfAnObjectLargerThanTrainedIsMeasuredBySift) {
   EXPECT_EQ(t.distance->method, DistanceEstimate::Method::Sift);
   EXPECT_NEAR(t.distance->distance_m, 1.0, 0.25);
   EXPECT_LT(t.final_zoom, over.zoom);
+  // Recognized at once in that frame, twice past the zoom its distance asks for: localized, then
+  // taken once more at that zoom, whose recognition replaces the first.
+  EXPECT_EQ(t.decision, Decision::Recognized);
+  ASSERT_EQ(s.found().size(), 1u);
+  EXPECT_EQ(s.found()[0].camera.zoom, over.zoom);
+  const auto retake = s.next_request();
+  ASSERT_TRUE(retake);
+  EXPECT_EQ(retake->step, SearchStep::Final);
+  EXPECT_NEAR(retake->camera.zoom, final_zoom, 0.3 * final_zoom);
+  s.process({box_at(1.0, retake->camera.zoom), retake->camera});
+  ASSERT_EQ(s.found().size(), 1u);
+  EXPECT_EQ(s.found()[0].camera.zoom, retake->camera.zoom);
+  EXPECT_NEAR(s.found()[0].distance.distance_m, 1.0, 0.1);
+  EXPECT_TRUE(s.done());  // once only
+}
+
+TEST_F(Search, AFailedRetakeKeepsTheFirstRecognition) {
+  VisualSearch s(*db_, {"box"}, {}, {}, options_);
+  s.process({box_at(1.0, 1.0), {0, 0, 1}});
+  const auto middle = s.next_request();
+  ASSERT_TRUE(middle && middle->step == SearchStep::Middle);
+  CameraState over = middle->camera;
+  over.zoom = 2.0 * s.transitions().back().final_zoom;
+  s.process({box_at(1.0, over.zoom), over});
+  ASSERT_EQ(s.found().size(), 1u);
+  const auto retake = s.next_request();
+  ASSERT_TRUE(retake && retake->step == SearchStep::Final);
+  s.process({white(), retake->camera});  // the object gone from the retake's frame
+  ASSERT_EQ(s.found().size(), 1u);
+  EXPECT_EQ(s.found()[0].camera.zoom, over.zoom);
+  EXPECT_TRUE(s.done());
 }
 
 TEST_F(Search, MiddleStepRepeatsWhenTheCameraDidNotZoomEnough) {
