@@ -66,6 +66,11 @@ VisualSearch::VisualSearch(const ObjectDatabase& database, std::vector<std::stri
   if (!first.objects.empty()) push_request(std::move(first));
 }
 
+std::vector<FoundObject>::iterator VisualSearch::found_entry(const std::string& name) {
+  return std::find_if(found_.begin(), found_.end(),
+                      [&](const FoundObject& f) { return f.name == name; });
+}
+
 void VisualSearch::push_request(Task task) {
   task.request.id = next_id_++;
   task.request.objects.clear();
@@ -136,9 +141,7 @@ void VisualSearch::recognize_in(const Task& task, const PendingObject& object, c
     retake.request.step = SearchStep::Final;
     retake.objects.push_back({object.name, d});
   }
-  auto earlier = std::find_if(found_.begin(), found_.end(),
-                              [&](const FoundObject& e) { return e.name == object.name; });
-  if (earlier != found_.end()) {
+  if (auto earlier = found_entry(object.name); earlier != found_.end()) {
     *earlier = std::move(f);  // a retake's recognition
   } else {
     found_.push_back(std::move(f));
@@ -204,9 +207,7 @@ void VisualSearch::process(const Frame& frame) {
 
   if (task.request.step == SearchStep::Final) {
     for (const auto& o : task.objects) {
-      if (!task.retake && std::any_of(found_.begin(), found_.end(),
-                                      [&](const auto& f) { return f.name == o.name; }))
-        continue;
+      if (!task.retake && found_entry(o.name) != found_.end()) continue;
       recognize_in(task, o, frame, std::nullopt, zc, frame_sift);
     }
     return;
@@ -215,8 +216,7 @@ void VisualSearch::process(const Frame& frame) {
   std::vector<ZoomWindow> middle_windows;
   std::vector<Task> final_tasks;
   for (const auto& o : task.objects) {
-    if (std::any_of(found_.begin(), found_.end(), [&](const auto& f) { return f.name == o.name; }))
-      continue;
+    if (found_entry(o.name) != found_.end()) continue;
     const ObjectModel& model = db_.get(o.name);
     const VoteMatrix vm = compute_vote_matrix(
         fields_for(model.rfch.fields, model.rfch.label_stride), model.rfch, options_);

@@ -134,6 +134,8 @@ class VisualSearch {
                     const std::optional<DistanceEstimate>& estimate, double final_zoom,
                     const FrameSift& features);
   void push_request(Task task);
+  // The entry of an object found in this view, or found_.end().
+  std::vector<FoundObject>::iterator found_entry(const std::string& name);
 
   const ObjectDatabase& db_;
   VisionOptions options_;

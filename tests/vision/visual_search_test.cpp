@@ -29,6 +29,21 @@ class Search : public ::testing::Test {
                      zoom, 2.0, rng, options_);
   }
   static cv::Mat white() { return cv::Mat(240, 320, CV_8UC3, cv::Scalar::all(255)); }
+  // The carton at 1 m: the initial frame, then its middle request answered by a frame zoomed
+  // twice past the initial estimate's final zoom (three_rooms' robot, closer than its first
+  // estimate). Returns that frame's camera and sets `final_zoom` to the initial estimate's.
+  CameraState answer_middle_zoomed_past_final(VisualSearch& s, double& final_zoom) {
+    s.process({box_at(1.0, 1.0), {0, 0, 1}});
+    const auto middle = s.next_request();
+    EXPECT_TRUE(middle && middle->step == SearchStep::Middle);
+    if (!middle) return {};
+    final_zoom = s.transitions().back().final_zoom;
+    CameraState over = middle->camera;
+    over.zoom = 2.0 * final_zoom;
+    s.process({box_at(1.0, over.zoom), over});
+    EXPECT_EQ(s.transitions().back().request_id, middle->id);
+    return over;
+  }
   std::vector<Decision> decisions(const VisualSearch& s, int request) {
     std::vector<Decision> out;
     for (const auto& t : s.transitions()) {
@@ -134,20 +149,14 @@ TEST_F(Search, FarObjectGoesThroughTheMiddleStep) {
 }
 
 TEST_F(Search, MiddleFrameOfAnObjectLargerThanTrainedIsMeasuredBySift) {
-  // The initial estimate put the carton at 1 m; the middle frame is zoomed twice past its final
-  // zoom (three_rooms' robot, closer than its first estimate). The carton, twice its training
-  // size, splits into vote clusters and the strongest alone puts it several times too far; the
-  // estimate that led here says it is big enough for SIFT, and SIFT measures it.
+  // The carton, twice its training size, splits into vote clusters and the strongest alone puts
+  // it several times too far; the estimate that led here says it is big enough for SIFT, and
+  // SIFT measures it.
   VisualSearch s(*db_, {"box"}, {}, {}, options_);
-  s.process({box_at(1.0, 1.0), {0, 0, 1}});
-  const auto middle = s.next_request();
-  ASSERT_TRUE(middle && middle->step == SearchStep::Middle);
-  const double final_zoom = s.transitions().back().final_zoom;
-  CameraState over = middle->camera;
-  over.zoom = 2.0 * final_zoom;
-  s.process({box_at(1.0, over.zoom), over});
+  double final_zoom = 0.0;
+  const CameraState over = answer_middle_zoomed_past_final(s, final_zoom);
+  ASSERT_FALSE(HasFailure());
   const auto& t = s.transitions().back();
-  ASSERT_EQ(t.request_id, middle->id);
   ASSERT_TRUE(t.distance);
   EXPECT_EQ(t.distance->method, DistanceEstimate::Method::Sift);
   EXPECT_NEAR(t.distance->distance_m, 1.0, 0.25);
@@ -170,12 +179,9 @@ TEST_F(Search, MiddleFrameOfAnObjectLargerThanTrainedIsMeasuredBySift) {
 
 TEST_F(Search, AFailedRetakeKeepsTheFirstRecognition) {
   VisualSearch s(*db_, {"box"}, {}, {}, options_);
-  s.process({box_at(1.0, 1.0), {0, 0, 1}});
-  const auto middle = s.next_request();
-  ASSERT_TRUE(middle && middle->step == SearchStep::Middle);
-  CameraState over = middle->camera;
-  over.zoom = 2.0 * s.transitions().back().final_zoom;
-  s.process({box_at(1.0, over.zoom), over});
+  double final_zoom = 0.0;
+  const CameraState over = answer_middle_zoomed_past_final(s, final_zoom);
+  ASSERT_FALSE(HasFailure());
   ASSERT_EQ(s.found().size(), 1u);
   const auto retake = s.next_request();
   ASSERT_TRUE(retake && retake->step == SearchStep::Final);

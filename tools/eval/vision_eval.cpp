@@ -286,6 +286,8 @@ void run_vision_eval(const VisionEvalConfig& config, std::ostream& out, std::ost
     std::map<int, SearchRow> search_rows;
     cv::RNG rng(20260613 + config.seed);
     cv::RNG search_rng(7 + config.seed);  // separate, so quick runs perturb the images the same way
+    // The renderer's noise seed of an image (or of a search's first frame).
+    auto noise_seed = [&](uint64_t image) { return config.seed * 1000003 + image; };
     for (int node : config.nodes) {
       const sim::NavNode* n = world.graph.find(node);
       if (n == nullptr) {
@@ -314,8 +316,7 @@ void run_vision_eval(const VisionEvalConfig& config, std::ostream& out, std::ost
           ptz.zoom = 1.0;
           cv::Mat labels;
           const cv::Mat image = renderer.render(
-              robot, ptz,
-              config.seed * 1000003 + static_cast<uint64_t>(node * 1000 + oi * 10 + rep), &labels);
+              robot, ptz, noise_seed(static_cast<uint64_t>(node * 1000 + oi * 10 + rep)), &labels);
           const cv::Mat on_object = labels == static_cast<int>(oi);
           ++row.images;
           const VoteMatrix vm = compute_vote_matrix(image, model.rfch, options);
@@ -388,7 +389,7 @@ void run_vision_eval(const VisionEvalConfig& config, std::ostream& out, std::ost
         // The whole three-step search for this object, the camera pointed at it at 1x.
         if (!config.quick) {
           SimCamera cam(renderer, robot,
-                        config.seed * 1000003 + static_cast<uint64_t>(node * 100000 + oi * 1000));
+                        noise_seed(static_cast<uint64_t>(node * 100000 + oi * 1000)));
           const CameraState view{std::atan2(d.y(), d.x()) + search_rng.uniform(-0.02, 0.02),
                                  std::atan2(d.z(), std::hypot(d.x(), d.y())), 1.0};
           VisualSearch search(
