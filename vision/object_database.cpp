@@ -136,6 +136,7 @@ void ObjectDatabase::save(const std::filesystem::path& dir) const {
     for (double s : r.fields.scales_px) fs << s;
     fs << "]";
     fs << "normalize_by_smaller_mass" << static_cast<int>(r.normalize_by_smaller_mass);
+    fs << "scale_mass_tolerance" << r.scale_mass_tolerance;
     fs << "derivative_weight" << r.fields.derivative_weight << "radius_px" << r.radius_px
        << "label_stride_px" << r.label_stride << "rejection_distance"
        << static_cast<double>(r.rejection_distance) << "centres" << r.centres << "histogram"
@@ -271,6 +272,13 @@ ObjectModel ObjectDatabase::load_entry(const std::filesystem::path& path) {
                        ? 1
                        : in.integer(rfch, "rfch.", "label_stride_px", 1, std::min(8, r.radius_px));
   r.normalize_by_smaller_mass = in.integer(rfch, "rfch.", "normalize_by_smaller_mass", 0, 1) != 0;
+  // Absent in entries written before it: none.
+  r.scale_mass_tolerance = rfch["scale_mass_tolerance"].empty()
+                               ? 0.0
+                               : in.real(rfch, "rfch.", "scale_mass_tolerance", 0.0, 1000.0);
+  if (r.scale_mass_tolerance > 0.0 && r.scale_mass_tolerance < 1.0) {
+    in.fail("rfch.scale_mass_tolerance", "must be 0 (none) or at least 1");
+  }
   r.rejection_distance = static_cast<float>(in.real(rfch, "rfch.", "rejection_distance", 0.0, 1e6));
   r.centres = in.matrix(rfch, "rfch.", "centres", CV_32F);
   const int d = descriptor_length(r.fields);

@@ -57,6 +57,9 @@ void VisionOptions::validate() const {
     throw std::invalid_argument("vision option 'rfch.training_scales' must hold 1 to 8 scales");
   }
   for (double s : rfch.training_scales) require_range("rfch.training_scales[]", s, 0.05, 4.0);
+  if (rfch.scale_mass_tolerance != 0.0) {
+    require_range("rfch.scale_mass_tolerance", rfch.scale_mass_tolerance, 1.0, 1000.0);
+  }
   if (threshold.positive_scales.empty()) {
     throw std::invalid_argument("vision option 'threshold.positive_scales' must not be empty");
   }
@@ -176,6 +179,7 @@ VisionOptions load_vision_options(const std::filesystem::path& path) {
       {"rejection_factor", r.real(o.rfch.rejection_factor)},
       {"training_scales", r.reals(o.rfch.training_scales)},
       {"best_training_scale", r.boolean(o.rfch.best_training_scale)},
+      {"scale_mass_tolerance", r.real(o.rfch.scale_mass_tolerance)},
       {"radius_px", r.integer(o.rfch.radius_px)},
       {"label_stride_px", r.integer(o.rfch.label_stride_px)},
       {"normalize_by_smaller_mass", r.boolean(o.rfch.normalize_by_smaller_mass)}};

@@ -33,15 +33,25 @@ struct RfchOptions {
   double rejection_factor = 1.0;
   // Beyond the notes: the training region is also learned rescaled by these factors (centres from
   // all scales' pixels, histogram averaged over scales), since an object is searched for at many
-  // distances. {1.0} learns from the training image alone (the notes); {1, 0.25} (the default)
-  // with best_training_scale detects small objects farther in the simulator evaluation and keeps
-  // the carton strongest in the real grey box_in_scene.png, which {1, 0.5, 0.25} with one
-  // averaged histogram loses to the book (docs/EVALUATION.md, "## Vision").
-  std::vector<double> training_scales = {1.0, 0.25};
+  // distances. {1.0} learns from the training image alone (the notes). With best_training_scale,
+  // {1, 0.25} detects small objects farther in the simulator evaluation and keeps the carton
+  // strongest in the real grey box_in_scene.png, which {1, 0.5, 0.25} with one averaged histogram
+  // loses to the book. The third scale, 0.06, is a 320 px training image seen at about 4 m (an
+  // 18 px trackball): with scale_mass_tolerance it takes the wall's 4 m detection from 12% to
+  // 48-56% (docs/EVALUATION.md, "## Vision"). Scales below 1 are learned at four sampling phases.
+  std::vector<double> training_scales = {1.0, 0.25, 0.06};
   // Beyond the notes: with several training scales, keep one histogram per scale and let a region
   // score its best match over them (the object at the distance that fits it best), instead of
   // one histogram averaged over the scales. The centres are learned from all scales either way.
   bool best_training_scale = true;
+  // Beyond the notes: a smaller training scale's histogram expects fewer pairs per pixel (a small
+  // object's pixels have few object neighbours), so a region dense with labelled pairs, like a
+  // close textured object, would fill it easily and outscore the full-size histogram. Against
+  // every histogram but the first, a region's intersection is divided by the larger of the
+  // expected mass and its own pair mass over this tolerance. 1 (the default) asks a region to
+  // match a smaller scale in its number of pairs too; 2 lets the box of box_in_scene.png lose to
+  // a small textured patch. 0 turns it off.
+  double scale_mass_tolerance = 1.0;
   int radius_px = 10;  // cooccurrence neighbourhood: pairs within this Chebyshev distance
   // Beyond the notes, for speed: pixels are labelled, and pairs counted, only on the lattice of
   // every label_stride_px-th pixel in x and y (the filters still see every pixel; the radius stays

@@ -352,35 +352,61 @@ RfchModel learn_rfch_model(const cv::Mat& image, const cv::Rect& roi, const Rfch
     throw std::invalid_argument("RFCH training: label stride must be in [1, radius_px]");
   }
   model.normalize_by_smaller_mass = options.normalize_by_smaller_mass;
-  // The object at each training scale: its receptive fields.
-  std::vector<ReceptiveFields> scaled;
+  model.scale_mass_tolerance = options.scale_mass_tolerance;
+  // The object at each training scale: its receptive fields. A scale below 1 is learned at four
+  // sampling phases (half a pixel apart in x and y, by area-averaging a twice-as-large copy), so
+  // that a small scale's few pixels do not depend on where the pixel grid happens to fall.
+  struct Scaled {
+    size_t scale = 0;  // index into options.training_scales
+    ReceptiveFields fields;
+  };
+  std::vector<Scaled> scaled;
   int total = 0;
-  for (double s : options.training_scales) {
-    cv::Mat img = object;
-    if (s != 1.0) {
-      cv::resize(object, img, cv::Size(), s, s, s < 1.0 ? cv::INTER_AREA : cv::INTER_LINEAR);
+  auto add = [&](size_t scale, const cv::Mat& img) {
+    scaled.push_back({scale, compute_receptive_fields(img, options.fields)});
+    total += scaled.back().fields.descriptors.rows;
+  };
+  for (size_t si = 0; si < options.training_scales.size(); ++si) {
+    const double s = options.training_scales[si];
+    // A scale that leaves the object under 2 x 2 pixels has nothing to learn.
+    if (std::lround(object.cols * s) < 2 || std::lround(object.rows * s) < 2) continue;
+    if (s >= 1.0) {
+      cv::Mat img = object;
+      if (s > 1.0) cv::resize(object, img, cv::Size(), s, s, cv::INTER_LINEAR);
+      add(si, img);
+      continue;
     }
-    if (img.cols < 2 || img.rows < 2) continue;
-    scaled.push_back(compute_receptive_fields(img, options.fields));
-    total += scaled.back().descriptors.rows;
+    cv::Mat twice;
+    cv::resize(object, twice, cv::Size(), 2 * s, 2 * s,
+               2 * s < 1.0 ? cv::INTER_AREA : cv::INTER_LINEAR);
+    for (int dy = 0; dy < 2; ++dy) {
+      for (int dx = 0; dx < 2; ++dx) {
+        const cv::Size half((twice.cols - dx) / 2, (twice.rows - dy) / 2);
+        if (half.width < 2 || half.height < 2) continue;
+        cv::Mat img;
+        cv::resize(twice(cv::Rect(dx, dy, 2 * half.width, 2 * half.height)), img, half, 0, 0,
+                   cv::INTER_AREA);
+        add(si, img);
+      }
+    }
   }
-  if (scaled.empty() || scaled.front().descriptors.rows < options.clusters) {
+  if (scaled.empty() || scaled.front().fields.descriptors.rows < options.clusters) {
     throw std::invalid_argument(
         "RFCH training: region has fewer pixels (" +
-        std::to_string(scaled.empty() ? 0 : scaled.front().descriptors.rows) + ") than clusters (" +
-        std::to_string(options.clusters) + ")");
+        std::to_string(scaled.empty() ? 0 : scaled.front().fields.descriptors.rows) +
+        ") than clusters (" + std::to_string(options.clusters) + ")");
   }
   // Samples spread evenly over every scale's pixels; deterministic, so that a database is
   // reproducible.
-  const int d = scaled.front().descriptors.cols;
+  const int d = scaled.front().fields.descriptors.cols;
   const int wanted = std::min(total, options.max_training_samples);
   cv::Mat samples(wanted, d, CV_32F);
   const double step = static_cast<double>(total) / wanted;
   for (int i = 0; i < wanted; ++i) {
     int idx = static_cast<int>(i * step);
     size_t k = 0;
-    while (idx >= scaled[k].descriptors.rows) idx -= scaled[k++].descriptors.rows;
-    scaled[k].descriptors.row(idx).copyTo(samples.row(i));
+    while (idx >= scaled[k].fields.descriptors.rows) idx -= scaled[k++].fields.descriptors.rows;
+    scaled[k].fields.descriptors.row(idx).copyTo(samples.row(i));
   }
   cv::Mat assignment;
   cv::RNG saved = cv::theRNG();
@@ -397,10 +423,10 @@ RfchModel learn_rfch_model(const cv::Mat& image, const cv::Rect& roi, const Rfch
   {
     model.rejection_distance = std::numeric_limits<float>::infinity();
     NearestCentre nc(model);
-    for (const auto& rf : scaled) {
-      for (int i = 0; i < rf.descriptors.rows; ++i) {
+    for (const auto& e : scaled) {
+      for (int i = 0; i < e.fields.descriptors.rows; ++i) {
         float d2 = 0.0f;
-        nc(rf.descriptors.ptr<float>(i), &d2);
+        nc(e.fields.descriptors.ptr<float>(i), &d2);
         nearest.push_back(std::sqrt(d2));
       }
     }
@@ -411,20 +437,33 @@ RfchModel learn_rfch_model(const cv::Mat& image, const cv::Rect& roi, const Rfch
   model.rejection_distance =
       std::max(1e-4f, nearest[q] * static_cast<float>(options.rejection_factor));
 
-  // The training density: pairs per lattice pixel, averaged over the scales or one per scale.
-  model.histogram.assign(tri_size(model.clusters()), 0.0);
-  const bool per_scale = options.best_training_scale && scaled.size() > 1;
-  for (const auto& rf : scaled) {
-    const cv::Mat labels = label_pixels(rf, model);
+  // The training density: pairs per lattice pixel (averaged over a scale's phases), averaged over
+  // the scales or one per scale.
+  std::vector<CooccurrenceHistogram> density(options.training_scales.size());
+  std::vector<int> phases(options.training_scales.size(), 0);
+  for (const auto& e : scaled) {
+    const cv::Mat labels = label_pixels(e.fields, model);
     const CooccurrenceHistogram h =
         cooccurrence_histogram(labels, cv::Rect(0, 0, labels.cols, labels.rows), model.clusters(),
                                model.radius_px / model.label_stride);
-    const double per_pixel =
-        1.0 / (static_cast<double>(labels.total()) * (per_scale ? 1.0 : scaled.size()));
-    CooccurrenceHistogram& out = !per_scale || &rf == &scaled.front()
+    CooccurrenceHistogram& out = density[e.scale];
+    out.resize(h.size(), 0.0);
+    for (size_t b = 0; b < h.size(); ++b) out[b] += h[b] / static_cast<double>(labels.total());
+    ++phases[e.scale];
+  }
+  const size_t used =
+      static_cast<size_t>(std::count_if(phases.begin(), phases.end(), [](int n) { return n > 0; }));
+  const bool per_scale = options.best_training_scale && used > 1;
+  model.histogram.assign(tri_size(model.clusters()), 0.0);
+  bool first = true;
+  for (size_t si = 0; si < density.size(); ++si) {
+    if (phases[si] == 0) continue;
+    const double weight = 1.0 / (phases[si] * (per_scale ? 1.0 : static_cast<double>(used)));
+    CooccurrenceHistogram& out = !per_scale || first
                                      ? model.histogram
-                                     : model.scale_histograms.emplace_back(h.size(), 0.0);
-    for (size_t b = 0; b < h.size(); ++b) out[b] += h[b] * per_pixel;
+                                     : model.scale_histograms.emplace_back(density[si].size(), 0.0);
+    for (size_t b = 0; b < out.size(); ++b) out[b] += density[si][b] * weight;
+    first = false;
   }
   return model;
 }
@@ -456,8 +495,19 @@ CooccurrenceHistogram cooccurrence_histogram(const cv::Mat& labels, const cv::Re
 
 namespace {
 
-// sum min(h, e) over the training density e scaled to `pixels`, divided by the expected mass (or
-// by the smaller of the two masses when the model says so).
+// What a region's intersection with a training density is divided by: the expected mass (sum e),
+// the smaller of it and the region's mass (sum h) when the model says so, and against a smaller
+// training scale's density (not the first) no less than the region's mass over the tolerance.
+double intersection_denominator(double mass, double region_mass, const RfchModel& model,
+                                bool first_scale) {
+  if (model.normalize_by_smaller_mass) return std::min(mass, region_mass);
+  if (!first_scale && model.scale_mass_tolerance > 0.0) {
+    return std::max(mass, region_mass / model.scale_mass_tolerance);
+  }
+  return mass;
+}
+
+// sum min(h, e) over the training density e scaled to `pixels`, over intersection_denominator.
 template <typename T>
 double intersection_score(const T* h, double pixels, const RfchModel& model,
                           const CooccurrenceHistogram& density) {
@@ -470,7 +520,8 @@ double intersection_score(const T* h, double pixels, const RfchModel& model,
     mass += e;
     region_mass += v;
   }
-  const double denom = model.normalize_by_smaller_mass ? std::min(mass, region_mass) : mass;
+  const double denom =
+      intersection_denominator(mass, region_mass, model, &density == &model.histogram);
   return denom > 0.0 ? inter / denom : 0.0;
 }
 
@@ -717,7 +768,7 @@ void score_cells(VoteMatrix& vm, const cv::Mat& labels, const RfchModel& model) 
         double best = 0.0;
         for (size_t s = 0; s < densities.size(); ++s) {
           const double mass = density_mass[s] * pixels;
-          const double denom = model.normalize_by_smaller_mass ? std::min(mass, region_mass) : mass;
+          const double denom = intersection_denominator(mass, region_mass, model, s == 0);
           if (denom > 0.0) best = std::max(best, inter[s] / denom);
         }
         vm.votes.at<float>(r, c) = static_cast<float>(best);

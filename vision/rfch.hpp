@@ -56,6 +56,7 @@ struct RfchModel {
   // With RfchOptions::best_training_scale: `histogram` is the first training scale's density and
   // these are the other scales'; a region scores the best of its intersections with them all.
   std::vector<CooccurrenceHistogram> scale_histograms;
+  double scale_mass_tolerance = 0.0;       // against scale_histograms; 0: none (RfchOptions)
   bool normalize_by_smaller_mass = false;  // see RfchOptions
   int clusters() const { return centres.rows; }
 };
@@ -81,7 +82,8 @@ CooccurrenceHistogram cooccurrence_histogram(const cv::Mat& labels, const cv::Re
 
 // Normalized intersection with the training histogram scaled to `region_pixels` pixels of object:
 // sum min(h, e) / sum e, so a region that is all object with the training statistics scores 1 and
-// rejected (background) pixels lower the score. The best over the model's scale histograms.
+// rejected (background) pixels lower the score. The best over the model's scale histograms, each
+// divided by max(sum e, sum h / scale_mass_tolerance) when the model has a tolerance.
 double normalized_intersection(const CooccurrenceHistogram& region, int region_pixels,
                                const RfchModel& model);
 

@@ -65,8 +65,10 @@ TEST_F(Database, SavesAndLoadsEveryField) {
   EXPECT_EQ(m.threshold_method, "automatic");
   EXPECT_EQ(cv::norm(m.rfch.centres, model_->rfch.centres, cv::NORM_INF), 0.0);
   EXPECT_EQ(m.rfch.histogram, model_->rfch.histogram);
-  ASSERT_EQ(model_->rfch.scale_histograms.size(), 1u);  // the default second training scale
+  ASSERT_EQ(model_->rfch.scale_histograms.size(), 2u);  // the default second and third scales
   EXPECT_EQ(m.rfch.scale_histograms, model_->rfch.scale_histograms);
+  EXPECT_EQ(m.rfch.scale_mass_tolerance, model_->rfch.scale_mass_tolerance);
+  EXPECT_GT(m.rfch.scale_mass_tolerance, 0.0);
   EXPECT_FLOAT_EQ(m.rfch.rejection_distance, model_->rfch.rejection_distance);
   EXPECT_EQ(m.sift.size(), model_->sift.size());
   EXPECT_EQ(cv::norm(m.sift.descriptors, model_->sift.descriptors, cv::NORM_INF), 0.0);
@@ -104,10 +106,17 @@ TEST_F(Database, GarbageMatrixIsAClearError) {
 }
 
 TEST_F(Database, ScaleHistogramsOfTheWrongLengthAreAClearError) {
-  rewrite_entry("scale_histograms: !!opencv-matrix\n      rows: 1\n      cols: ",
-                "scale_histograms: !!opencv-matrix\n      rows: 1\n      cols: 1\n      old: ");
+  rewrite_entry("scale_histograms: !!opencv-matrix\n      rows: 2\n      cols: ",
+                "scale_histograms: !!opencv-matrix\n      rows: 2\n      cols: 1\n      old: ");
   const std::string e = load_error();
   EXPECT_NE(e.find("rfch.scale_histograms"), std::string::npos) << e;
+}
+
+TEST_F(Database, AnEntryWrittenBeforeTheScaleMassToleranceHasNone) {
+  rewrite_entry("scale_mass_tolerance:", "old_scale_mass_tolerance:");
+  EXPECT_EQ(ObjectDatabase::load(dir_).get("box").rfch.scale_mass_tolerance, 0.0);
+  rewrite_entry("old_scale_mass_tolerance: ", "scale_mass_tolerance: -3 #");
+  EXPECT_NE(load_error().find("'rfch.scale_mass_tolerance'"), std::string::npos) << load_error();
 }
 
 TEST_F(Database, TruncatedEntryIsAClearError) {

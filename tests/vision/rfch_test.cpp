@@ -1,5 +1,8 @@
 #include "vision/rfch.hpp"
 
+#include <algorithm>
+#include <vector>
+
 #include <gtest/gtest.h>
 
 #include "tests/vision/vision_test_support.hpp"
@@ -72,14 +75,15 @@ TEST(Rfch, BestTrainingScaleKeepsEachScalesHistogramAndScoresTheBest) {
   ASSERT_EQ(best.scale_histograms.size(), 1u);
   o.best_training_scale = false;
   const RfchModel averaged = learn_rfch_model(box, {0, 0, box.cols, box.rows}, o);
-  // Same centres; each scale matches its own histogram, the average matches neither exactly.
+  // Same centres; each scale matches its own histogram (the quarter's is averaged over four
+  // sampling phases), the average over the scales matches neither as well.
   EXPECT_EQ(cv::norm(best.centres, averaged.centres, cv::NORM_INF), 0.0);
   cv::Mat quarter;
   cv::resize(box, quarter, cv::Size(), 0.25, 0.25, cv::INTER_AREA);
   EXPECT_NEAR(image_similarity(box, best), 1.0, 1e-9);
-  EXPECT_NEAR(image_similarity(quarter, best), 1.0, 1e-9);
+  EXPECT_GT(image_similarity(quarter, best), 0.8);
   EXPECT_LT(image_similarity(box, averaged), 0.999);
-  EXPECT_LT(image_similarity(quarter, averaged), 0.999);
+  EXPECT_LT(image_similarity(quarter, averaged), image_similarity(quarter, best));
   // The efficient vote matrix still equals the naive one with several densities.
   const cv::Mat scene = to_camera_size(load_photo("box_in_scene.png"));
   const cv::Mat labels =
@@ -89,6 +93,31 @@ TEST(Rfch, BestTrainingScaleKeepsEachScalesHistogramAndScoresTheBest) {
     const VoteMatrix slow = compute_vote_matrix_naive(labels, best, 15, window, scene.size());
     EXPECT_LT(cv::norm(fast.votes, slow.votes, cv::NORM_INF), 1e-6) << "window " << window;
   }
+}
+
+TEST(Rfch, ASmallTrainingScaleIsLearnedAtSeveralSamplingPhases) {
+  // At 0.06 the carton is 19 x 13 pixels: which source pixels fall into which of them changes its
+  // statistics. Copies sampled at other phases (the source shifted by 4, 8, 12 px, a quarter to
+  // three quarters of a pixel) score about as well as the unshifted one; learned from the
+  // unshifted copy alone they scored 0.63-0.69 against its 1.0.
+  const cv::Mat box = load_photo("box.png");
+  RfchOptions o;
+  o.training_scales = {1.0, 0.06};
+  const RfchModel m = learn_rfch_model(box, {0, 0, box.cols, box.rows}, o);
+  std::vector<double> scores;
+  for (int shift : {0, 4, 8, 12}) {
+    cv::Mat small;
+    cv::resize(box(cv::Rect(shift, shift, box.cols - shift, box.rows - shift)), small, cv::Size(),
+               0.06, 0.06, cv::INTER_AREA);
+    scores.push_back(image_similarity(small, m));
+  }
+  const auto [lo, hi] = std::minmax_element(scores.begin(), scores.end());
+  EXPECT_LT(*hi - *lo, 0.25) << scores[0] << " " << scores[1] << " " << scores[2] << " "
+                             << scores[3];
+  EXPECT_GT((scores[1] + scores[2] + scores[3]) / 3.0, 0.7);
+  // A scale too small for 2 x 2 pixels is skipped, not an error.
+  o.training_scales = {1.0, 0.001};
+  EXPECT_TRUE(learn_rfch_model(box, {0, 0, box.cols, box.rows}, o).scale_histograms.empty());
 }
 
 TEST_F(BoxModel, EfficientVoteMatrixEqualsNaivePerCellHistograms) {
@@ -176,6 +205,36 @@ TEST(Rfch, IntersectionIsOneForTheTrainingDensityAndLowerForMissingPairs) {
   EXPECT_DOUBLE_EQ(normalized_intersection({20.0, 40.0, 20.0}, 10, m), 1.0);  // capped by min
   EXPECT_DOUBLE_EQ(normalized_intersection({10.0, 0.0, 0.0}, 10, m), 0.25);
   EXPECT_DOUBLE_EQ(normalized_intersection({0.0, 0.0, 0.0}, 10, m), 0.0);
+}
+
+TEST(Rfch, ARegionDenserThanASmallerScaleExpectsIsScoredAgainstItByItsOwnMassOverTheTolerance) {
+  RfchModel m;
+  m.centres = cv::Mat::zeros(2, 1, CV_32F);
+  m.histogram = {1.0, 0.0, 0.0};           // the first (full-size) scale: pairs (0, 0)
+  m.scale_histograms = {{0.0, 0.0, 1.0}};  // a smaller scale: pairs (1, 1), pairs per pixel
+  const CooccurrenceHistogram dense{0.0, 0.0, 40.0};  // 10 pixels: 4 times the expected pairs
+  m.scale_mass_tolerance = 0.0;
+  EXPECT_DOUBLE_EQ(normalized_intersection(dense, 10, m), 1.0);
+  m.scale_mass_tolerance = 2.0;
+  EXPECT_DOUBLE_EQ(normalized_intersection(dense, 10, m), 0.5);             // 10 / (40 / 2)
+  EXPECT_DOUBLE_EQ(normalized_intersection({0.0, 0.0, 15.0}, 10, m), 1.0);  // within tolerance
+  EXPECT_DOUBLE_EQ(normalized_intersection({40.0, 0.0, 0.0}, 10, m), 1.0);  // the first scale
+  // Trained with the defaults (three scales, the tolerance) the efficient vote matrix still
+  // equals the naive one.
+  const cv::Mat box = load_photo("box.png");
+  const RfchOptions defaults;
+  ASSERT_GT(defaults.scale_mass_tolerance, 0.0);
+  const RfchModel model = learn_rfch_model(box, {0, 0, box.cols, box.rows}, defaults);
+  ASSERT_EQ(model.scale_histograms.size(), defaults.training_scales.size() - 1);
+  EXPECT_EQ(model.scale_mass_tolerance, defaults.scale_mass_tolerance);
+  const cv::Mat scene = to_camera_size(load_photo("box_in_scene.png"));
+  const cv::Mat labels =
+      label_pixels(compute_receptive_fields(scene, model.fields, model.label_stride), model);
+  for (int window : {1, 3}) {
+    const VoteMatrix fast = compute_vote_matrix(labels, model, 15, window, scene.size());
+    const VoteMatrix slow = compute_vote_matrix_naive(labels, model, 15, window, scene.size());
+    EXPECT_LT(cv::norm(fast.votes, slow.votes, cv::NORM_INF), 1e-6) << "window " << window;
+  }
 }
 
 TEST(Rfch, HypothesesAreThresholdedLocalMaximaSortedByScore) {

@@ -220,7 +220,8 @@ void run_vision_eval(const VisionEvalConfig& config, std::ostream& out, std::ost
                      {"distance_vote_mass_cells", options.distance_vote_mass_cells},
                      {"association_peak_fraction", options.association_peak_fraction},
                      {"training_scales", options.rfch.training_scales},
-                     {"best_training_scale", options.rfch.best_training_scale}};
+                     {"best_training_scale", options.rfch.best_training_scale},
+                     {"scale_mass_tolerance", options.rfch.scale_mass_tolerance}};
   out << format(
       "Options: vote cell %d px, window %d cells, label stride %d px, smaller-mass normalization "
       "%d, association tolerance %.2f, RFCH training scales %zu%s\n\n",
