@@ -63,6 +63,23 @@ void BM_VoteMatrixEfficient(benchmark::State& state) {
 }
 BENCHMARK(BM_VoteMatrixEfficient)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
 
+// The same at stride 2 with the two training scales of the earlier default, {1, 0.25}: what the
+// third scale's histogram costs.
+void BM_VoteMatrixEfficientTwoScales(benchmark::State& state) {
+  static const ObjectModel model = [] {
+    VisionOptions o = with_stride(2);
+    o.rfch.training_scales = {1.0, 0.25};
+    return train_object(testing::box_training_input(), o);
+  }();
+  static const cv::Mat labels =
+      label_pixels(compute_receptive_fields(scene(), model.rfch.fields), model.rfch);
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(
+        compute_vote_matrix(labels, model.rfch, 15, 1, scene().size()).votes.data);
+  }
+}
+BENCHMARK(BM_VoteMatrixEfficientTwoScales)->Unit(benchmark::kMillisecond);
+
 void BM_VoteMatrixNaive(benchmark::State& state) {
   const auto& m = box_model().rfch;
   for (auto _ : state) {
@@ -225,7 +242,8 @@ class PausingCamera : public Camera {
 };
 
 // Arguments: label stride, SIFT distance window (vision/options.hpp; 0: whole frame), training
-// scales (1: the default best of {1, 0.25}; 0: the training image alone, the earlier default),
+// scales (2: the default best of {1, 0.25, 0.06}; 1: of {1, 0.25}, the default before 1ffd522;
+// 0: the training image alone),
 // sift_coarse_frames (1: the default, from the frame's own resolution, the doubled frame when
 // that does not recognize; 0: Lowe's doubled frame only).
 void BM_ThreeStepSearchFiveObjects(benchmark::State& state) {
@@ -239,6 +257,7 @@ void BM_ThreeStepSearchFiveObjects(benchmark::State& state) {
     VisionOptions o = with_stride(stride);
     o.sift_distance_window = window;
     if (scales == 0) o.rfch.training_scales = {1.0};
+    if (scales == 1) o.rfch.training_scales = {1.0, 0.25};
     o.sift_coarse_frames = coarse != 0;
     world = std::make_unique<FiveObjectWorld>(o);
   }
@@ -253,11 +272,12 @@ void BM_ThreeStepSearchFiveObjects(benchmark::State& state) {
   state.counters["found"] = found;
 }
 BENCHMARK(BM_ThreeStepSearchFiveObjects)
-    ->Args({1, 0, 1, 1})
-    ->Args({2, 0, 1, 1})
+    ->Args({1, 0, 2, 1})
+    ->Args({2, 0, 2, 1})
+    ->Args({2, 2, 2, 1})
     ->Args({2, 2, 1, 1})
     ->Args({2, 2, 0, 1})
-    ->Args({2, 2, 1, 0})
+    ->Args({2, 2, 2, 0})
     ->Unit(benchmark::kMillisecond);
 
 }  // namespace
