@@ -94,17 +94,19 @@ cv::Rect snap_box_to_labels(const VoteMatrix& votes, const cv::Rect& box, double
 }
 
 std::optional<double> vote_mass_width(const VoteMatrix& votes, const std::vector<cv::Point>& cells,
-                                      double peak, double aspect, int max_cells) {
+                                      double peak, double aspect, int max_cells,
+                                      double background_quantile) {
   if (cells.empty() || !(aspect > 0.0)) return std::nullopt;
   int c0 = cells.front().x, c1 = c0, r0 = cells.front().y, r1 = r0;
   for (const cv::Point& c : cells) {
     c0 = std::min(c0, c.x), c1 = std::max(c1, c.x), r0 = std::min(r0, c.y), r1 = std::max(r1, c.y);
   }
   if (c1 - c0 + 1 > max_cells || r1 - r0 + 1 > max_cells) return std::nullopt;
-  // The background's level: the median vote of the frame (most cells are not the object).
+  // The background's level: a quantile of the frame's votes (most cells are not the object).
   std::vector<float> all(votes.votes.begin<float>(), votes.votes.end<float>());
-  std::nth_element(all.begin(), all.begin() + all.size() / 2, all.end());
-  const double background = all[all.size() / 2];
+  const size_t k = std::min(all.size() - 1, static_cast<size_t>(background_quantile * all.size()));
+  std::nth_element(all.begin(), all.begin() + static_cast<std::ptrdiff_t>(k), all.end());
+  const double background = all[k];
   if (!(peak > background)) return std::nullopt;
   // A cell partly on the object votes about in proportion to the part (rejected background pixels
   // add nothing), so its share of the peak's vote above the background is its covered fraction.
@@ -123,7 +125,8 @@ DistanceEstimate estimate_distance_from_votes(const VoteMatrix& votes, const Hyp
                                               double threshold, double width_m, double hfov_rad,
                                               double tolerance, double label_fraction,
                                               double height_m, int vote_mass_cells,
-                                              double peak_fraction) {
+                                              double peak_fraction,
+                                              double vote_mass_background_quantile) {
   const auto cells = associated_cells(
       votes, strongest, std::max(threshold, peak_fraction * strongest.score), tolerance);
   DistanceEstimate d;
@@ -141,8 +144,8 @@ DistanceEstimate estimate_distance_from_votes(const VoteMatrix& votes, const Hyp
         std::min<double>(d.apparent_width_px, d.bounding_box_px.height * width_m / height_m);
   }
   if (vote_mass_cells > 0 && height_m > 0.0) {
-    if (const auto w =
-            vote_mass_width(votes, cells, strongest.score, width_m / height_m, vote_mass_cells)) {
+    if (const auto w = vote_mass_width(votes, cells, strongest.score, width_m / height_m,
+                                       vote_mass_cells, vote_mass_background_quantile)) {
       d.apparent_width_px = *w;
     }
   }
@@ -199,7 +202,7 @@ DistanceEstimate estimate_distance_from_votes(const VoteMatrix& votes, const Hyp
   return estimate_distance_from_votes(
       votes, strongest, threshold, width_m, hfov_rad, options.association_tolerance,
       options.distance_label_fraction, height_m, options.distance_vote_mass_cells,
-      options.association_peak_fraction);
+      options.association_peak_fraction, options.distance_vote_mass_background_quantile);
 }
 
 }  // namespace lookout::vision

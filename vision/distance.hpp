@@ -51,12 +51,14 @@ cv::Rect snap_box_to_labels(const VoteMatrix& votes, const cv::Rect& box, double
 
 // Beyond the paper, for objects a few cells wide, whose box of whole cells quantizes the width
 // (one 15 px cell is 4.8 m for a 0.2 m object): the object's area from the votes of the
-// associated cells and their 8 neighbours, each cell counted by its vote above the frame's median
-// as a fraction of the peak's (clamped to [0, 1]), and the width of a box of that area with the
-// object's aspect (width / height). nullopt when the associated box is more than `max_cells`
-// cells wide or high, or the peak is not above the median.
+// associated cells and their 8 neighbours, each cell counted by its vote above the background's
+// level (the `background_quantile` of the frame's votes; 0.5: the median) as a fraction of the
+// peak's (clamped to [0, 1]), and the width of a box of that area with the object's aspect
+// (width / height). nullopt when the associated box is more than `max_cells` cells wide or high,
+// or the peak is not above the background's level.
 std::optional<double> vote_mass_width(const VoteMatrix& votes, const std::vector<cv::Point>& cells,
-                                      double peak, double aspect, int max_cells);
+                                      double peak, double aspect, int max_cells,
+                                      double background_quantile = 0.5);
 
 // Paper 3.3.1 with the strongest hypothesis; beyond the paper: associated cells must also reach
 // `peak_fraction` of its score; with `label_fraction` > 0 the box is snapped to the labelled
@@ -67,10 +69,12 @@ DistanceEstimate estimate_distance_from_votes(const VoteMatrix& votes, const Hyp
                                               double threshold, double width_m, double hfov_rad,
                                               double tolerance = 0.0, double label_fraction = 0.0,
                                               double height_m = 0.0, int vote_mass_cells = 0,
-                                              double peak_fraction = 0.0);
+                                              double peak_fraction = 0.0,
+                                              double vote_mass_background_quantile = 0.5);
 // The same with the options' association and box rules (association_tolerance,
-// distance_label_fraction, distance_vote_mass_cells, association_peak_fraction): what the search,
-// `lookout detect` and the evaluation use.
+// distance_label_fraction, distance_vote_mass_cells, association_peak_fraction,
+// distance_vote_mass_background_quantile): what the search, `lookout detect` and the evaluation
+// use.
 DistanceEstimate estimate_distance_from_votes(const VoteMatrix& votes, const Hypothesis& strongest,
                                               double threshold, double width_m, double height_m,
                                               double hfov_rad, const VisionOptions& options);

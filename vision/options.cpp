@@ -73,6 +73,8 @@ void VisionOptions::validate() const {
   require_range("association_peak_fraction", association_peak_fraction, 0.0, 1.0);
   require_range("distance_label_fraction", distance_label_fraction, 0.0, 1.0);
   require_range("distance_vote_mass_cells", distance_vote_mass_cells, 0, 100);
+  require_range("distance_vote_mass_background_quantile", distance_vote_mass_background_quantile,
+                0.0, 0.99);
   require_range("sift_distance_window", sift_distance_window, 0.0, 100.0);
   require_range("sift_adequate_matches", sift_adequate_matches, 1, 10000);
   require_range("sift_rough_matches", sift_rough_matches, 1, sift_adequate_matches);
@@ -204,6 +206,7 @@ VisionOptions load_vision_options(const std::filesystem::path& path) {
       {"association_peak_fraction", r.real(o.association_peak_fraction)},
       {"distance_label_fraction", r.real(o.distance_label_fraction)},
       {"distance_vote_mass_cells", r.integer(o.distance_vote_mass_cells)},
+      {"distance_vote_mass_background_quantile", r.real(o.distance_vote_mass_background_quantile)},
       {"sift_adequate_matches", r.integer(o.sift_adequate_matches)},
       {"sift_rough_matches", r.integer(o.sift_rough_matches)},
       {"sift_distance_inliers", r.boolean(o.sift_distance_inliers)},

@@ -147,6 +147,34 @@ TEST(DistanceFromVotes, VoteMassMeasuresAnObjectSmallerThanItsCells) {
   EXPECT_FALSE(vote_mass_width(vm, cells, 0.05, 4.0 / 3.0, 3));  // peak not above the median
 }
 
+TEST(DistanceFromVotes, VoteMassCountsVotesAboveTheBackgroundQuantile) {
+  // A textured background: a quarter of the frame's cells vote 0.2 (like the object's
+  // surroundings), the rest 0.1. The peak (0.5) and two neighbours at 0.2: above the median they
+  // count as a quarter of a cell each, above the upper quartile (0.2) not at all.
+  std::vector<std::vector<float>> v(8, std::vector<float>(8, 0.1f));
+  for (int r = 0; r < 2; ++r) {
+    for (int c = 0; c < 8; ++c) v[r][c] = 0.2f;  // 16 of 64 cells
+  }
+  v[5][5] = 0.5f;
+  v[5][6] = 0.2f;
+  v[6][5] = 0.2f;
+  const VoteMatrix vm = matrix(v, 15);
+  const Hypothesis h{5, 5, 0.5f, vm.cell_centre(5, 5)};
+  const auto cells = associated_cells(vm, h, 0.3, 0.0);
+  ASSERT_EQ(cells.size(), 1u);
+  const auto median = vote_mass_width(vm, cells, 0.5, 1.0, 3, 0.5);
+  const auto quartile = vote_mass_width(vm, cells, 0.5, 1.0, 3, 0.75);
+  ASSERT_TRUE(median && quartile);
+  EXPECT_NEAR(*median, std::sqrt(1.5 * 225), 1e-3);
+  EXPECT_NEAR(*quartile, std::sqrt(225.0), 1e-3);
+  // The options' default is what the options-based estimate uses.
+  VisionOptions o;
+  o.distance_label_fraction = 0.0;
+  EXPECT_DOUBLE_EQ(o.distance_vote_mass_background_quantile, 0.75);
+  EXPECT_NEAR(estimate_distance_from_votes(vm, h, 0.3, 0.2, 0.2, 0.8, o).apparent_width_px,
+              *quartile, 1e-9);
+}
+
 TEST(DistanceFromVotes, PeakFractionStopsTheRegionAtBackgroundJustAboveTheThreshold) {
   // The peak 0.8 and a row of 0.3 cells decreasing away from it (a table edge above a 0.2
   // threshold): the paper's rule takes the whole row, half the peak only the peak's cell.
