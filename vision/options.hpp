@@ -122,7 +122,7 @@ struct VisionOptions {
   // Beyond the paper: the vote mass counts each cell's vote above this quantile of the frame's
   // votes (the background's level). 0.5, the median, is low on a textured background, where the
   // cells around a small object vote like it; the upper quartile took the office's median error on
-  // the object from 18-37% to 15-29% at 2-3 m over three seeds, the wall's staying within 20%
+  // the object from 18-37% to 15-29% at 2-3 m over three seeds, the wall's staying within 22%
   // (docs/EVALUATION.md, "The vote mass's background level").
   double distance_vote_mass_background_quantile = 0.75;
   // Distance estimation (paper 3.3.2).
