@@ -14,6 +14,19 @@ using testing::box_in_scene_rect;
 using testing::load_photo;
 using testing::to_camera_size;
 
+// The efficient vote matrix equals the naive one on box_in_scene.png, with one-cell and 3x3-cell
+// regions, for this model's labels.
+void expect_efficient_equals_naive_in_box_scene(const RfchModel& model) {
+  const cv::Mat scene = to_camera_size(load_photo("box_in_scene.png"));
+  const cv::Mat labels =
+      label_pixels(compute_receptive_fields(scene, model.fields, model.label_stride), model);
+  for (int window : {1, 3}) {
+    const VoteMatrix fast = compute_vote_matrix(labels, model, 15, window, scene.size());
+    const VoteMatrix slow = compute_vote_matrix_naive(labels, model, 15, window, scene.size());
+    EXPECT_LT(cv::norm(fast.votes, slow.votes, cv::NORM_INF), 1e-6) << "window " << window;
+  }
+}
+
 class BoxModel : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
@@ -85,14 +98,7 @@ TEST(Rfch, BestTrainingScaleKeepsEachScalesHistogramAndScoresTheBest) {
   EXPECT_LT(image_similarity(box, averaged), 0.999);
   EXPECT_LT(image_similarity(quarter, averaged), image_similarity(quarter, best));
   // The efficient vote matrix still equals the naive one with several densities.
-  const cv::Mat scene = to_camera_size(load_photo("box_in_scene.png"));
-  const cv::Mat labels =
-      label_pixels(compute_receptive_fields(scene, best.fields, best.label_stride), best);
-  for (int window : {1, 3}) {
-    const VoteMatrix fast = compute_vote_matrix(labels, best, 15, window, scene.size());
-    const VoteMatrix slow = compute_vote_matrix_naive(labels, best, 15, window, scene.size());
-    EXPECT_LT(cv::norm(fast.votes, slow.votes, cv::NORM_INF), 1e-6) << "window " << window;
-  }
+  expect_efficient_equals_naive_in_box_scene(best);
 }
 
 TEST(Rfch, ASmallTrainingScaleIsLearnedAtSeveralSamplingPhases) {
@@ -227,14 +233,7 @@ TEST(Rfch, ARegionDenserThanASmallerScaleExpectsIsScoredAgainstItByItsOwnMassOve
   const RfchModel model = learn_rfch_model(box, {0, 0, box.cols, box.rows}, defaults);
   ASSERT_EQ(model.scale_histograms.size(), defaults.training_scales.size() - 1);
   EXPECT_EQ(model.scale_mass_tolerance, defaults.scale_mass_tolerance);
-  const cv::Mat scene = to_camera_size(load_photo("box_in_scene.png"));
-  const cv::Mat labels =
-      label_pixels(compute_receptive_fields(scene, model.fields, model.label_stride), model);
-  for (int window : {1, 3}) {
-    const VoteMatrix fast = compute_vote_matrix(labels, model, 15, window, scene.size());
-    const VoteMatrix slow = compute_vote_matrix_naive(labels, model, 15, window, scene.size());
-    EXPECT_LT(cv::norm(fast.votes, slow.votes, cv::NORM_INF), 1e-6) << "window " << window;
-  }
+  expect_efficient_equals_naive_in_box_scene(model);
 }
 
 TEST(Rfch, HypothesesAreThresholdedLocalMaximaSortedByScore) {
