@@ -52,6 +52,8 @@ ObjectModel train_object(const ObjectTrainingInput& input, const VisionOptions& 
     m.roi = scaled & cv::Rect(0, 0, m.training_image.cols, m.training_image.rows);
   }
   m.rfch = learn_rfch_model(m.training_image, m.roi, options.rfch);
+  learn_background_weights(m.rfch, input.backgrounds, options.rfch.background_weight,
+                           cv::Size(options.image_width_px, options.image_height_px));
   cv::Mat mask = cv::Mat::zeros(m.training_image.size(), CV_8U);
   mask(m.roi).setTo(255);
   m.sift = extract_sift(m.training_image, mask);
@@ -148,6 +150,14 @@ void ObjectDatabase::save(const std::filesystem::path& dir) const {
         cv::Mat(r.scale_histograms[i], true).reshape(1, 1).copyTo(scales.row(static_cast<int>(i)));
       }
       fs << "scale_histograms" << scales;
+    }
+    if (!r.bin_weights.empty()) {
+      cv::Mat weights(static_cast<int>(r.bin_weights.size()), static_cast<int>(r.histogram.size()),
+                      CV_64F);
+      for (size_t i = 0; i < r.bin_weights.size(); ++i) {
+        cv::Mat(r.bin_weights[i], true).reshape(1, 1).copyTo(weights.row(static_cast<int>(i)));
+      }
+      fs << "bin_weights" << weights;
     }
     fs << "}";
     fs << "sift"
@@ -310,6 +320,22 @@ ObjectModel ObjectDatabase::load_entry(const std::filesystem::path& path) {
         if (!(v >= 0.0) || !std::isfinite(v)) {
           in.fail("rfch.scale_histograms", "holds a negative value");
         }
+      }
+    }
+  }
+  // Absent in entries without background weights.
+  if (!rfch["bin_weights"].empty()) {
+    const cv::Mat weights = in.matrix(rfch, "rfch.", "bin_weights", CV_64F);
+    const int rows = static_cast<int>(r.scale_histograms.size()) + 1;
+    if (weights.cols != static_cast<int>(hist.total()) || weights.rows != rows) {
+      in.fail("rfch.bin_weights", "needs " + std::to_string(rows) + " rows of " +
+                                      std::to_string(hist.total()) + " bins");
+    }
+    for (int i = 0; i < weights.rows; ++i) {
+      const double* row = weights.ptr<double>(i);
+      r.bin_weights.emplace_back(row, row + weights.cols);
+      for (double v : r.bin_weights.back()) {
+        if (!(v >= 0.0 && v <= 1.0)) in.fail("rfch.bin_weights", "holds a value outside [0, 1]");
       }
     }
   }

@@ -14,7 +14,9 @@
 //             rejection_distance (real), centres (K x D CV_32F matrix),
 //             histogram (1 x K(K+1)/2 CV_64F matrix, training pairs per lattice pixel),
 //             scale_histograms (optional, S x K(K+1)/2 CV_64F: the other training scales'
-//             densities with rfch.best_training_scale) },
+//             densities with rfch.best_training_scale),
+//             bin_weights (optional, (S+1) x K(K+1)/2 CV_64F in [0, 1]: the background weights of
+//             histogram, then of each scale histogram, with rfch.background_weight) },
 //     sift: { keypoints (OpenCV key point list), descriptors (N x 128 CV_32F matrix) }
 //   DIR/<name>.png        the training image (the region of interest is within it)
 // Loading checks every key and shape and throws DatabaseError naming the file and the key.

@@ -60,6 +60,7 @@ void VisionOptions::validate() const {
   if (rfch.scale_mass_tolerance != 0.0) {
     require_range("rfch.scale_mass_tolerance", rfch.scale_mass_tolerance, 1.0, 1000.0);
   }
+  require_range("rfch.background_weight", rfch.background_weight, 0.0, 1000.0);
   if (threshold.positive_scales.empty()) {
     throw std::invalid_argument("vision option 'threshold.positive_scales' must not be empty");
   }
@@ -182,6 +183,7 @@ VisionOptions load_vision_options(const std::filesystem::path& path) {
       {"training_scales", r.reals(o.rfch.training_scales)},
       {"best_training_scale", r.boolean(o.rfch.best_training_scale)},
       {"scale_mass_tolerance", r.real(o.rfch.scale_mass_tolerance)},
+      {"background_weight", r.real(o.rfch.background_weight)},
       {"radius_px", r.integer(o.rfch.radius_px)},
       {"label_stride_px", r.integer(o.rfch.label_stride_px)},
       {"normalize_by_smaller_mass", r.boolean(o.rfch.normalize_by_smaller_mass)}};

@@ -52,6 +52,14 @@ struct RfchOptions {
   // match a smaller scale in its number of pairs too; 2 lets the box of box_in_scene.png lose to
   // a small textured patch. 0 turns it off.
   double scale_mass_tolerance = 1.0;
+  // Beyond the notes: with background images at training (the automatic threshold's), each
+  // histogram bin weighs e / (e + background_weight * b) in the intersection, e the object's pair
+  // density and b the backgrounds' (learn_background_weights), so that pairs background shows as
+  // often as the object count less. 0 (the default): every bin weighs 1 (the notes). 64 puts the
+  // strongest hypothesis on the object at 3.5-4 m on the office background in 24-56% of the
+  // images instead of 4-28%, but the mostly grey robot is then scored by its few colourful parts
+  // and three_rooms misses it in 3 of 6 searches (docs/EVALUATION.md, "Background weights").
+  double background_weight = 0.0;
   int radius_px = 10;  // cooccurrence neighbourhood: pairs within this Chebyshev distance
   // Beyond the notes, for speed: pixels are labelled, and pairs counted, only on the lattice of
   // every label_stride_px-th pixel in x and y (the filters still see every pixel; the radius stays

@@ -468,6 +468,42 @@ RfchModel learn_rfch_model(const cv::Mat& image, const cv::Rect& roi, const Rfch
   return model;
 }
 
+namespace {
+
+// Density `s` of the model: 0 the histogram, then the scale histograms.
+const CooccurrenceHistogram& density_of(const RfchModel& model, size_t s) {
+  return s == 0 ? model.histogram : model.scale_histograms[s - 1];
+}
+
+}  // namespace
+
+void learn_background_weights(RfchModel& model, const std::vector<cv::Mat>& backgrounds,
+                              double weight, cv::Size image_size) {
+  model.bin_weights.clear();
+  if (weight <= 0.0 || backgrounds.empty()) return;
+  // The backgrounds' pairs per lattice pixel, averaged over the images.
+  CooccurrenceHistogram background(model.histogram.size(), 0.0);
+  for (const cv::Mat& bg : backgrounds) {
+    if (bg.empty()) throw std::invalid_argument("RFCH background weights: empty background image");
+    cv::Mat resized;
+    cv::resize(bg, resized, image_size, 0, 0, cv::INTER_AREA);
+    const cv::Mat labels =
+        label_pixels(compute_receptive_fields(resized, model.fields, model.label_stride), model);
+    const CooccurrenceHistogram h =
+        cooccurrence_histogram(labels, cv::Rect(0, 0, labels.cols, labels.rows), model.clusters(),
+                               model.radius_px / model.label_stride);
+    const double per_pixel = 1.0 / (static_cast<double>(labels.total()) * backgrounds.size());
+    for (size_t b = 0; b < h.size(); ++b) background[b] += h[b] * per_pixel;
+  }
+  for (size_t s = 0; s <= model.scale_histograms.size(); ++s) {
+    const CooccurrenceHistogram& e = density_of(model, s);
+    CooccurrenceHistogram& w = model.bin_weights.emplace_back(e.size(), 0.0);
+    for (size_t b = 0; b < e.size(); ++b) {
+      if (e[b] > 0.0) w[b] = e[b] / (e[b] + weight * background[b]);
+    }
+  }
+}
+
 CooccurrenceHistogram cooccurrence_histogram(const cv::Mat& labels, const cv::Rect& region,
                                              int clusters, int radius_px) {
   CV_Assert(labels.type() == CV_16S);
@@ -507,29 +543,39 @@ double intersection_denominator(double mass, double region_mass, const RfchModel
   return mass;
 }
 
-// sum min(h, e) over the training density e scaled to `pixels`, over intersection_denominator.
+// The score from a region's (weighted) intersection with one training density and its sums:
+// sum w min(h, e) / sum w e, times sum e over intersection_denominator (unweighted, so that the
+// mass rules compare pair counts); without weights, sum min(h, e) / intersection_denominator.
+double weighted_score(double inter, double weighted_mass, double mass, double region_mass,
+                      const RfchModel& model, bool first_scale) {
+  const double denom = intersection_denominator(mass, region_mass, model, first_scale);
+  if (denom <= 0.0 || weighted_mass <= 0.0) return 0.0;
+  return inter / weighted_mass * (mass / denom);
+}
+
 template <typename T>
-double intersection_score(const T* h, double pixels, const RfchModel& model,
-                          const CooccurrenceHistogram& density) {
-  double inter = 0.0, mass = 0.0, region_mass = 0.0;
+double intersection_score(const T* h, double pixels, const RfchModel& model, size_t s) {
+  const CooccurrenceHistogram& density = density_of(model, s);
+  const double* w = model.bin_weights.empty() ? nullptr : model.bin_weights[s].data();
+  double inter = 0.0, weighted_mass = 0.0, mass = 0.0, region_mass = 0.0;
   const size_t n = density.size();
   for (size_t i = 0; i < n; ++i) {
     const double v = static_cast<double>(h[i]);
     const double e = density[i] * pixels;
-    inter += std::min(v, e);
+    const double wi = w != nullptr ? w[i] : 1.0;
+    inter += wi * std::min(v, e);
+    weighted_mass += wi * e;
     mass += e;
     region_mass += v;
   }
-  const double denom =
-      intersection_denominator(mass, region_mass, model, &density == &model.histogram);
-  return denom > 0.0 ? inter / denom : 0.0;
+  return weighted_score(inter, weighted_mass, mass, region_mass, model, s == 0);
 }
 
 template <typename T>
 double intersection_score(const T* h, double pixels, const RfchModel& model) {
-  double best = intersection_score(h, pixels, model, model.histogram);
-  for (const auto& d : model.scale_histograms) {
-    best = std::max(best, intersection_score(h, pixels, model, d));
+  double best = 0.0;
+  for (size_t s = 0; s <= model.scale_histograms.size(); ++s) {
+    best = std::max(best, intersection_score(h, pixels, model, s));
   }
   return best;
 }
@@ -747,11 +793,15 @@ std::vector<int32_t> cell_histograms(const cv::Mat& labels, const RfchModel& mod
 // the expected mass is the cell's lattice pixels times the training density's mass.
 void score_cells(VoteMatrix& vm, const cv::Mat& labels, const RfchModel& model) {
   const int k = model.clusters();
-  std::vector<const CooccurrenceHistogram*> densities{&model.histogram};
-  for (const auto& d : model.scale_histograms) densities.push_back(&d);
-  std::vector<double> density_mass(densities.size(), 0.0), inter(densities.size());
-  for (size_t s = 0; s < densities.size(); ++s) {
-    for (double e : *densities[s]) density_mass[s] += e;
+  const size_t n = model.scale_histograms.size() + 1;
+  const bool weighted = !model.bin_weights.empty();
+  std::vector<double> density_mass(n, 0.0), weighted_mass(n, 0.0), inter(n);
+  for (size_t s = 0; s < n; ++s) {
+    const CooccurrenceHistogram& d = density_of(model, s);
+    for (size_t i = 0; i < d.size(); ++i) {
+      density_mass[s] += d[i];
+      weighted_mass[s] += weighted ? model.bin_weights[s][i] * d[i] : d[i];
+    }
   }
   accumulate_cells(
       labels, model, vm.cell_px, vm.image_size, vm.rows(), vm.cols(),
@@ -760,16 +810,17 @@ void score_cells(VoteMatrix& vm, const cv::Mat& labels, const RfchModel& model) 
         double region_mass = 0.0;
         std::fill(inter.begin(), inter.end(), 0.0);
         for_each_bin(cell, k, [&](int bin, int32_t v) {
-          for (size_t s = 0; s < densities.size(); ++s) {
-            inter[s] += std::min<double>(v, (*densities[s])[bin] * pixels);
+          for (size_t s = 0; s < n; ++s) {
+            const double m = std::min<double>(v, density_of(model, s)[bin] * pixels);
+            inter[s] += weighted ? model.bin_weights[s][bin] * m : m;
           }
           region_mass += v;
         });
         double best = 0.0;
-        for (size_t s = 0; s < densities.size(); ++s) {
-          const double mass = density_mass[s] * pixels;
-          const double denom = intersection_denominator(mass, region_mass, model, s == 0);
-          if (denom > 0.0) best = std::max(best, inter[s] / denom);
+        for (size_t s = 0; s < n; ++s) {
+          best =
+              std::max(best, weighted_score(inter[s], weighted_mass[s] * pixels,
+                                            density_mass[s] * pixels, region_mass, model, s == 0));
         }
         vm.votes.at<float>(r, c) = static_cast<float>(best);
       });

@@ -56,7 +56,10 @@ struct RfchModel {
   // With RfchOptions::best_training_scale: `histogram` is the first training scale's density and
   // these are the other scales'; a region scores the best of its intersections with them all.
   std::vector<CooccurrenceHistogram> scale_histograms;
-  double scale_mass_tolerance = 0.0;       // against scale_histograms; 0: none (RfchOptions)
+  double scale_mass_tolerance = 0.0;  // against scale_histograms; 0: none (RfchOptions)
+  // With RfchOptions::background_weight: one weight per bin for `histogram`, then one vector per
+  // scale histogram, learned by learn_background_weights; empty: every bin weighs 1.
+  std::vector<CooccurrenceHistogram> bin_weights;
   bool normalize_by_smaller_mass = false;  // see RfchOptions
   int clusters() const { return centres.rows; }
 };
@@ -64,6 +67,14 @@ struct RfchModel {
 // Learns centres, rejection distance and the training histogram from the pixels of `roi` (the
 // object). Throws std::invalid_argument on an empty image or ROI outside the image.
 RfchModel learn_rfch_model(const cv::Mat& image, const cv::Rect& roi, const RfchOptions& options);
+
+// Beyond the notes: weighs each bin of every training density by how much more often the object
+// than background shows its pairs, w = e / (e + weight * b), with e the training density and b the
+// pairs per lattice pixel of the background images (each resized to `image_size`), which must not
+// contain the object. Bins that background shows as often as the object then count less in the
+// intersection. Throws std::invalid_argument on an empty background image.
+void learn_background_weights(RfchModel& model, const std::vector<cv::Mat>& backgrounds,
+                              double weight, cv::Size image_size);
 
 // Labels (CV_16S, -1 = rejected) by nearest centre (AVX2 when the CPU has it) on the model's
 // lattice: one label per lattice pixel, lattice_size(fields.size, model.label_stride). Fields
@@ -83,7 +94,8 @@ CooccurrenceHistogram cooccurrence_histogram(const cv::Mat& labels, const cv::Re
 // Normalized intersection with the training histogram scaled to `region_pixels` pixels of object:
 // sum min(h, e) / sum e, so a region that is all object with the training statistics scores 1 and
 // rejected (background) pixels lower the score. The best over the model's scale histograms, each
-// divided by max(sum e, sum h / scale_mass_tolerance) when the model has a tolerance.
+// divided by max(sum e, sum h / scale_mass_tolerance) when the model has a tolerance. With bin
+// weights w: sum w min(h, e) / sum w e, times the unweighted sum e over that divisor.
 double normalized_intersection(const CooccurrenceHistogram& region, int region_pixels,
                                const RfchModel& model);
 

@@ -39,7 +39,7 @@ VisionComponent::VisionComponent(const runtime::NodeOptions& o) : Node(o) {
        "/usr/share/doc/opencv-doc/examples/data/leuvenA.jpg",
        "/usr/share/doc/opencv-doc/examples/data/messi5.jpg",
        "/usr/share/doc/opencv-doc/examples/data/stuff.jpg"},
-      {"photos without the objects, for the automatic thresholds"});
+      {"photos without the objects, for the automatic thresholds and the RFCH background weights"});
   view_timeout_ = declare_parameter<double>("view_timeout", 5.0,
                                             {"seconds to wait for a settled frame", 0.05, 600.0});
   retries_ =
@@ -69,6 +69,9 @@ VisionComponent::VisionComponent(const runtime::NodeOptions& o) : Node(o) {
       declare_parameter<bool>("sift_coarse_frames", options_.sift_coarse_frames,
                               {"SIFT of frames from their own resolution, the doubled frame "
                                "when they do not recognize"});
+  options_.rfch.background_weight = declare_parameter<double>(
+      "background_weight", options_.rfch.background_weight,
+      {"RFCH pairs the backgrounds show weigh less (rfch.background_weight; 0: off)", 0.0, 1000.0});
   options_.validate();
   if (models.empty() && cache.empty()) {
     throw runtime::ParameterError(o.where.str() + ": component '" + name() +

@@ -17,7 +17,9 @@ namespace fs = std::filesystem;
 class Database : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    model_ = new ObjectModel(train_object(testing::box_training_input(), VisionOptions{}));
+    VisionOptions options;
+    options.rfch.background_weight = 64.0;  // every field, the optional background weights too
+    model_ = new ObjectModel(train_object(testing::box_training_input(), options));
   }
   static void TearDownTestSuite() { delete model_; }
   void SetUp() override {
@@ -68,6 +70,8 @@ TEST_F(Database, SavesAndLoadsEveryField) {
   ASSERT_EQ(model_->rfch.scale_histograms.size(), 2u);  // the default second and third scales
   EXPECT_EQ(m.rfch.scale_histograms, model_->rfch.scale_histograms);
   EXPECT_EQ(m.rfch.scale_mass_tolerance, model_->rfch.scale_mass_tolerance);
+  ASSERT_EQ(model_->rfch.bin_weights.size(), 3u);  // trained with backgrounds: weighted
+  EXPECT_EQ(m.rfch.bin_weights, model_->rfch.bin_weights);
   EXPECT_GT(m.rfch.scale_mass_tolerance, 0.0);
   EXPECT_FLOAT_EQ(m.rfch.rejection_distance, model_->rfch.rejection_distance);
   EXPECT_EQ(m.sift.size(), model_->sift.size());
@@ -117,6 +121,33 @@ TEST_F(Database, AnEntryWrittenBeforeTheScaleMassToleranceHasNone) {
   EXPECT_EQ(ObjectDatabase::load(dir_).get("box").rfch.scale_mass_tolerance, 0.0);
   rewrite_entry("old_scale_mass_tolerance: ", "scale_mass_tolerance: -3 #");
   EXPECT_NE(load_error().find("'rfch.scale_mass_tolerance'"), std::string::npos) << load_error();
+}
+
+TEST_F(Database, BinWeightsOutOfRangeOrOfTheWrongShapeAreAClearError) {
+  rewrite_entry("bin_weights: !!opencv-matrix\n      rows: 3\n      cols: ",
+                "bin_weights: !!opencv-matrix\n      rows: 3\n      cols: 1\n      old: ");
+  EXPECT_NE(load_error().find("rfch.bin_weights"), std::string::npos) << load_error();
+}
+
+TEST_F(Database, ABinWeightAboveOneIsAClearError) {
+  // The first weight, whatever it is, becomes 2.
+  const fs::path p = dir_ / "box.yaml";
+  std::ifstream in(p);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  std::string text = ss.str();
+  const size_t data = text.find("data: [ ", text.find("bin_weights:"));
+  ASSERT_NE(data, std::string::npos);
+  const size_t first = data + 8;
+  text.replace(first, text.find(',', first) - first, "2.");
+  std::ofstream(p) << text;
+  EXPECT_NE(load_error().find("rfch.bin_weights' holds a value outside [0, 1]"), std::string::npos)
+      << load_error();
+}
+
+TEST_F(Database, AnEntryWithoutBinWeightsWeighsEveryBinOne) {
+  rewrite_entry("bin_weights:", "old_bin_weights:");
+  EXPECT_TRUE(ObjectDatabase::load(dir_).get("box").rfch.bin_weights.empty());
 }
 
 TEST_F(Database, TruncatedEntryIsAClearError) {

@@ -72,16 +72,18 @@ std::string load_error(const std::filesystem::path& p) {
 }
 
 TEST(LoadVisionOptions, ReadsNestedKeysAndKeepsDefaults) {
-  const auto p = write_yaml("good",
-                            "vote_cell_px: 10\ngeometric_check: 1\nrfch:\n  clusters: 40\n"
-                            "  best_training_scale: 0\n  scale_mass_tolerance: 3\n"
-                            "  fields:\n    scales_px: [1.5]\nthreshold:\n  blend: 0.5\n");
+  const auto p =
+      write_yaml("good",
+                 "vote_cell_px: 10\ngeometric_check: 1\nrfch:\n  clusters: 40\n"
+                 "  best_training_scale: 0\n  scale_mass_tolerance: 3\n  background_weight: 8\n"
+                 "  fields:\n    scales_px: [1.5]\nthreshold:\n  blend: 0.5\n");
   const VisionOptions o = load_vision_options(p);
   EXPECT_EQ(o.vote_cell_px, 10);
   EXPECT_TRUE(o.geometric_check);
   EXPECT_EQ(o.rfch.clusters, 40);
   EXPECT_FALSE(o.rfch.best_training_scale);
   EXPECT_DOUBLE_EQ(o.rfch.scale_mass_tolerance, 3.0);
+  EXPECT_DOUBLE_EQ(o.rfch.background_weight, 8.0);
   EXPECT_EQ(o.rfch.fields.scales_px, std::vector<double>{1.5});
   EXPECT_DOUBLE_EQ(o.threshold.blend, 0.5);
   EXPECT_DOUBLE_EQ(o.middle_repeat_factor, 1.8);  // default kept
@@ -98,11 +100,14 @@ TEST(LoadVisionOptions, ErrorsNameTheFileAndTheKey) {
   const auto tolerance = write_yaml("tolerance", "rfch:\n  scale_mass_tolerance: 0.5\n");
   EXPECT_NE(load_error(tolerance).find("'rfch.scale_mass_tolerance'"), std::string::npos)
       << load_error(tolerance);
+  const auto weight = write_yaml("weight", "rfch:\n  background_weight: -1\n");
+  EXPECT_NE(load_error(weight).find("'rfch.background_weight'"), std::string::npos)
+      << load_error(weight);
   const auto range = write_yaml("range", "max_zoom: 200\n");
   EXPECT_NE(load_error(range).find("'max_zoom'"), std::string::npos) << load_error(range);
   EXPECT_NE(load_error(range).find(range.string()), std::string::npos);
   EXPECT_THROW(load_vision_options("/nonexistent/vision.yaml"), std::invalid_argument);
-  for (const auto& p : {unknown, type, range}) std::filesystem::remove(p);
+  for (const auto& p : {unknown, type, tolerance, weight, range}) std::filesystem::remove(p);
 }
 
 }  // namespace

@@ -1,6 +1,7 @@
 #include "vision/rfch.hpp"
 
 #include <algorithm>
+#include <stdexcept>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -233,6 +234,77 @@ TEST(Rfch, ARegionDenserThanASmallerScaleExpectsIsScoredAgainstItByItsOwnMassOve
   const RfchModel model = learn_rfch_model(box, {0, 0, box.cols, box.rows}, defaults);
   ASSERT_EQ(model.scale_histograms.size(), defaults.training_scales.size() - 1);
   EXPECT_EQ(model.scale_mass_tolerance, defaults.scale_mass_tolerance);
+  expect_efficient_equals_naive_in_box_scene(model);
+}
+
+TEST(Rfch, BinWeightsScoreTheWeightedIntersectionOverTheWeightedMass) {
+  RfchModel m;
+  m.centres = cv::Mat::zeros(2, 1, CV_32F);
+  m.histogram = {1.0, 2.0, 1.0};  // pairs per pixel
+  m.bin_weights = {{1.0, 0.5, 0.0}};
+  // Weighted mass 10 + 10 + 0 = 20 for 10 pixels.
+  EXPECT_DOUBLE_EQ(normalized_intersection({10.0, 20.0, 10.0}, 10, m), 1.0);
+  EXPECT_DOUBLE_EQ(normalized_intersection({10.0, 0.0, 0.0}, 10, m), 0.5);  // 0.25 unweighted
+  EXPECT_DOUBLE_EQ(normalized_intersection({0.0, 0.0, 10.0}, 10, m), 0.0);  // 0.25 unweighted
+  // The mass rules still compare pair counts: against a smaller scale, a region with twice the
+  // expected pairs scores half its weighted intersection.
+  m.histogram = {1.0, 0.0, 0.0};
+  m.scale_histograms = {{0.0, 1.0, 1.0}};
+  m.bin_weights = {{1.0, 0.0, 0.0}, {0.0, 1.0, 0.5}};
+  m.scale_mass_tolerance = 1.0;
+  EXPECT_DOUBLE_EQ(normalized_intersection({0.0, 20.0, 20.0}, 10, m), 0.5);  // 15/15 * 20/40
+}
+
+// An object half red, half blue, learned against an all-red background: the red pairs, which the
+// background shows as often as the object, weigh little; the blue ones keep their weight.
+TEST(Rfch, BackgroundWeightsDiscountThePairsBackgroundSharesWithTheObject) {
+  cv::Mat object(120, 120, CV_8UC3, cv::Scalar(40, 40, 200));
+  object(cv::Rect(60, 0, 60, 120)).setTo(cv::Scalar(200, 40, 40));
+  const cv::Mat red(240, 320, CV_8UC3, cv::Scalar(40, 40, 200));
+  RfchOptions options;
+  options.clusters = 8;
+  options.training_scales = {1.0};
+  options.label_stride_px = 1;
+  const RfchModel plain = learn_rfch_model(object, {0, 0, 120, 120}, options);
+  RfchModel weighted = plain;
+  learn_background_weights(weighted, {red}, 16.0, red.size());
+  ASSERT_EQ(weighted.bin_weights.size(), 1u);
+  for (size_t b = 0; b < plain.histogram.size(); ++b) {
+    const double w = weighted.bin_weights[0][b];
+    EXPECT_GE(w, 0.0);
+    EXPECT_LE(w, 1.0);
+    if (plain.histogram[b] == 0.0) {
+      EXPECT_EQ(w, 0.0) << "bin " << b;
+    }
+  }
+  const cv::Mat red_labels = label_pixels(compute_receptive_fields(red, plain.fields), plain);
+  const cv::Rect cell(150, 105, 15, 15);
+  const auto h = cooccurrence_histogram(red_labels, cell, plain.clusters(), plain.radius_px);
+  const double red_plain = normalized_intersection(h, cell.area(), plain);
+  const double red_weighted = normalized_intersection(h, cell.area(), weighted);
+  EXPECT_GT(red_plain, 0.3);  // about the red half's share of the object's pairs
+  EXPECT_LT(red_weighted, 0.2 * red_plain);
+  // The object itself still matches its training density.
+  const cv::Mat labels = label_pixels(compute_receptive_fields(object, plain.fields), plain);
+  const auto all = cooccurrence_histogram(labels, {0, 0, 120, 120}, plain.clusters(), 10);
+  EXPECT_GT(normalized_intersection(all, 120 * 120, weighted), 0.99);
+  // No weight, or no background: every bin weighs 1.
+  RfchModel none = plain;
+  learn_background_weights(none, {red}, 0.0, red.size());
+  EXPECT_TRUE(none.bin_weights.empty());
+  learn_background_weights(none, {}, 16.0, red.size());
+  EXPECT_TRUE(none.bin_weights.empty());
+  EXPECT_THROW(learn_background_weights(none, {cv::Mat()}, 16.0, red.size()),
+               std::invalid_argument);
+}
+
+TEST(Rfch, BackgroundWeightedVoteMatrixEqualsNaive) {
+  const cv::Mat box = load_photo("box.png");
+  RfchModel model = learn_rfch_model(box, {0, 0, box.cols, box.rows}, RfchOptions{});
+  std::vector<cv::Mat> backgrounds;
+  for (const auto& p : testing::background_photos()) backgrounds.push_back(load_photo(p));
+  learn_background_weights(model, backgrounds, 16.0, {320, 240});
+  ASSERT_EQ(model.bin_weights.size(), model.scale_histograms.size() + 1);
   expect_efficient_equals_naive_in_box_scene(model);
 }
 

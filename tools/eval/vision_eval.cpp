@@ -221,7 +221,8 @@ void run_vision_eval(const VisionEvalConfig& config, std::ostream& out, std::ost
                      {"association_peak_fraction", options.association_peak_fraction},
                      {"training_scales", options.rfch.training_scales},
                      {"best_training_scale", options.rfch.best_training_scale},
-                     {"scale_mass_tolerance", options.rfch.scale_mass_tolerance}};
+                     {"scale_mass_tolerance", options.rfch.scale_mass_tolerance},
+                     {"background_weight", options.rfch.background_weight}};
   out << format(
       "Options: vote cell %d px, window %d cells, label stride %d px, smaller-mass normalization "
       "%d, association tolerance %.2f, RFCH training scales %zu%s\n\n",
