@@ -80,6 +80,23 @@ void BM_VoteMatrixEfficientTwoScales(benchmark::State& state) {
 }
 BENCHMARK(BM_VoteMatrixEfficientTwoScales)->Unit(benchmark::kMillisecond);
 
+// The default model at stride 2 with background weights (rfch.background_weight 64): what the
+// weighted intersection costs.
+void BM_VoteMatrixEfficientBackgroundWeighted(benchmark::State& state) {
+  static const ObjectModel model = [] {
+    VisionOptions o = with_stride(2);
+    o.rfch.background_weight = 64.0;
+    return train_object(testing::box_training_input(), o);
+  }();
+  static const cv::Mat labels =
+      label_pixels(compute_receptive_fields(scene(), model.rfch.fields), model.rfch);
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(
+        compute_vote_matrix(labels, model.rfch, 15, 1, scene().size()).votes.data);
+  }
+}
+BENCHMARK(BM_VoteMatrixEfficientBackgroundWeighted)->Unit(benchmark::kMillisecond);
+
 void BM_VoteMatrixNaive(benchmark::State& state) {
   const auto& m = box_model().rfch;
   for (auto _ : state) {
