@@ -63,6 +63,17 @@ void BM_VoteMatrixEfficient(benchmark::State& state) {
 }
 BENCHMARK(BM_VoteMatrixEfficient)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
 
+// Times the efficient one-cell vote matrix of `model` over box_in_scene.png (labels outside the
+// loop).
+void time_vote_matrix_in_scene(benchmark::State& state, const ObjectModel& model) {
+  const cv::Mat labels =
+      label_pixels(compute_receptive_fields(scene(), model.rfch.fields), model.rfch);
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(
+        compute_vote_matrix(labels, model.rfch, 15, 1, scene().size()).votes.data);
+  }
+}
+
 // The same at stride 2 with the two training scales of the earlier default, {1, 0.25}: what the
 // third scale's histogram costs.
 void BM_VoteMatrixEfficientTwoScales(benchmark::State& state) {
@@ -71,12 +82,7 @@ void BM_VoteMatrixEfficientTwoScales(benchmark::State& state) {
     o.rfch.training_scales = {1.0, 0.25};
     return train_object(testing::box_training_input(), o);
   }();
-  static const cv::Mat labels =
-      label_pixels(compute_receptive_fields(scene(), model.rfch.fields), model.rfch);
-  for (auto _ : state) {
-    benchmark::DoNotOptimize(
-        compute_vote_matrix(labels, model.rfch, 15, 1, scene().size()).votes.data);
-  }
+  time_vote_matrix_in_scene(state, model);
 }
 BENCHMARK(BM_VoteMatrixEfficientTwoScales)->Unit(benchmark::kMillisecond);
 
@@ -88,12 +94,7 @@ void BM_VoteMatrixEfficientBackgroundWeighted(benchmark::State& state) {
     o.rfch.background_weight = 64.0;
     return train_object(testing::box_training_input(), o);
   }();
-  static const cv::Mat labels =
-      label_pixels(compute_receptive_fields(scene(), model.rfch.fields), model.rfch);
-  for (auto _ : state) {
-    benchmark::DoNotOptimize(
-        compute_vote_matrix(labels, model.rfch, 15, 1, scene().size()).votes.data);
-  }
+  time_vote_matrix_in_scene(state, model);
 }
 BENCHMARK(BM_VoteMatrixEfficientBackgroundWeighted)->Unit(benchmark::kMillisecond);
 
