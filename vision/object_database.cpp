@@ -139,6 +139,7 @@ void ObjectDatabase::save(const std::filesystem::path& dir) const {
     fs << "]";
     fs << "normalize_by_smaller_mass" << static_cast<int>(r.normalize_by_smaller_mass);
     fs << "scale_mass_tolerance" << r.scale_mass_tolerance;
+    fs << "intensity_weight" << r.fields.intensity_weight;
     fs << "derivative_weight" << r.fields.derivative_weight << "radius_px" << r.radius_px
        << "label_stride_px" << r.label_stride << "rejection_distance"
        << static_cast<double>(r.rejection_distance) << "centres" << r.centres << "histogram"
@@ -276,6 +277,10 @@ ObjectModel ObjectDatabase::load_entry(const std::filesystem::path& path) {
     r.fields.scales_px.push_back(static_cast<double>(scales[static_cast<int>(i)]));
   }
   r.fields.derivative_weight = in.real(rfch, "rfch.", "derivative_weight", 0.0, 100.0);
+  // Absent in entries written before it: intensity at full weight.
+  r.fields.intensity_weight = rfch["intensity_weight"].empty()
+                                  ? 1.0
+                                  : in.real(rfch, "rfch.", "intensity_weight", 0.0, 100.0);
   r.radius_px = in.integer(rfch, "rfch.", "radius_px", 1, 64);
   // Absent in entries written before the lattice existed: they labelled every pixel.
   r.label_stride = rfch["label_stride_px"].empty()

@@ -45,6 +45,7 @@ void VisionOptions::validate() const {
   }
   for (double s : f.scales_px) require_range("rfch.fields.scales_px[]", s, 0.3, 16.0);
   require_range("rfch.fields.derivative_weight", f.derivative_weight, 0.0, 100.0);
+  require_range("rfch.fields.intensity_weight", f.intensity_weight, 0.0, 100.0);
   require_range("rfch.clusters", rfch.clusters, 2, 255);
   require_range("rfch.kmeans_attempts", rfch.kmeans_attempts, 1, 20);
   require_range("rfch.kmeans_iterations", rfch.kmeans_iterations, 1, 1000);
@@ -167,6 +168,7 @@ VisionOptions load_vision_options(const std::filesystem::path& path) {
   const std::map<std::string, OptionsReader::Setter> fields{
       {"normalized_colour", r.boolean(f.normalized_colour)},
       {"intensity", r.boolean(f.intensity)},
+      {"intensity_weight", r.real(f.intensity_weight)},
       {"gradient_magnitude", r.boolean(f.gradient_magnitude)},
       {"laplacian", r.boolean(f.laplacian)},
       {"scales_px", r.reals(f.scales_px)},

@@ -11,13 +11,21 @@ namespace lookout::vision {
 // Which receptive-field responses make up a pixel's descriptor (rfch_notes.md, step 1). Each
 // enabled response is computed at every scale in `scales_px` on a Gaussian-smoothed image.
 struct ReceptiveFieldOptions {
-  bool normalized_colour = true;   // r = R/(R+G+B), g = G/(R+G+B) (two components)
-  bool intensity = true;           // (R+G+B)/3 in [0, 1]; the only colour cue on grey images
-  bool gradient_magnitude = true;  // |grad| of the smoothed intensity
-  bool laplacian = true;           // Laplacian of the smoothed intensity
+  bool normalized_colour = true;  // r = R/(R+G+B), g = G/(R+G+B) (two components)
+  bool intensity = true;          // (R+G+B)/3 in [0, 1]; the only colour cue on grey images
+  // Beyond the notes: the intensity response is multiplied by this. Intensity is the response that
+  // follows the lighting most: the simulator shades a face at 0.82-1.0 of its photo's brightness
+  // (a real camera's exposure varies likewise), and at full weight a darker face takes other
+  // centres or none. At 0.4 a 10% darker face keeps most of its labels while a plain white wall
+  // is still rejected for the grey carton (at 0.25-0.3 it is not) (docs/EVALUATION.md,
+  // "Intensity weight").
+  double intensity_weight = 0.4;
+  bool gradient_magnitude = true;              // |grad| of the smoothed intensity
+  bool laplacian = true;                       // Laplacian of the smoothed intensity
   std::vector<double> scales_px = {1.0, 2.0};  // Gaussian sigma in pixels
   // Weights that bring the derivative responses into the [0, 1]-ish range of colour values.
   double derivative_weight = 4.0;
+  bool operator==(const ReceptiveFieldOptions&) const = default;
 };
 
 struct RfchOptions {
@@ -55,11 +63,12 @@ struct RfchOptions {
   // Beyond the notes: with background images at training (the automatic threshold's), each
   // histogram bin weighs e / (e + background_weight * b) in the intersection, e the object's pair
   // density and b the backgrounds' (learn_background_weights), so that pairs background shows as
-  // often as the object count less. 0 (the default): every bin weighs 1 (the notes). 64 puts the
-  // strongest hypothesis on the object at 3.5-4 m on the office background in 24-56% of the
-  // images instead of 4-28%, but the mostly grey robot is then scored by its few colourful parts
-  // and three_rooms misses it in 3 of 6 searches (docs/EVALUATION.md, "Background weights").
-  double background_weight = 0.0;
+  // often as the object count less. 0: every bin weighs 1 (the notes). With the intensity weight
+  // (fields.intensity_weight), 64 puts the strongest hypothesis on the object at 3.5-4 m on the
+  // office background in 52-72% of the images instead of 36-56% (at full intensity weight 24-56%
+  // instead of 4-28%, but the mostly grey robot, shaded darker than its photo, was then missed in
+  // 3 of 6 three_rooms searches; docs/EVALUATION.md, "Intensity weight").
+  double background_weight = 64.0;
   int radius_px = 10;  // cooccurrence neighbourhood: pairs within this Chebyshev distance
   // Beyond the notes, for speed: pixels are labelled, and pairs counted, only on the lattice of
   // every label_stride_px-th pixel in x and y (the filters still see every pixel; the radius stays

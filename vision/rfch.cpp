@@ -69,6 +69,7 @@ ReceptiveFields compute_receptive_fields(const cv::Mat& image, const ReceptiveFi
   // The smoothing sees every pixel (so responses do not depend on the stride); the responses are
   // evaluated only on the lattice, written straight into each pixel's descriptor.
   cv::Mat smooth, intensity(f.size(), CV_32F);
+  const auto intensity_weight = static_cast<float>(fields.intensity_weight);
   int column = 0;
   for (double sigma : fields.scales_px) {
     cv::GaussianBlur(f, smooth, cv::Size(), sigma, sigma, cv::BORDER_REFLECT);
@@ -98,7 +99,7 @@ ReceptiveFields compute_receptive_fields(const cv::Mat& image, const ReceptiveFi
           *o++ = bgr[3 * x + 2] / denom;  // r
           *o++ = bgr[3 * x + 1] / denom;  // g
         }
-        if (fields.intensity) *o++ = mid[x];
+        if (fields.intensity) *o++ = mid[x] * intensity_weight;
         if (fields.gradient_magnitude) {
           const float dx =
               ((up[xr] - up[xl]) + 2.0f * (mid[xr] - mid[xl]) + (down[xr] - down[xl])) / 8.0f;

@@ -194,12 +194,7 @@ void VisualSearch::process(const Frame& frame) {
   std::vector<std::pair<ReceptiveFieldOptions, ReceptiveFields>> fields_cache;
   auto fields_for = [&](const ReceptiveFieldOptions& f, int stride) -> const ReceptiveFields& {
     for (const auto& [opts, rf] : fields_cache) {
-      if (rf.stride == stride && opts.normalized_colour == f.normalized_colour &&
-          opts.intensity == f.intensity && opts.gradient_magnitude == f.gradient_magnitude &&
-          opts.laplacian == f.laplacian && opts.scales_px == f.scales_px &&
-          opts.derivative_weight == f.derivative_weight) {
-        return rf;
-      }
+      if (rf.stride == stride && opts == f) return rf;
     }
     fields_cache.emplace_back(f, compute_receptive_fields(frame.image, f, stride));
     return fields_cache.back().second;

@@ -17,8 +17,8 @@ namespace fs = std::filesystem;
 class Database : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    VisionOptions options;
-    options.rfch.background_weight = 64.0;  // every field, the optional background weights too
+    const VisionOptions options;  // the default background weight: every field is written
+    ASSERT_GT(options.rfch.background_weight, 0.0);
     model_ = new ObjectModel(train_object(testing::box_training_input(), options));
   }
   static void TearDownTestSuite() { delete model_; }
@@ -73,6 +73,8 @@ TEST_F(Database, SavesAndLoadsEveryField) {
   ASSERT_EQ(model_->rfch.bin_weights.size(), 3u);  // trained with backgrounds: weighted
   EXPECT_EQ(m.rfch.bin_weights, model_->rfch.bin_weights);
   EXPECT_GT(m.rfch.scale_mass_tolerance, 0.0);
+  EXPECT_EQ(m.rfch.fields, model_->rfch.fields);
+  EXPECT_DOUBLE_EQ(m.rfch.fields.intensity_weight, 0.4);
   EXPECT_FLOAT_EQ(m.rfch.rejection_distance, model_->rfch.rejection_distance);
   EXPECT_EQ(m.sift.size(), model_->sift.size());
   EXPECT_EQ(cv::norm(m.sift.descriptors, model_->sift.descriptors, cv::NORM_INF), 0.0);
@@ -121,6 +123,13 @@ TEST_F(Database, AnEntryWrittenBeforeTheScaleMassToleranceHasNone) {
   EXPECT_EQ(ObjectDatabase::load(dir_).get("box").rfch.scale_mass_tolerance, 0.0);
   rewrite_entry("old_scale_mass_tolerance: ", "scale_mass_tolerance: -3 #");
   EXPECT_NE(load_error().find("'rfch.scale_mass_tolerance'"), std::string::npos) << load_error();
+}
+
+TEST_F(Database, AnEntryWrittenBeforeTheIntensityWeightHasFullIntensity) {
+  rewrite_entry("intensity_weight:", "old_intensity_weight:");
+  EXPECT_DOUBLE_EQ(ObjectDatabase::load(dir_).get("box").rfch.fields.intensity_weight, 1.0);
+  rewrite_entry("old_intensity_weight: ", "intensity_weight: -1 #");
+  EXPECT_NE(load_error().find("'rfch.intensity_weight'"), std::string::npos) << load_error();
 }
 
 TEST_F(Database, BinWeightsOutOfRangeOrOfTheWrongShapeAreAClearError) {

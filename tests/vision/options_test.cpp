@@ -28,6 +28,7 @@ TEST(VisionOptions, DefaultsAreThePapers) {
   EXPECT_DOUBLE_EQ(o.hfov_at_1x_deg, 47.5);
   EXPECT_EQ(o.rfch.clusters, 80);
   EXPECT_EQ(o.rfch.radius_px, 10);
+  EXPECT_DOUBLE_EQ(o.rfch.fields.intensity_weight, 0.4);  // beyond the notes
   EXPECT_NO_THROW(o.validate());
 }
 
@@ -45,7 +46,8 @@ TEST(VisionOptions, ValidateNamesTheKeyAndTheRange) {
   m.middle_magnification_max = 0.6;  // below the minimum
   EXPECT_THROW(m.validate(), std::invalid_argument);
   VisionOptions f;
-  f.rfch.fields = {false, false, false, false, {1.0}, 1.0};
+  auto& none = f.rfch.fields;
+  none.normalized_colour = none.intensity = none.gradient_magnitude = none.laplacian = false;
   EXPECT_THROW(f.validate(), std::invalid_argument);
   VisionOptions w;
   w.vote_window_cells = 2;
@@ -72,11 +74,11 @@ std::string load_error(const std::filesystem::path& p) {
 }
 
 TEST(LoadVisionOptions, ReadsNestedKeysAndKeepsDefaults) {
-  const auto p =
-      write_yaml("good",
-                 "vote_cell_px: 10\ngeometric_check: 1\nrfch:\n  clusters: 40\n"
-                 "  best_training_scale: 0\n  scale_mass_tolerance: 3\n  background_weight: 8\n"
-                 "  fields:\n    scales_px: [1.5]\nthreshold:\n  blend: 0.5\n");
+  const auto p = write_yaml(
+      "good",
+      "vote_cell_px: 10\ngeometric_check: 1\nrfch:\n  clusters: 40\n"
+      "  best_training_scale: 0\n  scale_mass_tolerance: 3\n  background_weight: 8\n"
+      "  fields:\n    scales_px: [1.5]\n    intensity_weight: 0.5\nthreshold:\n  blend: 0.5\n");
   const VisionOptions o = load_vision_options(p);
   EXPECT_EQ(o.vote_cell_px, 10);
   EXPECT_TRUE(o.geometric_check);
@@ -85,6 +87,7 @@ TEST(LoadVisionOptions, ReadsNestedKeysAndKeepsDefaults) {
   EXPECT_DOUBLE_EQ(o.rfch.scale_mass_tolerance, 3.0);
   EXPECT_DOUBLE_EQ(o.rfch.background_weight, 8.0);
   EXPECT_EQ(o.rfch.fields.scales_px, std::vector<double>{1.5});
+  EXPECT_DOUBLE_EQ(o.rfch.fields.intensity_weight, 0.5);
   EXPECT_DOUBLE_EQ(o.threshold.blend, 0.5);
   EXPECT_DOUBLE_EQ(o.middle_repeat_factor, 1.8);  // default kept
   std::filesystem::remove(p);
@@ -103,11 +106,15 @@ TEST(LoadVisionOptions, ErrorsNameTheFileAndTheKey) {
   const auto weight = write_yaml("weight", "rfch:\n  background_weight: -1\n");
   EXPECT_NE(load_error(weight).find("'rfch.background_weight'"), std::string::npos)
       << load_error(weight);
+  const auto intensity = write_yaml("intensity", "rfch:\n  fields:\n    intensity_weight: -1\n");
+  EXPECT_NE(load_error(intensity).find("'rfch.fields.intensity_weight'"), std::string::npos)
+      << load_error(intensity);
   const auto range = write_yaml("range", "max_zoom: 200\n");
   EXPECT_NE(load_error(range).find("'max_zoom'"), std::string::npos) << load_error(range);
   EXPECT_NE(load_error(range).find(range.string()), std::string::npos);
   EXPECT_THROW(load_vision_options("/nonexistent/vision.yaml"), std::invalid_argument);
-  for (const auto& p : {unknown, type, tolerance, weight, range}) std::filesystem::remove(p);
+  for (const auto& p : {unknown, type, tolerance, weight, intensity, range})
+    std::filesystem::remove(p);
 }
 
 }  // namespace

@@ -105,8 +105,9 @@ TEST(Rfch, BestTrainingScaleKeepsEachScalesHistogramAndScoresTheBest) {
 TEST(Rfch, ASmallTrainingScaleIsLearnedAtSeveralSamplingPhases) {
   // At 0.06 the carton is 19 x 13 pixels: which source pixels fall into which of them changes its
   // statistics. Copies sampled at other phases (the source shifted by 4, 8, 12 px, a quarter to
-  // three quarters of a pixel) score about as well as the unshifted one; learned from the
-  // unshifted copy alone they scored 0.63-0.69 against its 1.0.
+  // three quarters of a pixel) score about as well as the unshifted one (0.64-0.77 with the
+  // default intensity weight, 0.66-0.83 at full weight); learned from the unshifted copy alone
+  // they scored 0.63-0.69 (full weight) against its 1.0.
   const cv::Mat box = load_photo("box.png");
   RfchOptions o;
   o.training_scales = {1.0, 0.06};
@@ -121,7 +122,7 @@ TEST(Rfch, ASmallTrainingScaleIsLearnedAtSeveralSamplingPhases) {
   const auto [lo, hi] = std::minmax_element(scores.begin(), scores.end());
   EXPECT_LT(*hi - *lo, 0.25) << scores[0] << " " << scores[1] << " " << scores[2] << " "
                              << scores[3];
-  EXPECT_GT((scores[1] + scores[2] + scores[3]) / 3.0, 0.7);
+  EXPECT_GT((scores[1] + scores[2] + scores[3]) / 3.0, 0.6);
   // A scale too small for 2 x 2 pixels is skipped, not an error.
   o.training_scales = {1.0, 0.001};
   EXPECT_TRUE(learn_rfch_model(box, {0, 0, box.cols, box.rows}, o).scale_histograms.empty());
@@ -306,6 +307,38 @@ TEST(Rfch, BackgroundWeightedVoteMatrixEqualsNaive) {
   learn_background_weights(model, backgrounds, 16.0, {320, 240});
   ASSERT_EQ(model.bin_weights.size(), model.scale_histograms.size() + 1);
   expect_efficient_equals_naive_in_box_scene(model);
+}
+
+// The intensity response is the grey level times rfch.fields.intensity_weight.
+TEST(Rfch, IntensityResponseIsScaledByItsWeight) {
+  const cv::Mat grey(30, 40, CV_8UC3, cv::Scalar(102, 102, 102));
+  ReceptiveFieldOptions fields;
+  fields.normalized_colour = fields.gradient_magnitude = fields.laplacian = false;
+  fields.scales_px = {1.0};
+  for (double weight : {1.0, 0.25}) {
+    fields.intensity_weight = weight;
+    const ReceptiveFields rf = compute_receptive_fields(grey, fields);
+    ASSERT_EQ(rf.descriptors.cols, 1);
+    EXPECT_NEAR(rf.descriptors.at<float>(5 * 40 + 7, 0), 0.4 * weight, 1e-5) << weight;
+  }
+}
+
+// A face darker than its photo (the simulator shades one at 0.82-1.0; a real camera's exposure
+// varies likewise) keeps more of its labels with the default intensity weight than at full
+// weight: the grey carton, whose only colour cue is intensity, 10% darker.
+TEST(Rfch, ADarkerObjectMatchesBetterWithTheDefaultIntensityWeight) {
+  const cv::Mat box = load_photo("box.png");
+  cv::Mat darker;
+  box.convertTo(darker, -1, 0.9);
+  RfchOptions full;
+  full.fields.intensity_weight = 1.0;
+  const RfchOptions weighted;
+  ASSERT_EQ(weighted.fields.intensity_weight, 0.4);
+  const cv::Rect all(0, 0, box.cols, box.rows);
+  const double at_full = image_similarity(darker, learn_rfch_model(box, all, full));
+  const double at_default = image_similarity(darker, learn_rfch_model(box, all, weighted));
+  EXPECT_LT(at_full, 0.7);               // 0.67
+  EXPECT_GT(at_default, at_full + 0.1);  // 0.82
 }
 
 TEST(Rfch, HypothesesAreThresholdedLocalMaximaSortedByScore) {
