@@ -86,17 +86,17 @@ void BM_VoteMatrixEfficientTwoScales(benchmark::State& state) {
 }
 BENCHMARK(BM_VoteMatrixEfficientTwoScales)->Unit(benchmark::kMillisecond);
 
-// The default model at stride 2 with background weights (rfch.background_weight 64): what the
-// weighted intersection costs.
-void BM_VoteMatrixEfficientBackgroundWeighted(benchmark::State& state) {
+// The model at stride 2 without background weights (rfch.background_weight 0; the default is 64):
+// what the weighted intersection of BM_VoteMatrixEfficient/2 costs.
+void BM_VoteMatrixEfficientUnweighted(benchmark::State& state) {
   static const ObjectModel model = [] {
     VisionOptions o = with_stride(2);
-    o.rfch.background_weight = 64.0;
+    o.rfch.background_weight = 0.0;
     return train_object(testing::box_training_input(), o);
   }();
   time_vote_matrix_in_scene(state, model);
 }
-BENCHMARK(BM_VoteMatrixEfficientBackgroundWeighted)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_VoteMatrixEfficientUnweighted)->Unit(benchmark::kMillisecond);
 
 void BM_VoteMatrixNaive(benchmark::State& state) {
   const auto& m = box_model().rfch;
