@@ -75,6 +75,23 @@ ObjectModel train_object(const ObjectTrainingInput& input, const VisionOptions& 
   return m;
 }
 
+bool trained_with(const ObjectModel& model, const VisionOptions& options) {
+  const RfchModel& r = model.rfch;
+  const RfchOptions& o = options.rfch;
+  // The scales learn_rfch_model keeps for this region: those leaving it at least 2 x 2 pixels.
+  const auto kept =
+      std::count_if(o.training_scales.begin(), o.training_scales.end(), [&](double s) {
+        return std::lround(model.roi.width * s) >= 2 && std::lround(model.roi.height * s) >= 2;
+      });
+  const size_t histograms = o.best_training_scale && kept > 1 ? static_cast<size_t>(kept) : 1;
+  return r.fields == o.fields && r.label_stride == o.label_stride_px &&
+         r.radius_px == o.radius_px && r.clusters() == o.clusters &&
+         r.normalize_by_smaller_mass == o.normalize_by_smaller_mass &&
+         r.scale_mass_tolerance == o.scale_mass_tolerance &&
+         r.scale_histograms.size() + 1 == histograms &&
+         r.bin_weights.empty() == !(o.background_weight > 0.0);
+}
+
 void ObjectDatabase::add(ObjectModel model) {
   for (auto& o : objects_) {
     if (o.name == model.name) {

@@ -69,6 +69,12 @@ struct ObjectTrainingInput {
 // training region with no SIFT features).
 ObjectModel train_object(const ObjectTrainingInput& input, const VisionOptions& options);
 
+// Whether `model`'s RFCH model has what these options train: the same receptive fields, label
+// stride, radius, clusters, mass rules and training-scale count, and background weights exactly
+// when the options ask for them (the weight's value itself is not stored). A database cached
+// under older defaults fails this and is retrained.
+bool trained_with(const ObjectModel& model, const VisionOptions& options);
+
 class ObjectDatabase {
  public:
   void add(ObjectModel model);                            // replaces an object of the same name

@@ -3,6 +3,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -32,7 +33,9 @@ VisionComponent::VisionComponent(const runtime::NodeOptions& o) : Node(o) {
   const std::string models = declare_parameter<std::string>(
       "object_models", "", {"file whose objects (name, size, photo) the robot knows"});
   const std::string cache = declare_parameter<std::string>(
-      "database", "", {"object database folder: loaded if it exists, else written"});
+      "database", "",
+      {"object database folder: loaded if it exists and was trained with these options, else "
+       "(re)written"});
   const auto backgrounds = declare_parameter<std::vector<std::string>>(
       "backgrounds",
       {"/usr/share/doc/opencv-doc/examples/data/graf1.png",
@@ -99,8 +102,20 @@ void VisionComponent::train(const std::string& models, const std::vector<std::st
                             const std::string& cache) {
   if (!cache.empty() && std::filesystem::exists(std::filesystem::path(cache) / "objects.yaml")) {
     db_ = vision::ObjectDatabase::load(cache);
-    logger().info("loaded {} objects from {}", db_.size(), cache);
-    return;
+    // Without background images training learns no background weights.
+    vision::VisionOptions expected = options_;
+    if (backgrounds.empty()) expected.rfch.background_weight = 0.0;
+    const auto names = db_.names();
+    const auto stale = std::find_if(names.begin(), names.end(), [&](const std::string& n) {
+      return !vision::trained_with(db_.get(n), expected);
+    });
+    if (stale == names.end()) {
+      logger().info("loaded {} objects from {}", db_.size(), cache);
+      return;
+    }
+    logger().warn("the database {} was trained with other RFCH options ('{}' first): retraining",
+                  cache, *stale);
+    db_ = {};
   }
   std::vector<cv::Mat> negatives;
   for (const auto& path : backgrounds) {

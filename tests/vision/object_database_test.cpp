@@ -86,6 +86,32 @@ TEST_F(Database, SavesAndLoadsEveryField) {
             0.0);
 }
 
+// A database cached under other options (an older default) is recognized as such.
+TEST_F(Database, TrainedWithComparesTheModelToTheOptions) {
+  const VisionOptions defaults;
+  EXPECT_TRUE(trained_with(*model_, defaults));
+  EXPECT_TRUE(trained_with(ObjectDatabase::load(dir_).get("box"), defaults));
+  VisionOptions full = defaults;
+  full.rfch.fields.intensity_weight = 1.0;
+  EXPECT_FALSE(trained_with(*model_, full));
+  VisionOptions unweighted = defaults;
+  unweighted.rfch.background_weight = 0.0;
+  EXPECT_FALSE(trained_with(*model_, unweighted));
+  VisionOptions two_scales = defaults;
+  two_scales.rfch.training_scales = {1.0, 0.25};
+  EXPECT_FALSE(trained_with(*model_, two_scales));
+  VisionOptions stride = defaults;
+  stride.rfch.label_stride_px = 1;
+  EXPECT_FALSE(trained_with(*model_, stride));
+  // A scale too small for the region is not learned, and not expected.
+  VisionOptions tiny = defaults;
+  tiny.rfch.training_scales.push_back(0.001);
+  EXPECT_TRUE(trained_with(*model_, tiny));
+  // An entry saved before the intensity weight votes at full intensity weight.
+  rewrite_entry("intensity_weight:", "old_intensity_weight:");
+  EXPECT_FALSE(trained_with(ObjectDatabase::load(dir_).get("box"), defaults));
+}
+
 TEST_F(Database, MissingKeyIsAClearError) {
   rewrite_entry("width_m:", "widht_m:");
   const std::string e = load_error();
