@@ -11,6 +11,25 @@
 namespace lookout::vision {
 namespace {
 
+// Histograms of equal length (scale histograms, bin weights) as the rows of one matrix, and back.
+cv::Mat as_rows(const std::vector<CooccurrenceHistogram>& histograms) {
+  cv::Mat rows(static_cast<int>(histograms.size()), static_cast<int>(histograms.front().size()),
+               CV_64F);
+  for (size_t i = 0; i < histograms.size(); ++i) {
+    cv::Mat(histograms[i], true).reshape(1, 1).copyTo(rows.row(static_cast<int>(i)));
+  }
+  return rows;
+}
+
+std::vector<CooccurrenceHistogram> from_rows(const cv::Mat& rows) {
+  std::vector<CooccurrenceHistogram> out;
+  for (int i = 0; i < rows.rows; ++i) {
+    const double* row = rows.ptr<double>(i);
+    out.emplace_back(row, row + rows.cols);
+  }
+  return out;
+}
+
 bool valid_name(const std::string& name) {
   return !name.empty() && name.size() <= 64 && std::all_of(name.begin(), name.end(), [](char c) {
     return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-';
@@ -78,11 +97,9 @@ ObjectModel train_object(const ObjectTrainingInput& input, const VisionOptions& 
 bool trained_with(const ObjectModel& model, const VisionOptions& options) {
   const RfchModel& r = model.rfch;
   const RfchOptions& o = options.rfch;
-  // The scales learn_rfch_model keeps for this region: those leaving it at least 2 x 2 pixels.
   const auto kept =
-      std::count_if(o.training_scales.begin(), o.training_scales.end(), [&](double s) {
-        return std::lround(model.roi.width * s) >= 2 && std::lround(model.roi.height * s) >= 2;
-      });
+      std::count_if(o.training_scales.begin(), o.training_scales.end(),
+                    [&](double s) { return training_scale_learned(model.roi.size(), s); });
   const size_t histograms = o.best_training_scale && kept > 1 ? static_cast<size_t>(kept) : 1;
   return r.fields == o.fields && r.label_stride == o.label_stride_px &&
          r.radius_px == o.radius_px && r.clusters() == o.clusters &&
@@ -161,22 +178,8 @@ void ObjectDatabase::save(const std::filesystem::path& dir) const {
        << "label_stride_px" << r.label_stride << "rejection_distance"
        << static_cast<double>(r.rejection_distance) << "centres" << r.centres << "histogram"
        << cv::Mat(r.histogram, true).reshape(1, 1);
-    if (!r.scale_histograms.empty()) {
-      cv::Mat scales(static_cast<int>(r.scale_histograms.size()),
-                     static_cast<int>(r.histogram.size()), CV_64F);
-      for (size_t i = 0; i < r.scale_histograms.size(); ++i) {
-        cv::Mat(r.scale_histograms[i], true).reshape(1, 1).copyTo(scales.row(static_cast<int>(i)));
-      }
-      fs << "scale_histograms" << scales;
-    }
-    if (!r.bin_weights.empty()) {
-      cv::Mat weights(static_cast<int>(r.bin_weights.size()), static_cast<int>(r.histogram.size()),
-                      CV_64F);
-      for (size_t i = 0; i < r.bin_weights.size(); ++i) {
-        cv::Mat(r.bin_weights[i], true).reshape(1, 1).copyTo(weights.row(static_cast<int>(i)));
-      }
-      fs << "bin_weights" << weights;
-    }
+    if (!r.scale_histograms.empty()) fs << "scale_histograms" << as_rows(r.scale_histograms);
+    if (!r.bin_weights.empty()) fs << "bin_weights" << as_rows(r.bin_weights);
     fs << "}";
     fs << "sift"
        << "{";
@@ -335,14 +338,10 @@ ObjectModel ObjectDatabase::load_entry(const std::filesystem::path& path) {
       in.fail("rfch.scale_histograms",
               "needs 1 to 8 rows of " + std::to_string(hist.total()) + " bins");
     }
-    for (int i = 0; i < scales.rows; ++i) {
-      const double* row = scales.ptr<double>(i);
-      r.scale_histograms.emplace_back(row, row + scales.cols);
-      for (double v : r.scale_histograms.back()) {
-        if (!(v >= 0.0) || !std::isfinite(v)) {
-          in.fail("rfch.scale_histograms", "holds a negative value");
-        }
-      }
+    r.scale_histograms = from_rows(scales);
+    for (double v : cv::Mat_<double>(scales)) {
+      if (!(v >= 0.0) || !std::isfinite(v))
+        in.fail("rfch.scale_histograms", "holds a negative value");
     }
   }
   // Absent in entries without background weights.
@@ -353,12 +352,9 @@ ObjectModel ObjectDatabase::load_entry(const std::filesystem::path& path) {
       in.fail("rfch.bin_weights", "needs " + std::to_string(rows) + " rows of " +
                                       std::to_string(hist.total()) + " bins");
     }
-    for (int i = 0; i < weights.rows; ++i) {
-      const double* row = weights.ptr<double>(i);
-      r.bin_weights.emplace_back(row, row + weights.cols);
-      for (double v : r.bin_weights.back()) {
-        if (!(v >= 0.0 && v <= 1.0)) in.fail("rfch.bin_weights", "holds a value outside [0, 1]");
-      }
+    r.bin_weights = from_rows(weights);
+    for (double v : cv::Mat_<double>(weights)) {
+      if (!(v >= 0.0 && v <= 1.0)) in.fail("rfch.bin_weights", "holds a value outside [0, 1]");
     }
   }
   const cv::FileNode sift = in.require(root, "", "sift");

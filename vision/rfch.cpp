@@ -335,6 +335,10 @@ cv::Mat label_pixels_portable(const ReceptiveFields& fields, const RfchModel& mo
   return labels;
 }
 
+bool training_scale_learned(cv::Size region, double scale) {
+  return std::lround(region.width * scale) >= 2 && std::lround(region.height * scale) >= 2;
+}
+
 RfchModel learn_rfch_model(const cv::Mat& image, const cv::Rect& roi, const RfchOptions& options) {
   if (image.empty()) throw std::invalid_argument("RFCH training: empty image");
   const cv::Rect bounds(0, 0, image.cols, image.rows);
@@ -369,8 +373,7 @@ RfchModel learn_rfch_model(const cv::Mat& image, const cv::Rect& roi, const Rfch
   };
   for (size_t si = 0; si < options.training_scales.size(); ++si) {
     const double s = options.training_scales[si];
-    // A scale that leaves the object under 2 x 2 pixels has nothing to learn.
-    if (std::lround(object.cols * s) < 2 || std::lround(object.rows * s) < 2) continue;
+    if (!training_scale_learned(object.size(), s)) continue;
     if (s >= 1.0) {
       cv::Mat img = object;
       if (s > 1.0) cv::resize(object, img, cv::Size(), s, s, cv::INTER_LINEAR);

@@ -64,6 +64,10 @@ struct RfchModel {
   int clusters() const { return centres.rows; }
 };
 
+// Whether learn_rfch_model learns a training scale for an object region of `region` pixels: one
+// that leaves it under 2 x 2 pixels has nothing to learn.
+bool training_scale_learned(cv::Size region, double scale);
+
 // Learns centres, rejection distance and the training histogram from the pixels of `roi` (the
 // object). Throws std::invalid_argument on an empty image or ROI outside the image.
 RfchModel learn_rfch_model(const cv::Mat& image, const cv::Rect& roi, const RfchOptions& options);
