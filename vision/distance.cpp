@@ -121,12 +121,10 @@ std::optional<double> vote_mass_width(const VoteMatrix& votes, const std::vector
   return std::sqrt(area * aspect);
 }
 
-DistanceEstimate estimate_distance_from_votes(const VoteMatrix& votes, const Hypothesis& strongest,
-                                              double threshold, double width_m, double hfov_rad,
-                                              double tolerance, double label_fraction,
-                                              double height_m, int vote_mass_cells,
-                                              double peak_fraction,
-                                              double vote_mass_background_quantile) {
+DistanceEstimate estimate_distance_from_votes(
+    const VoteMatrix& votes, const Hypothesis& strongest, double threshold, double width_m,
+    double hfov_rad, double tolerance, double label_fraction, double height_m, int vote_mass_cells,
+    double peak_fraction, double vote_mass_background_quantile, int vote_mass_max_box_cells) {
   const auto cells = associated_cells(
       votes, strongest, std::max(threshold, peak_fraction * strongest.score), tolerance);
   DistanceEstimate d;
@@ -143,7 +141,9 @@ DistanceEstimate estimate_distance_from_votes(const VoteMatrix& votes, const Hyp
     d.apparent_width_px =
         std::min<double>(d.apparent_width_px, d.bounding_box_px.height * width_m / height_m);
   }
-  if (vote_mass_cells > 0 && height_m > 0.0) {
+  const bool small_box = vote_mass_max_box_cells <= 0 ||
+                         d.apparent_width_px <= vote_mass_max_box_cells * votes.cell_px;
+  if (vote_mass_cells > 0 && height_m > 0.0 && small_box) {
     if (const auto w = vote_mass_width(votes, cells, strongest.score, width_m / height_m,
                                        vote_mass_cells, vote_mass_background_quantile)) {
       d.apparent_width_px = *w;
@@ -202,7 +202,8 @@ DistanceEstimate estimate_distance_from_votes(const VoteMatrix& votes, const Hyp
   return estimate_distance_from_votes(
       votes, strongest, threshold, width_m, hfov_rad, options.association_tolerance,
       options.distance_label_fraction, height_m, options.distance_vote_mass_cells,
-      options.association_peak_fraction, options.distance_vote_mass_background_quantile);
+      options.association_peak_fraction, options.distance_vote_mass_background_quantile,
+      options.distance_vote_mass_max_box_cells);
 }
 
 }  // namespace lookout::vision

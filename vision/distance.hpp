@@ -64,17 +64,18 @@ std::optional<double> vote_mass_width(const VoteMatrix& votes, const std::vector
 // `peak_fraction` of its score; with `label_fraction` > 0 the box is snapped to the labelled
 // pixels, and with the object's height its width is at most its height times the object's
 // aspect; with `vote_mass_cells` > 0 and the object's height, the width is vote_mass_width()'s
-// when it applies.
+// when it applies and that box is at most `vote_mass_max_box_cells` cells wide (0: any).
 DistanceEstimate estimate_distance_from_votes(const VoteMatrix& votes, const Hypothesis& strongest,
                                               double threshold, double width_m, double hfov_rad,
                                               double tolerance = 0.0, double label_fraction = 0.0,
                                               double height_m = 0.0, int vote_mass_cells = 0,
                                               double peak_fraction = 0.0,
-                                              double vote_mass_background_quantile = 0.5);
+                                              double vote_mass_background_quantile = 0.5,
+                                              int vote_mass_max_box_cells = 0);
 // The same with the options' association and box rules (association_tolerance,
 // distance_label_fraction, distance_vote_mass_cells, association_peak_fraction,
-// distance_vote_mass_background_quantile): what the search, `lookout detect` and the evaluation
-// use.
+// distance_vote_mass_background_quantile, distance_vote_mass_max_box_cells): what the search,
+// `lookout detect` and the evaluation use.
 DistanceEstimate estimate_distance_from_votes(const VoteMatrix& votes, const Hypothesis& strongest,
                                               double threshold, double width_m, double height_m,
                                               double hfov_rad, const VisionOptions& options);

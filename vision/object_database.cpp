@@ -106,7 +106,8 @@ bool trained_with(const ObjectModel& model, const VisionOptions& options) {
          r.normalize_by_smaller_mass == o.normalize_by_smaller_mass &&
          r.scale_mass_tolerance == o.scale_mass_tolerance &&
          r.scale_histograms.size() + 1 == histograms &&
-         r.bin_weights.empty() == !(o.background_weight > 0.0);
+         r.bin_weights.empty() == !(o.background_weight > 0.0) &&
+         r.frame_background_weight == o.frame_background_weight;
 }
 
 void ObjectDatabase::add(ObjectModel model) {
@@ -173,6 +174,7 @@ void ObjectDatabase::save(const std::filesystem::path& dir) const {
     fs << "]";
     fs << "normalize_by_smaller_mass" << static_cast<int>(r.normalize_by_smaller_mass);
     fs << "scale_mass_tolerance" << r.scale_mass_tolerance;
+    fs << "frame_background_weight" << r.frame_background_weight;
     fs << "intensity_weight" << r.fields.intensity_weight;
     fs << "derivative_weight" << r.fields.derivative_weight << "radius_px" << r.radius_px
        << "label_stride_px" << r.label_stride << "rejection_distance"
@@ -314,6 +316,10 @@ ObjectModel ObjectDatabase::load_entry(const std::filesystem::path& path) {
   if (r.scale_mass_tolerance > 0.0 && r.scale_mass_tolerance < 1.0) {
     in.fail("rfch.scale_mass_tolerance", "must be 0 (none) or at least 1");
   }
+  // Absent in entries written before it: none, so they vote as their thresholds were learned.
+  r.frame_background_weight = rfch["frame_background_weight"].empty()
+                                  ? 0.0
+                                  : in.real(rfch, "rfch.", "frame_background_weight", 0.0, 1000.0);
   r.rejection_distance = static_cast<float>(in.real(rfch, "rfch.", "rejection_distance", 0.0, 1e6));
   r.centres = in.matrix(rfch, "rfch.", "centres", CV_32F);
   const int d = descriptor_length(r.fields);

@@ -12,6 +12,7 @@
 //             derivative_weight (real), radius_px (int),
 //             label_stride_px (int, optional, 1 when absent), normalize_by_smaller_mass (int 0/1),
 //             scale_mass_tolerance (real, optional, 0 = none when absent),
+//             frame_background_weight (real, optional, 0 = none when absent),
 //             rejection_distance (real), centres (K x D CV_32F matrix),
 //             histogram (1 x K(K+1)/2 CV_64F matrix, training pairs per lattice pixel),
 //             scale_histograms (optional, S x K(K+1)/2 CV_64F: the other training scales'

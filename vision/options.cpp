@@ -62,6 +62,7 @@ void VisionOptions::validate() const {
     require_range("rfch.scale_mass_tolerance", rfch.scale_mass_tolerance, 1.0, 1000.0);
   }
   require_range("rfch.background_weight", rfch.background_weight, 0.0, 1000.0);
+  require_range("rfch.frame_background_weight", rfch.frame_background_weight, 0.0, 1000.0);
   if (threshold.positive_scales.empty()) {
     throw std::invalid_argument("vision option 'threshold.positive_scales' must not be empty");
   }
@@ -75,6 +76,7 @@ void VisionOptions::validate() const {
   require_range("association_peak_fraction", association_peak_fraction, 0.0, 1.0);
   require_range("distance_label_fraction", distance_label_fraction, 0.0, 1.0);
   require_range("distance_vote_mass_cells", distance_vote_mass_cells, 0, 100);
+  require_range("distance_vote_mass_max_box_cells", distance_vote_mass_max_box_cells, 0, 1000);
   require_range("distance_vote_mass_background_quantile", distance_vote_mass_background_quantile,
                 0.0, 0.99);
   require_range("sift_distance_window", sift_distance_window, 0.0, 100.0);
@@ -186,6 +188,7 @@ VisionOptions load_vision_options(const std::filesystem::path& path) {
       {"best_training_scale", r.boolean(o.rfch.best_training_scale)},
       {"scale_mass_tolerance", r.real(o.rfch.scale_mass_tolerance)},
       {"background_weight", r.real(o.rfch.background_weight)},
+      {"frame_background_weight", r.real(o.rfch.frame_background_weight)},
       {"radius_px", r.integer(o.rfch.radius_px)},
       {"label_stride_px", r.integer(o.rfch.label_stride_px)},
       {"normalize_by_smaller_mass", r.boolean(o.rfch.normalize_by_smaller_mass)}};
@@ -210,6 +213,7 @@ VisionOptions load_vision_options(const std::filesystem::path& path) {
       {"association_peak_fraction", r.real(o.association_peak_fraction)},
       {"distance_label_fraction", r.real(o.distance_label_fraction)},
       {"distance_vote_mass_cells", r.integer(o.distance_vote_mass_cells)},
+      {"distance_vote_mass_max_box_cells", r.integer(o.distance_vote_mass_max_box_cells)},
       {"distance_vote_mass_background_quantile", r.real(o.distance_vote_mass_background_quantile)},
       {"sift_adequate_matches", r.integer(o.sift_adequate_matches)},
       {"sift_rough_matches", r.integer(o.sift_rough_matches)},

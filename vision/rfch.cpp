@@ -358,6 +358,7 @@ RfchModel learn_rfch_model(const cv::Mat& image, const cv::Rect& roi, const Rfch
   }
   model.normalize_by_smaller_mass = options.normalize_by_smaller_mass;
   model.scale_mass_tolerance = options.scale_mass_tolerance;
+  model.frame_background_weight = options.frame_background_weight;
   // The object at each training scale: its receptive fields. A scale below 1 is learned at four
   // sampling phases (half a pixel apart in x and y, by area-averaging a twice-as-large copy), so
   // that a small scale's few pixels do not depend on where the pixel grid happens to fall.
@@ -557,10 +558,32 @@ double weighted_score(double inter, double weighted_mass, double mass, double re
   return inter / weighted_mass * (mass / denom);
 }
 
+// The bin weights a frame is scored with: the model's background weights (none: empty), each
+// lowered with the model's frame background weight mu to e / (e / w + mu * f), f the frame's pairs
+// per lattice pixel (`frame`, summed over `lattice_pixels`).
+std::vector<CooccurrenceHistogram> frame_bin_weights(const RfchModel& model,
+                                                     const CooccurrenceHistogram& frame,
+                                                     double lattice_pixels) {
+  std::vector<CooccurrenceHistogram> weights = model.bin_weights;
+  if (!(model.frame_background_weight > 0.0) || !(lattice_pixels > 0.0)) return weights;
+  const size_t n = model.scale_histograms.size() + 1;
+  if (weights.empty()) weights.assign(n, CooccurrenceHistogram(model.histogram.size(), 1.0));
+  const double mu = model.frame_background_weight / lattice_pixels;
+  for (size_t s = 0; s < n; ++s) {
+    const CooccurrenceHistogram& e = density_of(model, s);
+    CooccurrenceHistogram& w = weights[s];
+    for (size_t b = 0; b < e.size(); ++b) {
+      if (e[b] > 0.0 && w[b] > 0.0) w[b] = e[b] / (e[b] / w[b] + mu * frame[b]);
+    }
+  }
+  return weights;
+}
+
 template <typename T>
-double intersection_score(const T* h, double pixels, const RfchModel& model, size_t s) {
+double intersection_score(const T* h, double pixels, const RfchModel& model,
+                          const std::vector<CooccurrenceHistogram>& weights, size_t s) {
   const CooccurrenceHistogram& density = density_of(model, s);
-  const double* w = model.bin_weights.empty() ? nullptr : model.bin_weights[s].data();
+  const double* w = weights.empty() ? nullptr : weights[s].data();
   double inter = 0.0, weighted_mass = 0.0, mass = 0.0, region_mass = 0.0;
   const size_t n = density.size();
   for (size_t i = 0; i < n; ++i) {
@@ -576,10 +599,11 @@ double intersection_score(const T* h, double pixels, const RfchModel& model, siz
 }
 
 template <typename T>
-double intersection_score(const T* h, double pixels, const RfchModel& model) {
+double intersection_score(const T* h, double pixels, const RfchModel& model,
+                          const std::vector<CooccurrenceHistogram>& weights) {
   double best = 0.0;
   for (size_t s = 0; s <= model.scale_histograms.size(); ++s) {
-    best = std::max(best, intersection_score(h, pixels, model, s));
+    best = std::max(best, intersection_score(h, pixels, model, weights, s));
   }
   return best;
 }
@@ -589,7 +613,7 @@ double intersection_score(const T* h, double pixels, const RfchModel& model) {
 double normalized_intersection(const CooccurrenceHistogram& region, int region_pixels,
                                const RfchModel& model) {
   CV_Assert(region.size() == model.histogram.size());
-  return intersection_score(region.data(), region_pixels, model);
+  return intersection_score(region.data(), region_pixels, model, model.bin_weights);
 }
 
 cv::Rect VoteMatrix::cell_rect(int row, int col) const {
@@ -640,6 +664,11 @@ void score_windows(VoteMatrix& vm, const std::vector<int32_t>& cells, const Rfch
                    int window_cells) {
   const int bins = tri_size(model.clusters());
   const int rows = vm.rows(), cols = vm.cols();
+  CooccurrenceHistogram frame(bins, 0.0);
+  if (model.frame_background_weight > 0.0) {
+    for (size_t i = 0; i < cells.size(); ++i) frame[i % bins] += cells[i];
+  }
+  const auto weights = frame_bin_weights(model, frame, static_cast<double>(vm.labels.total()));
   // The training density is per labelled lattice pixel.
   auto cell_pixels = [&](int r, int c) {
     return lattice_rect(vm.cell_rect(r, c), model.label_stride).area();
@@ -673,7 +702,8 @@ void score_windows(VoteMatrix& vm, const std::vector<int32_t>& cells, const Rfch
       const double px = static_cast<double>(sat_px[r1 * stride + c1] - sat_px[r0 * stride + c1] -
                                             sat_px[r1 * stride + c0] + sat_px[r0 * stride + c0]);
       for (int i = 0; i < bins; ++i) window[i] = a[i] - b[i] - d[i] + e0[i];
-      vm.votes.at<float>(r, c) = static_cast<float>(intersection_score(window.data(), px, model));
+      vm.votes.at<float>(r, c) =
+          static_cast<float>(intersection_score(window.data(), px, model, weights));
     }
   }
 }
@@ -798,36 +828,55 @@ std::vector<int32_t> cell_histograms(const cv::Mat& labels, const RfchModel& mod
 void score_cells(VoteMatrix& vm, const cv::Mat& labels, const RfchModel& model) {
   const int k = model.clusters();
   const size_t n = model.scale_histograms.size() + 1;
-  const bool weighted = !model.bin_weights.empty();
+  // The cells' nonzero bins, kept (row-major) so that the frame's pairs are known before any cell
+  // is scored with frame weights.
+  std::vector<std::pair<int, int32_t>> counts;
+  std::vector<size_t> starts{0};
+  counts.reserve(static_cast<size_t>(vm.rows()) * vm.cols() * 64);
+  starts.reserve(static_cast<size_t>(vm.rows()) * vm.cols() + 1);
+  accumulate_cells(labels, model, vm.cell_px, vm.image_size, vm.rows(), vm.cols(),
+                   [&](int, int, const CellCounts& cell) {
+                     for_each_bin(cell, k,
+                                  [&](int bin, int32_t v) { counts.emplace_back(bin, v); });
+                     starts.push_back(counts.size());
+                   });
+  CV_Assert(starts.size() == static_cast<size_t>(vm.rows()) * vm.cols() + 1);
+  CooccurrenceHistogram frame(model.histogram.size(), 0.0);
+  if (model.frame_background_weight > 0.0) {
+    for (const auto& [bin, v] : counts) frame[bin] += v;
+  }
+  const auto weights = frame_bin_weights(model, frame, static_cast<double>(labels.total()));
+  const bool weighted = !weights.empty();
   std::vector<double> density_mass(n, 0.0), weighted_mass(n, 0.0), inter(n);
   for (size_t s = 0; s < n; ++s) {
     const CooccurrenceHistogram& d = density_of(model, s);
     for (size_t i = 0; i < d.size(); ++i) {
       density_mass[s] += d[i];
-      weighted_mass[s] += weighted ? model.bin_weights[s][i] * d[i] : d[i];
+      weighted_mass[s] += weighted ? weights[s][i] * d[i] : d[i];
     }
   }
-  accumulate_cells(
-      labels, model, vm.cell_px, vm.image_size, vm.rows(), vm.cols(),
-      [&](int r, int c, const CellCounts& cell) {
-        const double pixels = lattice_rect(vm.cell_rect(r, c), model.label_stride).area();
-        double region_mass = 0.0;
-        std::fill(inter.begin(), inter.end(), 0.0);
-        for_each_bin(cell, k, [&](int bin, int32_t v) {
-          for (size_t s = 0; s < n; ++s) {
-            const double m = std::min<double>(v, density_of(model, s)[bin] * pixels);
-            inter[s] += weighted ? model.bin_weights[s][bin] * m : m;
-          }
-          region_mass += v;
-        });
-        double best = 0.0;
+  size_t cell = 0;
+  for (int r = 0; r < vm.rows(); ++r) {
+    for (int c = 0; c < vm.cols(); ++c, ++cell) {
+      const double pixels = lattice_rect(vm.cell_rect(r, c), model.label_stride).area();
+      double region_mass = 0.0;
+      std::fill(inter.begin(), inter.end(), 0.0);
+      for (size_t i = starts[cell]; i < starts[cell + 1]; ++i) {
+        const auto [bin, v] = counts[i];
         for (size_t s = 0; s < n; ++s) {
-          best =
-              std::max(best, weighted_score(inter[s], weighted_mass[s] * pixels,
-                                            density_mass[s] * pixels, region_mass, model, s == 0));
+          const double m = std::min<double>(v, density_of(model, s)[bin] * pixels);
+          inter[s] += weighted ? weights[s][bin] * m : m;
         }
-        vm.votes.at<float>(r, c) = static_cast<float>(best);
-      });
+        region_mass += v;
+      }
+      double best = 0.0;
+      for (size_t s = 0; s < n; ++s) {
+        best = std::max(best, weighted_score(inter[s], weighted_mass[s] * pixels,
+                                             density_mass[s] * pixels, region_mass, model, s == 0));
+      }
+      vm.votes.at<float>(r, c) = static_cast<float>(best);
+    }
+  }
 }
 
 }  // namespace
@@ -851,6 +900,13 @@ VoteMatrix compute_vote_matrix_naive(const cv::Mat& labels, const RfchModel& mod
   VoteMatrix vm = empty_vote_matrix(labelled_image_size(labels, model, image_size), cell_px);
   const int half = window_cells / 2;
   const cv::Rect image(0, 0, vm.image_size.width, vm.image_size.height);
+  // The frame's pairs, counted directly.
+  const CooccurrenceHistogram frame =
+      model.frame_background_weight > 0.0
+          ? cooccurrence_histogram(labels, cv::Rect(0, 0, labels.cols, labels.rows),
+                                   model.clusters(), model.radius_px / model.label_stride)
+          : CooccurrenceHistogram(model.histogram.size(), 0.0);
+  const auto weights = frame_bin_weights(model, frame, static_cast<double>(labels.total()));
   for (int r = 0; r < vm.rows(); ++r) {
     for (int c = 0; c < vm.cols(); ++c) {
       const cv::Rect region = cv::Rect((c - half) * cell_px, (r - half) * cell_px,
@@ -860,7 +916,7 @@ VoteMatrix compute_vote_matrix_naive(const cv::Mat& labels, const RfchModel& mod
       const auto h = cooccurrence_histogram(labels, lattice, model.clusters(),
                                             model.radius_px / model.label_stride);
       vm.votes.at<float>(r, c) =
-          static_cast<float>(normalized_intersection(h, lattice.area(), model));
+          static_cast<float>(intersection_score(h.data(), lattice.area(), model, weights));
     }
   }
   return vm;
@@ -913,7 +969,9 @@ double image_similarity(const cv::Mat& image, const RfchModel& model) {
   // The whole image as a single cell of the efficient vote matrix.
   const int side = std::max(rf.size.width, rf.size.height);
   const std::vector<int32_t> h = cell_histograms(labels, model, side, rf.size, 1, 1);
-  return intersection_score(h.data(), static_cast<double>(labels.total()), model);
+  // The background weights alone: a zoomed object fills the frame (frame_background_weight).
+  return intersection_score(h.data(), static_cast<double>(labels.total()), model,
+                            model.bin_weights);
 }
 
 }  // namespace lookout::vision

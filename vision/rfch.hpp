@@ -60,6 +60,9 @@ struct RfchModel {
   // With RfchOptions::background_weight: one weight per bin for `histogram`, then one vector per
   // scale histogram, learned by learn_background_weights; empty: every bin weighs 1.
   std::vector<CooccurrenceHistogram> bin_weights;
+  // RfchOptions::frame_background_weight: vote matrices lower the bin weights further by the
+  // frame's own pairs; 0: none.
+  double frame_background_weight = 0.0;
   bool normalize_by_smaller_mass = false;  // see RfchOptions
   int clusters() const { return centres.rows; }
 };
@@ -124,6 +127,8 @@ struct VoteMatrix {
 // histograms, then summed over the window of cells with a summed-area table over the cell grid.
 // `labels` are on the model's lattice; `image_size` (pixels) defaults to the lattice size times
 // the stride. Cells are in image pixels; a lattice pixel belongs to the cell of its image pixel.
+// With the model's frame_background_weight, every region is scored with the bin weights lowered
+// by the pairs of the whole label image (RfchOptions::frame_background_weight).
 VoteMatrix compute_vote_matrix(const cv::Mat& labels, const RfchModel& model, int cell_px,
                                int window_cells, cv::Size image_size = {});
 VoteMatrix compute_vote_matrix(const ReceptiveFields& fields, const RfchModel& model,

@@ -75,6 +75,10 @@ VisionComponent::VisionComponent(const runtime::NodeOptions& o) : Node(o) {
   options_.rfch.background_weight = declare_parameter<double>(
       "background_weight", options_.rfch.background_weight,
       {"RFCH pairs the backgrounds show weigh less (rfch.background_weight; 0: off)", 0.0, 1000.0});
+  options_.rfch.frame_background_weight = declare_parameter<double>(
+      "frame_background_weight", options_.rfch.frame_background_weight,
+      {"RFCH pairs the frame is full of weigh less (rfch.frame_background_weight; 0: off)", 0.0,
+       1000.0});
   options_.validate();
   if (models.empty() && cache.empty()) {
     throw runtime::ParameterError(o.where.str() + ": component '" + name() +

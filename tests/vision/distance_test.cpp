@@ -217,6 +217,29 @@ TEST(DistanceFromVotes, BoxSnapsToTheLabelledPixels) {
   }
 }
 
+TEST(DistanceFromVotes, VoteMassIsNotUsedWhenTheSnappedBoxIsWide) {
+  // A 150x60 image, 15 px cells: one cell votes (a large object whose other cells fell below half
+  // its peak), and the object's labelled pixels span 120 x 45 px.
+  std::vector<std::vector<float>> v(4, std::vector<float>(10, 0.1f));
+  v[1][4] = 0.9f;
+  VoteMatrix vm = matrix(v, 15);
+  vm.label_stride = 1;
+  vm.labels = cv::Mat(60, 150, CV_16S, cv::Scalar(-1));
+  vm.labels(cv::Rect(15, 0, 120, 45)).setTo(3);
+  const Hypothesis h{1, 4, 0.9f, vm.cell_centre(1, 4)};
+  // An object 0.2 m wide and 0.075 m high: the aspect rule keeps the box 120 px wide.
+  auto width = [&](int max_box_cells) {
+    return estimate_distance_from_votes(vm, h, 0.5, 0.2, 0.8, 0.0, 0.5, 0.075, 3, 0.0, 0.75,
+                                        max_box_cells)
+        .apparent_width_px;
+  };
+  const double vote_mass = std::sqrt(225.0 * 0.2 / 0.075);  // one cell at the object's aspect
+  EXPECT_NEAR(width(0), vote_mass, 1e-9);
+  EXPECT_NEAR(width(8), vote_mass, 1e-9);  // the box, 120 px, is at most 8 cells
+  EXPECT_DOUBLE_EQ(width(7), 120.0);       // not any more: the box itself
+  EXPECT_EQ(VisionOptions{}.distance_vote_mass_max_box_cells, 8);
+}
+
 TEST(DistanceFromSift, RejectsBadGeometry) {
   EXPECT_THROW(distance_from_apparent_width(0.2, 0.0, 320, 0.8), std::invalid_argument);
   EXPECT_THROW(distance_from_apparent_width(0.2, 10.0, 320, 0.0), std::invalid_argument);

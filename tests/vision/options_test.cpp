@@ -28,7 +28,8 @@ TEST(VisionOptions, DefaultsAreThePapers) {
   EXPECT_DOUBLE_EQ(o.hfov_at_1x_deg, 47.5);
   EXPECT_EQ(o.rfch.clusters, 80);
   EXPECT_EQ(o.rfch.radius_px, 10);
-  EXPECT_DOUBLE_EQ(o.rfch.fields.intensity_weight, 0.4);  // beyond the notes
+  EXPECT_DOUBLE_EQ(o.rfch.fields.intensity_weight, 0.4);   // beyond the notes
+  EXPECT_DOUBLE_EQ(o.rfch.frame_background_weight, 64.0);  // beyond the notes
   EXPECT_NO_THROW(o.validate());
 }
 
@@ -78,7 +79,9 @@ TEST(LoadVisionOptions, ReadsNestedKeysAndKeepsDefaults) {
       "good",
       "vote_cell_px: 10\ngeometric_check: 1\nrfch:\n  clusters: 40\n"
       "  best_training_scale: 0\n  scale_mass_tolerance: 3\n  background_weight: 8\n"
-      "  fields:\n    scales_px: [1.5]\n    intensity_weight: 0.5\nthreshold:\n  blend: 0.5\n");
+      "  frame_background_weight: 16\n"
+      "  fields:\n    scales_px: [1.5]\n    intensity_weight: 0.5\nthreshold:\n  blend: 0.5\n"
+      "distance_vote_mass_max_box_cells: 5\n");
   const VisionOptions o = load_vision_options(p);
   EXPECT_EQ(o.vote_cell_px, 10);
   EXPECT_TRUE(o.geometric_check);
@@ -86,6 +89,8 @@ TEST(LoadVisionOptions, ReadsNestedKeysAndKeepsDefaults) {
   EXPECT_FALSE(o.rfch.best_training_scale);
   EXPECT_DOUBLE_EQ(o.rfch.scale_mass_tolerance, 3.0);
   EXPECT_DOUBLE_EQ(o.rfch.background_weight, 8.0);
+  EXPECT_DOUBLE_EQ(o.rfch.frame_background_weight, 16.0);
+  EXPECT_EQ(o.distance_vote_mass_max_box_cells, 5);
   EXPECT_EQ(o.rfch.fields.scales_px, std::vector<double>{1.5});
   EXPECT_DOUBLE_EQ(o.rfch.fields.intensity_weight, 0.5);
   EXPECT_DOUBLE_EQ(o.threshold.blend, 0.5);
@@ -106,6 +111,9 @@ TEST(LoadVisionOptions, ErrorsNameTheFileAndTheKey) {
   const auto weight = write_yaml("weight", "rfch:\n  background_weight: -1\n");
   EXPECT_NE(load_error(weight).find("'rfch.background_weight'"), std::string::npos)
       << load_error(weight);
+  const auto frame = write_yaml("frame", "rfch:\n  frame_background_weight: 2000\n");
+  EXPECT_NE(load_error(frame).find("'rfch.frame_background_weight'"), std::string::npos)
+      << load_error(frame);
   const auto intensity = write_yaml("intensity", "rfch:\n  fields:\n    intensity_weight: -1\n");
   EXPECT_NE(load_error(intensity).find("'rfch.fields.intensity_weight'"), std::string::npos)
       << load_error(intensity);

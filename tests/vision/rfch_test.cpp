@@ -187,7 +187,9 @@ TEST_F(BoxModel, BackgroundScoresBelowTheObject) {
   double box_max = 0, white_max = 0;
   cv::minMaxLoc(on_box.votes, nullptr, &box_max);
   cv::minMaxLoc(white.votes, nullptr, &white_max);
-  EXPECT_GT(box_max, 0.3);
+  // 0.29 (0.3 and more without frame weights: the carton filling the frame lowers its own bins,
+  // not quite evenly since the background weights already differ between them).
+  EXPECT_GT(box_max, 0.25);
   EXPECT_LT(white_max, 0.05);  // a plain wall is rejected pixel by pixel
 }
 
@@ -307,6 +309,48 @@ TEST(Rfch, BackgroundWeightedVoteMatrixEqualsNaive) {
   learn_background_weights(model, backgrounds, 16.0, {320, 240});
   ASSERT_EQ(model.bin_weights.size(), model.scale_histograms.size() + 1);
   expect_efficient_equals_naive_in_box_scene(model);
+}
+
+// A red frame holding the object (half red, half blue): with frame weights the red pairs, which
+// fill the frame, weigh little, so a red cell falls far below the object's blue half; a frame that
+// is the object alone scores as before.
+TEST(Rfch, FrameWeightsDiscountThePairsTheFrameIsFullOf) {
+  cv::Mat object(120, 120, CV_8UC3, cv::Scalar(40, 40, 200));
+  object(cv::Rect(60, 0, 60, 120)).setTo(cv::Scalar(200, 40, 40));
+  cv::Mat frame(240, 320, CV_8UC3, cv::Scalar(40, 40, 200));
+  object.copyTo(frame(cv::Rect(150, 60, 120, 120)));
+  RfchOptions options;
+  options.clusters = 8;
+  options.training_scales = {1.0};
+  options.label_stride_px = 1;
+  options.frame_background_weight = 0.0;
+  const RfchModel plain = learn_rfch_model(object, {0, 0, 120, 120}, options);
+  options.frame_background_weight = 64.0;
+  const RfchModel framed = learn_rfch_model(object, {0, 0, 120, 120}, options);
+  EXPECT_EQ(framed.frame_background_weight, 64.0);
+  const cv::Mat labels = label_pixels(compute_receptive_fields(frame, plain.fields), plain);
+  const VoteMatrix a = compute_vote_matrix(labels, plain, 15, 1);
+  const VoteMatrix b = compute_vote_matrix(labels, framed, 15, 1);
+  const float red_a = a.at(1, 1), red_b = b.at(1, 1);      // the red frame, far from the object
+  const float blue_a = a.at(7, 15), blue_b = b.at(7, 15);  // x 225..240: the blue half
+  EXPECT_GT(red_a, 0.3f);          // about the red half's share of the object's pairs
+  EXPECT_LT(red_b, 0.2f * red_a);  // 0.07 against 0.47
+  EXPECT_GT(blue_b, 0.9f * blue_a);
+  EXPECT_GT(blue_b, 5.0f * red_b);
+  // The efficient vote matrix equals the naive one with frame weights too.
+  EXPECT_LT(cv::norm(b.votes, compute_vote_matrix_naive(labels, framed, 15, 1).votes, cv::NORM_INF),
+            1e-6);
+  EXPECT_LT(cv::norm(compute_vote_matrix(labels, framed, 15, 3).votes,
+                     compute_vote_matrix_naive(labels, framed, 15, 3).votes, cv::NORM_INF),
+            1e-6);
+  // The object filling the frame: its bins are lowered about evenly, which the normalized
+  // intersection cancels but for the rejected pixels' share (0.09 at most).
+  cv::Mat filled;
+  cv::resize(object, filled, {320, 240}, 0, 0, cv::INTER_NEAREST);
+  const cv::Mat own = label_pixels(compute_receptive_fields(filled, plain.fields), plain);
+  EXPECT_LT(cv::norm(compute_vote_matrix(own, plain, 15, 1).votes,
+                     compute_vote_matrix(own, framed, 15, 1).votes, cv::NORM_INF),
+            0.12);
 }
 
 // The intensity response is the grey level times rfch.fields.intensity_weight.

@@ -38,7 +38,8 @@ constexpr const char* kUsage =
     "                  rfch.training_scales, association_tolerance, distance_label_fraction\n"
     "  --best-scale 0|1 rfch.best_training_scale; --vote-mass N: distance_vote_mass_cells\n"
     "  --peak-fraction F association_peak_fraction; --mass-tolerance F: rfch.scale_mass_tolerance\n"
-    "  --background-weight F rfch.background_weight\n"
+    "  --background-weight F rfch.background_weight; --frame-weight F: "
+    "rfch.frame_background_weight\n"
     "  --seed N        perturbation seed (default 0, the figures in docs/EVALUATION.md)\n"
     "  --quick         detection and distance only (no recognition, no whole search)\n"
     "  --from-nodes    robot at the nodes (centre line), not straight in front of each object\n";
@@ -131,6 +132,8 @@ int main(int argc, char** argv) {
         config.options.rfch.scale_mass_tolerance = parse_number(flag, value);
       } else if (flag == "--background-weight") {
         config.options.rfch.background_weight = parse_number(flag, value);
+      } else if (flag == "--frame-weight") {
+        config.options.rfch.frame_background_weight = parse_number(flag, value);
       } else if (flag == "--peak-fraction") {
         config.options.association_peak_fraction = parse_number(flag, value);
       } else if (flag == "--vote-mass") {

@@ -211,18 +211,21 @@ void run_vision_eval(const VisionEvalConfig& config, std::ostream& out, std::ost
   json["hand_threshold"] = config.hand_threshold;
   json["images_per_position"] = config.images_per_position;
   json["seed"] = config.seed;
-  json["options"] = {{"vote_cell_px", options.vote_cell_px},
-                     {"vote_window_cells", options.vote_window_cells},
-                     {"label_stride_px", options.rfch.label_stride_px},
-                     {"normalize_by_smaller_mass", options.rfch.normalize_by_smaller_mass},
-                     {"association_tolerance", options.association_tolerance},
-                     {"distance_label_fraction", options.distance_label_fraction},
-                     {"distance_vote_mass_cells", options.distance_vote_mass_cells},
-                     {"association_peak_fraction", options.association_peak_fraction},
-                     {"training_scales", options.rfch.training_scales},
-                     {"best_training_scale", options.rfch.best_training_scale},
-                     {"scale_mass_tolerance", options.rfch.scale_mass_tolerance},
-                     {"background_weight", options.rfch.background_weight}};
+  json["options"] = {
+      {"vote_cell_px", options.vote_cell_px},
+      {"vote_window_cells", options.vote_window_cells},
+      {"label_stride_px", options.rfch.label_stride_px},
+      {"normalize_by_smaller_mass", options.rfch.normalize_by_smaller_mass},
+      {"association_tolerance", options.association_tolerance},
+      {"distance_label_fraction", options.distance_label_fraction},
+      {"distance_vote_mass_cells", options.distance_vote_mass_cells},
+      {"association_peak_fraction", options.association_peak_fraction},
+      {"training_scales", options.rfch.training_scales},
+      {"best_training_scale", options.rfch.best_training_scale},
+      {"scale_mass_tolerance", options.rfch.scale_mass_tolerance},
+      {"background_weight", options.rfch.background_weight},
+      {"frame_background_weight", options.rfch.frame_background_weight},
+      {"distance_vote_mass_max_box_cells", options.distance_vote_mass_max_box_cells}};
   out << format(
       "Options: vote cell %d px, window %d cells, label stride %d px, smaller-mass normalization "
       "%d, association tolerance %.2f, RFCH training scales %zu%s\n\n",
