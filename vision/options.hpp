@@ -73,12 +73,14 @@ struct RfchOptions {
   // histogram): each bin's weight is further lowered to e / (e / w + frame_background_weight * f),
   // f the frame's own pairs per lattice pixel, so that pairs the whole frame is full of (the
   // office wall's, whatever it shows) count less than the object's rarer ones. An object that
-  // fills the frame lowers its bins about evenly, which the normalized intersection cancels. 64
-  // puts the strongest hypothesis on the object at 3.5 m on the office background in 68-76% of the
-  // images instead of 60% and its RFCH error over all images at 3.5-4 m at 19-35% instead of
-  // 32-45% (docs/EVALUATION.md, "Frame weights"). 0: off. The sanity check scores a whole zoomed
-  // image with the background weights alone.
-  double frame_background_weight = 64.0;
+  // fills the frame lowers its bins about evenly, which the normalized intersection cancels. 0
+  // (off) by default: 64 puts the strongest hypothesis on the object at 3.5 m on the office
+  // background in 68-76% of the images instead of 60% and its RFCH error over all images at
+  // 3.5-4 m at 19-35% instead of 32-45%, but a large close object's cells then vote unevenly and
+  // its 1x distance at 0.5 m reads 45-60% off, and the limit below that mends it costs whole
+  // searches (docs/EVALUATION.md, "Frame weights"). The sanity check scores a whole zoomed image
+  // with the background weights alone.
+  double frame_background_weight = 0.0;
   int radius_px = 10;  // cooccurrence neighbourhood: pairs within this Chebyshev distance
   // Beyond the notes, for speed: pixels are labelled, and pairs counted, only on the lattice of
   // every label_stride_px-th pixel in x and y (the filters still see every pixel; the radius stays
@@ -148,8 +150,10 @@ struct VisionOptions {
   int distance_vote_mass_cells = 3;
   // ... and only while the box (snapped, after the aspect rule) is at most this many cells wide:
   // with frame weights a large close object's cells vote unevenly, few reach half the peak, and
-  // their vote mass undercounts it (the office's 0.5 m read 45-60% off). 0: no limit.
-  int distance_vote_mass_max_box_cells = 8;
+  // their vote mass undercounts it (the office's 0.5 m read 45-60% off; 8 mends that). 0 (the
+  // default): no limit, since with 8 the evaluation's whole searches on the wall found 29 of 40
+  // instead of 35 (zoomed frames' distances from the box; docs/EVALUATION.md, "Frame weights").
+  int distance_vote_mass_max_box_cells = 0;
   // Beyond the paper: the vote mass counts each cell's vote above this quantile of the frame's
   // votes (the background's level). 0.5, the median, is low on a textured background, where the
   // cells around a small object vote like it; the upper quartile took the office's median error on

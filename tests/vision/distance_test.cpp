@@ -237,7 +237,7 @@ TEST(DistanceFromVotes, VoteMassIsNotUsedWhenTheSnappedBoxIsWide) {
   EXPECT_NEAR(width(0), vote_mass, 1e-9);
   EXPECT_NEAR(width(8), vote_mass, 1e-9);  // the box, 120 px, is at most 8 cells
   EXPECT_DOUBLE_EQ(width(7), 120.0);       // not any more: the box itself
-  EXPECT_EQ(VisionOptions{}.distance_vote_mass_max_box_cells, 8);
+  EXPECT_EQ(VisionOptions{}.distance_vote_mass_max_box_cells, 0);
 }
 
 TEST(DistanceFromSift, RejectsBadGeometry) {

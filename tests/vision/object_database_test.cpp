@@ -75,7 +75,7 @@ TEST_F(Database, SavesAndLoadsEveryField) {
   EXPECT_GT(m.rfch.scale_mass_tolerance, 0.0);
   EXPECT_EQ(m.rfch.fields, model_->rfch.fields);
   EXPECT_DOUBLE_EQ(m.rfch.fields.intensity_weight, 0.4);
-  EXPECT_DOUBLE_EQ(m.rfch.frame_background_weight, 64.0);
+  EXPECT_EQ(m.rfch.frame_background_weight, model_->rfch.frame_background_weight);
   EXPECT_FLOAT_EQ(m.rfch.rejection_distance, model_->rfch.rejection_distance);
   EXPECT_EQ(m.sift.size(), model_->sift.size());
   EXPECT_EQ(cv::norm(m.sift.descriptors, model_->sift.descriptors, cv::NORM_INF), 0.0);
@@ -98,9 +98,9 @@ TEST_F(Database, TrainedWithComparesTheModelToTheOptions) {
   VisionOptions unweighted = defaults;
   unweighted.rfch.background_weight = 0.0;
   EXPECT_FALSE(trained_with(*model_, unweighted));
-  VisionOptions no_frame = defaults;
-  no_frame.rfch.frame_background_weight = 0.0;
-  EXPECT_FALSE(trained_with(*model_, no_frame));
+  VisionOptions framed = defaults;
+  framed.rfch.frame_background_weight = 64.0;
+  EXPECT_FALSE(trained_with(*model_, framed));
   VisionOptions two_scales = defaults;
   two_scales.rfch.training_scales = {1.0, 0.25};
   EXPECT_FALSE(trained_with(*model_, two_scales));
@@ -155,11 +155,13 @@ TEST_F(Database, AnEntryWrittenBeforeTheScaleMassToleranceHasNone) {
   EXPECT_NE(load_error().find("'rfch.scale_mass_tolerance'"), std::string::npos) << load_error();
 }
 
-TEST_F(Database, AnEntryWrittenBeforeFrameWeightsHasNone) {
+TEST_F(Database, FrameWeightsAreReadAndAbsentInOlderEntries) {
+  rewrite_entry("frame_background_weight: 0.", "frame_background_weight: 64. #");
+  const ObjectModel framed = ObjectDatabase::load(dir_).get("box");
+  EXPECT_EQ(framed.rfch.frame_background_weight, 64.0);
+  EXPECT_FALSE(trained_with(framed, VisionOptions{}));
   rewrite_entry("frame_background_weight:", "old_frame_background_weight:");
-  const ObjectModel old = ObjectDatabase::load(dir_).get("box");
-  EXPECT_EQ(old.rfch.frame_background_weight, 0.0);
-  EXPECT_FALSE(trained_with(old, VisionOptions{}));
+  EXPECT_EQ(ObjectDatabase::load(dir_).get("box").rfch.frame_background_weight, 0.0);
   rewrite_entry("old_frame_background_weight: ", "frame_background_weight: -2 #");
   EXPECT_NE(load_error().find("'rfch.frame_background_weight'"), std::string::npos) << load_error();
 }

@@ -28,8 +28,8 @@ TEST(VisionOptions, DefaultsAreThePapers) {
   EXPECT_DOUBLE_EQ(o.hfov_at_1x_deg, 47.5);
   EXPECT_EQ(o.rfch.clusters, 80);
   EXPECT_EQ(o.rfch.radius_px, 10);
-  EXPECT_DOUBLE_EQ(o.rfch.fields.intensity_weight, 0.4);   // beyond the notes
-  EXPECT_DOUBLE_EQ(o.rfch.frame_background_weight, 64.0);  // beyond the notes
+  EXPECT_DOUBLE_EQ(o.rfch.fields.intensity_weight, 0.4);  // beyond the notes
+  EXPECT_DOUBLE_EQ(o.rfch.frame_background_weight, 0.0);  // beyond the notes, off
   EXPECT_NO_THROW(o.validate());
 }
 

@@ -187,9 +187,7 @@ TEST_F(BoxModel, BackgroundScoresBelowTheObject) {
   double box_max = 0, white_max = 0;
   cv::minMaxLoc(on_box.votes, nullptr, &box_max);
   cv::minMaxLoc(white.votes, nullptr, &white_max);
-  // 0.29 (0.3 and more without frame weights: the carton filling the frame lowers its own bins,
-  // not quite evenly since the background weights already differ between them).
-  EXPECT_GT(box_max, 0.25);
+  EXPECT_GT(box_max, 0.3);
   EXPECT_LT(white_max, 0.05);  // a plain wall is rejected pixel by pixel
 }
 
