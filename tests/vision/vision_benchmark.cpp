@@ -98,6 +98,18 @@ void BM_VoteMatrixEfficientUnweighted(benchmark::State& state) {
 }
 BENCHMARK(BM_VoteMatrixEfficientUnweighted)->Unit(benchmark::kMillisecond);
 
+// The model at stride 2 with frame weights (rfch.frame_background_weight 64; off by default): the
+// frame's pairs summed and every bin's weight lowered before the cells are scored.
+void BM_VoteMatrixEfficientFrameWeighted(benchmark::State& state) {
+  static const ObjectModel model = [] {
+    VisionOptions o = with_stride(2);
+    o.rfch.frame_background_weight = 64.0;
+    return train_object(testing::box_training_input(), o);
+  }();
+  time_vote_matrix_in_scene(state, model);
+}
+BENCHMARK(BM_VoteMatrixEfficientFrameWeighted)->Unit(benchmark::kMillisecond);
+
 void BM_VoteMatrixNaive(benchmark::State& state) {
   const auto& m = box_model().rfch;
   for (auto _ : state) {
