@@ -560,23 +560,24 @@ double weighted_score(double inter, double weighted_mass, double mass, double re
 
 // The bin weights a frame is scored with: the model's background weights (none: empty), each
 // lowered with the model's frame background weight mu to e / (e / w + mu * f), f the frame's pairs
-// per lattice pixel (`frame`, summed over `lattice_pixels`).
-std::vector<CooccurrenceHistogram> frame_bin_weights(const RfchModel& model,
-                                                     const CooccurrenceHistogram& frame,
-                                                     double lattice_pixels) {
-  std::vector<CooccurrenceHistogram> weights = model.bin_weights;
-  if (!(model.frame_background_weight > 0.0) || !(lattice_pixels > 0.0)) return weights;
+// per lattice pixel (`frame`, summed over `lattice_pixels`). Without frame weights the model's
+// own; with them, `storage` filled.
+const std::vector<CooccurrenceHistogram>& frame_bin_weights(
+    const RfchModel& model, const CooccurrenceHistogram& frame, double lattice_pixels,
+    std::vector<CooccurrenceHistogram>& storage) {
+  if (!(model.frame_background_weight > 0.0) || !(lattice_pixels > 0.0)) return model.bin_weights;
   const size_t n = model.scale_histograms.size() + 1;
-  if (weights.empty()) weights.assign(n, CooccurrenceHistogram(model.histogram.size(), 1.0));
+  storage = model.bin_weights;
+  if (storage.empty()) storage.assign(n, CooccurrenceHistogram(model.histogram.size(), 1.0));
   const double mu = model.frame_background_weight / lattice_pixels;
   for (size_t s = 0; s < n; ++s) {
     const CooccurrenceHistogram& e = density_of(model, s);
-    CooccurrenceHistogram& w = weights[s];
+    CooccurrenceHistogram& w = storage[s];
     for (size_t b = 0; b < e.size(); ++b) {
       if (e[b] > 0.0 && w[b] > 0.0) w[b] = e[b] / (e[b] / w[b] + mu * frame[b]);
     }
   }
-  return weights;
+  return storage;
 }
 
 template <typename T>
@@ -668,7 +669,9 @@ void score_windows(VoteMatrix& vm, const std::vector<int32_t>& cells, const Rfch
   if (model.frame_background_weight > 0.0) {
     for (size_t i = 0; i < cells.size(); ++i) frame[i % bins] += cells[i];
   }
-  const auto weights = frame_bin_weights(model, frame, static_cast<double>(vm.labels.total()));
+  std::vector<CooccurrenceHistogram> storage;
+  const auto& weights =
+      frame_bin_weights(model, frame, static_cast<double>(vm.labels.total()), storage);
   // The training density is per labelled lattice pixel.
   auto cell_pixels = [&](int r, int c) {
     return lattice_rect(vm.cell_rect(r, c), model.label_stride).area();
@@ -825,27 +828,42 @@ std::vector<int32_t> cell_histograms(const cv::Mat& labels, const RfchModel& mod
 
 // One-cell regions scored straight from the counts: only nonzero bins add to the intersection, and
 // the expected mass is the cell's lattice pixels times the training density's mass.
+// The per-scale sums of one cell (its weighted intersections `inter` and pair mass) scored: the
+// best scale's weighted_score.
+double best_scale_score(const std::vector<double>& inter, const std::vector<double>& weighted_mass,
+                        const std::vector<double>& density_mass, double pixels, double region_mass,
+                        const RfchModel& model) {
+  double best = 0.0;
+  for (size_t s = 0; s < inter.size(); ++s) {
+    best = std::max(best, weighted_score(inter[s], weighted_mass[s] * pixels,
+                                         density_mass[s] * pixels, region_mass, model, s == 0));
+  }
+  return best;
+}
+
 void score_cells(VoteMatrix& vm, const cv::Mat& labels, const RfchModel& model) {
   const int k = model.clusters();
   const size_t n = model.scale_histograms.size() + 1;
-  // The cells' nonzero bins, kept (row-major) so that the frame's pairs are known before any cell
-  // is scored with frame weights.
+  // With frame weights the frame's pairs must be known before any cell is scored: the cells'
+  // nonzero bins are kept (row-major) and scored afterwards.
+  const bool framed = model.frame_background_weight > 0.0;
   std::vector<std::pair<int, int32_t>> counts;
   std::vector<size_t> starts{0};
-  counts.reserve(static_cast<size_t>(vm.rows()) * vm.cols() * 64);
-  starts.reserve(static_cast<size_t>(vm.rows()) * vm.cols() + 1);
-  accumulate_cells(labels, model, vm.cell_px, vm.image_size, vm.rows(), vm.cols(),
-                   [&](int, int, const CellCounts& cell) {
-                     for_each_bin(cell, k,
-                                  [&](int bin, int32_t v) { counts.emplace_back(bin, v); });
-                     starts.push_back(counts.size());
-                   });
-  CV_Assert(starts.size() == static_cast<size_t>(vm.rows()) * vm.cols() + 1);
-  CooccurrenceHistogram frame(model.histogram.size(), 0.0);
-  if (model.frame_background_weight > 0.0) {
-    for (const auto& [bin, v] : counts) frame[bin] += v;
+  CooccurrenceHistogram frame(framed ? model.histogram.size() : 0, 0.0);
+  if (framed) {
+    accumulate_cells(labels, model, vm.cell_px, vm.image_size, vm.rows(), vm.cols(),
+                     [&](int, int, const CellCounts& cell) {
+                       for_each_bin(cell, k, [&](int bin, int32_t v) {
+                         counts.emplace_back(bin, v);
+                         frame[bin] += v;
+                       });
+                       starts.push_back(counts.size());
+                     });
+    CV_Assert(starts.size() == static_cast<size_t>(vm.rows()) * vm.cols() + 1);
   }
-  const auto weights = frame_bin_weights(model, frame, static_cast<double>(labels.total()));
+  std::vector<CooccurrenceHistogram> storage;
+  const auto& weights =
+      frame_bin_weights(model, frame, static_cast<double>(labels.total()), storage);
   const bool weighted = !weights.empty();
   std::vector<double> density_mass(n, 0.0), weighted_mass(n, 0.0), inter(n);
   for (size_t s = 0; s < n; ++s) {
@@ -855,28 +873,45 @@ void score_cells(VoteMatrix& vm, const cv::Mat& labels, const RfchModel& model) 
       weighted_mass[s] += weighted ? weights[s][i] * d[i] : d[i];
     }
   }
-  size_t cell = 0;
-  for (int r = 0; r < vm.rows(); ++r) {
-    for (int c = 0; c < vm.cols(); ++c, ++cell) {
-      const double pixels = lattice_rect(vm.cell_rect(r, c), model.label_stride).area();
-      double region_mass = 0.0;
-      std::fill(inter.begin(), inter.end(), 0.0);
-      for (size_t i = starts[cell]; i < starts[cell + 1]; ++i) {
-        const auto [bin, v] = counts[i];
-        for (size_t s = 0; s < n; ++s) {
-          const double m = std::min<double>(v, density_of(model, s)[bin] * pixels);
-          inter[s] += weighted ? weights[s][bin] * m : m;
+  // One bin of a cell into the sums. Written out in each loop below rather than passed as a
+  // visitor: the nested lambdas cost the default path 8% (docs/BENCHMARKS.md, "Frame weights").
+  if (framed) {
+    size_t cell = 0;
+    for (int r = 0; r < vm.rows(); ++r) {
+      for (int c = 0; c < vm.cols(); ++c, ++cell) {
+        const double pixels = lattice_rect(vm.cell_rect(r, c), model.label_stride).area();
+        double region_mass = 0.0;
+        std::fill(inter.begin(), inter.end(), 0.0);
+        for (size_t i = starts[cell]; i < starts[cell + 1]; ++i) {
+          const auto [bin, v] = counts[i];
+          for (size_t s = 0; s < n; ++s) {
+            const double m = std::min<double>(v, density_of(model, s)[bin] * pixels);
+            inter[s] += weights[s][bin] * m;
+          }
+          region_mass += v;
         }
-        region_mass += v;
+        vm.votes.at<float>(r, c) = static_cast<float>(
+            best_scale_score(inter, weighted_mass, density_mass, pixels, region_mass, model));
       }
-      double best = 0.0;
-      for (size_t s = 0; s < n; ++s) {
-        best = std::max(best, weighted_score(inter[s], weighted_mass[s] * pixels,
-                                             density_mass[s] * pixels, region_mass, model, s == 0));
-      }
-      vm.votes.at<float>(r, c) = static_cast<float>(best);
     }
+    return;
   }
+  accumulate_cells(labels, model, vm.cell_px, vm.image_size, vm.rows(), vm.cols(),
+                   [&](int r, int c, const CellCounts& cell) {
+                     const double pixels =
+                         lattice_rect(vm.cell_rect(r, c), model.label_stride).area();
+                     double region_mass = 0.0;
+                     std::fill(inter.begin(), inter.end(), 0.0);
+                     for_each_bin(cell, k, [&](int bin, int32_t v) {
+                       for (size_t s = 0; s < n; ++s) {
+                         const double m = std::min<double>(v, density_of(model, s)[bin] * pixels);
+                         inter[s] += weighted ? model.bin_weights[s][bin] * m : m;
+                       }
+                       region_mass += v;
+                     });
+                     vm.votes.at<float>(r, c) = static_cast<float>(best_scale_score(
+                         inter, weighted_mass, density_mass, pixels, region_mass, model));
+                   });
 }
 
 }  // namespace
@@ -906,7 +941,9 @@ VoteMatrix compute_vote_matrix_naive(const cv::Mat& labels, const RfchModel& mod
           ? cooccurrence_histogram(labels, cv::Rect(0, 0, labels.cols, labels.rows),
                                    model.clusters(), model.radius_px / model.label_stride)
           : CooccurrenceHistogram(model.histogram.size(), 0.0);
-  const auto weights = frame_bin_weights(model, frame, static_cast<double>(labels.total()));
+  std::vector<CooccurrenceHistogram> storage;
+  const auto& weights =
+      frame_bin_weights(model, frame, static_cast<double>(labels.total()), storage);
   for (int r = 0; r < vm.rows(); ++r) {
     for (int c = 0; c < vm.cols(); ++c) {
       const cv::Rect region = cv::Rect((c - half) * cell_px, (r - half) * cell_px,
