@@ -74,14 +74,19 @@ void time_vote_matrix_in_scene(benchmark::State& state, const ObjectModel& model
   }
 }
 
+// The carton trained at stride 2 with the defaults as `change` leaves them.
+ObjectModel stride_2_box_model(void (*change)(VisionOptions&)) {
+  VisionOptions o = with_stride(2);
+  change(o);
+  return train_object(testing::box_training_input(), o);
+}
+
 // The same at stride 2 with the two training scales of the earlier default, {1, 0.25}: what the
 // third scale's histogram costs.
 void BM_VoteMatrixEfficientTwoScales(benchmark::State& state) {
-  static const ObjectModel model = [] {
-    VisionOptions o = with_stride(2);
+  static const ObjectModel model = stride_2_box_model([](VisionOptions& o) {
     o.rfch.training_scales = {1.0, 0.25};
-    return train_object(testing::box_training_input(), o);
-  }();
+  });
   time_vote_matrix_in_scene(state, model);
 }
 BENCHMARK(BM_VoteMatrixEfficientTwoScales)->Unit(benchmark::kMillisecond);
@@ -89,11 +94,8 @@ BENCHMARK(BM_VoteMatrixEfficientTwoScales)->Unit(benchmark::kMillisecond);
 // The model at stride 2 without background weights (rfch.background_weight 0; the default is 64):
 // what the weighted intersection of BM_VoteMatrixEfficient/2 costs.
 void BM_VoteMatrixEfficientUnweighted(benchmark::State& state) {
-  static const ObjectModel model = [] {
-    VisionOptions o = with_stride(2);
-    o.rfch.background_weight = 0.0;
-    return train_object(testing::box_training_input(), o);
-  }();
+  static const ObjectModel model =
+      stride_2_box_model([](VisionOptions& o) { o.rfch.background_weight = 0.0; });
   time_vote_matrix_in_scene(state, model);
 }
 BENCHMARK(BM_VoteMatrixEfficientUnweighted)->Unit(benchmark::kMillisecond);
@@ -101,11 +103,8 @@ BENCHMARK(BM_VoteMatrixEfficientUnweighted)->Unit(benchmark::kMillisecond);
 // The model at stride 2 with frame weights (rfch.frame_background_weight 64; off by default): the
 // frame's pairs summed and every bin's weight lowered before the cells are scored.
 void BM_VoteMatrixEfficientFrameWeighted(benchmark::State& state) {
-  static const ObjectModel model = [] {
-    VisionOptions o = with_stride(2);
-    o.rfch.frame_background_weight = 64.0;
-    return train_object(testing::box_training_input(), o);
-  }();
+  static const ObjectModel model =
+      stride_2_box_model([](VisionOptions& o) { o.rfch.frame_background_weight = 64.0; });
   time_vote_matrix_in_scene(state, model);
 }
 BENCHMARK(BM_VoteMatrixEfficientFrameWeighted)->Unit(benchmark::kMillisecond);
