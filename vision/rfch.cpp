@@ -826,8 +826,6 @@ std::vector<int32_t> cell_histograms(const cv::Mat& labels, const RfchModel& mod
   return folded;
 }
 
-// One-cell regions scored straight from the counts: only nonzero bins add to the intersection, and
-// the expected mass is the cell's lattice pixels times the training density's mass.
 // The per-scale sums of one cell (its weighted intersections `inter` and pair mass) scored: the
 // best scale's weighted_score.
 double best_scale_score(const std::vector<double>& inter, const std::vector<double>& weighted_mass,
@@ -841,6 +839,8 @@ double best_scale_score(const std::vector<double>& inter, const std::vector<doub
   return best;
 }
 
+// One-cell regions scored straight from the counts: only nonzero bins add to the intersection, and
+// the expected mass is the cell's lattice pixels times the training density's mass.
 void score_cells(VoteMatrix& vm, const cv::Mat& labels, const RfchModel& model) {
   const int k = model.clusters();
   const size_t n = model.scale_histograms.size() + 1;
