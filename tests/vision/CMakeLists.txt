@@ -22,7 +22,7 @@ if(TARGET lookout-eval AND TARGET lookout)
                        COMMAND lookout eval vision --world eval_wall --objects cup --nodes 2,4
                                --images 1 --png ${CMAKE_CURRENT_BINARY_DIR}/eval_smoke
                                --json ${CMAKE_CURRENT_BINARY_DIR}/eval_smoke/vision.json
-                       TIMEOUT 120 OUTPUT "\\| 2\\.0 \\| 1 \\| .*\\] done")
+                       TIMEOUT 120 OUTPUT "\\| 2\\.0 \\| 1 \\| .*\\| cup \\| [0-9]+% / .*\\] done")
   lookout_add_cli_test(vision_eval_bad_node_test COMMAND lookout eval vision --nodes 9
                        OUTPUT "--nodes: '9' is not a whole number in \\[1, 8\\]" FAILS)
   lookout_add_cli_test(vision_eval_seed_test

@@ -79,8 +79,15 @@ struct SearchRow {
   Stats position_error, distance_error;
 };
 
+// One object at one position (automatic threshold).
+struct ObjectRow {
+  int images = 0, strongest_on = 0;
+  Stats rfch_err;  // over all its images
+};
+
 struct Row {
   int images = 0;
+  std::map<std::string, ObjectRow> by_object;
   // Per threshold variant (0 automatic, 1 hand-set).
   int hyps[2] = {0, 0}, false_hyps[2] = {0, 0}, detected[2] = {0, 0}, strongest_on[2] = {0, 0};
   Stats rfch, sift, rfch_err, sift_err;
@@ -324,6 +331,8 @@ void run_vision_eval(const VisionEvalConfig& config, std::ostream& out, std::ost
               robot, ptz, noise_seed(static_cast<uint64_t>(node * 1000 + oi * 10 + rep)), &labels);
           const cv::Mat on_object = labels == static_cast<int>(oi);
           ++row.images;
+          ObjectRow& object_row = row.by_object[model.name];
+          ++object_row.images;
           const VoteMatrix vm = compute_vote_matrix(image, model.rfch, options);
           const double thresholds[2] = {model.threshold, config.hand_threshold};
           std::optional<double> rfch_m;
@@ -337,6 +346,7 @@ void run_vision_eval(const VisionEvalConfig& config, std::ostream& out, std::ost
               if (!is_true) ++row.false_hyps[t];
               any_true = any_true || is_true;
               if (h == 0 && is_true) ++row.strongest_on[t];
+              if (h == 0 && is_true && t == 0) ++object_row.strongest_on;
             }
             if (any_true) ++row.detected[t];
             if (t == 0 && !hyps.empty()) {
@@ -346,6 +356,7 @@ void run_vision_eval(const VisionEvalConfig& config, std::ostream& out, std::ost
                       .distance_m;
               row.rfch.add(*rfch_m);
               row.rfch_err.add(std::abs(*rfch_m - truth_m) / truth_m);
+              object_row.rfch_err.add(std::abs(*rfch_m - truth_m) / truth_m);
               if (cv::countNonZero(on_object(vm.cell_rect(hyps[0].row, hyps[0].col))) > 0) {
                 row.rfch_err_on_object.add(std::abs(*rfch_m - truth_m) / truth_m);
               }
@@ -465,7 +476,35 @@ void run_vision_eval(const VisionEvalConfig& config, std::ostream& out, std::ost
                     r.sift_inliers.v.size(), r.sift_inliers.mean(), r.sift_inliers.sd(),
                     r.sift_inliers.min(), r.sift_inliers.max(), 100 * r.sift_inliers_err.median());
     }
+    out << "\nBy object (automatic threshold): images whose strongest hypothesis is on the object, "
+           "and the RFCH median error over all its images with a hypothesis.\n\n| object |";
+    for (const auto& [node, r] : rows) out << format(" %.1f m |", 0.5 * node);
+    out << "\n|---|";
+    for (size_t i = 0; i < rows.size(); ++i) out << "---|";
+    out << "\n";
+    for (const auto& o : world.objects) {
+      if (db.find(o.name) == nullptr) continue;
+      out << "| " << o.name << " |";
+      for (const auto& [node, r] : rows) {
+        const auto it = r.by_object.find(o.name);
+        if (it == r.by_object.end() || it->second.images == 0) {
+          out << " - |";
+          continue;
+        }
+        const ObjectRow& b = it->second;
+        out << format(
+            " %.0f%% / %s |", 100.0 * b.strongest_on / b.images,
+            b.rfch_err.v.empty() ? "-" : format("%.0f%%", 100 * b.rfch_err.median()).c_str());
+      }
+      out << "\n";
+    }
     for (const auto& [node, r] : rows) {
+      nlohmann::json by_object = nlohmann::json::object();
+      for (const auto& [name, b] : r.by_object) {
+        by_object[name] = {{"images", b.images},
+                           {"strongest_on_object", b.strongest_on},
+                           {"rfch_relative_error", stats_json(b.rfch_err)}};
+      }
       jw["positions"].push_back(
           {{"distance_m", 0.5 * node},
            {"images", r.images},
@@ -473,6 +512,7 @@ void run_vision_eval(const VisionEvalConfig& config, std::ostream& out, std::ost
            {"false_hypotheses", {r.false_hyps[0], r.false_hyps[1]}},
            {"detected", {r.detected[0], r.detected[1]}},
            {"strongest_on_object", {r.strongest_on[0], r.strongest_on[1]}},
+           {"by_object", by_object},
            {"rfch_distance_m", stats_json(r.rfch)},
            {"rfch_relative_error", stats_json(r.rfch_err)},
            {"sift_distance_m", stats_json(r.sift)},
