@@ -98,31 +98,28 @@ TEST(LoadVisionOptions, ReadsNestedKeysAndKeepsDefaults) {
   std::filesystem::remove(p);
 }
 
+// Loading `yaml` (written as a file named after `name`) fails with an error that names `what`
+// and the file.
+void expect_error_names(const std::string& name, const std::string& yaml, const std::string& what) {
+  const auto p = write_yaml(name, yaml);
+  const std::string e = load_error(p);
+  EXPECT_NE(e.find(what), std::string::npos) << e;
+  EXPECT_NE(e.find(p.string()), std::string::npos) << e;
+  std::filesystem::remove(p);
+}
+
 TEST(LoadVisionOptions, ErrorsNameTheFileAndTheKey) {
-  const auto unknown = write_yaml("unknown", "rfch:\n  clusterz: 40\n");
-  EXPECT_NE(load_error(unknown).find("'rfch.clusterz' is not a known option"), std::string::npos)
-      << load_error(unknown);
-  EXPECT_NE(load_error(unknown).find(unknown.string()), std::string::npos);
-  const auto type = write_yaml("type", "vote_cell_px: fifteen\n");
-  EXPECT_NE(load_error(type).find("'vote_cell_px' must be an integer"), std::string::npos);
-  const auto tolerance = write_yaml("tolerance", "rfch:\n  scale_mass_tolerance: 0.5\n");
-  EXPECT_NE(load_error(tolerance).find("'rfch.scale_mass_tolerance'"), std::string::npos)
-      << load_error(tolerance);
-  const auto weight = write_yaml("weight", "rfch:\n  background_weight: -1\n");
-  EXPECT_NE(load_error(weight).find("'rfch.background_weight'"), std::string::npos)
-      << load_error(weight);
-  const auto frame = write_yaml("frame", "rfch:\n  frame_background_weight: 2000\n");
-  EXPECT_NE(load_error(frame).find("'rfch.frame_background_weight'"), std::string::npos)
-      << load_error(frame);
-  const auto intensity = write_yaml("intensity", "rfch:\n  fields:\n    intensity_weight: -1\n");
-  EXPECT_NE(load_error(intensity).find("'rfch.fields.intensity_weight'"), std::string::npos)
-      << load_error(intensity);
-  const auto range = write_yaml("range", "max_zoom: 200\n");
-  EXPECT_NE(load_error(range).find("'max_zoom'"), std::string::npos) << load_error(range);
-  EXPECT_NE(load_error(range).find(range.string()), std::string::npos);
+  expect_error_names("unknown", "rfch:\n  clusterz: 40\n", "'rfch.clusterz' is not a known option");
+  expect_error_names("type", "vote_cell_px: fifteen\n", "'vote_cell_px' must be an integer");
+  expect_error_names("tolerance", "rfch:\n  scale_mass_tolerance: 0.5\n",
+                     "'rfch.scale_mass_tolerance'");
+  expect_error_names("weight", "rfch:\n  background_weight: -1\n", "'rfch.background_weight'");
+  expect_error_names("frame", "rfch:\n  frame_background_weight: 2000\n",
+                     "'rfch.frame_background_weight'");
+  expect_error_names("intensity", "rfch:\n  fields:\n    intensity_weight: -1\n",
+                     "'rfch.fields.intensity_weight'");
+  expect_error_names("range", "max_zoom: 200\n", "'max_zoom'");
   EXPECT_THROW(load_vision_options("/nonexistent/vision.yaml"), std::invalid_argument);
-  for (const auto& p : {unknown, type, tolerance, weight, intensity, range})
-    std::filesystem::remove(p);
 }
 
 }  // namespace
