@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <deque>
+#include <limits>
 #include <stdexcept>
 
 #include <opencv2/calib3d.hpp>
@@ -95,13 +96,12 @@ cv::Rect snap_box_to_labels(const VoteMatrix& votes, const cv::Rect& box, double
 
 std::optional<double> vote_mass_width(const VoteMatrix& votes, const std::vector<cv::Point>& cells,
                                       double peak, double aspect, int max_cells,
-                                      double background_quantile) {
+                                      double background_quantile, double full_cell_vote) {
   if (cells.empty() || !(aspect > 0.0)) return std::nullopt;
   int c0 = cells.front().x, c1 = c0, r0 = cells.front().y, r1 = r0;
   for (const cv::Point& c : cells) {
     c0 = std::min(c0, c.x), c1 = std::max(c1, c.x), r0 = std::min(r0, c.y), r1 = std::max(r1, c.y);
   }
-  if (c1 - c0 + 1 > max_cells || r1 - r0 + 1 > max_cells) return std::nullopt;
   // The background's level: a quantile of the frame's votes (most cells are not the object).
   std::vector<float> all(votes.votes.begin<float>(), votes.votes.end<float>());
   const size_t k = std::min(all.size() - 1, static_cast<size_t>(background_quantile * all.size()));
@@ -109,13 +109,31 @@ std::optional<double> vote_mass_width(const VoteMatrix& votes, const std::vector
   const double background = all[k];
   if (!(peak > background)) return std::nullopt;
   // A cell partly on the object votes about in proportion to the part (rejected background pixels
-  // add nothing), so its share of the peak's vote above the background is its covered fraction.
-  double area = 0.0;
-  for (int r = std::max(0, r0 - 1); r <= std::min(votes.rows() - 1, r1 + 1); ++r) {
-    for (int c = std::max(0, c0 - 1); c <= std::min(votes.cols() - 1, c1 + 1); ++c) {
-      const double f = std::clamp((votes.at(r, c) - background) / (peak - background), 0.0, 1.0);
-      area += f * votes.cell_rect(r, c).area();
+  // add nothing), so its share of a wholly covered cell's vote above the background is its covered
+  // fraction; the peak's cell is taken as wholly covered unless it votes under full_cell_vote.
+  const double full = std::max(peak, full_cell_vote);
+  auto covered_px = [&](int r, int c) {
+    if (r < 0 || c < 0 || r >= votes.rows() || c >= votes.cols()) return 0.0;
+    const double f = std::clamp((votes.at(r, c) - background) / (full - background), 0.0, 1.0);
+    return f * votes.cell_rect(r, c).area();
+  };
+  if (full > peak) {
+    // An object under one cell lies within 2 x 2 cells, and the ring beyond adds only background
+    // (the office's cells around a far cup vote half as much as it).
+    const cv::Point p = cells.front();
+    double block = 0.0;
+    for (int r = p.y - 1; r <= p.y; ++r) {
+      for (int c = p.x - 1; c <= p.x; ++c) {
+        block = std::max(block, covered_px(r, c) + covered_px(r, c + 1) + covered_px(r + 1, c) +
+                                    covered_px(r + 1, c + 1));
+      }
     }
+    if (block > 0.0 && block < votes.cell_px * votes.cell_px) return std::sqrt(block * aspect);
+  }
+  if (c1 - c0 + 1 > max_cells || r1 - r0 + 1 > max_cells) return std::nullopt;
+  double area = 0.0;
+  for (int r = r0 - 1; r <= r1 + 1; ++r) {
+    for (int c = c0 - 1; c <= c1 + 1; ++c) area += covered_px(r, c);
   }
   if (!(area > 0.0)) return std::nullopt;
   return std::sqrt(area * aspect);
@@ -124,7 +142,8 @@ std::optional<double> vote_mass_width(const VoteMatrix& votes, const std::vector
 DistanceEstimate estimate_distance_from_votes(
     const VoteMatrix& votes, const Hypothesis& strongest, double threshold, double width_m,
     double hfov_rad, double tolerance, double label_fraction, double height_m, int vote_mass_cells,
-    double peak_fraction, double vote_mass_background_quantile, int vote_mass_max_box_cells) {
+    double peak_fraction, double vote_mass_background_quantile, int vote_mass_max_box_cells,
+    double full_cell_vote, int label_region_margin_cells) {
   const auto cells = associated_cells(
       votes, strongest, std::max(threshold, peak_fraction * strongest.score), tolerance);
   DistanceEstimate d;
@@ -133,6 +152,17 @@ DistanceEstimate estimate_distance_from_votes(
   d.bounding_box_px = cells_bounding_box(votes, cells);
   if (label_fraction > 0.0) {
     d.bounding_box_px = snap_box_to_labels(votes, d.bounding_box_px, label_fraction);
+    if (label_region_margin_cells >= 0) {
+      // Labelled background (the office table, labelled by the cup's orange) can run across the
+      // frame; the object is where the votes are.
+      const auto region =
+          associated_cells(votes, strongest, threshold, std::numeric_limits<double>::infinity());
+      const int g = label_region_margin_cells * votes.cell_px;
+      cv::Rect near = cells_bounding_box(votes, region);
+      near = cv::Rect(near.x - g, near.y - g, near.width + 2 * g, near.height + 2 * g) &
+             cv::Rect(0, 0, votes.image_size.width, votes.image_size.height);
+      d.bounding_box_px &= near;
+    }
   }
   d.apparent_width_px = d.bounding_box_px.width;
   // A snapped box that grew along labelled background (a table edge, a wall of the object's
@@ -144,8 +174,9 @@ DistanceEstimate estimate_distance_from_votes(
   const bool small_box = vote_mass_max_box_cells <= 0 ||
                          d.apparent_width_px <= vote_mass_max_box_cells * votes.cell_px;
   if (vote_mass_cells > 0 && height_m > 0.0 && small_box) {
-    if (const auto w = vote_mass_width(votes, cells, strongest.score, width_m / height_m,
-                                       vote_mass_cells, vote_mass_background_quantile)) {
+    if (const auto w =
+            vote_mass_width(votes, cells, strongest.score, width_m / height_m, vote_mass_cells,
+                            vote_mass_background_quantile, full_cell_vote)) {
       d.apparent_width_px = *w;
     }
   }
@@ -203,7 +234,8 @@ DistanceEstimate estimate_distance_from_votes(const VoteMatrix& votes, const Hyp
       votes, strongest, threshold, width_m, hfov_rad, options.association_tolerance,
       options.distance_label_fraction, height_m, options.distance_vote_mass_cells,
       options.association_peak_fraction, options.distance_vote_mass_background_quantile,
-      options.distance_vote_mass_max_box_cells);
+      options.distance_vote_mass_max_box_cells, options.distance_vote_mass_full_cell_vote,
+      options.distance_label_region_margin_cells);
 }
 
 }  // namespace lookout::vision

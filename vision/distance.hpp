@@ -54,27 +54,34 @@ cv::Rect snap_box_to_labels(const VoteMatrix& votes, const cv::Rect& box, double
 // associated cells and their 8 neighbours, each cell counted by its vote above the background's
 // level (the `background_quantile` of the frame's votes; 0.5: the median) as a fraction of the
 // peak's (clamped to [0, 1]), and the width of a box of that area with the object's aspect
-// (width / height). nullopt when the associated box is more than `max_cells` cells wide or high,
-// or the peak is not above the background's level.
+// (width / height). With `full_cell_vote` above the peak (a cell wholly on the object votes
+// about that, so the peak's cell is only partly on it) the cells count against it instead, and
+// when the 2 x 2 cells holding the peak's (cells.front(), the hypothesis's) and its strongest
+// neighbours count under one cell, the object lies within them and they alone give the area.
+// nullopt when neither holds and the associated box is more than `max_cells` cells wide or high,
+// or when the peak is not above the background's level.
 std::optional<double> vote_mass_width(const VoteMatrix& votes, const std::vector<cv::Point>& cells,
                                       double peak, double aspect, int max_cells,
-                                      double background_quantile = 0.5);
+                                      double background_quantile = 0.5,
+                                      double full_cell_vote = 0.0);
 
 // Paper 3.3.1 with the strongest hypothesis; beyond the paper: associated cells must also reach
 // `peak_fraction` of its score; with `label_fraction` > 0 the box is snapped to the labelled
-// pixels, and with the object's height its width is at most its height times the object's
-// aspect; with `vote_mass_cells` > 0 and the object's height, the width is vote_mass_width()'s
-// when it applies and that box is at most `vote_mass_max_box_cells` cells wide (0: any).
-DistanceEstimate estimate_distance_from_votes(const VoteMatrix& votes, const Hypothesis& strongest,
-                                              double threshold, double width_m, double hfov_rad,
-                                              double tolerance = 0.0, double label_fraction = 0.0,
-                                              double height_m = 0.0, int vote_mass_cells = 0,
-                                              double peak_fraction = 0.0,
-                                              double vote_mass_background_quantile = 0.5,
-                                              int vote_mass_max_box_cells = 0);
+// pixels (kept within `label_region_margin_cells` cells of the box of the cells above the
+// threshold connected to the hypothesis; -1: anywhere), and with the object's height its width is
+// at most its height times the object's aspect; with `vote_mass_cells` > 0 and the object's
+// height, the width is vote_mass_width()'s (with `full_cell_vote`) when it applies and that box is
+// at most `vote_mass_max_box_cells` cells wide (0: any).
+DistanceEstimate estimate_distance_from_votes(
+    const VoteMatrix& votes, const Hypothesis& strongest, double threshold, double width_m,
+    double hfov_rad, double tolerance = 0.0, double label_fraction = 0.0, double height_m = 0.0,
+    int vote_mass_cells = 0, double peak_fraction = 0.0, double vote_mass_background_quantile = 0.5,
+    int vote_mass_max_box_cells = 0, double full_cell_vote = 0.0,
+    int label_region_margin_cells = -1);
 // The same with the options' association and box rules (association_tolerance,
 // distance_label_fraction, distance_vote_mass_cells, association_peak_fraction,
-// distance_vote_mass_background_quantile, distance_vote_mass_max_box_cells): what the search,
+// distance_vote_mass_background_quantile, distance_vote_mass_max_box_cells,
+// distance_vote_mass_full_cell_vote, distance_label_region_margin_cells): what the search,
 // `lookout detect` and the evaluation use.
 DistanceEstimate estimate_distance_from_votes(const VoteMatrix& votes, const Hypothesis& strongest,
                                               double threshold, double width_m, double height_m,

@@ -77,6 +77,8 @@ void VisionOptions::validate() const {
   require_range("distance_label_fraction", distance_label_fraction, 0.0, 1.0);
   require_range("distance_vote_mass_cells", distance_vote_mass_cells, 0, 100);
   require_range("distance_vote_mass_max_box_cells", distance_vote_mass_max_box_cells, 0, 1000);
+  require_range("distance_vote_mass_full_cell_vote", distance_vote_mass_full_cell_vote, 0.0, 1.0);
+  require_range("distance_label_region_margin_cells", distance_label_region_margin_cells, -1, 1000);
   require_range("distance_vote_mass_background_quantile", distance_vote_mass_background_quantile,
                 0.0, 0.99);
   require_range("sift_distance_window", sift_distance_window, 0.0, 100.0);
@@ -214,6 +216,8 @@ VisionOptions load_vision_options(const std::filesystem::path& path) {
       {"distance_label_fraction", r.real(o.distance_label_fraction)},
       {"distance_vote_mass_cells", r.integer(o.distance_vote_mass_cells)},
       {"distance_vote_mass_max_box_cells", r.integer(o.distance_vote_mass_max_box_cells)},
+      {"distance_vote_mass_full_cell_vote", r.real(o.distance_vote_mass_full_cell_vote)},
+      {"distance_label_region_margin_cells", r.integer(o.distance_label_region_margin_cells)},
       {"distance_vote_mass_background_quantile", r.real(o.distance_vote_mass_background_quantile)},
       {"sift_adequate_matches", r.integer(o.sift_adequate_matches)},
       {"sift_rough_matches", r.integer(o.sift_rough_matches)},

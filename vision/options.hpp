@@ -142,6 +142,11 @@ struct VisionOptions {
   // evaluation's whole search needs 2.2-2.4 frames per search at 0.5 m instead of 6-11
   // (docs/EVALUATION.md).
   double distance_label_fraction = 0.7;
+  // ... and kept within this many cells of the box of the cells above the threshold connected to
+  // the hypothesis (-1: anywhere): the cup's orange labels the office table, and its snapped box
+  // grew across the frame (0.5 m read 44-53% too close; 18-35% with 1, 6-9% with 0, which cuts the
+  // wall's mouse pad at 1 m to 32%; docs/EVALUATION.md, "Sub-cell objects").
+  int distance_label_region_margin_cells = 1;
   // Beyond the paper: when the associated cells span at most this many cells in width and height,
   // the apparent width is from the vote mass around them (vote_mass_width in distance.hpp), not
   // from the box of whole cells. 0: the paper's box. 3 brought the median error over images whose
@@ -160,6 +165,14 @@ struct VisionOptions {
   // the object from 18-37% to 15-29% at 2-3 m over three seeds, the wall's staying within 22%
   // (docs/EVALUATION.md, "The vote mass's background level").
   double distance_vote_mass_background_quantile = 0.75;
+  // Beyond the paper: the vote of a cell wholly on the object is taken as at least this, so that
+  // an object under one cell, whose peak cell it only partly covers, is not counted as filling it
+  // (and then only the 2 x 2 cells holding it count; vote_mass_width in distance.hpp). The office's
+  // cup votes 0.24 in a cell it covers to 93%. 0: the peak's vote. 0.25 took the office's median
+  // error over all images at 3.5-4 m from 32-45% to 13-27% over three seeds; the wall's, whose
+  // rejected surroundings lower a small object's votes, rose from 7-23% to 15-27% at 2-4 m
+  // (docs/EVALUATION.md, "Sub-cell objects").
+  double distance_vote_mass_full_cell_vote = 0.25;
   // Distance estimation (paper 3.3.2).
   int sift_adequate_matches = 10;
   int sift_rough_matches = 4;

@@ -240,6 +240,72 @@ TEST(DistanceFromVotes, VoteMassIsNotUsedWhenTheSnappedBoxIsWide) {
   EXPECT_EQ(VisionOptions{}.distance_vote_mass_max_box_cells, 0);
 }
 
+TEST(DistanceFromVotes, AnObjectUnderOneCellIsCountedAgainstAWhollyCoveredCellsVote) {
+  // 15 px cells, background 0.02 (the upper quartile), a wholly covered cell 0.25: a cup under
+  // one cell covers 40% of the peak's cell (0.112 = 0.02 + 0.4 * 0.23) and 10% of its right
+  // neighbour's (0.043), and clutter above it votes 0.066 and 0.043 (the office's photo behind
+  // the cup).
+  std::vector<std::vector<float>> v(6, std::vector<float>(6, 0.02f));
+  v[3][3] = 0.112f;
+  v[3][4] = 0.043f;
+  v[2][3] = 0.066f;
+  v[2][2] = 0.043f;
+  const VoteMatrix vm = matrix(v, 15);
+  const Hypothesis h{3, 3, 0.112f, vm.cell_centre(3, 3)};
+  const auto cells = associated_cells(vm, h, 0.05, 0.0);  // the peak and the clutter above it
+  ASSERT_EQ(cells.size(), 2u);
+  // Against the peak: its cell whole plus half and two quarters of a cell in the ring.
+  const double ring = 1.0 + 0.5 + 0.25 + 0.25;
+  const auto by_peak = vote_mass_width(vm, cells, 0.112, 1.0, 3, 0.75);
+  ASSERT_TRUE(by_peak);
+  EXPECT_NEAR(*by_peak, std::sqrt(ring * 225), 1e-3);
+  // Against 0.25 for a wholly covered cell: the best 2 x 2 cells holding the peak's, 0.7 of a
+  // cell (0.4 + 0.2 + 0.1, the peak's with the clutter above it), not the ring's 1.2.
+  const auto by_full = vote_mass_width(vm, cells, 0.112, 1.0, 3, 0.75, 0.25);
+  ASSERT_TRUE(by_full);
+  EXPECT_NEAR(*by_full, std::sqrt(0.7 * 225), 1e-3);
+  // A full-cell vote below the peak changes nothing; the options' default is 0.25.
+  EXPECT_NEAR(*vote_mass_width(vm, cells, 0.112, 1.0, 3, 0.75, 0.1), *by_peak, 1e-9);
+  VisionOptions o;
+  o.distance_label_fraction = 0.0;
+  EXPECT_DOUBLE_EQ(o.distance_vote_mass_full_cell_vote, 0.25);
+  EXPECT_NEAR(estimate_distance_from_votes(vm, h, 0.05, 0.1, 0.1, 0.8, o).apparent_width_px,
+              *by_full, 1e-9);
+  // Clutter above the threshold leading 4 cells away: too wide for the ring, but the 2 x 2 cells
+  // still hold the object when they count under one cell.
+  std::vector<std::vector<float>> wide = v;
+  for (int r = 0; r < 6; ++r) wide[r][0] = 0.06f;
+  wide[2][1] = 0.062f;
+  wide[2][2] = 0.064f;
+  const VoteMatrix vw = matrix(wide, 15);
+  const auto spread = associated_cells(vw, h, 0.05, 0.0);
+  ASSERT_EQ(spread.size(), 10u);
+  EXPECT_FALSE(vote_mass_width(vw, spread, 0.112, 1.0, 3, 0.75));
+  EXPECT_TRUE(vote_mass_width(vw, spread, 0.112, 1.0, 3, 0.75, 0.25));
+}
+
+TEST(DistanceFromVotes, SnappedBoxStaysNearTheCellsAboveTheThreshold) {
+  // A 150x60 image, 15 px cells: the object's cells (1, 4) and (1, 5) vote, and the labels run
+  // along a table the whole width of the frame, 30 px high.
+  std::vector<std::vector<float>> v(4, std::vector<float>(10, 0.0f));
+  v[1][4] = 0.9f;
+  v[1][5] = 0.6f;
+  VoteMatrix vm = matrix(v, 15);
+  vm.label_stride = 1;
+  vm.labels = cv::Mat(60, 150, CV_16S, cv::Scalar(-1));
+  vm.labels(cv::Rect(0, 15, 150, 30)).setTo(3);
+  const Hypothesis h{1, 4, 0.9f, vm.cell_centre(1, 4)};
+  auto box = [&](int margin) {
+    return estimate_distance_from_votes(vm, h, 0.5, 0.2, 0.8, 0.0, 0.5, 0.0, 0, 0.0, 0.5, 0, 0.0,
+                                        margin)
+        .bounding_box_px;
+  };
+  EXPECT_EQ(box(-1), cv::Rect(0, 15, 150, 30));  // anywhere: the table's extent
+  EXPECT_EQ(box(0), cv::Rect(60, 15, 30, 15));   // the two cells (the table's rows within them)
+  EXPECT_EQ(box(1), cv::Rect(45, 15, 60, 30));
+  EXPECT_EQ(VisionOptions{}.distance_label_region_margin_cells, 1);
+}
+
 TEST(DistanceFromSift, RejectsBadGeometry) {
   EXPECT_THROW(distance_from_apparent_width(0.2, 0.0, 320, 0.8), std::invalid_argument);
   EXPECT_THROW(distance_from_apparent_width(0.2, 10.0, 320, 0.0), std::invalid_argument);

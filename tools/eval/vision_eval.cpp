@@ -232,7 +232,9 @@ void run_vision_eval(const VisionEvalConfig& config, std::ostream& out, std::ost
       {"scale_mass_tolerance", options.rfch.scale_mass_tolerance},
       {"background_weight", options.rfch.background_weight},
       {"frame_background_weight", options.rfch.frame_background_weight},
-      {"distance_vote_mass_max_box_cells", options.distance_vote_mass_max_box_cells}};
+      {"distance_vote_mass_max_box_cells", options.distance_vote_mass_max_box_cells},
+      {"distance_vote_mass_full_cell_vote", options.distance_vote_mass_full_cell_vote},
+      {"distance_label_region_margin_cells", options.distance_label_region_margin_cells}};
   out << format(
       "Options: vote cell %d px, window %d cells, label stride %d px, smaller-mass normalization "
       "%d, association tolerance %.2f, RFCH training scales %zu%s\n\n",
