@@ -81,7 +81,8 @@ TEST(LoadVisionOptions, ReadsNestedKeysAndKeepsDefaults) {
       "  best_training_scale: 0\n  scale_mass_tolerance: 3\n  background_weight: 8\n"
       "  frame_background_weight: 16\n"
       "  fields:\n    scales_px: [1.5]\n    intensity_weight: 0.5\nthreshold:\n  blend: 0.5\n"
-      "distance_vote_mass_max_box_cells: 5\n");
+      "distance_vote_mass_max_box_cells: 5\ndistance_vote_mass_full_cell_vote: 0.3\n"
+      "distance_label_region_margin_cells: -1\n");
   const VisionOptions o = load_vision_options(p);
   EXPECT_EQ(o.vote_cell_px, 10);
   EXPECT_TRUE(o.geometric_check);
@@ -91,6 +92,8 @@ TEST(LoadVisionOptions, ReadsNestedKeysAndKeepsDefaults) {
   EXPECT_DOUBLE_EQ(o.rfch.background_weight, 8.0);
   EXPECT_DOUBLE_EQ(o.rfch.frame_background_weight, 16.0);
   EXPECT_EQ(o.distance_vote_mass_max_box_cells, 5);
+  EXPECT_DOUBLE_EQ(o.distance_vote_mass_full_cell_vote, 0.3);
+  EXPECT_EQ(o.distance_label_region_margin_cells, -1);
   EXPECT_EQ(o.rfch.fields.scales_px, std::vector<double>{1.5});
   EXPECT_DOUBLE_EQ(o.rfch.fields.intensity_weight, 0.5);
   EXPECT_DOUBLE_EQ(o.threshold.blend, 0.5);
@@ -119,6 +122,10 @@ TEST(LoadVisionOptions, ErrorsNameTheFileAndTheKey) {
   expect_error_names("intensity", "rfch:\n  fields:\n    intensity_weight: -1\n",
                      "'rfch.fields.intensity_weight'");
   expect_error_names("range", "max_zoom: 200\n", "'max_zoom'");
+  expect_error_names("full cell", "distance_vote_mass_full_cell_vote: 1.5\n",
+                     "'distance_vote_mass_full_cell_vote'");
+  expect_error_names("margin", "distance_label_region_margin_cells: -2\n",
+                     "'distance_label_region_margin_cells'");
   EXPECT_THROW(load_vision_options("/nonexistent/vision.yaml"), std::invalid_argument);
 }
 
