@@ -21,6 +21,14 @@ VoteMatrix matrix(const std::vector<std::vector<float>>& v, int cell = 10) {
   return vm;
 }
 
+// The vote matrix with labels on every pixel (stride 1), labelled (label 3) only in `labelled`.
+VoteMatrix with_labels(VoteMatrix vm, const cv::Rect& labelled) {
+  vm.label_stride = 1;
+  vm.labels = cv::Mat(vm.image_size, CV_16S, cv::Scalar(-1));
+  vm.labels(labelled).setTo(3);
+  return vm;
+}
+
 TEST(AssociatedCells, FollowMonotonicallyIncreasingPathsAboveTheThreshold) {
   const VoteMatrix vm = matrix({
       {0.1f, 0.3f, 0.4f, 0.1f, 0.1f, 0.1f},
@@ -189,10 +197,8 @@ TEST(DistanceFromVotes, PeakFractionStopsTheRegionAtBackgroundJustAboveTheThresh
 TEST(DistanceFromVotes, SnappedBoxIsNoWiderThanItsHeightTimesTheAspect) {
   // Labels over a 60x15 strip (an object on a labelled table edge): the snapped box is 60 px wide
   // and 15 high, so a square object is taken as 15 px wide.
-  VoteMatrix vm = matrix({{0, 0, 0, 0}, {0, 0.9f, 0, 0}, {0, 0, 0, 0}, {0, 0, 0, 0}}, 15);
-  vm.label_stride = 1;
-  vm.labels = cv::Mat(60, 60, CV_16S, cv::Scalar(-1));
-  vm.labels(cv::Rect(0, 15, 60, 15)).setTo(3);
+  const VoteMatrix vm = with_labels(
+      matrix({{0, 0, 0, 0}, {0, 0.9f, 0, 0}, {0, 0, 0, 0}, {0, 0, 0, 0}}, 15), {0, 15, 60, 15});
   const Hypothesis h{1, 1, 0.9f, vm.cell_centre(1, 1)};
   const auto d = estimate_distance_from_votes(vm, h, 0.5, 0.2, 0.8, 0.0, 0.5, 0.2);
   EXPECT_EQ(d.bounding_box_px, cv::Rect(0, 15, 60, 15));
@@ -222,10 +228,7 @@ TEST(DistanceFromVotes, VoteMassIsNotUsedWhenTheSnappedBoxIsWide) {
   // its peak), and the object's labelled pixels span 120 x 45 px.
   std::vector<std::vector<float>> v(4, std::vector<float>(10, 0.1f));
   v[1][4] = 0.9f;
-  VoteMatrix vm = matrix(v, 15);
-  vm.label_stride = 1;
-  vm.labels = cv::Mat(60, 150, CV_16S, cv::Scalar(-1));
-  vm.labels(cv::Rect(15, 0, 120, 45)).setTo(3);
+  const VoteMatrix vm = with_labels(matrix(v, 15), {15, 0, 120, 45});
   const Hypothesis h{1, 4, 0.9f, vm.cell_centre(1, 4)};
   // An object 0.2 m wide and 0.075 m high: the aspect rule keeps the box 120 px wide.
   auto width = [&](int max_box_cells) {
@@ -290,10 +293,7 @@ TEST(DistanceFromVotes, SnappedBoxStaysNearTheCellsAboveTheThreshold) {
   std::vector<std::vector<float>> v(4, std::vector<float>(10, 0.0f));
   v[1][4] = 0.9f;
   v[1][5] = 0.6f;
-  VoteMatrix vm = matrix(v, 15);
-  vm.label_stride = 1;
-  vm.labels = cv::Mat(60, 150, CV_16S, cv::Scalar(-1));
-  vm.labels(cv::Rect(0, 15, 150, 30)).setTo(3);
+  const VoteMatrix vm = with_labels(matrix(v, 15), {0, 15, 150, 30});
   const Hypothesis h{1, 4, 0.9f, vm.cell_centre(1, 4)};
   auto box = [&](int margin) {
     return estimate_distance_from_votes(vm, h, 0.5, 0.2, 0.8, 0.0, 0.5, 0.0, 0, 0.0, 0.5, 0, 0.0,
