@@ -139,25 +139,25 @@ std::optional<double> vote_mass_width(const VoteMatrix& votes, const std::vector
   return std::sqrt(area * aspect);
 }
 
-DistanceEstimate estimate_distance_from_votes(
-    const VoteMatrix& votes, const Hypothesis& strongest, double threshold, double width_m,
-    double hfov_rad, double tolerance, double label_fraction, double height_m, int vote_mass_cells,
-    double peak_fraction, double vote_mass_background_quantile, int vote_mass_max_box_cells,
-    double full_cell_vote, int label_region_margin_cells) {
+DistanceEstimate estimate_distance_from_votes(const VoteMatrix& votes, const Hypothesis& strongest,
+                                              double threshold, double width_m, double height_m,
+                                              double hfov_rad, const VisionOptions& options) {
+  const double label_fraction = options.distance_label_fraction;
   const auto cells = associated_cells(
-      votes, strongest, std::max(threshold, peak_fraction * strongest.score), tolerance);
+      votes, strongest, std::max(threshold, options.association_peak_fraction * strongest.score),
+      options.association_tolerance);
   DistanceEstimate d;
   d.method = DistanceEstimate::Method::VoteMatrix;
   d.quality = DistanceEstimate::Quality::Rough;
   d.bounding_box_px = cells_bounding_box(votes, cells);
   if (label_fraction > 0.0) {
     d.bounding_box_px = snap_box_to_labels(votes, d.bounding_box_px, label_fraction);
-    if (label_region_margin_cells >= 0) {
+    if (options.distance_label_region_margin_cells >= 0) {
       // Labelled background (the office table, labelled by the cup's orange) can run across the
       // frame; the object is where the votes are.
       const auto region =
           associated_cells(votes, strongest, threshold, std::numeric_limits<double>::infinity());
-      const int g = label_region_margin_cells * votes.cell_px;
+      const int g = options.distance_label_region_margin_cells * votes.cell_px;
       cv::Rect near = cells_bounding_box(votes, region);
       near = cv::Rect(near.x - g, near.y - g, near.width + 2 * g, near.height + 2 * g) &
              cv::Rect(0, 0, votes.image_size.width, votes.image_size.height);
@@ -171,12 +171,13 @@ DistanceEstimate estimate_distance_from_votes(
     d.apparent_width_px =
         std::min<double>(d.apparent_width_px, d.bounding_box_px.height * width_m / height_m);
   }
-  const bool small_box = vote_mass_max_box_cells <= 0 ||
-                         d.apparent_width_px <= vote_mass_max_box_cells * votes.cell_px;
-  if (vote_mass_cells > 0 && height_m > 0.0 && small_box) {
-    if (const auto w =
-            vote_mass_width(votes, cells, strongest.score, width_m / height_m, vote_mass_cells,
-                            vote_mass_background_quantile, full_cell_vote)) {
+  const int max_box_cells = options.distance_vote_mass_max_box_cells;
+  const bool small_box = max_box_cells <= 0 || d.apparent_width_px <= max_box_cells * votes.cell_px;
+  if (options.distance_vote_mass_cells > 0 && height_m > 0.0 && small_box) {
+    if (const auto w = vote_mass_width(votes, cells, strongest.score, width_m / height_m,
+                                       options.distance_vote_mass_cells,
+                                       options.distance_vote_mass_background_quantile,
+                                       options.distance_vote_mass_full_cell_vote)) {
       d.apparent_width_px = *w;
     }
   }
@@ -225,17 +226,6 @@ std::optional<DistanceEstimate> estimate_distance_from_sift(const std::vector<Si
   d.distance_m = k % 2 == 1 ? distances[k / 2] : 0.5 * (distances[k / 2 - 1] + distances[k / 2]);
   d.apparent_width_px = width_m * image_width_px / (2.0 * d.distance_m * std::tan(hfov_rad / 2.0));
   return d;
-}
-
-DistanceEstimate estimate_distance_from_votes(const VoteMatrix& votes, const Hypothesis& strongest,
-                                              double threshold, double width_m, double height_m,
-                                              double hfov_rad, const VisionOptions& options) {
-  return estimate_distance_from_votes(
-      votes, strongest, threshold, width_m, hfov_rad, options.association_tolerance,
-      options.distance_label_fraction, height_m, options.distance_vote_mass_cells,
-      options.association_peak_fraction, options.distance_vote_mass_background_quantile,
-      options.distance_vote_mass_max_box_cells, options.distance_vote_mass_full_cell_vote,
-      options.distance_label_region_margin_cells);
 }
 
 }  // namespace lookout::vision

@@ -65,24 +65,16 @@ std::optional<double> vote_mass_width(const VoteMatrix& votes, const std::vector
                                       double background_quantile = 0.5,
                                       double full_cell_vote = 0.0);
 
-// Paper 3.3.1 with the strongest hypothesis; beyond the paper: associated cells must also reach
-// `peak_fraction` of its score; with `label_fraction` > 0 the box is snapped to the labelled
-// pixels (kept within `label_region_margin_cells` cells of the box of the cells above the
-// threshold connected to the hypothesis; -1: anywhere), and with the object's height its width is
-// at most its height times the object's aspect; with `vote_mass_cells` > 0 and the object's
-// height, the width is vote_mass_width()'s (with `full_cell_vote`) when it applies and that box is
-// at most `vote_mass_max_box_cells` cells wide (0: any).
-DistanceEstimate estimate_distance_from_votes(
-    const VoteMatrix& votes, const Hypothesis& strongest, double threshold, double width_m,
-    double hfov_rad, double tolerance = 0.0, double label_fraction = 0.0, double height_m = 0.0,
-    int vote_mass_cells = 0, double peak_fraction = 0.0, double vote_mass_background_quantile = 0.5,
-    int vote_mass_max_box_cells = 0, double full_cell_vote = 0.0,
-    int label_region_margin_cells = -1);
-// The same with the options' association and box rules (association_tolerance,
-// distance_label_fraction, distance_vote_mass_cells, association_peak_fraction,
-// distance_vote_mass_background_quantile, distance_vote_mass_max_box_cells,
-// distance_vote_mass_full_cell_vote, distance_label_region_margin_cells): what the search,
-// `lookout detect` and the evaluation use.
+// Paper 3.3.1 with the strongest hypothesis, and the options' rules beyond it: associated cells
+// within association_tolerance of a monotone path and reaching association_peak_fraction of its
+// score; with distance_label_fraction > 0 the box is snapped to the labelled pixels (kept within
+// distance_label_region_margin_cells cells of the box of the cells above the threshold connected
+// to the hypothesis; -1: anywhere), and with the object's height (0: unknown) its width is at
+// most its height times the object's aspect; with distance_vote_mass_cells > 0 and the height,
+// the width is vote_mass_width()'s (distance_vote_mass_background_quantile,
+// distance_vote_mass_full_cell_vote) when it applies and that box is at most
+// distance_vote_mass_max_box_cells cells wide (0: any). What the search, `lookout detect` and the
+// evaluation use.
 DistanceEstimate estimate_distance_from_votes(const VoteMatrix& votes, const Hypothesis& strongest,
                                               double threshold, double width_m, double height_m,
                                               double hfov_rad, const VisionOptions& options);

@@ -170,7 +170,7 @@ struct VisionOptions {
   // (and then only the 2 x 2 cells holding it count; vote_mass_width in distance.hpp). The office's
   // cup votes 0.24 in a cell it covers to 93%. 0: the peak's vote. 0.25 took the office's median
   // error over all images at 3.5-4 m from 32-45% to 13-27% over three seeds; the wall's, whose
-  // rejected surroundings lower a small object's votes, rose from 7-23% to 15-27% at 2-4 m
+  // rejected surroundings lower a small object's votes, rose from 7-23% to 14-27% at 2-4 m
   // (docs/EVALUATION.md, "Sub-cell objects").
   double distance_vote_mass_full_cell_vote = 0.25;
   // Distance estimation (paper 3.3.2).

@@ -21,6 +21,20 @@ VoteMatrix matrix(const std::vector<std::vector<float>>& v, int cell = 10) {
   return vm;
 }
 
+// The paper's rule alone (3.3.1): every rule beyond it off; tests turn on the ones they test.
+VisionOptions paper_rule() {
+  VisionOptions o;
+  o.association_tolerance = 0.0;
+  o.association_peak_fraction = 0.0;
+  o.distance_label_fraction = 0.0;
+  o.distance_label_region_margin_cells = -1;
+  o.distance_vote_mass_cells = 0;
+  o.distance_vote_mass_max_box_cells = 0;
+  o.distance_vote_mass_background_quantile = 0.5;
+  o.distance_vote_mass_full_cell_vote = 0.0;
+  return o;
+}
+
 // The vote matrix with labels on every pixel (stride 1), labelled (label 3) only in `labelled`.
 VoteMatrix with_labels(VoteMatrix vm, const cv::Rect& labelled) {
   vm.label_stride = 1;
@@ -64,7 +78,8 @@ TEST(AssociatedCells, ToleranceLetsAStepRiseBySomeOfThePeak) {
 TEST(DistanceFromVotes, PaperEquationOnTheBoundingBoxWidth) {
   const VoteMatrix vm = matrix({{0.0f, 0.6f, 0.9f, 0.6f, 0.0f}}, 15);
   const double hfov = 0.8;
-  const auto d = estimate_distance_from_votes(vm, {0, 2, 0.9f, {37.5, 7.5}}, 0.5, 0.3, hfov);
+  const auto d = estimate_distance_from_votes(vm, {0, 2, 0.9f, {37.5, 7.5}}, 0.5, 0.3, 0.0, hfov,
+                                              paper_rule());
   EXPECT_EQ(d.method, DistanceEstimate::Method::VoteMatrix);
   EXPECT_DOUBLE_EQ(d.apparent_width_px, 45.0);
   // D = W_real * (W_im / (2 D_vote)) / tan(alpha / 2), W_im = 5 cells * 15 px.
@@ -147,10 +162,14 @@ TEST(DistanceFromVotes, VoteMassMeasuresAnObjectSmallerThanItsCells) {
   EXPECT_NEAR(*w, std::sqrt(1.75 * 225 * 4.0 / 3.0), 1e-3);
   // The estimate uses it only with the object's height and when the cells are few enough.
   const double hfov = 0.8;
-  EXPECT_NEAR(
-      estimate_distance_from_votes(vm, h, 0.15, 0.2, hfov, 0.0, 0.0, 0.15, 3).apparent_width_px, *w,
-      1e-9);
-  EXPECT_EQ(estimate_distance_from_votes(vm, h, 0.15, 0.2, hfov).apparent_width_px, 30);
+  VisionOptions o = paper_rule();
+  o.distance_vote_mass_cells = 3;
+  EXPECT_NEAR(estimate_distance_from_votes(vm, h, 0.15, 0.2, 0.15, hfov, o).apparent_width_px, *w,
+              1e-9);
+  EXPECT_EQ(estimate_distance_from_votes(vm, h, 0.15, 0.2, 0.0, hfov, o).apparent_width_px, 30);
+  EXPECT_EQ(
+      estimate_distance_from_votes(vm, h, 0.15, 0.2, 0.15, hfov, paper_rule()).apparent_width_px,
+      30);
   EXPECT_FALSE(vote_mass_width(vm, cells, 0.5, 4.0 / 3.0, 1));   // 2 cells wide: the paper's box
   EXPECT_FALSE(vote_mass_width(vm, cells, 0.05, 4.0 / 3.0, 3));  // peak not above the median
 }
@@ -188,10 +207,10 @@ TEST(DistanceFromVotes, PeakFractionStopsTheRegionAtBackgroundJustAboveTheThresh
   // threshold): the paper's rule takes the whole row, half the peak only the peak's cell.
   const VoteMatrix vm = matrix({{0.8f, 0.3f, 0.29f, 0.28f}}, 15);
   const Hypothesis h{0, 0, 0.8f, vm.cell_centre(0, 0)};
-  EXPECT_EQ(estimate_distance_from_votes(vm, h, 0.2, 0.2, 0.8).apparent_width_px, 60);
-  EXPECT_EQ(
-      estimate_distance_from_votes(vm, h, 0.2, 0.2, 0.8, 0.0, 0.0, 0.0, 0, 0.5).apparent_width_px,
-      15);
+  VisionOptions o = paper_rule();
+  EXPECT_EQ(estimate_distance_from_votes(vm, h, 0.2, 0.2, 0.0, 0.8, o).apparent_width_px, 60);
+  o.association_peak_fraction = 0.5;
+  EXPECT_EQ(estimate_distance_from_votes(vm, h, 0.2, 0.2, 0.0, 0.8, o).apparent_width_px, 15);
 }
 
 TEST(DistanceFromVotes, SnappedBoxIsNoWiderThanItsHeightTimesTheAspect) {
@@ -200,10 +219,12 @@ TEST(DistanceFromVotes, SnappedBoxIsNoWiderThanItsHeightTimesTheAspect) {
   const VoteMatrix vm = with_labels(
       matrix({{0, 0, 0, 0}, {0, 0.9f, 0, 0}, {0, 0, 0, 0}, {0, 0, 0, 0}}, 15), {0, 15, 60, 15});
   const Hypothesis h{1, 1, 0.9f, vm.cell_centre(1, 1)};
-  const auto d = estimate_distance_from_votes(vm, h, 0.5, 0.2, 0.8, 0.0, 0.5, 0.2);
+  VisionOptions o = paper_rule();
+  o.distance_label_fraction = 0.5;
+  const auto d = estimate_distance_from_votes(vm, h, 0.5, 0.2, 0.2, 0.8, o);
   EXPECT_EQ(d.bounding_box_px, cv::Rect(0, 15, 60, 15));
   EXPECT_DOUBLE_EQ(d.apparent_width_px, 15.0);
-  EXPECT_DOUBLE_EQ(estimate_distance_from_votes(vm, h, 0.5, 0.2, 0.8, 0.0, 0.5).apparent_width_px,
+  EXPECT_DOUBLE_EQ(estimate_distance_from_votes(vm, h, 0.5, 0.2, 0.0, 0.8, o).apparent_width_px,
                    60.0);  // without the height: the box's width
 }
 
@@ -218,8 +239,10 @@ TEST(DistanceFromVotes, BoxSnapsToTheLabelledPixels) {
     EXPECT_EQ(snap_box_to_labels(vm, {15, 15, 15, 15}, 0.5), cv::Rect(12, 12, 30, 20))
         << "stride " << stride;
     const Hypothesis h{1, 1, 0.9f, vm.cell_centre(1, 1)};
-    EXPECT_EQ(estimate_distance_from_votes(vm, h, 0.5, 0.2, 0.8).apparent_width_px, 15);
-    EXPECT_EQ(estimate_distance_from_votes(vm, h, 0.5, 0.2, 0.8, 0.0, 0.5).apparent_width_px, 30);
+    VisionOptions o = paper_rule();
+    EXPECT_EQ(estimate_distance_from_votes(vm, h, 0.5, 0.2, 0.0, 0.8, o).apparent_width_px, 15);
+    o.distance_label_fraction = 0.5;
+    EXPECT_EQ(estimate_distance_from_votes(vm, h, 0.5, 0.2, 0.0, 0.8, o).apparent_width_px, 30);
   }
 }
 
@@ -232,9 +255,12 @@ TEST(DistanceFromVotes, VoteMassIsNotUsedWhenTheSnappedBoxIsWide) {
   const Hypothesis h{1, 4, 0.9f, vm.cell_centre(1, 4)};
   // An object 0.2 m wide and 0.075 m high: the aspect rule keeps the box 120 px wide.
   auto width = [&](int max_box_cells) {
-    return estimate_distance_from_votes(vm, h, 0.5, 0.2, 0.8, 0.0, 0.5, 0.075, 3, 0.0, 0.75,
-                                        max_box_cells)
-        .apparent_width_px;
+    VisionOptions o = paper_rule();
+    o.distance_label_fraction = 0.5;
+    o.distance_vote_mass_cells = 3;
+    o.distance_vote_mass_background_quantile = 0.75;
+    o.distance_vote_mass_max_box_cells = max_box_cells;
+    return estimate_distance_from_votes(vm, h, 0.5, 0.2, 0.075, 0.8, o).apparent_width_px;
   };
   const double vote_mass = std::sqrt(225.0 * 0.2 / 0.075);  // one cell at the object's aspect
   EXPECT_NEAR(width(0), vote_mass, 1e-9);
@@ -296,9 +322,10 @@ TEST(DistanceFromVotes, SnappedBoxStaysNearTheCellsAboveTheThreshold) {
   const VoteMatrix vm = with_labels(matrix(v, 15), {0, 15, 150, 30});
   const Hypothesis h{1, 4, 0.9f, vm.cell_centre(1, 4)};
   auto box = [&](int margin) {
-    return estimate_distance_from_votes(vm, h, 0.5, 0.2, 0.8, 0.0, 0.5, 0.0, 0, 0.0, 0.5, 0, 0.0,
-                                        margin)
-        .bounding_box_px;
+    VisionOptions o = paper_rule();
+    o.distance_label_fraction = 0.5;
+    o.distance_label_region_margin_cells = margin;
+    return estimate_distance_from_votes(vm, h, 0.5, 0.2, 0.0, 0.8, o).bounding_box_px;
   };
   EXPECT_EQ(box(-1), cv::Rect(0, 15, 150, 30));  // anywhere: the table's extent
   EXPECT_EQ(box(0), cv::Rect(60, 15, 30, 15));   // the two cells (the table's rows within them)
@@ -342,7 +369,7 @@ TEST_F(CompositeDistance, SiftWithinFivePercentAndVotesWithinSeventyUpTo1p5m) {
     ASSERT_FALSE(hyps.empty()) << d;
     EXPECT_TRUE(rect.contains(cv::Point(hyps[0].image_point))) << d;
     const auto votes = estimate_distance_from_votes(vm, hyps[0], model_->threshold, model_->width_m,
-                                                    cam.hfov_rad(1.0));
+                                                    0.0, cam.hfov_rad(1.0), paper_rule());
     EXPECT_NEAR(votes.distance_m, d, 0.7 * d);
   }
 }
