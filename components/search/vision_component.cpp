@@ -30,6 +30,19 @@ uint8_t distance_method(const vision::DistanceEstimate& d) {
 }  // namespace
 
 VisionComponent::VisionComponent(const runtime::NodeOptions& o) : Node(o) {
+  // First, so that the parameters below default to the file's values and override them.
+  const std::string options_file = declare_parameter<std::string>(
+      "options", "",
+      {"vision options file (YAML with vision/options.hpp's keys; the parameters below override "
+       "single ones); empty: the defaults"});
+  if (!options_file.empty()) {
+    try {
+      options_ = vision::load_vision_options(options_file);
+    } catch (const std::invalid_argument& e) {
+      throw runtime::ParameterError(o.where.str() + ": component '" + name() +
+                                    "': parameter 'options': " + e.what());
+    }
+  }
   const std::string models = declare_parameter<std::string>(
       "object_models", "", {"file whose objects (name, size, photo) the robot knows"});
   const std::string cache = declare_parameter<std::string>(

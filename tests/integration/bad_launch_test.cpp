@@ -1,6 +1,8 @@
 // Bad launch files: non-zero exit, one message naming file, line and key, nothing started.
 #include <gtest/gtest.h>
 
+#include <filesystem>
+
 #include "tests/integration/child_process.hpp"
 
 using namespace lookout::testing;
@@ -72,6 +74,22 @@ TEST(BadLaunch, OutOfRangeAndUnknownParameters) {
   EXPECT_NE(r.err.find("bad.launch.yaml:6"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("'fps'"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("unknown parameter"), std::string::npos) << r.err;
+}
+
+TEST(BadLaunch, BadVisionOptionsFileNamesTheFileAndTheKey) {
+  const auto dir = make_temp_dir("lookout-bad-options");
+  const auto options = dir / "vision_options.yaml";
+  write_file(options, "%YAML:1.0\n---\ndistance_vote_mass_full_cell_vote: 2\n");
+  auto r = run_launch(
+      "components:\n  - name: vision\n    class: lookout::search::Vision\n"
+      "    parameters:\n      options: " +
+      options.string() + "\n");
+  EXPECT_NE(r.code, 0);
+  EXPECT_NE(r.err.find("component 'vision'"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find(options.string()), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("'distance_vote_mass_full_cell_vote'"), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find("running"), std::string::npos) << r.err;
+  std::filesystem::remove_all(dir);
 }
 
 TEST(BadLaunch, MissingFile) {
