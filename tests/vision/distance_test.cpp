@@ -35,6 +35,13 @@ VisionOptions paper_rule() {
   return o;
 }
 
+// ... with the box snapped to labelled pixels.
+VisionOptions snapped_to_labels(double label_fraction) {
+  VisionOptions o = paper_rule();
+  o.distance_label_fraction = label_fraction;
+  return o;
+}
+
 // The vote matrix with labels on every pixel (stride 1), labelled (label 3) only in `labelled`.
 VoteMatrix with_labels(VoteMatrix vm, const cv::Rect& labelled) {
   vm.label_stride = 1;
@@ -219,8 +226,7 @@ TEST(DistanceFromVotes, SnappedBoxIsNoWiderThanItsHeightTimesTheAspect) {
   const VoteMatrix vm = with_labels(
       matrix({{0, 0, 0, 0}, {0, 0.9f, 0, 0}, {0, 0, 0, 0}, {0, 0, 0, 0}}, 15), {0, 15, 60, 15});
   const Hypothesis h{1, 1, 0.9f, vm.cell_centre(1, 1)};
-  VisionOptions o = paper_rule();
-  o.distance_label_fraction = 0.5;
+  VisionOptions o = snapped_to_labels(0.5);
   const auto d = estimate_distance_from_votes(vm, h, 0.5, 0.2, 0.2, 0.8, o);
   EXPECT_EQ(d.bounding_box_px, cv::Rect(0, 15, 60, 15));
   EXPECT_DOUBLE_EQ(d.apparent_width_px, 15.0);
@@ -255,8 +261,7 @@ TEST(DistanceFromVotes, VoteMassIsNotUsedWhenTheSnappedBoxIsWide) {
   const Hypothesis h{1, 4, 0.9f, vm.cell_centre(1, 4)};
   // An object 0.2 m wide and 0.075 m high: the aspect rule keeps the box 120 px wide.
   auto width = [&](int max_box_cells) {
-    VisionOptions o = paper_rule();
-    o.distance_label_fraction = 0.5;
+    VisionOptions o = snapped_to_labels(0.5);
     o.distance_vote_mass_cells = 3;
     o.distance_vote_mass_background_quantile = 0.75;
     o.distance_vote_mass_max_box_cells = max_box_cells;
@@ -322,8 +327,7 @@ TEST(DistanceFromVotes, SnappedBoxStaysNearTheCellsAboveTheThreshold) {
   const VoteMatrix vm = with_labels(matrix(v, 15), {0, 15, 150, 30});
   const Hypothesis h{1, 4, 0.9f, vm.cell_centre(1, 4)};
   auto box = [&](int margin) {
-    VisionOptions o = paper_rule();
-    o.distance_label_fraction = 0.5;
+    VisionOptions o = snapped_to_labels(0.5);
     o.distance_label_region_margin_cells = margin;
     return estimate_distance_from_votes(vm, h, 0.5, 0.2, 0.0, 0.8, o).bounding_box_px;
   };
