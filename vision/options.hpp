@@ -121,6 +121,13 @@ struct VisionOptions {
   // The histogram of a cell is taken over a square of this many cells centred on it (1: the cell
   // alone). Pairs always reach `radius_px` beyond the region.
   int vote_window_cells = 1;
+  // Beyond the paper: a cell is a hypothesis only if it also reaches this fraction of the frame's
+  // strongest hypothesis for the object (0: the paper's rule). Each hypothesis costs the search a
+  // zoom, and on a textured background most weak ones are false: 0.5 takes the office
+  // background's true hypotheses at 1-2 m from 24-37% to 46-67% and its whole searches' frames
+  // down by a fifth, with the same objects found within one of 120 searches (docs/EVALUATION.md,
+  // "Weak hypotheses").
+  double hypothesis_strongest_fraction = 0.5;
   RfchOptions rfch;
   ThresholdOptions threshold;
 

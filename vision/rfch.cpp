@@ -971,7 +971,8 @@ VoteMatrix compute_vote_matrix(const cv::Mat& image, const RfchModel& model,
                              model, options);
 }
 
-std::vector<Hypothesis> find_hypotheses(const VoteMatrix& vm, double threshold) {
+std::vector<Hypothesis> find_hypotheses(const VoteMatrix& vm, double threshold,
+                                        double strongest_fraction) {
   std::vector<Hypothesis> out;
   for (int r = 0; r < vm.rows(); ++r) {
     for (int c = 0; c < vm.cols(); ++c) {
@@ -997,6 +998,10 @@ std::vector<Hypothesis> find_hypotheses(const VoteMatrix& vm, double threshold) 
   }
   std::sort(out.begin(), out.end(),
             [](const Hypothesis& a, const Hypothesis& b) { return a.score > b.score; });
+  if (!out.empty()) {
+    const float weakest = static_cast<float>(strongest_fraction) * out.front().score;
+    std::erase_if(out, [&](const Hypothesis& h) { return h.score < weakest; });
+  }
   return out;
 }
 

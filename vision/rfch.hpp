@@ -139,7 +139,8 @@ VoteMatrix compute_vote_matrix(const cv::Mat& image, const RfchModel& model,
 VoteMatrix compute_vote_matrix_naive(const cv::Mat& labels, const RfchModel& model, int cell_px,
                                      int window_cells, cv::Size image_size = {});
 
-// A vote cell above the object's threshold that beats its 8 neighbours (paper 3.2).
+// A vote cell above the object's threshold that beats its 8 neighbours (paper 3.2), and reaches
+// `strongest_fraction` of the strongest such cell (VisionOptions::hypothesis_strongest_fraction).
 struct Hypothesis {
   int row = 0;
   int col = 0;
@@ -148,6 +149,7 @@ struct Hypothesis {
 };
 
 // Sorted by decreasing score. Ties between neighbours go to the earlier cell in raster order.
-std::vector<Hypothesis> find_hypotheses(const VoteMatrix& votes, double threshold);
+std::vector<Hypothesis> find_hypotheses(const VoteMatrix& votes, double threshold,
+                                        double strongest_fraction = 0.0);
 
 }  // namespace lookout::vision

@@ -404,6 +404,15 @@ TEST(Rfch, HypothesesAreThresholdedLocalMaximaSortedByScore) {
   EXPECT_EQ(h[1].col, 4);
   EXPECT_EQ(h[2].row, 3);
   EXPECT_EQ(h[2].col, 0);
+  // With a strongest fraction, peaks under that fraction of the strongest (0.9) are dropped.
+  const auto strong = find_hypotheses(vm, 0.3, 0.5);  // 0.45 and above
+  ASSERT_EQ(strong.size(), 2u);
+  EXPECT_FLOAT_EQ(strong[1].score, 0.6f);
+  EXPECT_EQ(find_hypotheses(vm, 0.3, 0.0).size(), 3u);  // the paper's rule
+  EXPECT_EQ(find_hypotheses(vm, 0.3, 1.0).size(), 1u);  // the strongest alone
+  VoteMatrix none = vm;
+  none.votes = cv::Mat::zeros(4, 5, CV_32F);
+  EXPECT_TRUE(find_hypotheses(none, 0.3, 0.5).empty());
 }
 
 TEST(Rfch, RejectsBadImages) {
