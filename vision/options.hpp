@@ -202,7 +202,8 @@ struct VisionOptions {
   // Beyond the paper: an object recognized in a frame zoomed more than this many times past the
   // final zoom of its recognition's distance showed only a part of it (an estimate that put it
   // too far); it is localized from that part, then taken once more at that final zoom, and the
-  // new recognition, when there is one, replaces the first.
+  // new recognition, when there is one, replaces the first. An object not recognized in such a
+  // frame is taken once at the final zoom too (docs/EVALUATION.md, "Weak hypotheses").
   double retake_zoom_factor = 1.5;
 
   // Zoom windows (paper 3.4).

@@ -104,6 +104,18 @@ void VisualSearch::recognize_in(const Task& task, const PendingObject& object, c
   t.recognition = rec;
   if (!rec.found) {
     transitions_.push_back(t);
+    // Zoomed far past the final zoom, the frame may show too little of the object for SIFT: the
+    // final step's frame at Eq. 1's zoom, once.
+    if (!task.retake && final_zoom > 0.0 &&
+        frame.camera.zoom > options_.retake_zoom_factor * final_zoom) {
+      Task final_frame;
+      final_frame.retake = true;
+      final_frame.request.camera = frame.camera;
+      final_frame.request.camera.zoom = camera_model_.clamp_zoom(final_zoom);
+      final_frame.request.step = SearchStep::Final;
+      final_frame.objects.push_back({object.name, estimate});
+      push_request(std::move(final_frame));
+    }
     return;
   }
   // The most reliable distance: SIFT on this frame, else the vote matrix estimate, else the one

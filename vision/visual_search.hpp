@@ -126,7 +126,8 @@ class VisualSearch {
     CameraRequest request;
     std::vector<PendingObject> objects;
     int middle_repeats = 0;
-    bool retake = false;  // a final frame again, at the zoom the recognition's distance asks for
+    // A final frame again, at the zoom the distance asks for, after a frame zoomed far past it.
+    bool retake = false;
   };
   // The frame's SIFT features, from its own resolution or (true) doubled.
   using FrameSift = std::function<const SiftFeatures&(bool doubled)>;

@@ -177,6 +177,34 @@ TEST_F(Search, MiddleFrameOfAnObjectLargerThanTrainedIsMeasuredBySift) {
   EXPECT_TRUE(s.done());  // once only
 }
 
+TEST_F(Search, AnObjectNotRecognizedFarPastTheFinalZoomIsTakenAtIt) {
+  // The middle frame twice past the final zoom shows the carton's centre: 15% of its training
+  // features match, against 20% of the whole carton at the final zoom. With recognition at 18%
+  // the first fails, and the final step's frame at Eq. 1's zoom follows, once.
+  options_.recognition_fraction = 0.18;
+  for (const bool carton_there : {true, false}) {
+    VisualSearch s(*db_, {"box"}, {}, {}, options_);
+    double final_zoom = 0.0;
+    const CameraState over = answer_middle_zoomed_past_final(s, final_zoom);
+    ASSERT_FALSE(HasFailure());
+    const auto& t = s.transitions().back();
+    EXPECT_EQ(t.decision, Decision::NotRecognized);
+    EXPECT_LT(t.final_zoom * options_.retake_zoom_factor, over.zoom);
+    const auto final_request = s.next_request();
+    ASSERT_TRUE(final_request);
+    EXPECT_EQ(final_request->step, SearchStep::Final);
+    EXPECT_NEAR(final_request->camera.zoom, t.final_zoom, 1e-9);
+    EXPECT_EQ(final_request->camera.pan_rad, over.pan_rad);
+    s.process(
+        {carton_there ? box_at(1.0, final_request->camera.zoom) : white(), final_request->camera});
+    EXPECT_EQ(s.found().size(), carton_there ? 1u : 0u);
+    if (carton_there) {
+      EXPECT_NEAR(s.found()[0].distance.distance_m, 1.0, 0.1);
+    }
+    EXPECT_TRUE(s.done());  // once only
+  }
+}
+
 TEST_F(Search, AFailedRetakeKeepsTheFirstRecognition) {
   VisualSearch s(*db_, {"box"}, {}, {}, options_);
   double final_zoom = 0.0;
