@@ -294,6 +294,29 @@ void run_vision_eval(const VisionEvalConfig& config, std::ostream& out, std::ost
   out << format("\nHand-set threshold for comparison: %.2f for every object.\n",
                 config.hand_threshold);
 
+  // Figure 7's counts over both backgrounds: the paper's figure is over its whole set of images.
+  std::map<int, Row> pooled;
+  auto detection_table = [&](const std::map<int, Row>& rows) {
+    out << "| distance m | images | hypotheses per image | false ratio | detected | strongest on "
+           "object |\n|---|---|---|---|---|---|\n";
+    for (const auto& [node, r] : rows) {
+      out << format(
+          "| %.1f | %d | %.1f / %.1f | %.0f%% / %.0f%% | %.0f%% / %.0f%% | %.0f%% / %.0f%% |\n",
+          0.5 * node, r.images, double(r.hyps[0]) / r.images, double(r.hyps[1]) / r.images,
+          100.0 * r.false_hyps[0] / std::max(1, r.hyps[0]),
+          100.0 * r.false_hyps[1] / std::max(1, r.hyps[1]), 100.0 * r.detected[0] / r.images,
+          100.0 * r.detected[1] / r.images, 100.0 * r.strongest_on[0] / r.images,
+          100.0 * r.strongest_on[1] / r.images);
+    }
+  };
+  auto detection_json = [](int node, const Row& r) {
+    return nlohmann::json{{"distance_m", 0.5 * node},
+                          {"images", r.images},
+                          {"hypotheses", {r.hyps[0], r.hyps[1]}},
+                          {"false_hypotheses", {r.false_hyps[0], r.false_hyps[1]}},
+                          {"detected", {r.detected[0], r.detected[1]}},
+                          {"strongest_on_object", {r.strongest_on[0], r.strongest_on[1]}}};
+  };
   for (const std::string& world_name : config.worlds) {
     const sim::World world = load(config, world_name);
     sim::CameraRenderer renderer(world, world.camera);
@@ -441,16 +464,16 @@ void run_vision_eval(const VisionEvalConfig& config, std::ostream& out, std::ost
            "hypotheses over all hypotheses; detected: images with at least one hypothesis on the "
            "object; strongest on object: images whose strongest hypothesis overlaps the "
            "object.\n\n";
-    out << "| distance m | images | hypotheses per image | false ratio | detected | strongest on "
-           "object |\n|---|---|---|---|---|---|\n";
+    detection_table(rows);
     for (const auto& [node, r] : rows) {
-      out << format(
-          "| %.1f | %d | %.1f / %.1f | %.0f%% / %.0f%% | %.0f%% / %.0f%% | %.0f%% / %.0f%% |\n",
-          0.5 * node, r.images, double(r.hyps[0]) / r.images, double(r.hyps[1]) / r.images,
-          100.0 * r.false_hyps[0] / std::max(1, r.hyps[0]),
-          100.0 * r.false_hyps[1] / std::max(1, r.hyps[1]), 100.0 * r.detected[0] / r.images,
-          100.0 * r.detected[1] / r.images, 100.0 * r.strongest_on[0] / r.images,
-          100.0 * r.strongest_on[1] / r.images);
+      Row& p = pooled[node];
+      p.images += r.images;
+      for (int t = 0; t < 2; ++t) {
+        p.hyps[t] += r.hyps[t];
+        p.false_hyps[t] += r.false_hyps[t];
+        p.detected[t] += r.detected[t];
+        p.strongest_on[t] += r.strongest_on[t];
+      }
     }
     out << "\nDistance estimates at 1x (Figures 9 and 10): RFCH from the strongest hypothesis "
            "(automatic threshold), SIFT (the paper's median over all matches) when >= 4 matches. "
@@ -510,28 +533,24 @@ void run_vision_eval(const VisionEvalConfig& config, std::ostream& out, std::ost
                            {"strongest_on_object", b.strongest_on},
                            {"rfch_relative_error", stats_json(b.rfch_err)}};
       }
-      jw["positions"].push_back(
-          {{"distance_m", 0.5 * node},
-           {"images", r.images},
-           {"hypotheses", {r.hyps[0], r.hyps[1]}},
-           {"false_hypotheses", {r.false_hyps[0], r.false_hyps[1]}},
-           {"detected", {r.detected[0], r.detected[1]}},
-           {"strongest_on_object", {r.strongest_on[0], r.strongest_on[1]}},
-           {"by_object", by_object},
-           {"rfch_distance_m", stats_json(r.rfch)},
-           {"rfch_relative_error", stats_json(r.rfch_err)},
-           {"sift_distance_m", stats_json(r.sift)},
-           {"sift_relative_error", stats_json(r.sift_err)},
-           {"rfch_relative_error_strongest_on_object", stats_json(r.rfch_err_on_object)},
-           {"sift_inliers_distance_m", stats_json(r.sift_inliers)},
-           {"sift_inliers_relative_error", stats_json(r.sift_inliers_err)},
-           {"both_estimates", r.both},
-           {"rfch_closer", r.rfch_closer},
-           {"recognized", r.recognized},
-           {"recognized_geometric", r.recognized_geo},
-           {"wrong_object_trials", r.wrong_object_trials},
-           {"false_recognitions", r.false_recognitions},
-           {"false_recognitions_geometric", r.false_recognitions_geo}});
+      nlohmann::json position = detection_json(node, r);
+      position.update(nlohmann::json{
+          {"by_object", by_object},
+          {"rfch_distance_m", stats_json(r.rfch)},
+          {"rfch_relative_error", stats_json(r.rfch_err)},
+          {"sift_distance_m", stats_json(r.sift)},
+          {"sift_relative_error", stats_json(r.sift_err)},
+          {"rfch_relative_error_strongest_on_object", stats_json(r.rfch_err_on_object)},
+          {"sift_inliers_distance_m", stats_json(r.sift_inliers)},
+          {"sift_inliers_relative_error", stats_json(r.sift_inliers_err)},
+          {"both_estimates", r.both},
+          {"rfch_closer", r.rfch_closer},
+          {"recognized", r.recognized},
+          {"recognized_geometric", r.recognized_geo},
+          {"wrong_object_trials", r.wrong_object_trials},
+          {"false_recognitions", r.false_recognitions},
+          {"false_recognitions_geometric", r.false_recognitions_geo}});
+      jw["positions"].push_back(std::move(position));
     }
     if (!config.quick) {
       out << "\nSIFT recognition at 1x without zooming (sanity check skipped): recognized = "
@@ -587,6 +606,15 @@ void run_vision_eval(const VisionEvalConfig& config, std::ostream& out, std::ost
            {rfch, sift}, true);
       plot(base + "_closer.png", world_name + ": Figure 10", "percent of images", 100, xs,
            {rfch_closer});
+    }
+    out << std::flush;
+  }
+  if (config.worlds.size() > 1) {
+    out << "\n## Both backgrounds\n\nDetection over the images of every world, as the paper's "
+           "Figure 7 counts its set of test images; automatic / hand-set threshold.\n\n";
+    detection_table(pooled);
+    for (const auto& [node, r] : pooled) {
+      json["both_backgrounds"]["positions"].push_back(detection_json(node, r));
     }
     out << std::flush;
   }
