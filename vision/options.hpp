@@ -124,9 +124,9 @@ struct VisionOptions {
   // Beyond the paper: a cell is a hypothesis only if it also reaches this fraction of the frame's
   // strongest hypothesis for the object (0: the paper's rule). Each hypothesis costs the search a
   // zoom, and on a textured background most weak ones are false: 0.5 takes the office
-  // background's true hypotheses at 1-2 m from 24-37% to 46-67% and its whole searches' frames
-  // down by a fifth, with the same objects found within one of 120 searches (docs/EVALUATION.md,
-  // "Weak hypotheses").
+  // background's true hypotheses at 1-2 m from 24-37% to 46-67%. With the final frame after an
+  // over-zoomed miss (retake_zoom_factor), the office's whole searches find 2 more objects of 120
+  // in a sixth fewer frames, the wall's as many (docs/EVALUATION.md, "Weak hypotheses").
   double hypothesis_strongest_fraction = 0.5;
   RfchOptions rfch;
   ThresholdOptions threshold;
