@@ -102,20 +102,27 @@ void VisualSearch::recognize_in(const Task& task, const PendingObject& object, c
     t.decision = Decision::NotRecognized;
   }
   t.recognition = rec;
+  // A frame zoomed far past the zoom that fits the object shows only a part of it: the final
+  // step's frame once more, at `camera` (that zoom), unless this frame is already one.
+  auto retake = [&](double fit_zoom, const CameraState& camera,
+                    const std::optional<DistanceEstimate>& d) -> std::optional<Task> {
+    if (task.retake || !(fit_zoom > 0.0) ||
+        frame.camera.zoom <= options_.retake_zoom_factor * fit_zoom) {
+      return std::nullopt;
+    }
+    Task r;
+    r.retake = true;
+    r.request.camera = camera;
+    r.request.step = SearchStep::Final;
+    r.objects.push_back({object.name, d});
+    return r;
+  };
   if (!rec.found) {
     transitions_.push_back(t);
-    // Zoomed far past the final zoom, the frame may show too little of the object for SIFT: the
-    // final step's frame at Eq. 1's zoom, once.
-    if (!task.retake && final_zoom > 0.0 &&
-        frame.camera.zoom > options_.retake_zoom_factor * final_zoom) {
-      Task final_frame;
-      final_frame.retake = true;
-      final_frame.request.camera = frame.camera;
-      final_frame.request.camera.zoom = camera_model_.clamp_zoom(final_zoom);
-      final_frame.request.step = SearchStep::Final;
-      final_frame.objects.push_back({object.name, estimate});
-      push_request(std::move(final_frame));
-    }
+    // Too little of the object for SIFT, perhaps: taken at Eq. 1's zoom.
+    CameraState at_final = frame.camera;
+    at_final.zoom = camera_model_.clamp_zoom(final_zoom);
+    if (auto r = retake(final_zoom, at_final, estimate)) push_request(std::move(*r));
     return;
   }
   // The most reliable distance: SIFT on this frame, else the vote matrix estimate, else the one
@@ -146,13 +153,9 @@ void VisualSearch::recognize_in(const Task& task, const PendingObject& object, c
   const double fit_zoom = required_magnification(d->distance_m, model.width_m, model.height_m,
                                                  model.training_size_px(), camera_model_)
                               .magnification;
-  Task retake;
-  retake.retake = !task.retake && frame.camera.zoom > options_.retake_zoom_factor * fit_zoom;
-  if (retake.retake) {
-    retake.request.camera = point_camera_at(frame.camera, f.image_point, fit_zoom, camera_model_);
-    retake.request.step = SearchStep::Final;
-    retake.objects.push_back({object.name, d});
-  }
+  // Localized from the part it showed, then taken again whole.
+  auto again =
+      retake(fit_zoom, point_camera_at(frame.camera, f.image_point, fit_zoom, camera_model_), d);
   if (auto earlier = found_entry(object.name); earlier != found_.end()) {
     *earlier = std::move(f);  // a retake's recognition
   } else {
@@ -170,7 +173,7 @@ void VisualSearch::recognize_in(const Task& task, const PendingObject& object, c
   queue_.erase(std::remove_if(queue_.begin(), queue_.end(),
                               [](const Task& t2) { return t2.objects.empty(); }),
                queue_.end());
-  if (retake.retake) push_request(std::move(retake));
+  if (again) push_request(std::move(*again));
 }
 
 void VisualSearch::process(const Frame& frame) {
