@@ -16,7 +16,7 @@ struct Result {
 };
 
 Result run_launch(const std::string& text) {
-  const auto dir = make_temp_dir("lookout-bad");
+  const TempDir dir("lookout-bad");
   const auto file = dir / "bad.launch.yaml";
   write_file(file, text);
   ChildProcess p({LOOKOUT_CONTAINER, file.string(), "--duration", "5"});
@@ -77,7 +77,7 @@ TEST(BadLaunch, OutOfRangeAndUnknownParameters) {
 }
 
 TEST(BadLaunch, BadVisionOptionsFileNamesTheFileAndTheKey) {
-  const auto dir = make_temp_dir("lookout-bad-options");
+  const TempDir dir("lookout-bad-options");
   const auto options = dir / "vision_options.yaml";
   write_file(options, "%YAML:1.0\n---\ndistance_vote_mass_full_cell_vote: 2\n");
   auto r = run_launch(
@@ -89,7 +89,6 @@ TEST(BadLaunch, BadVisionOptionsFileNamesTheFileAndTheKey) {
   EXPECT_NE(r.err.find(options.string()), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("'distance_vote_mass_full_cell_vote'"), std::string::npos) << r.err;
   EXPECT_EQ(r.err.find("running"), std::string::npos) << r.err;
-  std::filesystem::remove_all(dir);
 }
 
 TEST(BadLaunch, MissingFile) {
@@ -99,7 +98,7 @@ TEST(BadLaunch, MissingFile) {
 }
 
 TEST(BadLaunch, ValidFileChecksClean) {
-  const auto dir = make_temp_dir("lookout-good");
+  const TempDir dir("lookout-good");
   write_file(dir / "good.launch.yaml", kCamera);
   ChildProcess p({LOOKOUT_CONTAINER, (dir / "good.launch.yaml").string(), "--check"});
   EXPECT_EQ(p.wait(20s), 0) << p.err();

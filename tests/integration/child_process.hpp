@@ -30,6 +30,25 @@ inline std::filesystem::path make_temp_dir(const std::string& stem) {
   return pattern;
 }
 
+// A fresh directory under the temporary directory, removed with its files when it goes out of
+// scope, so that test runs leave nothing behind.
+class TempDir {
+ public:
+  explicit TempDir(const std::string& stem) : path_(make_temp_dir(stem)) {}
+  ~TempDir() {
+    std::error_code ec;
+    std::filesystem::remove_all(path_, ec);
+  }
+  TempDir(const TempDir&) = delete;
+  TempDir& operator=(const TempDir&) = delete;
+  const std::filesystem::path& path() const { return path_; }
+  operator const std::filesystem::path&() const { return path_; }  // NOLINT: used as its path
+  std::filesystem::path operator/(const std::string& name) const { return path_ / name; }
+
+ private:
+  std::filesystem::path path_;
+};
+
 inline std::string read_file(const std::filesystem::path& p) {
   std::ifstream in(p);
   std::stringstream ss;

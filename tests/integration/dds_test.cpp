@@ -26,8 +26,7 @@ namespace {
 const std::string kContainer = LOOKOUT_CONTAINER;
 const std::string kTopicTool = LOOKOUT_TOPIC_TOOL;
 
-std::filesystem::path camera_launch(const std::string& extra = "") {
-  const auto dir = make_temp_dir("lookout-launch");
+std::filesystem::path camera_launch(const TempDir& dir, const std::string& extra = "") {
   write_file(dir / "camera.launch.yaml", R"(components:
   - name: camera
     class: lookout::demo::SyntheticCamera
@@ -47,7 +46,8 @@ std::shared_ptr<Node> make_node(const std::shared_ptr<Context>& c, const std::st
 }  // namespace
 
 TEST(Dds, ContainerSendsImagesToAnotherProcess) {
-  ChildProcess container({kContainer, camera_launch().string()});
+  const TempDir dir("lookout-launch");
+  ChildProcess container({kContainer, camera_launch(dir).string()});
   auto c = Context::create();
   auto node = make_node(c, "viewer");
   std::vector<std::shared_ptr<const sensor_msgs::msg::Image>> got;
@@ -103,7 +103,8 @@ TEST(Dds, LateJoinerGetsLatchedSampleOverDds) {
 }
 
 TEST(Dds, TopicListAndHzSeeTheContainer) {
-  ChildProcess container({kContainer, camera_launch().string()});
+  const TempDir dir("lookout-launch");
+  ChildProcess container({kContainer, camera_launch(dir).string()});
   ChildProcess hz({kTopicTool, "hz", "/camera/image_raw", "--count", "30", "--timeout", "40"});
   EXPECT_EQ(hz.wait(45s), 0) << hz.err();
   EXPECT_NE(hz.out().find("average rate:"), std::string::npos) << hz.out();
@@ -133,7 +134,8 @@ std::filesystem::path write_split_launch(const std::filesystem::path& dir, doubl
 }
 
 TEST(Dds, SplitLaunchRunsEachProcessAndTheyTalk) {
-  const auto launch = write_split_launch(make_temp_dir("lookout-split"), 40.0);
+  const TempDir dir("lookout-split");
+  const auto launch = write_split_launch(dir.path(), 40.0);
   ChildProcess container({kContainer, launch.string(), "--duration", "6"});
   EXPECT_EQ(container.wait(30s), 0) << container.err();
   const std::string err = container.err();
@@ -155,7 +157,8 @@ bool alive(pid_t pid) {
 }
 
 TEST(Dds, SplitLaunchChildrenEndWhenTheSupervisorIsKilled) {
-  const auto launch = write_split_launch(make_temp_dir("lookout-split-kill"), 10.0);
+  const TempDir dir("lookout-split-kill");
+  const auto launch = write_split_launch(dir.path(), 10.0);
   ChildProcess container({kContainer, launch.string()});
   std::vector<pid_t> children;
   const auto until = std::chrono::steady_clock::now() + 20s;

@@ -63,7 +63,7 @@ void expect_every_object(const nlohmann::json& j) {
 }  // namespace
 
 TEST(Search, OfficeRoomFindsObjectsAndLocalizesThem) {
-  const auto run = make_temp_dir("lookout-search");
+  const TempDir run("lookout-search");
   ChildProcess p(search_args("sim_search.launch.yaml", "office_room.yaml", run));
   ASSERT_EQ(p.wait(600s), 0) << p.err();
   const auto j = results(run);
@@ -79,7 +79,7 @@ TEST(Search, OfficeRoomFindsObjectsAndLocalizesThem) {
 }
 
 TEST(Search, ThreeRoomsAreVisitedNextClosestFirst) {
-  const auto run = make_temp_dir("lookout-search");
+  const TempDir run("lookout-search");
   ChildProcess p(search_args("sim_search.launch.yaml", "three_rooms.yaml", run));
   ASSERT_EQ(p.wait(600s), 0) << p.err();
   // Rooms in the order the robot drove to them: each room is entered once, all of it searched.
@@ -108,14 +108,14 @@ TEST(Search, ThreeRoomsAreVisitedNextClosestFirst) {
 // one view per pair, detection to one vote cell), which plans views through the furniture, misses
 // some (docs/EVALUATION.md, "3D-aware planning").
 TEST(Search, OccludedRoomOctoMapPlannerFindsWhatThePaperGridPlannerMisses) {
-  const auto octo = make_temp_dir("lookout-search");
+  const TempDir octo("lookout-search");
   ChildProcess a(search_args("sim_search.launch.yaml", "occluded_room.yaml", octo));
   ASSERT_EQ(a.wait(600s), 0) << a.err();
   const auto j = results(octo);
   EXPECT_EQ(j["found"].size(), 6u) << j.dump(2);
   expect_every_object(j);
 
-  const auto grid = make_temp_dir("lookout-search");
+  const TempDir grid("lookout-search");
   auto args = search_args("sim_search.launch.yaml", "occluded_room.yaml", grid);
   for (const char* set : {"planner.planner:=grid", "planner.views_per_pair:=1",
                           "planner.detection_vote_cells:=1", "planner.cover_free_cells:=false"}) {
@@ -129,8 +129,8 @@ TEST(Search, OccludedRoomOctoMapPlannerFindsWhatThePaperGridPlannerMisses) {
 }
 
 TEST(Search, SplitLaunchFindsWhatTheSingleContainerFinds) {
-  const auto single = make_temp_dir("lookout-search");
-  const auto split = make_temp_dir("lookout-search");
+  const TempDir single("lookout-search");
+  const TempDir split("lookout-search");
   ChildProcess a(search_args("sim_search.launch.yaml", "office_room.yaml", single));
   ASSERT_EQ(a.wait(600s), 0) << a.err();
   ChildProcess b(search_args("sim_search_split.launch.yaml", "office_room.yaml", split));
@@ -145,7 +145,7 @@ TEST(Search, SplitLaunchFindsWhatTheSingleContainerFinds) {
 }
 
 TEST(Search, UnknownObjectIsRejectedWithAClearStatus) {
-  const auto run = make_temp_dir("lookout-search");
+  const TempDir run("lookout-search");
   auto args = search_args("sim_search.launch.yaml", "office_room.yaml", run);
   args.insert(args.end(), {"--set", "search.auto_start:=false", "--duration", "120"});
   ChildProcess p(args);
@@ -185,7 +185,7 @@ TEST(Search, UnknownObjectIsRejectedWithAClearStatus) {
 }
 
 TEST(Search, SigintMidSearchKeepsWhatWasFound) {
-  const auto run = make_temp_dir("lookout-search");
+  const TempDir run("lookout-search");
   ChildProcess p(search_args("sim_search.launch.yaml", "office_room.yaml", run));
   // Wait for the first object, then interrupt.
   bool any = false;
@@ -204,7 +204,7 @@ TEST(Search, SigintMidSearchKeepsWhatWasFound) {
 }
 
 TEST(Search, CameraThatStopsPublishingSkipsViewsAndTheSearchEnds) {
-  const auto run = make_temp_dir("lookout-search");
+  const TempDir run("lookout-search");
   auto args = search_args("sim_search.launch.yaml", "office_room.yaml", run);
   // No frame ever comes: not on motion, not on a timer.
   args.insert(args.end(), {"--set", "sim.frame_on_motion:=false", "--set", "sim.camera_rate:=0",
@@ -222,7 +222,7 @@ TEST(Search, CameraThatStopsPublishingSkipsViewsAndTheSearchEnds) {
 TEST(Search, UnreachableNodeIsSkippedAndThePlanRepaired) {
   // The robot's world has node 4 cut off (the first node it drives to from node 1, so it is tried
   // before every object is found); the planner's map still shows its edges.
-  const auto dir = make_temp_dir("lookout-world");
+  const TempDir dir("lookout-world");
   std::string world = read_file(kSource + "/launch_scripts/worlds/office_room.yaml");
   const std::string edges =
       "edges: [[1, 2], [2, 9], [9, 3], [1, 4], [2, 5], [3, 6], [4, 5], [5, 6], [4, 7], [5, 8],\n"
@@ -232,7 +232,7 @@ TEST(Search, UnreachableNodeIsSkippedAndThePlanRepaired) {
   world.replace(at, edges.size(),
                 "edges: [[1, 2], [2, 9], [9, 3], [2, 5], [3, 6], [5, 6], [5, 8], [7, 8]]");
   write_file(dir / "cut.yaml", world);
-  const auto run = make_temp_dir("lookout-search");
+  const TempDir run("lookout-search");
   auto args = search_args("sim_search.launch.yaml", "office_room.yaml", run);
   args.insert(args.end(), {"--set", "sim.world:=" + (dir / "cut.yaml").string()});
   ChildProcess p(args);
