@@ -32,6 +32,7 @@ void VisionOptions::validate() const {
   require_range("vote_cell_px", vote_cell_px, 2, 200);
   require_range("vote_window_cells", vote_window_cells, 1, 15);
   require_range("hypothesis_strongest_fraction", hypothesis_strongest_fraction, 0.0, 1.0);
+  require_range("hypothesis_frame_weight", hypothesis_frame_weight, 0.0, 1000.0);
   if (vote_window_cells % 2 == 0) {
     throw std::invalid_argument("vision option 'vote_window_cells' must be odd, in [1, 15]");
   }
@@ -209,6 +210,7 @@ VisionOptions load_vision_options(const std::filesystem::path& path) {
       {"vote_cell_px", r.integer(o.vote_cell_px)},
       {"vote_window_cells", r.integer(o.vote_window_cells)},
       {"hypothesis_strongest_fraction", r.real(o.hypothesis_strongest_fraction)},
+      {"hypothesis_frame_weight", r.real(o.hypothesis_frame_weight)},
       {"rfch",
        [&](const cv::FileNode& n, const std::string& key) { r.read_map(n, key + ".", rfch); }},
       {"threshold",

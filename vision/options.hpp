@@ -128,6 +128,16 @@ struct VisionOptions {
   // over-zoomed miss (retake_zoom_factor), the office's whole searches find 2 more objects of 120
   // in a sixth fewer frames, the wall's as many (docs/EVALUATION.md, "Weak hypotheses").
   double hypothesis_strongest_fraction = 0.5;
+  // Beyond the paper: ... and its vote with frame weights of this weight (Swain and Ballard's
+  // ratio histogram, as RfchOptions::frame_background_weight scores a whole matrix) must reach the
+  // fraction of the largest such vote among the frame's hypotheses; the strongest is always kept,
+  // so every distance estimate stays the same. Pairs the whole frame is full of (the office's
+  // back wall, a tiled photo of books) then count less: at 3-4 m on the office 63 of seed 0's 229
+  // false hypotheses go, and 3 of its 69 true ones. 64 takes the true hypotheses at 4 m over both
+  // backgrounds from 28-32% to 33-41% over six seeds, 1-2 of 50 images fewer detected; the office's
+  // whole searches find 37/38/38 of 40 instead of 37/39/39 in a tenth fewer frames
+  // (docs/EVALUATION.md, "Frame-weighted hypotheses"). 0: off.
+  double hypothesis_frame_weight = 64.0;
   RfchOptions rfch;
   ThresholdOptions threshold;
 

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <numeric>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -559,17 +560,18 @@ double weighted_score(double inter, double weighted_mass, double mass, double re
 }
 
 // The bin weights a frame is scored with: the model's background weights (none: empty), each
-// lowered with the model's frame background weight mu to e / (e / w + mu * f), f the frame's pairs
-// per lattice pixel (`frame`, summed over `lattice_pixels`). Without frame weights the model's
-// own; with them, `storage` filled.
+// lowered with a frame background weight (the model's unless given) to e / (e / w + mu * f), f the
+// frame's pairs per lattice pixel (`frame`, summed over `lattice_pixels`). Without frame weights
+// the model's own; with them, `storage` filled.
 const std::vector<CooccurrenceHistogram>& frame_bin_weights(
     const RfchModel& model, const CooccurrenceHistogram& frame, double lattice_pixels,
-    std::vector<CooccurrenceHistogram>& storage) {
-  if (!(model.frame_background_weight > 0.0) || !(lattice_pixels > 0.0)) return model.bin_weights;
+    std::vector<CooccurrenceHistogram>& storage, std::optional<double> frame_weight = {}) {
+  const double weight = frame_weight.value_or(model.frame_background_weight);
+  if (!(weight > 0.0) || !(lattice_pixels > 0.0) || frame.empty()) return model.bin_weights;
   const size_t n = model.scale_histograms.size() + 1;
   storage = model.bin_weights;
   if (storage.empty()) storage.assign(n, CooccurrenceHistogram(model.histogram.size(), 1.0));
-  const double mu = model.frame_background_weight / lattice_pixels;
+  const double mu = weight / lattice_pixels;
   for (size_t s = 0; s < n; ++s) {
     const CooccurrenceHistogram& e = density_of(model, s);
     CooccurrenceHistogram& w = storage[s];
@@ -665,10 +667,9 @@ void score_windows(VoteMatrix& vm, const std::vector<int32_t>& cells, const Rfch
                    int window_cells) {
   const int bins = tri_size(model.clusters());
   const int rows = vm.rows(), cols = vm.cols();
-  CooccurrenceHistogram frame(bins, 0.0);
-  if (model.frame_background_weight > 0.0) {
-    for (size_t i = 0; i < cells.size(); ++i) frame[i % bins] += cells[i];
-  }
+  CooccurrenceHistogram& frame = vm.frame_pairs;
+  frame.assign(bins, 0.0);
+  for (size_t i = 0; i < cells.size(); ++i) frame[i % bins] += cells[i];
   std::vector<CooccurrenceHistogram> storage;
   const auto& weights =
       frame_bin_weights(model, frame, static_cast<double>(vm.labels.total()), storage);
@@ -849,7 +850,8 @@ void score_cells(VoteMatrix& vm, const cv::Mat& labels, const RfchModel& model) 
   const bool framed = model.frame_background_weight > 0.0;
   std::vector<std::pair<int, int32_t>> counts;
   std::vector<size_t> starts{0};
-  CooccurrenceHistogram frame(framed ? model.histogram.size() : 0, 0.0);
+  CooccurrenceHistogram& frame = vm.frame_pairs;
+  frame.assign(model.histogram.size(), 0.0);
   if (framed) {
     accumulate_cells(labels, model, vm.cell_px, vm.image_size, vm.rows(), vm.cols(),
                      [&](int, int, const CellCounts& cell) {
@@ -873,6 +875,7 @@ void score_cells(VoteMatrix& vm, const cv::Mat& labels, const RfchModel& model) 
       weighted_mass[s] += weighted ? weights[s][i] * d[i] : d[i];
     }
   }
+  std::vector<int32_t> frame_full(framed ? 0 : static_cast<size_t>(k) * k, 0);  // K x K pairs
   // One bin of a cell into the sums. Written out in each loop below rather than passed as a
   // visitor: the nested lambdas cost the default path 8% (docs/BENCHMARKS.md, "Frame weights").
   if (framed) {
@@ -911,7 +914,21 @@ void score_cells(VoteMatrix& vm, const cv::Mat& labels, const RfchModel& model) 
                      });
                      vm.votes.at<float>(r, c) = static_cast<float>(best_scale_score(
                          inter, weighted_mass, density_mass, pixels, region_mass, model));
+                     // The frame's pairs, row by row of present labels: a bin-by-bin sum in the
+                     // loop above costs the vote matrix a tenth more.
+                     for (const int a : cell.present) {
+                       const int32_t* row = &cell.full[static_cast<size_t>(a) * k];
+                       int32_t* out = &frame_full[static_cast<size_t>(a) * k];
+                       for (int b = 0; b < k; ++b) out[b] += row[b];
+                     }
                    });
+  for (int a = 0; a < k; ++a) {
+    for (int b = a; b < k; ++b) {
+      frame[tri_index(a, b, k)] = b == a ? frame_full[static_cast<size_t>(a) * k + a]
+                                         : frame_full[static_cast<size_t>(a) * k + b] +
+                                               frame_full[static_cast<size_t>(b) * k + a];
+    }
+  }
 }
 
 }  // namespace
@@ -921,6 +938,7 @@ VoteMatrix compute_vote_matrix(const cv::Mat& labels, const RfchModel& model, in
   VoteMatrix vm = empty_vote_matrix(labelled_image_size(labels, model, image_size), cell_px);
   vm.labels = labels;
   vm.label_stride = model.label_stride;
+  vm.window_cells = window_cells;
   if (window_cells == 1) {
     score_cells(vm, labels, model);
     return vm;
@@ -1003,6 +1021,49 @@ std::vector<Hypothesis> find_hypotheses(const VoteMatrix& vm, double threshold,
     std::erase_if(out, [&](const Hypothesis& h) { return h.score < weakest; });
   }
   return out;
+}
+
+double frame_weighted_vote(const VoteMatrix& vm, const RfchModel& model, int row, int col,
+                           double frame_weight) {
+  if (vm.labels.empty() || vm.frame_pairs.size() != model.histogram.size()) {
+    throw std::invalid_argument(
+        "frame-weighted vote: the vote matrix has no labels or frame pairs");
+  }
+  if (row < 0 || col < 0 || row >= vm.rows() || col >= vm.cols()) {
+    throw std::invalid_argument("frame-weighted vote: no cell (" + std::to_string(row) + ", " +
+                                std::to_string(col) + ")");
+  }
+  const int half = vm.window_cells / 2;
+  const cv::Rect region = cv::Rect((col - half) * vm.cell_px, (row - half) * vm.cell_px,
+                                   vm.window_cells * vm.cell_px, vm.window_cells * vm.cell_px) &
+                          cv::Rect(0, 0, vm.image_size.width, vm.image_size.height);
+  const cv::Rect lattice = lattice_rect(region, model.label_stride);
+  const auto h = cooccurrence_histogram(vm.labels, lattice, model.clusters(),
+                                        model.radius_px / model.label_stride);
+  std::vector<CooccurrenceHistogram> storage;
+  const auto& weights = frame_bin_weights(
+      model, vm.frame_pairs, static_cast<double>(vm.labels.total()), storage, frame_weight);
+  return intersection_score(h.data(), lattice.area(), model, weights);
+}
+
+std::vector<Hypothesis> object_hypotheses(const VoteMatrix& vm, const RfchModel& model,
+                                          double threshold, const VisionOptions& options) {
+  auto hyps = find_hypotheses(vm, threshold, options.hypothesis_strongest_fraction);
+  if (!(options.hypothesis_frame_weight > 0.0) || hyps.size() < 2 || vm.frame_pairs.empty()) {
+    return hyps;
+  }
+  std::vector<double> framed(hyps.size());
+  for (size_t i = 0; i < hyps.size(); ++i) {
+    framed[i] =
+        frame_weighted_vote(vm, model, hyps[i].row, hyps[i].col, options.hypothesis_frame_weight);
+  }
+  const double weakest =
+      options.hypothesis_strongest_fraction * *std::max_element(framed.begin(), framed.end());
+  std::vector<Hypothesis> kept{hyps.front()};
+  for (size_t i = 1; i < hyps.size(); ++i) {
+    if (framed[i] >= weakest) kept.push_back(hyps[i]);
+  }
+  return kept;
 }
 
 double image_similarity(const cv::Mat& image, const RfchModel& model) {

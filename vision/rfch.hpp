@@ -116,6 +116,10 @@ struct VoteMatrix {
   cv::Mat votes;   // rows x cols of cells, CV_32F similarities in [0, 1]
   cv::Mat labels;  // the labels the votes came from (CV_16S, on the lattice of label_stride)
   int label_stride = 1;
+  int window_cells = 1;  // a cell's region: a square of this many cells centred on it
+  // The pairs of the whole label image (the sum of the cells' histograms; empty when the matrix
+  // was not computed from labels), for frame weights (frame_weighted_vote).
+  CooccurrenceHistogram frame_pairs;
   int rows() const { return votes.rows; }
   int cols() const { return votes.cols; }
   float at(int row, int col) const { return votes.at<float>(row, col); }
@@ -151,5 +155,18 @@ struct Hypothesis {
 // Sorted by decreasing score. Ties between neighbours go to the earlier cell in raster order.
 std::vector<Hypothesis> find_hypotheses(const VoteMatrix& votes, double threshold,
                                         double strongest_fraction = 0.0);
+
+// The vote of one cell's region scored with the bin weights lowered by the frame's own pairs at
+// `frame_weight` (as RfchOptions::frame_background_weight does for a whole matrix, whatever the
+// model's). Needs the matrix's labels and frame pairs; throws std::invalid_argument without them.
+double frame_weighted_vote(const VoteMatrix& votes, const RfchModel& model, int row, int col,
+                           double frame_weight);
+
+// The hypotheses of one object as the search and the tools take them: find_hypotheses with the
+// options' strongest fraction, and, with VisionOptions::hypothesis_frame_weight, without the
+// hypotheses whose frame-weighted votes stay under that fraction of the largest such vote among
+// them. The strongest hypothesis is always kept.
+std::vector<Hypothesis> object_hypotheses(const VoteMatrix& votes, const RfchModel& model,
+                                          double threshold, const VisionOptions& options);
 
 }  // namespace lookout::vision

@@ -132,7 +132,7 @@ void VisualSearch::recognize_in(const Task& task, const PendingObject& object, c
   if (!d) d = object.previous;
   if (!d) {
     const VoteMatrix vm = compute_vote_matrix(frame.image, model.rfch, options_);
-    const auto hyps = find_hypotheses(vm, model.threshold, options_.hypothesis_strongest_fraction);
+    const auto hyps = object_hypotheses(vm, model.rfch, model.threshold, options_);
     if (!hyps.empty()) {
       d = estimate_distance_from_votes(vm, hyps.front(), model.threshold, model.width_m,
                                        model.height_m, camera_model_.hfov_rad(frame.camera.zoom),
@@ -230,7 +230,7 @@ void VisualSearch::process(const Frame& frame) {
     const ObjectModel& model = db_.get(o.name);
     const VoteMatrix vm = compute_vote_matrix(
         fields_for(model.rfch.fields, model.rfch.label_stride), model.rfch, options_);
-    const auto hyps = find_hypotheses(vm, model.threshold, options_.hypothesis_strongest_fraction);
+    const auto hyps = object_hypotheses(vm, model.rfch, model.threshold, options_);
     Transition t{task.request.id, task.request.step, o.name, Decision::NoHypothesis, zc, 0.0,
                  std::nullopt,    std::nullopt};
     if (hyps.empty()) {

@@ -31,6 +31,7 @@ TEST(VisionOptions, DefaultsAreThePapers) {
   EXPECT_DOUBLE_EQ(o.rfch.fields.intensity_weight, 0.4);   // beyond the notes
   EXPECT_DOUBLE_EQ(o.rfch.frame_background_weight, 0.0);   // beyond the notes, off
   EXPECT_DOUBLE_EQ(o.hypothesis_strongest_fraction, 0.5);  // beyond the paper
+  EXPECT_DOUBLE_EQ(o.hypothesis_frame_weight, 64.0);       // beyond the paper
   EXPECT_NO_THROW(o.validate());
 }
 
@@ -83,7 +84,8 @@ TEST(LoadVisionOptions, ReadsNestedKeysAndKeepsDefaults) {
       "  frame_background_weight: 16\n"
       "  fields:\n    scales_px: [1.5]\n    intensity_weight: 0.5\nthreshold:\n  blend: 0.5\n"
       "distance_vote_mass_max_box_cells: 5\ndistance_vote_mass_full_cell_vote: 0.3\n"
-      "distance_label_region_margin_cells: -1\nhypothesis_strongest_fraction: 0\n");
+      "distance_label_region_margin_cells: -1\nhypothesis_strongest_fraction: 0\n"
+      "hypothesis_frame_weight: 0\n");
   const VisionOptions o = load_vision_options(p);
   EXPECT_EQ(o.vote_cell_px, 10);
   EXPECT_TRUE(o.geometric_check);
@@ -96,6 +98,7 @@ TEST(LoadVisionOptions, ReadsNestedKeysAndKeepsDefaults) {
   EXPECT_DOUBLE_EQ(o.distance_vote_mass_full_cell_vote, 0.3);
   EXPECT_EQ(o.distance_label_region_margin_cells, -1);
   EXPECT_DOUBLE_EQ(o.hypothesis_strongest_fraction, 0.0);
+  EXPECT_DOUBLE_EQ(o.hypothesis_frame_weight, 0.0);
   EXPECT_EQ(o.rfch.fields.scales_px, std::vector<double>{1.5});
   EXPECT_DOUBLE_EQ(o.rfch.fields.intensity_weight, 0.5);
   EXPECT_DOUBLE_EQ(o.threshold.blend, 0.5);
@@ -130,6 +133,8 @@ TEST(LoadVisionOptions, ErrorsNameTheFileAndTheKey) {
                      "'distance_label_region_margin_cells'");
   expect_error_names("strongest", "hypothesis_strongest_fraction: 1.5\n",
                      "'hypothesis_strongest_fraction'");
+  expect_error_names("hypothesis frame", "hypothesis_frame_weight: -3\n",
+                     "'hypothesis_frame_weight'");
   EXPECT_THROW(load_vision_options("/nonexistent/vision.yaml"), std::invalid_argument);
 }
 

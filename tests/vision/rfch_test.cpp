@@ -351,6 +351,62 @@ TEST(Rfch, FrameWeightsDiscountThePairsTheFrameIsFullOf) {
             0.12);
 }
 
+// Hypotheses are also judged by their frame-weighted votes
+// (VisionOptions::hypothesis_frame_weight): in a red frame holding an object a third red and two
+// thirds blue, the red frame's own peaks are hypotheses by their plain votes and not by their
+// frame-weighted ones; the object's stay.
+TEST(Rfch, FrameWeightedHypothesesDropTheOnesOnPairsTheFrameIsFullOf) {
+  cv::Mat object(120, 120, CV_8UC3, cv::Scalar(40, 40, 200));
+  object(cv::Rect(40, 0, 80, 120)).setTo(cv::Scalar(200, 40, 40));
+  cv::Mat frame(240, 320, CV_8UC3, cv::Scalar(40, 40, 200));
+  object.copyTo(frame(cv::Rect(150, 60, 120, 120)));
+  RfchOptions rfch;
+  rfch.clusters = 8;
+  rfch.training_scales = {1.0};
+  rfch.label_stride_px = 1;
+  rfch.rejection_quantile = 1.0;  // two flat colours: the 0.95 quantile of distances is 0
+  const RfchModel plain = learn_rfch_model(object, {0, 0, 120, 120}, rfch);
+  rfch.frame_background_weight = 64.0;
+  const RfchModel framed = learn_rfch_model(object, {0, 0, 120, 120}, rfch);
+  const cv::Mat labels = label_pixels(compute_receptive_fields(frame, plain.fields), plain);
+  // One cell's frame-weighted vote is the frame-weighted matrix's, with one cell or three.
+  for (int window : {1, 3}) {
+    const VoteMatrix a = compute_vote_matrix(labels, plain, 15, window);
+    const VoteMatrix b = compute_vote_matrix(labels, framed, 15, window);
+    for (const auto& [r, c] : {std::pair{1, 1}, std::pair{7, 15}, std::pair{8, 12}}) {
+      EXPECT_NEAR(frame_weighted_vote(a, plain, r, c, 64.0), b.at(r, c), 1e-5) << window;
+    }
+  }
+  const VoteMatrix vm = compute_vote_matrix(labels, plain, 15, 1);
+  VisionOptions options;
+  options.hypothesis_strongest_fraction = 0.3;
+  options.hypothesis_frame_weight = 0.0;
+  const cv::Rect on_object(150, 60, 120, 120);
+  auto off_object = [&](const std::vector<Hypothesis>& hyps) {
+    return std::count_if(hyps.begin(), hyps.end(), [&](const Hypothesis& h) {
+      return (vm.cell_rect(h.row, h.col) & on_object).empty();
+    });
+  };
+  const auto by_votes = object_hypotheses(vm, plain, 0.2, options);
+  // Two on the blue part (0.68 by votes, 0.94 frame-weighted), one on the red frame (0.28, 0.02).
+  ASSERT_EQ(by_votes.size(), 3u);
+  EXPECT_EQ(off_object(by_votes), 1);
+  options.hypothesis_frame_weight = 64.0;
+  const auto by_frame = object_hypotheses(vm, plain, 0.2, options);
+  ASSERT_EQ(by_frame.size(), 2u);
+  EXPECT_EQ(off_object(by_frame), 0);
+  EXPECT_EQ(by_frame.front().row, by_votes.front().row);
+  EXPECT_EQ(by_frame.front().col, by_votes.front().col);
+  // Without labels (a matrix built by hand) there is nothing to weigh: the hypotheses by votes.
+  VoteMatrix bare;
+  bare.cell_px = vm.cell_px;
+  bare.image_size = vm.image_size;
+  bare.votes = vm.votes.clone();
+  EXPECT_EQ(object_hypotheses(bare, plain, 0.2, options).size(), by_votes.size());
+  EXPECT_THROW(frame_weighted_vote(bare, plain, 1, 1, 64.0), std::invalid_argument);
+  EXPECT_THROW(frame_weighted_vote(vm, plain, 99, 1, 64.0), std::invalid_argument);
+}
+
 // The intensity response is the grey level times rfch.fields.intensity_weight.
 TEST(Rfch, IntensityResponseIsScaledByItsWeight) {
   const cv::Mat grey(30, 40, CV_8UC3, cv::Scalar(102, 102, 102));

@@ -228,6 +228,7 @@ void run_vision_eval(const VisionEvalConfig& config, std::ostream& out, std::ost
       {"distance_vote_mass_cells", options.distance_vote_mass_cells},
       {"association_peak_fraction", options.association_peak_fraction},
       {"hypothesis_strongest_fraction", options.hypothesis_strongest_fraction},
+      {"hypothesis_frame_weight", options.hypothesis_frame_weight},
       {"training_scales", options.rfch.training_scales},
       {"best_training_scale", options.rfch.best_training_scale},
       {"scale_mass_tolerance", options.rfch.scale_mass_tolerance},
@@ -238,11 +239,12 @@ void run_vision_eval(const VisionEvalConfig& config, std::ostream& out, std::ost
       {"distance_label_region_margin_cells", options.distance_label_region_margin_cells}};
   out << format(
       "Options: vote cell %d px, window %d cells, label stride %d px, smaller-mass normalization "
-      "%d, association tolerance %.2f, hypotheses from %.2f of the strongest, RFCH training scales "
-      "%zu%s\n\n",
+      "%d, association tolerance %.2f, hypotheses from %.2f of the strongest (frame weight %g), "
+      "RFCH training scales %zu%s\n\n",
       options.vote_cell_px, options.vote_window_cells, options.rfch.label_stride_px,
       static_cast<int>(options.rfch.normalize_by_smaller_mass), options.association_tolerance,
-      options.hypothesis_strongest_fraction, options.rfch.training_scales.size(),
+      options.hypothesis_strongest_fraction, options.hypothesis_frame_weight,
+      options.rfch.training_scales.size(),
       options.rfch.best_training_scale ? " (best scale)" : " (averaged)");
   VisionOptions geometric = options;
   geometric.geometric_check = true;
@@ -364,8 +366,7 @@ void run_vision_eval(const VisionEvalConfig& config, std::ostream& out, std::ost
           const double thresholds[2] = {model.threshold, config.hand_threshold};
           std::optional<double> rfch_m;
           for (int t = 0; t < 2; ++t) {
-            const auto hyps =
-                find_hypotheses(vm, thresholds[t], options.hypothesis_strongest_fraction);
+            const auto hyps = object_hypotheses(vm, model.rfch, thresholds[t], options);
             bool any_true = false;
             for (size_t h = 0; h < hyps.size(); ++h) {
               const bool is_true =

@@ -45,8 +45,7 @@ int main(int argc, char** argv) {
     for (std::size_t k = 0; k < in.objects.size(); ++k) {
       const auto& model = in.db.get(in.objects[k]);
       const auto vm = vision::compute_vote_matrix(in.image, model.rfch, in.options);
-      const auto hyps =
-          vision::find_hypotheses(vm, model.threshold, in.options.hypothesis_strongest_fraction);
+      const auto hyps = vision::object_hypotheses(vm, model.rfch, model.threshold, in.options);
       double max_similarity = 0;
       cv::minMaxLoc(vm.votes, nullptr, &max_similarity);
       nlohmann::json o;
