@@ -29,10 +29,10 @@ if(TARGET lookout-eval AND TARGET lookout)
                        COMMAND lookout eval vision --world eval_wall --objects cup --nodes 2
                                --images 1 --quick --seed 3
                        TIMEOUT 120 OUTPUT "\\| 1\\.0 \\| 1 \\| .*\\] done")
-  # Both worlds (the default): Figure 7's counts over both backgrounds, two images per distance.
+  # Both worlds (the default): Figures 7 to 10 over both backgrounds, two images per distance.
   lookout_add_cli_test(vision_eval_both_backgrounds_test
                        COMMAND lookout eval vision --objects cup --nodes 2 --images 1 --quick
-                       TIMEOUT 120 OUTPUT "## Both backgrounds.*\\| 1\\.0 \\| 2 \\| .*\\] done")
+                       TIMEOUT 120 OUTPUT "## Both backgrounds.*\\| 1\\.0 \\| 2 \\| .*\\| distance m \\| RFCH n .*\\| 1\\.0 \\| [0-2] \\| .*\\] done")
   lookout_add_cli_test(vision_eval_bad_seed_test COMMAND lookout eval vision --seed -1
                        OUTPUT "--seed: '-1' is not a whole number in \\[0, 1000000\\]" FAILS)
 endif()

@@ -54,6 +54,7 @@ struct Stats {
     std::sort(c.begin(), c.end());
     return c.size() % 2 ? c[c.size() / 2] : 0.5 * (c[c.size() / 2 - 1] + c[c.size() / 2]);
   }
+  void merge(const Stats& o) { v.insert(v.end(), o.v.begin(), o.v.end()); }
 };
 
 // The simulator's PTZ camera behind the vision library's Camera interface.
@@ -83,6 +84,11 @@ struct SearchRow {
 struct ObjectRow {
   int images = 0, strongest_on = 0;
   Stats rfch_err;  // over all its images
+  void merge(const ObjectRow& o) {
+    images += o.images;
+    strongest_on += o.strongest_on;
+    rfch_err.merge(o.rfch_err);
+  }
 };
 
 struct Row {
@@ -96,6 +102,33 @@ struct Row {
   int both = 0, rfch_closer = 0;
   int recognized = 0, recognized_geo = 0;
   int false_recognitions = 0, false_recognitions_geo = 0, wrong_object_trials = 0;
+  // Another world's images at the same distance, as the paper's figures count its whole set.
+  void merge(const Row& o) {
+    images += o.images;
+    for (const auto& [name, b] : o.by_object) by_object[name].merge(b);
+    for (int t = 0; t < 2; ++t) {
+      hyps[t] += o.hyps[t];
+      false_hyps[t] += o.false_hyps[t];
+      detected[t] += o.detected[t];
+      strongest_on[t] += o.strongest_on[t];
+    }
+    for (auto [a, b] : {std::pair{&rfch, &o.rfch},
+                        {&sift, &o.sift},
+                        {&rfch_err, &o.rfch_err},
+                        {&sift_err, &o.sift_err},
+                        {&rfch_err_on_object, &o.rfch_err_on_object},
+                        {&sift_inliers, &o.sift_inliers},
+                        {&sift_inliers_err, &o.sift_inliers_err}}) {
+      a->merge(*b);
+    }
+    both += o.both;
+    rfch_closer += o.rfch_closer;
+    recognized += o.recognized;
+    recognized_geo += o.recognized_geo;
+    false_recognitions += o.false_recognitions;
+    false_recognitions_geo += o.false_recognitions_geo;
+    wrong_object_trials += o.wrong_object_trials;
+  }
 };
 
 // A small line chart: x = distance 0.5..4 m, y in [0, y_max]; each series (colour, values,
@@ -319,6 +352,64 @@ void run_vision_eval(const VisionEvalConfig& config, std::ostream& out, std::ost
                           {"detected", {r.detected[0], r.detected[1]}},
                           {"strongest_on_object", {r.strongest_on[0], r.strongest_on[1]}}};
   };
+  auto position_json = [&](int node, const Row& r) {
+    nlohmann::json by_object = nlohmann::json::object();
+    for (const auto& [name, b] : r.by_object) {
+      by_object[name] = {{"images", b.images},
+                         {"strongest_on_object", b.strongest_on},
+                         {"rfch_relative_error", stats_json(b.rfch_err)}};
+    }
+    nlohmann::json position = detection_json(node, r);
+    position.update(nlohmann::json{
+        {"by_object", by_object},
+        {"rfch_distance_m", stats_json(r.rfch)},
+        {"rfch_relative_error", stats_json(r.rfch_err)},
+        {"sift_distance_m", stats_json(r.sift)},
+        {"sift_relative_error", stats_json(r.sift_err)},
+        {"rfch_relative_error_strongest_on_object", stats_json(r.rfch_err_on_object)},
+        {"sift_inliers_distance_m", stats_json(r.sift_inliers)},
+        {"sift_inliers_relative_error", stats_json(r.sift_inliers_err)},
+        {"both_estimates", r.both},
+        {"rfch_closer", r.rfch_closer},
+        {"recognized", r.recognized},
+        {"recognized_geometric", r.recognized_geo},
+        {"wrong_object_trials", r.wrong_object_trials},
+        {"false_recognitions", r.false_recognitions},
+        {"false_recognitions_geometric", r.false_recognitions_geo}});
+    return position;
+  };
+  // Figures 9 and 10, and the estimators beyond the paper.
+  auto distance_tables = [&](const std::map<int, Row>& rows) {
+    out << "\nDistance estimates at 1x (Figures 9 and 10): RFCH from the strongest hypothesis "
+           "(automatic threshold), SIFT (the paper's median over all matches) when >= 4 matches. "
+           "mean +- sd [min, max] in metres; "
+           "median relative error; RFCH closer: share of images with both estimates where "
+           "RFCH's error is smaller.\n\n";
+    out << "| distance m | RFCH n | RFCH m | RFCH median err | SIFT n | SIFT m | SIFT median err "
+           "| RFCH closer |\n|---|---|---|---|---|---|---|---|\n";
+    for (const auto& [node, r] : rows) {
+      out << format(
+          "| %.1f | %zu | %.2f +- %.2f [%.2f, %.2f] | %.0f%% | %zu | %.2f +- %.2f [%.2f, %.2f] | "
+          "%.0f%% | %.0f%% (%d) |\n",
+          0.5 * node, r.rfch.v.size(), r.rfch.mean(), r.rfch.sd(), r.rfch.min(), r.rfch.max(),
+          100 * r.rfch_err.median(), r.sift.v.size(), r.sift.mean(), r.sift.sd(), r.sift.min(),
+          r.sift.max(), 100 * r.sift_err.median(), 100.0 * r.rfch_closer / std::max(1, r.both),
+          r.both);
+    }
+    out << "\nBeyond the paper: the RFCH error over the images whose strongest hypothesis is on "
+           "the object (the estimator itself, without detection's mistakes), and SIFT with the "
+           "median over the matches that agree with one homography (sift_distance_inliers, the "
+           "default, RANSAC "
+        << options.ransac_reprojection_px << " px).\n\n";
+    out << "| distance m | RFCH on object n | RFCH on object median err | SIFT inliers n | SIFT "
+           "inliers m | SIFT inliers median err |\n|---|---|---|---|---|---|\n";
+    for (const auto& [node, r] : rows) {
+      out << format("| %.1f | %zu | %.0f%% | %zu | %.2f +- %.2f [%.2f, %.2f] | %.0f%% |\n",
+                    0.5 * node, r.rfch_err_on_object.v.size(), 100 * r.rfch_err_on_object.median(),
+                    r.sift_inliers.v.size(), r.sift_inliers.mean(), r.sift_inliers.sd(),
+                    r.sift_inliers.min(), r.sift_inliers.max(), 100 * r.sift_inliers_err.median());
+    }
+  };
   for (const std::string& world_name : config.worlds) {
     const sim::World world = load(config, world_name);
     sim::CameraRenderer renderer(world, world.camera);
@@ -466,45 +557,8 @@ void run_vision_eval(const VisionEvalConfig& config, std::ostream& out, std::ost
            "object; strongest on object: images whose strongest hypothesis overlaps the "
            "object.\n\n";
     detection_table(rows);
-    for (const auto& [node, r] : rows) {
-      Row& p = pooled[node];
-      p.images += r.images;
-      for (int t = 0; t < 2; ++t) {
-        p.hyps[t] += r.hyps[t];
-        p.false_hyps[t] += r.false_hyps[t];
-        p.detected[t] += r.detected[t];
-        p.strongest_on[t] += r.strongest_on[t];
-      }
-    }
-    out << "\nDistance estimates at 1x (Figures 9 and 10): RFCH from the strongest hypothesis "
-           "(automatic threshold), SIFT (the paper's median over all matches) when >= 4 matches. "
-           "mean +- sd [min, max] in metres; "
-           "median relative error; RFCH closer: share of images with both estimates where "
-           "RFCH's error is smaller.\n\n";
-    out << "| distance m | RFCH n | RFCH m | RFCH median err | SIFT n | SIFT m | SIFT median err "
-           "| RFCH closer |\n|---|---|---|---|---|---|---|---|\n";
-    for (const auto& [node, r] : rows) {
-      out << format(
-          "| %.1f | %zu | %.2f +- %.2f [%.2f, %.2f] | %.0f%% | %zu | %.2f +- %.2f [%.2f, %.2f] | "
-          "%.0f%% | %.0f%% (%d) |\n",
-          0.5 * node, r.rfch.v.size(), r.rfch.mean(), r.rfch.sd(), r.rfch.min(), r.rfch.max(),
-          100 * r.rfch_err.median(), r.sift.v.size(), r.sift.mean(), r.sift.sd(), r.sift.min(),
-          r.sift.max(), 100 * r.sift_err.median(), 100.0 * r.rfch_closer / std::max(1, r.both),
-          r.both);
-    }
-    out << "\nBeyond the paper: the RFCH error over the images whose strongest hypothesis is on "
-           "the object (the estimator itself, without detection's mistakes), and SIFT with the "
-           "median over the matches that agree with one homography (sift_distance_inliers, the "
-           "default, RANSAC "
-        << options.ransac_reprojection_px << " px).\n\n";
-    out << "| distance m | RFCH on object n | RFCH on object median err | SIFT inliers n | SIFT "
-           "inliers m | SIFT inliers median err |\n|---|---|---|---|---|---|\n";
-    for (const auto& [node, r] : rows) {
-      out << format("| %.1f | %zu | %.0f%% | %zu | %.2f +- %.2f [%.2f, %.2f] | %.0f%% |\n",
-                    0.5 * node, r.rfch_err_on_object.v.size(), 100 * r.rfch_err_on_object.median(),
-                    r.sift_inliers.v.size(), r.sift_inliers.mean(), r.sift_inliers.sd(),
-                    r.sift_inliers.min(), r.sift_inliers.max(), 100 * r.sift_inliers_err.median());
-    }
+    for (const auto& [node, r] : rows) pooled[node].merge(r);
+    distance_tables(rows);
     out << "\nBy object (automatic threshold): images whose strongest hypothesis is on the object, "
            "and the RFCH median error over all its images with a hypothesis.\n\n| object |";
     for (const auto& [node, r] : rows) out << format(" %.1f m |", 0.5 * node);
@@ -527,32 +581,7 @@ void run_vision_eval(const VisionEvalConfig& config, std::ostream& out, std::ost
       }
       out << "\n";
     }
-    for (const auto& [node, r] : rows) {
-      nlohmann::json by_object = nlohmann::json::object();
-      for (const auto& [name, b] : r.by_object) {
-        by_object[name] = {{"images", b.images},
-                           {"strongest_on_object", b.strongest_on},
-                           {"rfch_relative_error", stats_json(b.rfch_err)}};
-      }
-      nlohmann::json position = detection_json(node, r);
-      position.update(nlohmann::json{
-          {"by_object", by_object},
-          {"rfch_distance_m", stats_json(r.rfch)},
-          {"rfch_relative_error", stats_json(r.rfch_err)},
-          {"sift_distance_m", stats_json(r.sift)},
-          {"sift_relative_error", stats_json(r.sift_err)},
-          {"rfch_relative_error_strongest_on_object", stats_json(r.rfch_err_on_object)},
-          {"sift_inliers_distance_m", stats_json(r.sift_inliers)},
-          {"sift_inliers_relative_error", stats_json(r.sift_inliers_err)},
-          {"both_estimates", r.both},
-          {"rfch_closer", r.rfch_closer},
-          {"recognized", r.recognized},
-          {"recognized_geometric", r.recognized_geo},
-          {"wrong_object_trials", r.wrong_object_trials},
-          {"false_recognitions", r.false_recognitions},
-          {"false_recognitions_geometric", r.false_recognitions_geo}});
-      jw["positions"].push_back(std::move(position));
-    }
+    for (const auto& [node, r] : rows) jw["positions"].push_back(position_json(node, r));
     if (!config.quick) {
       out << "\nSIFT recognition at 1x without zooming (sanity check skipped): recognized = "
              "target object found; false = another object (under 1% of the frame) reported "
@@ -611,11 +640,13 @@ void run_vision_eval(const VisionEvalConfig& config, std::ostream& out, std::ost
     out << std::flush;
   }
   if (config.worlds.size() > 1) {
-    out << "\n## Both backgrounds\n\nDetection over the images of every world, as the paper's "
-           "Figure 7 counts its set of test images; automatic / hand-set threshold.\n\n";
+    out << "\n## Both backgrounds\n\nThe images of every world together, as the paper's "
+           "Figures 7 to 10 count its set of test images. Detection, automatic / hand-set "
+           "threshold:\n\n";
     detection_table(pooled);
+    distance_tables(pooled);
     for (const auto& [node, r] : pooled) {
-      json["both_backgrounds"]["positions"].push_back(detection_json(node, r));
+      json["both_backgrounds"]["positions"].push_back(position_json(node, r));
     }
     out << std::flush;
   }
