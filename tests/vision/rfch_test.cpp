@@ -309,24 +309,39 @@ TEST(Rfch, BackgroundWeightedVoteMatrixEqualsNaive) {
   expect_efficient_equals_naive_in_box_scene(model);
 }
 
-// A red frame holding the object (half red, half blue): with frame weights the red pairs, which
-// fill the frame, weigh little, so a red cell falls far below the object's blue half; a frame that
-// is the object alone scores as before.
-TEST(Rfch, FrameWeightsDiscountThePairsTheFrameIsFullOf) {
-  cv::Mat object(120, 120, CV_8UC3, cv::Scalar(40, 40, 200));
-  object(cv::Rect(60, 0, 60, 120)).setTo(cv::Scalar(200, 40, 40));
-  cv::Mat frame(240, 320, CV_8UC3, cv::Scalar(40, 40, 200));
-  object.copyTo(frame(cv::Rect(150, 60, 120, 120)));
+// A 320 x 240 red frame holding a 120 x 120 object at (150, 60), red left of `blue_from_px` and
+// blue from there; the object's models without and with frame weights 64, and the frame's labels.
+struct RedFrameScene {
+  cv::Mat object, frame, labels;
+  RfchModel plain, framed;
+};
+
+RedFrameScene red_frame_scene(int blue_from_px, double rejection_quantile) {
+  RedFrameScene scene;
+  scene.object = cv::Mat(120, 120, CV_8UC3, cv::Scalar(40, 40, 200));
+  scene.object(cv::Rect(blue_from_px, 0, 120 - blue_from_px, 120)).setTo(cv::Scalar(200, 40, 40));
+  scene.frame = cv::Mat(240, 320, CV_8UC3, cv::Scalar(40, 40, 200));
+  scene.object.copyTo(scene.frame(cv::Rect(150, 60, 120, 120)));
   RfchOptions options;
   options.clusters = 8;
   options.training_scales = {1.0};
   options.label_stride_px = 1;
+  options.rejection_quantile = rejection_quantile;
   options.frame_background_weight = 0.0;
-  const RfchModel plain = learn_rfch_model(object, {0, 0, 120, 120}, options);
+  scene.plain = learn_rfch_model(scene.object, {0, 0, 120, 120}, options);
   options.frame_background_weight = 64.0;
-  const RfchModel framed = learn_rfch_model(object, {0, 0, 120, 120}, options);
+  scene.framed = learn_rfch_model(scene.object, {0, 0, 120, 120}, options);
+  scene.labels =
+      label_pixels(compute_receptive_fields(scene.frame, scene.plain.fields), scene.plain);
+  return scene;
+}
+
+// A red frame holding the object (half red, half blue): with frame weights the red pairs, which
+// fill the frame, weigh little, so a red cell falls far below the object's blue half; a frame that
+// is the object alone scores as before.
+TEST(Rfch, FrameWeightsDiscountThePairsTheFrameIsFullOf) {
+  const auto [object, frame, labels, plain, framed] = red_frame_scene(60, 0.95);
   EXPECT_EQ(framed.frame_background_weight, 64.0);
-  const cv::Mat labels = label_pixels(compute_receptive_fields(frame, plain.fields), plain);
   const VoteMatrix a = compute_vote_matrix(labels, plain, 15, 1);
   const VoteMatrix b = compute_vote_matrix(labels, framed, 15, 1);
   const float red_a = a.at(1, 1), red_b = b.at(1, 1);      // the red frame, far from the object
@@ -356,19 +371,9 @@ TEST(Rfch, FrameWeightsDiscountThePairsTheFrameIsFullOf) {
 // thirds blue, the red frame's own peaks are hypotheses by their plain votes and not by their
 // frame-weighted ones; the object's stay.
 TEST(Rfch, FrameWeightedHypothesesDropTheOnesOnPairsTheFrameIsFullOf) {
-  cv::Mat object(120, 120, CV_8UC3, cv::Scalar(40, 40, 200));
-  object(cv::Rect(40, 0, 80, 120)).setTo(cv::Scalar(200, 40, 40));
-  cv::Mat frame(240, 320, CV_8UC3, cv::Scalar(40, 40, 200));
-  object.copyTo(frame(cv::Rect(150, 60, 120, 120)));
-  RfchOptions rfch;
-  rfch.clusters = 8;
-  rfch.training_scales = {1.0};
-  rfch.label_stride_px = 1;
-  rfch.rejection_quantile = 1.0;  // two flat colours: the 0.95 quantile of distances is 0
-  const RfchModel plain = learn_rfch_model(object, {0, 0, 120, 120}, rfch);
-  rfch.frame_background_weight = 64.0;
-  const RfchModel framed = learn_rfch_model(object, {0, 0, 120, 120}, rfch);
-  const cv::Mat labels = label_pixels(compute_receptive_fields(frame, plain.fields), plain);
+  // Two flat colours, a third and two thirds: the 0.95 quantile of the training pixels' distances
+  // to their centres is 0, and the frame's red would be rejected.
+  const auto [object, frame, labels, plain, framed] = red_frame_scene(40, 1.0);
   // One cell's frame-weighted vote is the frame-weighted matrix's, with one cell or three.
   for (int window : {1, 3}) {
     const VoteMatrix a = compute_vote_matrix(labels, plain, 15, window);
