@@ -132,7 +132,8 @@ void VisualSearch::recognize_in(const Task& task, const PendingObject& object, c
   if (!d) d = object.previous;
   if (!d) {
     const VoteMatrix vm = compute_vote_matrix(frame.image, model.rfch, options_);
-    const auto hyps = object_hypotheses(vm, model.rfch, model.threshold, options_);
+    // Only the strongest hypothesis is wanted, and every rule of object_hypotheses keeps it.
+    const auto hyps = find_hypotheses(vm, model.threshold);
     if (!hyps.empty()) {
       d = estimate_distance_from_votes(vm, hyps.front(), model.threshold, model.width_m,
                                        model.height_m, camera_model_.hfov_rad(frame.camera.zoom),
