@@ -32,6 +32,7 @@ if(TARGET lookout-eval AND TARGET lookout)
   # Both worlds (the default): Figures 7 to 10 over both backgrounds, two images per distance.
   lookout_add_cli_test(vision_eval_both_backgrounds_test
                        COMMAND lookout eval vision --objects cup --nodes 2 --images 1 --quick
+                               --png ${CMAKE_CURRENT_BINARY_DIR}/eval_both
                        TIMEOUT 120 OUTPUT "## Both backgrounds.*\\| 1\\.0 \\| 2 \\| .*\\| distance m \\| RFCH n .*\\| 1\\.0 \\| [0-2] \\| .*\\] done")
   lookout_add_cli_test(vision_eval_bad_seed_test COMMAND lookout eval vision --seed -1
                        OUTPUT "--seed: '-1' is not a whole number in \\[0, 1000000\\]" FAILS)

@@ -410,6 +410,34 @@ void run_vision_eval(const VisionEvalConfig& config, std::ostream& out, std::ost
                     r.sift_inliers.min(), r.sift_inliers.max(), 100 * r.sift_inliers_err.median());
     }
   };
+  // The figures' PNG plots of `rows`, named after `name` in config.png_dir.
+  auto plots = [&](const std::map<int, Row>& rows, const std::string& name) {
+    std::filesystem::create_directories(config.png_dir);
+    Series false_ratio{"false hypotheses (automatic)", {0, 0, 200}, {}, {}};
+    Series detected{"detected (automatic)", {0, 140, 0}, {}, {}};
+    Series strongest{"strongest on object (automatic)", {200, 0, 0}, {}, {}};
+    Series rfch{"RFCH mean +- sd", {0, 0, 200}, {}, {}},
+        sift{"SIFT mean +- sd", {200, 0, 0}, {}, {}};
+    Series rfch_closer{"RFCH closer", {0, 0, 200}, {}, {}};
+    std::vector<double> xs;
+    for (const auto& [node, r] : rows) {
+      xs.push_back(0.5 * node);
+      false_ratio.y.push_back(percent(r.false_hyps[0], r.hyps[0]));
+      detected.y.push_back(percent(r.detected[0], r.images));
+      strongest.y.push_back(percent(r.strongest_on[0], r.images));
+      rfch.y.push_back(r.rfch.mean());
+      rfch.band.push_back(r.rfch.sd());
+      sift.y.push_back(r.sift.mean());
+      sift.band.push_back(r.sift.sd());
+      rfch_closer.y.push_back(percent(r.rfch_closer, r.both));
+    }
+    const std::string base = (config.png_dir / name).string();
+    plot(base + "_detection.png", name + ": Figures 7 and 8", "percent", 100, xs,
+         {false_ratio, detected, strongest});
+    plot(base + "_distance.png", name + ": Figure 9 (grey: truth)", "estimate (m)", 6.5, xs,
+         {rfch, sift}, true);
+    plot(base + "_closer.png", name + ": Figure 10", "percent of images", 100, xs, {rfch_closer});
+  };
   for (const std::string& world_name : config.worlds) {
     const sim::World world = load(config, world_name);
     sim::CameraRenderer renderer(world, world.camera);
@@ -609,34 +637,7 @@ void run_vision_eval(const VisionEvalConfig& config, std::ostream& out, std::ost
                                   {"distance_relative_error", stats_json(r.distance_error)}});
       }
     }
-    if (!config.png_dir.empty()) {
-      std::filesystem::create_directories(config.png_dir);
-      Series false_ratio{"false hypotheses (automatic)", {0, 0, 200}, {}, {}};
-      Series detected{"detected (automatic)", {0, 140, 0}, {}, {}};
-      Series strongest{"strongest on object (automatic)", {200, 0, 0}, {}, {}};
-      Series rfch{"RFCH mean +- sd", {0, 0, 200}, {}, {}},
-          sift{"SIFT mean +- sd", {200, 0, 0}, {}, {}};
-      Series rfch_closer{"RFCH closer", {0, 0, 200}, {}, {}};
-      std::vector<double> xs;
-      for (const auto& [node, r] : rows) {
-        xs.push_back(0.5 * node);
-        false_ratio.y.push_back(percent(r.false_hyps[0], r.hyps[0]));
-        detected.y.push_back(percent(r.detected[0], r.images));
-        strongest.y.push_back(percent(r.strongest_on[0], r.images));
-        rfch.y.push_back(r.rfch.mean());
-        rfch.band.push_back(r.rfch.sd());
-        sift.y.push_back(r.sift.mean());
-        sift.band.push_back(r.sift.sd());
-        rfch_closer.y.push_back(percent(r.rfch_closer, r.both));
-      }
-      const std::string base = (config.png_dir / world_name).string();
-      plot(base + "_detection.png", world_name + ": Figures 7 and 8", "percent", 100, xs,
-           {false_ratio, detected, strongest});
-      plot(base + "_distance.png", world_name + ": Figure 9 (grey: truth)", "estimate (m)", 6.5, xs,
-           {rfch, sift}, true);
-      plot(base + "_closer.png", world_name + ": Figure 10", "percent of images", 100, xs,
-           {rfch_closer});
-    }
+    if (!config.png_dir.empty()) plots(rows, world_name);
     out << std::flush;
   }
   if (config.worlds.size() > 1) {
@@ -648,6 +649,7 @@ void run_vision_eval(const VisionEvalConfig& config, std::ostream& out, std::ost
     for (const auto& [node, r] : pooled) {
       json["both_backgrounds"]["positions"].push_back(position_json(node, r));
     }
+    if (!config.png_dir.empty()) plots(pooled, "both_backgrounds");
     out << std::flush;
   }
   if (!config.json_file.empty()) {
