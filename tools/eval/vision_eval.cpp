@@ -329,7 +329,7 @@ void run_vision_eval(const VisionEvalConfig& config, std::ostream& out, std::ost
   out << format("\nHand-set threshold for comparison: %.2f for every object.\n",
                 config.hand_threshold);
 
-  // Figure 7's counts over both backgrounds: the paper's figure is over its whole set of images.
+  // Every world's rows together: the paper's figures are over its whole set of images.
   std::map<int, Row> pooled;
   auto detection_table = [&](const std::map<int, Row>& rows) {
     out << "| distance m | images | hypotheses per image | false ratio | detected | strongest on "
@@ -344,14 +344,6 @@ void run_vision_eval(const VisionEvalConfig& config, std::ostream& out, std::ost
           100.0 * r.strongest_on[1] / r.images);
     }
   };
-  auto detection_json = [](int node, const Row& r) {
-    return nlohmann::json{{"distance_m", 0.5 * node},
-                          {"images", r.images},
-                          {"hypotheses", {r.hyps[0], r.hyps[1]}},
-                          {"false_hypotheses", {r.false_hyps[0], r.false_hyps[1]}},
-                          {"detected", {r.detected[0], r.detected[1]}},
-                          {"strongest_on_object", {r.strongest_on[0], r.strongest_on[1]}}};
-  };
   auto position_json = [&](int node, const Row& r) {
     nlohmann::json by_object = nlohmann::json::object();
     for (const auto& [name, b] : r.by_object) {
@@ -359,8 +351,13 @@ void run_vision_eval(const VisionEvalConfig& config, std::ostream& out, std::ost
                          {"strongest_on_object", b.strongest_on},
                          {"rfch_relative_error", stats_json(b.rfch_err)}};
     }
-    nlohmann::json position = detection_json(node, r);
-    position.update(nlohmann::json{
+    return nlohmann::json{
+        {"distance_m", 0.5 * node},
+        {"images", r.images},
+        {"hypotheses", {r.hyps[0], r.hyps[1]}},
+        {"false_hypotheses", {r.false_hyps[0], r.false_hyps[1]}},
+        {"detected", {r.detected[0], r.detected[1]}},
+        {"strongest_on_object", {r.strongest_on[0], r.strongest_on[1]}},
         {"by_object", by_object},
         {"rfch_distance_m", stats_json(r.rfch)},
         {"rfch_relative_error", stats_json(r.rfch_err)},
@@ -375,8 +372,7 @@ void run_vision_eval(const VisionEvalConfig& config, std::ostream& out, std::ost
         {"recognized_geometric", r.recognized_geo},
         {"wrong_object_trials", r.wrong_object_trials},
         {"false_recognitions", r.false_recognitions},
-        {"false_recognitions_geometric", r.false_recognitions_geo}});
-    return position;
+        {"false_recognitions_geometric", r.false_recognitions_geo}};
   };
   // Figures 9 and 10, and the estimators beyond the paper.
   auto distance_tables = [&](const std::map<int, Row>& rows) {
