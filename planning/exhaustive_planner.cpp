@@ -12,13 +12,15 @@ ViewPlan ExhaustiveViewPlanner::plan(const PlanningProblem& problem) const {
   validate(problem.graph, problem.map);
   const GraphIndex graph(problem.graph);
   const RoomSegmentation rooms = split_rooms(graph);
+  const std::vector<bool> searched = rooms_to_search(rooms, problem);
   RoomNodeViews views_by_node(rooms.rooms.size());
   std::vector<int> all_objects;
   for (std::size_t o = 0; o < problem.objects.size(); ++o)
     all_objects.push_back(static_cast<int>(o));
   for (std::size_t n = 0; n < graph.size(); ++n) {
     const int room = rooms.room_of_node[n];
-    if (room < 0) continue;  // door nodes stand between rooms
+    // Door nodes stand between rooms.
+    if (room < 0 || !searched[static_cast<std::size_t>(room)]) continue;
     for (int k = 0; k < options_.pan_directions; ++k) {
       View v;
       v.node_id = graph.node(n).id;

@@ -80,6 +80,7 @@ GridPlan plan_views(const PlanningProblem& problem, const PlannerOptions& option
     out.node_ids.push_back(graph.node(n).id);
   }
   const std::size_t start = start_index(graph, problem);
+  const std::vector<bool> searched = rooms_to_search(out.rooms, problem);
 
   const std::size_t n_rooms = out.rooms.rooms.size();
   std::vector<std::map<std::size_t, std::vector<View>>> views_by_node(n_rooms);
@@ -91,6 +92,7 @@ GridPlan plan_views(const PlanningProblem& problem, const PlannerOptions& option
     RoomStats& st = stats[room.id];
     st.room = room.id;
     st.nodes = static_cast<int>(room.nodes.size());
+    if (!searched[static_cast<std::size_t>(room.id)]) continue;
     const auto cells = target_cells(out.grid, out.room_of_cell, graph, room, options, &st.area);
     std::vector<Eigen::Vector2d> centres;
     for (std::size_t c : cells) centres.push_back(out.grid.centre(c));
@@ -164,6 +166,20 @@ std::size_t start_index(const GraphIndex& graph, const PlanningProblem& problem)
     if (!graph.node(n).is_door) return n;
   }
   return 0;
+}
+
+std::vector<bool> rooms_to_search(const RoomSegmentation& rooms, const PlanningProblem& problem) {
+  const std::size_t n = rooms.rooms.size();
+  std::vector<bool> out(n, problem.rooms.empty());
+  for (int r : problem.rooms) {
+    if (r < 0 || static_cast<std::size_t>(r) >= n) {
+      throw std::invalid_argument("planning problem: room " + std::to_string(r) +
+                                  " is not in the graph (rooms 0 to " + std::to_string(n - 1) +
+                                  ")");
+    }
+    out[static_cast<std::size_t>(r)] = true;
+  }
+  return out;
 }
 
 ViewPlan assemble_plan(const GraphIndex& graph, RoomNodeViews views_by_node, std::size_t start,

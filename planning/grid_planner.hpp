@@ -26,6 +26,8 @@ struct PlanningProblem {
   std::optional<OccupancyGrid> grid;
   // Node id the robot starts from; the first non-door node when absent.
   std::optional<int> start_node;
+  // Rooms to search (ids of split_rooms(graph)); empty: every room.
+  std::vector<int> rooms;
 };
 
 // The plan and what it was computed from, for display and for tests.
@@ -48,6 +50,10 @@ std::vector<std::size_t> target_cells(const OccupancyGrid& grid,
 // GraphIndex position the robot starts from: problem.start_node, else the first non-door node.
 // Throws std::invalid_argument when the start node is not in the graph.
 std::size_t start_index(const GraphIndex& graph, const PlanningProblem& problem);
+
+// Per room of `rooms`, whether the problem asks to search it. Throws std::invalid_argument naming
+// a room id that is not in the graph.
+std::vector<bool> rooms_to_search(const RoomSegmentation& rooms, const PlanningProblem& problem);
 
 // Views chosen per room and node, in the order a planner made them.
 using RoomNodeViews = std::vector<std::map<std::size_t, std::vector<View>>>;

@@ -327,6 +327,7 @@ OctoMapPlan plan_views_octomap(const PlanningProblem& problem, const octomap::Oc
     out.node_ids.push_back(graph.node(n).id);
   }
   const std::size_t start = start_index(graph, problem);
+  const std::vector<bool> searched = rooms_to_search(out.rooms, problem);
 
   const std::size_t n_obj = problem.objects.size();
   double max_height = 0.0, min_height = 0.0, max_reach = 0.0;
@@ -364,6 +365,7 @@ OctoMapPlan plan_views_octomap(const PlanningProblem& problem, const octomap::Oc
     RoomStats& st = stats[room.id];
     st.room = room.id;
     st.nodes = static_cast<int>(room.nodes.size());
+    if (!searched[static_cast<std::size_t>(room.id)]) continue;
     const auto& members = room_locations[room.id];
     {
       std::set<std::pair<int, int>> columns;

@@ -7,6 +7,7 @@
 #include <numbers>
 #include <set>
 
+#include "planning/exhaustive_planner.hpp"
 #include "tests/planning/generated_maps.hpp"
 #include "tests/planning/test_maps.hpp"
 
@@ -205,6 +206,39 @@ TEST(GridPlannerTest, RoomsArePlannedSeparatelyAndOrderedNextClosestFirst) {
   // Starting in the other room reverses the order.
   p.start_node = 2;
   EXPECT_EQ(plan_views(p).plan.node_order(), (std::vector<int>{2, 1}));
+}
+
+TEST(GridPlannerTest, RequestedRoomsAreTheOnlyOnesPlanned) {
+  // The two rooms of the test above; the exhaustive baseline honours the rooms too.
+  PlanningProblem p;
+  p.map = polygon({{0, 0}, {8, 0}, {8, 4}, {0, 4}});
+  p.map.segments.push_back({{4, 0}, {4, 1.5}});
+  p.map.segments.push_back({{4, 2.5}, {4, 4}});
+  p.graph.nodes = {node(1, 6, 2), node(2, 2, 2), node(3, 4, 2, true)};
+  p.graph.edges = {{1, 3}, {3, 2}};
+  p.objects = {object_in("book", 0.5, 10.0)};
+  p.start_node = 1;
+  const GridViewPlanner grid;
+  const ExhaustiveViewPlanner exhaustive;
+  for (const ViewPlanner* planner :
+       {static_cast<const ViewPlanner*>(&grid), static_cast<const ViewPlanner*>(&exhaustive)}) {
+    SCOPED_TRACE(planner->name());
+    p.rooms = {1};
+    const ViewPlan plan = planner->plan(p);
+    ASSERT_GT(plan.active_view_count(), 0u);
+    EXPECT_EQ(plan.room_order, (std::vector<int>{1}));
+    for (const View& v : plan.views()) EXPECT_EQ(v.node_id, 2);
+    p.rooms = {0, 1};
+    EXPECT_EQ(planner->plan(p).room_order, (std::vector<int>{0, 1}));
+    p.rooms = {2};
+    try {
+      planner->plan(p);
+      ADD_FAILURE() << "room 2 accepted";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find("room 2 is not in the graph"), std::string::npos)
+          << e.what();
+    }
+  }
 }
 
 TEST(GridPlannerTest, GridFromLaserScansCanReplaceTheLineMap) {

@@ -192,6 +192,24 @@ TEST(ViewPlannerTest, GridAndOctoMapPlannersAreInterchangeable) {
   EXPECT_THROW(OctoMapViewPlanner(nullptr), std::invalid_argument);
 }
 
+TEST(OctoMapPlannerTest, RequestedRoomsAreTheOnlyOnesPlanned) {
+  // A door node between the two nodes splits the square room in two rooms of the graph.
+  PlanningProblem p = square_room_problem();
+  p.graph.nodes = {testing::node(1, 3, 3), testing::node(2, 1, 1), testing::node(3, 2, 2, true)};
+  p.graph.edges = {{1, 3}, {3, 2}};
+  p.start_node = 1;
+  const OctoMapViewPlanner octo(square_room_tree());
+  p.rooms = {1};
+  const ViewPlan plan = octo.plan(p);
+  ASSERT_GT(plan.active_view_count(), 0u);
+  EXPECT_EQ(plan.room_order, (std::vector<int>{1}));
+  for (const View& v : plan.views()) EXPECT_EQ(v.node_id, 2);
+  p.rooms.clear();
+  EXPECT_EQ(octo.plan(p).room_order, (std::vector<int>{0, 1}));
+  p.rooms = {-1};
+  EXPECT_THROW(octo.plan(p), std::invalid_argument);
+}
+
 TEST(OctoMapPlannerTest, EveryPlannedLocationIsSeenByItsViewAtItsChosenTilt) {
   const PlanningProblem problem = square_room_problem();
   const auto tree = square_room_tree();
