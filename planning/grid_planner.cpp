@@ -173,9 +173,9 @@ std::vector<bool> rooms_to_search(const RoomSegmentation& rooms, const PlanningP
   std::vector<bool> out(n, problem.rooms.empty());
   for (int r : problem.rooms) {
     if (r < 0 || static_cast<std::size_t>(r) >= n) {
-      throw std::invalid_argument("planning problem: room " + std::to_string(r) +
-                                  " is not in the graph (rooms 0 to " + std::to_string(n - 1) +
-                                  ")");
+      throw std::invalid_argument(
+          "planning problem: room " + std::to_string(r) + " is not in the graph (" +
+          (n == 1 ? std::string("room 0 only") : "rooms 0 to " + std::to_string(n - 1)) + ")");
     }
     out[static_cast<std::size_t>(r)] = true;
   }

@@ -1,7 +1,9 @@
 #include "components/search/planner_component.hpp"
 
 #include <chrono>
+#include <cmath>
 #include <numbers>
+#include <utility>
 
 #include "components/runtime/registry.hpp"
 #include "drivers/sim/octomap_builder.hpp"
@@ -9,12 +11,52 @@
 #include "drivers/sim/world.hpp"
 #include "planning/exhaustive_planner.hpp"
 #include "planning/octomap_planner.hpp"
+#include "planning/rooms.hpp"
 
 namespace lookout::search {
+namespace {
+
+// The map as the planner's grid at `cell_size`: a cell is occupied when any map cell whose centre
+// lies in it is, else free when any is free, else unknown. Throws std::invalid_argument on a map
+// the planner cannot use.
+planning::OccupancyGrid to_planning_grid(const nav_msgs::msg::OccupancyGrid& m, double cell_size) {
+  const auto& info = m.info;
+  const double res = info.resolution;
+  const auto& q = info.origin.orientation;
+  if (!(std::isfinite(res) && res > 0.0) || info.width == 0 || info.height == 0) {
+    throw std::invalid_argument("/map: empty, or its resolution is not positive");
+  }
+  if (m.data.size() != static_cast<std::size_t>(info.width) * info.height) {
+    throw std::invalid_argument("/map: " + std::to_string(m.data.size()) + " cells for " +
+                                std::to_string(info.width) + " x " + std::to_string(info.height));
+  }
+  if (std::abs(q.x) > 1e-6 || std::abs(q.y) > 1e-6 || std::abs(q.z) > 1e-6) {
+    throw std::invalid_argument("/map: a rotated origin is not supported");
+  }
+  const Eigen::Vector2d origin(info.origin.position.x, info.origin.position.y);
+  planning::BoundingBox box{origin, origin + Eigen::Vector2d(info.width * res, info.height * res)};
+  planning::OccupancyGrid grid(box, cell_size, planning::CellState::kUnknown);
+  for (uint32_t j = 0; j < info.height; ++j) {
+    for (uint32_t i = 0; i < info.width; ++i) {
+      const int8_t v = m.data[static_cast<std::size_t>(j) * info.width + i];
+      if (v < 0) continue;
+      const auto c = grid.cell_at(origin + Eigen::Vector2d((i + 0.5) * res, (j + 0.5) * res));
+      if (!c) continue;
+      if (v >= 50) {
+        grid.set_state(*c, planning::CellState::kOccupied);
+      } else if (grid.state(*c) == planning::CellState::kUnknown) {
+        grid.set_state(*c, planning::CellState::kFree);
+      }
+    }
+  }
+  return grid;
+}
+
+}  // namespace
 
 PlannerComponent::PlannerComponent(const runtime::NodeOptions& o) : Node(o) {
-  const std::string world =
-      declare_parameter<std::string>("world", "", {"world file: map and graph"});
+  world_ = declare_parameter<std::string>(
+      "world", "", {"world file: map and graph (empty: from /map and /nav_graph)"});
   std::string models = declare_parameter<std::string>(
       "object_models", "", {"file whose objects are the known objects (default: world)"});
   options_.cell_size =
@@ -33,68 +75,195 @@ PlannerComponent::PlannerComponent(const runtime::NodeOptions& o) : Node(o) {
       "tilt_at_final_zoom", options_.tilt_at_final_zoom,
       {"octomap planner: a location counts only if the head's tilt range holds it in the frame "
        "at its final zoom"});
-  const std::string which = declare_parameter<std::string>(
+  default_planner_ = declare_parameter<std::string>(
       "planner", "grid",
       {"grid (paper 2.1), octomap (3D-aware) or exhaustive (every node, direction, object)",
        {"grid", "octomap", "exhaustive"}});
-  const std::string octomap_file = declare_parameter<std::string>(
+  octomap_file_ = declare_parameter<std::string>(
       "octomap", "", {"OctoMap (.bt/.ot) for the octomap planner; empty: built from the world"});
-  const double resolution = declare_parameter<double>("octomap_resolution", 0.05,
-                                                      {"voxel size when building, m", 0.01, 1.0});
-  if (world.empty()) {
-    throw runtime::ParameterError(o.where.str() + ": component '" + name() +
-                                  "': parameter 'world' is required");
-  }
-  if (models.empty()) models = world;
-  const sim::World w = sim::load_world(world);
-  // The camera and head of the world (tilt views must stay within what the head can do).
-  options_ = sim::planner_options(w, options_);
-  options_.validate();
-  const auto input = sim::to_planning_input(w);
-  problem_.map = input.map;
-  problem_.graph = input.graph;
-  problem_.start_node = w.start_node;
-  catalogue_ = load_catalogue(models);
-  if (which == "octomap") {
-    std::shared_ptr<const octomap::OcTree> tree;
-    if (!octomap_file.empty()) {
-      tree = planning::load_octomap(octomap_file);
-    } else {
-      sim::OctoMapBuildOptions b;
-      b.resolution = resolution;
-      sim::OctoMapBuildStats stats;
-      tree = sim::build_octomap(w, b, &stats);
-      logger().info("built an OctoMap of the world: {} sweeps, {} points, {:.1f} s", stats.sweeps,
-                    stats.points, stats.seconds);
+  octomap_resolution_ = declare_parameter<double>("octomap_resolution", 0.05,
+                                                  {"voxel size when building, m", 0.01, 1.0});
+  // The robot's camera and head; a world file's replace them.
+  constexpr double deg = std::numbers::pi / 180.0;
+  options_.camera_height =
+      declare_parameter<double>("camera_height", options_.camera_height,
+                                {"camera above the floor, m (without world)", 0.1, 3.0});
+  options_.horizontal_fov =
+      declare_parameter<double>("horizontal_fov_deg", options_.horizontal_fov / deg,
+                                {"field of view at the widest zoom (without world)", 1.0, 179.0}) *
+      deg;
+  const auto image = declare_parameter<std::vector<int64_t>>(
+      "image_size", {options_.image_width, options_.image_height},
+      {"camera image width and height, px (without world)"});
+  const auto zoom = declare_parameter<std::vector<double>>(
+      "zoom_range", {options_.zoom_min, options_.zoom_max}, {"zoom range (without world)"});
+  const auto tilt = declare_parameter<std::vector<double>>(
+      "tilt_limits_deg", {options_.tilt_min / deg, options_.tilt_max / deg},
+      {"head tilt range, degrees (without world)"});
+  auto pair_of = [&](const auto& v, const char* key) {
+    if (v.size() != 2) {
+      throw runtime::ParameterError(o.where.str() + ": component '" + name() + "': parameter '" +
+                                    key + "' needs two values, got " + std::to_string(v.size()));
     }
-    planner_ = std::make_unique<planning::OctoMapViewPlanner>(tree, options_);
-  } else if (which == "exhaustive") {
-    planner_ = std::make_unique<planning::ExhaustiveViewPlanner>(options_);
-  } else {
-    planner_ = std::make_unique<planning::GridViewPlanner>(options_);
+    return std::pair{v[0], v[1]};
+  };
+  std::tie(options_.image_width, options_.image_height) = pair_of(image, "image_size");
+  std::tie(options_.zoom_min, options_.zoom_max) = pair_of(zoom, "zoom_range");
+  std::tie(options_.tilt_min, options_.tilt_max) = pair_of(tilt, "tilt_limits_deg");
+  options_.tilt_min *= deg;
+  options_.tilt_max *= deg;
+  if (models.empty()) models = world_;
+  if (models.empty()) {
+    throw runtime::ParameterError(o.where.str() + ": component '" + name() +
+                                  "': parameter 'object_models' is required without 'world'");
   }
+  if (world_.empty() && default_planner_ == "octomap" && octomap_file_.empty()) {
+    throw runtime::ParameterError(o.where.str() + ": component '" + name() +
+                                  "': the octomap planner needs 'octomap' (a .bt or .ot file) "
+                                  "or 'world' to build one from");
+  }
+  if (!world_.empty()) {
+    const sim::World w = sim::load_world(world_);
+    // The camera and head of the world (tilt views must stay within what the head can do).
+    options_ = sim::planner_options(w, options_);
+    const auto input = sim::to_planning_input(w);
+    problem_.map = input.map;
+    problem_.graph = input.graph;
+    problem_.start_node = w.start_node;
+    have_graph_ = true;
+  }
+  try {
+    options_.validate();
+  } catch (const std::invalid_argument& e) {
+    throw runtime::ParameterError(o.where.str() + ": component '" + name() + "': " + e.what());
+  }
+  catalogue_ = load_catalogue(models);
+  planner_ = &planner(default_planner_);  // fail at start on a bad OctoMap file
   plan_pub_ =
       create_publisher<lookout_msgs::msg::ViewPlan>("search/plan", runtime::QosProfile::latched());
-  request_sub_ = create_subscription<lookout_msgs::msg::SearchRequest>(
+  auto request_sub = create_subscription<lookout_msgs::msg::SearchRequest>(
       "planner/request", "default",
       [this](const lookout_msgs::msg::SearchRequest& r) { on_request(r); });
-  update_sub_ = create_subscription<lookout_msgs::msg::PlanUpdate>(
+  subscriptions_.push_back(request_sub);
+  subscriptions_.push_back(create_subscription<lookout_msgs::msg::PlanUpdate>(
       "search/plan_update", "default",
-      [this](const lookout_msgs::msg::PlanUpdate& u) { on_update(u); });
-  logger().info("{} nodes, {} known objects; waiting for requests on '{}'",
-                problem_.graph.nodes.size(), catalogue_.size(), request_sub_->topic_name());
+      [this](const lookout_msgs::msg::PlanUpdate& u) { on_update(u); }));
+  if (world_.empty()) {
+    subscriptions_.push_back(create_subscription<nav_msgs::msg::OccupancyGrid>(
+        "map", runtime::QosProfile::latched(),
+        [this](const nav_msgs::msg::OccupancyGrid& m) { on_map(m); }));
+    subscriptions_.push_back(create_subscription<lookout_msgs::msg::NavGraph>(
+        "nav_graph", runtime::QosProfile::latched(),
+        [this](const lookout_msgs::msg::NavGraph& g) { on_graph(g); }));
+    subscriptions_.push_back(create_subscription<lookout_msgs::msg::BaseState>(
+        "base/state", "default", [this](const lookout_msgs::msg::BaseState& s) {
+          std::lock_guard lock(mutex_);
+          if (s.node_id >= 0) robot_node_ = s.node_id;
+        }));
+  }
+  logger().info("{}, {} known objects; waiting for requests on '{}'",
+                world_.empty() ? "map and graph from /map and /nav_graph"
+                               : std::to_string(problem_.graph.nodes.size()) + " nodes",
+                catalogue_.size(), request_sub->topic_name());
+}
+
+const planning::ViewPlanner& PlannerComponent::planner(const std::string& which_or_empty) {
+  const std::string which = which_or_empty.empty() ? default_planner_ : which_or_empty;
+  if (auto it = planners_.find(which); it != planners_.end()) return *it->second;
+  std::unique_ptr<planning::ViewPlanner> made;
+  if (which == "octomap") {
+    std::shared_ptr<const octomap::OcTree> tree;
+    if (!octomap_file_.empty()) {
+      tree = planning::load_octomap(octomap_file_);
+    } else if (!world_.empty()) {
+      sim::OctoMapBuildOptions b;
+      b.resolution = octomap_resolution_;
+      sim::OctoMapBuildStats stats;
+      tree = sim::build_octomap(sim::load_world(world_), b, &stats);
+      logger().info("built an OctoMap of the world: {} sweeps, {} points, {:.1f} s", stats.sweeps,
+                    stats.points, stats.seconds);
+    } else {
+      throw std::invalid_argument(
+          "the octomap planner needs an OctoMap file ('octomap') or a "
+          "world to build one from");
+    }
+    made = std::make_unique<planning::OctoMapViewPlanner>(tree, options_);
+  } else if (which == "exhaustive") {
+    made = std::make_unique<planning::ExhaustiveViewPlanner>(options_);
+  } else if (which == "grid") {
+    made = std::make_unique<planning::GridViewPlanner>(options_);
+  } else {
+    throw std::invalid_argument("unknown planner '" + which + "' (grid, octomap or exhaustive)");
+  }
+  return *planners_.emplace(which, std::move(made)).first->second;
+}
+
+void PlannerComponent::on_map(const nav_msgs::msg::OccupancyGrid& m) {
+  std::lock_guard lock(mutex_);
+  try {
+    problem_.grid = to_planning_grid(m, options_.cell_size);
+  } catch (const std::invalid_argument& e) {
+    logger().error("{}; waiting for another map", e.what());
+    return;
+  }
+  logger().info("map from /map: {} x {} cells of {:.2f} m", problem_.grid->width(),
+                problem_.grid->height(), options_.cell_size);
+  if (waiting_ && have_graph_) handle_request(*std::exchange(waiting_, std::nullopt));
+}
+
+void PlannerComponent::on_graph(const lookout_msgs::msg::NavGraph& g) {
+  std::lock_guard lock(mutex_);
+  planning::NavigationGraph graph;
+  for (const auto& n : g.nodes) graph.nodes.push_back({n.id, n.x, n.y, n.is_door});
+  for (const auto& e : g.edges) graph.edges.push_back({e.source, e.target});
+  try {
+    planning::validate(graph, {});
+  } catch (const std::invalid_argument& e) {
+    logger().error("/nav_graph: {}; waiting for another graph", e.what());
+    return;
+  }
+  problem_.graph = std::move(graph);
+  have_graph_ = true;
+  logger().info("graph from /nav_graph: {} nodes, {} edges", problem_.graph.nodes.size(),
+                problem_.graph.edges.size());
+  if (waiting_ && have_map()) handle_request(*std::exchange(waiting_, std::nullopt));
 }
 
 void PlannerComponent::on_request(const lookout_msgs::msg::SearchRequest& request) {
+  std::lock_guard lock(mutex_);
+  handle_request(request);
+}
+
+void PlannerComponent::handle_request(const lookout_msgs::msg::SearchRequest& request) {
   if (have_plan_ && request.request_id == request_id_) {
     publish_plan("repeated request");  // a manager that missed the plan asks again
     return;
   }
+  if (!have_graph_ || !have_map()) {
+    if (!waiting_) logger().info("request {} waits for /map and /nav_graph", request.request_id);
+    waiting_ = request;
+    return;
+  }
+  have_plan_ = false;
   try {
     objects_.clear();
     for (const auto& k : select_objects(catalogue_, request.objects)) objects_.push_back(k.name);
-  } catch (const std::invalid_argument& e) {
-    logger().warn("request {} rejected: {}", request.request_id, e.what());
+    planner_ = &planner(request.planner);
+    // The rooms by their nodes: a repair re-plans without unreachable nodes, and the rooms of
+    // the graph left may be numbered differently.
+    room_nodes_.clear();
+    const planning::GraphIndex graph(problem_.graph);
+    const planning::RoomSegmentation rooms = planning::split_rooms(graph);
+    planning::PlanningProblem asked;
+    asked.rooms.assign(request.rooms.begin(), request.rooms.end());
+    const std::vector<bool> searched = planning::rooms_to_search(rooms, asked);
+    for (std::size_t r = 0; r < rooms.rooms.size(); ++r) {
+      if (!request.rooms.empty() && searched[r]) {
+        for (std::size_t n : rooms.rooms[r].nodes) room_nodes_.insert(graph.node(n).id);
+      }
+    }
+  } catch (const std::exception& e) {
+    publish_error(request.request_id, e.what());
     return;
   }
   request_id_ = request.request_id;
@@ -102,12 +271,13 @@ void PlannerComponent::on_request(const lookout_msgs::msg::SearchRequest& reques
   done_views_.clear();
   revision_ = 0;
   view_id_base_ = 0;
-  replan(problem_.start_node.value_or(-1));
+  replan(problem_.start_node.value_or(robot_node_));
 }
 
 void PlannerComponent::replan(int start) {
   planning::PlanningProblem p;
   p.map = problem_.map;
+  p.grid = problem_.grid;
   for (const auto& n : problem_.graph.nodes) {
     if (!excluded_nodes_.count(n.id)) p.graph.nodes.push_back(n);
   }
@@ -124,7 +294,24 @@ void PlannerComponent::replan(int start) {
   }
   if (start >= 0 && !excluded_nodes_.count(start)) p.start_node = start;
   const auto t0 = std::chrono::steady_clock::now();
-  plan_ = planner_->plan(p);
+  try {
+    if (!room_nodes_.empty()) {
+      const planning::GraphIndex graph(p.graph);
+      const planning::RoomSegmentation rooms = planning::split_rooms(graph);
+      std::set<int> wanted;
+      for (std::size_t n = 0; n < graph.size(); ++n) {
+        if (rooms.room_of_node[n] >= 0 && room_nodes_.count(graph.node(n).id))
+          wanted.insert(rooms.room_of_node[n]);
+      }
+      // Every node of the requested rooms cut off: nothing is left to plan there.
+      if (wanted.empty()) p.objects.clear();
+      p.rooms.assign(wanted.begin(), wanted.end());
+    }
+    plan_ = planner_->plan(p);
+  } catch (const std::exception& e) {
+    publish_error(request_id_, e.what());
+    return;
+  }
   const double ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   have_plan_ = true;
@@ -134,7 +321,19 @@ void PlannerComponent::replan(int start) {
   publish_plan(revision_ == 0 ? "new request" : "repaired");
 }
 
+void PlannerComponent::publish_error(uint32_t request_id, const std::string& error) {
+  logger().warn("request {} cannot be planned: {}", request_id, error);
+  auto msg = std::make_unique<lookout_msgs::msg::ViewPlan>();
+  msg->header.frame_id = "map";
+  msg->request_id = request_id;
+  msg->revision = revision_;
+  msg->planner = planner_->name();
+  msg->error = error;
+  plan_pub_->publish(std::move(msg));
+}
+
 void PlannerComponent::on_update(const lookout_msgs::msg::PlanUpdate& update) {
+  std::lock_guard lock(mutex_);
   if (!have_plan_ || update.request_id != request_id_) return;
   bool changed = false;
   for (const auto& name : update.found_objects) {
@@ -193,11 +392,16 @@ void PlannerComponent::publish_plan(const std::string& why) {
   for (const auto& v : plan.views()) pairs += v.pairs.size();
   msg->total_pairs = static_cast<uint32_t>(pairs);
   msg->uncovered_pairs = static_cast<uint32_t>(plan.uncovered.size());
+  std::vector<uint32_t> by_object(plan.object_names().size(), 0);
+  for (const auto& pair : plan.uncovered) ++by_object[static_cast<std::size_t>(pair.object)];
+  for (std::size_t o = 0; o < by_object.size(); ++o)
+    msg->uncovered_by_object.push_back({plan.object_names()[o], by_object[o]});
   logger().debug("publishing plan revision {} ({}): {} views", revision_, why, msg->views.size());
   plan_pub_->publish(std::move(msg));
 }
 
 }  // namespace lookout::search
 
-LOOKOUT_REGISTER_COMPONENT(lookout::search::PlannerComponent, "lookout::search::Planner",
-                           "plans the views of a search (grid planner) and keeps the plan current")
+LOOKOUT_REGISTER_COMPONENT(
+    lookout::search::PlannerComponent, "lookout::search::Planner",
+    "plans the views of a search (grid, octomap or exhaustive) and keeps the plan current")

@@ -49,6 +49,10 @@ SearchManager::SearchManager(const runtime::NodeOptions& o) : Node(o) {
   auto_start_ = declare_parameter<bool>("auto_start", true, {"search at start, without a request"});
   auto_objects_ = declare_parameter<std::vector<std::string>>(
       "objects", {}, {"objects the automatic search looks for (empty: all)"});
+  for (int64_t r : declare_parameter<std::vector<int64_t>>(
+           "rooms", {}, {"rooms the automatic search searches (empty: all)"})) {
+    auto_rooms_.push_back(static_cast<int32_t>(r));
+  }
   run_dir_ = declare_parameter<std::string>("run_dir", "", {"folder for results.json and map.png"});
   shutdown_when_done_ = declare_parameter<bool>("shutdown_when_done", false,
                                                 {"stop the process when the search ends"});
@@ -142,14 +146,19 @@ void SearchManager::on_request(const lookout_msgs::msg::SearchRequest& request) 
       return;
     }
   }
-  start(request.request_id, request.objects);
+  start(request.request_id, request.objects, request.rooms, request.planner);
 }
 
-void SearchManager::start(uint32_t request_id, std::vector<std::string> objects) {
+void SearchManager::start(uint32_t request_id, std::vector<std::string> objects,
+                          std::vector<int32_t> rooms, std::string planner) {
   request_id_ = request_id;
   requested_ = objects.empty() ? known_objects_ : objects;
   sought_ = requested_;
+  rooms_ = std::move(rooms);
+  planner_ = std::move(planner);
+  failed_ = false;
   plan_.reset();
+  first_uncovered_.clear();
   min_revision_ = 0;
   done_views_.clear();
   skipped_views_.clear();
@@ -162,7 +171,9 @@ void SearchManager::start(uint32_t request_id, std::vector<std::string> objects)
   last_request_sent_ = runtime::Clock::time_point{};
   std::string list;
   for (const auto& s : sought_) list += (list.empty() ? "" : ", ") + s;
-  logger().info("search {} for {}", request_id_, list);
+  std::string where;
+  for (int32_t r : rooms_) where += (where.empty() ? " in room " : ", ") + std::to_string(r);
+  logger().info("search {} for {}{}", request_id_, list, where);
   write_results();
   publish_status("planning");
 }
@@ -171,9 +182,11 @@ void SearchManager::on_plan(const lookout_msgs::msg::ViewPlan& plan) {
   std::lock_guard lock(mutex_);
   if (state_ == State::kIdle || state_ == State::kDone || plan.request_id != request_id_) return;
   if (plan.revision < min_revision_ || (plan_ && plan.revision < plan_->revision)) return;
+  if (!plan.error.empty()) return finish("the planner could not plan it: " + plan.error, true);
   const bool first = !plan_;
   plan_ = plan;
   if (first) {
+    for (const auto& u : plan.uncovered_by_object) first_uncovered_[u.object] = u.pairs;
     std::size_t active = 0;
     std::set<int> nodes;
     for (const auto& v : plan.views) {
@@ -366,7 +379,7 @@ void SearchManager::on_tick() {
   std::lock_guard lock(mutex_);
   const auto now = runtime::Clock::now();
   if (state_ == State::kIdle && auto_start_ && request_id_ == 0) {
-    start(1, auto_objects_);
+    start(1, auto_objects_, auto_rooms_, "");
   }
   const double waited = std::chrono::duration<double>(now - waiting_since_).count();
   switch (state_) {
@@ -379,6 +392,8 @@ void SearchManager::on_tick() {
             lookout_msgs::msg::SearchRequest r;
             r.request_id = request_id_;
             r.objects = requested_;
+            r.rooms = rooms_;
+            r.planner = planner_;
             planner_pub_->publish(std::move(r));
           }
         }
@@ -411,10 +426,15 @@ void SearchManager::on_tick() {
   }
 }
 
-void SearchManager::finish(const std::string& why) {
+void SearchManager::finish(const std::string& why, bool failed) {
   state_ = State::kDone;
+  failed_ = failed;
   end_reason_ = why;
-  logger().info("search {} done: {}", request_id_, why);
+  if (failed) {
+    logger().warn("search {} failed: {}", request_id_, why);
+  } else {
+    logger().info("search {} done: {}", request_id_, why);
+  }
   publish_status(why);
   write_results();
   write_map_png();
@@ -440,7 +460,7 @@ void SearchManager::publish_status(const std::string& message) {
       s->state = SearchStatus::LOOKING;
       break;
     case State::kDone:
-      s->state = SearchStatus::DONE;
+      s->state = failed_ ? SearchStatus::FAILED : SearchStatus::DONE;
       break;
   }
   s->node_id = current_node_;
@@ -470,7 +490,9 @@ void SearchManager::write_results() const {
   const auto truth = truth_positions(ground_truth_);
   nlohmann::json j;
   j["request_id"] = request_id_;
-  j["state"] = state_ == State::kDone ? "done" : "running";
+  j["state"] = state_ != State::kDone ? "running" : failed_ ? "failed" : "done";
+  j["planner"] = plan_ ? plan_->planner : "";
+  j["rooms_requested"] = rooms_;
   j["end_reason"] = end_reason_;
   j["objects_requested"] = requested_;
   j["objects_left"] = sought_;
@@ -481,7 +503,15 @@ void SearchManager::write_results() const {
   j["wall_time_s"] = wall_time();
   j["skipped_views"] = skipped_views_;
   j["unreachable_nodes"] = unreachable_nodes_;
-  if (plan_) j["uncovered_pairs"] = plan_->uncovered_pairs;
+  if (plan_) {
+    j["uncovered_pairs"] = plan_->uncovered_pairs;
+    j["uncovered_pairs_by_object"] = nlohmann::json::object();
+    for (const auto& u : plan_->uncovered_by_object)
+      j["uncovered_pairs_by_object"][u.object] = u.pairs;
+  }
+  j["pairs_lost_to_unreachable_nodes"] = nlohmann::json::object();
+  for (const auto& [object, pairs] : lost_pairs())
+    j["pairs_lost_to_unreachable_nodes"][object] = pairs;
   j["found"] = nlohmann::json::array();
   for (const auto& f : found_) {
     nlohmann::json o;
@@ -579,6 +609,18 @@ void SearchManager::write_map_png() const {
   cv::imwrite((std::filesystem::path(run_dir_) / "map.png").string(), img);
 }
 
+std::map<std::string, uint32_t> SearchManager::lost_pairs() const {
+  std::map<std::string, uint32_t> out;
+  if (!plan_ || unreachable_nodes_.empty()) return out;
+  for (const auto& u : plan_->uncovered_by_object) {
+    if (std::find(sought_.begin(), sought_.end(), u.object) == sought_.end()) continue;
+    const auto first = first_uncovered_.find(u.object);
+    const uint32_t before = first == first_uncovered_.end() ? 0 : first->second;
+    if (u.pairs > before) out[u.object] = u.pairs - before;
+  }
+  return out;
+}
+
 void SearchManager::print_summary() const {
   const auto truth = truth_positions(ground_truth_);
   std::string table =
@@ -612,7 +654,38 @@ void SearchManager::print_summary() const {
                 "%.1f s\n",
                 found_.size(), requested_.size(), views_done_, images_, zooms_, robot_time_,
                 wall_time());
-  logger().info("summary:{}{}", table, totals);
+  // What the search did not cover, so that a user knows where to look again.
+  std::string uncovered;
+  if (!skipped_views_.empty()) {
+    std::string views;
+    for (uint32_t id : skipped_views_) {
+      int node = -1;
+      if (plan_) {
+        for (const auto& v : plan_->views) {
+          if (v.view_id == id) node = v.node_id;
+        }
+      }
+      views +=
+          (views.empty() ? "" : ", ") + std::to_string(id) + " (node " + std::to_string(node) + ")";
+    }
+    uncovered += "  not covered: " + std::to_string(skipped_views_.size()) +
+                 " view(s) skipped: " + views + "\n";
+  }
+  if (!unreachable_nodes_.empty()) {
+    std::string nodes, pairs;
+    for (int n : unreachable_nodes_) nodes += (nodes.empty() ? "" : ", ") + std::to_string(n);
+    for (const auto& [object, n] : lost_pairs())
+      pairs += (pairs.empty() ? "" : ", ") + object + " " + std::to_string(n);
+    uncovered += "  not covered: node(s) " + nodes + " not reached; object-cell pairs left " +
+                 "uncovered by the repaired plan: " + (pairs.empty() ? "none" : pairs) + "\n";
+  }
+  if (!rooms_.empty()) {
+    std::string rooms;
+    for (int32_t r : rooms_) rooms += (rooms.empty() ? "" : ", ") + std::to_string(r);
+    uncovered += "  rooms requested: " + rooms + "\n";
+  }
+  if (failed_) uncovered += "  failed: " + end_reason_ + "\n";
+  logger().info("summary:{}{}{}", table, totals, uncovered);
 }
 
 }  // namespace lookout::search

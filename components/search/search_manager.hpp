@@ -48,13 +48,17 @@ class SearchManager : public runtime::Node {
   void on_base(const lookout_msgs::msg::BaseState& state);
   void on_result(const lookout_msgs::msg::LookResult& result);
   void on_tick();
-  void start(uint32_t request_id, std::vector<std::string> objects);
+  void start(uint32_t request_id, std::vector<std::string> objects, std::vector<int32_t> rooms,
+             std::string planner);
   // Picks what to do next: the next view here, the next node, or the end.
   void advance();
   void drive_to(int node, std::optional<double> heading);
   void look(const lookout_msgs::msg::PlannedView& view);
   void node_unreachable(int node, const std::string& why);
-  void finish(const std::string& why);
+  void finish(const std::string& why, bool failed = false);
+  // Per object still sought, the (object, cell) pairs the current plan leaves uncovered beyond
+  // those the request's first plan did: what the unreachable nodes cost. Only objects with some.
+  std::map<std::string, uint32_t> lost_pairs() const;
   void publish_status(const std::string& message);
   void write_results() const;
   void write_map_png() const;
@@ -66,6 +70,7 @@ class SearchManager : public runtime::Node {
   std::vector<std::string> known_objects_;
   bool auto_start_ = true;
   std::vector<std::string> auto_objects_;
+  std::vector<int32_t> auto_rooms_;
   std::string run_dir_;
   bool shutdown_when_done_ = false;
   double result_timeout_ = 120.0;
@@ -78,6 +83,10 @@ class SearchManager : public runtime::Node {
   std::vector<std::string> sought_;
   std::set<std::string> unique_;
   std::vector<std::string> requested_;
+  std::vector<int32_t> rooms_;  // empty: every room
+  std::string planner_;         // empty: the planner's own choice
+  bool failed_ = false;
+  std::map<std::string, uint32_t> first_uncovered_;  // by object, in the request's first plan
   std::optional<lookout_msgs::msg::ViewPlan> plan_;
   uint32_t min_revision_ = 0;
   std::set<uint32_t> done_views_;

@@ -22,6 +22,10 @@ if(TARGET lookout_search_components)
   lookout_add_gtest(integration_search_test SOURCES search_test.cpp LIBS lookout_runtime
                     nlohmann_json::nlohmann_json TIMEOUT 1500 LABELS "integration;slow")
   target_compile_definitions(integration_search_test PRIVATE ${tools_defs}
-                             LOOKOUT_SOURCE_DIR_PATH="${PROJECT_SOURCE_DIR}")
-  add_dependencies(integration_search_test lookout_container)
+                             LOOKOUT_SOURCE_DIR_PATH="${PROJECT_SOURCE_DIR}"
+                             LOOKOUT_OCTOMAP_TOOL="$<TARGET_FILE:lookout-octomap>")
+  if(LOOKOUT_SANITIZE)
+    target_compile_definitions(integration_search_test PRIVATE LOOKOUT_SANITIZED)
+  endif()
+  add_dependencies(integration_search_test lookout_container lookout-octomap)
 endif()

@@ -5,6 +5,7 @@
 
 #include <signal.h>
 #include <spawn.h>
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -96,8 +97,10 @@ class ChildProcess {
     const auto until = std::chrono::steady_clock::now() + timeout;
     do {
       int status = 0;
-      const pid_t r = waitpid(pid_, &status, WNOHANG);
+      struct rusage usage {};
+      const pid_t r = wait4(pid_, &status, WNOHANG, &usage);
       if (r == pid_) {
+        peak_rss_kb_ = usage.ru_maxrss;
         exit_code_ = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
         return exit_code_;
       }
@@ -119,10 +122,13 @@ class ChildProcess {
   std::string out() const { return read_file(out_); }
   std::string err() const { return read_file(err_); }
   pid_t pid() const { return pid_; }
+  // Its peak resident memory (the process itself, not its children), once it has ended.
+  long peak_rss_kb() const { return peak_rss_kb_; }
 
  private:
   pid_t pid_ = -1;
   std::optional<int> exit_code_;
+  long peak_rss_kb_ = 0;
   std::filesystem::path dir_, out_, err_;
 };
 

@@ -53,6 +53,32 @@ std::set<std::string> expect_localized(const nlohmann::json& j) {
   return names;
 }
 
+// The same search with the exhaustive baseline planner: every node, every pan direction (level),
+// every object.
+nlohmann::json exhaustive_search(const std::string& world) {
+  const TempDir run("lookout-search");
+  auto args = search_args("sim_search.launch.yaml", world, run);
+  args.insert(args.end(), {"--set", "planner.planner:=exhaustive"});
+  ChildProcess p(args);
+  EXPECT_EQ(p.wait(600s), 0) << p.err();
+  auto j = results(run);
+  EXPECT_EQ(j["planner"], "exhaustive");
+  expect_localized(j);
+  return j;
+}
+
+// What each search cost, side by side (the test's output).
+void print_costs(std::initializer_list<const nlohmann::json*> runs) {
+  std::printf("%-10s %5s %6s %6s %6s %12s\n", "planner", "found", "views", "images", "zooms",
+              "robot time");
+  for (const auto* r : runs) {
+    std::printf("%-10s %5zu %6d %6d %6d %10.0f s\n", (*r)["planner"].get<std::string>().c_str(),
+                (*r)["found"].size(), (*r)["views_processed"].get<int>(),
+                (*r)["images_taken"].get<int>(), (*r)["zooms"].get<int>(),
+                (*r)["robot_time_s"].get<double>());
+  }
+}
+
 void expect_every_object(const nlohmann::json& j) {
   const auto names = expect_localized(j);
   for (const auto& name : kAllObjects) {
@@ -76,6 +102,76 @@ TEST(Search, OfficeRoomFindsObjectsAndLocalizesThem) {
   EXPECT_GE(j["robot_time_s"].get<double>(), 2.0 * j["images_taken"].get<double>());
   EXPECT_TRUE(std::filesystem::exists(run / "map.png"));
   EXPECT_NE(p.err().find("summary:"), std::string::npos);
+#ifndef LOOKOUT_SANITIZED
+  // The container's peak memory, training and OctoMap included (issue 6: under 500 MB).
+  std::printf("peak resident memory of the container: %.0f MB\n", p.peak_rss_kb() / 1024.0);
+  EXPECT_LT(p.peak_rss_kb(), 500L * 1024) << "kB";
+#endif
+
+  // Beside it, the exhaustive baseline's search (docs/EVALUATION.md, "What planning saves"). Here,
+  // where every object shows from some level view, it costs about the same; the saving is
+  // asserted on occluded_room below.
+  const auto e = exhaustive_search("office_room.yaml");
+  print_costs({&j, &e});
+  EXPECT_EQ(e["state"], "done");
+}
+
+// Without a world file the planner takes the map and graph a mapping robot publishes (/map,
+// /nav_graph) and an OctoMap file, and plans the same search.
+TEST(Search, PlannerFromTheMapTopicsAndAnOctoMapFile) {
+  const TempDir dir("lookout-octomap");
+  const std::string world = kSource + "/launch_scripts/worlds/office_room.yaml";
+  ChildProcess build(
+      {LOOKOUT_OCTOMAP_TOOL, "--world", world, "--out", (dir / "office.bt").string()});
+  ASSERT_EQ(build.wait(300s), 0) << build.err();
+  const TempDir run("lookout-search");
+  auto args = search_args("sim_search.launch.yaml", "office_room.yaml", run);
+  args.insert(args.end(),
+              {"--set", "planner.world:=\"\"", "--set", "planner.object_models:=" + world, "--set",
+               "planner.octomap:=" + (dir / "office.bt").string(), "--set",
+               "planner.tilt_limits_deg:=[-30, 90]"});
+  ChildProcess p(args);
+  ASSERT_EQ(p.wait(600s), 0) << p.err();
+  EXPECT_NE(p.err().find("map and graph from /map and /nav_graph"), std::string::npos) << p.err();
+  const auto j = results(run);
+  EXPECT_EQ(j["state"], "done");
+  EXPECT_EQ(j["planner"], "octomap");
+  EXPECT_EQ(j["found"].size(), 6u) << j.dump(2);
+  expect_every_object(j);
+}
+
+// A request for some rooms searches only there; a room that is not in the graph is refused.
+TEST(Search, RoomsRequestedAreTheOnlyOnesSearched) {
+  const TempDir run("lookout-search");
+  auto args = search_args("sim_search.launch.yaml", "three_rooms.yaml", run);
+  args.insert(args.end(), {"--set", "search.rooms:=[1]"});
+  ChildProcess p(args);
+  ASSERT_EQ(p.wait(600s), 0) << p.err();
+  const std::string log = p.err();
+  const std::string marker = "[search] room ";
+  int drives = 0;
+  for (auto at = log.find(marker); at != std::string::npos; at = log.find(marker, at + 1)) {
+    EXPECT_EQ(log.substr(at + marker.size(), 3), "1, ") << log.substr(at, 60);
+    ++drives;
+  }
+  EXPECT_GT(drives, 0) << log;
+  const auto j = results(run);
+  EXPECT_EQ(j["state"], "done");
+  EXPECT_EQ(j["rooms_requested"], nlohmann::json::array({1}));
+  expect_localized(j);
+  EXPECT_NE(log.find("rooms requested: 1"), std::string::npos);
+
+  const TempDir bad("lookout-search");
+  args = search_args("sim_search.launch.yaml", "three_rooms.yaml", bad);
+  args.insert(args.end(), {"--set", "search.rooms:=[7]"});
+  ChildProcess q(args);
+  ASSERT_EQ(q.wait(600s), 0) << q.err();
+  const auto f = results(bad);
+  EXPECT_EQ(f["state"], "failed");
+  EXPECT_NE(f["end_reason"].get<std::string>().find("room 7 is not in the graph (rooms 0 to 2)"),
+            std::string::npos)
+      << f.dump(2);
+  EXPECT_EQ(f["views_processed"], 0);
 }
 
 TEST(Search, ThreeRoomsAreVisitedNextClosestFirst) {
@@ -126,6 +222,13 @@ TEST(Search, OccludedRoomOctoMapPlannerFindsWhatThePaperGridPlannerMisses) {
   const auto g = results(grid);
   EXPECT_EQ(g["state"], "done");
   EXPECT_LT(expect_localized(g).size(), 6u) << g.dump(2);
+
+  // What planning saves: the exhaustive baseline takes more images and robot time, and its level
+  // views miss what stands low near the nodes.
+  const auto e = exhaustive_search("occluded_room.yaml");
+  print_costs({&j, &g, &e});
+  EXPECT_LT(j["images_taken"].get<int>(), e["images_taken"].get<int>());
+  EXPECT_LT(j["robot_time_s"].get<double>(), e["robot_time_s"].get<double>());
 }
 
 TEST(Search, SplitLaunchFindsWhatTheSingleContainerFinds) {
@@ -165,20 +268,32 @@ TEST(Search, UnknownObjectIsRejectedWithAClearStatus) {
   lookout_msgs::msg::SearchRequest r;
   r.request_id = 7;
   r.objects = {"book", "unicorn"};
-  auto rejected = [&] {
-    for (const auto& s : statuses) {
-      if (s.request_id == 7 && s.state == lookout_msgs::msg::SearchStatus::FAILED) return true;
-    }
-    return false;
+  auto rejected = [&](uint32_t id) {
+    return [&statuses, id] {
+      for (const auto& s : statuses) {
+        if (s.request_id == id && s.state == lookout_msgs::msg::SearchStatus::FAILED) return true;
+      }
+      return false;
+    };
   };
-  for (int i = 0; i < 30 && !rejected(); ++i) {
+  for (int i = 0; i < 30 && !rejected(7)(); ++i) {
     pub->publish(r);
-    ex.spin_until(rejected, 1s);
+    ex.spin_until(rejected(7), 1s);
   }
-  ASSERT_TRUE(rejected()) << p.err();
+  ASSERT_TRUE(rejected(7)()) << p.err();
+  // A room the map does not have: the planner refuses it, and the search ends failed.
+  r.request_id = 8;
+  r.objects = {"book"};
+  r.rooms = {9};
+  pub->publish(r);
+  ASSERT_TRUE(ex.spin_until(rejected(8), 60s)) << p.err();
   for (const auto& s : statuses) {
     if (s.request_id == 7) {
       EXPECT_NE(s.message.find("unknown object 'unicorn'"), std::string::npos);
+    }
+    if (s.request_id == 8 && s.state == lookout_msgs::msg::SearchStatus::FAILED) {
+      EXPECT_NE(s.message.find("room 9 is not in the graph (room 0 only)"), std::string::npos)
+          << s.message;
     }
   }
   EXPECT_EQ(p.stop(), 0);
@@ -217,6 +332,11 @@ TEST(Search, CameraThatStopsPublishingSkipsViewsAndTheSearchEnds) {
   EXPECT_FALSE(j["skipped_views"].empty());
   EXPECT_EQ(j["skipped_views"].size(), j["views_processed"].get<std::size_t>());
   EXPECT_NE(p.err().find("asking again"), std::string::npos);  // retried once, then skipped
+  // The summary says what was not covered.
+  EXPECT_NE(p.err().find("not covered: " + std::to_string(j["skipped_views"].size()) +
+                         " view(s) skipped"),
+            std::string::npos)
+      << p.err();
 }
 
 TEST(Search, UnreachableNodeIsSkippedAndThePlanRepaired) {
@@ -242,4 +362,7 @@ TEST(Search, UnreachableNodeIsSkippedAndThePlanRepaired) {
   EXPECT_EQ(j["unreachable_nodes"], nlohmann::json::array({4})) << j.dump(2);
   EXPECT_NE(p.err().find("repairing the plan"), std::string::npos);
   EXPECT_GE(j["found"].size(), 1u);
+  // What the repaired plan could not cover is reported, in results.json and the summary.
+  EXPECT_TRUE(j["pairs_lost_to_unreachable_nodes"].is_object()) << j.dump(2);
+  EXPECT_NE(p.err().find("not covered: node(s) 4 not reached"), std::string::npos) << p.err();
 }
