@@ -1,20 +1,27 @@
 #!/usr/bin/env bash
 # Installs what is missing, builds, and runs a search in the simulator: the robot searches the
 # world for its objects, room by room, and reports where each one is.
-#   launch_scripts/demo.sh [--world FILE] [--objects A,B] [--split] [--launch FILE]
-# Writes runs/<date-time>/: results.json (as objects are found), search.log and map.png.
+#   launch_scripts/demo.sh [--world FILE] [--objects A,B] [--rooms 0,2] [--planner P] [--split]
+#                          [--launch FILE]
+# P: octomap (the launch files' default), grid (the paper's) or exhaustive (the baseline: every
+# node, every pan direction, every object). Writes runs/<date-time>/: results.json (as objects
+# are found), search.log and map.png.
 set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 world="$root/launch_scripts/worlds/office_room.yaml"
 objects=""
+rooms=""
+planner=""
 launch="$root/launch_scripts/sim_search.launch.yaml"
 while [ $# -gt 0 ]; do
   case "$1" in
     --world) world=$(realpath "$2"); shift 2 ;;
     --objects) objects=$2; shift 2 ;;
+    --rooms) rooms=$2; shift 2 ;;
+    --planner) planner=$2; shift 2 ;;
     --split) launch="$root/launch_scripts/sim_search_split.launch.yaml"; shift ;;
     --launch) launch=$(realpath "$2"); shift 2 ;;
-    -h|--help) sed -n 2,5p "$0"; exit 0 ;;
+    -h|--help) sed -n 2,8p "$0"; exit 0 ;;
     *) echo "demo.sh: unknown argument $1" >&2; exit 2 ;;
   esac
 done
@@ -29,6 +36,8 @@ sets=(--set "sim.world:=$world" --set "planner.world:=$world"
       --set "search.run_dir:=$run_dir"
       --set "vision.database:=$build_dir/object_db/$(basename "$world" .yaml)")
 [ -n "$objects" ] && sets+=(--set "search.objects:=[$objects]")
+[ -n "$rooms" ] && sets+=(--set "search.rooms:=[$rooms]")
+[ -n "$planner" ] && sets+=(--set "planner.planner:=$planner")
 echo "demo: searching $(basename "$world") (run folder $run_dir)"
 "$build_dir/components/lookout_container" "$launch" "${sets[@]}" 2>&1 | tee "$run_dir/search.log"
 echo "demo: results in $run_dir/results.json, map in $run_dir/map.png"

@@ -268,6 +268,7 @@ void PlannerComponent::handle_request(const lookout_msgs::msg::SearchRequest& re
   }
   request_id_ = request.request_id;
   excluded_nodes_.clear();
+  pairs_at_excluded_.clear();
   done_views_.clear();
   revision_ = 0;
   view_id_base_ = 0;
@@ -349,7 +350,19 @@ void PlannerComponent::on_update(const lookout_msgs::msg::PlanUpdate& update) {
   }
   for (uint32_t view : update.done_views) changed |= done_views_.insert(view).second;
   bool repair = false;
-  for (int node : update.unreachable_nodes) repair |= excluded_nodes_.insert(node).second;
+  for (int node : update.unreachable_nodes) {
+    if (!excluded_nodes_.insert(node).second) continue;
+    repair = true;
+    for (std::size_t v : plan_.active_views()) {
+      const auto& view = plan_.views()[v];
+      if (view.node_id != node) continue;
+      for (const auto& pair : view.pairs) {
+        const auto& object = plan_.object_names()[static_cast<std::size_t>(pair.object)];
+        if (std::find(objects_.begin(), objects_.end(), object) != objects_.end())
+          pairs_at_excluded_[object].insert(pair.cell);
+      }
+    }
+  }
   if (repair) {
     ++revision_;
     view_id_base_ = revision_ * 100000;
@@ -396,6 +409,8 @@ void PlannerComponent::publish_plan(const std::string& why) {
   for (const auto& pair : plan.uncovered) ++by_object[static_cast<std::size_t>(pair.object)];
   for (std::size_t o = 0; o < by_object.size(); ++o)
     msg->uncovered_by_object.push_back({plan.object_names()[o], by_object[o]});
+  for (const auto& [object, cells] : pairs_at_excluded_)
+    msg->pairs_at_unreachable_nodes.push_back({object, static_cast<uint32_t>(cells.size())});
   logger().debug("publishing plan revision {} ({}): {} views", revision_, why, msg->views.size());
   plan_pub_->publish(std::move(msg));
 }

@@ -73,6 +73,8 @@ class PlannerComponent : public runtime::Node {
   std::vector<std::string> objects_;                         // still sought
   std::set<int> room_nodes_;  // the requested rooms' node ids; empty: every room
   std::set<int> excluded_nodes_;
+  // (object, cell) pairs the views at excluded nodes were to cover, by object name.
+  std::map<std::string, std::set<std::size_t>> pairs_at_excluded_;
   std::set<uint32_t> done_views_;  // view ids the search manager has searched
   planning::ViewPlan plan_;
   uint32_t request_id_ = 0;

@@ -129,21 +129,29 @@ double SearchManager::wall_time() const {
 
 void SearchManager::on_request(const lookout_msgs::msg::SearchRequest& request) {
   std::lock_guard lock(mutex_);
+  // A client sends its request until it hears of it: the same request again changes nothing.
+  if (state_ != State::kIdle && request.request_id == request_id_) return;
+  // Refused: a FAILED status for that request; a running search goes on and its own status is
+  // published again, so that the latched one stays the running search's.
+  auto reject = [&](const std::string& why) {
+    auto s = std::make_unique<SearchStatus>();
+    s->request_id = request.request_id;
+    s->state = SearchStatus::FAILED;
+    s->message = "request " + std::to_string(request.request_id) + " rejected: " + why;
+    logger().warn("{}", s->message);
+    status_pub_->publish(std::move(s));
+    if (state_ == State::kDone) {
+      publish_status(end_reason_);
+    } else if (state_ != State::kIdle) {
+      publish_status("searching (request " + std::to_string(request_id_) + ")");
+    }
+  };
   if (state_ != State::kIdle && state_ != State::kDone) {
-    publish_status("request " + std::to_string(request.request_id) +
-                   " rejected: a search is running (request " + std::to_string(request_id_) + ")");
-    return;
+    return reject("a search is running (request " + std::to_string(request_id_) + ")");
   }
   for (const auto& name : request.objects) {
     if (std::find(known_objects_.begin(), known_objects_.end(), name) == known_objects_.end()) {
-      auto s = std::make_unique<SearchStatus>();
-      s->request_id = request.request_id;
-      s->state = SearchStatus::FAILED;
-      s->message = "request " + std::to_string(request.request_id) + " rejected: unknown object '" +
-                   name + "'";
-      logger().warn("{}", s->message);
-      status_pub_->publish(std::move(s));
-      return;
+      return reject("unknown object '" + name + "'");
     }
   }
   start(request.request_id, request.objects, request.rooms, request.planner);
@@ -158,7 +166,6 @@ void SearchManager::start(uint32_t request_id, std::vector<std::string> objects,
   planner_ = std::move(planner);
   failed_ = false;
   plan_.reset();
-  first_uncovered_.clear();
   min_revision_ = 0;
   done_views_.clear();
   skipped_views_.clear();
@@ -186,7 +193,6 @@ void SearchManager::on_plan(const lookout_msgs::msg::ViewPlan& plan) {
   const bool first = !plan_;
   plan_ = plan;
   if (first) {
-    for (const auto& u : plan.uncovered_by_object) first_uncovered_[u.object] = u.pairs;
     std::size_t active = 0;
     std::set<int> nodes;
     for (const auto& v : plan.views) {
@@ -467,6 +473,12 @@ void SearchManager::publish_status(const std::string& message) {
   if (current_view_) {
     s->view_id = current_view_->view_id;
     s->room_id = current_view_->room_id;
+  } else if (plan_) {
+    // Between views: the room of the node driven to, else of the node the robot is at.
+    const int node = state_ == State::kDriving ? goal_node_ : current_node_;
+    for (const auto& v : plan_->views) {
+      if (v.node_id == node) s->room_id = v.room_id;
+    }
   }
   s->views_done = views_done_;
   if (plan_) {
@@ -509,9 +521,11 @@ void SearchManager::write_results() const {
     for (const auto& u : plan_->uncovered_by_object)
       j["uncovered_pairs_by_object"][u.object] = u.pairs;
   }
-  j["pairs_lost_to_unreachable_nodes"] = nlohmann::json::object();
-  for (const auto& [object, pairs] : lost_pairs())
-    j["pairs_lost_to_unreachable_nodes"][object] = pairs;
+  j["pairs_at_unreachable_nodes"] = nlohmann::json::object();
+  if (plan_) {
+    for (const auto& u : plan_->pairs_at_unreachable_nodes)
+      j["pairs_at_unreachable_nodes"][u.object] = u.pairs;
+  }
   j["found"] = nlohmann::json::array();
   for (const auto& f : found_) {
     nlohmann::json o;
@@ -609,18 +623,6 @@ void SearchManager::write_map_png() const {
   cv::imwrite((std::filesystem::path(run_dir_) / "map.png").string(), img);
 }
 
-std::map<std::string, uint32_t> SearchManager::lost_pairs() const {
-  std::map<std::string, uint32_t> out;
-  if (!plan_ || unreachable_nodes_.empty()) return out;
-  for (const auto& u : plan_->uncovered_by_object) {
-    if (std::find(sought_.begin(), sought_.end(), u.object) == sought_.end()) continue;
-    const auto first = first_uncovered_.find(u.object);
-    const uint32_t before = first == first_uncovered_.end() ? 0 : first->second;
-    if (u.pairs > before) out[u.object] = u.pairs - before;
-  }
-  return out;
-}
-
 void SearchManager::print_summary() const {
   const auto truth = truth_positions(ground_truth_);
   std::string table =
@@ -672,12 +674,20 @@ void SearchManager::print_summary() const {
                  " view(s) skipped: " + views + "\n";
   }
   if (!unreachable_nodes_.empty()) {
-    std::string nodes, pairs;
+    std::string nodes, planned, left;
     for (int n : unreachable_nodes_) nodes += (nodes.empty() ? "" : ", ") + std::to_string(n);
-    for (const auto& [object, n] : lost_pairs())
-      pairs += (pairs.empty() ? "" : ", ") + object + " " + std::to_string(n);
-    uncovered += "  not covered: node(s) " + nodes + " not reached; object-cell pairs left " +
-                 "uncovered by the repaired plan: " + (pairs.empty() ? "none" : pairs) + "\n";
+    if (plan_) {
+      for (const auto& u : plan_->pairs_at_unreachable_nodes)
+        planned += (planned.empty() ? "" : ", ") + u.object + " " + std::to_string(u.pairs);
+      for (const auto& u : plan_->uncovered_by_object) {
+        if (std::find(sought_.begin(), sought_.end(), u.object) == sought_.end()) continue;
+        left += (left.empty() ? "" : ", ") + u.object + " " + std::to_string(u.pairs);
+      }
+    }
+    uncovered += "  not covered: node(s) " + nodes + " not reached; their views were to cover " +
+                 (planned.empty() ? "no pairs still sought" : planned + " object-cell pairs") +
+                 "; the repaired plan leaves uncovered, of the objects not found: " +
+                 (left.empty() ? "none" : left) + "\n";
   }
   if (!rooms_.empty()) {
     std::string rooms;

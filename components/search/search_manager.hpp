@@ -56,9 +56,6 @@ class SearchManager : public runtime::Node {
   void look(const lookout_msgs::msg::PlannedView& view);
   void node_unreachable(int node, const std::string& why);
   void finish(const std::string& why, bool failed = false);
-  // Per object still sought, the (object, cell) pairs the current plan leaves uncovered beyond
-  // those the request's first plan did: what the unreachable nodes cost. Only objects with some.
-  std::map<std::string, uint32_t> lost_pairs() const;
   void publish_status(const std::string& message);
   void write_results() const;
   void write_map_png() const;
@@ -86,7 +83,6 @@ class SearchManager : public runtime::Node {
   std::vector<int32_t> rooms_;  // empty: every room
   std::string planner_;         // empty: the planner's own choice
   bool failed_ = false;
-  std::map<std::string, uint32_t> first_uncovered_;  // by object, in the request's first plan
   std::optional<lookout_msgs::msg::ViewPlan> plan_;
   uint32_t min_revision_ = 0;
   std::set<uint32_t> done_views_;

@@ -23,9 +23,10 @@ if(TARGET lookout_search_components)
                     nlohmann_json::nlohmann_json TIMEOUT 1500 LABELS "integration;slow")
   target_compile_definitions(integration_search_test PRIVATE ${tools_defs}
                              LOOKOUT_SOURCE_DIR_PATH="${PROJECT_SOURCE_DIR}"
-                             LOOKOUT_OCTOMAP_TOOL="$<TARGET_FILE:lookout-octomap>")
+                             LOOKOUT_OCTOMAP_TOOL="$<TARGET_FILE:lookout-octomap>"
+                             LOOKOUT_SEARCH_TOOL="$<TARGET_FILE:lookout-search>")
   if(LOOKOUT_SANITIZE)
     target_compile_definitions(integration_search_test PRIVATE LOOKOUT_SANITIZED)
   endif()
-  add_dependencies(integration_search_test lookout_container lookout-octomap)
+  add_dependencies(integration_search_test lookout_container lookout-octomap lookout-search)
 endif()

@@ -299,6 +299,32 @@ TEST(Search, UnknownObjectIsRejectedWithAClearStatus) {
   EXPECT_EQ(p.stop(), 0);
 }
 
+// `lookout search` asks a waiting container for a search over DDS and follows it to the end; a
+// request the search manager refuses ends it with status 1.
+TEST(Search, SearchToolAsksForASearchAndFollowsIt) {
+  const TempDir run("lookout-search");
+  auto args = search_args("sim_search.launch.yaml", "office_room.yaml", run);
+  args.insert(args.end(), {"--set", "search.auto_start:=false", "--set",
+                           "search.shutdown_when_done:=false", "--duration", "300"});
+  ChildProcess container(args);
+  ChildProcess refused({LOOKOUT_SEARCH_TOOL, "--objects", "book,unicorn", "--timeout", "120"});
+  ASSERT_EQ(refused.wait(200s), 1) << refused.out() << refused.err() << container.err();
+  EXPECT_NE(refused.out().find("rejected: unknown object 'unicorn'"), std::string::npos)
+      << refused.out();
+  ChildProcess tool({LOOKOUT_SEARCH_TOOL, "--objects", "book,cup", "--rooms", "0", "--planner",
+                     "grid", "--timeout", "240"});
+  ASSERT_EQ(tool.wait(300s), 0) << tool.out() << tool.err() << container.err();
+  const std::string out = tool.out();
+  EXPECT_NE(out.find("[done]"), std::string::npos) << out;
+  EXPECT_NE(out.find("found book at"), std::string::npos) << out;
+  const auto j = results(run);
+  EXPECT_EQ(j["planner"], "grid");
+  EXPECT_EQ(j["objects_requested"], nlohmann::json::array({"book", "cup"}));
+  EXPECT_EQ(j["rooms_requested"], nlohmann::json::array({0}));
+  expect_localized(j);
+  EXPECT_EQ(container.stop(), 0);
+}
+
 TEST(Search, SigintMidSearchKeepsWhatWasFound) {
   const TempDir run("lookout-search");
   ChildProcess p(search_args("sim_search.launch.yaml", "office_room.yaml", run));
@@ -363,6 +389,7 @@ TEST(Search, UnreachableNodeIsSkippedAndThePlanRepaired) {
   EXPECT_NE(p.err().find("repairing the plan"), std::string::npos);
   EXPECT_GE(j["found"].size(), 1u);
   // What the repaired plan could not cover is reported, in results.json and the summary.
-  EXPECT_TRUE(j["pairs_lost_to_unreachable_nodes"].is_object()) << j.dump(2);
+  EXPECT_FALSE(j["pairs_at_unreachable_nodes"].empty()) << j.dump(2);
+  EXPECT_FALSE(j["uncovered_pairs_by_object"].empty()) << j.dump(2);
   EXPECT_NE(p.err().find("not covered: node(s) 4 not reached"), std::string::npos) << p.err();
 }
