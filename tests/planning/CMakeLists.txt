@@ -40,6 +40,9 @@ if(TARGET lookout-plan)
   lookout_add_cli_test(planning_lookout_plan_cli_missing_world
                        COMMAND lookout-plan --world /nonexistent.yaml
                        OUTPUT "/nonexistent.yaml.*cannot open the world file" FAILS)
+  lookout_add_cli_test(planning_lookout_plan_cli_unknown_room
+                       COMMAND lookout-plan --world ${_world} --rooms 1,3
+                       OUTPUT "room 3 is not in the graph \\(rooms 0 to 2\\)" FAILS)
 endif()
 
 # The OctoMap 3D-aware planner (issue 7): pieces on hand-made maps, and true coverage on the

@@ -1,7 +1,7 @@
 // lookout-plan: plans the views of a search in a world file and shows the plan (issue 3).
 //   lookout-plan --world FILE [--objects NAME,...] [--solver greedy|ilp] [--json OUT] [--png OUT]
 //                [--cell-size M] [--directions N] [--views-per-pair N] [--start NODE]
-//                [--planner grid|octomap] [--octomap FILE.bt|.ot] [--resolution M]
+//                [--rooms ID,...] [--planner grid|octomap] [--octomap FILE.bt|.ot] [--resolution M]
 // Prints one row per room like the paper's Table 1. Angles in the JSON are radians (map frame).
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
@@ -39,6 +39,7 @@ struct Args {
   std::string world, json, png, solver = "greedy", planner = "grid", octomap;
   double resolution = 0.05;
   std::vector<std::string> objects;
+  std::vector<int> rooms;
   std::optional<int> start;
   planning::PlannerOptions options;
 };
@@ -48,7 +49,7 @@ struct Args {
       << "lookout-plan: " << error << "\n"
       << "usage: lookout-plan --world FILE [--objects NAME,...] [--solver greedy|ilp]\n"
       << "                    [--json OUT] [--png OUT] [--cell-size M] [--directions N]\n"
-      << "                    [--views-per-pair N] [--start NODE]\n"
+      << "                    [--views-per-pair N] [--start NODE] [--rooms ID,...]\n"
       << "                    [--planner grid|octomap] [--octomap FILE.bt|.ot] [--resolution M]\n";
   std::exit(2);
 }
@@ -82,6 +83,10 @@ Args parse(int argc, char** argv) {
       std::stringstream ss(value);
       for (std::string name; std::getline(ss, name, ',');)
         if (!name.empty()) a.objects.push_back(name);
+    } else if (key == "--rooms") {
+      std::stringstream ss(value);
+      for (std::string id; std::getline(ss, id, ',');)
+        if (!id.empty()) a.rooms.push_back(integer(key, id));
     } else if (key == "--solver") {
       if (value != "greedy" && value != "ilp") usage("--solver must be greedy or ilp");
       a.solver = value;
@@ -307,6 +312,7 @@ int main(int argc, char** argv) {
     problem.map = input.map;
     problem.graph = input.graph;
     problem.start_node = args.start ? *args.start : world.start_node;
+    problem.rooms = args.rooms;
     const std::set<std::string> wanted(args.objects.begin(), args.objects.end());
     for (const std::string& name : wanted)
       if (!world.find_object(name))
