@@ -96,7 +96,22 @@ std::size_t GraphIndex::index_of(int id) const {
 }
 
 std::vector<double> GraphIndex::path_distances(std::size_t source) const {
+  return dijkstra(source, nullptr);
+}
+
+std::vector<std::size_t> GraphIndex::shortest_path(std::size_t from, std::size_t to) const {
+  std::vector<std::size_t> previous;
+  if (!std::isfinite(dijkstra(from, &previous)[to])) return {};
+  std::vector<std::size_t> path{to};
+  while (path.back() != from) path.push_back(previous[path.back()]);
+  std::reverse(path.begin(), path.end());
+  return path;
+}
+
+std::vector<double> GraphIndex::dijkstra(std::size_t source,
+                                         std::vector<std::size_t>* previous) const {
   std::vector<double> dist(nodes_.size(), std::numeric_limits<double>::infinity());
+  if (previous) previous->assign(nodes_.size(), source);
   using Item = std::pair<double, std::size_t>;
   std::priority_queue<Item, std::vector<Item>, std::greater<>> queue;
   dist[source] = 0.0;
@@ -108,6 +123,7 @@ std::vector<double> GraphIndex::path_distances(std::size_t source) const {
     for (auto [v, w] : adjacency_[u]) {
       if (d + w < dist[v]) {
         dist[v] = d + w;
+        if (previous) (*previous)[v] = u;
         queue.emplace(dist[v], v);
       }
     }

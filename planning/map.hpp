@@ -77,11 +77,16 @@ class GraphIndex {
   }
   // Path distances from node `source` (index) to every node; +infinity when unreachable.
   std::vector<double> path_distances(std::size_t source) const;
+  // The shortest path from `from` to `to` (indices, both ends included); empty when unreachable.
+  std::vector<std::size_t> shortest_path(std::size_t from, std::size_t to) const;
   // Index of the node nearest to p (Euclidean), optionally ignoring door nodes. Throws
   // std::invalid_argument if there is no candidate.
   std::size_t nearest_node(const Eigen::Vector2d& p, bool skip_doors) const;
 
  private:
+  // Dijkstra from `source`; `previous`, when given, gets each node's predecessor on its path.
+  std::vector<double> dijkstra(std::size_t source, std::vector<std::size_t>* previous) const;
+
   std::vector<NavigationNode> nodes_;
   std::unordered_map<int, std::size_t> by_id_;
   std::vector<std::vector<std::pair<std::size_t, double>>> adjacency_;

@@ -6,6 +6,7 @@
 #include <utility>
 
 #include "components/runtime/registry.hpp"
+#include "components/search/conversions.hpp"
 #include "drivers/sim/octomap_builder.hpp"
 #include "drivers/sim/planning_map.hpp"
 #include "drivers/sim/world.hpp"
@@ -14,45 +15,6 @@
 #include "planning/rooms.hpp"
 
 namespace lookout::search {
-namespace {
-
-// The map as the planner's grid at `cell_size`: a cell is occupied when any map cell whose centre
-// lies in it is, else free when any is free, else unknown. Throws std::invalid_argument on a map
-// the planner cannot use.
-planning::OccupancyGrid to_planning_grid(const nav_msgs::msg::OccupancyGrid& m, double cell_size) {
-  const auto& info = m.info;
-  const double res = info.resolution;
-  const auto& q = info.origin.orientation;
-  if (!(std::isfinite(res) && res > 0.0) || info.width == 0 || info.height == 0) {
-    throw std::invalid_argument("/map: empty, or its resolution is not positive");
-  }
-  if (m.data.size() != static_cast<std::size_t>(info.width) * info.height) {
-    throw std::invalid_argument("/map: " + std::to_string(m.data.size()) + " cells for " +
-                                std::to_string(info.width) + " x " + std::to_string(info.height));
-  }
-  if (std::abs(q.x) > 1e-6 || std::abs(q.y) > 1e-6 || std::abs(q.z) > 1e-6) {
-    throw std::invalid_argument("/map: a rotated origin is not supported");
-  }
-  const Eigen::Vector2d origin(info.origin.position.x, info.origin.position.y);
-  planning::BoundingBox box{origin, origin + Eigen::Vector2d(info.width * res, info.height * res)};
-  planning::OccupancyGrid grid(box, cell_size, planning::CellState::kUnknown);
-  for (uint32_t j = 0; j < info.height; ++j) {
-    for (uint32_t i = 0; i < info.width; ++i) {
-      const int8_t v = m.data[static_cast<std::size_t>(j) * info.width + i];
-      if (v < 0) continue;
-      const auto c = grid.cell_at(origin + Eigen::Vector2d((i + 0.5) * res, (j + 0.5) * res));
-      if (!c) continue;
-      if (v >= 50) {
-        grid.set_state(*c, planning::CellState::kOccupied);
-      } else if (grid.state(*c) == planning::CellState::kUnknown) {
-        grid.set_state(*c, planning::CellState::kFree);
-      }
-    }
-  }
-  return grid;
-}
-
-}  // namespace
 
 PlannerComponent::PlannerComponent(const runtime::NodeOptions& o) : Node(o) {
   world_ = declare_parameter<std::string>(
@@ -213,9 +175,7 @@ void PlannerComponent::on_map(const nav_msgs::msg::OccupancyGrid& m) {
 
 void PlannerComponent::on_graph(const lookout_msgs::msg::NavGraph& g) {
   std::lock_guard lock(mutex_);
-  planning::NavigationGraph graph;
-  for (const auto& n : g.nodes) graph.nodes.push_back({n.id, n.x, n.y, n.is_door});
-  for (const auto& e : g.edges) graph.edges.push_back({e.source, e.target});
+  planning::NavigationGraph graph = to_planning_graph(g);
   try {
     planning::validate(graph, {});
   } catch (const std::invalid_argument& e) {
@@ -304,11 +264,16 @@ void PlannerComponent::replan(int start) {
         if (rooms.room_of_node[n] >= 0 && room_nodes_.count(graph.node(n).id))
           wanted.insert(rooms.room_of_node[n]);
       }
-      // Every node of the requested rooms cut off: nothing is left to plan there.
-      if (wanted.empty()) p.objects.clear();
       p.rooms.assign(wanted.begin(), wanted.end());
     }
-    plan_ = planner_->plan(p);
+    if (!room_nodes_.empty() && p.rooms.empty()) {
+      // Every node of the requested rooms cut off: nothing is left to plan there.
+      std::vector<std::string> names;
+      for (const auto& m : p.objects) names.push_back(m.name);
+      plan_ = planning::ViewPlan(std::move(names), {});
+    } else {
+      plan_ = planner_->plan(p);
+    }
   } catch (const std::exception& e) {
     publish_error(request_id_, e.what());
     return;

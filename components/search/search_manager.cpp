@@ -12,6 +12,7 @@
 
 #include "components/runtime/registry.hpp"
 #include "components/runtime/time.hpp"
+#include "components/search/conversions.hpp"
 #include "components/search/object_catalogue.hpp"
 #include "idl/names.hpp"
 
@@ -19,6 +20,22 @@ namespace lookout::search {
 namespace {
 
 using lookout_msgs::msg::SearchStatus;
+
+// "a, b, c": the text of each item, comma separated.
+template <class Items, class Text>
+std::string joined(const Items& items, Text text) {
+  std::string out;
+  for (const auto& item : items) out += (out.empty() ? "" : ", ") + text(item);
+  return out;
+}
+
+std::string same(const std::string& s) {
+  return s;
+}
+
+std::string number(int64_t n) {
+  return std::to_string(n);
+}
 
 double wrap(double a) {
   return std::remainder(a, 2.0 * std::numbers::pi);
@@ -171,16 +188,19 @@ void SearchManager::start(uint32_t request_id, std::vector<std::string> objects,
   skipped_views_.clear();
   completed_nodes_.clear();
   unreachable_nodes_.clear();
+  path_nodes_.clear();
+  if (current_node_ >= 0) {
+    path_nodes_.push_back(current_node_);
+  } else if (base_ && base_->node_id >= 0) {
+    path_nodes_.push_back(base_->node_id);
+  }
   found_.clear();
   views_done_ = images_ = zooms_ = 0;
   started_ = runtime::Clock::now();
   state_ = State::kPlanning;
   last_request_sent_ = runtime::Clock::time_point{};
-  std::string list;
-  for (const auto& s : sought_) list += (list.empty() ? "" : ", ") + s;
-  std::string where;
-  for (int32_t r : rooms_) where += (where.empty() ? " in room " : ", ") + std::to_string(r);
-  logger().info("search {} for {}{}", request_id_, list, where);
+  logger().info("search {} for {}{}", request_id_, joined(sought_, same),
+                rooms_.empty() ? "" : " in room " + joined(rooms_, number));
   write_results();
   publish_status("planning");
 }
@@ -287,8 +307,7 @@ void SearchManager::look(const lookout_msgs::msg::PlannedView& view) {
   current_view_ = view;
   state_ = State::kLooking;
   waiting_since_ = runtime::Clock::now();
-  std::string list;
-  for (const auto& o : req->objects) list += (list.empty() ? "" : ", ") + o;
+  const std::string list = joined(req->objects, same);
   logger().info("node {}, view {}: pan {:.0f} deg, tilt {:.0f} deg, looking for {}", view.node_id,
                 view.view_id, view.pan * 180 / std::numbers::pi, view.tilt * 180 / std::numbers::pi,
                 list);
@@ -300,6 +319,9 @@ void SearchManager::on_base(const lookout_msgs::msg::BaseState& state) {
   std::lock_guard lock(mutex_);
   base_ = state;
   robot_time_ = std::max(robot_time_, state.robot_time);
+  // Where the path driven begins, when the search started before the base's first state came.
+  if (path_nodes_.empty() && state_ != State::kIdle && state.node_id >= 0)
+    path_nodes_.push_back(state.node_id);
   if ((state_ != State::kDriving && state_ != State::kTurning) || state.goal_id != goal_id_) return;
   using B = lookout_msgs::msg::BaseState;
   if (state.status == B::ARRIVED) {
@@ -308,7 +330,7 @@ void SearchManager::on_base(const lookout_msgs::msg::BaseState& state) {
       return;
     }
     current_node_ = goal_node_;
-    path_.emplace_back(state.pose.x, state.pose.y);
+    path_nodes_.push_back(goal_node_);
     advance();
   } else if (state.status == B::FAILED) {
     if (state_ == State::kTurning) {
@@ -602,9 +624,24 @@ void SearchManager::write_map_png() const {
                     cv::LINE_AA);
     }
   }
-  for (std::size_t i = 1; i < path_.size(); ++i) {
-    cv::line(img, to_px(path_[i - 1].first, path_[i - 1].second),
-             to_px(path_[i].first, path_[i].second), cv::Scalar(220, 120, 0), 2, cv::LINE_AA);
+  // The path driven: between two nodes the base stopped at, the graph's shortest path, which is
+  // the way the base drives.
+  if (graph_) {
+    try {
+      const planning::NavigationGraph g = to_planning_graph(*graph_);
+      planning::validate(g, {});
+      const planning::GraphIndex index(g);
+      for (std::size_t i = 1; i < path_nodes_.size(); ++i) {
+        const int a = path_nodes_[i - 1], b = path_nodes_[i];
+        if (!index.contains(a) || !index.contains(b)) continue;
+        std::vector<cv::Point> route;
+        for (std::size_t n : index.shortest_path(index.index_of(a), index.index_of(b)))
+          route.push_back(nodes[index.node(n).id]);
+        cv::polylines(img, route, false, cv::Scalar(220, 120, 0), 2, cv::LINE_AA);
+      }
+    } catch (const std::invalid_argument&) {
+      // A graph the planner would refuse too: map.png goes without the path.
+    }
   }
   for (const auto& [id, p] : nodes) {
     cv::circle(img, p, 4, cv::Scalar(200, 100, 0), cv::FILLED, cv::LINE_AA);
@@ -659,41 +696,39 @@ void SearchManager::print_summary() const {
   // What the search did not cover, so that a user knows where to look again.
   std::string uncovered;
   if (!skipped_views_.empty()) {
-    std::string views;
-    for (uint32_t id : skipped_views_) {
+    const std::string views = joined(skipped_views_, [&](uint32_t id) {
       int node = -1;
       if (plan_) {
         for (const auto& v : plan_->views) {
           if (v.view_id == id) node = v.node_id;
         }
       }
-      views +=
-          (views.empty() ? "" : ", ") + std::to_string(id) + " (node " + std::to_string(node) + ")";
-    }
+      return std::to_string(id) + " (node " + std::to_string(node) + ")";
+    });
     uncovered += "  not covered: " + std::to_string(skipped_views_.size()) +
                  " view(s) skipped: " + views + "\n";
   }
   if (!unreachable_nodes_.empty()) {
-    std::string nodes, planned, left;
-    for (int n : unreachable_nodes_) nodes += (nodes.empty() ? "" : ", ") + std::to_string(n);
+    const auto pairs = [](const lookout_msgs::msg::ObjectPairs& u) {
+      return u.object + " " + std::to_string(u.pairs);
+    };
+    std::string planned, left;
     if (plan_) {
-      for (const auto& u : plan_->pairs_at_unreachable_nodes)
-        planned += (planned.empty() ? "" : ", ") + u.object + " " + std::to_string(u.pairs);
+      planned = joined(plan_->pairs_at_unreachable_nodes, pairs);
+      std::vector<lookout_msgs::msg::ObjectPairs> not_found;
       for (const auto& u : plan_->uncovered_by_object) {
-        if (std::find(sought_.begin(), sought_.end(), u.object) == sought_.end()) continue;
-        left += (left.empty() ? "" : ", ") + u.object + " " + std::to_string(u.pairs);
+        if (std::find(sought_.begin(), sought_.end(), u.object) != sought_.end())
+          not_found.push_back(u);
       }
+      left = joined(not_found, pairs);
     }
-    uncovered += "  not covered: node(s) " + nodes + " not reached; their views were to cover " +
+    uncovered += "  not covered: node(s) " + joined(unreachable_nodes_, number) +
+                 " not reached; their views were to cover " +
                  (planned.empty() ? "no pairs still sought" : planned + " object-cell pairs") +
                  "; the repaired plan leaves uncovered, of the objects not found: " +
                  (left.empty() ? "none" : left) + "\n";
   }
-  if (!rooms_.empty()) {
-    std::string rooms;
-    for (int32_t r : rooms_) rooms += (rooms.empty() ? "" : ", ") + std::to_string(r);
-    uncovered += "  rooms requested: " + rooms + "\n";
-  }
+  if (!rooms_.empty()) uncovered += "  rooms requested: " + joined(rooms_, number) + "\n";
   if (failed_) uncovered += "  failed: " + end_reason_ + "\n";
   logger().info("summary:{}{}{}", table, totals, uncovered);
 }

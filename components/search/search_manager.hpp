@@ -91,7 +91,7 @@ class SearchManager : public runtime::Node {
   std::vector<int> unreachable_nodes_;
   std::vector<Found> found_;
   std::optional<lookout_msgs::msg::BaseState> base_;
-  std::vector<std::pair<double, double>> path_;
+  std::vector<int> path_nodes_;  // the nodes the base stopped at, in order, from where it began
   int current_node_ = -1;
   uint32_t goal_id_ = 0;
   int goal_node_ = -1;

@@ -29,4 +29,6 @@ if(TARGET lookout_search_components)
     target_compile_definitions(integration_search_test PRIVATE LOOKOUT_SANITIZED)
   endif()
   add_dependencies(integration_search_test lookout_container lookout-octomap lookout-search)
+  # The longest test (several minutes of searches): start it first so the others run beside it.
+  set_tests_properties(integration_search_test PROPERTIES COST 100000)
 endif()

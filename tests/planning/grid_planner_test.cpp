@@ -185,8 +185,9 @@ TEST(GridPlannerTest, DistanceConstraintsNeedViewsFromBothNodes) {
   }
 }
 
-TEST(GridPlannerTest, RoomsArePlannedSeparatelyAndOrderedNextClosestFirst) {
-  // Two 4 x 4 rooms side by side sharing the wall x = 4, with a door node in the wall.
+// Two 4 x 4 rooms side by side sharing the wall x = 4, with a door node in the wall; the robot
+// starts in the east room (room 0).
+PlanningProblem two_rooms() {
   PlanningProblem p;
   p.map = polygon({{0, 0}, {8, 0}, {8, 4}, {0, 4}});
   p.map.segments.push_back({{4, 0}, {4, 1.5}});
@@ -195,6 +196,11 @@ TEST(GridPlannerTest, RoomsArePlannedSeparatelyAndOrderedNextClosestFirst) {
   p.graph.edges = {{1, 3}, {3, 2}};
   p.objects = {object_in("book", 0.5, 10.0)};
   p.start_node = 1;
+  return p;
+}
+
+TEST(GridPlannerTest, RoomsArePlannedSeparatelyAndOrderedNextClosestFirst) {
+  PlanningProblem p = two_rooms();
   const GridPlan gp = plan_views(p);
   ASSERT_EQ(gp.rooms.rooms.size(), 2u);
   EXPECT_EQ(gp.plan.room_order, (std::vector<int>{0, 1}));
@@ -209,15 +215,8 @@ TEST(GridPlannerTest, RoomsArePlannedSeparatelyAndOrderedNextClosestFirst) {
 }
 
 TEST(GridPlannerTest, RequestedRoomsAreTheOnlyOnesPlanned) {
-  // The two rooms of the test above; the exhaustive baseline honours the rooms too.
-  PlanningProblem p;
-  p.map = polygon({{0, 0}, {8, 0}, {8, 4}, {0, 4}});
-  p.map.segments.push_back({{4, 0}, {4, 1.5}});
-  p.map.segments.push_back({{4, 2.5}, {4, 4}});
-  p.graph.nodes = {node(1, 6, 2), node(2, 2, 2), node(3, 4, 2, true)};
-  p.graph.edges = {{1, 3}, {3, 2}};
-  p.objects = {object_in("book", 0.5, 10.0)};
-  p.start_node = 1;
+  // The exhaustive baseline honours the rooms too.
+  PlanningProblem p = two_rooms();
   const GridViewPlanner grid;
   const ExhaustiveViewPlanner exhaustive;
   for (const ViewPlanner* planner :

@@ -76,6 +76,16 @@ TEST(MapTest, PathDistancesFollowEdges) {
   EXPECT_DOUBLE_EQ(d[index.index_of(4)], 3.0);
   EXPECT_TRUE(std::isinf(d[index.index_of(9)]));
   EXPECT_THROW(index.index_of(42), std::out_of_range);
+  // The path itself, by node ids.
+  auto ids = [&](const std::vector<std::size_t>& path) {
+    std::vector<int> out;
+    for (std::size_t i : path) out.push_back(index.node(i).id);
+    return out;
+  };
+  EXPECT_EQ(ids(index.shortest_path(index.index_of(1), index.index_of(4))),
+            (std::vector<int>{1, 2, 3, 4}));
+  EXPECT_EQ(ids(index.shortest_path(index.index_of(3), index.index_of(3))), std::vector<int>{3});
+  EXPECT_TRUE(index.shortest_path(index.index_of(1), index.index_of(9)).empty());
 }
 
 TEST(MapTest, NearestNodeCanSkipDoors) {
