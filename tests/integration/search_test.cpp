@@ -192,6 +192,9 @@ TEST(Search, ThreeRoomsAreVisitedNextClosestFirst) {
   ASSERT_GE(rooms.size(), 2u) << log;
   std::set<int> distinct(rooms.begin(), rooms.end());
   EXPECT_EQ(distinct.size(), rooms.size()) << "a room was entered twice";
+  // From node 1, room 0 (south-west) first; it ends at node 2, beside the door to room 1 (east),
+  // which is closer than room 2 (north) through the other door.
+  EXPECT_EQ(rooms, (std::vector<int>{0, 1, 2})) << log;
   const auto j = results(run);
   EXPECT_EQ(j["state"], "done");
   // Every object, localized within bounds (docs/EVALUATION.md, "The whole search").
