@@ -5,6 +5,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <set>
 
 #include "components/runtime/executor.hpp"
@@ -192,9 +193,11 @@ TEST(Search, ThreeRoomsAreVisitedNextClosestFirst) {
   ASSERT_GE(rooms.size(), 2u) << log;
   std::set<int> distinct(rooms.begin(), rooms.end());
   EXPECT_EQ(distinct.size(), rooms.size()) << "a room was entered twice";
-  // From node 1, room 0 (south-west) first; it ends at node 2, beside the door to room 1 (east),
-  // which is closer than room 2 (north) through the other door.
-  EXPECT_EQ(rooms, (std::vector<int>{0, 1, 2})) << log;
+  // From node 1, room 0 (south-west) first; its plan ends at node 2, beside the door to room 1
+  // (east), which is closer than room 2 (north) through the other door. (A room whose views were
+  // all dropped, its objects found from elsewhere, is not entered.)
+  EXPECT_EQ(rooms.front(), 0) << log;
+  EXPECT_TRUE(std::is_sorted(rooms.begin(), rooms.end())) << log;
   const auto j = results(run);
   EXPECT_EQ(j["state"], "done");
   // Every object, localized within bounds (docs/EVALUATION.md, "The whole search").
