@@ -7,6 +7,7 @@
 #include <spawn.h>
 #include <sys/wait.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <numbers>
@@ -122,18 +123,36 @@ TEST(SimulatorDdsTest, DrivenFromAnotherProcess) {
     m.zoom = zoom;
     cmd->publish(m);
   };
+  // Our readers seeing the simulator's writers does not mean its writers have matched our
+  // readers yet, and a sample written before that is lost. So first probe the head's topics
+  // until each has delivered once, changing nothing the test measures: an out-of-range command
+  // (an error) and the head's start pose (a frame, no motion). Each writer delivers in order, so
+  // a probe's late samples come before those of the commands below.
+  auto heard = [&] { return !images.empty() && !infos.empty() && !errors.empty() && !ptz.empty(); };
+  for (uint32_t i = 0; i < 30 && !heard(); ++i) {
+    command(100 + 2 * i, 2.0, 1.0);
+    command(101 + 2 * i, 0.0, 1.0);
+    ex.spin_until(heard, 1s);
+  }
+  ASSERT_TRUE(heard());
+
   command(1, std::numeric_limits<double>::quiet_NaN(), 1.0);  // dropped by validation
   command(2, 2.0, 1.0);                                       // 115 deg: out of range
   command(3, 30 * kDeg, 2.0);
+  auto rejected_2 = [&] {
+    return std::count_if(errors.begin(), errors.end(), [](const std::string& e) {
+      return e.find("command 2 ") != std::string::npos;
+    });
+  };
   ASSERT_TRUE(ex.spin_until(
       [&] {
-        return !images.empty() && !infos.empty() && !errors.empty() && !ptz.empty() &&
-               ptz.back().settled;
+        return !infos.empty() && infos.back().ptz.command_id == 3 && !images.empty() &&
+               images.back()->header.stamp == infos.back().header.stamp && rejected_2() > 0 &&
+               !ptz.empty() && ptz.back().command_id == 3 && ptz.back().settled;
       },
       30s));
   EXPECT_TRUE(sim.running());
-  ASSERT_EQ(errors.size(), 1u);
-  EXPECT_NE(errors[0].find("command 2"), std::string::npos) << errors[0];
+  EXPECT_EQ(rejected_2(), 1);
   for (const auto& s : ptz) EXPECT_NE(s.command_id, 1u);  // the NaN never reached the head
   const CameraFrameInfo& info = infos.back();
   EXPECT_EQ(info.ptz.command_id, 3u);
@@ -145,12 +164,19 @@ TEST(SimulatorDdsTest, DrivenFromAnotherProcess) {
   EXPECT_EQ(image.encoding, "bgr8");
   EXPECT_EQ(image.data.size(), 320u * 240u * 3u);
 
+  // Sent until it is heard of (see the probe above); once there, the same goal again drives
+  // nowhere and adds no time.
   NavGoal g;
   g.goal_id = 9;
   g.node_id = 3;
-  goal->publish(g);
-  ASSERT_TRUE(ex.spin_until(
-      [&] { return !base.empty() && base.back().goal_id == 9 && base.back().status == 2; }, 30s));
+  const auto arrived = [&] {
+    return !base.empty() && base.back().goal_id == 9 && base.back().status == 2;
+  };
+  for (int i = 0; i < 30 && !arrived(); ++i) {
+    goal->publish(g);
+    ex.spin_until(arrived, 1s);
+  }
+  ASSERT_TRUE(arrived());
   // Node 1 (1.0, 1.8) to node 3 (5.0, 1.8) via 2 (3.0, 1.2), after 1/3 s of pan and zoom.
   const double length = 2 * std::hypot(2.0, 0.6);
   EXPECT_NEAR(base.back().robot_time, 30.0 / 90.0 + length / 0.5, 1e-6);
