@@ -46,26 +46,6 @@ std::string stamp_key(const builtin_interfaces::msg::Time& t) {
   return std::to_string(t.sec) + "." + std::to_string(t.nanosec);
 }
 
-const char* search_state_name(uint8_t state) {
-  switch (state) {
-    case SearchStatus::IDLE:
-      return "idle";
-    case SearchStatus::PLANNING:
-      return "planning";
-    case SearchStatus::MOVING:
-      return "moving";
-    case SearchStatus::LOOKING:
-      return "looking";
-    case SearchStatus::DONE:
-      return "done";
-    case SearchStatus::FAILED:
-      return "failed";
-    case SearchStatus::CANCELLED:
-      return "cancelled";
-  }
-  return "unknown";
-}
-
 const char* view_status_name(uint8_t status) {
   switch (status) {
     case PlannedView::PENDING:
@@ -145,7 +125,7 @@ json to_json(const Detections& d) {
 
 json to_json(const SearchStatus& s) {
   return {{"request_id", s.request_id},
-          {"state", search_state_name(s.state)},
+          {"state", idl::search_state_name(s.state)},
           {"room", s.room_id},
           {"node", s.node_id},
           {"view", s.view_id},

@@ -34,8 +34,6 @@ struct EncodedFrame {
 
 // "sec.nanosec" (exact; JSON numbers would lose nanoseconds of a wall-clock stamp in JS).
 std::string stamp_key(const builtin_interfaces::msg::Time& t);
-const char* search_state_name(uint8_t state);
-const char* distance_method_name(uint8_t method);
 const char* view_status_name(uint8_t status);
 
 // The pieces of the page's JSON, one per message, for tests and for to_json().

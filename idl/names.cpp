@@ -19,4 +19,25 @@ const char* distance_method_name(uint8_t method) {
   return "unknown";
 }
 
+const char* search_state_name(uint8_t state) {
+  using S = lookout_msgs::msg::SearchStatus;
+  switch (state) {
+    case S::IDLE:
+      return "idle";
+    case S::PLANNING:
+      return "planning";
+    case S::MOVING:
+      return "moving";
+    case S::LOOKING:
+      return "looking";
+    case S::DONE:
+      return "done";
+    case S::FAILED:
+      return "failed";
+    case S::CANCELLED:
+      return "cancelled";
+  }
+  return "unknown";
+}
+
 }  // namespace lookout::idl

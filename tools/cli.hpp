@@ -4,8 +4,10 @@
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
+#include <sstream>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 namespace lookout::tools {
 
@@ -27,6 +29,16 @@ inline long long parse_integer(const std::string& flag, const std::string& text,
     throw std::invalid_argument(flag + ": '" + text + "' is not a whole number in [" +
                                 std::to_string(lo) + ", " + std::to_string(hi) + "]");
   return static_cast<long long>(v);
+}
+
+// The items of a comma-separated list ("book,cup"), empty ones left out.
+inline std::vector<std::string> split_list(const std::string& text) {
+  std::vector<std::string> out;
+  std::stringstream ss(text);
+  for (std::string item; std::getline(ss, item, ',');) {
+    if (!item.empty()) out.push_back(item);
+  }
+  return out;
 }
 
 }  // namespace lookout::tools

@@ -70,6 +70,10 @@ class Node {
   T get_parameter(const std::string& name) const {
     return parameters_.get<T>(name);
   }
+  // Throws ParameterError naming the launch file line, this component and the parameter.
+  [[noreturn]] void reject_parameter(const std::string& name, const std::string& what) const {
+    parameters_.reject(name, what);
+  }
   ParameterStore& parameters() { return parameters_; }
   const ParameterStore& parameters() const { return parameters_; }
 

@@ -24,6 +24,11 @@ void ParameterStore::fail(const SourceLocation& where, const std::string& name,
   throw ParameterError(where.str() + ": " + owner_ + ": parameter '" + name + "': " + what);
 }
 
+void ParameterStore::reject(const std::string& name, const std::string& what) const {
+  const auto given = overrides_.find(name);
+  fail(given != overrides_.end() ? given->second.where : default_where_, name, what);
+}
+
 namespace {
 
 std::string type_name(const ParameterValue& v) {

@@ -77,6 +77,10 @@ class ParameterStore {
   // Throws ParameterError for the first override that no declaration used (a typo, most often).
   void check_all_used() const;
 
+  // Throws ParameterError for a value the component itself finds wrong (a missing file, two
+  // parameters that do not go together), at the line that gave the value, else the component's.
+  [[noreturn]] void reject(const std::string& name, const std::string& what) const;
+
  private:
   ParameterValue convert(const std::string& name, const YAML::Node& node,
                          const ParameterValue& like, const ParameterDescriptor& d,

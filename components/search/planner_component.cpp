@@ -63,10 +63,7 @@ PlannerComponent::PlannerComponent(const runtime::NodeOptions& o) : Node(o) {
       "tilt_limits_deg", {options_.tilt_min / deg, options_.tilt_max / deg},
       {"head tilt range, degrees (without world)"});
   auto pair_of = [&](const auto& v, const char* key) {
-    if (v.size() != 2) {
-      throw runtime::ParameterError(o.where.str() + ": component '" + name() + "': parameter '" +
-                                    key + "' needs two values, got " + std::to_string(v.size()));
-    }
+    if (v.size() != 2) reject_parameter(key, "needs two values, got " + std::to_string(v.size()));
     return std::pair{v[0], v[1]};
   };
   std::tie(options_.image_width, options_.image_height) = pair_of(image, "image_size");
@@ -75,14 +72,11 @@ PlannerComponent::PlannerComponent(const runtime::NodeOptions& o) : Node(o) {
   options_.tilt_min *= deg;
   options_.tilt_max *= deg;
   if (models.empty()) models = world_;
-  if (models.empty()) {
-    throw runtime::ParameterError(o.where.str() + ": component '" + name() +
-                                  "': parameter 'object_models' is required without 'world'");
-  }
+  if (models.empty()) reject_parameter("object_models", "is required without 'world'");
   if (world_.empty() && default_planner_ == "octomap" && octomap_file_.empty()) {
-    throw runtime::ParameterError(o.where.str() + ": component '" + name() +
-                                  "': the octomap planner needs 'octomap' (a .bt or .ot file) "
-                                  "or 'world' to build one from");
+    reject_parameter("octomap",
+                     "the octomap planner needs a .bt or .ot file, or 'world' to "
+                     "build one from");
   }
   if (!world_.empty()) {
     const sim::World w = sim::load_world(world_);

@@ -81,10 +81,7 @@ SearchManager::SearchManager(const runtime::NodeOptions& o) : Node(o) {
       declare_parameter<double>("pan_limit_deg", 70.0,
                                 {"camera pan beyond which the base turns instead", 0, 180}) *
       std::numbers::pi / 180.0;
-  if (models.empty()) {
-    throw runtime::ParameterError(o.where.str() + ": component '" + name() +
-                                  "': parameter 'object_models' is required");
-  }
+  if (models.empty()) reject_parameter("object_models", "is required");
   for (const auto& k : load_catalogue(models)) {
     known_objects_.push_back(k.name);
     if (k.unique) unique_.insert(k.name);

@@ -39,8 +39,7 @@ VisionComponent::VisionComponent(const runtime::NodeOptions& o) : Node(o) {
     try {
       options_ = vision::load_vision_options(options_file);
     } catch (const std::invalid_argument& e) {
-      throw runtime::ParameterError(o.where.str() + ": component '" + name() +
-                                    "': parameter 'options': " + e.what());
+      reject_parameter("options", e.what());
     }
   }
   const std::string models = declare_parameter<std::string>(
@@ -69,11 +68,9 @@ VisionComponent::VisionComponent(const runtime::NodeOptions& o) : Node(o) {
       "pan_limits_deg", {-100.0, 100.0}, {"the head's pan range, degrees", -180.0, 180.0});
   const auto tilt_limits = declare_parameter<std::vector<double>>(
       "tilt_limits_deg", {-30.0, 90.0}, {"the head's tilt range, degrees", -90.0, 90.0});
-  for (const auto* l : {&pan_limits, &tilt_limits}) {
-    if (l->size() != 2 || (*l)[0] >= (*l)[1]) {
-      throw runtime::ParameterError(o.where.str() + ": component '" + name() +
-                                    "': head limits are [min, max] with min < max");
-    }
+  for (const auto& [key, l] :
+       {std::pair{"pan_limits_deg", &pan_limits}, std::pair{"tilt_limits_deg", &tilt_limits}}) {
+    if (l->size() != 2 || (*l)[0] >= (*l)[1]) reject_parameter(key, "is [min, max] with min < max");
   }
   pan_limits_ = {pan_limits[0] * std::numbers::pi / 180.0,
                  pan_limits[1] * std::numbers::pi / 180.0};
@@ -94,8 +91,7 @@ VisionComponent::VisionComponent(const runtime::NodeOptions& o) : Node(o) {
        1000.0});
   options_.validate();
   if (models.empty() && cache.empty()) {
-    throw runtime::ParameterError(o.where.str() + ": component '" + name() +
-                                  "': give 'object_models' or 'database'");
+    reject_parameter("object_models", "give it or 'database'");
   }
   train(models, backgrounds, cache);
 
@@ -137,10 +133,7 @@ void VisionComponent::train(const std::string& models, const std::vector<std::st
   std::vector<cv::Mat> negatives;
   for (const auto& path : backgrounds) {
     cv::Mat m = cv::imread(path, cv::IMREAD_COLOR);
-    if (m.empty()) {
-      throw runtime::ParameterError("component '" + name() +
-                                    "': parameter 'backgrounds': cannot read '" + path + "'");
-    }
+    if (m.empty()) reject_parameter("backgrounds", "cannot read '" + path + "'");
     negatives.push_back(m);
   }
   const auto catalogue = load_catalogue(models);

@@ -56,6 +56,17 @@ TEST(Parameters, WrongTypeNamesFileLineComponentAndKey) {
   EXPECT_NE(e.find("fast"), std::string::npos) << e;
 }
 
+TEST(Parameters, RejectedByTheComponentNamesTheLineThatGaveTheValue) {
+  auto s = store_from("{a: 1,\n world: missing.yaml}");
+  s.declare<std::string>("world", "");
+  s.declare<std::string>("models", "");
+  const std::string given = error_of([&] { s.reject("world", "cannot open it"); });
+  EXPECT_EQ(given, "x.yaml:2: component 'cam' (Camera): parameter 'world': cannot open it");
+  // Not given: the component's own line.
+  const std::string absent = error_of([&] { s.reject("models", "is required"); });
+  EXPECT_EQ(absent, "x.yaml:1: component 'cam' (Camera): parameter 'models': is required");
+}
+
 TEST(Parameters, OutOfRangeIsAnError) {
   auto s = store_from("{rate: 5000, width: -1}");
   EXPECT_NE(error_of([&] {

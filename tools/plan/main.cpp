@@ -15,7 +15,6 @@
 #include <map>
 #include <numbers>
 #include <set>
-#include <sstream>
 #include <string>
 #include <vector>
 
@@ -80,13 +79,9 @@ Args parse(int argc, char** argv) {
     if (key == "--world") {
       a.world = value;
     } else if (key == "--objects") {
-      std::stringstream ss(value);
-      for (std::string name; std::getline(ss, name, ',');)
-        if (!name.empty()) a.objects.push_back(name);
+      a.objects = tools::split_list(value);
     } else if (key == "--rooms") {
-      std::stringstream ss(value);
-      for (std::string id; std::getline(ss, id, ',');)
-        if (!id.empty()) a.rooms.push_back(integer(key, id));
+      for (const std::string& id : tools::split_list(value)) a.rooms.push_back(integer(key, id));
     } else if (key == "--solver") {
       if (value != "greedy" && value != "ilp") usage("--solver must be greedy or ilp");
       a.solver = value;

@@ -10,7 +10,6 @@
 #include <cstdio>
 #include <iostream>
 #include <optional>
-#include <sstream>
 #include <string>
 #include <vector>
 
@@ -39,15 +38,6 @@ struct Options {
   std::exit(2);
 }
 
-std::vector<std::string> split(const std::string& list) {
-  std::vector<std::string> out;
-  std::stringstream ss(list);
-  for (std::string item; std::getline(ss, item, ',');) {
-    if (!item.empty()) out.push_back(item);
-  }
-  return out;
-}
-
 Options parse(int argc, char** argv) {
   Options o;
   // Unique enough to differ from the container's automatic search (1) and earlier requests.
@@ -60,9 +50,9 @@ Options parse(int argc, char** argv) {
     const std::string v = argv[++i];
     try {
       if (a == "--objects") {
-        o.request.objects = split(v);
+        o.request.objects = tools::split_list(v);
       } else if (a == "--rooms") {
-        for (const auto& r : split(v))
+        for (const auto& r : tools::split_list(v))
           o.request.rooms.push_back(static_cast<int32_t>(tools::parse_integer(a, r, 0, 1 << 30)));
       } else if (a == "--planner") {
         if (v != "grid" && v != "octomap" && v != "exhaustive") {
@@ -84,12 +74,6 @@ Options parse(int argc, char** argv) {
     }
   }
   return o;
-}
-
-const char* state_name(uint8_t s) {
-  static const char* names[] = {"idle", "planning", "moving",   "looking",
-                                "done", "failed",   "cancelled"};
-  return s <= SearchStatus::CANCELLED ? names[s] : "unknown";
 }
 
 }  // namespace
@@ -116,7 +100,7 @@ int main(int argc, char** argv) {
           std::printf(
               "[%s] room %d, node %d, %u of %u views, %zu object(s) left, %u images, "
               "robot time %.0f s: %s\n",
-              state_name(s.state), s.room_id, s.node_id, s.views_done, s.views_total,
+              idl::search_state_name(s.state), s.room_id, s.node_id, s.views_done, s.views_total,
               s.objects_left.size(), s.images_taken, s.robot_time, s.message.c_str());
           std::fflush(stdout);
         }

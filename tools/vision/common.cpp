@@ -5,8 +5,9 @@
 
 #include <fstream>
 #include <iostream>
-#include <sstream>
 #include <stdexcept>
+
+#include "tools/cli.hpp"
 
 namespace lookout::tools {
 
@@ -32,10 +33,7 @@ VisionToolArgs parse_vision_args(int argc, char** argv, const std::string& tool)
     } else if (key == "--png") {
       a.png = value;
     } else if (key == "--objects") {
-      std::stringstream ss(value);
-      for (std::string name; std::getline(ss, name, ',');) {
-        if (!name.empty()) a.objects.push_back(name);
-      }
+      a.objects = tools::split_list(value);
     } else if (key == "--hfov") {
       char* end = nullptr;
       const double v = std::strtod(value.c_str(), &end);
