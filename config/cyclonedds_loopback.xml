@@ -20,8 +20,10 @@
       </Peers>
     </Discovery>
     <Internal>
-      <!-- Room for a burst of image fragments; the kernel grants at most net.core.rmem_max. -->
-      <SocketReceiveBufferSize min="4MB"/>
+      <!-- Room for a burst of image fragments. Asked for, not required (no min): the kernel grants
+           at most net.core.rmem_max, 208 KiB on a stock kernel, and Cyclone then refuses to start
+           with a min above it. lookout_container warns once when it gets less. -->
+      <SocketReceiveBufferSize max="4MB"/>
     </Internal>
   </Domain>
 </CycloneDDS>

@@ -33,6 +33,19 @@ if [ ${#missing[@]} -gt 0 ]; then
   DEBIAN_FRONTEND=noninteractive $sudo_cmd apt-get install -y -qq --no-install-recommends "${missing[@]}"
 fi
 
+# Large images over DDS want 4 MiB socket buffers (config/cyclonedds_loopback.xml asks for them
+# without requiring them): as root, raise a stock kernel's 208 KiB limit until the next boot.
+# Lookout runs without it, with large best-effort images lost between processes.
+want=4194304
+if [ "$(id -u)" -eq 0 ]; then
+  for key in rmem_max wmem_max; do
+    now=$(cat "/proc/sys/net/core/$key" 2>/dev/null || echo "$want")
+    if [ "$now" -lt "$want" ] && echo "$want" 2>/dev/null > "/proc/sys/net/core/$key"; then
+      echo "setup: raised net.core.$key from $now to $want for large DDS messages (until reboot)"
+    fi
+  done
+fi
+
 build_dir=${LOOKOUT_BUILD_DIR:-$root/build}
 # shellcheck disable=SC2086
 cmake -S "$root" -B "$build_dir" -DCMAKE_BUILD_TYPE=RelWithDebInfo ${LOOKOUT_CMAKE_ARGS:-} >/dev/null

@@ -2,12 +2,15 @@
 
 #include <fcntl.h>
 #include <signal.h>
+#include <sys/socket.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <cstdlib>
 #include <stdexcept>
 #include <thread>
+
+#include "components/runtime/logging.hpp"
 
 namespace lookout::runtime {
 
@@ -35,6 +38,33 @@ int32_t default_domain_id() {
   return 0;
 }
 
+// The receive buffer the project's Cyclone configuration asks for (config/cyclonedds_loopback.xml,
+// SocketReceiveBufferSize max): room for a burst of image fragments.
+constexpr int kWantedReceiveBuffer = 4 * 1024 * 1024;
+
+// Cyclone takes whatever receive buffer the kernel grants (the configuration sets no minimum), so a
+// stock kernel (net.core.rmem_max = 212992) still runs; say once what that costs. The probe asks a
+// socket of our own for the buffer Cyclone asks for, as the kernel would answer Cyclone.
+void warn_if_receive_buffer_is_small() {
+  const int fd = socket(AF_INET, SOCK_DGRAM, 0);
+  if (fd < 0) return;
+  int size = kWantedReceiveBuffer;
+  socklen_t len = sizeof(size);
+  setsockopt(fd, SOL_SOCKET, SO_RCVBUF, &size, sizeof(size));
+  const bool read = getsockopt(fd, SOL_SOCKET, SO_RCVBUF, &size, &len) == 0;
+  close(fd);
+  // Linux doubles what it grants (for its bookkeeping) and reports the doubled size, as Cyclone's
+  // own log does.
+  if (!read || size >= 2 * kWantedReceiveBuffer) return;
+  make_logger("dds")->warn(
+      "the kernel grants DDS sockets a {} KiB receive buffer where {} KiB were asked for "
+      "(net.core.rmem_max limits it): "
+      "over DDS, reliable messages larger than that arrive slower and best-effort ones are lost "
+      "(320x240 images fit; 1920x1080 ones do not); `sysctl -w net.core.rmem_max={}` raises it "
+      "(launch_scripts/setup.sh does, as root)",
+      size / 1024, kWantedReceiveBuffer / 1024, kWantedReceiveBuffer);
+}
+
 }  // namespace
 
 std::shared_ptr<Context> Context::create(const ContextOptions& options) {
@@ -58,6 +88,8 @@ dds_entity_t Context::participant() {
     participant_ =
         dds_create_participant(static_cast<dds_domainid_t>(domain_id_), nullptr, nullptr);
     check_dds(participant_, "creating the DDS participant on domain " + std::to_string(domain_id_));
+    static std::once_flag warned;
+    std::call_once(warned, warn_if_receive_buffer_is_small);
   }
   return participant_;
 }

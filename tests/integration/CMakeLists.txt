@@ -12,6 +12,13 @@ target_compile_definitions(integration_dds_test PRIVATE ${tools_defs})
 add_dependencies(integration_dds_test lookout_container lookout-topic
                  lookout_test_raw_image_publisher)
 
+# At a stock kernel's socket buffer limits, which it sets for the whole machine: run it alone.
+lookout_add_gtest(integration_stock_kernel_test SOURCES stock_kernel_test.cpp TIMEOUT 300
+                  LABELS integration)
+target_compile_definitions(integration_stock_kernel_test PRIVATE ${tools_defs})
+add_dependencies(integration_stock_kernel_test lookout_container lookout-topic)
+set_tests_properties(integration_stock_kernel_test PROPERTIES RUN_SERIAL TRUE)
+
 lookout_add_gtest(integration_bad_launch_test SOURCES bad_launch_test.cpp LIBS lookout_runtime
                   TIMEOUT 200 LABELS integration)
 target_compile_definitions(integration_bad_launch_test PRIVATE ${tools_defs})

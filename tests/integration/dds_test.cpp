@@ -16,6 +16,7 @@
 #include "msg/sensor_msgs.hpp"
 #include "msg/std_msgs.hpp"
 #include "tests/integration/child_process.hpp"
+#include "tests/integration/split_launch.hpp"
 
 using namespace lookout::runtime;
 using namespace lookout::testing;
@@ -113,24 +114,6 @@ TEST(Dds, TopicListAndHzSeeTheContainer) {
   EXPECT_NE(list.out().find("/camera/image_raw [sensor_msgs/msg/Image]"), std::string::npos)
       << list.out();
   EXPECT_EQ(container.stop(), 0);
-}
-
-// A split launch: the synthetic camera in process "drivers", the frame monitor in "consumers".
-std::filesystem::path write_split_launch(const std::filesystem::path& dir, double camera_rate) {
-  write_file(dir / "split.launch.yaml", R"(components:
-  - name: camera
-    class: lookout::demo::SyntheticCamera
-    process: drivers
-    parameters: {rate: )" + std::to_string(camera_rate) +
-                                            R"(}
-    remappings: {image_raw: /camera/image_raw}
-  - name: monitor
-    class: lookout::demo::FrameRateMonitor
-    process: consumers
-    parameters: {report_period: 0.5}
-    remappings: {image: /camera/image_raw}
-)");
-  return dir / "split.launch.yaml";
 }
 
 TEST(Dds, SplitLaunchRunsEachProcessAndTheyTalk) {
