@@ -38,6 +38,7 @@ include(cmake/LookoutTesting.cmake)
 # Project headers are included by their path from the repository root ("planning/views.hpp").
 include_directories(${PROJECT_SOURCE_DIR})
 
+add_subdirectory(common)
 add_subdirectory(idl)
 add_subdirectory(components)
 # Libraries that later work adds; each folder owns its CMakeLists.txt.

@@ -1,15 +1,18 @@
 #!/usr/bin/env bash
 # Installs what is missing, builds, and runs a search in the simulator: the robot searches the
 # world for its objects, room by room, and reports where each one is.
-#   launch_scripts/demo.sh [--world FILE] [--objects A,B] [--rooms 0,2] [--planner P] [--split]
-#                          [--launch FILE]
-# P: octomap (the launch files' default), grid (the paper's) or exhaustive (the baseline: every
-# node, every pan direction, every object). Writes runs/<date-time>/: results.json (as objects
-# are found), search.log and map.png.
+#   launch_scripts/demo.sh [--world FILE] [--objects-file FILE] [--objects A,B] [--rooms 0,2]
+#                          [--planner P] [--split] [--launch FILE]
+# The simulator renders the world; the search knows only the objects file (default: the world's
+# own objects, written by `lookout objects` into the run folder), so --objects-file can give it
+# other photos, or objects that are not there. P: octomap (the launch files' default), grid (the
+# paper's) or exhaustive (the baseline: every node, every pan direction, every object). Writes
+# runs/<date-time>/: results.json (as objects are found), search.log and map.png.
 set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 world="$root/launch_scripts/worlds/office_room.yaml"
 objects=""
+objects_file=""
 rooms=""
 planner=""
 launch="$root/launch_scripts/sim_search.launch.yaml"
@@ -17,27 +20,37 @@ while [ $# -gt 0 ]; do
   case "$1" in
     --world) world=$(realpath "$2"); shift 2 ;;
     --objects) objects=$2; shift 2 ;;
+    --objects-file) objects_file=$(realpath "$2"); shift 2 ;;
     --rooms) rooms=$2; shift 2 ;;
     --planner) planner=$2; shift 2 ;;
     --split) launch="$root/launch_scripts/sim_search_split.launch.yaml"; shift ;;
     --launch) launch=$(realpath "$2"); shift 2 ;;
-    -h|--help) sed -n 2,8p "$0"; exit 0 ;;
+    -h|--help) sed -n 2,10p "$0"; exit 0 ;;
     *) echo "demo.sh: unknown argument $1" >&2; exit 2 ;;
   esac
 done
 [ -f "$world" ] || { echo "demo.sh: no world file $world" >&2; exit 2; }
+[ -z "$objects_file" ] || [ -f "$objects_file" ] ||
+  { echo "demo.sh: no objects file $objects_file" >&2; exit 2; }
 "$root/launch_scripts/setup.sh"
 build_dir=${LOOKOUT_BUILD_DIR:-$root/build}
 run_dir="$root/runs/$(date +%Y%m%d-%H%M%S)"
 mkdir -p "$run_dir"
 export CYCLONEDDS_URI=${CYCLONEDDS_URI:-file://$root/config/cyclonedds_loopback.xml}
-sets=(--set "sim.world:=$world" --set "planner.world:=$world"
-      --set "vision.object_models:=$world" --set "search.object_models:=$world"
+if [ -z "$objects_file" ]; then
+  objects_file="$run_dir/objects.yaml"
+  "$build_dir/tools/lookout-objects" --world "$world" --out "$objects_file"
+  db_name=$(basename "$world" .yaml)
+else
+  db_name=$(basename "$objects_file" .yaml)
+fi
+sets=(--set "sim.world:=$world" --set "planner.objects_file:=$objects_file"
+      --set "vision.objects_file:=$objects_file" --set "search.objects_file:=$objects_file"
       --set "search.run_dir:=$run_dir"
-      --set "vision.database:=$build_dir/object_db/$(basename "$world" .yaml)")
+      --set "vision.database:=$build_dir/object_db/$db_name")
 [ -n "$objects" ] && sets+=(--set "search.objects:=[$objects]")
 [ -n "$rooms" ] && sets+=(--set "search.rooms:=[$rooms]")
 [ -n "$planner" ] && sets+=(--set "planner.planner:=$planner")
-echo "demo: searching $(basename "$world") (run folder $run_dir)"
+echo "demo: searching $(basename "$world") for the objects of $objects_file (run folder $run_dir)"
 "$build_dir/components/lookout_container" "$launch" "${sets[@]}" 2>&1 | tee "$run_dir/search.log"
 echo "demo: results in $run_dir/results.json, map in $run_dir/map.png"

@@ -15,7 +15,9 @@ components:
     class: lookout::search::Planner
     process: search
     parameters:
-      world: "$(dirname)/worlds/office_room.yaml"
+      # What the robot knows of its objects; the map, graph, OctoMap and camera come from the
+      # simulated robot's topics, as from a real robot's stack.
+      objects_file: "$(dirname)/objects/office_room.yaml"
       # The OctoMap planner (issue 7): on office_room it found all six objects in every run with a
       # third of the grid planner's images; the grid planner missed the cup once in six
       # (docs/EVALUATION.md). `--set planner.planner:=grid` for the paper's planner.
@@ -39,12 +41,12 @@ components:
     class: lookout::search::Vision
     process: search
     parameters:
-      object_models: "$(dirname)/worlds/office_room.yaml"
+      objects_file: "$(dirname)/objects/office_room.yaml"
       geometric_check: true
   - name: search
     class: lookout::search::SearchManager
     process: search
     parameters:
-      object_models: "$(dirname)/worlds/office_room.yaml"
+      objects_file: "$(dirname)/objects/office_room.yaml"
       run_dir: ""
       shutdown_when_done: true

@@ -121,6 +121,38 @@ void OctoMapPlannerOptions::validate() const {
     bad("cell_visible_fraction", cell_visible_fraction, "in (0, 1]");
 }
 
+std::unique_ptr<octomap::OcTree> octree_from_binary_data(const std::string& id, double resolution,
+                                                         const std::string& data,
+                                                         const std::string& what) {
+  if (id != "OcTree") throw OctoMapError(what + ": holds a '" + id + "', not an OcTree");
+  // OctoMap keys are 16 bits a axis: below a micrometre or above a kilometre nothing fits.
+  if (!std::isfinite(resolution) || resolution < 1e-6 || resolution > 1e3) {
+    throw OctoMapError(what + ": resolution " + std::to_string(resolution) +
+                       " is not a voxel size (1e-6 to 1000 m)");
+  }
+  if (data.size() % 2 != 0) throw OctoMapError(what + ": corrupt data (odd length)");
+  auto tree = std::make_unique<octomap::OcTree>(resolution);
+  if (data.empty()) return tree;
+  std::size_t pos = 0;
+  const auto nodes = count_binary_nodes(data, pos, 0, tree->getTreeDepth());
+  if (!nodes || pos != data.size()) {
+    throw OctoMapError(what + ": corrupt data (ends early, nests too deep or runs on)");
+  }
+  std::istringstream in(data);
+  tree->readBinaryData(in);
+  if (tree->size() != *nodes) {
+    throw OctoMapError(what + ": read " + std::to_string(tree->size()) + " nodes of " +
+                       std::to_string(*nodes));
+  }
+  return tree;
+}
+
+std::string binary_data(const octomap::OcTree& tree) {
+  std::ostringstream out;
+  tree.writeBinaryData(out);
+  return out.str();
+}
+
 std::unique_ptr<octomap::OcTree> load_octomap(const std::filesystem::path& path) {
   const std::string file = path.string();
   std::error_code ec;

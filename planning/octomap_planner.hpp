@@ -59,6 +59,15 @@ class OctoMapError : public std::runtime_error {
 // a crash. Throws OctoMapError.
 std::unique_ptr<octomap::OcTree> load_octomap(const std::filesystem::path& path);
 
+// An OcTree from what octomap_msgs/Octomap carries (octomap_server's /octomap_binary): its `id`,
+// `resolution` and binary `data` (OctoMap's writeBinaryData, without a file header). The data is
+// checked node by node before OctoMap reads it. Throws OctoMapError naming `what` (a topic).
+std::unique_ptr<octomap::OcTree> octree_from_binary_data(const std::string& id, double resolution,
+                                                         const std::string& data,
+                                                         const std::string& what);
+// The inverse: the tree's writeBinaryData bytes.
+std::string binary_data(const octomap::OcTree& tree);
+
 // A candidate object location: the top face of the occupied voxel `support`.
 struct SupportLocation {
   octomap::OcTreeKey support;

@@ -2,7 +2,7 @@
 # tool is built into one folder.
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/tools)
 add_executable(lookout lookout_main.cpp)
-foreach(tool topic plan train render octomap vision eval search)
+foreach(tool topic plan train render octomap vision eval search objects)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${tool}/CMakeLists.txt)
     add_subdirectory(${tool})
   endif()

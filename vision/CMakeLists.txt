@@ -5,6 +5,7 @@ find_package(Eigen3 REQUIRED NO_MODULE)
 add_library(lookout_vision
   distance.cpp
   localization.cpp
+  objects_file.cpp
   object_database.cpp
   options.cpp
   recognition.cpp
@@ -15,7 +16,7 @@ add_library(lookout_vision
   zoom.cpp
   zoom_windows.cpp
 )
-target_link_libraries(lookout_vision PUBLIC ${OpenCV_LIBS} Eigen3::Eigen)
+target_link_libraries(lookout_vision PUBLIC ${OpenCV_LIBS} Eigen3::Eigen lookout_common)
 # OpenCV's headers warn under C++20 (enum arithmetic): include them as system headers.
 target_include_directories(lookout_vision SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
 # The labelling and vote matrix loops are written to vectorize; -O3 lets GCC do it.

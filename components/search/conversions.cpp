@@ -1,8 +1,15 @@
 #include "components/search/conversions.hpp"
 
+#include <opencv2/imgcodecs.hpp>
+
+#include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <stdexcept>
 #include <string>
+
+#include "common/yaml_reader.hpp"
+#include "planning/octomap_planner.hpp"
 
 namespace lookout::search {
 
@@ -44,6 +51,98 @@ planning::NavigationGraph to_planning_graph(const lookout_msgs::msg::NavGraph& g
   for (const auto& n : g.nodes) graph.nodes.push_back({n.id, n.x, n.y, n.is_door});
   for (const auto& e : g.edges) graph.edges.push_back({e.source, e.target});
   return graph;
+}
+
+std::unique_ptr<octomap::OcTree> to_octree(const octomap_msgs::msg::Octomap& map) {
+  if (!map.binary) {
+    throw planning::OctoMapError(
+        "/octomap_binary: a full (probabilities) map; the planner reads "
+        "binary ones, as octomap_server publishes on octomap_binary");
+  }
+  return planning::octree_from_binary_data(
+      map.id, map.resolution, std::string(map.data.begin(), map.data.end()), "/octomap_binary");
+}
+
+planning::PlannerOptions with_camera(planning::PlannerOptions base,
+                                     const sensor_msgs::msg::CameraInfo& camera,
+                                     const lookout_msgs::msg::CameraFrameInfo& frame) {
+  const auto& head = frame.ptz;
+  const double fx = camera.k[0];
+  auto finite = [](std::initializer_list<double> v) {
+    return std::all_of(v.begin(), v.end(), [](double x) { return std::isfinite(x); });
+  };
+  if (camera.width == 0 || camera.height == 0 || camera.width > 100000 || camera.height > 100000) {
+    throw std::invalid_argument("camera info: image size " + std::to_string(camera.width) + "x" +
+                                std::to_string(camera.height) + " is not a camera's");
+  }
+  if (!finite({fx}) || fx <= 0) throw std::invalid_argument("camera info: focal length k[0] <= 0");
+  if (!finite({head.zoom, head.zoom_min, head.zoom_max, head.tilt_min, head.tilt_max,
+               frame.camera_height}) ||
+      head.zoom_min <= 0 || head.zoom_max < head.zoom_min || head.zoom <= 0 ||
+      head.tilt_max < head.tilt_min) {
+    throw std::invalid_argument(
+        "PTZ state: zoom " + std::to_string(head.zoom) + " in [" + std::to_string(head.zoom_min) +
+        ", " + std::to_string(head.zoom_max) + "], tilt limits [" + std::to_string(head.tilt_min) +
+        ", " + std::to_string(head.tilt_max) + "] are not a head's");
+  }
+  if (frame.camera_height <= 0) throw std::invalid_argument("frame info: camera height <= 0");
+  // The focal length grows with zoom: at the widest it is fx scaled back from the zoom now.
+  const double fx_widest = fx * head.zoom_min / head.zoom;
+  constexpr double kRightAngle = std::numbers::pi / 2;
+  base.image_width = static_cast<int>(camera.width);
+  base.image_height = static_cast<int>(camera.height);
+  base.horizontal_fov = 2.0 * std::atan(camera.width / 2.0 / fx_widest);
+  base.camera_height = frame.camera_height;
+  base.zoom_min = head.zoom_min;
+  base.zoom_max = head.zoom_max;
+  base.tilt_min = std::max(head.tilt_min, -kRightAngle);
+  base.tilt_max = std::min(head.tilt_max, kRightAngle);
+  return base;
+}
+
+nav_msgs::msg::OccupancyGrid load_map_file(const std::filesystem::path& map_yaml) {
+  const common::YamlReader r(map_yaml.string());
+  const YAML::Node root = common::YamlReader::load_file(map_yaml, r);
+  r.allow_keys(
+      root, "",
+      {"image", "resolution", "origin", "negate", "occupied_thresh", "free_thresh", "mode"});
+  if (root["mode"] && r.text(root["mode"], "mode") != "trinary") {
+    r.fail(root["mode"], "mode", "only trinary maps are read (occupied, free, unknown)");
+  }
+  std::filesystem::path image = r.text(r.require(root, "image", ""), "image");
+  if (image.is_relative()) image = map_yaml.parent_path() / image;
+  const double resolution = r.positive(r.require(root, "resolution", ""), "resolution");
+  const auto origin = r.numbers(r.require(root, "origin", ""), "origin", 3, 3);
+  if (std::abs(origin[2]) > 1e-9)
+    r.fail(root["origin"], "origin", "a rotated map (yaw != 0) is not supported");
+  const bool negate = root["negate"] && r.integer(root["negate"], "negate") != 0;
+  const double occupied = r.number(r.require(root, "occupied_thresh", ""), "occupied_thresh");
+  const double free = r.number(r.require(root, "free_thresh", ""), "free_thresh");
+  if (occupied < 0 || occupied > 1 || free < 0 || free > 1 || free >= occupied) {
+    r.fail(root, "free_thresh", "thresholds must satisfy 0 <= free_thresh < occupied_thresh <= 1");
+  }
+  const cv::Mat img = cv::imread(image.string(), cv::IMREAD_GRAYSCALE);
+  if (img.empty())
+    r.fail(root["image"], "image", "'" + image.string() + "' is not a readable image");
+  nav_msgs::msg::OccupancyGrid m;
+  m.header.frame_id = "map";
+  m.info.resolution = static_cast<float>(resolution);
+  m.info.width = static_cast<uint32_t>(img.cols);
+  m.info.height = static_cast<uint32_t>(img.rows);
+  m.info.origin.position.x = origin[0];
+  m.info.origin.position.y = origin[1];
+  m.info.origin.orientation.w = 1.0;
+  m.data.resize(static_cast<std::size_t>(img.cols) * img.rows);
+  for (int row = 0; row < img.rows; ++row) {
+    const uint8_t* px = img.ptr<uint8_t>(row);
+    // The image's top row is the map's last (map_server's convention).
+    int8_t* cell = m.data.data() + static_cast<std::size_t>(img.rows - 1 - row) * img.cols;
+    for (int col = 0; col < img.cols; ++col) {
+      const double p = negate ? px[col] / 255.0 : (255 - px[col]) / 255.0;
+      cell[col] = p > occupied ? 100 : p < free ? 0 : -1;
+    }
+  }
+  return m;
 }
 
 }  // namespace lookout::search

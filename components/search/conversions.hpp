@@ -1,10 +1,19 @@
-// The map and navigation graph messages as the planning library's types.
+// What a robot's stack publishes, as the planning library's types: the map, the navigation
+// graph, the OctoMap, the camera and the head; and a ROS map_server map file as the /map message.
 #pragma once
+
+#include <octomap/OcTree.h>
+
+#include <filesystem>
+#include <memory>
 
 #include "msg/lookout_msgs.hpp"
 #include "msg/nav_msgs.hpp"
+#include "msg/octomap_msgs.hpp"
+#include "msg/sensor_msgs.hpp"
 #include "planning/map.hpp"
 #include "planning/occupancy_grid.hpp"
+#include "planning/options.hpp"
 
 namespace lookout::search {
 
@@ -15,5 +24,23 @@ planning::OccupancyGrid to_planning_grid(const nav_msgs::msg::OccupancyGrid& map
 
 // Nodes and edges as they are; planning::validate checks them.
 planning::NavigationGraph to_planning_graph(const lookout_msgs::msg::NavGraph& graph);
+
+// An octomap_msgs/Octomap (binary, id "OcTree", as octomap_server publishes /octomap_binary) as a
+// tree. Throws planning::OctoMapError on a full (non-binary) map, another tree type or bad data.
+std::unique_ptr<octomap::OcTree> to_octree(const octomap_msgs::msg::Octomap& map);
+
+// The camera and head in `base`: image size and the field of view at the widest zoom from the
+// camera info (its focal length scaled from the zoom `frame.ptz` reports), the camera's height
+// and the head's tilt and zoom limits (tilt clamped to +-90 degrees) from the frame's PTZ state.
+// Throws std::invalid_argument naming what is wrong.
+planning::PlannerOptions with_camera(planning::PlannerOptions base,
+                                     const sensor_msgs::msg::CameraInfo& camera,
+                                     const lookout_msgs::msg::CameraFrameInfo& frame);
+
+// A ROS map_server map (map.yaml: image, resolution, origin, negate, occupied_thresh,
+// free_thresh, optional mode trinary) as the OccupancyGrid map_server would publish: the image's
+// bottom row is the map's first, each pixel occupied (100), free (0) or unknown (-1). Throws
+// common::YamlError naming the file, line and key.
+nav_msgs::msg::OccupancyGrid load_map_file(const std::filesystem::path& map_yaml);
 
 }  // namespace lookout::search

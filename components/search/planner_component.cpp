@@ -7,9 +7,6 @@
 
 #include "components/runtime/registry.hpp"
 #include "components/search/conversions.hpp"
-#include "drivers/sim/octomap_builder.hpp"
-#include "drivers/sim/planning_map.hpp"
-#include "drivers/sim/world.hpp"
 #include "planning/exhaustive_planner.hpp"
 #include "planning/octomap_planner.hpp"
 #include "planning/rooms.hpp"
@@ -17,10 +14,10 @@
 namespace lookout::search {
 
 PlannerComponent::PlannerComponent(const runtime::NodeOptions& o) : Node(o) {
-  world_ = declare_parameter<std::string>(
-      "world", "", {"world file: map and graph (empty: from /map and /nav_graph)"});
-  std::string models = declare_parameter<std::string>(
-      "object_models", "", {"file whose objects are the known objects (default: world)"});
+  const auto objects_file = declare_parameter<std::string>(
+      "objects_file", "", {"objects file: the objects the robot knows (docs/objects_format.md)"});
+  const auto map_file = declare_parameter<std::string>(
+      "map_file", "", {"ROS map_server map.yaml; empty: the map from /map"});
   options_.cell_size =
       declare_parameter<double>("cell_size", options_.cell_size, {"grid cell, m", 0.05, 5.0});
   options_.pan_directions = declare_parameter<int>("pan_directions", options_.pan_directions,
@@ -41,60 +38,19 @@ PlannerComponent::PlannerComponent(const runtime::NodeOptions& o) : Node(o) {
       "planner", "grid",
       {"grid (paper 2.1), octomap (3D-aware) or exhaustive (every node, direction, object)",
        {"grid", "octomap", "exhaustive"}});
-  octomap_file_ = declare_parameter<std::string>(
-      "octomap", "", {"OctoMap (.bt/.ot) for the octomap planner; empty: built from the world"});
-  octomap_resolution_ = declare_parameter<double>("octomap_resolution", 0.05,
-                                                  {"voxel size when building, m", 0.01, 1.0});
-  // The robot's camera and head; a world file's replace them.
-  constexpr double deg = std::numbers::pi / 180.0;
-  options_.camera_height =
-      declare_parameter<double>("camera_height", options_.camera_height,
-                                {"camera above the floor, m (without world)", 0.1, 3.0});
-  options_.horizontal_fov =
-      declare_parameter<double>("horizontal_fov_deg", options_.horizontal_fov / deg,
-                                {"field of view at the widest zoom (without world)", 1.0, 179.0}) *
-      deg;
-  const auto image = declare_parameter<std::vector<int64_t>>(
-      "image_size", {options_.image_width, options_.image_height},
-      {"camera image width and height, px (without world)"});
-  const auto zoom = declare_parameter<std::vector<double>>(
-      "zoom_range", {options_.zoom_min, options_.zoom_max}, {"zoom range (without world)"});
-  const auto tilt = declare_parameter<std::vector<double>>(
-      "tilt_limits_deg", {options_.tilt_min / deg, options_.tilt_max / deg},
-      {"head tilt range, degrees (without world)"});
-  auto pair_of = [&](const auto& v, const char* key) {
-    if (v.size() != 2) reject_parameter(key, "needs two values, got " + std::to_string(v.size()));
-    return std::pair{v[0], v[1]};
-  };
-  std::tie(options_.image_width, options_.image_height) = pair_of(image, "image_size");
-  std::tie(options_.zoom_min, options_.zoom_max) = pair_of(zoom, "zoom_range");
-  std::tie(options_.tilt_min, options_.tilt_max) = pair_of(tilt, "tilt_limits_deg");
-  options_.tilt_min *= deg;
-  options_.tilt_max *= deg;
-  if (models.empty()) models = world_;
-  if (models.empty()) reject_parameter("object_models", "is required without 'world'");
-  if (world_.empty() && default_planner_ == "octomap" && octomap_file_.empty()) {
-    reject_parameter("octomap",
-                     "the octomap planner needs a .bt or .ot file, or 'world' to "
-                     "build one from");
-  }
-  if (!world_.empty()) {
-    const sim::World w = sim::load_world(world_);
-    // The camera and head of the world (tilt views must stay within what the head can do).
-    options_ = sim::planner_options(w, options_);
-    const auto input = sim::to_planning_input(w);
-    problem_.map = input.map;
-    problem_.graph = input.graph;
-    problem_.start_node = w.start_node;
-    have_graph_ = true;
-  }
+  const auto octomap_file = declare_parameter<std::string>(
+      "octomap", "", {"OctoMap (.bt/.ot) for the octomap planner; empty: from /octomap_binary"});
+  if (objects_file.empty()) reject_parameter("objects_file", "is required");
   try {
     options_.validate();
   } catch (const std::invalid_argument& e) {
     throw runtime::ParameterError(o.where.str() + ": component '" + name() + "': " + e.what());
   }
-  catalogue_ = load_catalogue(models);
-  planner_ = &planner(default_planner_);  // fail at start on a bad OctoMap file
+  catalogue_ = vision::load_objects_file(objects_file);
+  // Files fail at start: a bad map or OctoMap file stops the launch with its error.
+  if (!map_file.empty())
+    problem_.grid = to_planning_grid(load_map_file(map_file), options_.cell_size);
+  if (!octomap_file.empty()) octree_ = planning::load_octomap(octomap_file);
   plan_pub_ =
       create_publisher<lookout_msgs::msg::ViewPlan>("search/plan", runtime::QosProfile::latched());
   auto request_sub = create_subscription<lookout_msgs::msg::SearchRequest>(
@@ -104,23 +60,54 @@ PlannerComponent::PlannerComponent(const runtime::NodeOptions& o) : Node(o) {
   subscriptions_.push_back(create_subscription<lookout_msgs::msg::PlanUpdate>(
       "search/plan_update", "default",
       [this](const lookout_msgs::msg::PlanUpdate& u) { on_update(u); }));
-  if (world_.empty()) {
+  if (map_file.empty()) {
     subscriptions_.push_back(create_subscription<nav_msgs::msg::OccupancyGrid>(
         "map", runtime::QosProfile::latched(),
         [this](const nav_msgs::msg::OccupancyGrid& m) { on_map(m); }));
-    subscriptions_.push_back(create_subscription<lookout_msgs::msg::NavGraph>(
-        "nav_graph", runtime::QosProfile::latched(),
-        [this](const lookout_msgs::msg::NavGraph& g) { on_graph(g); }));
-    subscriptions_.push_back(create_subscription<lookout_msgs::msg::BaseState>(
-        "base/state", "default", [this](const lookout_msgs::msg::BaseState& s) {
-          std::lock_guard lock(mutex_);
-          if (s.node_id >= 0) robot_node_ = s.node_id;
-        }));
   }
-  logger().info("{}, {} known objects; waiting for requests on '{}'",
-                world_.empty() ? "map and graph from /map and /nav_graph"
-                               : std::to_string(problem_.graph.nodes.size()) + " nodes",
-                catalogue_.size(), request_sub->topic_name());
+  subscriptions_.push_back(create_subscription<lookout_msgs::msg::NavGraph>(
+      "nav_graph", runtime::QosProfile::latched(),
+      [this](const lookout_msgs::msg::NavGraph& g) { on_graph(g); }));
+  if (!octree_) {
+    subscriptions_.push_back(create_subscription<octomap_msgs::msg::Octomap>(
+        "octomap_binary", runtime::QosProfile::latched(),
+        [this](const octomap_msgs::msg::Octomap& m) { on_octomap(m); }));
+  }
+  subscriptions_.push_back(create_subscription<sensor_msgs::msg::CameraInfo>(
+      "camera/camera_info", "sensor_data",
+      [this](const sensor_msgs::msg::CameraInfo& c) { on_camera_info(c); }));
+  subscriptions_.push_back(create_subscription<lookout_msgs::msg::CameraFrameInfo>(
+      "camera/frame_info", "default",
+      [this](const lookout_msgs::msg::CameraFrameInfo& f) { on_frame_info(f); }));
+  subscriptions_.push_back(create_subscription<lookout_msgs::msg::BaseState>(
+      "base/state", "default", [this](const lookout_msgs::msg::BaseState& s) {
+        std::lock_guard lock(mutex_);
+        if (s.node_id < 0) return;
+        robot_node_ = s.node_id;
+        if (waiting_) retry_waiting();
+      }));
+  logger().info("{} known objects; map from {}, OctoMap from {}; waiting for requests on '{}'",
+                catalogue_.size(), map_file.empty() ? "/map" : map_file,
+                octomap_file.empty() ? "/octomap_binary" : octomap_file, request_sub->topic_name());
+}
+
+std::string PlannerComponent::missing_for(const std::string& planner_name) const {
+  std::vector<std::string> missing;
+  if (!problem_.grid) missing.push_back("/map");
+  if (!have_graph_) missing.push_back("/nav_graph");
+  if (!have_camera_) missing.push_back("the camera (camera_info and frame_info)");
+  if (robot_node_ < 0) missing.push_back("the robot's node (base/state)");
+  const std::string which = planner_name.empty() ? default_planner_ : planner_name;
+  if (which == "octomap" && !octree_) missing.push_back("/octomap_binary");
+  std::string out;
+  for (const auto& m : missing) out += (out.empty() ? "" : ", ") + m;
+  return out;
+}
+
+void PlannerComponent::retry_waiting() {
+  if (waiting_ && missing_for(waiting_->planner).empty()) {
+    handle_request(*std::exchange(waiting_, std::nullopt));
+  }
 }
 
 const planning::ViewPlanner& PlannerComponent::planner(const std::string& which_or_empty) {
@@ -128,22 +115,8 @@ const planning::ViewPlanner& PlannerComponent::planner(const std::string& which_
   if (auto it = planners_.find(which); it != planners_.end()) return *it->second;
   std::unique_ptr<planning::ViewPlanner> made;
   if (which == "octomap") {
-    std::shared_ptr<const octomap::OcTree> tree;
-    if (!octomap_file_.empty()) {
-      tree = planning::load_octomap(octomap_file_);
-    } else if (!world_.empty()) {
-      sim::OctoMapBuildOptions b;
-      b.resolution = octomap_resolution_;
-      sim::OctoMapBuildStats stats;
-      tree = sim::build_octomap(sim::load_world(world_), b, &stats);
-      logger().info("built an OctoMap of the world: {} sweeps, {} points, {:.1f} s", stats.sweeps,
-                    stats.points, stats.seconds);
-    } else {
-      throw std::invalid_argument(
-          "the octomap planner needs an OctoMap file ('octomap') or a "
-          "world to build one from");
-    }
-    made = std::make_unique<planning::OctoMapViewPlanner>(tree, options_);
+    if (!octree_) throw std::invalid_argument("the octomap planner has no OctoMap yet");
+    made = std::make_unique<planning::OctoMapViewPlanner>(octree_, options_);
   } else if (which == "exhaustive") {
     made = std::make_unique<planning::ExhaustiveViewPlanner>(options_);
   } else if (which == "grid") {
@@ -152,6 +125,61 @@ const planning::ViewPlanner& PlannerComponent::planner(const std::string& which_
     throw std::invalid_argument("unknown planner '" + which + "' (grid, octomap or exhaustive)");
   }
   return *planners_.emplace(which, std::move(made)).first->second;
+}
+
+void PlannerComponent::on_octomap(const octomap_msgs::msg::Octomap& m) {
+  std::lock_guard lock(mutex_);
+  if (octree_) return;  // the planners hold the first; a later map would need a replan
+  try {
+    octree_ = to_octree(m);
+  } catch (const std::exception& e) {
+    logger().error("{}; waiting for another OctoMap", e.what());
+    return;
+  }
+  logger().info("OctoMap from /octomap_binary: {} nodes of {:.2f} m", octree_->size(),
+                octree_->getResolution());
+  retry_waiting();
+}
+
+void PlannerComponent::on_camera_info(const sensor_msgs::msg::CameraInfo& c) {
+  std::lock_guard lock(mutex_);
+  if (have_camera_) return;
+  camera_info_ = c;
+  describe_camera();
+}
+
+void PlannerComponent::on_frame_info(const lookout_msgs::msg::CameraFrameInfo& f) {
+  std::lock_guard lock(mutex_);
+  if (have_camera_) return;
+  frame_info_ = f;
+  describe_camera();
+}
+
+void PlannerComponent::describe_camera() {
+  // The camera info and the frame info of one frame share its stamp.
+  if (!camera_info_ || !frame_info_ ||
+      camera_info_->header.stamp.sec != frame_info_->header.stamp.sec ||
+      camera_info_->header.stamp.nanosec != frame_info_->header.stamp.nanosec) {
+    return;
+  }
+  try {
+    options_ = with_camera(options_, *camera_info_, *frame_info_);
+    options_.validate();
+  } catch (const std::invalid_argument& e) {
+    logger().error("{}; waiting for another frame", e.what());
+    camera_info_.reset();
+    frame_info_.reset();
+    return;
+  }
+  have_camera_ = true;
+  constexpr double deg = 180.0 / std::numbers::pi;
+  logger().info(
+      "camera: {}x{}, {:.1f} deg wide at {:.0f}x, {:.2f} m high, zoom {:.0f}x to {:.0f}x, "
+      "tilt {:.0f} to {:.0f} deg",
+      options_.image_width, options_.image_height, options_.horizontal_fov * deg, options_.zoom_min,
+      options_.camera_height, options_.zoom_min, options_.zoom_max, options_.tilt_min * deg,
+      options_.tilt_max * deg);
+  retry_waiting();
 }
 
 void PlannerComponent::on_map(const nav_msgs::msg::OccupancyGrid& m) {
@@ -164,7 +192,7 @@ void PlannerComponent::on_map(const nav_msgs::msg::OccupancyGrid& m) {
   }
   logger().info("map from /map: {} x {} cells of {:.2f} m", problem_.grid->width(),
                 problem_.grid->height(), options_.cell_size);
-  if (waiting_ && have_graph_) handle_request(*std::exchange(waiting_, std::nullopt));
+  retry_waiting();
 }
 
 void PlannerComponent::on_graph(const lookout_msgs::msg::NavGraph& g) {
@@ -180,7 +208,7 @@ void PlannerComponent::on_graph(const lookout_msgs::msg::NavGraph& g) {
   have_graph_ = true;
   logger().info("graph from /nav_graph: {} nodes, {} edges", problem_.graph.nodes.size(),
                 problem_.graph.edges.size());
-  if (waiting_ && have_map()) handle_request(*std::exchange(waiting_, std::nullopt));
+  retry_waiting();
 }
 
 void PlannerComponent::on_request(const lookout_msgs::msg::SearchRequest& request) {
@@ -193,8 +221,8 @@ void PlannerComponent::handle_request(const lookout_msgs::msg::SearchRequest& re
     publish_plan("repeated request");  // a manager that missed the plan asks again
     return;
   }
-  if (!have_graph_ || !have_map()) {
-    if (!waiting_) logger().info("request {} waits for /map and /nav_graph", request.request_id);
+  if (const std::string missing = missing_for(request.planner); !missing.empty()) {
+    if (!waiting_) logger().info("request {} waits for {}", request.request_id, missing);
     waiting_ = request;
     return;
   }
@@ -226,7 +254,7 @@ void PlannerComponent::handle_request(const lookout_msgs::msg::SearchRequest& re
   done_views_.clear();
   revision_ = 0;
   view_id_base_ = 0;
-  replan(problem_.start_node.value_or(robot_node_));
+  replan(robot_node_);
 }
 
 void PlannerComponent::replan(int start) {
@@ -287,7 +315,7 @@ void PlannerComponent::publish_error(uint32_t request_id, const std::string& err
   msg->header.frame_id = "map";
   msg->request_id = request_id;
   msg->revision = revision_;
-  msg->planner = planner_->name();
+  msg->planner = planner_ ? planner_->name() : default_planner_;
   msg->error = error;
   plan_pub_->publish(std::move(msg));
 }

@@ -1,11 +1,16 @@
 // Planner: answers a search request with a view plan (paper section 2) and keeps it current.
+// It learns the world as a robot does: from its stack's topics and from files a robot has.
 //
 //   subscribes  planner/request       lookout_msgs/SearchRequest   default
 //               search/plan_update    lookout_msgs/PlanUpdate      default
-//               map, nav_graph        nav_msgs/OccupancyGrid, lookout_msgs/NavGraph (latched;
-//                                     only without `world`)
-//               base/state            lookout_msgs/BaseState       default (the start node,
-//                                     only without `world`)
+//               map                   nav_msgs/OccupancyGrid       latched (without `map_file`)
+//               nav_graph             lookout_msgs/NavGraph        latched
+//               octomap_binary        octomap_msgs/Octomap         latched (without `octomap`)
+//               camera/camera_info    sensor_msgs/CameraInfo       sensor_data (image size, focal
+//                                                                  length)
+//               camera/frame_info     lookout_msgs/CameraFrameInfo default (the head's limits and
+//                                                                  zoom, the camera's height)
+//               base/state            lookout_msgs/BaseState       default (the start node)
 //   publishes   search/plan           lookout_msgs/ViewPlan        latched
 //
 // A found unique object is removed from the plan (only the views holding it are touched);
@@ -14,15 +19,17 @@
 // in the map frame; views come in execution order (room by room, node by node). A request that
 // cannot be planned (an unknown room, a bad map) gets a plan without views whose `error` says why.
 //
-// The map and graph come from the world file `world`, or, without one, from `/map` (resampled to
-// `cell_size`: a cell is occupied when any map cell in it is) and `/nav_graph`, as a mapping robot
-// publishes them; requests wait until both have come.
+// The known objects come from the objects file `objects_file`; the map from `/map` (resampled to
+// `cell_size`: a cell is occupied when any map cell in it is) or a map_server file `map_file`;
+// the camera from the first frame whose camera info and frame info both come. A request waits
+// until what it needs has come, and the log says what it waits for.
 //
 // `planner: grid` is the paper's 2D grid planner; `planner: octomap` the 3D-aware one, over the
-// OctoMap file `octomap` or, when none is given, one built from the world by simulated depth
-// sweeps from the navigation nodes (the room as mapped, without the objects). A request may name
-// another planner; it is made when first asked for.
+// OctoMap file `octomap` or the first map on `/octomap_binary`. A request may name another
+// planner; it is made when first asked for.
 #pragma once
+
+#include <octomap/OcTree.h>
 
 #include <map>
 #include <mutex>
@@ -33,6 +40,8 @@
 #include "components/search/object_catalogue.hpp"
 #include "msg/lookout_msgs.hpp"
 #include "msg/nav_msgs.hpp"
+#include "msg/octomap_msgs.hpp"
+#include "msg/sensor_msgs.hpp"
 #include "planning/grid_planner.hpp"
 #include "planning/view_planner.hpp"
 
@@ -49,6 +58,15 @@ class PlannerComponent : public runtime::Node {
   void on_update(const lookout_msgs::msg::PlanUpdate& update);
   void on_map(const nav_msgs::msg::OccupancyGrid& map);
   void on_graph(const lookout_msgs::msg::NavGraph& graph);
+  void on_octomap(const octomap_msgs::msg::Octomap& map);
+  void on_camera_info(const sensor_msgs::msg::CameraInfo& camera);
+  void on_frame_info(const lookout_msgs::msg::CameraFrameInfo& frame);
+  // With the mutex held: the camera options from a camera info and frame info of one frame.
+  void describe_camera();
+  // With the mutex held: what a request for `planner_name` still waits for ("" when nothing).
+  std::string missing_for(const std::string& planner_name) const;
+  // With the mutex held: plans the waiting request once nothing is missing.
+  void retry_waiting();
   // Plans `objects_` in the requested rooms on the graph without the excluded nodes, from `start`.
   void replan(int start);
   void publish_plan(const std::string& why);
@@ -56,13 +74,13 @@ class PlannerComponent : public runtime::Node {
   void publish_error(uint32_t request_id, const std::string& error);
   // The planner `name` names (empty: the launch file's), made on first use.
   const planning::ViewPlanner& planner(const std::string& name);
-  bool have_map() const { return problem_.grid || !problem_.map.segments.empty(); }
 
   std::mutex mutex_;
-  std::string world_;
   std::string default_planner_;
-  std::string octomap_file_;
-  double octomap_resolution_ = 0.05;
+  std::shared_ptr<const octomap::OcTree> octree_;
+  std::optional<sensor_msgs::msg::CameraInfo> camera_info_;
+  std::optional<lookout_msgs::msg::CameraFrameInfo> frame_info_;
+  bool have_camera_ = false;
   planning::PlanningProblem problem_;  // map, full graph, every known object
   bool have_graph_ = false;
   planning::PlannerOptions options_;

@@ -62,7 +62,7 @@ std::map<std::string, std::array<double, 3>> truth_positions(
 
 SearchManager::SearchManager(const runtime::NodeOptions& o) : Node(o) {
   const std::string models = declare_parameter<std::string>(
-      "object_models", "", {"file whose objects the robot knows (to check requests)"});
+      "objects_file", "", {"objects file: the objects the robot knows (to check requests)"});
   auto_start_ = declare_parameter<bool>("auto_start", true, {"search at start, without a request"});
   auto_objects_ = declare_parameter<std::vector<std::string>>(
       "objects", {}, {"objects the automatic search looks for (empty: all)"});
@@ -81,12 +81,13 @@ SearchManager::SearchManager(const runtime::NodeOptions& o) : Node(o) {
       declare_parameter<double>("pan_limit_deg", 70.0,
                                 {"camera pan beyond which the base turns instead", 0, 180}) *
       std::numbers::pi / 180.0;
-  if (models.empty()) reject_parameter("object_models", "is required");
-  for (const auto& k : load_catalogue(models)) {
+  if (models.empty()) reject_parameter("objects_file", "is required");
+  const auto known = vision::load_objects_file(models);
+  for (const auto& k : known) {
     known_objects_.push_back(k.name);
     if (k.unique) unique_.insert(k.name);
   }
-  if (auto_start_) select_objects(load_catalogue(models), auto_objects_);  // fail early on typos
+  if (auto_start_) select_objects(known, auto_objects_);  // fail early on typos
 
   planner_pub_ = create_publisher<lookout_msgs::msg::SearchRequest>("planner/request");
   update_pub_ = create_publisher<lookout_msgs::msg::PlanUpdate>("search/plan_update");

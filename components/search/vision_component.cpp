@@ -11,7 +11,7 @@
 
 #include "components/runtime/registry.hpp"
 #include "components/runtime/time.hpp"
-#include "components/search/object_catalogue.hpp"
+#include "vision/objects_file.hpp"
 
 namespace lookout::search {
 namespace {
@@ -43,7 +43,7 @@ VisionComponent::VisionComponent(const runtime::NodeOptions& o) : Node(o) {
     }
   }
   const std::string models = declare_parameter<std::string>(
-      "object_models", "", {"file whose objects (name, size, photo) the robot knows"});
+      "objects_file", "", {"objects file: the objects (name, size, photos) the robot knows"});
   const std::string cache = declare_parameter<std::string>(
       "database", "",
       {"object database folder: loaded if it exists and was trained with these options, else "
@@ -91,7 +91,7 @@ VisionComponent::VisionComponent(const runtime::NodeOptions& o) : Node(o) {
        1000.0});
   options_.validate();
   if (models.empty() && cache.empty()) {
-    reject_parameter("object_models", "give it or 'database'");
+    reject_parameter("objects_file", "give it or 'database'");
   }
   train(models, backgrounds, cache);
 
@@ -113,8 +113,21 @@ VisionComponent::VisionComponent(const runtime::NodeOptions& o) : Node(o) {
 
 void VisionComponent::train(const std::string& models, const std::vector<std::string>& backgrounds,
                             const std::string& cache) {
+  std::vector<vision::KnownObject> catalogue;
+  if (!models.empty()) catalogue = vision::load_objects_file(models);
   if (!cache.empty() && std::filesystem::exists(std::filesystem::path(cache) / "objects.yaml")) {
     db_ = vision::ObjectDatabase::load(cache);
+    std::vector<std::string> known;
+    for (const auto& k : catalogue) known.push_back(k.name);
+    auto cached = db_.names();
+    std::sort(known.begin(), known.end());
+    std::sort(cached.begin(), cached.end());
+    if (!catalogue.empty() && known != cached) {
+      logger().warn("the database {} holds other objects than {}: retraining", cache, models);
+      db_ = {};
+    }
+  }
+  if (db_.size() > 0) {
     // Without background images training learns no background weights.
     vision::VisionOptions expected = options_;
     if (backgrounds.empty()) expected.rfch.background_weight = 0.0;
@@ -136,13 +149,17 @@ void VisionComponent::train(const std::string& models, const std::vector<std::st
     if (m.empty()) reject_parameter("backgrounds", "cannot read '" + path + "'");
     negatives.push_back(m);
   }
-  const auto catalogue = load_catalogue(models);
   std::size_t k = 0;
   for (const auto& obj : catalogue) {
     const auto t0 = std::chrono::steady_clock::now();
     vision::ObjectTrainingInput in;
     in.name = obj.name;
-    in.image = obj.photo;
+    // Training takes one photo an object for now; further ones are read and checked, not used.
+    in.image = obj.photo();
+    if (obj.photos.size() > 1) {
+      logger().warn("'{}': {} photos given, training uses the first ({})", obj.name,
+                    obj.photos.size(), obj.photos.front().path);
+    }
     in.width_m = obj.width_m;
     in.height_m = obj.height_m;
     in.backgrounds = negatives;

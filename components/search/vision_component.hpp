@@ -16,7 +16,7 @@
 // seconds per object processed in it are asked of the simulator's clock, and the view's result is
 // stamped after them. 0 turns this off (a real robot's clock counts the real processing).
 //
-// Objects are trained at start from the photos of the known objects (object_catalogue.hpp),
+// Objects are trained at start from the photos of the objects file (vision/objects_file.hpp),
 // against background photos for the automatic thresholds; `database` caches the result.
 // A view whose frame does not come within `view_timeout` is asked again `retries` times, then
 // ends as TIMED_OUT with whatever it had found.

@@ -15,7 +15,7 @@ add_library(lookout_sim_world
   ptz.cpp
   ground_truth.cpp)
 target_include_directories(lookout_sim_world PUBLIC ${PROJECT_SOURCE_DIR} ${OpenCV_INCLUDE_DIRS})
-target_link_libraries(lookout_sim_world PUBLIC ${OpenCV_LIBS} Eigen3::Eigen yaml-cpp)
+target_link_libraries(lookout_sim_world PUBLIC ${OpenCV_LIBS} Eigen3::Eigen lookout_common)
 # The renderer's inner loops dominate a search's run time: optimise even in debug-ish builds.
 target_compile_options(lookout_sim_world PRIVATE $<$<CONFIG:RelWithDebInfo>:-O3>)
 
@@ -25,17 +25,14 @@ if(TARGET lookout_planning)
   target_link_libraries(lookout_sim_planning PUBLIC lookout_sim_world lookout_planning)
 endif()
 
-# The driver components (camera, PTZ, laser, base, map) over the runtime; docs/simulator.md.
-if(COMMAND lookout_add_component_library)
-  lookout_add_component_library(lookout_sim_components
-    SOURCES components/simulated_robot.cpp components/messages.cpp components/simulator.cpp
-    LIBS lookout_sim_world)
-endif()
-
 # A 3D OctoMap of a world by simulated depth sweeps from the nodes (issue 7).
-find_package(octomap QUIET)
-if(octomap_FOUND)
-  add_library(lookout_sim_octomap STATIC octomap_builder.cpp)
-  target_include_directories(lookout_sim_octomap SYSTEM PUBLIC ${OCTOMAP_INCLUDE_DIRS})
-  target_link_libraries(lookout_sim_octomap PUBLIC lookout_sim_world ${OCTOMAP_LIBRARIES})
-endif()
+find_package(octomap REQUIRED)
+add_library(lookout_sim_octomap STATIC octomap_builder.cpp)
+target_include_directories(lookout_sim_octomap SYSTEM PUBLIC ${OCTOMAP_INCLUDE_DIRS})
+target_link_libraries(lookout_sim_octomap PUBLIC lookout_sim_world ${OCTOMAP_LIBRARIES})
+
+# The driver components (camera, PTZ, laser, base, map, OctoMap) over the runtime;
+# docs/simulator.md.
+lookout_add_component_library(lookout_sim_components
+  SOURCES components/simulated_robot.cpp components/messages.cpp components/simulator.cpp
+  LIBS lookout_sim_world lookout_sim_octomap lookout_planning_octomap)

@@ -2,6 +2,8 @@
 
 #include "drivers/sim/geometry.hpp"
 
+#include "common/yaml_reader.hpp"
+
 #include <yaml-cpp/yaml.h>
 #include <opencv2/imgcodecs.hpp>
 
@@ -17,12 +19,6 @@
 namespace lookout::sim {
 
 namespace fs = std::filesystem;
-
-WorldError::WorldError(std::string file, int line, std::string key, const std::string& message)
-    : std::runtime_error(file + ":" + std::to_string(line) + ": " + key + ": " + message),
-      file_(std::move(file)),
-      line_(line),
-      key_(std::move(key)) {}
 
 std::vector<Eigen::Vector2d> Box::footprint() const {
   const Eigen::Vector2d f = forward();
@@ -57,96 +53,21 @@ constexpr double kDegToRad = std::numbers::pi / 180.0;
 constexpr double kContactTolerance = 1e-3;
 constexpr double kNodeWallClearance = 0.15;
 
-int line_of(const YAML::Node& n) {
-  if (!n.IsDefined()) return 0;
-  const int line = n.Mark().line;
-  return line < 0 ? 0 : line + 1;
-}
+using common::line_of;
 
-class Parser {
+class Parser : public common::YamlReader {
  public:
   Parser(std::string file, fs::path base_dir)
-      : file_(std::move(file)), base_dir_(std::move(base_dir)) {}
+      : YamlReader(file,
+                   [](const std::string& f, int line, const std::string& key,
+                      const std::string& message) { throw WorldError(f, line, key, message); }),
+        base_dir_(std::move(base_dir)) {}
 
   World parse(const YAML::Node& root);
 
  private:
-  [[noreturn]] void fail(const YAML::Node& at, const std::string& key,
-                         const std::string& message) const {
-    throw WorldError(file_, line_of(at), key, message);
-  }
-
-  void allow_keys(const YAML::Node& map, const std::string& path,
-                  std::initializer_list<const char*> keys) const {
-    if (!map.IsMap()) fail(map, path, "must be a mapping");
-    for (const auto& kv : map) {
-      const auto name = kv.first.as<std::string>();
-      if (std::find_if(keys.begin(), keys.end(), [&](const char* k) { return name == k; }) ==
-          keys.end()) {
-        std::string allowed;
-        for (const char* k : keys) allowed += std::string(allowed.empty() ? "" : ", ") + k;
-        fail(kv.first, join(path, name), "unknown key (allowed: " + allowed + ")");
-      }
-    }
-  }
-
   static std::string join(const std::string& path, const std::string& key) {
-    return path.empty() ? key : path + "." + key;
-  }
-
-  YAML::Node require(const YAML::Node& map, const char* key, const std::string& path) const {
-    const YAML::Node n = map[key];
-    if (!n.IsDefined() || n.IsNull()) fail(map, join(path, key), "is required");
-    return n;
-  }
-
-  double number(const YAML::Node& n, const std::string& key) const {
-    if (!n.IsScalar()) fail(n, key, "must be a number");
-    double v = 0;
-    if (!YAML::convert<double>::decode(n, v) || !std::isfinite(v)) {
-      fail(n, key, "must be a finite number, got '" + n.Scalar() + "'");
-    }
-    return v;
-  }
-
-  double positive(const YAML::Node& n, const std::string& key) const {
-    const double v = number(n, key);
-    if (v <= 0) fail(n, key, "must be positive, got " + n.Scalar());
-    return v;
-  }
-
-  int integer(const YAML::Node& n, const std::string& key) const {
-    int v = 0;
-    if (!n.IsScalar() || !YAML::convert<int>::decode(n, v)) {
-      fail(n, key, "must be an integer, got '" + (n.IsScalar() ? n.Scalar() : "?") + "'");
-    }
-    return v;
-  }
-
-  bool boolean(const YAML::Node& n, const std::string& key) const {
-    bool v = false;
-    if (!n.IsScalar() || !YAML::convert<bool>::decode(n, v)) fail(n, key, "must be true or false");
-    return v;
-  }
-
-  std::string text(const YAML::Node& n, const std::string& key) const {
-    if (!n.IsScalar() || n.Scalar().empty()) fail(n, key, "must be a non-empty string");
-    return n.Scalar();
-  }
-
-  std::vector<double> numbers(const YAML::Node& n, const std::string& key, std::size_t min_size,
-                              std::size_t max_size) const {
-    if (!n.IsSequence() || n.size() < min_size || n.size() > max_size) {
-      fail(n, key,
-           min_size == max_size ? "must be a list of " + std::to_string(min_size) + " numbers"
-                                : "must be a list of " + std::to_string(min_size) + " to " +
-                                      std::to_string(max_size) + " numbers");
-    }
-    std::vector<double> out;
-    for (std::size_t i = 0; i < n.size(); ++i) {
-      out.push_back(number(n[i], key + "[" + std::to_string(i) + "]"));
-    }
-    return out;
+    return common::join_key(path, key);
   }
 
   Color color(const YAML::Node& n, const std::string& key) const {
@@ -180,9 +101,8 @@ class Parser {
     std::string crop_id;
     std::optional<cv::Rect> crop;
     if (const YAML::Node c = map["texture_crop"]) {
-      const auto v = numbers(c, join(path, "texture_crop"), 4, 4);
-      crop = cv::Rect(static_cast<int>(v[0]), static_cast<int>(v[1]), static_cast<int>(v[2]),
-                      static_cast<int>(v[3]));
+      const auto v = pixel_rect(c, join(path, "texture_crop"));
+      crop = cv::Rect(v[0], v[1], v[2], v[3]);
       crop_id = "#" + std::to_string(crop->x) + "," + std::to_string(crop->y) + "," +
                 std::to_string(crop->width) + "," + std::to_string(crop->height);
     }
@@ -203,6 +123,7 @@ class Parser {
       it = cache_.emplace(cache_key, Texture::from_image(img)).first;
     }
     s.texture_path = p.string();
+    if (crop) s.texture_crop = {crop->x, crop->y, crop->width, crop->height};
     s.texture = it->second;
     if (!map["color"]) {
       const cv::Vec3f m = s.texture->average_bgr();
@@ -255,7 +176,6 @@ class Parser {
 
   void validate_geometry(const World& w) const;
 
-  std::string file_;
   fs::path base_dir_;
   fs::path texture_dir_;
   std::map<std::string, std::shared_ptr<const Texture>> cache_;
@@ -281,8 +201,8 @@ World Parser::parse(const YAML::Node& root) {
              {"name", "texture_dir", "floor", "ceiling", "walls", "furniture", "doors", "nodes",
               "edges", "objects", "start", "camera", "ptz", "laser", "base"});
   World w;
-  w.source = file_;
-  w.name = root["name"] ? text(root["name"], "name") : fs::path(file_).stem().string();
+  w.source = file();
+  w.name = root["name"] ? text(root["name"], "name") : fs::path(file()).stem().string();
   texture_dir_ = base_dir_;
   if (root["texture_dir"]) {
     fs::path d = text(root["texture_dir"], "texture_dir");
@@ -313,13 +233,7 @@ World Parser::parse(const YAML::Node& root) {
     if (!ids.insert(id).second) fail(n, key, "id '" + id + "' is used twice");
   };
   auto list = [&](const char* key, bool required) {
-    const YAML::Node n = root[key];
-    if (!n) {
-      if (required) fail(root, key, "is required");
-      return YAML::Node(YAML::NodeType::Sequence);
-    }
-    if (!n.IsSequence()) fail(n, key, "must be a list");
-    return n;
+    return YamlReader::list(root, key, "", required);
   };
 
   const YAML::Node walls = list("walls", true);
@@ -549,17 +463,10 @@ void Parser::validate_geometry(const World& w) const {
 }  // namespace
 
 World parse_world(const std::string& yaml_text, const fs::path& source) {
-  YAML::Node root;
-  try {
-    root = YAML::Load(yaml_text);
-  } catch (const YAML::Exception& e) {
-    throw WorldError(source.string(), e.mark.line < 0 ? 0 : e.mark.line + 1, "(syntax)", e.msg);
-  }
-  if (!root.IsMap())
-    throw WorldError(source.string(), line_of(root), "(root)", "must be a mapping");
   fs::path dir = source.parent_path();
   if (dir.empty()) dir = ".";
   Parser parser(source.string(), dir);
+  const YAML::Node root = common::YamlReader::parse(yaml_text, parser);
   try {
     return parser.parse(root);
   } catch (const YAML::Exception& e) {

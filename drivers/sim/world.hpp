@@ -4,6 +4,8 @@
 // Units: metres, map frame (x forward/east, y left/north, z up); yaw_deg in degrees as written.
 #pragma once
 
+#include "common/yaml_reader.hpp"
+
 #include "drivers/sim/options.hpp"
 #include "drivers/sim/texture.hpp"
 
@@ -19,22 +21,15 @@
 namespace lookout::sim {
 
 // A malformed world file. what() reads "<file>:<line>: <key>: <message>".
-class WorldError : public std::runtime_error {
+class WorldError : public common::YamlError {
  public:
-  WorldError(std::string file, int line, std::string key, const std::string& message);
-  const std::string& file() const { return file_; }
-  int line() const { return line_; }  // 1-based; 0 when the file could not be read at all
-  const std::string& key() const { return key_; }
-
- private:
-  std::string file_;
-  int line_;
-  std::string key_;
+  using YamlError::YamlError;
 };
 
 // What a surface looks like: a photograph (stretched over the face, or tiled) or a plain colour.
 struct Surface {
   std::string texture_path;                // empty for a plain colour; absolute after loading
+  std::vector<int> texture_crop;           // x, y, w, h of the photo used; empty: all of it
   std::shared_ptr<const Texture> texture;  // never null after loading (solid colour if no photo)
   Color color;                             // the plain colour, or the photo's mean colour
 };

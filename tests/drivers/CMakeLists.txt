@@ -1,5 +1,5 @@
 # Tests of the simulator's world/rendering library and the lookout-render tool.
-lookout_add_gtest(sim_world_test SOURCES world_test.cpp LIBS lookout_sim_world)
+lookout_add_gtest(sim_world_test SOURCES world_test.cpp LIBS lookout_sim_world lookout_vision)
 lookout_add_gtest(sim_camera_render_test SOURCES camera_render_test.cpp LIBS lookout_sim_world)
 lookout_add_gtest(sim_laser_test SOURCES laser_test.cpp LIBS lookout_sim_world)
 lookout_add_gtest(sim_base_test SOURCES base_test.cpp LIBS lookout_sim_world)

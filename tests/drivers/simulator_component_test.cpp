@@ -46,6 +46,7 @@ NodeOptions sim_options(const std::shared_ptr<Context>& c,
   params.insert({"camera_rate", "0"});
   params.insert({"scan_rate", "0"});
   params.insert({"state_rate", "0"});
+  params.insert({"octomap_resolution", "0"});  // no OctoMap build (3 s) unless a test asks
   for (const auto& [k, v] : params) o.parameters[k] = ParameterOverride{YAML::Load(v), o.where};
   return o;
 }

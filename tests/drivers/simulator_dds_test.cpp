@@ -52,7 +52,9 @@ class SimulatorProcess {
         "-p",
         "scan_rate:=0",
         "-p",
-        "state_rate:=0"};
+        "state_rate:=0",
+        "-p",
+        "octomap_resolution:=0"};
     std::vector<char*> argv;
     for (auto& a : args) argv.push_back(a.data());
     argv.push_back(nullptr);

@@ -2,6 +2,7 @@
 // the line and the key.
 #include "drivers/sim/world.hpp"
 #include "drivers/sim/ground_truth.hpp"
+#include "vision/objects_file.hpp"
 
 #include <gtest/gtest.h>
 
@@ -263,4 +264,26 @@ TEST(WorldTest, GroundTruthListsEveryObject) {
     EXPECT_NEAR(t.centre.z(), cup->box.position.z() + 0.07, 1e-12);
   }
   EXPECT_NE(lookout::sim::ground_truth_yaml(w).find("name: cup"), std::string::npos);
+}
+
+// The objects file the launch files give the search says of office_room's objects what the world
+// renders: the same names, sizes, uniqueness, photos and crops (one file must not drift from the
+// other).
+TEST(WorldTest, ShippedObjectsFileAgreesWithItsWorld) {
+  const World w = load_world(source_dir() / "launch_scripts/worlds/office_room.yaml");
+  const auto known =
+      lookout::vision::load_objects_file(source_dir() / "launch_scripts/objects/office_room.yaml");
+  ASSERT_EQ(known.size(), w.objects.size());
+  for (std::size_t i = 0; i < known.size(); ++i) {
+    SCOPED_TRACE(known[i].name);
+    const auto& o = w.objects[i];
+    EXPECT_EQ(known[i].name, o.name);
+    EXPECT_DOUBLE_EQ(known[i].width_m, o.box.width);
+    EXPECT_DOUBLE_EQ(known[i].height_m, o.box.height);
+    EXPECT_DOUBLE_EQ(known[i].depth_m, o.box.depth);
+    EXPECT_EQ(known[i].unique, o.unique);
+    ASSERT_EQ(known[i].photos.size(), 1u);
+    EXPECT_EQ(known[i].photos[0].path, o.texture.texture_path);
+    EXPECT_EQ(known[i].photo().size(), o.texture.texture->image().size());
+  }
 }

@@ -31,11 +31,13 @@ if(TARGET lookout_search_components)
   target_compile_definitions(integration_search_test PRIVATE ${tools_defs}
                              LOOKOUT_SOURCE_DIR_PATH="${PROJECT_SOURCE_DIR}"
                              LOOKOUT_OCTOMAP_TOOL="$<TARGET_FILE:lookout-octomap>"
-                             LOOKOUT_SEARCH_TOOL="$<TARGET_FILE:lookout-search>")
+                             LOOKOUT_SEARCH_TOOL="$<TARGET_FILE:lookout-search>"
+                             LOOKOUT_OBJECTS_TOOL="$<TARGET_FILE:lookout-objects>")
   if(LOOKOUT_SANITIZE)
     target_compile_definitions(integration_search_test PRIVATE LOOKOUT_SANITIZED)
   endif()
-  add_dependencies(integration_search_test lookout_container lookout-octomap lookout-search)
+  add_dependencies(integration_search_test lookout_container lookout-octomap lookout-search
+                   lookout-objects)
   # The longest test (several minutes of searches): start it first so the others run beside it.
   set_tests_properties(integration_search_test PROPERTIES COST 100000)
 endif()

@@ -21,14 +21,24 @@ namespace {
 
 const std::string kSource = LOOKOUT_SOURCE_DIR_PATH;
 
+// The world's own objects as an objects file in `dir` (what demo.sh does without
+// --objects-file): the search reads that, never the world.
+std::string objects_file_of(const std::string& world_path, const std::filesystem::path& dir) {
+  const std::string out = (dir / "objects.yaml").string();
+  ChildProcess tool({LOOKOUT_OBJECTS_TOOL, "--world", world_path, "--out", out});
+  EXPECT_EQ(tool.wait(60s), 0) << tool.err();
+  return out;
+}
+
 std::vector<std::string> search_args(const std::string& launch, const std::string& world,
                                      const std::filesystem::path& run_dir) {
   const std::string w = kSource + "/launch_scripts/worlds/" + world;
+  const std::string objects = objects_file_of(w, run_dir);
   return {LOOKOUT_CONTAINER, kSource + "/launch_scripts/" + launch,
           "--set",           "sim.world:=" + w,
-          "--set",           "planner.world:=" + w,
-          "--set",           "vision.object_models:=" + w,
-          "--set",           "search.object_models:=" + w,
+          "--set",           "planner.objects_file:=" + objects,
+          "--set",           "vision.objects_file:=" + objects,
+          "--set",           "search.objects_file:=" + objects,
           "--set",           "search.run_dir:=" + run_dir.string()};
 }
 
@@ -117,9 +127,9 @@ TEST(Search, OfficeRoomFindsObjectsAndLocalizesThem) {
   EXPECT_EQ(e["state"], "done");
 }
 
-// Without a world file the planner takes the map and graph a mapping robot publishes (/map,
-// /nav_graph) and an OctoMap file, and plans the same search.
-TEST(Search, PlannerFromTheMapTopicsAndAnOctoMapFile) {
+// The planner with the files a robot keeps instead of its stack's topics: an OctoMap file (as
+// octomap_server saves one) beside the objects file; it plans the same search.
+TEST(Search, PlannerFromAnOctoMapFile) {
   const TempDir dir("lookout-octomap");
   const std::string world = kSource + "/launch_scripts/worlds/office_room.yaml";
   ChildProcess build(
@@ -127,13 +137,12 @@ TEST(Search, PlannerFromTheMapTopicsAndAnOctoMapFile) {
   ASSERT_EQ(build.wait(300s), 0) << build.err();
   const TempDir run("lookout-search");
   auto args = search_args("sim_search.launch.yaml", "office_room.yaml", run);
-  args.insert(args.end(),
-              {"--set", "planner.world:=\"\"", "--set", "planner.object_models:=" + world, "--set",
-               "planner.octomap:=" + (dir / "office.bt").string(), "--set",
-               "planner.tilt_limits_deg:=[-30, 90]"});
+  args.insert(args.end(), {"--set", "planner.octomap:=" + (dir / "office.bt").string(), "--set",
+                           "sim.octomap_resolution:=0"});
   ChildProcess p(args);
   ASSERT_EQ(p.wait(600s), 0) << p.err();
-  EXPECT_NE(p.err().find("map and graph from /map and /nav_graph"), std::string::npos) << p.err();
+  EXPECT_NE(p.err().find("OctoMap from " + (dir / "office.bt").string()), std::string::npos)
+      << p.err();
   const auto j = results(run);
   EXPECT_EQ(j["state"], "done");
   EXPECT_EQ(j["planner"], "octomap");
@@ -353,9 +362,10 @@ TEST(Search, SigintMidSearchKeepsWhatWasFound) {
 TEST(Search, CameraThatStopsPublishingSkipsViewsAndTheSearchEnds) {
   const TempDir run("lookout-search");
   auto args = search_args("sim_search.launch.yaml", "office_room.yaml", run);
-  // No frame ever comes: not on motion, not on a timer.
-  args.insert(args.end(), {"--set", "sim.frame_on_motion:=false", "--set", "sim.camera_rate:=0",
-                           "--set", "vision.view_timeout:=0.1", "--set", "search.objects:=[book]"});
+  // The camera's first frame (the planner learns the camera from it), then none: not on motion,
+  // not on a timer.
+  args.insert(args.end(), {"--set", "sim.camera_frames:=1", "--set", "vision.view_timeout:=0.1",
+                           "--set", "search.objects:=[book]"});
   ChildProcess p(args);
   ASSERT_EQ(p.wait(600s), 0) << p.err();
   const auto j = results(run);
@@ -372,21 +382,11 @@ TEST(Search, CameraThatStopsPublishingSkipsViewsAndTheSearchEnds) {
 }
 
 TEST(Search, UnreachableNodeIsSkippedAndThePlanRepaired) {
-  // The robot's world has node 4 cut off (the first node it drives to from node 1, so it is tried
-  // before every object is found); the planner's map still shows its edges.
-  const TempDir dir("lookout-world");
-  std::string world = read_file(kSource + "/launch_scripts/worlds/office_room.yaml");
-  const std::string edges =
-      "edges: [[1, 2], [2, 9], [9, 3], [1, 4], [2, 5], [3, 6], [4, 5], [5, 6], [4, 7], [5, 8],\n"
-      "        [7, 8]]";
-  const auto at = world.find(edges);
-  ASSERT_NE(at, std::string::npos) << "office_room.yaml's edges changed; update this test";
-  world.replace(at, edges.size(),
-                "edges: [[1, 2], [2, 9], [9, 3], [2, 5], [3, 6], [5, 6], [5, 8], [7, 8]]");
-  write_file(dir / "cut.yaml", world);
+  // Node 4 cannot be reached (a closed door: the first node the robot drives to from node 1, so
+  // it is tried before every object is found); the graph the planner gets still has it.
   const TempDir run("lookout-search");
   auto args = search_args("sim_search.launch.yaml", "office_room.yaml", run);
-  args.insert(args.end(), {"--set", "sim.world:=" + (dir / "cut.yaml").string()});
+  args.insert(args.end(), {"--set", "sim.blocked_nodes:=[4]"});
   ChildProcess p(args);
   ASSERT_EQ(p.wait(600s), 0) << p.err();
   const auto j = results(run);

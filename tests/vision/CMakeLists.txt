@@ -8,6 +8,7 @@ lookout_add_gtest(vision_distance_test SOURCES distance_test.cpp LIBS lookout_vi
 lookout_add_gtest(vision_recognition_test SOURCES recognition_test.cpp LIBS lookout_vision)
 lookout_add_gtest(vision_object_database_test SOURCES object_database_test.cpp LIBS lookout_vision)
 lookout_add_gtest(vision_visual_search_test SOURCES visual_search_test.cpp LIBS lookout_vision)
+lookout_add_gtest(vision_objects_file_test SOURCES objects_file_test.cpp LIBS lookout_vision)
 
 if(LOOKOUT_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)

@@ -1,5 +1,7 @@
 #include "drivers/sim/components/messages.hpp"
 
+#include "planning/octomap_planner.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <deque>
@@ -222,6 +224,18 @@ sensor_msgs::msg::CameraInfo camera_info(const CameraRenderer& camera, double zo
   info.r = {1, 0, 0, 0, 1, 0, 0, 0, 1};
   info.p = {f, 0, cx, 0, 0, f, cy, 0, 0, 0, 1, 0};
   return info;
+}
+
+octomap_msgs::msg::Octomap octomap_message(const octomap::OcTree& tree,
+                                           const std::string& frame_id) {
+  octomap_msgs::msg::Octomap m;
+  m.header.frame_id = frame_id;
+  m.binary = true;
+  m.id = tree.getTreeType();
+  m.resolution = tree.getResolution();
+  const std::string data = planning::binary_data(tree);
+  m.data.assign(data.begin(), data.end());
+  return m;
 }
 
 }  // namespace lookout::sim

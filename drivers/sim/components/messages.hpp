@@ -2,6 +2,8 @@
 // laser-built map would give, the navigation graph with its rooms, and the camera's intrinsics.
 #pragma once
 
+#include <octomap/OcTree.h>
+
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -12,6 +14,7 @@
 #include "msg/builtin_interfaces.hpp"
 #include "msg/lookout_msgs.hpp"
 #include "msg/nav_msgs.hpp"
+#include "msg/octomap_msgs.hpp"
 #include "msg/sensor_msgs.hpp"
 
 namespace lookout::sim {
@@ -32,6 +35,10 @@ nav_msgs::msg::OccupancyGrid occupancy_grid(const World& world, double resolutio
 // world.graph.nodes; rooms are numbered by their first node in that order.
 std::vector<int32_t> room_ids(const NavGraph& graph);
 lookout_msgs::msg::NavGraph nav_graph(const World& world, const std::string& frame_id);
+
+// The tree as octomap_server publishes it on /octomap_binary (binary data, id "OcTree").
+octomap_msgs::msg::Octomap octomap_message(const octomap::OcTree& tree,
+                                           const std::string& frame_id);
 
 // Pinhole intrinsics at a zoom (no distortion; principal point at the image centre).
 sensor_msgs::msg::CameraInfo camera_info(const CameraRenderer& camera, double zoom);

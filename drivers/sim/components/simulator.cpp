@@ -4,10 +4,12 @@
 #include <cmath>
 #include <fstream>
 #include <limits>
+#include <numbers>
 
 #include "components/runtime/registry.hpp"
 #include "drivers/sim/components/messages.hpp"
 #include "drivers/sim/ground_truth.hpp"
+#include "drivers/sim/octomap_builder.hpp"
 
 namespace lookout::sim {
 namespace {
@@ -38,6 +40,10 @@ Simulator::Simulator(const runtime::NodeOptions& options) : Node(options) {
   const double state_rate = declare_parameter<double>(
       "state_rate", 5.0,
       {"base and PTZ state republished per wall-clock second; 0: only on change", 0.0, 200.0});
+  camera_frames_ = declare_parameter<int64_t>(
+      "camera_frames", -1,
+      {"frames the camera publishes before it fails (a camera that stops); -1: no limit", -1.0,
+       9.007199254740992e15});
   frame_on_motion_ = declare_parameter<bool>(
       "frame_on_motion", true,
       {"publish a frame (and, after driving, a scan) as soon as a motion completes"});
@@ -45,9 +51,21 @@ Simulator::Simulator(const runtime::NodeOptions& options) : Node(options) {
       "noise_seed", 1, {"seed of camera and laser noise", 0.0, 9.007199254740992e15}));
   const double map_resolution = declare_parameter<double>(
       "map_resolution", 0.05, {"occupancy grid cell size, metres", 0.01, 1.0});
+  const double octomap_resolution = declare_parameter<double>(
+      "octomap_resolution", 0.05,
+      {"voxel size of the OctoMap published on octomap_binary, metres; 0: none", 0.0, 1.0});
+  if (octomap_resolution > 0 && octomap_resolution < 0.01) {
+    reject_parameter("octomap_resolution", "must be 0 (no OctoMap) or at least 0.01");
+  }
   pose_goal_tolerance_ = declare_parameter<double>(
       "pose_goal_tolerance", 0.1,
       {"a pose goal (node_id < 0) must be this close to a graph node, metres", 0.0, 10.0});
+  for (int64_t n : declare_parameter<std::vector<int64_t>>(
+           "blocked_nodes", {},
+           {"nodes the base cannot reach though the graph has them (a closed door): goals there "
+            "fail"})) {
+    blocked_nodes_.insert(static_cast<int>(n));
+  }
   const bool publish_truth =
       declare_parameter<bool>("publish_ground_truth", true,
                               {"publish object poses on sim/ground_truth (evaluation tools only)"});
@@ -90,6 +108,17 @@ Simulator::Simulator(const runtime::NodeOptions& options) : Node(options) {
 
   map_pub_->publish(occupancy_grid(w, map_resolution, map_frame_));
   graph_pub_->publish(nav_graph(w, map_frame_));
+  if (octomap_resolution > 0) {
+    // The room as a robot's depth sweeps from the nodes map it, without the objects (issue 7).
+    OctoMapBuildOptions b;
+    b.resolution = octomap_resolution;
+    OctoMapBuildStats stats;
+    const auto tree = build_octomap(w, b, &stats);
+    octomap_pub_ = create_publisher<octomap_msgs::msg::Octomap>("octomap_binary", "latched");
+    octomap_pub_->publish(octomap_message(*tree, map_frame_));
+    logger().info("OctoMap of the room published: {} sweeps, {} points, {:.1f} s", stats.sweeps,
+                  stats.points, stats.seconds);
+  }
   if (publish_truth) {
     ground_truth_pub_ = create_publisher<std_msgs::msg::String>("sim/ground_truth", "latched");
     std_msgs::msg::String truth;
@@ -161,6 +190,7 @@ void Simulator::publish_states() {
 }
 
 void Simulator::capture_locked() {
+  if (camera_frames_ >= 0 && frame_seq_ >= static_cast<uint64_t>(camera_frames_)) return;
   const RobotSnapshot s = robot_->snapshot();
   const uint64_t seq = ++frame_seq_;
   const cv::Mat frame = robot_->render(s, mix(noise_seed_, 1, seq));
@@ -172,15 +202,7 @@ void Simulator::capture_locked() {
   auto info = std::make_unique<lookout_msgs::msg::CameraFrameInfo>();
   info->header = header;
   info->frame_seq = seq;
-  info->ptz.header.stamp = header.stamp;
-  info->ptz.header.frame_id = base_frame_;
-  info->ptz.command_id = s.ptz_command_id;
-  info->ptz.pan = s.ptz.pan;
-  info->ptz.tilt = s.ptz.tilt;
-  info->ptz.zoom = s.ptz.zoom;
-  info->ptz.settled = s.ptz_settled;
-  info->ptz.horizontal_fov = s.horizontal_fov;
-  info->ptz.vertical_fov = s.vertical_fov;
+  info->ptz = ptz_state_locked(s);
   info->base_pose.x = s.base.x;
   info->base_pose.y = s.base.y;
   info->base_pose.theta = s.base.theta;
@@ -227,7 +249,9 @@ void Simulator::scan_locked() {
   scan_pub_->publish(std::move(msg));
 }
 
-void Simulator::publish_ptz_state_locked(const RobotSnapshot& s) {
+lookout_msgs::msg::PtzState Simulator::ptz_state_locked(const RobotSnapshot& s) const {
+  constexpr double deg = std::numbers::pi / 180.0;
+  const PtzOptions& head = robot_->world().ptz;
   lookout_msgs::msg::PtzState m;
   m.header.stamp = to_stamp(s.time);
   m.header.frame_id = base_frame_;
@@ -239,7 +263,17 @@ void Simulator::publish_ptz_state_locked(const RobotSnapshot& s) {
   m.horizontal_fov = s.horizontal_fov;
   m.vertical_fov = s.vertical_fov;
   m.error = ptz_error_;
-  ptz_state_pub_->publish(std::move(m));
+  m.pan_min = head.pan_min_deg * deg;
+  m.pan_max = head.pan_max_deg * deg;
+  m.tilt_min = head.tilt_min_deg * deg;
+  m.tilt_max = head.tilt_max_deg * deg;
+  m.zoom_min = head.zoom_min;
+  m.zoom_max = head.zoom_max;
+  return m;
+}
+
+void Simulator::publish_ptz_state_locked(const RobotSnapshot& s) {
+  ptz_state_pub_->publish(ptz_state_locked(s));
 }
 
 void Simulator::publish_base_state_locked(const RobotSnapshot& s) {
@@ -324,7 +358,11 @@ void Simulator::on_goal(const lookout_msgs::msg::NavGoal& g) {
   try {
     const RobotSnapshot before = robot_->snapshot();
     std::string error;
-    const std::optional<int> node = goal_node_locked(g, error);
+    std::optional<int> node = goal_node_locked(g, error);
+    if (node && blocked_nodes_.count(*node)) {
+      error = "node " + std::to_string(*node) + " cannot be reached (blocked_nodes)";
+      node.reset();
+    }
     GoalOutcome out;
     if (node) {
       out = robot_->drive_to(*node);

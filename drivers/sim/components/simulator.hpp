@@ -10,6 +10,8 @@
 //               base/state          lookout_msgs/BaseState            default
 //               map                 nav_msgs/OccupancyGrid            latched
 //               nav_graph           lookout_msgs/NavGraph             latched
+//               octomap_binary      octomap_msgs/Octomap              latched (the room without
+//                                   its objects, from depth sweeps at the nodes)
 //               sim/ground_truth    std_msgs/String (YAML)            latched; evaluation only
 //   subscribes  ptz/command         lookout_msgs/PtzCommand           default
 //               base/goal           lookout_msgs/NavGoal              default
@@ -24,6 +26,7 @@
 #include <memory>
 #include <mutex>
 #include <optional>
+#include <set>
 #include <string>
 
 #include "components/runtime/node.hpp"
@@ -31,6 +34,7 @@
 #include "msg/builtin_interfaces.hpp"
 #include "msg/lookout_msgs.hpp"
 #include "msg/nav_msgs.hpp"
+#include "msg/octomap_msgs.hpp"
 #include "msg/sensor_msgs.hpp"
 #include "msg/std_msgs.hpp"
 
@@ -61,6 +65,7 @@ class Simulator : public runtime::Node {
   // Callers hold mutex_.
   void capture_locked();
   void scan_locked();
+  lookout_msgs::msg::PtzState ptz_state_locked(const RobotSnapshot& s) const;
   void publish_ptz_state_locked(const RobotSnapshot& s);
   void publish_base_state_locked(const RobotSnapshot& s);
   void report_ptz_error_locked(uint32_t command_id, const std::string& what);
@@ -72,7 +77,9 @@ class Simulator : public runtime::Node {
   std::string map_frame_;
   uint64_t noise_seed_ = 1;
   bool frame_on_motion_ = true;
+  int64_t camera_frames_ = -1;
   double pose_goal_tolerance_ = 0.1;
+  std::set<int> blocked_nodes_;
 
   mutable std::mutex mutex_;
   std::unique_ptr<SimulatedRobot> robot_;
@@ -90,6 +97,7 @@ class Simulator : public runtime::Node {
   std::shared_ptr<runtime::Publisher<lookout_msgs::msg::BaseState>> base_state_pub_;
   std::shared_ptr<runtime::Publisher<nav_msgs::msg::OccupancyGrid>> map_pub_;
   std::shared_ptr<runtime::Publisher<lookout_msgs::msg::NavGraph>> graph_pub_;
+  std::shared_ptr<runtime::Publisher<octomap_msgs::msg::Octomap>> octomap_pub_;
   std::shared_ptr<runtime::Publisher<std_msgs::msg::String>> ground_truth_pub_;
   std::shared_ptr<runtime::Subscription<lookout_msgs::msg::PtzCommand>> ptz_sub_;
   std::shared_ptr<runtime::Subscription<lookout_msgs::msg::NavGoal>> goal_sub_;
