@@ -3,7 +3,15 @@
 
 #include <gtest/gtest.h>
 
+#include <opencv2/imgcodecs.hpp>
+
+#include <filesystem>
+#include <fstream>
+#include <numbers>
 #include <string>
+
+#include "common/yaml_reader.hpp"
+#include "planning/octomap_planner.hpp"
 
 namespace lookout::search {
 namespace {
@@ -83,6 +91,114 @@ TEST(ConversionsTest, GraphNodesAndEdgesAsTheyAre) {
   ASSERT_EQ(p.edges.size(), 1u);
   EXPECT_EQ(p.edges[0].from, 4);
   EXPECT_EQ(p.edges[0].to, 7);
+}
+
+// The OctoMap as octomap_server publishes it on /octomap_binary comes back as the same tree.
+TEST(Conversions, OctomapMessageRoundTrips) {
+  octomap::OcTree tree(0.1);
+  for (double x = 0; x < 1; x += 0.1) tree.updateNode(octomap::point3d(x, 0.5, 0.2), true);
+  tree.updateNode(octomap::point3d(2, 2, 2), false);
+  octomap_msgs::msg::Octomap m;
+  m.binary = true;
+  m.id = "OcTree";
+  m.resolution = 0.1;
+  const std::string data = planning::binary_data(tree);
+  m.data.assign(data.begin(), data.end());
+  const auto back = to_octree(m);
+  EXPECT_EQ(back->size(), tree.size());
+  EXPECT_DOUBLE_EQ(back->getResolution(), 0.1);
+  const auto* hit = back->search(octomap::point3d(0.55, 0.5, 0.2));
+  ASSERT_NE(hit, nullptr);
+  EXPECT_TRUE(back->isNodeOccupied(hit));
+
+  auto error = [](octomap_msgs::msg::Octomap bad) {
+    try {
+      to_octree(bad);
+    } catch (const planning::OctoMapError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  auto bad = m;
+  bad.data.resize(bad.data.size() - 2);
+  EXPECT_NE(error(bad).find("/octomap_binary: corrupt data"), std::string::npos) << error(bad);
+  bad = m;
+  bad.data.push_back(0);
+  bad.data.push_back(0);
+  EXPECT_NE(error(bad).find("runs on"), std::string::npos) << error(bad);
+  bad = m;
+  bad.id = "ColorOcTree";
+  EXPECT_NE(error(bad).find("holds a 'ColorOcTree'"), std::string::npos);
+  bad = m;
+  bad.resolution = 1e-300;
+  EXPECT_NE(error(bad).find("is not a voxel size"), std::string::npos);
+  bad = m;
+  bad.binary = false;
+  EXPECT_NE(error(bad).find("full (probabilities) map"), std::string::npos);
+}
+
+// The camera as the planner takes it: size and field of view from the camera info, scaled back
+// to the widest zoom; the head's limits and the camera's height from the frame's PTZ state.
+TEST(Conversions, CameraFromCameraInfoAndPtzState) {
+  sensor_msgs::msg::CameraInfo c;
+  c.width = 320;
+  c.height = 240;
+  const double f1 = 160.0 / std::tan(47.5 / 2 * std::numbers::pi / 180);
+  c.k = {2 * f1, 0, 159.5, 0, 2 * f1, 119.5, 0, 0, 1};  // taken at 2x
+  lookout_msgs::msg::CameraFrameInfo f;
+  f.camera_height = 1.2;
+  f.ptz.zoom = 2.0;
+  f.ptz.zoom_min = 1.0;
+  f.ptz.zoom_max = 13.0;
+  f.ptz.tilt_min = -0.5;
+  f.ptz.tilt_max = 2.0;  // beyond straight up: clamped
+  const auto o = with_camera({}, c, f);
+  EXPECT_EQ(o.image_width, 320);
+  EXPECT_EQ(o.image_height, 240);
+  EXPECT_NEAR(o.horizontal_fov * 180 / std::numbers::pi, 47.5, 1e-9);
+  EXPECT_DOUBLE_EQ(o.camera_height, 1.2);
+  EXPECT_DOUBLE_EQ(o.zoom_max, 13.0);
+  EXPECT_DOUBLE_EQ(o.tilt_min, -0.5);
+  EXPECT_DOUBLE_EQ(o.tilt_max, std::numbers::pi / 2);
+  auto bad = f;
+  bad.ptz.zoom_min = std::nan("");
+  EXPECT_THROW(with_camera({}, c, bad), std::invalid_argument);
+  auto no_focal = c;
+  no_focal.k[0] = 0;
+  EXPECT_THROW(with_camera({}, no_focal, f), std::invalid_argument);
+}
+
+// A map_server map: the image's top row is the map's last; dark is occupied, light free, grey
+// unknown (trinary, negate 0).
+TEST(Conversions, MapServerFile) {
+  const auto dir = std::filesystem::temp_directory_path() / "lookout-map-file-test";
+  std::filesystem::create_directories(dir);
+  cv::Mat img(2, 3, CV_8UC1, cv::Scalar(254));
+  img.at<uint8_t>(0, 0) = 0;    // top left: occupied, the map's row 1
+  img.at<uint8_t>(1, 2) = 205;  // bottom right: unknown, the map's row 0
+  ASSERT_TRUE(cv::imwrite((dir / "map.pgm").string(), img));
+  std::ofstream(dir / "map.yaml") << "image: map.pgm\nresolution: 0.05\norigin: [-1.0, 2.0, 0.0]\n"
+                                     "negate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.196\n";
+  const auto m = load_map_file(dir / "map.yaml");
+  EXPECT_EQ(m.info.width, 3u);
+  EXPECT_EQ(m.info.height, 2u);
+  EXPECT_FLOAT_EQ(m.info.resolution, 0.05f);
+  EXPECT_DOUBLE_EQ(m.info.origin.position.x, -1.0);
+  EXPECT_EQ(m.data, (std::vector<int8_t>{0, 0, -1, 100, 0, 0}));
+
+  std::ofstream(dir / "bad.yaml") << "image: map.pgm\nresolution: 0.05\norigin: [0, 0, 0.5]\n"
+                                     "occupied_thresh: 0.65\nfree_thresh: 0.196\n";
+  try {
+    load_map_file(dir / "bad.yaml");
+    ADD_FAILURE() << "a rotated map loaded";
+  } catch (const common::YamlError& e) {
+    EXPECT_NE(std::string(e.what()).find("bad.yaml:3: origin: a rotated map"), std::string::npos)
+        << e.what();
+  }
+  std::ofstream(dir / "missing.yaml") << "image: none.pgm\nresolution: 0.05\norigin: [0, 0, 0]\n"
+                                         "occupied_thresh: 0.65\nfree_thresh: 0.196\n";
+  EXPECT_THROW(load_map_file(dir / "missing.yaml"), common::YamlError);
+  std::filesystem::remove_all(dir);
 }
 
 }  // namespace
