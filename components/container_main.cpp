@@ -20,6 +20,7 @@
 #include <chrono>
 #include <cstring>
 #include <iostream>
+#include <map>
 #include <optional>
 #include <string>
 #include <thread>
@@ -158,35 +159,65 @@ int run_nodes(const std::shared_ptr<Context>& context,
 }
 
 std::vector<pid_t> g_children;
+volatile sig_atomic_t g_stopping = 0;  // a stop signal was forwarded
 
 extern "C" void forward_signal(int sig) {
+  g_stopping = 1;
   for (pid_t pid : g_children) kill(pid, sig);
 }
 
-// One child per process of the launch file; any child failing stops the others.
+// "exit code 3", or "signal 9 (137)": how a child ended, and its status as a shell gives it.
+std::string describe_status(int status) {
+  if (WIFSIGNALED(status)) {
+    return "signal " + std::to_string(WTERMSIG(status)) + " (" +
+           std::to_string(128 + WTERMSIG(status)) + ")";
+  }
+  return "exit code " + std::to_string(WEXITSTATUS(status));
+}
+
+// One child per process of the launch file, each in its own process group (a terminal's Ctrl-C
+// reaches the supervisor only, which forwards it once); any child ending stops the others, and a
+// child that has not stopped `stop_timeout` later is killed.
 int supervise(const Args& a, const LaunchDescription& d, const char* self) {
+  constexpr auto kStopTimeout = std::chrono::seconds(10);
+  auto log = make_logger("launch");
   struct sigaction sa {};
   sa.sa_handler = forward_signal;
   sigemptyset(&sa.sa_mask);
   sigaction(SIGINT, &sa, nullptr);
   sigaction(SIGTERM, &sa, nullptr);
+  // No signal is handled while a child is being started: the child must not run the supervisor's
+  // handler (it would swallow the SIGTERM its parent's death sends), and g_children must be whole
+  // when the handler reads it.
+  sigset_t stop_signals, before;
+  sigemptyset(&stop_signals);
+  sigaddset(&stop_signals, SIGINT);
+  sigaddset(&stop_signals, SIGTERM);
   const pid_t supervisor = getpid();
+  std::map<pid_t, std::string> names;
   for (const auto& process : d.processes()) {
     std::vector<std::string> args = {self, a.launch, "--process", process};
     if (a.duration) args.insert(args.end(), {"--duration", std::to_string(*a.duration)});
     for (const auto& set : a.sets) args.insert(args.end(), {"--set", set});
     if (a.domain) args.insert(args.end(), {"--domain", std::to_string(*a.domain)});
+    sigprocmask(SIG_BLOCK, &stop_signals, &before);
     pid_t pid = fork();
     if (pid < 0) {
       std::perror("fork");
       forward_signal(SIGTERM);
+      sigprocmask(SIG_SETMASK, &before, nullptr);
       return 1;
     }
     if (pid == 0) {
+      setpgid(0, 0);
+      signal(SIGINT, SIG_DFL);
+      signal(SIGTERM, SIG_DFL);
       // The children end with the supervisor even when it is killed outright (SIGKILL), so no
-      // orphan goes on publishing on the domain.
+      // orphan goes on publishing on the domain. A signal pending from now on ends the child at
+      // once when unblocked (default action), or reaches its own handlers after exec.
       prctl(PR_SET_PDEATHSIG, SIGTERM);
       if (getppid() != supervisor) _exit(1);
+      sigprocmask(SIG_SETMASK, &before, nullptr);
       std::vector<char*> argv;
       for (auto& s : args) argv.push_back(s.data());
       argv.push_back(nullptr);
@@ -194,23 +225,46 @@ int supervise(const Args& a, const LaunchDescription& d, const char* self) {
       std::perror("execv");
       _exit(127);
     }
+    setpgid(pid, pid);  // also here: whichever runs first, the group exists before a signal
     g_children.push_back(pid);
+    names[pid] = process;
+    sigprocmask(SIG_SETMASK, &before, nullptr);
+    log->info("started process '{}' (pid {})", process, pid);
   }
   int result = 0;
-  std::size_t running = g_children.size();
-  while (running > 0) {
+  std::optional<std::chrono::steady_clock::time_point> kill_at;
+  while (!g_children.empty()) {
     int status = 0;
-    pid_t pid = waitpid(-1, &status, 0);
-    if (pid < 0) {
-      if (errno == EINTR) continue;
+    const pid_t pid = waitpid(-1, &status, WNOHANG);
+    if (pid < 0 && errno != EINTR) break;
+    if (pid <= 0) {
+      if (g_stopping && !kill_at) kill_at = std::chrono::steady_clock::now() + kStopTimeout;
+      if (kill_at && std::chrono::steady_clock::now() >= *kill_at) {
+        for (pid_t c : g_children) {
+          log->warn("process '{}' (pid {}) has not stopped {} s after SIGTERM: sending SIGKILL",
+                    names[c], c, kStopTimeout.count());
+          kill(c, SIGKILL);
+        }
+        kill_at = std::chrono::steady_clock::now() + std::chrono::hours(1);
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+      continue;
+    }
+    const bool ok = WIFEXITED(status) && WEXITSTATUS(status) == 0;
+    if (!ok && result == 0)
+      result = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+    sigprocmask(SIG_BLOCK, &stop_signals, &before);
+    std::erase(g_children, pid);
+    sigprocmask(SIG_SETMASK, &before, nullptr);
+    if (g_children.empty()) {
+      log->info("process '{}' (pid {}) ended: {}", names[pid], pid, describe_status(status));
       break;
     }
-    --running;
-    const bool ok = WIFEXITED(status) && WEXITSTATUS(status) == 0;
-    if (!ok && result == 0) result = WIFEXITED(status) ? WEXITSTATUS(status) : 1;
-    std::erase(g_children, pid);
     // One process ending ends the launch (a finished search, or a failure): stop the others.
+    log->info("process '{}' (pid {}) ended: {}; stopping the other {}", names[pid], pid,
+              describe_status(status), g_children.size());
     forward_signal(SIGTERM);
+    if (!kill_at) kill_at = std::chrono::steady_clock::now() + kStopTimeout;
   }
   return result;
 }

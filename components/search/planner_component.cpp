@@ -368,6 +368,7 @@ void PlannerComponent::publish_plan(const std::string& why) {
   msg->request_id = request_id_;
   msg->revision = revision_;
   msg->planner = planner_->name();
+  msg->horizontal_fov = options_.horizontal_fov;
   const auto& plan = plan_;
   // Every view in execution order (the plan keeps a node's views together), dropped and done
   // ones too, so that a dashboard joining late sees the whole plan.

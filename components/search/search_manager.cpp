@@ -608,7 +608,7 @@ void SearchManager::write_map_png() const {
     }
   }
   if (plan_) {
-    const double half = 47.5 / 2 * std::numbers::pi / 180.0;
+    const double half = plan_->horizontal_fov / 2;
     for (const auto& v : plan_->views) {
       if (!nodes.count(v.node_id) || v.status == lookout_msgs::msg::PlannedView::DROPPED) continue;
       const cv::Point c = nodes[v.node_id];

@@ -135,30 +135,91 @@ std::vector<pid_t> children_of(pid_t pid) {
   return out;
 }
 
+// Whether `pid` still runs: a zombie (state Z, ended but not reaped, as under an init that does
+// not reap) counts as ended, which kill(pid, 0) would not say.
 bool alive(pid_t pid) {
-  return kill(pid, 0) == 0;
+  std::ifstream in("/proc/" + std::to_string(pid) + "/stat");
+  std::string line;
+  if (!std::getline(in, line)) return false;
+  // "pid (comm) S ...": the state follows the last ')' (comm may hold one).
+  const auto close = line.rfind(')');
+  return close != std::string::npos && close + 2 < line.size() && line[close + 2] != 'Z' &&
+         line[close + 2] != 'X';
+}
+
+// The children of a split launch's supervisor, once both have started (empty after 20 s).
+std::vector<pid_t> wait_for_children(const ChildProcess& supervisor) {
+  std::vector<pid_t> children;
+  const auto until = std::chrono::steady_clock::now() + 20s;
+  while ((children = children_of(supervisor.pid())).size() < 2 &&
+         std::chrono::steady_clock::now() < until) {
+    std::this_thread::sleep_for(1ms);
+  }
+  return children;
+}
+
+bool ends_within(pid_t pid, std::chrono::milliseconds timeout) {
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  while (alive(pid) && std::chrono::steady_clock::now() < deadline)
+    std::this_thread::sleep_for(10ms);
+  return !alive(pid);
 }
 
 TEST(Dds, SplitLaunchChildrenEndWhenTheSupervisorIsKilled) {
   const TempDir dir("lookout-split-kill");
   const auto launch = write_split_launch(dir.path(), 10.0);
   ChildProcess container({kContainer, launch.string()});
-  std::vector<pid_t> children;
-  const auto until = std::chrono::steady_clock::now() + 20s;
-  while ((children = children_of(container.pid())).size() < 2 &&
-         std::chrono::steady_clock::now() < until) {
-    std::this_thread::sleep_for(20ms);
-  }
+  const auto children = wait_for_children(container);
   ASSERT_EQ(children.size(), 2u) << container.err();
   // No chance to forward a signal: the children must notice on their own.
   container.signal(SIGKILL);
   EXPECT_EQ(container.wait(5s), 128 + SIGKILL);
   for (pid_t c : children) {
-    const auto deadline = std::chrono::steady_clock::now() + 10s;
-    while (alive(c) && std::chrono::steady_clock::now() < deadline)
-      std::this_thread::sleep_for(20ms);
-    EXPECT_FALSE(alive(c)) << "process " << c << " outlived its supervisor";
+    EXPECT_TRUE(ends_within(c, 10s)) << "process " << c << " outlived its supervisor";
   }
+}
+
+// The supervisor killed while its children are still starting (before, during and after they
+// install their signal handlers): the SIGTERM their parent's death sends is never lost.
+TEST(Dds, SplitLaunchChildrenKilledWhileStartingEnd) {
+  const TempDir dir("lookout-split-start");
+  const auto launch = write_split_launch(dir.path(), 10.0);
+  for (int delay_ms : {0, 1, 3, 10, 30, 100, 300}) {
+    SCOPED_TRACE("killed " + std::to_string(delay_ms) + " ms after the children appeared");
+    ChildProcess container({kContainer, launch.string()});
+    const auto children = wait_for_children(container);
+    ASSERT_EQ(children.size(), 2u) << container.err();
+    std::this_thread::sleep_for(std::chrono::milliseconds(delay_ms));
+    container.signal(SIGKILL);
+    EXPECT_EQ(container.wait(5s), 128 + SIGKILL);
+    for (pid_t c : children) {
+      EXPECT_TRUE(ends_within(c, 10s)) << "process " << c << " outlived its supervisor";
+      if (alive(c)) kill(c, SIGKILL);
+    }
+  }
+}
+
+// Each child in its own process group (a terminal's Ctrl-C reaches the supervisor alone, which
+// forwards it once); a child that does not stop is killed, and the log says who ended and how.
+TEST(Dds, SplitLaunchSupervisorStopsItsChildren) {
+  const TempDir dir("lookout-split-stop");
+  const auto launch = write_split_launch(dir.path(), 10.0);
+  ChildProcess container({kContainer, launch.string()});
+  const auto children = wait_for_children(container);
+  ASSERT_EQ(children.size(), 2u) << container.err();
+  for (pid_t c : children) EXPECT_EQ(getpgid(c), c);
+  std::this_thread::sleep_for(2s);  // both running
+  kill(children[1], SIGSTOP);       // a child that cannot stop itself
+  container.signal(SIGINT);
+  EXPECT_TRUE(ends_within(children[0], 10s));
+  const auto code = container.wait(30s);
+  ASSERT_TRUE(code.has_value()) << container.err();
+  EXPECT_FALSE(alive(children[1]));
+  const std::string err = container.err();
+  EXPECT_NE(err.find("has not stopped 10 s after SIGTERM: sending SIGKILL"), std::string::npos)
+      << err;
+  EXPECT_NE(err.find("ended: signal 9 (137)"), std::string::npos) << err;
+  EXPECT_NE(err.find("ended: exit code 0; stopping the other 1"), std::string::npos) << err;
 }
 
 TEST(Dds, InvalidSamplesFromOutsideAreDroppedBeforeTheCallback) {
