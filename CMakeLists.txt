@@ -42,11 +42,10 @@ add_subdirectory(common)
 add_subdirectory(idl)
 add_subdirectory(components)
 # Libraries that later work adds; each folder owns its CMakeLists.txt.
-foreach(dir planning vision drivers tools)
-  if(EXISTS ${PROJECT_SOURCE_DIR}/${dir}/CMakeLists.txt)
-    add_subdirectory(${dir})
-  endif()
-endforeach()
+add_subdirectory(planning)
+add_subdirectory(vision)
+add_subdirectory(drivers)
+add_subdirectory(tools)
 # The search components wrap planning/, vision/ and the world parser, so they come after them.
 add_subdirectory(components/search)
 # The remote dashboard: watches a search over DDS, serves a live web page.

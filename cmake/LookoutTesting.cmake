@@ -66,3 +66,19 @@ function(lookout_add_cli_test name)
                                           ENVIRONMENT "${env}" TIMEOUT ${T_TIMEOUT}
                                           LABELS "${T_LABELS}")
 endfunction()
+
+# lookout_add_gtests(PREFIX LIBS ... [EXCEPT file.cpp ...]): every *_test.cpp of the calling
+# folder as one test, PREFIX_<stem> (planning_rooms_test), so a new test file needs no CMake edit.
+# EXCEPT names the files registered by hand (other libraries, definitions, timeouts).
+function(lookout_add_gtests prefix)
+  cmake_parse_arguments(T "" "" "LIBS;EXCEPT;LABELS" ${ARGN})
+  file(GLOB sources CONFIGURE_DEPENDS RELATIVE ${CMAKE_CURRENT_SOURCE_DIR}
+       ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
+  foreach(source ${sources})
+    if(source IN_LIST T_EXCEPT)
+      continue()
+    endif()
+    get_filename_component(stem ${source} NAME_WE)
+    lookout_add_gtest(${prefix}_${stem} SOURCES ${source} LIBS ${T_LIBS} LABELS "${T_LABELS}")
+  endforeach()
+endfunction()

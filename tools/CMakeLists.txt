@@ -3,7 +3,5 @@
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/tools)
 add_executable(lookout lookout_main.cpp)
 foreach(tool topic plan train render octomap vision eval search objects)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${tool}/CMakeLists.txt)
-    add_subdirectory(${tool})
-  endif()
+  add_subdirectory(${tool})
 endforeach()

@@ -1,12 +1,16 @@
 #include "vision/options.hpp"
 
 #include <algorithm>
+#include <cmath>
+#include <fstream>
 #include <functional>
 #include <map>
 #include <sstream>
 #include <stdexcept>
 
 #include <opencv2/core.hpp>
+
+#include "common/yaml_reader.hpp"
 
 namespace lookout::vision {
 namespace {
@@ -104,72 +108,92 @@ void VisionOptions::validate() const {
 
 namespace {
 
+// The options file through the project's YAML layer (common/yaml_reader.hpp): errors say
+// "FILE:LINE: vision option 'KEY' ..." (OpenCV's own parser crashed and hung on malformed files).
 class OptionsReader {
  public:
-  explicit OptionsReader(std::string file) : file_(std::move(file)) {}
-  [[noreturn]] void fail(const std::string& key, const std::string& what) const {
-    throw std::invalid_argument(file_ + ": vision option '" + key + "' " + what);
+  explicit OptionsReader(const common::YamlReader& yaml) : yaml_(yaml) {}
+  [[noreturn]] void fail(const YAML::Node& at, const std::string& key,
+                         const std::string& what) const {
+    throw std::invalid_argument(yaml_.file() + ":" + std::to_string(common::line_of(at)) +
+                                ": vision option '" + key + "' " + what);
   }
-  using Setter = std::function<void(const cv::FileNode&, const std::string&)>;
-  void read_map(const cv::FileNode& node, const std::string& prefix,
+  using Setter = std::function<void(const YAML::Node&, const std::string&)>;
+  void read_map(const YAML::Node& node, const std::string& prefix,
                 const std::map<std::string, Setter>& setters) const {
-    if (!node.isMap()) fail(prefix.empty() ? "(root)" : prefix, "must be a map");
+    if (!node.IsMap()) fail(node, prefix.empty() ? "(root)" : prefix, "must be a map");
     for (const auto& child : node) {
-      const std::string key = prefix + child.name();
-      const auto it = setters.find(child.name());
-      if (it == setters.end()) fail(key, "is not a known option");
-      it->second(child, key);
+      if (!child.first.IsScalar()) fail(child.first, prefix, "has a key that is not a name");
+      const std::string key = prefix + child.first.Scalar();
+      const auto it = setters.find(child.first.Scalar());
+      if (it == setters.end()) fail(child.first, key, "is not a known option");
+      it->second(child.second, key);
     }
   }
   Setter real(double& out) const {
-    return [this, &out](const cv::FileNode& n, const std::string& key) {
-      if (!n.isReal() && !n.isInt()) fail(key, "must be a number");
-      out = static_cast<double>(n);
+    return [this, &out](const YAML::Node& n, const std::string& key) {
+      if (!n.IsScalar() || !YAML::convert<double>::decode(n, out) || !std::isfinite(out)) {
+        fail(n, key, "must be a number");
+      }
     };
   }
   Setter integer(int& out) const {
-    return [this, &out](const cv::FileNode& n, const std::string& key) {
-      if (!n.isInt()) fail(key, "must be an integer");
-      out = static_cast<int>(n);
+    return [this, &out](const YAML::Node& n, const std::string& key) {
+      if (!n.IsScalar() || !YAML::convert<int>::decode(n, out)) fail(n, key, "must be an integer");
     };
   }
+  // 0 or 1, as OpenCV's files write booleans; true and false too.
   Setter boolean(bool& out) const {
-    return [this, &out](const cv::FileNode& n, const std::string& key) {
-      if (!n.isInt() || (static_cast<int>(n) != 0 && static_cast<int>(n) != 1)) {
-        fail(key, "must be 0 or 1");
+    return [this, &out](const YAML::Node& n, const std::string& key) {
+      const std::string v = n.IsScalar() ? n.Scalar() : "";
+      if (v == "1" || v == "true") {
+        out = true;
+      } else if (v == "0" || v == "false") {
+        out = false;
+      } else {
+        fail(n, key, "must be 0 or 1");
       }
-      out = static_cast<int>(n) == 1;
     };
   }
   Setter reals(std::vector<double>& out) const {
-    return [this, &out](const cv::FileNode& n, const std::string& key) {
-      if (!n.isSeq()) fail(key, "must be a sequence of numbers");
+    return [this, &out](const YAML::Node& n, const std::string& key) {
+      if (!n.IsSequence() || n.size() > 64) fail(n, key, "must be a sequence of up to 64 numbers");
       out.clear();
       for (const auto& v : n) {
-        if (!v.isReal() && !v.isInt()) fail(key, "must be a sequence of numbers");
-        out.push_back(static_cast<double>(v));
+        double x = 0;
+        if (!v.IsScalar() || !YAML::convert<double>::decode(v, x) || !std::isfinite(x)) {
+          fail(v, key, "must be a sequence of numbers");
+        }
+        out.push_back(x);
       }
     };
   }
 
  private:
-  std::string file_;
+  const common::YamlReader& yaml_;
 };
 
 }  // namespace
 
 VisionOptions load_vision_options(const std::filesystem::path& path) {
   const std::string file = path.string();
-  cv::FileStorage fs;
+  std::ifstream in(path);
+  if (!in) throw std::invalid_argument(file + ": cannot open vision options");
+  std::stringstream text;
+  text << in.rdbuf();
+  std::string yaml = text.str();
+  // OpenCV's FileStorage writes a "%YAML:1.0" line that is not YAML: read it as a comment (the
+  // line numbers stay those of the file).
+  if (yaml.rfind("%YAML:", 0) == 0) yaml.insert(0, "#");
+  const common::YamlReader yaml_reader(file);
+  YAML::Node root;
   try {
-    if (!fs.open(file, cv::FileStorage::READ)) {
-      throw std::invalid_argument(file + ": cannot open vision options");
-    }
-  } catch (const cv::Exception& e) {
-    throw std::invalid_argument(file + ": not valid YAML (" + e.err + ")");
+    root = common::YamlReader::parse(yaml, yaml_reader);
+  } catch (const common::YamlError& e) {
+    throw std::invalid_argument(std::string(e.what()) + " (vision options)");
   }
   VisionOptions o;
-  const OptionsReader r(file);
+  const OptionsReader r(yaml_reader);
   auto& f = o.rfch.fields;
   const std::map<std::string, OptionsReader::Setter> fields{
       {"normalized_colour", r.boolean(f.normalized_colour)},
@@ -181,7 +205,7 @@ VisionOptions load_vision_options(const std::filesystem::path& path) {
       {"derivative_weight", r.real(f.derivative_weight)}};
   const std::map<std::string, OptionsReader::Setter> rfch{
       {"fields",
-       [&](const cv::FileNode& n, const std::string& key) { r.read_map(n, key + ".", fields); }},
+       [&](const YAML::Node& n, const std::string& key) { r.read_map(n, key + ".", fields); }},
       {"clusters", r.integer(o.rfch.clusters)},
       {"kmeans_attempts", r.integer(o.rfch.kmeans_attempts)},
       {"kmeans_iterations", r.integer(o.rfch.kmeans_iterations)},
@@ -212,9 +236,9 @@ VisionOptions load_vision_options(const std::filesystem::path& path) {
       {"hypothesis_strongest_fraction", r.real(o.hypothesis_strongest_fraction)},
       {"hypothesis_frame_weight", r.real(o.hypothesis_frame_weight)},
       {"rfch",
-       [&](const cv::FileNode& n, const std::string& key) { r.read_map(n, key + ".", rfch); }},
+       [&](const YAML::Node& n, const std::string& key) { r.read_map(n, key + ".", rfch); }},
       {"threshold",
-       [&](const cv::FileNode& n, const std::string& key) { r.read_map(n, key + ".", threshold); }},
+       [&](const YAML::Node& n, const std::string& key) { r.read_map(n, key + ".", threshold); }},
       {"association_tolerance", r.real(o.association_tolerance)},
       {"association_peak_fraction", r.real(o.association_peak_fraction)},
       {"distance_label_fraction", r.real(o.distance_label_fraction)},
@@ -243,7 +267,11 @@ VisionOptions load_vision_options(const std::filesystem::path& path) {
       {"sanity_check_factor", r.real(o.sanity_check_factor)},
       {"geometric_check", r.boolean(o.geometric_check)},
       {"ransac_reprojection_px", r.real(o.ransac_reprojection_px)}};
-  r.read_map(fs.root(), "", top);
+  try {
+    r.read_map(root, "", top);
+  } catch (const YAML::Exception& e) {
+    throw std::invalid_argument(file + ": " + e.what() + " (vision options)");
+  }
   try {
     o.validate();
   } catch (const std::invalid_argument& e) {

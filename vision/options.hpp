@@ -247,10 +247,11 @@ struct VisionOptions {
   void validate() const;
 };
 
-// Reads options from a YAML (or JSON/XML) file in cv::FileStorage syntax: the keys are the member
-// names above, `rfch`, `rfch.fields` and `threshold` as nested maps, booleans as 0/1, lists as
-// sequences; absent keys keep their defaults. Throws std::invalid_argument naming the file and the
-// key on an unknown key, a wrong type or a value out of range.
+// Reads options from a YAML file (OpenCV's "%YAML:1.0" first line is accepted): the keys are the
+// member names above, `rfch`, `rfch.fields` and `threshold` as nested maps, booleans as 0/1 (or
+// true/false), lists as sequences; absent keys keep their defaults. Read with the project's YAML
+// layer. Throws std::invalid_argument naming the file, the line and the key on malformed YAML, an
+// unknown key, a wrong type or a value out of range.
 VisionOptions load_vision_options(const std::filesystem::path& file);
 
 }  // namespace lookout::vision

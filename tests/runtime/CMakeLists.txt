@@ -1,8 +1,2 @@
-lookout_add_gtest(runtime_names_test SOURCES names_test.cpp LIBS lookout_runtime)
-lookout_add_gtest(runtime_qos_test SOURCES qos_test.cpp LIBS lookout_runtime)
-lookout_add_gtest(runtime_parameters_test SOURCES parameters_test.cpp LIBS lookout_runtime)
-lookout_add_gtest(runtime_launch_test SOURCES launch_test.cpp LIBS lookout_runtime)
-lookout_add_gtest(runtime_registry_test SOURCES registry_test.cpp LIBS lookout_runtime)
-lookout_add_gtest(runtime_executor_test SOURCES executor_test.cpp LIBS lookout_runtime)
-lookout_add_gtest(runtime_intra_process_test SOURCES intra_process_test.cpp LIBS lookout_runtime)
-lookout_add_gtest(idl_type_support_test SOURCES type_support_test.cpp LIBS lookout_runtime)
+# Unit tests of the runtime (and the message types it carries): every *_test.cpp here.
+lookout_add_gtests(runtime LIBS lookout_runtime)

@@ -1,14 +1,5 @@
 # Tests of lookout_vision, on real photographs from Debian's opencv-doc package.
-lookout_add_gtest(vision_options_test SOURCES options_test.cpp LIBS lookout_vision)
-lookout_add_gtest(vision_rfch_test SOURCES rfch_test.cpp LIBS lookout_vision)
-lookout_add_gtest(vision_zoom_test SOURCES zoom_test.cpp LIBS lookout_vision)
-lookout_add_gtest(vision_zoom_windows_test SOURCES zoom_windows_test.cpp LIBS lookout_vision)
-lookout_add_gtest(vision_localization_test SOURCES localization_test.cpp LIBS lookout_vision)
-lookout_add_gtest(vision_distance_test SOURCES distance_test.cpp LIBS lookout_vision)
-lookout_add_gtest(vision_recognition_test SOURCES recognition_test.cpp LIBS lookout_vision)
-lookout_add_gtest(vision_object_database_test SOURCES object_database_test.cpp LIBS lookout_vision)
-lookout_add_gtest(vision_visual_search_test SOURCES visual_search_test.cpp LIBS lookout_vision)
-lookout_add_gtest(vision_objects_file_test SOURCES objects_file_test.cpp LIBS lookout_vision)
+lookout_add_gtests(vision LIBS lookout_vision)
 
 if(LOOKOUT_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)

@@ -138,5 +138,28 @@ TEST(LoadVisionOptions, ErrorsNameTheFileAndTheKey) {
   EXPECT_THROW(load_vision_options("/nonexistent/vision.yaml"), std::invalid_argument);
 }
 
+// Inputs that once crashed or hung OpenCV's FileStorage parser (issue 21's fuzzing) are now plain
+// errors naming the file: XML-looking text, a non-map root, a broken flow sequence, a key that is
+// not a name, a huge list.
+TEST(LoadVisionOptions, MalformedFilesAreErrorsNotCrashes) {
+  auto error_for = [](const std::string& name, const std::string& text) {
+    const auto p = std::filesystem::temp_directory_path() /
+                   ("lookout_vision_options_raw_" + std::to_string(::getpid()) + "_" + name);
+    std::ofstream(p) << text;
+    const std::string e = load_error(p);
+    std::filesystem::remove(p);
+    EXPECT_NE(e.find(p.string()), std::string::npos) << name << ": " << e;
+    return e;
+  };
+  error_for("xml", "<?xml ver=1?>");
+  EXPECT_NE(error_for("root", "- 1\n- 2\n").find("must be a map"), std::string::npos);
+  EXPECT_NE(error_for("flow", "rfch: {clusters: [1, 2\n").find("(syntax)"), std::string::npos);
+  EXPECT_NE(error_for("key", "? [k]\n: 1\n").find("not a name"), std::string::npos);
+  std::string many = "rfch:\n  training_scales: [";
+  for (int i = 0; i < 100; ++i) many += "1, ";
+  EXPECT_NE(error_for("many", many + "1]\n").find("up to 64 numbers"), std::string::npos);
+  EXPECT_NE(error_for("nan", "max_zoom: .nan\n").find("must be a number"), std::string::npos);
+}
+
 }  // namespace
 }  // namespace lookout::vision
