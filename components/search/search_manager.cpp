@@ -1,10 +1,5 @@
 #include "components/search/search_manager.hpp"
 
-#include <yaml-cpp/yaml.h>
-#include <nlohmann/json.hpp>
-#include <opencv2/imgcodecs.hpp>
-#include <opencv2/imgproc.hpp>
-
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -14,20 +9,13 @@
 #include "components/runtime/time.hpp"
 #include "components/search/conversions.hpp"
 #include "components/search/object_catalogue.hpp"
+#include "components/search/search_report.hpp"
 #include "idl/names.hpp"
 
 namespace lookout::search {
 namespace {
 
 using lookout_msgs::msg::SearchStatus;
-
-// "a, b, c": the text of each item, comma separated.
-template <class Items, class Text>
-std::string joined(const Items& items, Text text) {
-  std::string out;
-  for (const auto& item : items) out += (out.empty() ? "" : ", ") + text(item);
-  return out;
-}
 
 std::string same(const std::string& s) {
   return s;
@@ -39,23 +27,6 @@ std::string number(int64_t n) {
 
 double wrap(double a) {
   return std::remainder(a, 2.0 * std::numbers::pi);
-}
-
-// True positions (front face centre) by object name, from the simulator's ground-truth YAML.
-std::map<std::string, std::array<double, 3>> truth_positions(
-    const std::optional<std::string>& yaml) {
-  std::map<std::string, std::array<double, 3>> out;
-  if (!yaml) return out;
-  try {
-    const YAML::Node root = YAML::Load(*yaml);
-    for (const auto& o : root["objects"]) {
-      const auto p = o["front_centre"];
-      out[o["name"].as<std::string>()] = {p[0].as<double>(), p[1].as<double>(), p[2].as<double>()};
-    }
-  } catch (const YAML::Exception&) {
-    // The report only: a malformed ground truth leaves the error column empty.
-  }
-  return out;
 }
 
 }  // namespace
@@ -516,219 +487,45 @@ void SearchManager::publish_status(const std::string& message) {
   status_pub_->publish(std::move(s));
 }
 
+SearchRecord SearchManager::record() const {
+  SearchRecord r;
+  r.request_id = request_id_;
+  r.state = state_ != State::kDone ? "running" : failed_ ? "failed" : "done";
+  r.end_reason = end_reason_;
+  r.requested = requested_;
+  r.left = sought_;
+  r.rooms = rooms_;
+  r.views_done = views_done_;
+  r.images = images_;
+  r.zooms = zooms_;
+  r.robot_time_s = robot_time_;
+  r.wall_time_s = wall_time();
+  r.skipped_views = skipped_views_;
+  r.done_views = done_views_;
+  r.unreachable_nodes = unreachable_nodes_;
+  r.path_nodes = path_nodes_;
+  for (const auto& f : found_) r.found.push_back(f.msg);
+  r.plan = plan_ ? &*plan_ : nullptr;
+  r.map = map_ ? &*map_ : nullptr;
+  r.graph = graph_ ? &*graph_ : nullptr;
+  r.ground_truth = ground_truth_ ? &*ground_truth_ : nullptr;
+  return r;
+}
+
 void SearchManager::write_results() const {
   if (run_dir_.empty()) return;
-  namespace fs = std::filesystem;
-  const auto truth = truth_positions(ground_truth_);
-  nlohmann::json j;
-  j["request_id"] = request_id_;
-  j["state"] = state_ != State::kDone ? "running" : failed_ ? "failed" : "done";
-  j["planner"] = plan_ ? plan_->planner : "";
-  j["rooms_requested"] = rooms_;
-  j["end_reason"] = end_reason_;
-  j["objects_requested"] = requested_;
-  j["objects_left"] = sought_;
-  j["views_processed"] = views_done_;
-  j["images_taken"] = images_;
-  j["zooms"] = zooms_;
-  j["robot_time_s"] = robot_time_;
-  j["wall_time_s"] = wall_time();
-  j["skipped_views"] = skipped_views_;
-  j["unreachable_nodes"] = unreachable_nodes_;
-  if (plan_) {
-    j["uncovered_pairs"] = plan_->uncovered_pairs;
-    j["uncovered_pairs_by_object"] = nlohmann::json::object();
-    for (const auto& u : plan_->uncovered_by_object)
-      j["uncovered_pairs_by_object"][u.object] = u.pairs;
+  // A failed write keeps the previous file (and every object it lists); the next write retries.
+  if (const std::string error = write_results_file(record(), run_dir_); !error.empty()) {
+    logger().error("results.json not updated: {}", error);
   }
-  j["pairs_at_unreachable_nodes"] = nlohmann::json::object();
-  if (plan_) {
-    for (const auto& u : plan_->pairs_at_unreachable_nodes)
-      j["pairs_at_unreachable_nodes"][u.object] = u.pairs;
-  }
-  j["found"] = nlohmann::json::array();
-  for (const auto& f : found_) {
-    nlohmann::json o;
-    o["object"] = f.msg.object;
-    o["position"] = {f.msg.position.x, f.msg.position.y, f.msg.position.z};
-    o["distance_m"] = f.msg.distance;
-    o["distance_method"] = idl::distance_method_name(f.msg.distance_method);
-    o["matched_features"] = f.msg.matched_features;
-    o["training_features"] = f.msg.training_features;
-    o["node"] = f.msg.node_id;
-    o["view"] = f.msg.view_id;
-    o["robot_time_s"] = f.msg.robot_time;
-    if (auto t = truth.find(f.msg.object); t != truth.end()) {
-      o["true_position"] = t->second;
-      o["error_m"] = std::hypot(f.msg.position.x - t->second[0], f.msg.position.y - t->second[1],
-                                f.msg.position.z - t->second[2]);
-    }
-    j["found"].push_back(o);
-  }
-  std::error_code ec;
-  fs::create_directories(run_dir_, ec);
-  // Write then rename: a run stopped at any instant leaves a whole file.
-  const fs::path tmp = fs::path(run_dir_) / "results.json.tmp";
-  {
-    std::ofstream out(tmp);
-    out << j.dump(2) << "\n";
-  }
-  fs::rename(tmp, fs::path(run_dir_) / "results.json", ec);
 }
 
 void SearchManager::write_map_png() const {
-  if (run_dir_.empty() || !map_) return;
-  const auto& info = map_->info;
-  const double px_per_m = 80.0;
-  const double res = info.resolution;
-  const int w = static_cast<int>(info.width * res * px_per_m) + 1;
-  const int h = static_cast<int>(info.height * res * px_per_m) + 1;
-  cv::Mat img(h, w, CV_8UC3, cv::Scalar(255, 255, 255));
-  const double ox = info.origin.position.x, oy = info.origin.position.y;
-  auto to_px = [&](double x, double y) {
-    return cv::Point(static_cast<int>((x - ox) * px_per_m),
-                     h - 1 - static_cast<int>((y - oy) * px_per_m));
-  };
-  for (uint32_t r = 0; r < info.height; ++r) {
-    for (uint32_t c = 0; c < info.width; ++c) {
-      const int8_t v = map_->data[r * info.width + c];
-      if (v == 0) continue;
-      const cv::Scalar colour = v > 50 ? cv::Scalar(40, 40, 40) : cv::Scalar(215, 215, 215);
-      cv::rectangle(img, to_px(ox + c * res, oy + (r + 1) * res),
-                    to_px(ox + (c + 1) * res, oy + r * res), colour, cv::FILLED);
-    }
-  }
-  std::map<int, cv::Point> nodes;
-  if (graph_) {
-    for (const auto& n : graph_->nodes) nodes[n.id] = to_px(n.x, n.y);
-    for (const auto& e : graph_->edges) {
-      if (nodes.count(e.source) && nodes.count(e.target)) {
-        cv::line(img, nodes[e.source], nodes[e.target], cv::Scalar(200, 170, 120), 1, cv::LINE_AA);
-      }
-    }
-  }
-  if (plan_) {
-    const double half = plan_->horizontal_fov / 2;
-    for (const auto& v : plan_->views) {
-      if (!nodes.count(v.node_id) || v.status == lookout_msgs::msg::PlannedView::DROPPED) continue;
-      const cv::Point c = nodes[v.node_id];
-      const bool done = done_views_.count(v.view_id) > 0;
-      std::vector<cv::Point> wedge = {c};
-      for (double a : {v.pan - half, v.pan + half}) {
-        wedge.emplace_back(c.x + static_cast<int>(std::cos(a) * px_per_m * 0.8),
-                           c.y - static_cast<int>(std::sin(a) * px_per_m * 0.8));
-      }
-      cv::polylines(img, wedge, true, done ? cv::Scalar(60, 160, 60) : cv::Scalar(160, 160, 160), 1,
-                    cv::LINE_AA);
-    }
-  }
-  // The path driven: between two nodes the base stopped at, the graph's shortest path, which is
-  // the way the base drives.
-  if (graph_) {
-    try {
-      const planning::NavigationGraph g = to_planning_graph(*graph_);
-      planning::validate(g, {});
-      const planning::GraphIndex index(g);
-      for (std::size_t i = 1; i < path_nodes_.size(); ++i) {
-        const int a = path_nodes_[i - 1], b = path_nodes_[i];
-        if (!index.contains(a) || !index.contains(b)) continue;
-        std::vector<cv::Point> route;
-        for (std::size_t n : index.shortest_path(index.index_of(a), index.index_of(b)))
-          route.push_back(nodes[index.node(n).id]);
-        cv::polylines(img, route, false, cv::Scalar(220, 120, 0), 2, cv::LINE_AA);
-      }
-    } catch (const std::invalid_argument&) {
-      // A graph the planner would refuse too: map.png goes without the path.
-    }
-  }
-  for (const auto& [id, p] : nodes) {
-    cv::circle(img, p, 4, cv::Scalar(200, 100, 0), cv::FILLED, cv::LINE_AA);
-    cv::putText(img, std::to_string(id), p + cv::Point(5, -5), cv::FONT_HERSHEY_SIMPLEX, 0.35,
-                cv::Scalar(120, 60, 0), 1, cv::LINE_AA);
-  }
-  for (const auto& [name, t] : truth_positions(ground_truth_)) {
-    cv::circle(img, to_px(t[0], t[1]), 6, cv::Scalar(0, 160, 0), 2, cv::LINE_AA);
-    cv::putText(img, name, to_px(t[0], t[1]) + cv::Point(8, 12), cv::FONT_HERSHEY_SIMPLEX, 0.4,
-                cv::Scalar(0, 120, 0), 1, cv::LINE_AA);
-  }
-  for (const auto& f : found_) {
-    const cv::Point p = to_px(f.msg.position.x, f.msg.position.y);
-    cv::drawMarker(img, p, cv::Scalar(0, 0, 220), cv::MARKER_TILTED_CROSS, 12, 2);
-  }
-  cv::imwrite((std::filesystem::path(run_dir_) / "map.png").string(), img);
+  if (!run_dir_.empty()) search::write_map_png(record(), run_dir_);
 }
 
 void SearchManager::print_summary() const {
-  const auto truth = truth_positions(ground_truth_);
-  std::string table =
-      "\n  object      found  estimated (m)          true (m)               error   distance by\n";
-  for (const auto& name : requested_) {
-    auto f = std::find_if(found_.begin(), found_.end(),
-                          [&](const Found& x) { return x.msg.object == name; });
-    auto t = truth.find(name);
-    char line[256];
-    if (f == found_.end()) {
-      std::snprintf(line, sizeof line, "  %-11s no\n", name.c_str());
-    } else {
-      const auto& p = f->msg.position;
-      char true_text[64] = "-";
-      char error_text[32] = "-";
-      if (t != truth.end()) {
-        std::snprintf(true_text, sizeof true_text, "(%.2f, %.2f, %.2f)", t->second[0], t->second[1],
-                      t->second[2]);
-        std::snprintf(error_text, sizeof error_text, "%.2f",
-                      std::hypot(p.x - t->second[0], p.y - t->second[1], p.z - t->second[2]));
-      }
-      std::snprintf(line, sizeof line, "  %-11s yes    (%.2f, %.2f, %.2f)   %-22s %-7s %s\n",
-                    name.c_str(), p.x, p.y, p.z, true_text, error_text,
-                    idl::distance_method_name(f->msg.distance_method));
-    }
-    table += line;
-  }
-  char totals[256];
-  std::snprintf(totals, sizeof totals,
-                "  %zu of %zu found; %u views, %u images, %u zooms; robot time %.1f s, wall time "
-                "%.1f s\n",
-                found_.size(), requested_.size(), views_done_, images_, zooms_, robot_time_,
-                wall_time());
-  // What the search did not cover, so that a user knows where to look again.
-  std::string uncovered;
-  if (!skipped_views_.empty()) {
-    const std::string views = joined(skipped_views_, [&](uint32_t id) {
-      int node = -1;
-      if (plan_) {
-        for (const auto& v : plan_->views) {
-          if (v.view_id == id) node = v.node_id;
-        }
-      }
-      return std::to_string(id) + " (node " + std::to_string(node) + ")";
-    });
-    uncovered += "  not covered: " + std::to_string(skipped_views_.size()) +
-                 " view(s) skipped: " + views + "\n";
-  }
-  if (!unreachable_nodes_.empty()) {
-    const auto pairs = [](const lookout_msgs::msg::ObjectPairs& u) {
-      return u.object + " " + std::to_string(u.pairs);
-    };
-    std::string planned, left;
-    if (plan_) {
-      planned = joined(plan_->pairs_at_unreachable_nodes, pairs);
-      std::vector<lookout_msgs::msg::ObjectPairs> not_found;
-      for (const auto& u : plan_->uncovered_by_object) {
-        if (std::find(sought_.begin(), sought_.end(), u.object) != sought_.end())
-          not_found.push_back(u);
-      }
-      left = joined(not_found, pairs);
-    }
-    uncovered += "  not covered: node(s) " + joined(unreachable_nodes_, number) +
-                 " not reached; their views were to cover " +
-                 (planned.empty() ? "no pairs still sought" : planned + " object-cell pairs") +
-                 "; the repaired plan leaves uncovered, of the objects not found: " +
-                 (left.empty() ? "none" : left) + "\n";
-  }
-  if (!rooms_.empty()) uncovered += "  rooms requested: " + joined(rooms_, number) + "\n";
-  if (failed_) uncovered += "  failed: " + end_reason_ + "\n";
-  logger().info("summary:{}{}{}", table, totals, uncovered);
+  logger().info("summary:{}", summary(record()));
 }
 
 }  // namespace lookout::search

@@ -26,6 +26,7 @@
 #include <set>
 
 #include "components/runtime/node.hpp"
+#include "components/search/search_report.hpp"
 #include "msg/lookout_msgs.hpp"
 #include "msg/nav_msgs.hpp"
 #include "msg/std_msgs.hpp"
@@ -57,6 +58,8 @@ class SearchManager : public runtime::Node {
   void node_unreachable(int node, const std::string& why);
   void finish(const std::string& why, bool failed = false);
   void publish_status(const std::string& message);
+  // A plain record of the search so far, for the report (search_report.hpp).
+  SearchRecord record() const;
   void write_results() const;
   void write_map_png() const;
   void print_summary() const;

@@ -1,5 +1,3 @@
-# Unit tests of the components' own code (the components run whole in tests/integration).
-if(TARGET lookout_search_components)
-  lookout_add_gtest(components_conversions_test SOURCES conversions_test.cpp
-                    LIBS lookout_search_components)
-endif()
+# Unit tests of the components' own code (the components run whole in tests/integration): every
+# *_test.cpp here.
+lookout_add_gtests(components LIBS lookout_search_components)

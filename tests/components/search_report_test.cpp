@@ -1,0 +1,76 @@
+// The search's report from a plain record: results.json written whole or not at all, and the
+// summary table.
+#include "components/search/search_report.hpp"
+
+#include <gtest/gtest.h>
+
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <fstream>
+#include <sstream>
+
+namespace lookout::search {
+namespace {
+
+namespace fs = std::filesystem;
+
+SearchRecord a_record() {
+  SearchRecord r;
+  r.request_id = 3;
+  r.state = "running";
+  r.requested = {"book", "cup"};
+  r.left = {"cup"};
+  lookout_msgs::msg::ObjectFound f;
+  f.object = "book";
+  f.position.x = 1.0;
+  f.position.y = 2.0;
+  f.position.z = 0.5;
+  r.found.push_back(f);
+  return r;
+}
+
+std::string read(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+TEST(SearchReport, ResultsJsonIsReplacedWholeAndAFailedWriteKeepsThePreviousFile) {
+  const fs::path dir = fs::temp_directory_path() / ("lookout-report-" + std::to_string(getpid()));
+  fs::remove_all(dir);
+  SearchRecord r = a_record();
+  ASSERT_EQ(write_results_file(r, dir), "");
+  const auto first = nlohmann::json::parse(read(dir / "results.json"));
+  EXPECT_EQ(first["state"], "running");
+  EXPECT_EQ(first["found"][0]["object"], "book");
+  EXPECT_FALSE(fs::exists(dir / "results.json.tmp"));
+
+  // The folder made read-only: the write fails, says why, and the previous file stays.
+  if (geteuid() != 0) {  // root writes anyway
+    fs::permissions(dir, fs::perms::owner_read | fs::perms::owner_exec);
+    r.state = "done";
+    const std::string error = write_results_file(r, dir);
+    fs::permissions(dir, fs::perms::owner_all);
+    EXPECT_NE(error.find("cannot create"), std::string::npos) << error;
+    EXPECT_EQ(nlohmann::json::parse(read(dir / "results.json"))["state"], "running");
+  }
+  // A temporary file name that is a folder: the write fails the same way.
+  fs::create_directories(dir / "results.json.tmp");
+  r.state = "done";
+  const std::string error = write_results_file(r, dir);
+  EXPECT_NE(error.find("results.json.tmp"), std::string::npos) << error;
+  EXPECT_EQ(nlohmann::json::parse(read(dir / "results.json"))["state"], "running");
+  fs::remove_all(dir);
+}
+
+TEST(SearchReport, SummaryListsEveryObjectAskedFor) {
+  const std::string s = summary(a_record());
+  EXPECT_NE(s.find("book        yes    (1.00, 2.00, 0.50)"), std::string::npos) << s;
+  EXPECT_NE(s.find("cup         no"), std::string::npos) << s;
+  EXPECT_NE(s.find("1 of 2 found"), std::string::npos) << s;
+}
+
+}  // namespace
+}  // namespace lookout::search
