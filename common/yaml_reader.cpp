@@ -1,5 +1,7 @@
 #include "common/yaml_reader.hpp"
 
+#include <yaml-cpp/eventhandler.h>
+
 #include <algorithm>
 #include <cmath>
 #include <fstream>
@@ -12,6 +14,51 @@ YamlError::YamlError(std::string file, int line, std::string key, const std::str
       file_(std::move(file)),
       line_(line),
       key_(std::move(key)) {}
+
+namespace {
+
+// Stops at the first anchor or alias (the events name them as anchors other than NullAnchor).
+class AliasFinder : public YAML::EventHandler {
+ public:
+  std::string found;
+  void OnDocumentStart(const YAML::Mark&) override {}
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark& m, YAML::anchor_t a) override { check(m, a); }
+  void OnAlias(const YAML::Mark& m, YAML::anchor_t) override { note(m); }
+  void OnScalar(const YAML::Mark& m, const std::string&, YAML::anchor_t a,
+                const std::string&) override {
+    check(m, a);
+  }
+  void OnSequenceStart(const YAML::Mark& m, const std::string&, YAML::anchor_t a,
+                       YAML::EmitterStyle::value) override {
+    check(m, a);
+  }
+  void OnSequenceEnd() override {}
+  void OnMapStart(const YAML::Mark& m, const std::string&, YAML::anchor_t a,
+                  YAML::EmitterStyle::value) override {
+    check(m, a);
+  }
+  void OnMapEnd() override {}
+
+ private:
+  void check(const YAML::Mark& m, YAML::anchor_t a) {
+    if (a != YAML::NullAnchor) note(m);
+  }
+  void note(const YAML::Mark& m) {
+    if (found.empty()) found = "line " + std::to_string(m.line < 0 ? 0 : m.line + 1);
+  }
+};
+
+}  // namespace
+
+std::string find_alias(const std::string& text) {
+  std::istringstream in(text);
+  YAML::Parser parser(in);
+  AliasFinder finder;
+  while (finder.found.empty() && parser.HandleNextDocument(finder)) {
+  }
+  return finder.found;
+}
 
 int line_of(const YAML::Node& n) {
   if (!n.IsDefined()) return 0;
@@ -29,6 +76,12 @@ YamlReader::YamlReader(std::string file, Raise raise)
 YAML::Node YamlReader::parse(const std::string& text, const YamlReader& reader) {
   YAML::Node root;
   try {
+    if (const std::string at = find_alias(text); !at.empty()) {
+      const int line = std::stoi(at.substr(5));
+      const std::string message = "anchors and aliases (&name, *name) are not supported";
+      if (reader.raise_) reader.raise_(reader.file_, line, "(yaml)", message);
+      throw YamlError(reader.file_, line, "(yaml)", message);
+    }
     root = YAML::Load(text);
   } catch (const YAML::Exception& e) {
     const int line = e.mark.line < 0 ? 0 : e.mark.line + 1;

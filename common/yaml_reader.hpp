@@ -28,6 +28,11 @@ class YamlError : public std::runtime_error {
   std::string key_;
 };
 
+// The first anchor (&name) or alias (*name) in `text`, as "line N", or "" when there is none.
+// The project's files need neither, and an alias can make a small file expand without bound
+// (a cycle, or aliases of aliases): readers refuse them. Throws YAML::Exception on bad syntax.
+std::string find_alias(const std::string& text);
+
 // The 1-based line of a node, 0 when it has none.
 int line_of(const YAML::Node& n);
 
@@ -42,7 +47,8 @@ class YamlReader {
                                    const std::string& message)>;
   explicit YamlReader(std::string file, Raise raise = {});
 
-  // The file's root mapping; syntax errors and a non-mapping root fail with the file's name.
+  // The file's root mapping; syntax errors, anchors and aliases, and a non-mapping root fail with
+  // the file's name.
   static YAML::Node load_file(const std::filesystem::path& path, const YamlReader& reader);
   static YAML::Node parse(const std::string& text, const YamlReader& reader);
 

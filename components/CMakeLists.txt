@@ -10,8 +10,8 @@ add_library(lookout_runtime STATIC
   runtime/qos.cpp
   runtime/registry.cpp
   runtime/timer.cpp)
-target_link_libraries(lookout_runtime PUBLIC lookout_idl CycloneDDS::ddsc spdlog::spdlog
-                                             yaml-cpp Threads::Threads)
+target_link_libraries(lookout_runtime PUBLIC lookout_idl lookout_common CycloneDDS::ddsc
+                                             spdlog::spdlog yaml-cpp Threads::Threads)
 
 add_executable(lookout_container container_main.cpp)
 target_link_libraries(lookout_container PRIVATE lookout_runtime)

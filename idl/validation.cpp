@@ -99,4 +99,32 @@ std::string validate(const lookout_msgs::msg::PtzCommand& m) {
   return {};
 }
 
+template <>
+std::string validate(const lookout_msgs::msg::PtzState& m) {
+  for (double v : {m.pan, m.tilt, m.zoom, m.horizontal_fov, m.vertical_fov, m.pan_min, m.pan_max,
+                   m.tilt_min, m.tilt_max, m.zoom_min, m.zoom_max}) {
+    if (!std::isfinite(v)) return "a pose, field of view or limit is not finite";
+  }
+  if (m.pan_min > m.pan_max || m.tilt_min > m.tilt_max || m.zoom_min > m.zoom_max) {
+    return "a limit's minimum exceeds its maximum";
+  }
+  return {};
+}
+
+template <>
+std::string validate(const lookout_msgs::msg::CameraFrameInfo& m) {
+  if (auto ptz = validate(m.ptz); !ptz.empty()) return "ptz: " + ptz;
+  for (double v : {m.base_pose.x, m.base_pose.y, m.base_pose.theta, m.camera_height}) {
+    if (!std::isfinite(v)) return "the base pose or camera height is not finite";
+  }
+  return {};
+}
+
+template <>
+std::string validate(const octomap_msgs::msg::Octomap& m) {
+  if (!std::isfinite(m.resolution) || m.resolution <= 0) return "resolution must be positive";
+  if (m.id.empty()) return "id (the tree's type) is empty";
+  return {};
+}
+
 }  // namespace lookout::idl

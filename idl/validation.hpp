@@ -27,6 +27,12 @@ template <>
 std::string validate(const lookout_msgs::msg::NavGraph& m);
 template <>
 std::string validate(const lookout_msgs::msg::PtzCommand& m);
+template <>
+std::string validate(const lookout_msgs::msg::PtzState& m);
+template <>
+std::string validate(const lookout_msgs::msg::CameraFrameInfo& m);
+template <>
+std::string validate(const octomap_msgs::msg::Octomap& m);
 
 // Bytes per pixel of a sensor_msgs/Image encoding; 0 when the encoding is unknown.
 int bytes_per_pixel(const std::string& encoding);

@@ -51,6 +51,12 @@ struct Header {
   std::size_t data_pos = 0;
 };
 
+// OctoMap keys are 16 bits an axis: below a micrometre or above a kilometre nothing fits, and the
+// planner's counts of voxels would overflow.
+bool valid_resolution(double res) {
+  return std::isfinite(res) && res >= 1e-6 && res <= 1e3;
+}
+
 Header parse_header(const std::string& text, const std::string& magic, const std::string& file) {
   std::istringstream in(text);
   std::string line;
@@ -65,11 +71,13 @@ Header parse_header(const std::string& text, const std::string& magic, const std
     std::string key;
     words >> key;
     if (key == "data") {
-      h.data_pos = static_cast<std::size_t>(in.tellg());
+      // At the end of the text (no newline after "data") tellg() says -1: no data follows.
+      const auto pos = in.tellg();
+      h.data_pos = pos < 0 ? text.size() : static_cast<std::size_t>(pos);
       if (h.id.empty()) throw OctoMapError(file + ": header has no 'id' line");
       if (!have_size) throw OctoMapError(file + ": header has no 'size' line");
-      if (!have_res || !(h.res > 0.0) || !std::isfinite(h.res))
-        throw OctoMapError(file + ": header has no positive 'res'");
+      if (!have_res || !valid_resolution(h.res))
+        throw OctoMapError(file + ": header has no 'res' that is a voxel size (1e-6 to 1000 m)");
       return h;
     }
     if (key == "id") {
@@ -125,8 +133,7 @@ std::unique_ptr<octomap::OcTree> octree_from_binary_data(const std::string& id, 
                                                          const std::string& data,
                                                          const std::string& what) {
   if (id != "OcTree") throw OctoMapError(what + ": holds a '" + id + "', not an OcTree");
-  // OctoMap keys are 16 bits a axis: below a micrometre or above a kilometre nothing fits.
-  if (!std::isfinite(resolution) || resolution < 1e-6 || resolution > 1e3) {
+  if (!valid_resolution(resolution)) {
     throw OctoMapError(what + ": resolution " + std::to_string(resolution) +
                        " is not a voxel size (1e-6 to 1000 m)");
   }
@@ -233,15 +240,33 @@ std::vector<SupportLocation> support_locations(const octomap::OcTree& tree,
       consider(it.getKey());
       continue;
     }
-    // A pruned block: its top layer of voxels.
+    // A pruned block: its top layer of voxels, where objects could stand on it (the height band
+    // and the map's bounds); a block as large as the whole tree holds 2^32 of them.
     const double size = it.getSize();
     const octomap::point3d c = it.getCoordinate();
-    const int n = static_cast<int>(std::lround(size / res));
     const double z = c.z() + size / 2.0 - res / 2.0;
-    for (int i = 0; i < n; ++i)
-      for (int j = 0; j < n; ++j)
-        consider(tree.coordToKey(c.x() - size / 2.0 + (i + 0.5) * res,
-                                 c.y() - size / 2.0 + (j + 0.5) * res, z));
+    if (z + res / 2.0 < options.object_height_min - res / 2.0 ||
+        z + res / 2.0 > options.object_height_max + 1e-9)
+      continue;
+    double x0 = c.x() - size / 2.0, x1 = c.x() + size / 2.0;
+    double y0 = c.y() - size / 2.0, y1 = c.y() + size / 2.0;
+    if (bounds) {
+      x0 = std::max(x0, bounds->min.x() - res);
+      x1 = std::min(x1, bounds->max.x() + res);
+      y0 = std::max(y0, bounds->min.y() - res);
+      y1 = std::min(y1, bounds->max.y() + res);
+    }
+    if (x1 <= x0 || y1 <= y0) continue;
+    const double cells = std::ceil((x1 - x0) / res) * std::ceil((y1 - y0) / res);
+    if (cells > 1 << 24) {
+      throw OctoMapError("an occupied block of " + std::to_string(size) +
+                         " m holds more than 2^24 candidate locations: not a map to plan on");
+    }
+    const int ni = static_cast<int>(std::ceil((x1 - x0) / res));
+    const int nj = static_cast<int>(std::ceil((y1 - y0) / res));
+    for (int i = 0; i < ni; ++i)
+      for (int j = 0; j < nj; ++j)
+        consider(tree.coordToKey(x0 + (i + 0.5) * res, y0 + (j + 0.5) * res, z));
   }
   std::sort(out.begin(), out.end(), [](const SupportLocation& a, const SupportLocation& b) {
     return std::tie(a.support[0], a.support[1], a.support[2]) <

@@ -5,6 +5,7 @@
 #include <set>
 #include <sstream>
 
+#include "common/yaml_reader.hpp"
 #include "components/runtime/logging.hpp"
 #include "components/runtime/names.hpp"
 
@@ -42,8 +43,10 @@ void substitute(YAML::Node node, const std::string& dir) {
     std::string s = node.Scalar();
     const std::string token = "$(dirname)";
     bool changed = false;
-    for (std::size_t p; (p = s.find(token)) != std::string::npos; changed = true) {
+    // Search on after each replacement: a folder whose name holds the token is not expanded again.
+    for (std::size_t p = 0; (p = s.find(token, p)) != std::string::npos; changed = true) {
       s.replace(p, token.size(), dir);
+      p += dir.size();
     }
     if (changed) node = s;
   } else if (node.IsSequence() || node.IsMap()) {
@@ -110,10 +113,32 @@ QosProfile parse_qos(const YAML::Node& node, const std::string& where) {
   return q;
 }
 
+// The launch file's YAML as a description; yaml-cpp's own exceptions escape it.
+static LaunchDescription parse_launch_yaml(
+    const std::string& text, const std::string& file,
+    const std::function<bool(const std::string&)>& known_class);
+
 LaunchDescription parse_launch(const std::string& text, const std::string& file,
                                const std::function<bool(const std::string&)>& known_class) {
+  try {
+    return parse_launch_yaml(text, file, known_class);
+  } catch (const YAML::Exception& e) {
+    // What yaml-cpp says of a node it cannot convert (a key that is a list, say), with the file.
+    throw LaunchError(SourceLocation{file, e.mark.line < 0 ? 0 : e.mark.line + 1}.str() +
+                      ": YAML error: " + e.msg);
+  }
+}
+
+static LaunchDescription parse_launch_yaml(
+    const std::string& text, const std::string& file,
+    const std::function<bool(const std::string&)>& known_class) {
   YAML::Node root;
   try {
+    // An alias can expand a small file without bound (a cycle overflows the stack): refused.
+    if (const std::string at = common::find_alias(text); !at.empty()) {
+      throw LaunchError(file + ": " + at +
+                        ": anchors and aliases (&name, *name) are not supported");
+    }
     root = YAML::Load(text);
   } catch (const YAML::ParserException& e) {
     throw LaunchError(SourceLocation{file, e.mark.line + 1}.str() + ": YAML error: " + e.msg);

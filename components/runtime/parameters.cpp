@@ -1,5 +1,7 @@
 #include "components/runtime/parameters.hpp"
 
+#include "common/yaml_reader.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <functional>
@@ -235,6 +237,10 @@ std::pair<std::string, ParameterOverride> parse_parameter_argument(const std::st
   }
   YAML::Node value;
   try {
+    if (!common::find_alias(arg.substr(pos + skip)).empty()) {
+      throw ParameterError("command line: parameter '" + arg +
+                           "': anchors and aliases (&name, *name) are not supported");
+    }
     value = YAML::Load(arg.substr(pos + skip));
   } catch (const YAML::Exception& e) {
     throw ParameterError("command line: parameter '" + arg + "': " + e.msg);

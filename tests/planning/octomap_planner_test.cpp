@@ -323,6 +323,41 @@ TEST(OctoMapFileTest, LoadsWhatItWroteAndRejectsCorruptOrMissingFiles) {
   for (const auto& p : {good, cut, junk, lie, txt, ot}) std::filesystem::remove(p);
 }
 
+// What a first fuzzing run found in .bt files (issue 21), each now an OctoMapError or a plan: a
+// "data" line at the very end (tellg() said -1 and the node count read past the text), a
+// resolution that overflowed the planner's counts, and a consistent file whose root is pruned
+// into eight occupied blocks (planning looped 2^30 times a block).
+TEST(OctoMapFileTest, FuzzFindingsAreErrors) {
+  const std::string header = "# Octomap OcTree binary file\nid OcTree\n";
+  auto error_of = [](const std::string& name, const std::string& text) {
+    const auto p = temp_file(name);
+    std::ofstream(p, std::ios::binary) << text;
+    std::string what;
+    try {
+      load_octomap(p);
+    } catch (const OctoMapError& e) {
+      what = e.what();
+    }
+    std::filesystem::remove(p);
+    return what;
+  };
+  EXPECT_NE(error_of("eof.bt", header + "size 3\nres 0.1\ndata").find("corrupt"),
+            std::string::npos);
+  EXPECT_NE(error_of("tiny.bt", header + "size 0\nres 1e-300\ndata\n").find("voxel size"),
+            std::string::npos);
+  // Eight occupied leaves under the root: blocks of 2^15 voxels a side.
+  const auto p = temp_file("pruned.bt");
+  std::ofstream(p, std::ios::binary) << header + "size 9\nres 0.1\ndata\n\xaa\xaa";
+  const auto tree = load_octomap(p);
+  std::filesystem::remove(p);
+  EXPECT_EQ(tree->size(), 9u);
+  PlannerOptions o;
+  EXPECT_THROW(support_locations(*tree, o, 0.3, std::nullopt), OctoMapError);
+  // Within a map's bounds the blocks are looked at cell by cell, at once: solid space, with no
+  // room above for an object.
+  EXPECT_TRUE(support_locations(*tree, o, 0.3, BoundingBox{{0.0, 0.0}, {1.0, 1.0}}).empty());
+}
+
 TEST(OctoMapPlannerTest, RejectsBadOptions) {
   OctoMapPlannerOptions bad;
   bad.location_cell_size = 0.0;

@@ -2,6 +2,11 @@
 
 #include <gtest/gtest.h>
 
+#include <filesystem>
+#include <fstream>
+
+#include "components/runtime/parameters.hpp"
+
 using namespace lookout::runtime;
 
 namespace {
@@ -95,4 +100,31 @@ TEST(Launch, StructuralErrors) {
 
 TEST(Launch, MissingFileIsAnError) {
   EXPECT_THROW(load_launch_file("/nonexistent/x.yaml"), LaunchError);
+}
+
+// What a first fuzzing run found (issue 21), each now a plain LaunchError naming the file: an
+// alias cycle overflowed the stack, nested aliases blew up time and memory, a key that is a list
+// escaped as yaml-cpp's bad conversion, and "$(dirname)" in the folder's own name looped forever.
+TEST(Launch, FuzzFindingsAreErrors) {
+  auto e = error_of("components:\n  - name: a\n    class: Cam\n    parameters: &p {x: *p}\n");
+  EXPECT_NE(e.find("/tmp/x.launch.yaml: line 4: anchors and aliases"), std::string::npos) << e;
+  e = error_of(
+      "a: &a [1, 1, 1, 1]\nb: &b [*a, *a, *a, *a]\nc: [*b, *b, *b, *b]\n"
+      "components:\n  - {name: a, class: Cam}\n");
+  EXPECT_NE(e.find("anchors and aliases"), std::string::npos) << e;
+  e = error_of("? [k]\n: 1\ncomponents:\n  - {name: a, class: Cam}\n");
+  EXPECT_NE(e.find("/tmp/x.launch.yaml"), std::string::npos) << e;
+
+  const auto dir = std::filesystem::temp_directory_path() / "lookout-$(dirname)-launch";
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir / "x.launch.yaml")
+      << "components:\n  - {name: a, class: Cam, parameters: {file: '$(dirname)/w.yaml'}}\n";
+  const auto d = load_launch_file((dir / "x.launch.yaml").string(),
+                                  [](const std::string& c) { return c == "Cam"; });
+  EXPECT_EQ(d.components[0].parameters.at("file").value.Scalar(), dir.string() + "/w.yaml");
+  std::filesystem::remove_all(dir);
+}
+
+TEST(Parameters, CommandLineAliasesAreRefused) {
+  EXPECT_THROW(parse_parameter_argument("x:=&a [*a]"), ParameterError);
 }

@@ -1,6 +1,8 @@
 // Generated type support: C++ <-> C conversion, printing, and validation of samples.
 #include <gtest/gtest.h>
 
+#include <limits>
+
 #include <cmath>
 #include <sstream>
 
@@ -127,6 +129,23 @@ TEST(Validation, OtherTypes) {
   EXPECT_EQ(validate(cmd), "");
   cmd.pan = std::nan("");
   EXPECT_NE(validate(cmd), "");
+
+  lookout_msgs::msg::CameraFrameInfo frame;
+  frame.ptz.zoom_min = 1;
+  frame.ptz.zoom_max = 13;
+  EXPECT_EQ(validate(frame), "");
+  frame.ptz.tilt_max = std::numeric_limits<double>::infinity();
+  EXPECT_NE(validate(frame).find("ptz: "), std::string::npos);
+  frame.ptz.tilt_max = 1;
+  frame.ptz.zoom_min = 20;
+  EXPECT_NE(validate(frame.ptz).find("minimum exceeds"), std::string::npos);
+
+  octomap_msgs::msg::Octomap map;
+  map.id = "OcTree";
+  map.resolution = 0.05;
+  EXPECT_EQ(validate(map), "");
+  map.resolution = -1;
+  EXPECT_NE(validate(map), "");
 }
 
 TEST(TypeRegistry, PrintsAndValidatesCSamples) {

@@ -113,5 +113,9 @@ TEST(ObjectsFile, ErrorsNameFileLineAndKey) {
   EXPECT_NE(e.find("(root): must be a mapping"), std::string::npos) << e;
   e = error_of("key", "? [k]\n: 1\n");
   EXPECT_NE(e.find("keys must be plain names"), std::string::npos) << e;
+  e = error_of("alias", head +
+                            "  - &o {name: a, width: 1, height: 1, depth: 1, photos: [box.png]}\n"
+                            "  - *o\n");
+  EXPECT_NE(e.find(":3: (yaml): anchors and aliases"), std::string::npos) << e;
   EXPECT_THROW(load_objects_file("/nonexistent/objects.yaml"), lookout::common::YamlError);
 }
