@@ -195,7 +195,8 @@ int supervise(const Args& a, const LaunchDescription& d, const char* self) {
   sigaddset(&stop_signals, SIGTERM);
   const pid_t supervisor = getpid();
   std::map<pid_t, std::string> names;
-  for (const auto& process : d.processes()) {
+  // Starts `process` as a child; false when fork fails.
+  auto start = [&](const std::string& process) {
     std::vector<std::string> args = {self, a.launch, "--process", process};
     if (a.duration) args.insert(args.end(), {"--duration", std::to_string(*a.duration)});
     for (const auto& set : a.sets) args.insert(args.end(), {"--set", set});
@@ -204,9 +205,8 @@ int supervise(const Args& a, const LaunchDescription& d, const char* self) {
     pid_t pid = fork();
     if (pid < 0) {
       std::perror("fork");
-      forward_signal(SIGTERM);
       sigprocmask(SIG_SETMASK, &before, nullptr);
-      return 1;
+      return false;
     }
     if (pid == 0) {
       setpgid(0, 0);
@@ -219,7 +219,7 @@ int supervise(const Args& a, const LaunchDescription& d, const char* self) {
       if (getppid() != supervisor) _exit(1);
       sigprocmask(SIG_SETMASK, &before, nullptr);
       std::vector<char*> argv;
-      for (auto& s : args) argv.push_back(s.data());
+      for (auto& arg : args) argv.push_back(arg.data());
       argv.push_back(nullptr);
       execv(self, argv.data());
       std::perror("execv");
@@ -230,12 +230,32 @@ int supervise(const Args& a, const LaunchDescription& d, const char* self) {
     names[pid] = process;
     sigprocmask(SIG_SETMASK, &before, nullptr);
     log->info("started process '{}' (pid {})", process, pid);
+    return true;
+  };
+  for (const auto& process : d.processes()) {
+    if (!start(process)) {
+      forward_signal(SIGTERM);
+      return 1;
+    }
   }
   int result = 0;
+  // Processes to start again (respawn: true), and when.
+  std::vector<std::pair<std::string, std::chrono::steady_clock::time_point>> respawn_at;
   std::optional<std::chrono::steady_clock::time_point> kill_at;
-  while (!g_children.empty()) {
+  while (!g_children.empty() || (!respawn_at.empty() && !g_stopping)) {
+    for (auto it = respawn_at.begin(); it != respawn_at.end();) {
+      if (g_stopping || std::chrono::steady_clock::now() < it->second) {
+        ++it;
+        continue;
+      }
+      if (!start(it->first)) {
+        forward_signal(SIGTERM);
+        result = 1;
+      }
+      it = respawn_at.erase(it);
+    }
     int status = 0;
-    const pid_t pid = waitpid(-1, &status, WNOHANG);
+    const pid_t pid = g_children.empty() ? 0 : waitpid(-1, &status, WNOHANG);
     if (pid < 0 && errno != EINTR) break;
     if (pid <= 0) {
       if (g_stopping && !kill_at) kill_at = std::chrono::steady_clock::now() + kStopTimeout;
@@ -250,14 +270,24 @@ int supervise(const Args& a, const LaunchDescription& d, const char* self) {
       std::this_thread::sleep_for(std::chrono::milliseconds(20));
       continue;
     }
-    const bool ok = WIFEXITED(status) && WEXITSTATUS(status) == 0;
-    if (!ok && result == 0)
-      result = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
     sigprocmask(SIG_BLOCK, &stop_signals, &before);
     std::erase(g_children, pid);
     sigprocmask(SIG_SETMASK, &before, nullptr);
+    if (d.respawns(names[pid]) && !g_stopping && !kill_at) {
+      const double delay = d.respawn_delay(names[pid]);
+      log->warn("process '{}' (pid {}) ended: {}; respawning it in {:.1f} s", names[pid], pid,
+                describe_status(status), delay);
+      respawn_at.emplace_back(names[pid],
+                              std::chrono::steady_clock::now() +
+                                  std::chrono::milliseconds(static_cast<long>(delay * 1000.0)));
+      continue;
+    }
+    const bool ok = WIFEXITED(status) && WEXITSTATUS(status) == 0;
+    if (!ok && result == 0)
+      result = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
     if (g_children.empty()) {
       log->info("process '{}' (pid {}) ended: {}", names[pid], pid, describe_status(status));
+      respawn_at.clear();
       break;
     }
     // One process ending ends the launch (a finished search, or a failure): stop the others.

@@ -187,10 +187,10 @@ static LaunchDescription parse_launch_yaml(
   std::set<std::string> names;
   for (const auto& c : list) {
     if (!c.IsMap()) fail(file, c, "each component is a map with 'name' and 'class'");
-    check_keys(
-        file, c,
-        {"name", "class", "namespace", "process", "log_level", "parameters", "remappings", "qos"},
-        "a component");
+    check_keys(file, c,
+               {"name", "class", "namespace", "process", "log_level", "parameters", "remappings",
+                "qos", "respawn", "respawn_delay"},
+               "a component");
     ComponentSpec s;
     s.where = SourceLocation{file, c.Mark().line + 1};
     if (!c["name"]) fail(file, c, "component without 'name'");
@@ -211,6 +211,33 @@ static LaunchDescription parse_launch_yaml(
       fail(file, c["name"], "component name '" + s.name + "' is used twice");
     }
     if (auto n = c["process"]) s.process = scalar(file, n, "process");
+    if (auto n = c["respawn"]) {
+      if (!n.IsScalar() || !YAML::convert<bool>::decode(n, s.respawn)) {
+        fail(file, n, "component '" + s.name + "': 'respawn' must be true or false");
+      }
+    }
+    if (auto n = c["respawn_delay"]) {
+      if (!n.IsScalar() || !YAML::convert<double>::decode(n, s.respawn_delay) ||
+          !(s.respawn_delay >= 0.0 && s.respawn_delay <= 3600.0)) {
+        fail(file, n, "component '" + s.name + "': 'respawn_delay' must be 0 to 3600 seconds");
+      }
+    }
+    for (const auto& other : d.components) {
+      if (other.process == s.process &&
+          (other.respawn != s.respawn || other.respawn_delay != s.respawn_delay)) {
+        fail(file, c["respawn"] ? c["respawn"] : c,
+             "component '" + s.name + "': process '" + s.process +
+                 "' is respawned as a whole; its components must agree on respawn and "
+                 "respawn_delay ('" +
+                 other.name + "' does not)");
+      }
+    }
+    if ((s.respawn || s.respawn_delay > 0) && s.process.empty()) {
+      fail(file, c["respawn"] ? c["respawn"] : c["respawn_delay"],
+           "component '" + s.name +
+               "': respawn needs a 'process' (a split launch restarts "
+               "processes)");
+    }
     s.log_level = default_level;
     if (auto n = c["log_level"]) {
       try {
@@ -264,6 +291,16 @@ LaunchDescription load_launch_file(const std::string& path,
   std::stringstream ss;
   ss << in.rdbuf();
   return parse_launch(ss.str(), path, known_class);
+}
+
+bool LaunchDescription::respawns(const std::string& process) const {
+  const auto c = components_of(process);
+  return !c.empty() && c.front()->respawn;
+}
+
+double LaunchDescription::respawn_delay(const std::string& process) const {
+  const auto c = components_of(process);
+  return c.empty() ? 0.0 : c.front()->respawn_delay;
 }
 
 std::vector<std::string> LaunchDescription::processes() const {

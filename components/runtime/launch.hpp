@@ -10,6 +10,8 @@
 //       class: lookout::demo::SyntheticCamera
 //       namespace: /            # optional
 //       process: sensors        # optional: components of other processes run elsewhere
+//       respawn: true           # optional (split launches): restart the process when it ends
+//       respawn_delay: 1.0      # seconds before the restart (ROS 2 launch's semantics)
 //       log_level: debug        # optional
 //       parameters: {rate: 30.0, world: "$(dirname)/worlds/office_room.yaml"}
 //       remappings: {image: /camera/image_raw}
@@ -41,6 +43,8 @@ struct ComponentSpec {
   std::map<std::string, std::string> remappings;
   std::map<std::string, QosProfile> qos_overrides;
   spdlog::level::level_enum log_level = spdlog::level::info;
+  bool respawn = false;        // for its whole process: components of one process agree
+  double respawn_delay = 0.0;  // seconds
   SourceLocation where;
 };
 
@@ -53,6 +57,9 @@ struct LaunchDescription {
   // The distinct process names, in order of first appearance ("" is the launching process).
   std::vector<std::string> processes() const;
   std::vector<const ComponentSpec*> components_of(const std::string& process) const;
+  // Whether a process that ends is started again, and after how long (its components' setting).
+  bool respawns(const std::string& process) const;
+  double respawn_delay(const std::string& process) const;
   NodeOptions node_options(const ComponentSpec& spec, std::shared_ptr<Context> context) const;
 };
 

@@ -58,6 +58,12 @@ class Publisher {
     if (dds_get_publication_matched_status(writer_, &st) < 0) return 0;
     return st.current_count;
   }
+  // Readers in other processes ever matched: it grows when one joins, or comes back.
+  std::size_t remote_subscriptions_ever() const {
+    dds_publication_matched_status_t st{};
+    if (dds_get_publication_matched_status(writer_, &st) < 0) return 0;
+    return st.total_count;
+  }
   std::size_t local_subscription_count() const {
     return context_->local_subscription_count(topic_);
   }

@@ -281,6 +281,7 @@ void SearchManager::look(const lookout_msgs::msg::PlannedView& view) {
                 view.view_id, view.pan * 180 / std::numbers::pi, view.tilt * 180 / std::numbers::pi,
                 list);
   publish_status("looking");
+  look_matches_ = look_pub_->remote_subscriptions_ever();
   look_pub_->publish(std::move(req));
 }
 
@@ -409,7 +410,22 @@ void SearchManager::on_tick() {
       }
       break;
     case State::kLooking:
-      if (waited > result_timeout_) {
+      // A vision process that went away (killed, respawning) takes the view with it: wait for
+      // one to subscribe again, then ask it the view again.
+      if (look_pub_->subscription_count() == 0) {
+        if (!vision_lost_) {
+          logger().warn("vision is gone (nobody subscribes to '{}'): view {} waits for it",
+                        look_pub_->topic_name(), current_view_->view_id);
+          vision_lost_ = true;
+        }
+        waiting_since_ = now;
+      } else if (vision_lost_ || look_pub_->remote_subscriptions_ever() > look_matches_) {
+        // Back, or a new vision process matched before the lost one's lease ran out.
+        vision_lost_ = false;
+        logger().info("a vision process (re)joined: asking it view {} again",
+                      current_view_->view_id);
+        look(*current_view_);
+      } else if (waited > result_timeout_) {
         logger().warn("view {} skipped: vision did not answer within {:.0f} s",
                       current_view_->view_id, result_timeout_);
         skipped_views_.insert(current_view_->view_id);

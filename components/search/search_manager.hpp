@@ -99,6 +99,8 @@ class SearchManager : public runtime::Node {
   uint32_t goal_id_ = 0;
   int goal_node_ = -1;
   std::optional<lookout_msgs::msg::PlannedView> current_view_;
+  bool vision_lost_ = false;      // no subscriber to vision/look while a view waits
+  std::size_t look_matches_ = 0;  // vision/look's remote readers ever matched, at the last look
   runtime::Clock::time_point waiting_since_;
   runtime::Clock::time_point started_;
   runtime::Clock::time_point last_request_sent_;

@@ -186,6 +186,12 @@ void VisionComponent::on_look(const lookout_msgs::msg::LookRequest& request) {
     logger().warn("view {} rejected: {}", request.view_id, why);
     result_pub_->publish(std::move(r));
   };
+  // The manager asks a view again when a vision process joins (one respawned, say): the view
+  // already under way goes on.
+  if (active_ && active_->request.request_id == request.request_id &&
+      active_->request.view_id == request.view_id) {
+    return;
+  }
   if (active_)
     return reply_failed("vision is busy with view " + std::to_string(active_->request.view_id));
   for (const auto& name : request.objects) {

@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <regex>
 #include <set>
 
 #include "components/runtime/executor.hpp"
@@ -260,6 +261,62 @@ TEST(Search, SplitLaunchFindsWhatTheSingleContainerFinds) {
   };
   EXPECT_EQ(names(results(single)), names(results(split)));
   EXPECT_FALSE(names(results(split)).empty());
+}
+
+// The search in three processes, vision's respawned (ROS 2 launch's respawn): SIGKILL it after the
+// first find, and the search manager waits for the new one, asks it the view again and the
+// search ends with every object found.
+TEST(Search, KilledVisionProcessIsRespawnedAndTheSearchGoesOn) {
+  std::string launch = read_file(kSource + "/launch_scripts/sim_search.launch.yaml");
+  auto insert_after = [&](const std::string& line, const std::string& text) {
+    const auto at = launch.find(line);
+    ASSERT_NE(at, std::string::npos) << line;
+    launch.insert(at + line.size(), text);
+  };
+  insert_after("class: lookout::sim::Simulator", "\n    process: robot");
+  insert_after("class: lookout::search::Planner", "\n    process: search");
+  insert_after("class: lookout::search::Vision",
+               "\n    process: vision\n    respawn: true\n    respawn_delay: 0.5");
+  insert_after("class: lookout::search::SearchManager", "\n    process: search");
+  const TempDir dir("lookout-respawn");
+  write_file(dir / "respawn.launch.yaml", std::regex_replace(launch, std::regex("\\$\\(dirname\\)"),
+                                                             kSource + "/launch_scripts"));
+  const TempDir run("lookout-search");
+  auto args = search_args("sim_search.launch.yaml", "office_room.yaml", run);
+  args[1] = (dir / "respawn.launch.yaml").string();
+  // A database, so the respawned vision loads its objects instead of training them again.
+  args.insert(args.end(), {"--set", "vision.database:=" + (dir / "db").string()});
+  ChildProcess p(args);
+  // The first find, then the vision process killed outright.
+  pid_t vision = -1;
+  const auto until = std::chrono::steady_clock::now() + 300s;
+  while (vision < 0 && std::chrono::steady_clock::now() < until && !p.wait(100ms)) {
+    if (!std::filesystem::exists(run / "results.json")) continue;
+    try {
+      if (results(run)["found"].empty()) continue;
+    } catch (const nlohmann::json::exception&) {
+      continue;
+    }
+    for (const auto& entry : std::filesystem::directory_iterator("/proc")) {
+      const std::string cmdline = read_file(entry.path() / "cmdline");
+      if (cmdline.find(std::string("--process") + '\0' + "vision") != std::string::npos &&
+          cmdline.find((dir / "respawn.launch.yaml").string()) != std::string::npos) {
+        vision = std::stoi(entry.path().filename().string());
+      }
+    }
+  }
+  ASSERT_GT(vision, 0) << p.err();
+  kill(vision, SIGKILL);
+  ASSERT_EQ(p.wait(600s), 0) << p.err();
+  const std::string log = p.err();
+  EXPECT_NE(log.find("process 'vision' (pid " + std::to_string(vision) +
+                     ") ended: signal 9 (137); respawning it in 0.5 s"),
+            std::string::npos)
+      << log;
+  EXPECT_NE(log.find("asking it view"), std::string::npos) << log;
+  const auto j = results(run);
+  EXPECT_EQ(j["state"], "done");
+  expect_every_object(j);
 }
 
 TEST(Search, UnknownObjectIsRejectedWithAClearStatus) {

@@ -128,3 +128,25 @@ TEST(Launch, FuzzFindingsAreErrors) {
 TEST(Parameters, CommandLineAliasesAreRefused) {
   EXPECT_THROW(parse_parameter_argument("x:=&a [*a]"), ParameterError);
 }
+
+TEST(Launch, RespawnIsAProcessSetting) {
+  const auto d = parse_launch(
+      "components:\n  - {name: a, class: Cam, process: p, respawn: true, respawn_delay: 1.5}\n"
+      "  - {name: b, class: Cam, process: p, respawn: true, respawn_delay: 1.5}\n"
+      "  - {name: c, class: Cam, process: q}\n",
+      "/tmp/x.launch.yaml");
+  EXPECT_TRUE(d.respawns("p"));
+  EXPECT_DOUBLE_EQ(d.respawn_delay("p"), 1.5);
+  EXPECT_FALSE(d.respawns("q"));
+  auto e = error_of(
+      "components:\n  - {name: a, class: Cam, process: p, respawn: true}\n"
+      "  - {name: b, class: Cam, process: p}\n");
+  EXPECT_NE(e.find(":3: component 'b': process 'p' is respawned as a whole"), std::string::npos)
+      << e;
+  e = error_of("components:\n  - {name: a, class: Cam, respawn: true}\n");
+  EXPECT_NE(e.find("respawn needs a 'process'"), std::string::npos) << e;
+  e = error_of("components:\n  - {name: a, class: Cam, process: p, respawn_delay: -1}\n");
+  EXPECT_NE(e.find("'respawn_delay' must be 0 to 3600 seconds"), std::string::npos) << e;
+  e = error_of("components:\n  - {name: a, class: Cam, process: p, respawn: sometimes}\n");
+  EXPECT_NE(e.find("'respawn' must be true or false"), std::string::npos) << e;
+}
