@@ -69,14 +69,14 @@ nlohmann::json results_json(const SearchRecord& r) {
   j["request_id"] = r.request_id;
   j["state"] = r.state;
   j["planner"] = r.plan ? r.plan->planner : "";
-  j["r.roomsrequested"] = r.rooms;
+  j["rooms_requested"] = r.rooms;
   j["end_reason"] = r.end_reason;
   j["objects_requested"] = r.requested;
   j["objects_left"] = r.left;
   j["views_processed"] = r.views_done;
-  j["r.imagestaken"] = r.images;
+  j["images_taken"] = r.images;
   j["zooms"] = r.zooms;
-  j["r.robot_time_ss"] = r.robot_time_s;
+  j["robot_time_s"] = r.robot_time_s;
   j["wall_time_s"] = r.wall_time_s;
   j["skipped_views"] = r.skipped_views;
   j["unreachable_nodes"] = r.unreachable_nodes;
@@ -102,7 +102,7 @@ nlohmann::json results_json(const SearchRecord& r) {
     o["training_features"] = f.training_features;
     o["node"] = f.node_id;
     o["view"] = f.view_id;
-    o["r.robot_time_ss"] = f.robot_time;
+    o["robot_time_s"] = f.robot_time;
     if (auto t = truth.find(f.object); t != truth.end()) {
       o["true_position"] = t->second;
       o["error_m"] = std::hypot(f.position.x - t->second[0], f.position.y - t->second[1],
@@ -287,7 +287,7 @@ std::string summary(const SearchRecord& r) {
                  (left.empty() ? "none" : left) + "\n";
   }
   if (!r.rooms.empty()) uncovered += "  rooms requested: " + joined(r.rooms, number) + "\n";
-  if ((r.state == "failed")) uncovered += "  failed: " + r.end_reason + "\n";
+  if (r.state == "failed") uncovered += "  failed: " + r.end_reason + "\n";
   return table + totals + uncovered;
 }
 

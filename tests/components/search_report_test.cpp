@@ -65,6 +65,22 @@ TEST(SearchReport, ResultsJsonIsReplacedWholeAndAFailedWriteKeepsThePreviousFile
   fs::remove_all(dir);
 }
 
+// The keys the README promises for results.json, each present.
+TEST(SearchReport, ResultsJsonHasTheDocumentedKeys) {
+  const auto j = results_json(a_record());
+  for (const char* key :
+       {"state", "end_reason", "planner", "objects_requested", "rooms_requested", "objects_left",
+        "views_processed", "images_taken", "zooms", "robot_time_s", "wall_time_s",
+        "skipped_views", "unreachable_nodes", "pairs_at_unreachable_nodes", "found"}) {
+    EXPECT_TRUE(j.contains(key)) << key;
+  }
+  for (const char* key : {"object", "position", "distance_m", "distance_method",
+                          "matched_features", "training_features", "node", "view",
+                          "robot_time_s"}) {
+    EXPECT_TRUE(j["found"][0].contains(key)) << key;
+  }
+}
+
 TEST(SearchReport, SummaryListsEveryObjectAskedFor) {
   const std::string s = summary(a_record());
   EXPECT_NE(s.find("book        yes    (1.00, 2.00, 0.50)"), std::string::npos) << s;
