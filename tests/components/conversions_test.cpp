@@ -119,8 +119,10 @@ TEST(Conversions, OctomapMessageRoundTrips) {
     }
     return std::string();
   };
+  ASSERT_GE(m.data.size(), 4u);
   auto bad = m;
-  bad.data.resize(bad.data.size() - 2);
+  bad.data.pop_back();  // one node's two bytes short
+  bad.data.pop_back();
   EXPECT_NE(error(bad).find("/octomap_binary: corrupt data"), std::string::npos) << error(bad);
   bad = m;
   bad.data.push_back(0);

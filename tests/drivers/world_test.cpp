@@ -171,6 +171,19 @@ TEST(WorldTest, NegativeSize) {
                13, "objects[0].width", "must be positive");
 }
 
+// A fuzz finding (issue 21): a crop far outside int overflowed a conversion (UBSan).
+TEST(WorldTest, HugeTextureCropIsAnError) {
+  expect_error(valid_world("  - {name: box, texture: box.png, texture_crop: [1e30, 0, 340, 480], "
+                           "width: 0.2, height: 0.1, depth: 0.1, position: [2.0, 1.0, 0.0]}"),
+               13, "objects[0].texture_crop", "must be whole pixels");
+}
+
+// Anchors and aliases are refused in world files as in every file the project reads.
+TEST(WorldTest, AliasesAreRefused) {
+  expect_error("name: &n w\nwalls: []\nnodes: []\nobjects: []\nstart: *n\n", 1, "(yaml)",
+               "anchors and aliases");
+}
+
 TEST(WorldTest, UnknownKeyIsATypo) {
   expect_error(valid_world("  - {name: box, texture: box.png, widht: 0.2, height: 0.1, depth: "
                            "0.1, position: [2.0, 1.0, 0.0]}"),
