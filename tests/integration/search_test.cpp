@@ -6,7 +6,6 @@
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
-#include <regex>
 #include <set>
 
 #include "components/runtime/executor.hpp"
@@ -279,8 +278,12 @@ TEST(Search, KilledVisionProcessIsRespawnedAndTheSearchGoesOn) {
                "\n    process: vision\n    respawn: true\n    respawn_delay: 0.5");
   insert_after("class: lookout::search::SearchManager", "\n    process: search");
   const TempDir dir("lookout-respawn");
-  write_file(dir / "respawn.launch.yaml", std::regex_replace(launch, std::regex("\\$\\(dirname\\)"),
-                                                             kSource + "/launch_scripts"));
+  // The launch file now lives elsewhere: its $(dirname) paths point at the shipped folder.
+  const std::string token = "$(dirname)";
+  for (auto at = launch.find(token); at != std::string::npos; at = launch.find(token, at)) {
+    launch.replace(at, token.size(), kSource + "/launch_scripts");
+  }
+  write_file(dir / "respawn.launch.yaml", launch);
   const TempDir run("lookout-search");
   auto args = search_args("sim_search.launch.yaml", "office_room.yaml", run);
   args[1] = (dir / "respawn.launch.yaml").string();
