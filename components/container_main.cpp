@@ -290,10 +290,11 @@ int supervise(const Args& a, const LaunchDescription& d, const char* self) {
       respawn_at.clear();
       break;
     }
-    // One process ending ends the launch (a finished search, or a failure): stop the others.
-    log->info("process '{}' (pid {}) ended: {}; stopping the other {}", names[pid], pid,
-              describe_status(status), g_children.size());
-    forward_signal(SIGTERM);
+    // One process ending ends the launch (a finished search, or a failure): stop the others,
+    // once (a second signal makes a process quit at once, without its shutdown).
+    log->info("process '{}' (pid {}) ended: {}; {} the other {}", names[pid], pid,
+              describe_status(status), g_stopping ? "waiting for" : "stopping", g_children.size());
+    if (!g_stopping) forward_signal(SIGTERM);
     if (!kill_at) kill_at = std::chrono::steady_clock::now() + kStopTimeout;
   }
   return result;

@@ -219,7 +219,7 @@ TEST(Dds, SplitLaunchSupervisorStopsItsChildren) {
   EXPECT_NE(err.find("has not stopped 10 s after SIGTERM: sending SIGKILL"), std::string::npos)
       << err;
   EXPECT_NE(err.find("ended: signal 9 (137)"), std::string::npos) << err;
-  EXPECT_NE(err.find("ended: exit code 0; stopping the other 1"), std::string::npos) << err;
+  EXPECT_NE(err.find("ended: exit code 0; waiting for the other 1"), std::string::npos) << err;
 }
 
 TEST(Dds, InvalidSamplesFromOutsideAreDroppedBeforeTheCallback) {
