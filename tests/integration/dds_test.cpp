@@ -207,9 +207,9 @@ TEST(Dds, SplitLaunchSupervisorStopsItsChildren) {
   ChildProcess container({kContainer, launch.string()});
   const auto children = wait_for_children(container);
   ASSERT_EQ(children.size(), 2u) << container.err();
+  std::this_thread::sleep_for(2s);  // both running (a child just forked may not have its group yet)
   for (pid_t c : children) EXPECT_EQ(getpgid(c), c);
-  std::this_thread::sleep_for(2s);  // both running
-  kill(children[1], SIGSTOP);       // a child that cannot stop itself
+  kill(children[1], SIGSTOP);  // a child that cannot stop itself
   container.signal(SIGINT);
   EXPECT_TRUE(ends_within(children[0], 10s));
   const auto code = container.wait(30s);
