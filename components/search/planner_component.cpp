@@ -163,8 +163,9 @@ void PlannerComponent::describe_camera() {
     return;
   }
   try {
-    options_ = with_camera(options_, *camera_info_, *frame_info_);
-    options_.validate();
+    planning::PlannerOptions with = with_camera(options_, *camera_info_, *frame_info_);
+    with.validate();
+    options_ = with;
   } catch (const std::invalid_argument& e) {
     logger().error("{}; waiting for another frame", e.what());
     camera_info_.reset();
