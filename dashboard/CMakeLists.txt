@@ -22,5 +22,5 @@ target_include_directories(lookout_dashboard_core SYSTEM PUBLIC ${CIVETWEB_INCLU
 target_link_libraries(lookout_dashboard_core PUBLIC lookout_idl nlohmann_json::nlohmann_json
                       spdlog::spdlog ${OpenCV_LIBS} ${CIVETWEB_LIBRARY} Threads::Threads)
 
-add_executable(lookout_dashboard main.cpp)
+add_executable(lookout_dashboard dashboard_main.cpp)
 target_link_libraries(lookout_dashboard PRIVATE lookout_dashboard_core lookout_runtime)

@@ -3,7 +3,7 @@ if(TARGET lookout_sim_world)
   add_library(lookout_vision_eval STATIC vision_eval.cpp)
   target_link_libraries(lookout_vision_eval PUBLIC lookout_vision lookout_sim_world
                                                    nlohmann_json::nlohmann_json)
-  add_executable(lookout-eval main.cpp)
+  add_executable(lookout-eval eval_main.cpp)
   target_link_libraries(lookout-eval PRIVATE lookout_vision_eval)
   target_compile_definitions(lookout-eval
                              PRIVATE LOOKOUT_WORLDS_DIR="${PROJECT_SOURCE_DIR}/launch_scripts/worlds")

@@ -5,7 +5,7 @@ if(TARGET lookout_sim_octomap AND TARGET lookout_planning_octomap AND TARGET loo
   add_library(lookout_plan_coverage STATIC coverage.cpp)
   target_link_libraries(lookout_plan_coverage PUBLIC lookout_sim_octomap lookout_sim_planning
                                                      lookout_planning_octomap)
-  add_executable(lookout-octomap main.cpp)
+  add_executable(lookout-octomap octomap_main.cpp)
   target_link_libraries(lookout-octomap PRIVATE lookout_plan_coverage)
 else()
   message(STATUS "lookout-octomap: simulator or OctoMap planner not in the build, skipped")

@@ -2,7 +2,7 @@
 # (drivers/sim, target lookout_sim_planning) for --world and OpenCV for --png.
 if(TARGET lookout_sim_planning)
   find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
-  add_executable(lookout-plan main.cpp)
+  add_executable(lookout-plan plan_main.cpp)
   target_link_libraries(lookout-plan PRIVATE lookout_sim_planning lookout_planning ${OpenCV_LIBS})
   if(TARGET lookout_planning_octomap AND TARGET lookout_sim_octomap)
     target_link_libraries(lookout-plan PRIVATE lookout_planning_octomap lookout_sim_octomap)

@@ -1,4 +1,4 @@
-#include "components/search/planner_component.hpp"
+#include "components/search/planner.hpp"
 
 #include <chrono>
 #include <cmath>
@@ -13,7 +13,7 @@
 
 namespace lookout::search {
 
-PlannerComponent::PlannerComponent(const runtime::NodeOptions& o) : Node(o) {
+Planner::Planner(const runtime::NodeOptions& o) : Node(o) {
   const auto objects_file = declare_parameter<std::string>(
       "objects_file", "", {"objects file: the objects the robot knows (docs/objects_format.md)"});
   const auto map_file = declare_parameter<std::string>(
@@ -91,7 +91,7 @@ PlannerComponent::PlannerComponent(const runtime::NodeOptions& o) : Node(o) {
                 octomap_file.empty() ? "/octomap_binary" : octomap_file, request_sub->topic_name());
 }
 
-std::string PlannerComponent::missing_for(const std::string& planner_name) const {
+std::string Planner::missing_for(const std::string& planner_name) const {
   std::vector<std::string> missing;
   if (!problem_.grid) missing.push_back("/map");
   if (!have_graph_) missing.push_back("/nav_graph");
@@ -104,13 +104,13 @@ std::string PlannerComponent::missing_for(const std::string& planner_name) const
   return out;
 }
 
-void PlannerComponent::retry_waiting() {
+void Planner::retry_waiting() {
   if (waiting_ && missing_for(waiting_->planner).empty()) {
     handle_request(*std::exchange(waiting_, std::nullopt));
   }
 }
 
-const planning::ViewPlanner& PlannerComponent::planner(const std::string& which_or_empty) {
+const planning::ViewPlanner& Planner::planner(const std::string& which_or_empty) {
   const std::string which = which_or_empty.empty() ? default_planner_ : which_or_empty;
   if (auto it = planners_.find(which); it != planners_.end()) return *it->second;
   std::unique_ptr<planning::ViewPlanner> made;
@@ -127,7 +127,7 @@ const planning::ViewPlanner& PlannerComponent::planner(const std::string& which_
   return *planners_.emplace(which, std::move(made)).first->second;
 }
 
-void PlannerComponent::on_octomap(const octomap_msgs::msg::Octomap& m) {
+void Planner::on_octomap(const octomap_msgs::msg::Octomap& m) {
   std::lock_guard lock(mutex_);
   if (octree_) return;  // the planners hold the first; a later map would need a replan
   try {
@@ -141,21 +141,21 @@ void PlannerComponent::on_octomap(const octomap_msgs::msg::Octomap& m) {
   retry_waiting();
 }
 
-void PlannerComponent::on_camera_info(const sensor_msgs::msg::CameraInfo& c) {
+void Planner::on_camera_info(const sensor_msgs::msg::CameraInfo& c) {
   std::lock_guard lock(mutex_);
   if (have_camera_) return;
   camera_info_ = c;
   describe_camera();
 }
 
-void PlannerComponent::on_frame_info(const lookout_msgs::msg::CameraFrameInfo& f) {
+void Planner::on_frame_info(const lookout_msgs::msg::CameraFrameInfo& f) {
   std::lock_guard lock(mutex_);
   if (have_camera_) return;
   frame_info_ = f;
   describe_camera();
 }
 
-void PlannerComponent::describe_camera() {
+void Planner::describe_camera() {
   // The camera info and the frame info of one frame share its stamp.
   if (!camera_info_ || !frame_info_ ||
       camera_info_->header.stamp.sec != frame_info_->header.stamp.sec ||
@@ -183,7 +183,7 @@ void PlannerComponent::describe_camera() {
   retry_waiting();
 }
 
-void PlannerComponent::on_map(const nav_msgs::msg::OccupancyGrid& m) {
+void Planner::on_map(const nav_msgs::msg::OccupancyGrid& m) {
   std::lock_guard lock(mutex_);
   try {
     problem_.grid = to_planning_grid(m, options_.cell_size);
@@ -196,7 +196,7 @@ void PlannerComponent::on_map(const nav_msgs::msg::OccupancyGrid& m) {
   retry_waiting();
 }
 
-void PlannerComponent::on_graph(const lookout_msgs::msg::NavGraph& g) {
+void Planner::on_graph(const lookout_msgs::msg::NavGraph& g) {
   std::lock_guard lock(mutex_);
   planning::NavigationGraph graph = to_planning_graph(g);
   try {
@@ -212,12 +212,12 @@ void PlannerComponent::on_graph(const lookout_msgs::msg::NavGraph& g) {
   retry_waiting();
 }
 
-void PlannerComponent::on_request(const lookout_msgs::msg::SearchRequest& request) {
+void Planner::on_request(const lookout_msgs::msg::SearchRequest& request) {
   std::lock_guard lock(mutex_);
   handle_request(request);
 }
 
-void PlannerComponent::handle_request(const lookout_msgs::msg::SearchRequest& request) {
+void Planner::handle_request(const lookout_msgs::msg::SearchRequest& request) {
   if (have_plan_ && request.request_id == request_id_) {
     publish_plan("repeated request");  // a manager that missed the plan asks again
     return;
@@ -258,7 +258,7 @@ void PlannerComponent::handle_request(const lookout_msgs::msg::SearchRequest& re
   replan(robot_node_);
 }
 
-void PlannerComponent::replan(int start) {
+void Planner::replan(int start) {
   planning::PlanningProblem p;
   p.map = problem_.map;
   p.grid = problem_.grid;
@@ -310,7 +310,7 @@ void PlannerComponent::replan(int start) {
   publish_plan(revision_ == 0 ? "new request" : "repaired");
 }
 
-void PlannerComponent::publish_error(uint32_t request_id, const std::string& error) {
+void Planner::publish_error(uint32_t request_id, const std::string& error) {
   logger().warn("request {} cannot be planned: {}", request_id, error);
   auto msg = std::make_unique<lookout_msgs::msg::ViewPlan>();
   msg->header.frame_id = "map";
@@ -321,7 +321,7 @@ void PlannerComponent::publish_error(uint32_t request_id, const std::string& err
   plan_pub_->publish(std::move(msg));
 }
 
-void PlannerComponent::on_update(const lookout_msgs::msg::PlanUpdate& update) {
+void Planner::on_update(const lookout_msgs::msg::PlanUpdate& update) {
   std::lock_guard lock(mutex_);
   if (!have_plan_ || update.request_id != request_id_) return;
   bool changed = false;
@@ -363,7 +363,7 @@ void PlannerComponent::on_update(const lookout_msgs::msg::PlanUpdate& update) {
   }
 }
 
-void PlannerComponent::publish_plan(const std::string& why) {
+void Planner::publish_plan(const std::string& why) {
   auto msg = std::make_unique<lookout_msgs::msg::ViewPlan>();
   msg->header.frame_id = "map";
   msg->request_id = request_id_;
@@ -407,5 +407,5 @@ void PlannerComponent::publish_plan(const std::string& why) {
 }  // namespace lookout::search
 
 LOOKOUT_REGISTER_COMPONENT(
-    lookout::search::PlannerComponent, "lookout::search::Planner",
+    lookout::search::Planner, "lookout::search::Planner",
     "plans the views of a search (grid, octomap or exhaustive) and keeps the plan current")

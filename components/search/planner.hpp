@@ -47,9 +47,9 @@
 
 namespace lookout::search {
 
-class PlannerComponent : public runtime::Node {
+class Planner : public runtime::Node {
  public:
-  explicit PlannerComponent(const runtime::NodeOptions& options);
+  explicit Planner(const runtime::NodeOptions& options);
 
  private:
   void on_request(const lookout_msgs::msg::SearchRequest& request);

@@ -35,9 +35,9 @@
 
 namespace lookout::search {
 
-class VisionComponent : public runtime::Node {
+class Vision : public runtime::Node {
  public:
-  explicit VisionComponent(const runtime::NodeOptions& options);
+  explicit Vision(const runtime::NodeOptions& options);
   const vision::ObjectDatabase& database() const { return db_; }
 
  private:

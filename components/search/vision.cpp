@@ -1,4 +1,4 @@
-#include "components/search/vision_component.hpp"
+#include "components/search/vision.hpp"
 
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
@@ -29,7 +29,7 @@ uint8_t distance_method(const vision::DistanceEstimate& d) {
 
 }  // namespace
 
-VisionComponent::VisionComponent(const runtime::NodeOptions& o) : Node(o) {
+Vision::Vision(const runtime::NodeOptions& o) : Node(o) {
   // First, so that the parameters below default to the file's values and override them.
   const std::string options_file = declare_parameter<std::string>(
       "options", "",
@@ -111,7 +111,7 @@ VisionComponent::VisionComponent(const runtime::NodeOptions& o) : Node(o) {
   watchdog_ = create_timer(std::chrono::milliseconds(50), [this] { on_watchdog(); });
 }
 
-void VisionComponent::train(const std::string& models, const std::vector<std::string>& backgrounds,
+void Vision::train(const std::string& models, const std::vector<std::string>& backgrounds,
                             const std::string& cache) {
   std::vector<vision::KnownObject> catalogue;
   if (!models.empty()) catalogue = vision::load_objects_file(models);
@@ -175,7 +175,7 @@ void VisionComponent::train(const std::string& models, const std::vector<std::st
   }
 }
 
-void VisionComponent::on_look(const lookout_msgs::msg::LookRequest& request) {
+void Vision::on_look(const lookout_msgs::msg::LookRequest& request) {
   std::lock_guard lock(mutex_);
   auto reply_failed = [&](const std::string& why) {
     lookout_msgs::msg::LookResult r;
@@ -206,7 +206,7 @@ void VisionComponent::on_look(const lookout_msgs::msg::LookRequest& request) {
   command(vision::CameraState{request.pan, request.tilt, 1.0});
 }
 
-void VisionComponent::command(const vision::CameraState& wanted, bool retry) {
+void Vision::command(const vision::CameraState& wanted, bool retry) {
   Active& a = *active_;
   // A window beyond the head's reach is looked at from as close as it goes: the frame then
   // reports where the camera really pointed, and the search uses that.
@@ -226,21 +226,21 @@ void VisionComponent::command(const vision::CameraState& wanted, bool retry) {
   ptz_pub_->publish(std::move(c));
 }
 
-void VisionComponent::on_frame_info(const lookout_msgs::msg::CameraFrameInfo& info) {
+void Vision::on_frame_info(const lookout_msgs::msg::CameraFrameInfo& info) {
   std::lock_guard lock(mutex_);
   if (!active_ || info.ptz.command_id != active_->command_id || !info.ptz.settled) return;
   if (!active_->settled_info) active_->settled_info = info;
   try_process();
 }
 
-void VisionComponent::on_image(std::shared_ptr<const sensor_msgs::msg::Image> image) {
+void Vision::on_image(std::shared_ptr<const sensor_msgs::msg::Image> image) {
   std::lock_guard lock(mutex_);
   images_[key(image->header.stamp)] = std::move(image);
   while (images_.size() > 8) images_.erase(images_.begin());
   try_process();
 }
 
-void VisionComponent::try_process() {
+void Vision::try_process() {
   if (!active_ || !active_->settled_info) return;
   Active& a = *active_;
   const auto info = *a.settled_info;
@@ -291,14 +291,14 @@ void VisionComponent::try_process() {
   }
 }
 
-void VisionComponent::model_processing(std::size_t objects) {
+void Vision::model_processing(std::size_t objects) {
   Active& a = *active_;
   a.last_processing_s = processing_per_object_s_ * static_cast<double>(objects);
   if (a.last_processing_s <= 0.0) return;
   wait_pub_->publish(runtime::to_stamp<builtin_interfaces::msg::Duration>(a.last_processing_s));
 }
 
-void VisionComponent::log_transition(const vision::Frame& frame, const vision::Transition& t) {
+void Vision::log_transition(const vision::Frame& frame, const vision::Transition& t) {
   if (!logger().should_log(spdlog::level::debug)) return;
   std::string what = fmt::format(
       "view {} frame {} ({}, pan {:.1f} tilt {:.1f} deg, zoom {:.2f}): "
@@ -319,7 +319,7 @@ void VisionComponent::log_transition(const vision::Frame& frame, const vision::T
   logger().debug("{}", what);
 }
 
-void VisionComponent::publish_detections(const vision::Frame& frame,
+void Vision::publish_detections(const vision::Frame& frame,
                                          const lookout_msgs::msg::CameraFrameInfo& info,
                                          vision::SearchStep step) {
   Active& a = *active_;
@@ -369,7 +369,7 @@ void VisionComponent::publish_detections(const vision::Frame& frame,
   detections_pub_->publish(std::move(d));
 }
 
-void VisionComponent::finish(uint8_t status, const std::string& error) {
+void Vision::finish(uint8_t status, const std::string& error) {
   Active& a = *active_;
   auto r = std::make_unique<lookout_msgs::msg::LookResult>();
   r->request_id = a.request.request_id;
@@ -407,7 +407,7 @@ void VisionComponent::finish(uint8_t status, const std::string& error) {
   result_pub_->publish(std::move(r));
 }
 
-void VisionComponent::on_watchdog() {
+void Vision::on_watchdog() {
   std::lock_guard lock(mutex_);
   if (!active_) return;
   const double waited =
@@ -426,5 +426,5 @@ void VisionComponent::on_watchdog() {
 
 }  // namespace lookout::search
 
-LOOKOUT_REGISTER_COMPONENT(lookout::search::VisionComponent, "lookout::search::Vision",
+LOOKOUT_REGISTER_COMPONENT(lookout::search::Vision, "lookout::search::Vision",
                            "three-step visual search of one view: RFCH, zoom windows, SIFT")
