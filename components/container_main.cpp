@@ -2,6 +2,7 @@
 //
 //   lookout_container LAUNCH.yaml [--process NAME] [--only NAME] [--duration SECONDS]
 //                                 [--domain N] [--check] [--set COMPONENT.KEY:=VALUE]...
+//                                 [--resume RUN_DIR]
 //   lookout_container --run CLASS [--name NAME] [--namespace NS] [-p key:=value]...
 //                                 [-r from:=to]... [--log-level LEVEL] [--duration SECONDS]
 //   lookout_container --list
@@ -56,7 +57,8 @@ struct Args {
 [[noreturn]] void usage_error(const std::string& what) {
   std::cerr << "lookout_container: " << what << "\n"
             << "usage: lookout_container LAUNCH.yaml [--process NAME] [--only NAME] "
-               "[--duration SECONDS] [--domain N] [--check] [--set COMPONENT.KEY:=VALUE]...\n"
+               "[--duration SECONDS] [--domain N] [--check] [--set COMPONENT.KEY:=VALUE]... "
+               "[--resume RUN_DIR]\n"
             << "       lookout_container --run CLASS [--name NAME] [--namespace NS] "
                "[-p key:=value]... [-r from:=to]... [--log-level LEVEL] [--duration SECONDS]\n"
             << "       lookout_container --list\n";
@@ -102,6 +104,11 @@ Args parse_args(int argc, char** argv) {
       a.remaps.push_back(value());
     } else if (s == "--set") {
       a.sets.push_back(value());
+    } else if (s == "--resume") {
+      // The search whose results.json is in RUN_DIR goes on (the search manager is 'search').
+      const std::string dir = value();
+      a.sets.push_back("search.run_dir:=" + dir);
+      a.sets.push_back("search.resume:=true");
     } else if (s == "--log-level") {
       a.log_level = value();
     } else if (s == "-h" || s == "--help") {

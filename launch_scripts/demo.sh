@@ -2,12 +2,14 @@
 # Installs what is missing, builds, and runs a search in the simulator: the robot searches the
 # world for its objects, room by room, and reports where each one is.
 #   launch_scripts/demo.sh [--world FILE] [--objects-file FILE] [--objects A,B] [--rooms 0,2]
-#                          [--planner P] [--split] [--launch FILE]
+#                          [--planner P] [--split] [--launch FILE] [--resume RUN_DIR]
 # The simulator renders the world; the search knows only the objects file (default: the world's
 # own objects, written by `lookout objects` into the run folder), so --objects-file can give it
 # other photos, or objects that are not there. P: octomap (the launch files' default), grid (the
 # paper's) or exhaustive (the baseline: every node, every pan direction, every object). Writes
-# runs/<date-time>/: results.json (as objects are found), search.log and map.png.
+# runs/<date-time>/: results.json (as objects are found), search.log and map.png. --resume carries
+# on the search of an earlier run folder (killed, say): what it found stays found, the views it
+# searched are not searched again.
 set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 world="$root/launch_scripts/worlds/office_room.yaml"
@@ -16,6 +18,7 @@ objects_file=""
 rooms=""
 planner=""
 launch="$root/launch_scripts/sim_search.launch.yaml"
+resume=""
 while [ $# -gt 0 ]; do
   case "$1" in
     --world) world=$(realpath "$2"); shift 2 ;;
@@ -25,7 +28,8 @@ while [ $# -gt 0 ]; do
     --planner) planner=$2; shift 2 ;;
     --split) launch="$root/launch_scripts/sim_search_split.launch.yaml"; shift ;;
     --launch) launch=$(realpath "$2"); shift 2 ;;
-    -h|--help) sed -n 2,10p "$0"; exit 0 ;;
+    --resume) resume=$(realpath "$2"); shift 2 ;;
+    -h|--help) sed -n 2,13p "$0"; exit 0 ;;
     *) echo "demo.sh: unknown argument $1" >&2; exit 2 ;;
   esac
 done
@@ -34,7 +38,13 @@ done
   { echo "demo.sh: no objects file $objects_file" >&2; exit 2; }
 "$root/launch_scripts/setup.sh"
 build_dir=${LOOKOUT_BUILD_DIR:-$root/build}
-run_dir="$root/runs/$(date +%Y%m%d-%H%M%S)"
+if [ -n "$resume" ]; then
+  [ -f "$resume/results.json" ] || { echo "demo.sh: no results.json in $resume" >&2; exit 2; }
+  run_dir=$resume
+  [ -z "$objects_file" ] && [ -f "$run_dir/objects.yaml" ] && objects_file="$run_dir/objects.yaml"
+else
+  run_dir="$root/runs/$(date +%Y%m%d-%H%M%S)"
+fi
 mkdir -p "$run_dir"
 export CYCLONEDDS_URI=${CYCLONEDDS_URI:-file://$root/config/cyclonedds_loopback.xml}
 if [ -z "$objects_file" ]; then
@@ -51,6 +61,7 @@ sets=(--set "sim.world:=$world" --set "planner.objects_file:=$objects_file"
 [ -n "$objects" ] && sets+=(--set "search.objects:=[$objects]")
 [ -n "$rooms" ] && sets+=(--set "search.rooms:=[$rooms]")
 [ -n "$planner" ] && sets+=(--set "planner.planner:=$planner")
+[ -n "$resume" ] && sets+=(--resume "$run_dir")
 echo "demo: searching $(basename "$world") for the objects of $objects_file (run folder $run_dir)"
-"$build_dir/components/lookout_container" "$launch" "${sets[@]}" 2>&1 | tee "$run_dir/search.log"
+"$build_dir/components/lookout_container" "$launch" "${sets[@]}" 2>&1 | tee -a "$run_dir/search.log"
 echo "demo: results in $run_dir/results.json, map in $run_dir/map.png"

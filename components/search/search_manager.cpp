@@ -42,6 +42,16 @@ SearchManager::SearchManager(const runtime::NodeOptions& o) : Node(o) {
     auto_rooms_.push_back(static_cast<int32_t>(r));
   }
   run_dir_ = declare_parameter<std::string>("run_dir", "", {"folder for results.json and map.png"});
+  if (declare_parameter<bool>(
+          "resume", false,
+          {"carry on the search of run_dir's results.json (lookout_container --resume RUN_DIR)"})) {
+    if (run_dir_.empty()) reject_parameter("resume", "needs run_dir, the folder to resume");
+    try {
+      resumed_ = read_results_file(std::filesystem::path(run_dir_) / "results.json");
+    } catch (const std::invalid_argument& e) {
+      reject_parameter("resume", e.what());
+    }
+  }
   shutdown_when_done_ = declare_parameter<bool>("shutdown_when_done", false,
                                                 {"stop the process when the search ends"});
   result_timeout_ = declare_parameter<double>(
@@ -164,6 +174,9 @@ void SearchManager::start(uint32_t request_id, std::vector<std::string> objects,
     path_nodes_.push_back(base_->node_id);
   }
   found_.clear();
+  searched_views_.clear();
+  resuming_ = false;
+  robot_time_offset_ = robot_time_ = 0.0;
   views_done_ = images_ = zooms_ = 0;
   started_ = runtime::Clock::now();
   state_ = State::kPlanning;
@@ -172,6 +185,57 @@ void SearchManager::start(uint32_t request_id, std::vector<std::string> objects,
                 rooms_.empty() ? "" : " in room " + joined(rooms_, number));
   write_results();
   publish_status("planning");
+}
+
+void SearchManager::resume() {
+  const SearchRecord r = *std::exchange(resumed_, std::nullopt);
+  start(r.request_id, r.requested, r.rooms, r.planner);
+  for (const auto& f : r.found) {
+    found_.push_back(Found{f});
+    found_pub_->publish(f);  // latched: what was found before the restart is on /search/found too
+    if (unique_.count(f.object)) std::erase(sought_, f.object);
+  }
+  views_done_ = r.views_done;
+  images_ = r.images;
+  zooms_ = r.zooms;
+  robot_time_offset_ = robot_time_ = r.robot_time_s;
+  searched_views_ = r.searched_views;
+  resuming_ = true;
+  logger().info("resuming search {} from {}: {} found, {} views searched, {:.0f} s of robot time",
+                request_id_, run_dir_, found_.size(), searched_views_.size(), robot_time_);
+  write_results();
+}
+
+void SearchManager::skip_searched_views(bool first_plan) {
+  std::vector<uint32_t> already;
+  for (const auto& v : plan_->views) {
+    if (v.status != lookout_msgs::msg::PlannedView::PENDING || done_views_.count(v.view_id))
+      continue;
+    const bool searched =
+        std::any_of(searched_views_.begin(), searched_views_.end(), [&](const auto& s) {
+          return s.node == v.node_id && std::abs(s.pan - v.pan) < 1e-6 &&
+                 std::abs(s.tilt - v.tilt) < 1e-6;
+        });
+    if (searched) {
+      done_views_.insert(v.view_id);
+      already.push_back(v.view_id);
+    }
+  }
+  std::vector<std::string> found;
+  if (first_plan) {
+    for (const auto& f : found_) {
+      if (unique_.count(f.msg.object)) found.push_back(f.msg.object);
+    }
+  }
+  if (already.empty() && found.empty()) return;
+  logger().info("resumed: {} planned view(s) already searched, {} object(s) already found",
+                already.size(), found.size());
+  auto u = std::make_unique<lookout_msgs::msg::PlanUpdate>();
+  u->request_id = request_id_;
+  u->found_objects = found;
+  u->done_views = already;
+  u->robot_node = current_node_;
+  update_pub_->publish(std::move(u));
 }
 
 void SearchManager::on_plan(const lookout_msgs::msg::ViewPlan& plan) {
@@ -193,6 +257,7 @@ void SearchManager::on_plan(const lookout_msgs::msg::ViewPlan& plan) {
     logger().info("plan: {} views at {} nodes ({} of {} object-cell pairs uncovered)", active,
                   nodes.size(), plan.uncovered_pairs, plan.total_pairs);
   }
+  if (resuming_) skip_searched_views(first);
   if (state_ == State::kPlanning) advance();
 }
 
@@ -335,7 +400,9 @@ void SearchManager::on_result(const lookout_msgs::msg::LookResult& result) {
   ++views_done_;
   images_ += result.images;
   zooms_ += result.zooms;
-  robot_time_ = std::max(robot_time_, runtime::to_seconds(result.header.stamp));
+  robot_time_ =
+      std::max(robot_time_, robot_time_offset_ + runtime::to_seconds(result.header.stamp));
+  searched_views_.push_back({current_view_->node_id, current_view_->pan, current_view_->tilt});
   using L = lookout_msgs::msg::LookResult;
   if (result.status == L::COMPLETED) {
     done_views_.insert(result.view_id);
@@ -376,8 +443,12 @@ void SearchManager::on_result(const lookout_msgs::msg::LookResult& result) {
 void SearchManager::on_tick() {
   std::lock_guard lock(mutex_);
   const auto now = runtime::Clock::now();
-  if (state_ == State::kIdle && auto_start_ && request_id_ == 0) {
-    start(1, auto_objects_, auto_rooms_, "");
+  if (state_ == State::kIdle && request_id_ == 0) {
+    if (resumed_) {
+      resume();
+    } else if (auto_start_) {
+      start(1, auto_objects_, auto_rooms_, "");
+    }
   }
   const double waited = std::chrono::duration<double>(now - waiting_since_).count();
   switch (state_) {
@@ -520,6 +591,8 @@ SearchRecord SearchManager::record() const {
   r.done_views = done_views_;
   r.unreachable_nodes = unreachable_nodes_;
   r.path_nodes = path_nodes_;
+  r.searched_views = searched_views_;
+  r.planner = planner_;
   for (const auto& f : found_) r.found.push_back(f.msg);
   r.plan = plan_ ? &*plan_ : nullptr;
   r.map = map_ ? &*map_ : nullptr;

@@ -49,6 +49,10 @@ class SearchManager : public runtime::Node {
   void on_base(const lookout_msgs::msg::BaseState& state);
   void on_result(const lookout_msgs::msg::LookResult& result);
   void on_tick();
+  // Carries on the search of results.json (`resume`): its request, what it found and searched.
+  void resume();
+  // Marks the plan's views that look where a resumed search already looked as done.
+  void skip_searched_views(bool first_plan);
   void start(uint32_t request_id, std::vector<std::string> objects, std::vector<int32_t> rooms,
              std::string planner);
   // Picks what to do next: the next view here, the next node, or the end.
@@ -99,8 +103,13 @@ class SearchManager : public runtime::Node {
   uint32_t goal_id_ = 0;
   int goal_node_ = -1;
   std::optional<lookout_msgs::msg::PlannedView> current_view_;
-  bool vision_lost_ = false;      // no subscriber to vision/look while a view waits
-  std::size_t look_matches_ = 0;  // vision/look's remote readers ever matched, at the last look
+  bool vision_lost_ = false;  // no subscriber to vision/look while a view waits
+  std::size_t look_matches_ = 0;
+  std::optional<SearchRecord> resumed_;  // until the search it holds is started again
+  bool resuming_ = false;                // views searched before the restart are not searched again
+  std::vector<SearchRecord::ViewPose> searched_views_;
+  double robot_time_offset_ = 0.0;  // robot time before the restart  // vision/look's remote
+                                    // readers ever matched, at the last look
   runtime::Clock::time_point waiting_since_;
   runtime::Clock::time_point started_;
   runtime::Clock::time_point last_request_sent_;

@@ -12,7 +12,9 @@
 #include <cerrno>
 #include <cmath>
 #include <cstring>
+#include <fstream>
 #include <map>
+#include <stdexcept>
 
 #include "components/search/conversions.hpp"
 #include "idl/names.hpp"
@@ -69,6 +71,7 @@ nlohmann::json results_json(const SearchRecord& r) {
   j["request_id"] = r.request_id;
   j["state"] = r.state;
   j["planner"] = r.plan ? r.plan->planner : "";
+  j["planner_requested"] = r.planner;
   j["rooms_requested"] = r.rooms;
   j["end_reason"] = r.end_reason;
   j["objects_requested"] = r.requested;
@@ -91,6 +94,9 @@ nlohmann::json results_json(const SearchRecord& r) {
     for (const auto& u : r.plan->pairs_at_unreachable_nodes)
       j["pairs_at_unreachable_nodes"][u.object] = u.pairs;
   }
+  j["searched_views"] = nlohmann::json::array();
+  for (const auto& v : r.searched_views)
+    j["searched_views"].push_back({{"node", v.node}, {"pan", v.pan}, {"tilt", v.tilt}});
   j["found"] = nlohmann::json::array();
   for (const auto& f : r.found) {
     nlohmann::json o;
@@ -98,6 +104,7 @@ nlohmann::json results_json(const SearchRecord& r) {
     o["position"] = {f.position.x, f.position.y, f.position.z};
     o["distance_m"] = f.distance;
     o["distance_method"] = idl::distance_method_name(f.distance_method);
+    o["distance_method_id"] = f.distance_method;
     o["matched_features"] = f.matched_features;
     o["training_features"] = f.training_features;
     o["node"] = f.node_id;
@@ -111,6 +118,50 @@ nlohmann::json results_json(const SearchRecord& r) {
     j["found"].push_back(o);
   }
   return j;
+}
+
+SearchRecord read_results_file(const std::filesystem::path& file) {
+  std::ifstream in(file);
+  if (!in) throw std::invalid_argument(file.string() + ": cannot open it");
+  SearchRecord r;
+  try {
+    const auto j = nlohmann::json::parse(in);
+    r.request_id = j.at("request_id").get<uint32_t>();
+    r.state = j.at("state").get<std::string>();
+    r.requested = j.at("objects_requested").get<std::vector<std::string>>();
+    r.left = j.at("objects_left").get<std::vector<std::string>>();
+    r.rooms = j.at("rooms_requested").get<std::vector<int32_t>>();
+    r.planner = j.value("planner_requested", std::string());
+    r.views_done = j.at("views_processed").get<uint32_t>();
+    r.images = j.at("images_taken").get<uint32_t>();
+    r.zooms = j.at("zooms").get<uint32_t>();
+    r.robot_time_s = j.at("robot_time_s").get<double>();
+    for (const auto& v : j.at("searched_views")) {
+      r.searched_views.push_back(
+          {v.at("node").get<int>(), v.at("pan").get<double>(), v.at("tilt").get<double>()});
+    }
+    for (const auto& o : j.at("found")) {
+      lookout_msgs::msg::ObjectFound f;
+      f.request_id = r.request_id;
+      f.object = o.at("object").get<std::string>();
+      const auto p = o.at("position").get<std::array<double, 3>>();
+      f.position.x = p[0];
+      f.position.y = p[1];
+      f.position.z = p[2];
+      f.distance = o.at("distance_m").get<double>();
+      f.distance_method = o.value("distance_method_id", uint8_t{0});
+      f.matched_features = o.at("matched_features").get<uint32_t>();
+      f.training_features = o.at("training_features").get<uint32_t>();
+      f.node_id = o.at("node").get<int32_t>();
+      f.view_id = o.at("view").get<uint32_t>();
+      f.robot_time = o.at("robot_time_s").get<double>();
+      r.found.push_back(f);
+    }
+  } catch (const nlohmann::json::exception& e) {
+    throw std::invalid_argument(file.string() + ": not a results file to resume from (" + e.what() +
+                                ")");
+  }
+  return r;
 }
 
 std::string write_results_file(const SearchRecord& record, const std::filesystem::path& run_dir) {

@@ -24,11 +24,18 @@ struct SearchRecord {
   std::vector<std::string> requested;  // the objects asked for
   std::vector<std::string> left;       // not found yet
   std::vector<int32_t> rooms;          // empty: every room
+  std::string planner;                 // the planner asked for (empty: the launch file's)
   uint32_t views_done = 0, images = 0, zooms = 0;
   double robot_time_s = 0.0, wall_time_s = 0.0;
   std::set<uint32_t> skipped_views, done_views;
   std::vector<int> unreachable_nodes;
   std::vector<int> path_nodes;  // where the base stopped, in order
+  // Every view searched (or skipped) by where it looked: a resumed search does not look again.
+  struct ViewPose {
+    int node = -1;
+    double pan = 0.0, tilt = 0.0;
+  };
+  std::vector<ViewPose> searched_views;
   std::vector<lookout_msgs::msg::ObjectFound> found;
   // Borrowed from the manager for the call (absent: nullptr).
   const lookout_msgs::msg::ViewPlan* plan = nullptr;
@@ -46,6 +53,11 @@ std::string joined(const Items& items, Text text) {
 }
 
 nlohmann::json results_json(const SearchRecord& record);
+
+// The record results.json holds (what --resume carries on from): request, found objects, views
+// searched, counts and robot time. Throws std::invalid_argument naming the file and what is
+// missing or malformed.
+SearchRecord read_results_file(const std::filesystem::path& file);
 
 // `run_dir`/results.json, atomically: written to a temporary file, flushed to disk, renamed over
 // the old one and the folder flushed, so a crash at any instant leaves the previous or the new

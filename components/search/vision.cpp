@@ -112,7 +112,7 @@ Vision::Vision(const runtime::NodeOptions& o) : Node(o) {
 }
 
 void Vision::train(const std::string& models, const std::vector<std::string>& backgrounds,
-                            const std::string& cache) {
+                   const std::string& cache) {
   std::vector<vision::KnownObject> catalogue;
   if (!models.empty()) catalogue = vision::load_objects_file(models);
   if (!cache.empty() && std::filesystem::exists(std::filesystem::path(cache) / "objects.yaml")) {
@@ -320,8 +320,8 @@ void Vision::log_transition(const vision::Frame& frame, const vision::Transition
 }
 
 void Vision::publish_detections(const vision::Frame& frame,
-                                         const lookout_msgs::msg::CameraFrameInfo& info,
-                                         vision::SearchStep step) {
+                                const lookout_msgs::msg::CameraFrameInfo& info,
+                                vision::SearchStep step) {
   Active& a = *active_;
   auto d = std::make_unique<lookout_msgs::msg::Detections>();
   d->header = info.header;

@@ -70,15 +70,53 @@ TEST(SearchReport, ResultsJsonHasTheDocumentedKeys) {
   const auto j = results_json(a_record());
   for (const char* key :
        {"state", "end_reason", "planner", "objects_requested", "rooms_requested", "objects_left",
-        "views_processed", "images_taken", "zooms", "robot_time_s", "wall_time_s",
-        "skipped_views", "unreachable_nodes", "pairs_at_unreachable_nodes", "found"}) {
+        "views_processed", "images_taken", "zooms", "robot_time_s", "wall_time_s", "skipped_views",
+        "unreachable_nodes", "pairs_at_unreachable_nodes", "found"}) {
     EXPECT_TRUE(j.contains(key)) << key;
   }
-  for (const char* key : {"object", "position", "distance_m", "distance_method",
-                          "matched_features", "training_features", "node", "view",
-                          "robot_time_s"}) {
+  for (const char* key : {"object", "position", "distance_m", "distance_method", "matched_features",
+                          "training_features", "node", "view", "robot_time_s"}) {
     EXPECT_TRUE(j["found"][0].contains(key)) << key;
   }
+}
+
+// What --resume reads back is what was written: request, finds, views searched, counts.
+TEST(SearchReport, ResultsFileReadsBackForResume) {
+  const fs::path dir = fs::temp_directory_path() / ("lookout-resume-" + std::to_string(getpid()));
+  fs::remove_all(dir);
+  SearchRecord r = a_record();
+  r.rooms = {0, 2};
+  r.planner = "grid";
+  r.views_done = 7;
+  r.robot_time_s = 123.5;
+  r.found[0].distance_method = 3;
+  r.searched_views = {{4, 0.5, -0.25}, {4, 1.0, 0.0}};
+  ASSERT_EQ(write_results_file(r, dir), "");
+  const SearchRecord back = read_results_file(dir / "results.json");
+  EXPECT_EQ(back.request_id, 3u);
+  EXPECT_EQ(back.requested, r.requested);
+  EXPECT_EQ(back.left, r.left);
+  EXPECT_EQ(back.rooms, r.rooms);
+  EXPECT_EQ(back.planner, "grid");
+  EXPECT_EQ(back.views_done, 7u);
+  EXPECT_DOUBLE_EQ(back.robot_time_s, 123.5);
+  ASSERT_EQ(back.found.size(), 1u);
+  EXPECT_EQ(back.found[0].object, "book");
+  EXPECT_EQ(back.found[0].distance_method, 3);
+  ASSERT_EQ(back.searched_views.size(), 2u);
+  EXPECT_EQ(back.searched_views[1].node, 4);
+  EXPECT_DOUBLE_EQ(back.searched_views[0].tilt, -0.25);
+  std::ofstream(dir / "broken.json") << "{\"state\": \"running\"}";
+  try {
+    read_results_file(dir / "broken.json");
+    ADD_FAILURE() << "a results file without a request was read";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("broken.json: not a results file to resume from"),
+              std::string::npos)
+        << e.what();
+  }
+  EXPECT_THROW(read_results_file(dir / "none.json"), std::invalid_argument);
+  fs::remove_all(dir);
 }
 
 TEST(SearchReport, SummaryListsEveryObjectAskedFor) {

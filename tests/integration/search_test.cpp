@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <set>
+#include <tuple>
 
 #include "components/runtime/executor.hpp"
 #include "components/runtime/node.hpp"
@@ -320,6 +321,54 @@ TEST(Search, KilledVisionProcessIsRespawnedAndTheSearchGoesOn) {
   const auto j = results(run);
   EXPECT_EQ(j["state"], "done");
   expect_every_object(j);
+}
+
+// The whole container killed (SIGKILL) after the first find, then started with --resume: found
+// objects stay found, no view is searched twice, and the search ends with every object found.
+TEST(Search, KilledContainerResumesWithoutSearchingAViewTwice) {
+  const TempDir run("lookout-search");
+  const TempDir db("lookout-resume-db");
+  auto args = search_args("sim_search.launch.yaml", "office_room.yaml", run);
+  args.insert(args.end(), {"--set", "vision.database:=" + (db / "db").string()});
+  nlohmann::json before;
+  {
+    ChildProcess p(args);
+    const auto until = std::chrono::steady_clock::now() + 300s;
+    while (std::chrono::steady_clock::now() < until && !p.wait(50ms)) {
+      try {
+        before = results(run);
+        if (!before["found"].empty()) break;
+      } catch (const nlohmann::json::exception&) {
+      }
+    }
+    ASSERT_FALSE(before.is_null() || before["found"].empty()) << p.err();
+    p.signal(SIGKILL);
+    p.wait(10s);
+  }
+  before = results(run);  // what the killed search left, whole
+  EXPECT_EQ(before["state"], "running");
+  auto resumed = args;
+  resumed.insert(resumed.end(), {"--resume", run.path().string()});
+  ChildProcess q(resumed);
+  ASSERT_EQ(q.wait(600s), 0) << q.err();
+  EXPECT_NE(q.err().find("resuming search 1 from " + run.path().string()), std::string::npos)
+      << q.err();
+  const auto j = results(run);
+  EXPECT_EQ(j["state"], "done");
+  expect_every_object(j);
+  for (const auto& f : before["found"]) {  // found before the kill, and kept as found then
+    bool kept = false;
+    for (const auto& g : j["found"]) kept |= g == f;
+    EXPECT_TRUE(kept) << f.dump();
+  }
+  std::set<std::tuple<int, double, double>> seen;
+  for (const auto& v : j["searched_views"]) {
+    const std::tuple<int, double, double> pose{v["node"].get<int>(), v["pan"].get<double>(),
+                                               v["tilt"].get<double>()};
+    EXPECT_TRUE(seen.insert(pose).second) << "searched twice: " << v.dump();
+  }
+  EXPECT_GT(j["searched_views"].size(), before["searched_views"].size());
+  EXPECT_GE(j["robot_time_s"].get<double>(), before["robot_time_s"].get<double>());
 }
 
 TEST(Search, UnknownObjectIsRejectedWithAClearStatus) {
