@@ -1,5 +1,7 @@
 #include "components/search/vision.hpp"
 
+#include "idl/validation.hpp"
+
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
@@ -235,6 +237,12 @@ void Vision::on_frame_info(const lookout_msgs::msg::CameraFrameInfo& info) {
 
 void Vision::on_image(std::shared_ptr<const sensor_msgs::msg::Image> image) {
   std::lock_guard lock(mutex_);
+  // Frames from this process skip the runtime's check of remote samples: check them the same
+  // way, so a bad one never reaches the image wrapped below.
+  if (const std::string problem = idl::validate(*image); !problem.empty()) {
+    bad_frames_.warn(logger(), "dropped a frame: {}", problem);
+    return;
+  }
   images_[key(image->header.stamp)] = std::move(image);
   while (images_.size() > 8) images_.erase(images_.begin());
   try_process();
@@ -247,18 +255,28 @@ void Vision::try_process() {
   auto it = images_.find(key(info.header.stamp));
   if (it == images_.end()) return;
   const auto image = it->second;
-  if (image->encoding != "bgr8" && image->encoding != "rgb8") {
-    finish(lookout_msgs::msg::LookResult::FAILED, "unsupported image encoding " + image->encoding);
+  // Vision works on BGR; the encodings a camera gives are converted (bgr8 is used as it is).
+  static const std::map<std::string, std::pair<int, int>> kEncodings = {
+      {"bgr8", {CV_8UC3, -1}},
+      {"rgb8", {CV_8UC3, cv::COLOR_RGB2BGR}},
+      {"mono8", {CV_8UC1, cv::COLOR_GRAY2BGR}},
+      {"bgra8", {CV_8UC4, cv::COLOR_BGRA2BGR}},
+      {"rgba8", {CV_8UC4, cv::COLOR_RGBA2BGR}}};
+  const auto encoding = kEncodings.find(image->encoding);
+  if (encoding == kEncodings.end()) {
+    finish(lookout_msgs::msg::LookResult::FAILED,
+           "unsupported image encoding " + image->encoding +
+               " (bgr8, rgb8, mono8, bgra8 and rgba8 are read)");
     return;
   }
   // The subscription's buffer, wrapped without a copy; vision only reads it.
-  cv::Mat view(static_cast<int>(image->height), static_cast<int>(image->width), CV_8UC3,
-               const_cast<uint8_t*>(image->data.data()), image->step);
+  const cv::Mat view(static_cast<int>(image->height), static_cast<int>(image->width),
+                     encoding->second.first, const_cast<uint8_t*>(image->data.data()), image->step);
   vision::Frame frame;
-  if (image->encoding == "rgb8") {
-    cv::cvtColor(view, frame.image, cv::COLOR_RGB2BGR);
-  } else {
+  if (encoding->second.second < 0) {
     frame.image = view;
+  } else {
+    cv::cvtColor(view, frame.image, encoding->second.second);
   }
   frame.camera = vision::CameraState{info.ptz.pan, info.ptz.tilt, info.ptz.zoom};
   a.settled_info.reset();

@@ -26,6 +26,7 @@
 #include <mutex>
 #include <optional>
 
+#include "components/runtime/logging.hpp"
 #include "components/runtime/node.hpp"
 #include "msg/builtin_interfaces.hpp"
 #include "msg/lookout_msgs.hpp"
@@ -82,6 +83,7 @@ class Vision : public runtime::Node {
   int retries_ = 1;
   double processing_per_object_s_ = 2.0;
   std::mutex mutex_;
+  runtime::RateLimitedLog bad_frames_{5.0};  // in-process frames that fail validation
   std::optional<Active> active_;
   uint32_t next_command_id_ = 1;
   // The last few images by stamp, so a frame_info and its image pair whatever their order.
