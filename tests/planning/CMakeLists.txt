@@ -44,8 +44,9 @@ if(TARGET lookout_planning_octomap)
                     LIBS lookout_planning_octomap)
 endif()
 if(TARGET lookout_plan_coverage)
+  # Builds OctoMaps of the shipped worlds: 250 s under the sanitizers on a busy 2-core machine.
   lookout_add_gtest(planning_octomap_coverage_test SOURCES octomap_coverage_test.cpp
-                    LIBS lookout_plan_coverage)
+                    LIBS lookout_plan_coverage TIMEOUT 900)
   target_compile_definitions(planning_octomap_coverage_test PRIVATE
                              LOOKOUT_SOURCE_DIR_DEFAULT="${PROJECT_SOURCE_DIR}")
 endif()
