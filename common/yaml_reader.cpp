@@ -20,7 +20,7 @@ namespace {
 // Stops at the first anchor or alias (the events name them as anchors other than NullAnchor).
 class AliasFinder : public YAML::EventHandler {
  public:
-  std::string found;
+  std::optional<int> found;
   void OnDocumentStart(const YAML::Mark&) override {}
   void OnDocumentEnd() override {}
   void OnNull(const YAML::Mark& m, YAML::anchor_t a) override { check(m, a); }
@@ -45,17 +45,17 @@ class AliasFinder : public YAML::EventHandler {
     if (a != YAML::NullAnchor) note(m);
   }
   void note(const YAML::Mark& m) {
-    if (found.empty()) found = "line " + std::to_string(m.line < 0 ? 0 : m.line + 1);
+    if (!found) found = m.line < 0 ? 0 : m.line + 1;
   }
 };
 
 }  // namespace
 
-std::string find_alias(const std::string& text) {
+std::optional<int> find_alias(const std::string& text) {
   std::istringstream in(text);
   YAML::Parser parser(in);
   AliasFinder finder;
-  while (finder.found.empty() && parser.HandleNextDocument(finder)) {
+  while (!finder.found && parser.HandleNextDocument(finder)) {
   }
   return finder.found;
 }
@@ -76,11 +76,10 @@ YamlReader::YamlReader(std::string file, Raise raise)
 YAML::Node YamlReader::parse(const std::string& text, const YamlReader& reader) {
   YAML::Node root;
   try {
-    if (const std::string at = find_alias(text); !at.empty()) {
-      const int line = std::stoi(at.substr(5));
+    if (const auto line = find_alias(text)) {
       const std::string message = "anchors and aliases (&name, *name) are not supported";
-      if (reader.raise_) reader.raise_(reader.file_, line, "(yaml)", message);
-      throw YamlError(reader.file_, line, "(yaml)", message);
+      if (reader.raise_) reader.raise_(reader.file_, *line, "(yaml)", message);
+      throw YamlError(reader.file_, *line, "(yaml)", message);
     }
     root = YAML::Load(text);
   } catch (const YAML::Exception& e) {

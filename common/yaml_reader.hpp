@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <functional>
 #include <initializer_list>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -28,10 +29,10 @@ class YamlError : public std::runtime_error {
   std::string key_;
 };
 
-// The first anchor (&name) or alias (*name) in `text`, as "line N", or "" when there is none.
+// The 1-based line of the first anchor (&name) or alias (*name) in `text`, if there is one.
 // The project's files need neither, and an alias can make a small file expand without bound
 // (a cycle, or aliases of aliases): readers refuse them. Throws YAML::Exception on bad syntax.
-std::string find_alias(const std::string& text);
+std::optional<int> find_alias(const std::string& text);
 
 // The 1-based line of a node, 0 when it has none.
 int line_of(const YAML::Node& n);

@@ -135,8 +135,8 @@ static LaunchDescription parse_launch_yaml(
   YAML::Node root;
   try {
     // An alias can expand a small file without bound (a cycle overflows the stack): refused.
-    if (const std::string at = common::find_alias(text); !at.empty()) {
-      throw LaunchError(file + ": " + at +
+    if (const auto line = common::find_alias(text)) {
+      throw LaunchError(file + ": line " + std::to_string(*line) +
                         ": anchors and aliases (&name, *name) are not supported");
     }
     root = YAML::Load(text);

@@ -237,7 +237,7 @@ std::pair<std::string, ParameterOverride> parse_parameter_argument(const std::st
   }
   YAML::Node value;
   try {
-    if (!common::find_alias(arg.substr(pos + skip)).empty()) {
+    if (common::find_alias(arg.substr(pos + skip))) {
       throw ParameterError("command line: parameter '" + arg +
                            "': anchors and aliases (&name, *name) are not supported");
     }
