@@ -24,6 +24,10 @@
            at most net.core.rmem_max, 208 KiB on a stock kernel, and Cyclone then refuses to start
            with a min above it. lookout_container warns once when it gets less. -->
       <SocketReceiveBufferSize max="4MB"/>
+      <!-- Samples larger than this are dropped at their first fragment, before Cyclone reassembles
+           them (and refused when written). Per topic, subscriptions refuse smaller ones before
+           deserializing them (SubscriptionOptions::max_sample_bytes: 64 MiB for images). -->
+      <MaxSampleSize>256MiB</MaxSampleSize>
     </Internal>
   </Domain>
 </CycloneDDS>

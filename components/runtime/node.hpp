@@ -99,14 +99,15 @@ class Node {
   }
 
   // The callback takes std::shared_ptr<const T> (zero-copy), std::unique_ptr<T> (ownership)
-  // or const T&.
+  // or const T&. `options` sets the largest sample taken from other processes.
   template <class T, class F>
   std::shared_ptr<Subscription<T>> create_subscription(const std::string& topic,
-                                                       const QosProfile& qos, F&& callback) {
+                                                       const QosProfile& qos, F&& callback,
+                                                       const SubscriptionOptions& options = {}) {
     const std::string resolved = resolve_topic_name(topic);
-    auto sub =
-        std::make_shared<Subscription<T>>(context_, resolved, resolve_qos(topic, resolved, qos),
-                                          make_callback<T>(std::forward<F>(callback)), logger_);
+    auto sub = std::make_shared<Subscription<T>>(
+        context_, resolved, resolve_qos(topic, resolved, qos),
+        make_callback<T>(std::forward<F>(callback)), logger_, options);
     add_executable(sub);
     sub->connect(sub);
     logger_->debug("subscribed to {} on '{}' ({})", idl::TypeSupport<T>::kRosName, resolved,
@@ -115,10 +116,10 @@ class Node {
   }
   template <class T, class F>
   std::shared_ptr<Subscription<T>> create_subscription(const std::string& topic,
-                                                       const std::string& qos_profile,
-                                                       F&& callback) {
+                                                       const std::string& qos_profile, F&& callback,
+                                                       const SubscriptionOptions& options = {}) {
     return create_subscription<T>(topic, QosProfile::by_name(qos_profile),
-                                  std::forward<F>(callback));
+                                  std::forward<F>(callback), options);
   }
 
   std::shared_ptr<Timer> create_timer(Clock::duration period, std::function<void()> callback);

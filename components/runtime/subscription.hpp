@@ -2,8 +2,17 @@
 // publisher made (std::shared_ptr<const T>), and messages from other processes through a DDS
 // reader that ignores this process's own writers. Samples from outside are validated first;
 // an invalid one is dropped with a rate-limited warning and never reaches the callback.
+//
+// Size limit: a sample from outside is taken serialized (dds_takecdr) and refused by its CDR size
+// (SubscriptionOptions::max_sample_bytes) before it is deserialized, so an oversized one costs
+// neither the C sample nor the C++ message. What it still costs is Cyclone's own reassembled copy
+// of it (the serdata, made on receipt, before any reader sees it); only the domain-wide
+// Internal/MaxSampleSize of the Cyclone configuration refuses samples before that, at their first
+// fragment (config/cyclonedds_loopback.xml sets it). Samples published in this process are
+// delivered as the publisher's buffer: nothing is allocated for them, no limit applies.
 #pragma once
 
+#include <dds/ddsi/ddsi_serdata.h>
 #include <spdlog/spdlog.h>
 
 #include <deque>
@@ -24,6 +33,13 @@
 
 namespace lookout::runtime {
 
+struct SubscriptionOptions {
+  // Samples from other processes larger than this, serialized (CDR bytes), are refused before they
+  // are deserialized, with a rate-limited warning. 0: the type's default
+  // (idl::default_max_sample_bytes<T>(): 64 MiB for images and maps, 8 MiB otherwise).
+  std::size_t max_sample_bytes = 0;
+};
+
 template <class T>
 class Subscription : public Executable, public IntraProcessSink {
   using TS = idl::TypeSupport<T>;
@@ -37,12 +53,15 @@ class Subscription : public Executable, public IntraProcessSink {
   using Callback = std::variant<SharedCallback, UniqueCallback, RefCallback>;
 
   Subscription(std::shared_ptr<Context> context, std::string topic, QosProfile qos,
-               Callback callback, std::shared_ptr<spdlog::logger> logger)
+               Callback callback, std::shared_ptr<spdlog::logger> logger,
+               const SubscriptionOptions& options = {})
       : context_(std::move(context)),
         topic_(std::move(topic)),
         qos_(qos),
         callback_(std::move(callback)),
-        logger_(std::move(logger)) {
+        logger_(std::move(logger)),
+        max_sample_bytes_(options.max_sample_bytes > 0 ? options.max_sample_bytes
+                                                       : idl::default_max_sample_bytes<T>()) {
     dds_qos_t* q = qos_.to_dds();
     reader_ =
         dds_create_reader(context_->participant(),
@@ -107,7 +126,10 @@ class Subscription : public Executable, public IntraProcessSink {
     if (dds_get_subscription_matched_status(reader_, &st) < 0) return 0;
     return st.current_count;
   }
+  // Samples from outside dropped as invalid, and refused as larger than max_sample_bytes().
   uint64_t rejected_count() const { return rejected_.load(); }
+  uint64_t oversized_count() const { return oversized_.load(); }
+  std::size_t max_sample_bytes() const { return max_sample_bytes_; }
   uint64_t dropped_count() const {
     std::lock_guard lock(mutex_);
     return dropped_;
@@ -129,20 +151,45 @@ class Subscription : public Executable, public IntraProcessSink {
         callback_);
   }
 
-  void take_remote() {
-    void* samples[1] = {nullptr};
-    dds_sample_info_t info[1];
-    const dds_return_t n = dds_take(reader_, samples, info, 1, 1);
-    if (n <= 0) return;
-    std::unique_ptr<T> m;
-    std::string problem;
-    if (info[0].valid_data) {
-      m = std::make_unique<T>();
-      TS::from_c(*static_cast<const typename TS::CType*>(samples[0]), *m);
-      problem = idl::validate(*m);
+  // Frees what Cyclone allocated in a deserialized C sample (sequence buffers, strings).
+  struct CSample {
+    typename TS::CType c{};
+    ~CSample() { dds_sample_free(&c, TS::descriptor(), DDS_FREE_CONTENTS); }
+  };
+  struct SerdataRef {
+    ddsi_serdata* d = nullptr;
+    ~SerdataRef() {
+      if (d) ddsi_serdata_unref(d);
     }
-    dds_return_loan(reader_, samples, n);
-    if (!m) return;  // disposal or unregistration: nothing for the callback
+  };
+
+  void take_remote() {
+    SerdataRef sd;
+    dds_sample_info_t info[1];
+    const dds_return_t n = dds_takecdr(reader_, &sd.d, 1, info, DDS_ANY_STATE);
+    if (n <= 0) return;
+    // Disposal or unregistration: nothing for the callback.
+    if (!info[0].valid_data) return;
+    const std::size_t size = ddsi_serdata_size(sd.d);
+    if (size > max_sample_bytes_) {
+      const uint64_t count = oversized_.fetch_add(1) + 1;
+      oversize_log_.warn(*logger_,
+                         "refused a {} sample on '{}' of {} bytes: the limit is {} bytes ({} "
+                         "refused on this topic so far)",
+                         TS::kRosName, topic_, size, max_sample_bytes_, count);
+      return;
+    }
+    auto m = std::make_unique<T>();
+    std::string problem;
+    {
+      CSample c;
+      if (ddsi_serdata_to_sample(sd.d, &c.c, nullptr, nullptr)) {
+        TS::from_c(c.c, *m);
+        problem = idl::validate(*m);
+      } else {
+        problem = "it could not be deserialized";
+      }
+    }
     if (!problem.empty()) {
       rejected_.fetch_add(1);
       reject_log_.warn(*logger_, "dropped an invalid {} sample on '{}': {}", TS::kRosName, topic_,
@@ -173,8 +220,12 @@ class Subscription : public Executable, public IntraProcessSink {
   mutable std::mutex mutex_;
   std::deque<std::shared_ptr<const T>> queue_;
   uint64_t dropped_ = 0;
+  std::size_t max_sample_bytes_;
   std::atomic<uint64_t> rejected_{0};
+  std::atomic<uint64_t> oversized_{0};
   RateLimitedLog reject_log_;
+  // At most one line per topic every 5 s; each names how many were refused so far.
+  RateLimitedLog oversize_log_{5.0};
 };
 
 }  // namespace lookout::runtime

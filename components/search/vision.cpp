@@ -107,9 +107,18 @@ Vision::Vision(const runtime::NodeOptions& o) : Node(o) {
   info_sub_ = create_subscription<lookout_msgs::msg::CameraFrameInfo>(
       "camera/frame_info", "default",
       [this](const lookout_msgs::msg::CameraFrameInfo& i) { on_frame_info(i); });
+  runtime::SubscriptionOptions image_options;
+  image_options.max_sample_bytes =
+      static_cast<std::size_t>(declare_parameter<int>(
+          "max_image_mib", 64,
+          {"images from other processes larger than this (MiB, serialized) are refused unread, "
+           "with a warning (the Cyclone configuration's MaxSampleSize, 256 MiB, bounds them all)",
+           1, 256}))
+      << 20;
   image_sub_ = create_subscription<sensor_msgs::msg::Image>(
       "camera/image_raw", "sensor_data",
-      [this](std::shared_ptr<const sensor_msgs::msg::Image> img) { on_image(std::move(img)); });
+      [this](std::shared_ptr<const sensor_msgs::msg::Image> img) { on_image(std::move(img)); },
+      image_options);
   watchdog_ = create_timer(std::chrono::milliseconds(50), [this] { on_watchdog(); });
 }
 

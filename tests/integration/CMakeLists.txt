@@ -12,6 +12,12 @@ target_compile_definitions(integration_dds_test PRIVATE ${tools_defs})
 add_dependencies(integration_dds_test lookout_container lookout-topic
                  lookout_test_raw_image_publisher)
 
+# Per-topic sample size limits: a raw publisher in another process sends oversized images.
+lookout_add_gtest(integration_sample_limits_test SOURCES sample_limits_test.cpp LIBS lookout_runtime
+                  TIMEOUT 200 LABELS integration)
+target_compile_definitions(integration_sample_limits_test PRIVATE ${tools_defs})
+add_dependencies(integration_sample_limits_test lookout_test_raw_image_publisher)
+
 # At a stock kernel's socket buffer limits, which it sets for the whole machine: run it alone.
 lookout_add_gtest(integration_stock_kernel_test SOURCES stock_kernel_test.cpp TIMEOUT 300
                   LABELS integration)

@@ -1,7 +1,8 @@
 // Test helper: writes sensor_msgs/Image samples with the raw Cyclone DDS C API, as a foreign
 // (possibly buggy) publisher would: some malformed, some valid. Used to prove that invalid
-// samples are dropped before any callback sees them.
-//   lookout_test_raw_image_publisher TOPIC SECONDS
+// samples are dropped before any callback sees them; or, with `oversized`, a 640x480 rgb8 image
+// (921600 bytes of pixels) then a valid 4x3 one, over and over, to prove size limits.
+//   lookout_test_raw_image_publisher TOPIC SECONDS [oversized]
 #include <dds/dds.h>
 
 #include <chrono>
@@ -14,10 +15,11 @@
 #include "sensor_msgs.h"
 
 int main(int argc, char** argv) {
-  if (argc != 3) {
-    std::fprintf(stderr, "usage: %s TOPIC SECONDS\n", argv[0]);
+  if (argc != 3 && !(argc == 4 && std::string(argv[3]) == "oversized")) {
+    std::fprintf(stderr, "usage: %s TOPIC SECONDS [oversized]\n", argv[0]);
     return 2;
   }
+  const bool oversized = argc == 4;
   const char* env = std::getenv("LOOKOUT_DOMAIN_ID");
   const dds_domainid_t domain = env ? static_cast<dds_domainid_t>(std::atoi(env)) : 0;
   const dds_entity_t pp = dds_create_participant(domain, nullptr, nullptr);
@@ -30,12 +32,13 @@ int main(int argc, char** argv) {
   dds_delete_qos(q);
   if (writer < 0) return 1;
 
-  std::vector<uint8_t> pixels(4 * 3 * 3, 0);
-  auto sample = [&](const char* encoding, uint32_t step, uint32_t bytes) {
+  std::vector<uint8_t> pixels(640 * 480 * 3, 0);
+  auto sample = [&](const char* encoding, uint32_t step, uint32_t bytes, uint32_t width = 4,
+                    uint32_t height = 3) {
     sensor_msgs_msg_dds__Image_ m{};
     m.header.frame_id = const_cast<char*>("camera");
-    m.height = 3;
-    m.width = 4;
+    m.height = height;
+    m.width = width;
     m.encoding = const_cast<char*>(encoding);
     m.step = step;
     m.data._buffer = pixels.data();
@@ -45,7 +48,12 @@ int main(int argc, char** argv) {
   };
   const auto until =
       std::chrono::steady_clock::now() + std::chrono::duration<double>(std::atof(argv[2]));
-  while (std::chrono::steady_clock::now() < until) {
+  while (oversized && std::chrono::steady_clock::now() < until) {
+    sample("rgb8", 640 * 3, 640 * 480 * 3, 640, 480);
+    sample("rgb8", 12, 36);
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  while (!oversized && std::chrono::steady_clock::now() < until) {
     sample("rgb8", 12, 20);  // data shorter than step x height
     sample("rgb9", 12, 36);  // unknown encoding
     sample("rgb8", 6, 18);   // step below width x 3
