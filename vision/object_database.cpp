@@ -1,11 +1,19 @@
 #include "vision/object_database.hpp"
 
+#include <yaml-cpp/yaml.h>
+
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <fstream>
+#include <limits>
+#include <new>
+#include <sstream>
 
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "common/yaml_reader.hpp"
 #include "vision/threshold.hpp"
 
 namespace lookout::vision {
@@ -139,277 +147,422 @@ std::vector<std::string> ObjectDatabase::names() const {
   return out;
 }
 
+namespace {
+
+constexpr int kFormatVersion = 2;
+// Bounds checked before anything is allocated: a matrix's elements (the descriptors of 131072 key
+// points) and a file's bytes (yaml-cpp takes some 500 bytes a number to parse). The box of the
+// tests, 681 key points and 80 clusters, is 0.66 MB.
+constexpr std::int64_t kMaxElements = std::int64_t{1} << 24;
+constexpr std::uintmax_t kMaxFileBytes = std::uintmax_t{32} << 20;
+constexpr const char* kVersion1 =
+    "version 1 of the object database format (OpenCV FileStorage) is no longer read: retrain the "
+    "database (lookout-train into a new directory; the vision component retrains a cache it "
+    "cannot load)";
+
+[[noreturn]] void raise_error(const std::string& file, int line, const std::string& key,
+                              const std::string& message) {
+  throw DatabaseError(file + ":" + std::to_string(line) + ": " + key + ": " + message);
+}
+
+// A matrix as {rows: R, cols: C, data: [R x C numbers, row-major]}, a line per row (long rows
+// broken every 16 numbers).
+template <typename T>
+void emit_matrix(YAML::Emitter& out, const char* key, const cv::Mat& m) {
+  if (m.type() != cv::DataType<T>::type) {
+    throw DatabaseError(std::string("cannot write ") + key + ": not a " +
+                        (sizeof(T) == 4 ? "CV_32F" : "CV_64F") + " matrix");
+  }
+  out << YAML::Key << key << YAML::Value << YAML::Flow << YAML::BeginMap;
+  out << YAML::Key << "rows" << YAML::Value << m.rows << YAML::Key << "cols" << YAML::Value
+      << m.cols;
+  out << YAML::Key << "data" << YAML::Value << YAML::Flow << YAML::BeginSeq;
+  for (int i = 0; i < m.rows; ++i) {
+    const T* row = m.ptr<T>(i);
+    for (int j = 0; j < m.cols; ++j) {
+      if (j > 0 && j % 16 == 0) out << YAML::Newline;
+      out << row[j];
+    }
+    if (i + 1 < m.rows) out << YAML::Newline;
+  }
+  out << YAML::EndSeq << YAML::EndMap;
+}
+
+void write_file(const std::filesystem::path& path, const YAML::Emitter& out) {
+  if (!out.good()) throw DatabaseError(path.string() + ": cannot write: " + out.GetLastError());
+  std::ofstream file(path, std::ios::binary | std::ios::trunc);
+  file << out.c_str() << '\n';
+  file.close();
+  if (!file) throw DatabaseError("cannot write " + path.string());
+}
+
+YAML::Emitter& begin_document(YAML::Emitter& out) {
+  out.SetFloatPrecision(9);  // float and double values read back exactly
+  out.SetDoublePrecision(17);
+  return out << YAML::BeginMap;
+}
+
+}  // namespace
+
 void ObjectDatabase::save(const std::filesystem::path& dir) const {
   std::filesystem::create_directories(dir);
   {
-    cv::FileStorage fs((dir / "objects.yaml").string(), cv::FileStorage::WRITE);
-    if (!fs.isOpened()) throw DatabaseError("cannot write " + (dir / "objects.yaml").string());
-    fs << "format"
-       << "lookout-object-database"
-       << "version" << 1 << "objects"
-       << "[";
-    for (const auto& o : objects_) fs << o.name;
-    fs << "]";
+    YAML::Emitter out;
+    begin_document(out);
+    out << YAML::Key << "format" << YAML::Value << "lookout-object-database";
+    out << YAML::Key << "version" << YAML::Value << kFormatVersion;
+    out << YAML::Key << "objects" << YAML::Value << YAML::Flow << YAML::BeginSeq;
+    for (const auto& o : objects_) out << o.name;
+    out << YAML::EndSeq << YAML::EndMap;
+    write_file(dir / "objects.yaml", out);
   }
   for (const auto& o : objects_) {
     const auto png = dir / (o.name + ".png");
     if (!cv::imwrite(png.string(), o.training_image))
       throw DatabaseError("cannot write " + png.string());
-    cv::FileStorage fs((dir / (o.name + ".yaml")).string(), cv::FileStorage::WRITE);
-    if (!fs.isOpened()) throw DatabaseError("cannot write entry for " + o.name);
-    fs << "name" << o.name << "width_m" << o.width_m << "height_m" << o.height_m;
-    fs << "roi"
-       << "[" << o.roi.x << o.roi.y << o.roi.width << o.roi.height << "]";
-    fs << "threshold" << o.threshold << "threshold_method" << o.threshold_method;
+    YAML::Emitter out;
+    begin_document(out);
+    out << YAML::Key << "name" << YAML::Value << o.name;
+    out << YAML::Key << "width_m" << YAML::Value << o.width_m;
+    out << YAML::Key << "height_m" << YAML::Value << o.height_m;
+    out << YAML::Key << "roi" << YAML::Value << YAML::Flow << YAML::BeginSeq << o.roi.x << o.roi.y
+        << o.roi.width << o.roi.height << YAML::EndSeq;
+    out << YAML::Key << "threshold" << YAML::Value << o.threshold;
+    out << YAML::Key << "threshold_method" << YAML::Value << o.threshold_method;
     const auto& r = o.rfch;
-    fs << "rfch"
-       << "{";
-    fs << "normalized_colour" << static_cast<int>(r.fields.normalized_colour) << "intensity"
-       << static_cast<int>(r.fields.intensity) << "gradient_magnitude"
-       << static_cast<int>(r.fields.gradient_magnitude) << "laplacian"
-       << static_cast<int>(r.fields.laplacian);
-    fs << "scales_px"
-       << "[";
-    for (double s : r.fields.scales_px) fs << s;
-    fs << "]";
-    fs << "normalize_by_smaller_mass" << static_cast<int>(r.normalize_by_smaller_mass);
-    fs << "scale_mass_tolerance" << r.scale_mass_tolerance;
-    fs << "frame_background_weight" << r.frame_background_weight;
-    fs << "intensity_weight" << r.fields.intensity_weight;
-    fs << "derivative_weight" << r.fields.derivative_weight << "radius_px" << r.radius_px
-       << "label_stride_px" << r.label_stride << "rejection_distance"
-       << static_cast<double>(r.rejection_distance) << "centres" << r.centres << "histogram"
-       << cv::Mat(r.histogram, true).reshape(1, 1);
-    if (!r.scale_histograms.empty()) fs << "scale_histograms" << as_rows(r.scale_histograms);
-    if (!r.bin_weights.empty()) fs << "bin_weights" << as_rows(r.bin_weights);
-    fs << "}";
-    fs << "sift"
-       << "{";
-    cv::write(fs, "keypoints", o.sift.keypoints);
-    fs << "descriptors" << o.sift.descriptors;
-    fs << "}";
+    out << YAML::Key << "rfch" << YAML::Value << YAML::BeginMap;
+    out << YAML::Key << "normalized_colour" << YAML::Value
+        << static_cast<int>(r.fields.normalized_colour);
+    out << YAML::Key << "intensity" << YAML::Value << static_cast<int>(r.fields.intensity);
+    out << YAML::Key << "gradient_magnitude" << YAML::Value
+        << static_cast<int>(r.fields.gradient_magnitude);
+    out << YAML::Key << "laplacian" << YAML::Value << static_cast<int>(r.fields.laplacian);
+    out << YAML::Key << "scales_px" << YAML::Value << YAML::Flow << r.fields.scales_px;
+    out << YAML::Key << "normalize_by_smaller_mass" << YAML::Value
+        << static_cast<int>(r.normalize_by_smaller_mass);
+    out << YAML::Key << "scale_mass_tolerance" << YAML::Value << r.scale_mass_tolerance;
+    out << YAML::Key << "frame_background_weight" << YAML::Value << r.frame_background_weight;
+    out << YAML::Key << "intensity_weight" << YAML::Value << r.fields.intensity_weight;
+    out << YAML::Key << "derivative_weight" << YAML::Value << r.fields.derivative_weight;
+    out << YAML::Key << "radius_px" << YAML::Value << r.radius_px;
+    out << YAML::Key << "label_stride_px" << YAML::Value << r.label_stride;
+    out << YAML::Key << "rejection_distance" << YAML::Value << r.rejection_distance;
+    emit_matrix<float>(out, "centres", r.centres);
+    emit_matrix<double>(out, "histogram", cv::Mat(r.histogram, true).reshape(1, 1));
+    if (!r.scale_histograms.empty())
+      emit_matrix<double>(out, "scale_histograms", as_rows(r.scale_histograms));
+    if (!r.bin_weights.empty()) emit_matrix<double>(out, "bin_weights", as_rows(r.bin_weights));
+    out << YAML::EndMap;
+    out << YAML::Key << "sift" << YAML::Value << YAML::BeginMap;
+    out << YAML::Key << "keypoints" << YAML::Value << YAML::BeginSeq;
+    for (const cv::KeyPoint& k : o.sift.keypoints) {
+      out << YAML::Flow << YAML::BeginSeq << k.pt.x << k.pt.y << k.size << k.angle << k.response
+          << k.octave << k.class_id << YAML::EndSeq;
+    }
+    out << YAML::EndSeq;
+    emit_matrix<float>(out, "descriptors", o.sift.descriptors);
+    out << YAML::EndMap << YAML::EndMap;
+    write_file(dir / (o.name + ".yaml"), out);
   }
 }
 
 namespace {
 
-class EntryReader {
+// The project's YAML reader, its errors DatabaseErrors ("FILE:LINE: KEY: MESSAGE"), with the
+// range and matrix checks of a database entry.
+class EntryReader : public common::YamlReader {
  public:
-  explicit EntryReader(std::string file) : file_(std::move(file)) {}
-  [[noreturn]] void fail(const std::string& key, const std::string& what) const {
-    throw DatabaseError(file_ + ": key '" + key + "' " + what);
-  }
-  cv::FileNode require(const cv::FileNode& parent, const std::string& parent_key,
-                       const std::string& key) const {
-    const cv::FileNode n = parent[key];
-    if (n.empty() || n.isNone()) fail(parent_key + key, "is missing");
-    return n;
-  }
-  double real(const cv::FileNode& parent, const std::string& prefix, const std::string& key,
-              double lo, double hi) const {
-    const cv::FileNode n = require(parent, prefix, key);
-    if (!n.isReal() && !n.isInt()) fail(prefix + key, "must be a number");
-    const double v = static_cast<double>(n);
-    if (!(v >= lo && v <= hi) || !std::isfinite(v)) {
-      fail(prefix + key, "= " + std::to_string(v) + " is out of range [" + std::to_string(lo) +
-                             ", " + std::to_string(hi) + "]");
+  explicit EntryReader(std::string file) : YamlReader(std::move(file), raise_error) {}
+  using YamlReader::integer;
+
+  // The file's root mapping. A file of OpenCV's FileStorage (version 1) says so; a file too large
+  // for a database is refused before it is read.
+  YAML::Node load(const std::filesystem::path& path, const std::string& version_key) const {
+    std::error_code ec;
+    const auto bytes = std::filesystem::file_size(path, ec);
+    if (ec) raise_error(file(), 0, "(file)", "cannot open the file");
+    if (bytes > kMaxFileBytes) {
+      raise_error(file(), 0, "(file)",
+                  std::to_string(bytes) + " bytes is more than a database file may hold (" +
+                      std::to_string(kMaxFileBytes) + ")");
     }
-    return v;
-  }
-  int integer(const cv::FileNode& parent, const std::string& prefix, const std::string& key, int lo,
-              int hi) const {
-    const cv::FileNode n = require(parent, prefix, key);
-    if (!n.isInt()) fail(prefix + key, "must be an integer");
-    const int v = static_cast<int>(n);
-    if (v < lo || v > hi) {
-      fail(prefix + key, "= " + std::to_string(v) + " is out of range [" + std::to_string(lo) +
-                             ", " + std::to_string(hi) + "]");
-    }
-    return v;
-  }
-  std::string string(const cv::FileNode& parent, const std::string& key) const {
-    const cv::FileNode n = require(parent, "", key);
-    if (!n.isString()) fail(key, "must be a string");
-    return static_cast<std::string>(n);
-  }
-  cv::Mat matrix(const cv::FileNode& parent, const std::string& prefix, const std::string& key,
-                 int type) const {
-    const cv::FileNode n = require(parent, prefix, key);
-    cv::Mat m;
+    std::ifstream in(path, std::ios::binary);
+    if (!in) raise_error(file(), 0, "(file)", "cannot open the file");
+    std::stringstream buffer;
+    if (bytes > 0) buffer << in.rdbuf();
+    if (in.bad()) raise_error(file(), 0, "(file)", "cannot read the file");
+    const std::string text = buffer.str();
+    if (text.rfind("%YAML:", 0) == 0) raise_error(file(), 1, version_key, kVersion1);
     try {
-      n >> m;
-    } catch (const cv::Exception&) {
-      fail(prefix + key, "is not a matrix");
+      return parse(text, *this);
+    } catch (const std::bad_alloc&) {
+      raise_error(file(), 0, "(file)", "out of memory reading the file");
     }
-    if (m.empty() || m.type() != type)
-      fail(prefix + key, "is not a non-empty matrix of the right type");
+  }
+
+  double real(const YAML::Node& map, const std::string& path, const char* key, double lo,
+              double hi) const {
+    const YAML::Node n = require(map, key, path);
+    const std::string at = common::join_key(path, key);
+    const double v = number(n, at);
+    if (!(v >= lo && v <= hi)) {
+      fail(n, at, n.Scalar() + " is out of range [" + text_of(lo) + ", " + text_of(hi) + "]");
+    }
+    return v;
+  }
+  int integer(const YAML::Node& map, const std::string& path, const char* key, int lo,
+              int hi) const {
+    const YAML::Node n = require(map, key, path);
+    const std::string at = common::join_key(path, key);
+    const int v = YamlReader::integer(n, at);
+    if (v < lo || v > hi) {
+      fail(n, at,
+           std::to_string(v) + " is out of range [" + std::to_string(lo) + ", " +
+               std::to_string(hi) + "]");
+    }
+    return v;
+  }
+  std::string string(const YAML::Node& map, const char* key) const {
+    return text(require(map, key, ""), key);
+  }
+  float single(const YAML::Node& n, const std::string& key) const {
+    const double v = number(n, key);
+    if (std::abs(v) > std::numeric_limits<float>::max()) {
+      fail(n, key, "'" + n.Scalar() + "' is out of the range of a 32-bit float");
+    }
+    return static_cast<float>(v);
+  }
+
+  // {rows: R, cols: C, data: [R x C numbers]} of CV_32F or CV_64F: the shape is checked against
+  // the data and the element limit before the matrix is allocated.
+  cv::Mat matrix(const YAML::Node& map, const std::string& path, const char* key, int type) const {
+    const std::string at = common::join_key(path, key);
+    const YAML::Node n = require(map, key, path);
+    if (!n.IsMap()) fail(n, at, "must be a matrix {rows: R, cols: C, data: [R x C numbers]}");
+    allow_keys(n, at, {"rows", "cols", "data"});
+    const int limit = static_cast<int>(kMaxElements);
+    const int rows = integer(n, at, "rows", 1, limit);
+    const int cols = integer(n, at, "cols", 1, limit);
+    const std::int64_t elements = std::int64_t{rows} * cols;
+    if (elements > kMaxElements) {
+      fail(n, at,
+           std::to_string(rows) + " x " + std::to_string(cols) + " is more than " +
+               std::to_string(kMaxElements) + " elements");
+    }
+    const YAML::Node data = require(n, "data", at);
+    if (!data.IsSequence()) fail(data, at + ".data", "must be a list of numbers");
+    if (static_cast<std::int64_t>(data.size()) != elements) {
+      fail(data, at + ".data",
+           "holds " + std::to_string(data.size()) + " numbers, rows x cols is " +
+               std::to_string(elements));
+    }
+    cv::Mat m(rows, cols, type);
+    std::size_t i = 0;
+    for (const auto& v : data) {
+      const std::string item = at + ".data[" + std::to_string(i) + "]";
+      if (type == CV_32F) {
+        m.ptr<float>()[i] = single(v, item);
+      } else {
+        m.ptr<double>()[i] = number(v, item);
+      }
+      ++i;
+    }
     return m;
   }
-  const std::string& file() const { return file_; }
 
  private:
-  std::string file_;
+  static std::string text_of(double v) {
+    std::ostringstream s;
+    s << v;
+    return s.str();
+  }
 };
 
 }  // namespace
 
 ObjectModel ObjectDatabase::load_entry(const std::filesystem::path& path) {
-  const std::string file = path.string();
-  cv::FileStorage fs;
-  try {
-    if (!fs.open(file, cv::FileStorage::READ)) throw DatabaseError(file + ": cannot open");
-  } catch (const cv::Exception& e) {
-    throw DatabaseError(file + ": not a valid YAML entry (" + e.err + ")");
-  }
-  const EntryReader in(file);
-  const cv::FileNode root = fs.root();
+  const EntryReader in(path.string());
+  const YAML::Node root = in.load(path, "(format)");
+  in.allow_keys(
+      root, "",
+      {"name", "width_m", "height_m", "roi", "threshold", "threshold_method", "rfch", "sift"});
   ObjectModel m;
   m.name = in.string(root, "name");
-  if (!valid_name(m.name)) in.fail("name", "'" + m.name + "' is not a valid object name");
+  if (!valid_name(m.name))
+    in.fail(root["name"], "name", "'" + m.name + "' is not a valid object name");
   m.width_m = in.real(root, "", "width_m", 1e-4, 100.0);
   m.height_m = in.real(root, "", "height_m", 1e-4, 100.0);
-  const cv::FileNode roi = in.require(root, "", "roi");
-  if (!roi.isSeq() || roi.size() != 4) in.fail("roi", "must be a sequence [x, y, w, h]");
-  for (int i = 0; i < 4; ++i) {
-    if (!roi[i].isInt()) in.fail("roi", "must hold four integers");
-  }
-  m.roi = cv::Rect(static_cast<int>(roi[0]), static_cast<int>(roi[1]), static_cast<int>(roi[2]),
-                   static_cast<int>(roi[3]));
+  const YAML::Node roi_node = in.require(root, "roi", "");
+  const std::vector<int> roi = in.pixel_rect(roi_node, "roi");
+  m.roi = cv::Rect(roi[0], roi[1], roi[2], roi[3]);
   m.threshold = in.real(root, "", "threshold", 0.0, 1.0);
   m.threshold_method = in.string(root, "threshold_method");
   if (m.threshold_method != "automatic" && m.threshold_method != "manual") {
-    in.fail("threshold_method", "must be \"automatic\" or \"manual\"");
+    in.fail(root["threshold_method"], "threshold_method", "must be \"automatic\" or \"manual\"");
   }
-  const cv::FileNode rfch = in.require(root, "", "rfch");
-  if (!rfch.isMap()) in.fail("rfch", "must be a map");
+  const YAML::Node rfch = in.require(root, "rfch", "");
+  in.allow_keys(rfch, "rfch",
+                {"normalized_colour", "intensity", "gradient_magnitude", "laplacian", "scales_px",
+                 "intensity_weight", "derivative_weight", "radius_px", "label_stride_px",
+                 "normalize_by_smaller_mass", "scale_mass_tolerance", "frame_background_weight",
+                 "rejection_distance", "centres", "histogram", "scale_histograms", "bin_weights"});
   RfchModel& r = m.rfch;
-  r.fields.normalized_colour = in.integer(rfch, "rfch.", "normalized_colour", 0, 1) != 0;
-  r.fields.intensity = in.integer(rfch, "rfch.", "intensity", 0, 1) != 0;
-  r.fields.gradient_magnitude = in.integer(rfch, "rfch.", "gradient_magnitude", 0, 1) != 0;
-  r.fields.laplacian = in.integer(rfch, "rfch.", "laplacian", 0, 1) != 0;
-  const cv::FileNode scales = in.require(rfch, "rfch.", "scales_px");
-  if (!scales.isSeq() || scales.size() == 0 || scales.size() > 4) {
-    in.fail("rfch.scales_px", "must be a sequence of 1 to 4 numbers");
+  r.fields.normalized_colour = in.integer(rfch, "rfch", "normalized_colour", 0, 1) != 0;
+  r.fields.intensity = in.integer(rfch, "rfch", "intensity", 0, 1) != 0;
+  r.fields.gradient_magnitude = in.integer(rfch, "rfch", "gradient_magnitude", 0, 1) != 0;
+  r.fields.laplacian = in.integer(rfch, "rfch", "laplacian", 0, 1) != 0;
+  const YAML::Node scales_node = in.require(rfch, "scales_px", "rfch");
+  r.fields.scales_px = in.numbers(scales_node, "rfch.scales_px", 1, 4);
+  for (double s : r.fields.scales_px) {
+    if (!(s >= 0.3 && s <= 16.0)) in.fail(scales_node, "rfch.scales_px", "must be in [0.3, 16]");
   }
-  r.fields.scales_px.clear();
-  for (size_t i = 0; i < scales.size(); ++i) {
-    if (!scales[static_cast<int>(i)].isReal() && !scales[static_cast<int>(i)].isInt()) {
-      in.fail("rfch.scales_px", "must hold numbers");
-    }
-    r.fields.scales_px.push_back(static_cast<double>(scales[static_cast<int>(i)]));
-  }
-  r.fields.derivative_weight = in.real(rfch, "rfch.", "derivative_weight", 0.0, 100.0);
-  // Absent in entries written before it: intensity at full weight.
-  r.fields.intensity_weight = rfch["intensity_weight"].empty()
-                                  ? 1.0
-                                  : in.real(rfch, "rfch.", "intensity_weight", 0.0, 100.0);
-  r.radius_px = in.integer(rfch, "rfch.", "radius_px", 1, 64);
-  // Absent in entries written before the lattice existed: they labelled every pixel.
-  r.label_stride = rfch["label_stride_px"].empty()
-                       ? 1
-                       : in.integer(rfch, "rfch.", "label_stride_px", 1, std::min(8, r.radius_px));
-  r.normalize_by_smaller_mass = in.integer(rfch, "rfch.", "normalize_by_smaller_mass", 0, 1) != 0;
-  // Absent in entries written before it: none.
-  r.scale_mass_tolerance = rfch["scale_mass_tolerance"].empty()
-                               ? 0.0
-                               : in.real(rfch, "rfch.", "scale_mass_tolerance", 0.0, 1000.0);
+  r.fields.derivative_weight = in.real(rfch, "rfch", "derivative_weight", 0.0, 100.0);
+  // Optional: intensity at full weight when absent.
+  r.fields.intensity_weight =
+      rfch["intensity_weight"] ? in.real(rfch, "rfch", "intensity_weight", 0.0, 100.0) : 1.0;
+  r.radius_px = in.integer(rfch, "rfch", "radius_px", 1, 64);
+  // Optional: every pixel labelled when absent.
+  r.label_stride = rfch["label_stride_px"]
+                       ? in.integer(rfch, "rfch", "label_stride_px", 1, std::min(8, r.radius_px))
+                       : 1;
+  r.normalize_by_smaller_mass = in.integer(rfch, "rfch", "normalize_by_smaller_mass", 0, 1) != 0;
+  // Optional: none when absent.
+  r.scale_mass_tolerance = rfch["scale_mass_tolerance"]
+                               ? in.real(rfch, "rfch", "scale_mass_tolerance", 0.0, 1000.0)
+                               : 0.0;
   if (r.scale_mass_tolerance > 0.0 && r.scale_mass_tolerance < 1.0) {
-    in.fail("rfch.scale_mass_tolerance", "must be 0 (none) or at least 1");
+    in.fail(rfch["scale_mass_tolerance"], "rfch.scale_mass_tolerance",
+            "must be 0 (none) or at least 1");
   }
-  // Absent in entries written before it: none, so they vote as their thresholds were learned.
-  r.frame_background_weight = rfch["frame_background_weight"].empty()
-                                  ? 0.0
-                                  : in.real(rfch, "rfch.", "frame_background_weight", 0.0, 1000.0);
-  r.rejection_distance = static_cast<float>(in.real(rfch, "rfch.", "rejection_distance", 0.0, 1e6));
-  r.centres = in.matrix(rfch, "rfch.", "centres", CV_32F);
+  // Optional: none when absent, so the object votes as its threshold was learned.
+  r.frame_background_weight = rfch["frame_background_weight"]
+                                  ? in.real(rfch, "rfch", "frame_background_weight", 0.0, 1000.0)
+                                  : 0.0;
+  r.rejection_distance = static_cast<float>(in.real(rfch, "rfch", "rejection_distance", 0.0, 1e6));
+  r.centres = in.matrix(rfch, "rfch", "centres", CV_32F);
   const int d = descriptor_length(r.fields);
   if (r.centres.cols != d) {
-    in.fail("rfch.centres", "has " + std::to_string(r.centres.cols) +
-                                " columns, the receptive fields give " + std::to_string(d));
+    in.fail(rfch["centres"], "rfch.centres",
+            "has " + std::to_string(r.centres.cols) + " columns, the receptive fields give " +
+                std::to_string(d));
   }
-  if (r.centres.rows < 2 || r.centres.rows > 255) in.fail("rfch.centres", "needs 2 to 255 rows");
-  const cv::Mat hist = in.matrix(rfch, "rfch.", "histogram", CV_64F);
-  if (static_cast<int>(hist.total()) != tri_size(r.centres.rows)) {
-    in.fail("rfch.histogram", "has " + std::to_string(hist.total()) + " bins, expected " +
-                                  std::to_string(tri_size(r.centres.rows)));
+  if (r.centres.rows < 2 || r.centres.rows > 255) {
+    in.fail(rfch["centres"], "rfch.centres", "needs 2 to 255 rows");
+  }
+  const cv::Mat hist = in.matrix(rfch, "rfch", "histogram", CV_64F);
+  const auto bins = static_cast<std::size_t>(tri_size(r.centres.rows));
+  if (hist.total() != bins) {
+    in.fail(rfch["histogram"], "rfch.histogram",
+            "has " + std::to_string(hist.total()) + " bins, expected " + std::to_string(bins));
   }
   r.histogram.assign(hist.ptr<double>(), hist.ptr<double>() + hist.total());
   for (double v : r.histogram) {
-    if (!(v >= 0.0) || !std::isfinite(v)) in.fail("rfch.histogram", "holds a negative value");
+    if (!(v >= 0.0)) in.fail(rfch["histogram"], "rfch.histogram", "holds a negative value");
   }
-  // Absent in entries of one histogram (averaged over the training scales).
-  if (!rfch["scale_histograms"].empty()) {
-    const cv::Mat scales = in.matrix(rfch, "rfch.", "scale_histograms", CV_64F);
-    if (scales.cols != hist.cols * hist.rows || scales.rows < 1 || scales.rows > 8) {
-      in.fail("rfch.scale_histograms",
-              "needs 1 to 8 rows of " + std::to_string(hist.total()) + " bins");
+  // Optional: one histogram (averaged over the training scales) when absent.
+  if (rfch["scale_histograms"]) {
+    const cv::Mat scales = in.matrix(rfch, "rfch", "scale_histograms", CV_64F);
+    if (static_cast<std::size_t>(scales.cols) != bins || scales.rows < 1 || scales.rows > 8) {
+      in.fail(rfch["scale_histograms"], "rfch.scale_histograms",
+              "needs 1 to 8 rows of " + std::to_string(bins) + " bins");
     }
     r.scale_histograms = from_rows(scales);
     for (double v : cv::Mat_<double>(scales)) {
-      if (!(v >= 0.0) || !std::isfinite(v))
-        in.fail("rfch.scale_histograms", "holds a negative value");
+      if (!(v >= 0.0)) {
+        in.fail(rfch["scale_histograms"], "rfch.scale_histograms", "holds a negative value");
+      }
     }
   }
-  // Absent in entries without background weights.
-  if (!rfch["bin_weights"].empty()) {
-    const cv::Mat weights = in.matrix(rfch, "rfch.", "bin_weights", CV_64F);
+  // Optional: every bin weighs 1 when absent.
+  if (rfch["bin_weights"]) {
+    const cv::Mat weights = in.matrix(rfch, "rfch", "bin_weights", CV_64F);
     const int rows = static_cast<int>(r.scale_histograms.size()) + 1;
-    if (weights.cols != static_cast<int>(hist.total()) || weights.rows != rows) {
-      in.fail("rfch.bin_weights", "needs " + std::to_string(rows) + " rows of " +
-                                      std::to_string(hist.total()) + " bins");
+    if (static_cast<std::size_t>(weights.cols) != bins || weights.rows != rows) {
+      in.fail(rfch["bin_weights"], "rfch.bin_weights",
+              "needs " + std::to_string(rows) + " rows of " + std::to_string(bins) + " bins");
     }
     r.bin_weights = from_rows(weights);
     for (double v : cv::Mat_<double>(weights)) {
-      if (!(v >= 0.0 && v <= 1.0)) in.fail("rfch.bin_weights", "holds a value outside [0, 1]");
+      if (!(v >= 0.0 && v <= 1.0)) {
+        in.fail(rfch["bin_weights"], "rfch.bin_weights", "holds a value outside [0, 1]");
+      }
     }
   }
-  const cv::FileNode sift = in.require(root, "", "sift");
-  if (!sift.isMap()) in.fail("sift", "must be a map");
-  try {
-    cv::read(in.require(sift, "sift.", "keypoints"), m.sift.keypoints);
-  } catch (const cv::Exception&) {
-    in.fail("sift.keypoints", "is not a key point list");
+  const YAML::Node sift = in.require(root, "sift", "");
+  in.allow_keys(sift, "sift", {"keypoints", "descriptors"});
+  const YAML::Node keypoints = in.list(sift, "keypoints", "sift", true);
+  if (static_cast<std::int64_t>(keypoints.size()) > kMaxElements / 128) {
+    in.fail(keypoints, "sift.keypoints",
+            "holds " + std::to_string(keypoints.size()) + " key points, more than " +
+                std::to_string(kMaxElements / 128));
   }
-  m.sift.descriptors = in.matrix(sift, "sift.", "descriptors", CV_32F);
+  m.sift.keypoints.reserve(keypoints.size());
+  for (const auto& k : keypoints) {
+    const std::string at = "sift.keypoints[" + std::to_string(m.sift.keypoints.size()) + "]";
+    if (!k.IsSequence() || k.size() != 7) {
+      in.fail(k, at, "must be [x, y, size, angle, response, octave, class_id]");
+    }
+    cv::KeyPoint p;
+    p.pt.x = in.single(k[0], at + ".x");
+    p.pt.y = in.single(k[1], at + ".y");
+    p.size = in.single(k[2], at + ".size");
+    p.angle = in.single(k[3], at + ".angle");
+    p.response = in.single(k[4], at + ".response");
+    p.octave = in.integer(k[5], at + ".octave");
+    p.class_id = in.integer(k[6], at + ".class_id");
+    m.sift.keypoints.push_back(p);
+  }
+  m.sift.descriptors = in.matrix(sift, "sift", "descriptors", CV_32F);
   if (m.sift.descriptors.rows != static_cast<int>(m.sift.keypoints.size()) ||
       m.sift.descriptors.cols != 128) {
-    in.fail("sift.descriptors", "must have one 128-wide row per key point");
+    in.fail(sift["descriptors"], "sift.descriptors",
+            "must have one 128-wide row per key point (" + std::to_string(m.sift.keypoints.size()) +
+                " key points, " + std::to_string(m.sift.descriptors.rows) + " x " +
+                std::to_string(m.sift.descriptors.cols) + ")");
   }
   const auto png = path.parent_path() / (m.name + ".png");
   m.training_image = cv::imread(png.string(), cv::IMREAD_UNCHANGED);
-  if (m.training_image.empty())
-    throw DatabaseError(file + ": training image " + png.string() + " is missing or unreadable");
+  if (m.training_image.empty()) {
+    in.fail(root["name"], "name", "training image " + png.string() + " is missing or unreadable");
+  }
   if ((m.roi & cv::Rect(0, 0, m.training_image.cols, m.training_image.rows)) != m.roi ||
       m.roi.area() <= 0) {
-    in.fail("roi", "is not inside the training image");
+    in.fail(roi_node, "roi",
+            "is not inside the " + std::to_string(m.training_image.cols) + "x" +
+                std::to_string(m.training_image.rows) + " training image");
   }
   return m;
 }
 
 ObjectDatabase ObjectDatabase::load(const std::filesystem::path& dir) {
-  const std::string index = (dir / "objects.yaml").string();
-  cv::FileStorage fs;
-  try {
-    if (!fs.open(index, cv::FileStorage::READ)) throw DatabaseError(index + ": cannot open");
-  } catch (const cv::Exception& e) {
-    throw DatabaseError(index + ": not a valid YAML index (" + e.err + ")");
+  const auto index = dir / "objects.yaml";
+  const EntryReader in(index.string());
+  const YAML::Node root = in.load(index, "version");
+  in.allow_keys(root, "", {"format", "version", "objects"});
+  if (in.string(root, "format") != "lookout-object-database") {
+    in.fail(root["format"], "format", "must be \"lookout-object-database\"");
   }
-  const EntryReader in(index);
-  if (in.string(fs.root(), "format") != "lookout-object-database") {
-    in.fail("format", "must be \"lookout-object-database\"");
+  const YAML::Node version = in.require(root, "version", "");
+  const int v = in.integer(version, "version");
+  if (v == 1) in.fail(version, "version", kVersion1);
+  if (v != kFormatVersion) {
+    in.fail(version, "version",
+            std::to_string(v) + " is not a version this build reads (" +
+                std::to_string(kFormatVersion) + ")");
   }
-  in.integer(fs.root(), "", "version", 1, 1);
-  const cv::FileNode objects = in.require(fs.root(), "", "objects");
-  if (!objects.isSeq()) in.fail("objects", "must be a sequence of names");
+  const YAML::Node objects = in.list(root, "objects", "", true);
   ObjectDatabase db;
-  for (const auto& node : objects) {
-    if (!node.isString()) in.fail("objects", "must hold strings");
-    const std::string name = static_cast<std::string>(node);
-    if (!valid_name(name)) in.fail("objects", "holds the invalid name '" + name + "'");
-    ObjectModel m = load_entry(dir / (name + ".yaml"));
+  for (std::size_t i = 0; i < objects.size(); ++i) {
+    const YAML::Node node = objects[i];
+    const std::string at = "objects[" + std::to_string(i) + "]";
+    const std::string name = in.text(node, at);
+    if (!valid_name(name)) in.fail(node, at, "'" + name + "' is not a valid object name");
+    if (db.find(name)) in.fail(node, at, "'" + name + "' is named twice");
+    const auto entry = dir / (name + ".yaml");
+    ObjectModel m = load_entry(entry);
     if (m.name != name) {
-      throw DatabaseError((dir / (name + ".yaml")).string() + ": key 'name' is '" + m.name +
-                          "', the index says '" + name + "'");
+      in.fail(node, at,
+              "names '" + name + "', whose entry " + entry.string() + " is named '" + m.name + "'");
     }
     db.add(std::move(m));
   }

@@ -2,26 +2,32 @@
 // RFCH model, detection threshold and SIFT features; trained from an image and saved to and
 // loaded from a directory.
 //
-// On-disk format (cv::FileStorage YAML, version 1), in directory DIR:
-//   DIR/objects.yaml      format: "lookout-object-database", version: 1, objects: [names]
+// On-disk format (YAML, version 2; written with yaml-cpp, read with common::YamlReader), in
+// directory DIR:
+//   DIR/objects.yaml      format: "lookout-object-database", version: 2, objects: [names]
 //   DIR/<name>.yaml       one entry per object:
 //     name (string), width_m, height_m (real, > 0), roi: [x, y, w, h] in the training image,
 //     threshold (real in [0, 1]), threshold_method ("automatic" | "manual"),
 //     rfch: { normalized_colour, intensity, gradient_magnitude, laplacian (int 0/1),
-//             scales_px (seq of real), intensity_weight (real, optional, 1 when absent),
+//             scales_px (list of 1 to 4 reals), intensity_weight (real, optional, 1 when absent),
 //             derivative_weight (real), radius_px (int),
 //             label_stride_px (int, optional, 1 when absent), normalize_by_smaller_mass (int 0/1),
 //             scale_mass_tolerance (real, optional, 0 = none when absent),
 //             frame_background_weight (real, optional, 0 = none when absent),
-//             rejection_distance (real), centres (K x D CV_32F matrix),
-//             histogram (1 x K(K+1)/2 CV_64F matrix, training pairs per lattice pixel),
-//             scale_histograms (optional, S x K(K+1)/2 CV_64F: the other training scales'
-//             densities with rfch.best_training_scale),
-//             bin_weights (optional, (S+1) x K(K+1)/2 CV_64F in [0, 1]: the background weights of
+//             rejection_distance (real), centres (K x D matrix of floats),
+//             histogram (1 x K(K+1)/2 matrix, training pairs per lattice pixel),
+//             scale_histograms (optional, S x K(K+1)/2: the other training scales' densities
+//             with rfch.best_training_scale),
+//             bin_weights (optional, (S+1) x K(K+1)/2 in [0, 1]: the background weights of
 //             histogram, then of each scale histogram, with rfch.background_weight) },
-//     sift: { keypoints (OpenCV key point list), descriptors (N x 128 CV_32F matrix) }
+//     sift: { keypoints: list of [x, y, size, angle, response, octave, class_id],
+//             descriptors (N x 128 matrix of floats, one row per key point) }
+//   A matrix is {rows: R, cols: C, data: [R x C numbers, row-major]}, at most 2^24 elements;
+//   floats are written with 9 significant digits and doubles with 17, so they read back exactly.
 //   DIR/<name>.png        the training image (the region of interest is within it)
-// Loading checks every key and shape and throws DatabaseError naming the file and the key.
+// Loading checks every key (unknown ones too), shape, count and range, refuses YAML anchors and
+// aliases and files over 32 MiB, and throws DatabaseError "FILE:LINE: KEY: MESSAGE". Version 1
+// (written with OpenCV's cv::FileStorage) is refused with a DatabaseError that asks to retrain.
 #pragma once
 
 #include <filesystem>
