@@ -127,7 +127,17 @@ void Vision::train(const std::string& models, const std::vector<std::string>& ba
   std::vector<vision::KnownObject> catalogue;
   if (!models.empty()) catalogue = vision::load_objects_file(models);
   if (!cache.empty() && std::filesystem::exists(std::filesystem::path(cache) / "objects.yaml")) {
-    db_ = vision::ObjectDatabase::load(cache);
+    try {
+      db_ = vision::ObjectDatabase::load(cache);
+    } catch (const vision::DatabaseError& e) {
+      // A cache this build cannot read (one of an older format, or damaged) is trained again
+      // from the objects file and overwritten; without an objects file it is all there is.
+      if (catalogue.empty()) throw;
+      logger().warn("the database {} cannot be loaded ({}): retraining", cache, e.what());
+      db_ = {};
+    }
+  }
+  if (db_.size() > 0) {
     std::vector<std::string> known;
     for (const auto& k : catalogue) known.push_back(k.name);
     auto cached = db_.names();
