@@ -13,6 +13,10 @@ endif()
 option(LOOKOUT_WERROR "Treat warnings as errors (on in CI)" OFF)
 option(LOOKOUT_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(LOOKOUT_BUILD_BENCHMARKS "Build the benchmarks" ON)
+# The libFuzzer harnesses of tests/fuzz (launch_scripts/fuzz.sh): clang only, every target built
+# with coverage instrumentation, AddressSanitizer and UndefinedBehaviorSanitizer; the tests are
+# not configured in such a build.
+option(LOOKOUT_FUZZ "Build the libFuzzer harnesses instead of the tests (clang)" OFF)
 
 # Warnings apply to our C++ only: idlc's generated C is not ours to fix.
 add_compile_options($<$<COMPILE_LANGUAGE:CXX>:-Wall> $<$<COMPILE_LANGUAGE:CXX>:-Wextra>
@@ -22,6 +26,14 @@ if(LOOKOUT_WERROR)
 endif()
 if(LOOKOUT_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+if(LOOKOUT_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "LOOKOUT_FUZZ needs clang (CC=clang CXX=clang++): libFuzzer is clang's")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
+                      -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
@@ -50,4 +62,8 @@ add_subdirectory(tools)
 add_subdirectory(components/search)
 # The remote dashboard: watches a search over DDS, serves a live web page.
 add_subdirectory(dashboard)
-add_subdirectory(tests)
+if(LOOKOUT_FUZZ)
+  add_subdirectory(tests/fuzz)
+else()
+  add_subdirectory(tests)
+endif()

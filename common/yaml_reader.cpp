@@ -55,8 +55,9 @@ std::optional<int> find_alias(const std::string& text) {
   std::istringstream in(text);
   YAML::Parser parser(in);
   AliasFinder finder;
-  while (!finder.found && parser.HandleNextDocument(finder)) {
-  }
+  // The first document only: it is all that YAML::Load reads, and yaml-cpp 0.7 never ends on some
+  // inputs (",/o" gives empty documents without end).
+  parser.HandleNextDocument(finder);
   return finder.found;
 }
 

@@ -29,7 +29,8 @@ class YamlError : public std::runtime_error {
   std::string key_;
 };
 
-// The 1-based line of the first anchor (&name) or alias (*name) in `text`, if there is one.
+// The 1-based line of the first anchor (&name) or alias (*name) in `text`'s first document (the
+// one YAML::Load reads), if there is one.
 // The project's files need neither, and an alias can make a small file expand without bound
 // (a cycle, or aliases of aliases): readers refuse them. Throws YAML::Exception on bad syntax.
 std::optional<int> find_alias(const std::string& text);

@@ -341,21 +341,7 @@ int main(int argc, char** argv) {
     LaunchDescription d =
         load_launch_file(a.launch, [&](const std::string& c) { return registry.contains(c); });
     // Command-line overrides of launch-file parameters: --set camera.rate:=10.
-    for (const auto& set : a.sets) {
-      auto [key, value] = parse_parameter_argument(set);
-      const auto dot = key.find('.');
-      auto it =
-          dot == std::string::npos
-              ? d.components.end()
-              : std::find_if(d.components.begin(), d.components.end(),
-                             [&](const ComponentSpec& c) { return c.name == key.substr(0, dot); });
-      if (it == d.components.end()) {
-        std::cerr << "lookout_container: --set " << set << ": no component '" << key.substr(0, dot)
-                  << "' in " << a.launch << "\n";
-        return 2;
-      }
-      it->parameters[key.substr(dot + 1)] = value;
-    }
+    for (const auto& set : a.sets) d.set_parameter(set);
     const auto processes = d.processes();
     if (!a.process_given && a.only.empty() && processes.size() > 1 && !a.check) {
       return supervise(a, d, "/proc/self/exe");

@@ -4,6 +4,7 @@
 # build is incremental.
 #   LOOKOUT_BUILD_DIR   build folder (default: build)
 #   LOOKOUT_CMAKE_ARGS  extra CMake arguments (e.g. -DLOOKOUT_SANITIZE=ON)
+#   LOOKOUT_BUILD_TARGET  build only this target (default: all)
 set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 
@@ -14,7 +15,7 @@ packages=(
   libeigen3-dev liboctomap-dev libglpk-dev
   libspdlog-dev libfmt-dev libyaml-cpp-dev nlohmann-json3-dev
   libgtest-dev googletest libgmock-dev libbenchmark-dev
-  clang-format
+  clang-format clang libclang-rt-14-dev
   libcivetweb-dev chromium nodejs npm
 )
 
@@ -50,4 +51,4 @@ build_dir=${LOOKOUT_BUILD_DIR:-$root/build}
 # shellcheck disable=SC2086
 cmake -S "$root" -B "$build_dir" -DCMAKE_BUILD_TYPE=RelWithDebInfo ${LOOKOUT_CMAKE_ARGS:-} >/dev/null
 jobs=$(nproc 2>/dev/null || echo 2)
-cmake --build "$build_dir" -j "$jobs"
+cmake --build "$build_dir" -j "$jobs" ${LOOKOUT_BUILD_TARGET:+--target "$LOOKOUT_BUILD_TARGET"}

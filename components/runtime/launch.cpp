@@ -1,5 +1,6 @@
 #include "components/runtime/launch.hpp"
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <set>
@@ -291,6 +292,23 @@ LaunchDescription load_launch_file(const std::string& path,
   std::stringstream ss;
   ss << in.rdbuf();
   return parse_launch(ss.str(), path, known_class);
+}
+
+void LaunchDescription::set_parameter(const std::string& argument) {
+  // Not a structured binding: clang 14 (the fuzz build) cannot capture one in a lambda.
+  const auto parsed = parse_parameter_argument(argument);
+  const std::string& key = parsed.first;
+  const auto dot = key.find('.');
+  const auto it =
+      dot == std::string::npos
+          ? components.end()
+          : std::find_if(components.begin(), components.end(),
+                         [&](const ComponentSpec& c) { return c.name == key.substr(0, dot); });
+  if (it == components.end() || dot + 1 == key.size()) {
+    throw LaunchError("--set " + argument + ": no component '" + key.substr(0, dot) + "' in " +
+                      file + " (write COMPONENT.KEY:=VALUE)");
+  }
+  it->parameters[key.substr(dot + 1)] = parsed.second;
 }
 
 bool LaunchDescription::respawns(const std::string& process) const {

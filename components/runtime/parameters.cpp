@@ -33,6 +33,29 @@ void ParameterStore::reject(const std::string& name, const std::string& what) co
 
 namespace {
 
+// ROS 2's rule for a parameter name's parts: letters, digits and '_' (the parts joined by '.').
+bool valid_name_part(const std::string& s) {
+  return !s.empty() && std::all_of(s.begin(), s.end(), [](unsigned char c) {
+    return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_';
+  });
+}
+
+// A name as a message can show it: control and non-ASCII bytes as \xNN (a NUL would end it).
+std::string printable(const std::string& s) {
+  std::string out;
+  for (unsigned char c : s) {
+    if (c >= 0x20 && c < 0x7f) {
+      out += static_cast<char>(c);
+    } else {
+      static const char* hex = "0123456789abcdef";
+      out += "\\x";
+      out += hex[c >> 4];
+      out += hex[c & 15];
+    }
+  }
+  return out;
+}
+
 std::string type_name(const ParameterValue& v) {
   switch (v.index()) {
     case 0:
@@ -213,7 +236,13 @@ std::map<std::string, ParameterOverride> flatten_parameters(const YAML::Node& no
   std::function<void(const YAML::Node&, const std::string&)> walk = [&](const YAML::Node& n,
                                                                         const std::string& prefix) {
     for (const auto& kv : n) {
-      const std::string key = prefix + kv.first.as<std::string>();
+      const std::string part = kv.first.as<std::string>();
+      if (!valid_name_part(part)) {
+        throw ParameterError(SourceLocation{file, kv.first.Mark().line + 1}.str() +
+                             ": parameter name '" + printable(prefix + part) +
+                             "' may hold only letters, digits, '_' and '.'");
+      }
+      const std::string key = prefix + part;
       if (kv.second.IsMap()) {
         walk(kv.second, key + ".");
       } else {
@@ -233,17 +262,26 @@ std::pair<std::string, ParameterOverride> parse_parameter_argument(const std::st
     skip = 1;
   }
   if (pos == std::string::npos || pos == 0) {
-    throw ParameterError("command line: parameter '" + arg + "' must be written key:=value");
+    throw ParameterError("command line: parameter '" + printable(arg) +
+                         "' must be written key:=value");
+  }
+  for (std::size_t begin = 0; begin <= pos;) {
+    const std::size_t end = std::min(arg.find('.', begin), pos);
+    if (!valid_name_part(arg.substr(begin, end - begin))) {
+      throw ParameterError("command line: parameter name '" + printable(arg.substr(0, pos)) +
+                           "' may hold only letters, digits, '_' and '.'");
+    }
+    begin = end + 1;
   }
   YAML::Node value;
   try {
     if (common::find_alias(arg.substr(pos + skip))) {
-      throw ParameterError("command line: parameter '" + arg +
+      throw ParameterError("command line: parameter '" + printable(arg) +
                            "': anchors and aliases (&name, *name) are not supported");
     }
     value = YAML::Load(arg.substr(pos + skip));
   } catch (const YAML::Exception& e) {
-    throw ParameterError("command line: parameter '" + arg + "': " + e.msg);
+    throw ParameterError("command line: parameter '" + printable(arg) + "': " + e.msg);
   }
   return {arg.substr(0, pos), ParameterOverride{value, SourceLocation{"command line", 0}}};
 }

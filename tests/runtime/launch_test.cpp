@@ -125,6 +125,47 @@ TEST(Launch, FuzzFindingsAreErrors) {
   std::filesystem::remove_all(dir);
 }
 
+// The second fuzzing run (launch_scripts/fuzz.sh): yaml-cpp 0.7's parser gives ",/o" endless
+// empty documents, and the alias check read documents until the end.
+TEST(Launch, SecondFuzzFindingsAreErrors) {
+  EXPECT_NE(error_of(",/o").find("/tmp/x.launch.yaml"), std::string::npos);
+  EXPECT_NO_THROW(parse_parameter_argument("x:=,/o"));  // returns: it used to hang
+}
+
+TEST(Launch, CommandLineSetsNameTheirComponent) {
+  auto d = parse_launch("components:\n  - {name: cam, class: Cam, parameters: {rate: 5}}\n",
+                        "/tmp/x.launch.yaml");
+  d.set_parameter("cam.rate:=10");
+  EXPECT_EQ(d.components[0].parameters.at("rate").value.as<int>(), 10);
+  for (const char* bad : {"nobody.rate:=1", "rate:=1"}) {
+    try {
+      d.set_parameter(bad);
+      ADD_FAILURE() << bad;
+    } catch (const LaunchError& e) {
+      EXPECT_NE(std::string(e.what()).find(std::string("--set ") + bad), std::string::npos);
+      EXPECT_NE(std::string(e.what()).find("/tmp/x.launch.yaml"), std::string::npos);
+    }
+  }
+  EXPECT_THROW(d.set_parameter("cam.rate"), ParameterError);
+  EXPECT_THROW(d.set_parameter("cam.:=1"), ParameterError);
+  // A name with a NUL byte in it (the fuzzer's): refused, and shown escaped.
+  try {
+    d.set_parameter(std::string("cam.ra\0te:=1", 13));
+    ADD_FAILURE() << "a NUL in a name";
+  } catch (const ParameterError& e) {
+    EXPECT_NE(std::string(e.what()).find("'cam.ra\\x00te' may hold only"), std::string::npos)
+        << e.what();
+  }
+  try {
+    parse_launch("components:\n  - {name: cam, class: Cam, parameters: {\"a b\": 5}}\n",
+                 "/tmp/x.launch.yaml");
+    ADD_FAILURE() << "a space in a name";
+  } catch (const std::exception& e) {
+    EXPECT_NE(std::string(e.what()).find("/tmp/x.launch.yaml:"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("'a b' may hold only"), std::string::npos) << e.what();
+  }
+}
+
 TEST(Parameters, CommandLineAliasesAreRefused) {
   EXPECT_THROW(parse_parameter_argument("x:=&a [*a]"), ParameterError);
 }

@@ -159,6 +159,8 @@ TEST(LoadVisionOptions, MalformedFilesAreErrorsNotCrashes) {
   for (int i = 0; i < 100; ++i) many += "1, ";
   EXPECT_NE(error_for("many", many + "1]\n").find("up to 64 numbers"), std::string::npos);
   EXPECT_NE(error_for("nan", "max_zoom: .nan\n").find("must be a number"), std::string::npos);
+  // launch_scripts/fuzz.sh: yaml-cpp gives ",/o" endless empty documents; it hung the alias check.
+  EXPECT_NE(error_for("documents", ",/o").find("must be a map"), std::string::npos);
 }
 
 }  // namespace

@@ -1,0 +1,1 @@
+vote_cell_px: 15
