@@ -3,6 +3,9 @@
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
+#include <array>
+#include <bit>
+#include <climits>
 #include <cmath>
 #include <cstdint>
 #include <fstream>
@@ -149,43 +152,68 @@ std::vector<std::string> ObjectDatabase::names() const {
 
 namespace {
 
-constexpr int kFormatVersion = 2;
+constexpr int kFormatVersion = 3;
 // Bounds checked before anything is allocated: a matrix's elements (the descriptors of 131072 key
-// points) and a file's bytes (yaml-cpp takes some 500 bytes a number to parse). The box of the
-// tests, 681 key points and 80 clusters, is 0.66 MB.
+// points) and a file's bytes (so a matrix's data, whose length is checked against its shape
+// before it is decoded, is at most 24 MiB). The box of the tests, 681 key points and 80 clusters,
+// is 0.38 MB.
 constexpr std::int64_t kMaxElements = std::int64_t{1} << 24;
 constexpr std::uintmax_t kMaxFileBytes = std::uintmax_t{32} << 20;
 constexpr const char* kVersion1 =
     "version 1 of the object database format (OpenCV FileStorage) is no longer read: retrain the "
     "database (lookout-train into a new directory; the vision component retrains a cache it "
     "cannot load)";
+constexpr const char* kVersion2 =
+    "version 2 of the object database format (matrices as lists of numbers) is no longer read: "
+    "retrain the database (lookout-train into a new directory; the vision component retrains a "
+    "cache it cannot load)";
+constexpr const char* kBinaryTag = "tag:yaml.org,2002:binary";  // !!binary
 
 [[noreturn]] void raise_error(const std::string& file, int line, const std::string& key,
                               const std::string& message) {
   throw DatabaseError(file + ":" + std::to_string(line) + ": " + key + ": " + message);
 }
 
-// A matrix as {rows: R, cols: C, data: [R x C numbers, row-major]}, a line per row (long rows
-// broken every 16 numbers).
 template <typename T>
-void emit_matrix(YAML::Emitter& out, const char* key, const cv::Mat& m) {
+constexpr const char* type_name() {
+  static_assert(std::numeric_limits<T>::is_iec559 && (sizeof(T) == 4 || sizeof(T) == 8));
+  return sizeof(T) == 4 ? "f32" : "f64";
+}
+
+// Each `width`-byte value of `data` from one byte order to the other.
+void swap_bytes(unsigned char* data, std::size_t size, std::size_t width) {
+  for (std::size_t i = 0; i + width <= size; i += width) std::reverse(data + i, data + i + width);
+}
+
+// A matrix as {rows: R, cols: C, type: f32|f64|u8, data: !!binary BASE64}, its values
+// little-endian. With `bytes_if_whole`, as type u8 (a byte a value) when every value is a whole
+// number in [0, 255], as SIFT's descriptors are.
+template <typename T>
+void emit_matrix(YAML::Emitter& out, const char* key, const cv::Mat& m,
+                 bool bytes_if_whole = false) {
   if (m.type() != cv::DataType<T>::type) {
     throw DatabaseError(std::string("cannot write ") + key + ": not a " +
                         (sizeof(T) == 4 ? "CV_32F" : "CV_64F") + " matrix");
   }
+  cv::Mat values = m.isContinuous() ? m : m.clone();
+  const char* type = type_name<T>();
+  if (bytes_if_whole && !values.empty() && std::all_of(values.begin<T>(), values.end<T>(), [](T v) {
+        return v >= 0 && v <= 255 && v == std::floor(v) && !std::signbit(v);
+      })) {
+    cv::Mat bytes;
+    values.convertTo(bytes, CV_8U);
+    values = bytes;
+    type = "u8";
+  }
+  std::vector<unsigned char> bytes(values.datastart, values.dataend);
+  if constexpr (std::endian::native == std::endian::big) {
+    swap_bytes(bytes.data(), bytes.size(), values.elemSize());
+  }
   out << YAML::Key << key << YAML::Value << YAML::Flow << YAML::BeginMap;
   out << YAML::Key << "rows" << YAML::Value << m.rows << YAML::Key << "cols" << YAML::Value
-      << m.cols;
-  out << YAML::Key << "data" << YAML::Value << YAML::Flow << YAML::BeginSeq;
-  for (int i = 0; i < m.rows; ++i) {
-    const T* row = m.ptr<T>(i);
-    for (int j = 0; j < m.cols; ++j) {
-      if (j > 0 && j % 16 == 0) out << YAML::Newline;
-      out << row[j];
-    }
-    if (i + 1 < m.rows) out << YAML::Newline;
-  }
-  out << YAML::EndSeq << YAML::EndMap;
+      << m.cols << YAML::Key << "type" << YAML::Value << type;
+  out << YAML::Key << "data" << YAML::Value << YAML::Binary(bytes.data(), bytes.size());
+  out << YAML::EndMap;
 }
 
 void write_file(const std::filesystem::path& path, const YAML::Emitter& out) {
@@ -254,19 +282,86 @@ void ObjectDatabase::save(const std::filesystem::path& dir) const {
     if (!r.bin_weights.empty()) emit_matrix<double>(out, "bin_weights", as_rows(r.bin_weights));
     out << YAML::EndMap;
     out << YAML::Key << "sift" << YAML::Value << YAML::BeginMap;
-    out << YAML::Key << "keypoints" << YAML::Value << YAML::BeginSeq;
-    for (const cv::KeyPoint& k : o.sift.keypoints) {
-      out << YAML::Flow << YAML::BeginSeq << k.pt.x << k.pt.y << k.size << k.angle << k.response
-          << k.octave << k.class_id << YAML::EndSeq;
+    cv::Mat keypoints(static_cast<int>(o.sift.keypoints.size()), 7, CV_64F);
+    for (int i = 0; i < keypoints.rows; ++i) {
+      const cv::KeyPoint& k = o.sift.keypoints[static_cast<std::size_t>(i)];
+      double* row = keypoints.ptr<double>(i);
+      row[0] = k.pt.x;
+      row[1] = k.pt.y;
+      row[2] = k.size;
+      row[3] = k.angle;
+      row[4] = k.response;
+      row[5] = k.octave;
+      row[6] = k.class_id;
     }
-    out << YAML::EndSeq;
-    emit_matrix<float>(out, "descriptors", o.sift.descriptors);
+    emit_matrix<double>(out, "keypoints", keypoints);
+    emit_matrix<float>(out, "descriptors", o.sift.descriptors, true);
     out << YAML::EndMap << YAML::EndMap;
     write_file(dir / (o.name + ".yaml"), out);
   }
 }
 
 namespace {
+
+// Base64 (RFC 4648): each character's value, -1 when it is not of the alphabet.
+constexpr std::array<int, 256> kBase64 = [] {
+  std::array<int, 256> values{};
+  values.fill(-1);
+  const char* alphabet = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+  for (int i = 0; i < 64; ++i) values[static_cast<unsigned char>(alphabet[i])] = i;
+  return values;
+}();
+
+bool yaml_space(char c) {
+  return c == ' ' || c == '\t' || c == '\n' || c == '\r';
+}
+
+// The number of bytes base64 `text` decodes to: groups of 4 characters of the alphabet, the last
+// one padded with '=' when the bytes are not a multiple of 3, white space anywhere. Otherwise
+// nothing, and `why` says what is wrong.
+std::optional<std::size_t> base64_size(const std::string& text, std::string& why) {
+  std::size_t digits = 0;
+  std::size_t padding = 0;
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    const auto c = static_cast<unsigned char>(text[i]);
+    if (yaml_space(text[i])) continue;
+    if (c == '=') {
+      ++padding;
+    } else if (kBase64[c] < 0 || padding > 0) {
+      why = "character " + std::to_string(i + 1) + " is " +
+            (c >= 0x20 && c < 0x7f ? "'" + std::string(1, text[i]) + "'"
+                                   : "byte " + std::to_string(c)) +
+            (padding > 0 ? ", after the '=' padding" : "");
+      return std::nullopt;
+    } else {
+      ++digits;
+    }
+  }
+  const std::size_t rest = digits % 4;
+  if (!((rest == 0 && padding == 0) || (rest == 2 && padding == 2) ||
+        (rest == 3 && padding == 1))) {
+    why = std::to_string(digits) + " characters and " + std::to_string(padding) +
+          " '=' are not whole groups of 4";
+    return std::nullopt;
+  }
+  return digits / 4 * 3 + (rest == 0 ? 0 : rest - 1);
+}
+
+// Decodes `text`, which base64_size accepted, into its bytes at `out`.
+void decode_base64(const std::string& text, unsigned char* out) {
+  std::uint32_t bits = 0;
+  int count = 0;
+  for (const char ch : text) {
+    const int v = kBase64[static_cast<unsigned char>(ch)];
+    if (v < 0) continue;  // white space, padding
+    bits = (bits << 6) | static_cast<std::uint32_t>(v);
+    count += 6;
+    if (count >= 8) {
+      count -= 8;
+      *out++ = static_cast<unsigned char>(bits >> count);
+    }
+  }
+}
 
 // The project's YAML reader, its errors DatabaseErrors ("FILE:LINE: KEY: MESSAGE"), with the
 // range and matrix checks of a database entry.
@@ -325,21 +420,31 @@ class EntryReader : public common::YamlReader {
   std::string string(const YAML::Node& map, const char* key) const {
     return text(require(map, key, ""), key);
   }
-  float single(const YAML::Node& n, const std::string& key) const {
-    const double v = number(n, key);
+  // Value `v` of field `field` of key point `i` (a row of matrix `at`) as a float, as an int.
+  float keypoint_float(const YAML::Node& at, int i, const char* field, double v) const {
     if (std::abs(v) > std::numeric_limits<float>::max()) {
-      fail(n, key, "'" + n.Scalar() + "' is out of the range of a 32-bit float");
+      fail(at, keypoint_key(i, field), text_of(v) + " is out of the range of a 32-bit float");
     }
     return static_cast<float>(v);
   }
+  int keypoint_int(const YAML::Node& at, int i, const char* field, double v) const {
+    if (!(v == std::floor(v) && v >= INT_MIN && v <= INT_MAX)) {
+      fail(at, keypoint_key(i, field), "must be an integer, got " + text_of(v));
+    }
+    return static_cast<int>(v);
+  }
 
-  // {rows: R, cols: C, data: [R x C numbers]} of CV_32F or CV_64F: the shape is checked against
-  // the data and the element limit before the matrix is allocated.
-  cv::Mat matrix(const YAML::Node& map, const std::string& path, const char* key, int type) const {
+  // {rows: R, cols: C, type: f32|f64, data: !!binary BASE64} of CV_32F or CV_64F (type u8 too,
+  // with `bytes`): the shape is checked against the element limit, and the data's length against
+  // the shape, before the matrix is allocated; every value must be finite.
+  cv::Mat matrix(const YAML::Node& map, const std::string& path, const char* key, int type,
+                 bool bytes = false) const {
     const std::string at = common::join_key(path, key);
     const YAML::Node n = require(map, key, path);
-    if (!n.IsMap()) fail(n, at, "must be a matrix {rows: R, cols: C, data: [R x C numbers]}");
-    allow_keys(n, at, {"rows", "cols", "data"});
+    if (!n.IsMap()) {
+      fail(n, at, "must be a matrix {rows: R, cols: C, type: f32|f64, data: !!binary BASE64}");
+    }
+    allow_keys(n, at, {"rows", "cols", "type", "data"});
     const int limit = static_cast<int>(kMaxElements);
     const int rows = integer(n, at, "rows", 1, limit);
     const int cols = integer(n, at, "cols", 1, limit);
@@ -349,28 +454,56 @@ class EntryReader : public common::YamlReader {
            std::to_string(rows) + " x " + std::to_string(cols) + " is more than " +
                std::to_string(kMaxElements) + " elements");
     }
-    const YAML::Node data = require(n, "data", at);
-    if (!data.IsSequence()) fail(data, at + ".data", "must be a list of numbers");
-    if (static_cast<std::int64_t>(data.size()) != elements) {
-      fail(data, at + ".data",
-           "holds " + std::to_string(data.size()) + " numbers, rows x cols is " +
-               std::to_string(elements));
+    const std::string name = type == CV_32F ? type_name<float>() : type_name<double>();
+    const YAML::Node type_node = require(n, "type", at);
+    const std::string written = text(type_node, at + ".type");
+    const bool u8 = bytes && written == "u8";
+    if (written != name && !u8) {
+      fail(type_node, at + ".type",
+           "must be " + name + (bytes ? " or u8" : "") + ", got '" + written + "'");
     }
-    cv::Mat m(rows, cols, type);
-    std::size_t i = 0;
-    for (const auto& v : data) {
-      const std::string item = at + ".data[" + std::to_string(i) + "]";
-      if (type == CV_32F) {
-        m.ptr<float>()[i] = single(v, item);
-      } else {
-        m.ptr<double>()[i] = number(v, item);
+    const YAML::Node data = require(n, "data", at);
+    if (data.IsSequence()) {
+      fail(data, at + ".data",
+           "is a list of numbers, the layout of version 2 of the format: retrain the database");
+    }
+    if (!data.IsScalar() || data.Tag() != kBinaryTag) {
+      fail(data, at + ".data", "must be !!binary base64 data");
+    }
+    const std::string& base64 = data.Scalar();
+    std::string why;
+    const std::optional<std::size_t> size = base64_size(base64, why);
+    if (!size) fail(data, at + ".data", "is not base64: " + why);
+    const int stored = u8 ? CV_8U : type;
+    const auto width = static_cast<std::size_t>(CV_ELEM_SIZE(stored));
+    const auto expected = static_cast<std::size_t>(elements) * width;
+    if (*size != expected) {
+      fail(data, at + ".data",
+           "holds " + std::to_string(*size) + " bytes, rows x cols " + written + " values are " +
+               std::to_string(expected));
+    }
+    cv::Mat m(rows, cols, stored);
+    decode_base64(base64, m.data);
+    if (u8) {
+      cv::Mat values;
+      m.convertTo(values, type);
+      return values;
+    }
+    if constexpr (std::endian::native == std::endian::big) swap_bytes(m.data, expected, width);
+    for (std::size_t i = 0; i < m.total(); ++i) {
+      const double v = type == CV_32F ? m.ptr<float>()[i] : m.ptr<double>()[i];
+      if (!std::isfinite(v)) {
+        fail(data, at + ".data[" + std::to_string(i) + "]",
+             "must be a finite number, got " + text_of(v));
       }
-      ++i;
     }
     return m;
   }
 
  private:
+  static std::string keypoint_key(int i, const char* field) {
+    return "sift.keypoints[" + std::to_string(i) + "]." + field;
+  }
   static std::string text_of(double v) {
     std::ostringstream s;
     s << v;
@@ -490,29 +623,27 @@ ObjectModel ObjectDatabase::load_entry(const std::filesystem::path& path) {
   }
   const YAML::Node sift = in.require(root, "sift", "");
   in.allow_keys(sift, "sift", {"keypoints", "descriptors"});
-  const YAML::Node keypoints = in.list(sift, "keypoints", "sift", true);
-  if (static_cast<std::int64_t>(keypoints.size()) > kMaxElements / 128) {
-    in.fail(keypoints, "sift.keypoints",
-            "holds " + std::to_string(keypoints.size()) + " key points, more than " +
-                std::to_string(kMaxElements / 128));
+  const cv::Mat keypoints = in.matrix(sift, "sift", "keypoints", CV_64F);
+  const YAML::Node keypoints_node = sift["keypoints"];
+  if (keypoints.cols != 7) {
+    in.fail(keypoints_node, "sift.keypoints",
+            "has " + std::to_string(keypoints.cols) +
+                " columns, must be 7: [x, y, size, angle, response, octave, class_id]");
   }
-  m.sift.keypoints.reserve(keypoints.size());
-  for (const auto& k : keypoints) {
-    const std::string at = "sift.keypoints[" + std::to_string(m.sift.keypoints.size()) + "]";
-    if (!k.IsSequence() || k.size() != 7) {
-      in.fail(k, at, "must be [x, y, size, angle, response, octave, class_id]");
-    }
+  m.sift.keypoints.reserve(static_cast<std::size_t>(keypoints.rows));
+  for (int i = 0; i < keypoints.rows; ++i) {
+    const double* k = keypoints.ptr<double>(i);
     cv::KeyPoint p;
-    p.pt.x = in.single(k[0], at + ".x");
-    p.pt.y = in.single(k[1], at + ".y");
-    p.size = in.single(k[2], at + ".size");
-    p.angle = in.single(k[3], at + ".angle");
-    p.response = in.single(k[4], at + ".response");
-    p.octave = in.integer(k[5], at + ".octave");
-    p.class_id = in.integer(k[6], at + ".class_id");
+    p.pt.x = in.keypoint_float(keypoints_node, i, "x", k[0]);
+    p.pt.y = in.keypoint_float(keypoints_node, i, "y", k[1]);
+    p.size = in.keypoint_float(keypoints_node, i, "size", k[2]);
+    p.angle = in.keypoint_float(keypoints_node, i, "angle", k[3]);
+    p.response = in.keypoint_float(keypoints_node, i, "response", k[4]);
+    p.octave = in.keypoint_int(keypoints_node, i, "octave", k[5]);
+    p.class_id = in.keypoint_int(keypoints_node, i, "class_id", k[6]);
     m.sift.keypoints.push_back(p);
   }
-  m.sift.descriptors = in.matrix(sift, "sift", "descriptors", CV_32F);
+  m.sift.descriptors = in.matrix(sift, "sift", "descriptors", CV_32F, true);
   if (m.sift.descriptors.rows != static_cast<int>(m.sift.keypoints.size()) ||
       m.sift.descriptors.cols != 128) {
     in.fail(sift["descriptors"], "sift.descriptors",
@@ -545,6 +676,7 @@ ObjectDatabase ObjectDatabase::load(const std::filesystem::path& dir) {
   const YAML::Node version = in.require(root, "version", "");
   const int v = in.integer(version, "version");
   if (v == 1) in.fail(version, "version", kVersion1);
+  if (v == 2) in.fail(version, "version", kVersion2);
   if (v != kFormatVersion) {
     in.fail(version, "version",
             std::to_string(v) + " is not a version this build reads (" +

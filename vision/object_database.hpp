@@ -2,9 +2,9 @@
 // RFCH model, detection threshold and SIFT features; trained from an image and saved to and
 // loaded from a directory.
 //
-// On-disk format (YAML, version 2; written with yaml-cpp, read with common::YamlReader), in
+// On-disk format (YAML, version 3; written with yaml-cpp, read with common::YamlReader), in
 // directory DIR:
-//   DIR/objects.yaml      format: "lookout-object-database", version: 2, objects: [names]
+//   DIR/objects.yaml      format: "lookout-object-database", version: 3, objects: [names]
 //   DIR/<name>.yaml       one entry per object:
 //     name (string), width_m, height_m (real, > 0), roi: [x, y, w, h] in the training image,
 //     threshold (real in [0, 1]), threshold_method ("automatic" | "manual"),
@@ -14,20 +14,25 @@
 //             label_stride_px (int, optional, 1 when absent), normalize_by_smaller_mass (int 0/1),
 //             scale_mass_tolerance (real, optional, 0 = none when absent),
 //             frame_background_weight (real, optional, 0 = none when absent),
-//             rejection_distance (real), centres (K x D matrix of floats),
-//             histogram (1 x K(K+1)/2 matrix, training pairs per lattice pixel),
-//             scale_histograms (optional, S x K(K+1)/2: the other training scales' densities
-//             with rfch.best_training_scale),
-//             bin_weights (optional, (S+1) x K(K+1)/2 in [0, 1]: the background weights of
+//             rejection_distance (real), centres (K x D f32 matrix),
+//             histogram (1 x K(K+1)/2 f64 matrix, training pairs per lattice pixel),
+//             scale_histograms (optional, S x K(K+1)/2 f64: the other training scales'
+//             densities with rfch.best_training_scale),
+//             bin_weights (optional, (S+1) x K(K+1)/2 f64 in [0, 1]: the background weights of
 //             histogram, then of each scale histogram, with rfch.background_weight) },
-//     sift: { keypoints: list of [x, y, size, angle, response, octave, class_id],
-//             descriptors (N x 128 matrix of floats, one row per key point) }
-//   A matrix is {rows: R, cols: C, data: [R x C numbers, row-major]}, at most 2^24 elements;
-//   floats are written with 9 significant digits and doubles with 17, so they read back exactly.
+//     sift: { keypoints (N x 7 f64 matrix, a row [x, y, size, angle, response, octave, class_id]
+//             per key point), descriptors (N x 128 f32 matrix, one row per key point; u8 when
+//             every value is a whole number in [0, 255], as SIFT's are) }
+//   A matrix is {rows: R, cols: C, type: f32 | f64 | u8, data: !!binary BASE64}: its R x C
+//   values, row-major, as little-endian IEEE 754 floats (f32) or doubles (f64), or bytes (u8),
+//   base64-encoded (RFC 4648, '=' padded; YAML white space in it is ignored), at most 2^24
+//   elements, every value finite.
 //   DIR/<name>.png        the training image (the region of interest is within it)
 // Loading checks every key (unknown ones too), shape, count and range, refuses YAML anchors and
-// aliases and files over 32 MiB, and throws DatabaseError "FILE:LINE: KEY: MESSAGE". Version 1
-// (written with OpenCV's cv::FileStorage) is refused with a DatabaseError that asks to retrain.
+// aliases and files over 32 MiB, checks a matrix's data is base64 of exactly rows x cols values
+// before it is allocated, and throws DatabaseError "FILE:LINE: KEY: MESSAGE". Versions 1 (written
+// with OpenCV's cv::FileStorage) and 2 (matrices as lists of numbers) are refused with a
+// DatabaseError that asks to retrain.
 #pragma once
 
 #include <filesystem>

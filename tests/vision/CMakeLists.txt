@@ -38,6 +38,12 @@ if(TARGET lookout-train)
                                --height 0.1376 --background ${_data}/building.jpg
                                --db ${CMAKE_CURRENT_BINARY_DIR}/train_tool_db
                        OUTPUT "box: 320x220 px region.*database .*: 1 objects")
+  # lookout-train adds to a database it finds: each run starts from none (not one left by an
+  # earlier run, maybe of an older format).
+  add_test(NAME vision_train_tool_fresh_db
+           COMMAND ${CMAKE_COMMAND} -E rm -rf ${CMAKE_CURRENT_BINARY_DIR}/train_tool_db)
+  set_tests_properties(vision_train_tool_fresh_db PROPERTIES FIXTURES_SETUP vision_train_tool_db)
+  set_tests_properties(vision_train_tool_test PROPERTIES FIXTURES_REQUIRED vision_train_tool_db)
   lookout_add_cli_test(vision_train_tool_bad_image_test
                        COMMAND lookout-train --name box --image ${_data}/no_such_photo.png
                                --width 0.2 --height 0.1

@@ -1,8 +1,14 @@
 #include "vision/object_database.hpp"
 
+#include <yaml-cpp/yaml.h>
+
+#include <bit>
+#include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <sstream>
 
 #include <gtest/gtest.h>
@@ -25,6 +31,21 @@ std::string read_text(const fs::path& p) {
   std::stringstream ss;
   ss << in.rdbuf();
   return ss.str();
+}
+
+// Values as little-endian bytes in base64, and a matrix of them as the database writes it:
+// {rows: R, cols: C, type: f32 | f64 | u8, data: !!binary "BASE64"}.
+template <typename T>
+std::string base64_of(const std::vector<T>& values) {
+  static_assert(std::endian::native == std::endian::little);
+  return YAML::EncodeBase64(reinterpret_cast<const unsigned char*>(values.data()),
+                            values.size() * sizeof(T));
+}
+template <typename T>
+std::string binary_matrix(int rows, int cols, const std::vector<T>& values) {
+  const char* type = sizeof(T) == 1 ? "u8" : sizeof(T) == 4 ? "f32" : "f64";
+  return "{rows: " + std::to_string(rows) + ", cols: " + std::to_string(cols) + ", type: " + type +
+         ", data: !!binary \"" + base64_of(values) + "\"}";
 }
 
 class Database : public ::testing::Test {
@@ -95,6 +116,22 @@ class Database : public ::testing::Test {
     return std::to_string(std::count(text.begin(), text.begin() + static_cast<long>(at), '\n') + 1);
   }
   void drop_key(const std::string& key) { replace_value(key, ""); }
+  // The base64 text of matrix KEY's data.
+  std::string data_of(const std::string& key) {
+    const std::string text = read_text(entry());
+    const size_t at = find_key(text, key);
+    if (at == std::string::npos) {
+      ADD_FAILURE() << "no key " << key;
+      return "";
+    }
+    const std::string mark = "data: !!binary \"";
+    const size_t begin = text.find(mark, at) + mark.size();
+    return text.substr(begin, text.find('"', begin) - begin);
+  }
+  // Matrix KEY's data becomes `base64`.
+  void replace_data(const std::string& key, const std::string& base64) {
+    rewrite_entry("\"" + data_of(key) + "\"", "\"" + base64 + "\"");
+  }
   std::string load_error() {
     try {
       ObjectDatabase::load(dir_);
@@ -150,16 +187,29 @@ TEST_F(Database, SavesAndLoadsEveryField) {
             0.0);
 }
 
-// Version 2: yaml-cpp's output, matrices as flow maps; saved again, a loaded database is the same
-// bytes.
-TEST_F(Database, TheFormatIsVersionTwoAndSavingALoadedDatabaseWritesTheSameFiles) {
-  EXPECT_TRUE(Holds(read_text(dir_ / "objects.yaml"), "version: 2\n"));
+// Version 3: yaml-cpp's output, matrices as flow maps of base64 data (the descriptors, whole
+// numbers 0 to 255, a byte a value); saved again, a loaded database is the same bytes.
+TEST_F(Database, TheFormatIsVersionThreeAndSavingALoadedDatabaseWritesTheSameFiles) {
+  EXPECT_TRUE(Holds(read_text(dir_ / "objects.yaml"), "version: 3\n"));
   const std::string text = read_text(entry());
-  EXPECT_TRUE(Holds(text, "\n  centres: {rows: 80, cols: 10, data: ["));
-  EXPECT_TRUE(Holds(text, "\n  descriptors: {rows: " + std::to_string(model_->sift.size()) +
-                              ", cols: 128, data: ["));
-  EXPECT_TRUE(Holds(text, "\n  keypoints:\n    - ["));
+  const std::string n = std::to_string(model_->sift.size());
+  EXPECT_TRUE(Holds(text, "\n  centres: {rows: 80, cols: 10, type: f32, data: !!binary \""));
+  EXPECT_TRUE(Holds(text, "\n  histogram: {rows: 1, cols: 3240, type: f64, data: !!binary \""));
+  EXPECT_TRUE(Holds(text, "\n  bin_weights: {rows: 3, cols: 3240, type: f64, data: !!binary \""));
+  EXPECT_TRUE(
+      Holds(text, "\n  keypoints: {rows: " + n + ", cols: 7, type: f64, data: !!binary \""));
+  EXPECT_TRUE(
+      Holds(text, "\n  descriptors: {rows: " + n + ", cols: 128, type: u8, data: !!binary \""));
+  EXPECT_EQ(text.find("data: ["), std::string::npos);
   EXPECT_EQ(text.find("opencv"), std::string::npos);
+  // Little-endian IEEE 754: the first centre value's bytes.
+  const std::vector<unsigned char> centres = YAML::DecodeBase64(data_of("centres"));
+  ASSERT_EQ(centres.size(), 80u * 10u * 4u);
+  const float first = model_->rfch.centres.at<float>(0, 0);
+  std::uint32_t bits = 0;
+  std::memcpy(&bits, &first, 4);
+  EXPECT_EQ(centres[0] | centres[1] << 8 | centres[2] << 16 | std::uint32_t{centres[3]} << 24,
+            bits);
   const fs::path again = dir_ / "again";
   ObjectDatabase::load(dir_).save(again);
   EXPECT_EQ(read_text(again / "box.yaml"), text);
@@ -222,22 +272,90 @@ TEST_F(Database, CentresNotMatchingTheReceptiveFieldsIsAClearError) {
 }
 
 TEST_F(Database, GarbageMatrixIsAClearError) {
+  const std::string at = "box.yaml:" + line_of("histogram") + ": rfch.histogram";
+  ASSERT_EQ(at, "box.yaml:22: rfch.histogram");
   replace_value("histogram", "[1, 2, 3]");
-  EXPECT_TRUE(Holds(load_error(), "box.yaml:101: rfch.histogram: must be a matrix {rows: R"));
-  replace_value("histogram", "{rows: 1, cols: 3, data: [1, 2, 3], dt: d}");
-  EXPECT_TRUE(Holds(load_error(), "box.yaml:101: rfch.histogram.dt: unknown key"));
-  replace_value("histogram", "{rows: 1, cols: 3, data: [1, [2], 3]}");
-  EXPECT_TRUE(Holds(load_error(), "rfch.histogram.data[1]: must be a number"));
-  replace_value("histogram", "{rows: 1, cols: 3, data: [1, 2, 3]}");
-  EXPECT_TRUE(Holds(load_error(), "box.yaml:101: rfch.histogram: has 3 bins, expected 3240"));
+  EXPECT_TRUE(Holds(load_error(), at + ": must be a matrix {rows: R"));
+  replace_value("histogram", "{rows: 1, cols: 3, type: f64, data: !!binary \"\", dt: d}");
+  EXPECT_TRUE(Holds(load_error(), at + ".dt: unknown key"));
+  replace_value("histogram", "{rows: 1, cols: 3, data: !!binary \"\"}");
+  EXPECT_TRUE(Holds(load_error(), at + ".type: is required"));
+  replace_value("histogram", binary_matrix<float>(1, 3, {1, 2, 3}));
+  EXPECT_TRUE(Holds(load_error(), at + ".type: must be f64, got 'f32'"));
+  replace_value("histogram", binary_matrix<unsigned char>(1, 3, {1, 2, 3}));
+  EXPECT_TRUE(Holds(load_error(), at + ".type: must be f64, got 'u8'"));  // descriptors only
+  replace_value("histogram", "{rows: 1, cols: 3, type: f64, data: [1, 2, 3]}");
+  EXPECT_TRUE(Holds(load_error(), at + ".data: is a list of numbers, the layout of version 2 of "
+                                       "the format: retrain the database"));
+  replace_value("histogram", "{rows: 1, cols: 3, type: f64, data: \"AAAA\"}");
+  EXPECT_TRUE(Holds(load_error(), at + ".data: must be !!binary base64 data"));
+  replace_value("histogram", binary_matrix<double>(1, 3, {1, 2, 3}));
+  EXPECT_TRUE(Holds(load_error(), at + ": has 3 bins, expected 3240"));
+  replace_value("histogram", "{rows: 1, cols: 3, type: f64, data: !!binary {a: 1}}");
+  EXPECT_TRUE(Holds(load_error(), at + ".data: must be !!binary base64 data"));
 }
 
+// The decoded byte count is checked against rows x cols x the value's size before the matrix is
+// allocated.
 TEST_F(Database, MatrixDataDisagreeingWithItsShapeIsAClearError) {
   rewrite_entry("centres: {rows: 80,", "centres: {rows: 79,");
-  EXPECT_TRUE(
-      Holds(load_error(), "box.yaml:21: rfch.centres.data: holds 800 numbers, rows x cols is 790"));
+  EXPECT_TRUE(Holds(load_error(),
+                    "box.yaml:21: rfch.centres.data: holds 3200 bytes, rows x cols f32 values "
+                    "are 3160"));
   rewrite_entry("centres: {rows: 79,", "centres: {rows: 81,");
-  EXPECT_TRUE(Holds(load_error(), "rfch.centres.data: holds 800 numbers, rows x cols is 810"));
+  EXPECT_TRUE(Holds(load_error(),
+                    "rfch.centres.data: holds 3200 bytes, rows x cols f32 values "
+                    "are 3240"));
+  rewrite_entry("centres: {rows: 81,", "centres: {rows: 80,");
+  EXPECT_EQ(load_error(), "");
+  // One value short: 3239 doubles for 1 x 3240.
+  std::vector<double> short_of_one = model_->rfch.histogram;
+  short_of_one.pop_back();
+  replace_data("histogram", base64_of(short_of_one));
+  EXPECT_TRUE(Holds(load_error(),
+                    "box.yaml:22: rfch.histogram.data: holds 25912 bytes, rows x "
+                    "cols f64 values are 25920"));
+  replace_data("histogram", base64_of(model_->rfch.histogram));
+  EXPECT_EQ(load_error(), "");
+  // The descriptors' bytes read as floats.
+  rewrite_entry("cols: 128, type: u8,", "cols: 128, type: f32,");
+  EXPECT_TRUE(Holds(load_error(), "sift.descriptors.data: holds " +
+                                      std::to_string(model_->sift.size() * 128) +
+                                      " bytes, rows x cols f32 values are " +
+                                      std::to_string(model_->sift.size() * 512)));
+}
+
+TEST_F(Database, DataThatIsNotBase64IsAClearError) {
+  const std::string at = "box.yaml:21: rfch.centres.data: is not base64: ";
+  const std::string data = data_of("centres");
+  ASSERT_EQ(data.size(), 4268u);  // 3200 bytes: 1066 groups of 4 and "xxx="
+  replace_data("centres", "%" + data.substr(1));
+  EXPECT_TRUE(Holds(load_error(), at + "character 1 is '%'"));
+  replace_data("centres", data.substr(0, 10) + "-" + data.substr(11));  // base64url's 62
+  EXPECT_TRUE(Holds(load_error(), at + "character 11 is '-'"));
+  replace_data("centres", data.substr(0, 10) + "\\x01" + data.substr(11));
+  EXPECT_TRUE(Holds(load_error(), at + "character 11 is byte 1"));
+  replace_data("centres", data.substr(0, 8) + "====" + data.substr(12));
+  EXPECT_TRUE(Holds(load_error(),
+                    at + "character 13 is '" + data.substr(12, 1) + "', after the '=' padding"));
+  replace_data("centres", data.substr(1));
+  EXPECT_TRUE(Holds(load_error(), at + "4266 characters and 1 '=' are not whole groups of 4"));
+  replace_data("centres", data.substr(0, data.size() - 1));  // the padding dropped
+  EXPECT_TRUE(Holds(load_error(), at + "4267 characters and 0 '=' are not whole groups of 4"));
+  replace_data("centres", data + "AAAA");
+  EXPECT_TRUE(Holds(load_error(), at + "character 4269 is 'A', after the '=' padding"));
+  // White space is not data: the base64 as a literal block of 76-character lines reads the same.
+  std::string lines;
+  for (size_t i = 0; i < data.size(); i += 76) lines += "\n      " + data.substr(i, 76);
+  replace_value("centres", "");
+  rewrite_entry("  histogram:",
+                "  centres:\n    rows: 80\n    cols: 10\n    type: f32\n"
+                "    data: !!binary |" +
+                    lines + "\n  histogram:");
+  EXPECT_EQ(load_error(), "");
+  EXPECT_EQ(cv::norm(ObjectDatabase::load(dir_).get("box").rfch.centres, model_->rfch.centres,
+                     cv::NORM_INF),
+            0.0);
 }
 
 // Refused from the shape alone: nothing is allocated for it.
@@ -247,9 +365,9 @@ TEST_F(Database, AHugeMatrixIsAClearError) {
   EXPECT_TRUE(Holds(load_error(),
                     "box.yaml:" + line +
                         ": sift.descriptors: 16777216 x 16777216 is more than 16777216 elements"));
-  replace_value("descriptors", "{rows: 4096, cols: 4096, data: [1]}");
-  EXPECT_TRUE(
-      Holds(load_error(), "sift.descriptors.data: holds 1 numbers, rows x cols is 16777216"));
+  replace_value("descriptors", "{rows: 4096, cols: 4096, type: f32, data: !!binary \"AAAAAA==\"}");
+  EXPECT_TRUE(Holds(load_error(),
+                    "sift.descriptors.data: holds 4 bytes, rows x cols f32 values are 67108864"));
   replace_value("descriptors", "{rows: 99999999999, cols: 1, data: [1]}");
   EXPECT_TRUE(Holds(load_error(), "sift.descriptors.rows: must be an integer, got '99999999999'"));
   replace_value("descriptors", "{rows: -1, cols: 128, data: []}");
@@ -257,28 +375,73 @@ TEST_F(Database, AHugeMatrixIsAClearError) {
 }
 
 TEST_F(Database, NotANumberInAHistogramIsAClearError) {
-  rewrite_entry("histogram: {rows: 1, cols: 3240, data: [",
-                "histogram: {rows: 1, cols: 3240, data: [.nan, ");
-  rewrite_entry(", 0.0084090909090909095", "");  // still 3240 numbers
-  EXPECT_TRUE(Holds(load_error(),
-                    "box.yaml:101: rfch.histogram.data[0]: must be a finite number, got '.nan'"));
-  rewrite_entry("[.nan, ", "[-1, ");
-  EXPECT_TRUE(Holds(load_error(), "box.yaml:101: rfch.histogram: holds a negative value"));
-  rewrite_entry("[-1, ", "[1e39, ");
-  EXPECT_EQ(load_error(), "");  // a double: 1e39 is not out of range
+  std::vector<double> values = model_->rfch.histogram;
+  values[7] = std::numeric_limits<double>::quiet_NaN();
+  replace_value("histogram", binary_matrix(1, 3240, values));
+  EXPECT_TRUE(
+      Holds(load_error(), "box.yaml:22: rfch.histogram.data[7]: must be a finite number, got nan"));
+  values[7] = -std::numeric_limits<double>::infinity();
+  replace_value("histogram", binary_matrix(1, 3240, values));
+  EXPECT_TRUE(Holds(load_error(), "rfch.histogram.data[7]: must be a finite number, got -inf"));
+  values[7] = -1;
+  replace_value("histogram", binary_matrix(1, 3240, values));
+  EXPECT_TRUE(Holds(load_error(), "box.yaml:22: rfch.histogram: holds a negative value"));
+  values[7] = 1e300;
+  replace_value("histogram", binary_matrix(1, 3240, values));
+  EXPECT_EQ(load_error(), "");  // a double: 1e300 is not out of range
 }
 
-TEST_F(Database, AFloatOutOfRangeIsAClearError) {
-  rewrite_entry("centres: {rows: 80, cols: 10, data: [",
-                "centres: {rows: 80, cols: 10, data: [1e39, ");
-  rewrite_entry("[1e39, 0.333175689, ", "[1e39, ");
+TEST_F(Database, NotANumberInAFloatMatrixIsAClearError) {
+  std::vector<float> centres(model_->rfch.centres.begin<float>(),
+                             model_->rfch.centres.end<float>());
+  centres[12] = std::numeric_limits<float>::quiet_NaN();
+  replace_value("centres", binary_matrix(80, 10, centres));
   EXPECT_TRUE(
-      Holds(load_error(),
-            "box.yaml:21: rfch.centres.data[0]: '1e39' is out of the range of a 32-bit float"));
+      Holds(load_error(), "box.yaml:21: rfch.centres.data[12]: must be a finite number, got nan"));
+  replace_value("centres", binary_matrix(80, 10,
+                                         std::vector<float>(model_->rfch.centres.begin<float>(),
+                                                            model_->rfch.centres.end<float>())));
+  EXPECT_EQ(load_error(), "");
+  // Descriptors as floats (they are written as bytes when they can be): one infinite.
+  const cv::Mat& d = model_->sift.descriptors;
+  std::vector<float> descriptors(d.begin<float>(), d.end<float>());
+  descriptors[130] = std::numeric_limits<float>::infinity();
+  replace_value("descriptors", binary_matrix(d.rows, 128, descriptors));
+  EXPECT_TRUE(Holds(load_error(), "box.yaml:" + line_of("descriptors") +
+                                      ": sift.descriptors.data[130]: must be a finite number, "
+                                      "got inf"));
+  // As floats, finite, they read back as written.
+  descriptors[130] = 0.5f;
+  replace_value("descriptors", binary_matrix(d.rows, 128, descriptors));
+  EXPECT_EQ(ObjectDatabase::load(dir_).get("box").sift.descriptors.at<float>(1, 2), 0.5f);
+}
+
+// A key point's x, y, size, angle and response are floats, its octave and class id ints.
+TEST_F(Database, AKeyPointOutOfRangeIsAClearError) {
+  const int n = static_cast<int>(model_->sift.size());
+  std::vector<double> keypoints;
+  for (const cv::KeyPoint& k : model_->sift.keypoints) {
+    keypoints.insert(keypoints.end(),
+                     {k.pt.x, k.pt.y, k.size, k.angle, k.response, static_cast<double>(k.octave),
+                      static_cast<double>(k.class_id)});
+  }
+  const std::string at = "box.yaml:" + line_of("keypoints") + ": sift.keypoints";
+  auto bad = keypoints;
+  bad[7 * 2 + 1] = 1e39;
+  replace_value("keypoints", binary_matrix(n, 7, bad));
+  EXPECT_TRUE(Holds(load_error(), at + "[2].y: 1e+39 is out of the range of a 32-bit float"));
+  bad = keypoints;
+  bad[4] = std::numeric_limits<double>::quiet_NaN();
+  replace_value("keypoints", binary_matrix(n, 7, bad));
+  EXPECT_TRUE(Holds(load_error(), at + ".data[4]: must be a finite number, got nan"));
+  bad = keypoints;
+  bad[7 + 6] = 3e9;
+  replace_value("keypoints", binary_matrix(n, 7, bad));
+  EXPECT_TRUE(Holds(load_error(), at + "[1].class_id: must be an integer, got 3e+09"));
 }
 
 TEST_F(Database, ScaleHistogramsOfTheWrongLengthAreAClearError) {
-  replace_value("scale_histograms", "{rows: 2, cols: 1, data: [0, 0]}");
+  replace_value("scale_histograms", binary_matrix<double>(2, 1, {0, 0}));
   EXPECT_TRUE(Holds(load_error(), "box.yaml:" + line_of("scale_histograms") +
                                       ": rfch.scale_histograms: needs 1 to 8 rows of 3240 bins"));
 }
@@ -311,19 +474,17 @@ TEST_F(Database, AnEntryWithoutTheIntensityWeightHasFullIntensity) {
 }
 
 TEST_F(Database, BinWeightsOutOfRangeOrOfTheWrongShapeAreAClearError) {
-  replace_value("bin_weights", "{rows: 3, cols: 1, data: [0, 0, 0]}");
+  replace_value("bin_weights", binary_matrix<double>(3, 1, {0, 0, 0}));
   EXPECT_TRUE(Holds(load_error(), "box.yaml:" + line_of("bin_weights") +
                                       ": rfch.bin_weights: needs 3 rows of 3240 bins"));
 }
 
 TEST_F(Database, ABinWeightAboveOneIsAClearError) {
   // The first weight, whatever it is, becomes 2.
-  std::string text = read_text(entry());
-  const size_t data = text.find("data: [", text.find("bin_weights:"));
-  ASSERT_NE(data, std::string::npos);
-  const size_t first = data + 7;
-  text.replace(first, text.find(',', first) - first, "2.");
-  std::ofstream(entry()) << text;
+  std::vector<double> weights;
+  for (const auto& w : model_->rfch.bin_weights) weights.insert(weights.end(), w.begin(), w.end());
+  weights[0] = 2.0;
+  replace_value("bin_weights", binary_matrix(3, 3240, weights));
   EXPECT_TRUE(Holds(load_error(), "box.yaml:" + line_of("bin_weights") +
                                       ": rfch.bin_weights: holds a value outside [0, 1]"));
 }
@@ -334,20 +495,28 @@ TEST_F(Database, AnEntryWithoutBinWeightsWeighsEveryBinOne) {
 }
 
 TEST_F(Database, KeyPointsNotMatchingTheDescriptorsAreAClearError) {
-  const std::string first =
-      "\n    - [3.60748601, 213.300705, 2.98627019, 281.020111, 0.0568323024, "
-      "3343359, -1]";
-  std::string text = read_text(entry());
-  ASSERT_TRUE(Holds(text, first)) << "the first key point of box.png changed";
-  rewrite_entry(first, "");
-  EXPECT_TRUE(Holds(load_error(), "sift.descriptors: must have one 128-wide row per key point"));
-  rewrite_entry("\n  keypoints:", "\n  keypoints:\n    - [1, 2, 3]");
+  const int n = static_cast<int>(model_->sift.size());
+  std::vector<double> keypoints;
+  for (const cv::KeyPoint& k : model_->sift.keypoints) {
+    keypoints.insert(keypoints.end(),
+                     {k.pt.x, k.pt.y, k.size, k.angle, k.response, static_cast<double>(k.octave),
+                      static_cast<double>(k.class_id)});
+  }
+  const std::string line = line_of("keypoints");
+  replace_value(
+      "keypoints",
+      binary_matrix(n - 1, 7, std::vector<double>(keypoints.begin() + 7, keypoints.end())));
+  EXPECT_TRUE(Holds(load_error(), "sift.descriptors: must have one 128-wide row per key point (" +
+                                      std::to_string(n - 1) + " key points, " + std::to_string(n) +
+                                      " x 128)"));
+  replace_value("keypoints", binary_matrix<double>(1, 3, {1, 2, 3}));
   EXPECT_TRUE(
-      Holds(load_error(),
-            "box.yaml:" + std::to_string(std::stoi(line_of("keypoints")) + 1) +
-                ": sift.keypoints[0]: must be [x, y, size, angle, response, octave, class_id]"));
-  rewrite_entry("[1, 2, 3]", "[1, 2, 3, 4, 5, 6.5, -1]");
-  EXPECT_TRUE(Holds(load_error(), "sift.keypoints[0].octave: must be an integer, got '6.5'"));
+      Holds(load_error(), "box.yaml:" + line +
+                              ": sift.keypoints: has 3 columns, must be 7: [x, y, size, angle, "
+                              "response, octave, class_id]"));
+  keypoints[5] = 6.5;
+  replace_value("keypoints", binary_matrix(n, 7, keypoints));
+  EXPECT_TRUE(Holds(load_error(), "sift.keypoints[0].octave: must be an integer, got 6.5"));
 }
 
 TEST_F(Database, ARegionOutsideTheTrainingImageIsAClearError) {
@@ -405,10 +574,11 @@ TEST_F(Database, AVersionOneDatabaseIsRefusedAskingToRetrain) {
   std::ofstream(index) << "format: lookout-object-database\nversion: 1\nobjects: [box]\n";
   e = load_error();
   EXPECT_TRUE(Holds(e, index.string() + ":2: version: version 1 of the object database")) << e;
+  std::ofstream(index) << "format: lookout-object-database\nversion: 4\nobjects: [box]\n";
+  EXPECT_TRUE(
+      Holds(load_error(), "objects.yaml:2: version: 4 is not a version this build reads (3)"));
+  // A version 1 entry under a version 3 index.
   std::ofstream(index) << "format: lookout-object-database\nversion: 3\nobjects: [box]\n";
-  EXPECT_TRUE(Holds(load_error(), "objects.yaml:2: version: 3 is not a version this build reads"));
-  // A version 1 entry under a version 2 index.
-  std::ofstream(index) << "format: lookout-object-database\nversion: 2\nobjects: [box]\n";
   e = entry_error(
       "%YAML:1.0\n---\nname: box\nwidth_m: 2.0000000000000001e-01\nrfch:\n"
       "   centres: !!opencv-matrix\n      rows: 2\n      cols: 1\n      dt: f\n"
@@ -416,19 +586,30 @@ TEST_F(Database, AVersionOneDatabaseIsRefusedAskingToRetrain) {
   EXPECT_TRUE(Holds(e, entry().string() + ":1: (format): version 1 of the object database")) << e;
 }
 
+// Version 2 (matrices as lists of numbers, key points as lists): refused, asking to retrain.
+TEST_F(Database, AVersionTwoDatabaseIsRefusedAskingToRetrain) {
+  const fs::path index = dir_ / "objects.yaml";
+  std::ofstream(index) << "format: lookout-object-database\nversion: 2\nobjects: [box]\n";
+  const std::string e = load_error();
+  EXPECT_TRUE(Holds(e, index.string() +
+                           ":2: version: version 2 of the object database format (matrices as "
+                           "lists of numbers) is no longer read: retrain the database"))
+      << e;
+}
+
 TEST_F(Database, TheIndexIsChecked) {
   const fs::path index = dir_ / "objects.yaml";
-  std::ofstream(index) << "format: lookout-object-database\nversion: 2\nobjects: [box, a/b]\n";
+  std::ofstream(index) << "format: lookout-object-database\nversion: 3\nobjects: [box, a/b]\n";
   EXPECT_TRUE(Holds(load_error(), "objects.yaml:3: objects[1]: 'a/b' is not a valid object name"));
-  std::ofstream(index) << "format: lookout-object-database\nversion: 2\nobjects: [box, box]\n";
+  std::ofstream(index) << "format: lookout-object-database\nversion: 3\nobjects: [box, box]\n";
   EXPECT_TRUE(Holds(load_error(), "objects.yaml:3: objects[1]: 'box' is named twice"));
-  std::ofstream(index) << "format: lookout-object-database\nversion: 2\nobjects: [box]\nextra: 1\n";
+  std::ofstream(index) << "format: lookout-object-database\nversion: 3\nobjects: [box]\nextra: 1\n";
   EXPECT_TRUE(Holds(load_error(), "objects.yaml:4: extra: unknown key"));
-  std::ofstream(index) << "format: lookout-database\nversion: 2\nobjects: [box]\n";
+  std::ofstream(index) << "format: lookout-database\nversion: 3\nobjects: [box]\n";
   EXPECT_TRUE(Holds(load_error(), "objects.yaml:1: format: must be \"lookout-object-database\""));
   fs::copy_file(entry(), dir_ / "other.yaml");
   fs::copy_file(dir_ / "box.png", dir_ / "other.png");
-  std::ofstream(index) << "format: lookout-object-database\nversion: 2\nobjects: [other]\n";
+  std::ofstream(index) << "format: lookout-object-database\nversion: 3\nobjects: [other]\n";
   EXPECT_TRUE(Holds(load_error(), "objects.yaml:3: objects[0]: names 'other', whose entry "));
 }
 
