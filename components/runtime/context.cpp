@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cstdlib>
+#include <optional>
 #include <stdexcept>
 #include <thread>
 
@@ -73,7 +74,7 @@ std::shared_ptr<Context> Context::create(const ContextOptions& options) {
   return std::shared_ptr<Context>(new Context(id));
 }
 
-Context::Context(int32_t domain_id) : domain_id_(domain_id) {}
+Context::Context(int32_t domain_id) : domain_id_(domain_id), logger_(make_logger("runtime")) {}
 
 Context::~Context() {
   std::lock_guard lock(dds_mutex_);
@@ -149,14 +150,36 @@ Context::LocalTopic& Context::local_topic(const std::string& topic, std::type_in
 }
 
 void Context::refresh_snapshot(LocalTopic& t) {
-  std::erase_if(t.sinks, [](const std::weak_ptr<IntraProcessSink>& w) { return w.expired(); });
-  t.snapshot = std::make_shared<const std::vector<std::weak_ptr<IntraProcessSink>>>(t.sinks);
+  std::erase_if(t.sinks, [](const LocalSink& s) { return s.sink.expired(); });
+  t.snapshot = std::make_shared<const std::vector<LocalSink>>(t.sinks);
+}
+
+bool Context::check_match(const std::string& topic, const QosProfile& offered,
+                          const QosProfile& requested, std::vector<std::string>& warnings) {
+  const std::string policies = incompatible_policies(offered, requested);
+  if (policies.empty()) return true;
+  incompatible_qos_.fetch_add(1);
+  warnings.push_back("incompatible QoS on '" + topic + "': a subscription requesting " +
+                     requested.describe() + " gets nothing from a publisher offering " +
+                     offered.describe() + " in this process (" + policies +
+                     "; over DDS they would not match either)");
+  return false;
 }
 
 void Context::add_local_publisher(const std::string& topic, std::type_index type,
-                                  const void* publisher, bool latched, std::size_t depth) {
-  std::lock_guard lock(local_mutex_);
-  local_topic(topic, type).publishers.push_back(LocalPublisher{publisher, latched, depth, {}});
+                                  const void* publisher, const QosProfile& qos) {
+  std::vector<std::string> warnings;
+  {
+    std::lock_guard lock(local_mutex_);
+    LocalTopic& t = local_topic(topic, type);
+    const std::size_t depth =
+        qos.history == History::kKeepAll ? SIZE_MAX : static_cast<std::size_t>(qos.depth);
+    t.publishers.push_back(LocalPublisher{publisher, qos, depth, {}});
+    for (const auto& s : t.sinks) {
+      if (!s.sink.expired()) check_match(topic, qos, s.qos, warnings);
+    }
+  }
+  for (const auto& w : warnings) logger_->warn("{}", w);
 }
 
 void Context::remove_local_publisher(const std::string& topic, const void* publisher) {
@@ -168,19 +191,22 @@ void Context::remove_local_publisher(const std::string& topic, const void* publi
 
 void Context::add_local_subscription(const std::string& topic, std::type_index type,
                                      const std::shared_ptr<IntraProcessSink>& sink,
-                                     bool wants_latched) {
+                                     const QosProfile& qos) {
   std::vector<std::shared_ptr<const void>> backlog;
+  std::vector<std::string> warnings;
   {
     std::lock_guard lock(local_mutex_);
     LocalTopic& t = local_topic(topic, type);
-    t.sinks.push_back(sink);
+    t.sinks.push_back(LocalSink{sink, sink.get(), qos});
     refresh_snapshot(t);
-    if (wants_latched) {
-      for (const auto& p : t.publishers) {
-        if (p.latched) backlog.insert(backlog.end(), p.last.begin(), p.last.end());
+    for (const auto& p : t.publishers) {
+      if (check_match(topic, p.qos, qos, warnings) && qos.transient_local() &&
+          p.qos.transient_local()) {
+        backlog.insert(backlog.end(), p.last.begin(), p.last.end());
       }
     }
   }
+  for (const auto& w : warnings) logger_->warn("{}", w);
   for (const auto& m : backlog) sink->deliver(m);
 }
 
@@ -188,22 +214,23 @@ void Context::remove_local_subscription(const std::string& topic, const IntraPro
   std::lock_guard lock(local_mutex_);
   auto it = local_topics_.find(topic);
   if (it == local_topics_.end()) return;
-  std::erase_if(it->second.sinks, [&](const std::weak_ptr<IntraProcessSink>& w) {
-    auto s = w.lock();
-    return !s || s.get() == sink;
-  });
+  std::erase_if(it->second.sinks,
+                [&](const LocalSink& s) { return s.id == sink || s.sink.expired(); });
   refresh_snapshot(it->second);
 }
 
 std::size_t Context::publish_local(const std::string& topic, const void* publisher,
                                    const std::shared_ptr<const void>& message) {
-  std::shared_ptr<const std::vector<std::weak_ptr<IntraProcessSink>>> sinks;
+  std::shared_ptr<const std::vector<LocalSink>> sinks;
+  std::optional<QosProfile> offered;
   {
     std::lock_guard lock(local_mutex_);
     auto it = local_topics_.find(topic);
     if (it == local_topics_.end()) return 0;
     for (auto& p : it->second.publishers) {
-      if (p.id == publisher && p.latched) {
+      if (p.id != publisher) continue;
+      offered = p.qos;
+      if (p.qos.transient_local()) {
         if (p.last.size() >= p.depth && !p.last.empty()) p.last.erase(p.last.begin());
         p.last.push_back(message);
       }
@@ -212,9 +239,11 @@ std::size_t Context::publish_local(const std::string& topic, const void* publish
   }
   if (!sinks) return 0;
   std::size_t delivered = 0;
-  for (const auto& w : *sinks) {
-    if (auto s = w.lock()) {
-      s->deliver(message);
+  for (const auto& s : *sinks) {
+    // A publisher the table does not know (none in the runtime) delivers to every sink.
+    if (offered && !incompatible_policies(*offered, s.qos).empty()) continue;
+    if (auto sink = s.sink.lock()) {
+      sink->deliver(message);
       ++delivered;
     }
   }
@@ -227,7 +256,7 @@ std::size_t Context::local_subscription_count(const std::string& topic) const {
   if (it == local_topics_.end()) return 0;
   return static_cast<std::size_t>(
       std::count_if(it->second.sinks.begin(), it->second.sinks.end(),
-                    [](const std::weak_ptr<IntraProcessSink>& w) { return !w.expired(); }));
+                    [](const LocalSink& s) { return !s.sink.expired(); }));
 }
 
 namespace {

@@ -16,6 +16,10 @@
 
 #include "components/runtime/qos.hpp"
 
+namespace spdlog {
+class logger;
+}
+
 namespace lookout::runtime {
 
 struct ContextOptions {
@@ -44,17 +48,25 @@ class Context : public std::enable_shared_from_this<Context> {
   dds_entity_t topic(const std::string& dds_name, const dds_topic_descriptor_t* descriptor);
 
   // Intra-process table. A topic keeps one C++ type; a second type is an error naming both.
+  // Publishers and subscriptions match as DDS matches them (incompatible_policies): a pair that
+  // does not is warned about once, naming the topic and both QoS, and gets nothing.
   void add_local_publisher(const std::string& topic, std::type_index type, const void* publisher,
-                           bool latched, std::size_t depth);
+                           const QosProfile& qos);
   void remove_local_publisher(const std::string& topic, const void* publisher);
-  // Registers a sink and hands it the latched samples of the topic's publishers, if it asks.
+  // Registers a sink and, when it asks for transient local, hands it the latched samples of the
+  // topic's publishers it matches.
   void add_local_subscription(const std::string& topic, std::type_index type,
-                              const std::shared_ptr<IntraProcessSink>& sink, bool wants_latched);
+                              const std::shared_ptr<IntraProcessSink>& sink, const QosProfile& qos);
   void remove_local_subscription(const std::string& topic, const IntraProcessSink* sink);
-  // Delivers to every local subscription of the topic; returns how many got it.
+  // Delivers to every local subscription of the topic that matches the publisher; returns how
+  // many got it.
   std::size_t publish_local(const std::string& topic, const void* publisher,
                             const std::shared_ptr<const void>& message);
   std::size_t local_subscription_count(const std::string& topic) const;
+  // Publisher and subscription pairs of this process that did not match (each warned about).
+  uint64_t incompatible_qos_count() const { return incompatible_qos_.load(); }
+  // Where the context warns (logger "runtime").
+  const std::shared_ptr<spdlog::logger>& logger() const { return logger_; }
 
   // Shutdown: ends every executor's spin. Signal handlers call it through a watcher thread.
   void shutdown();
@@ -68,20 +80,28 @@ class Context : public std::enable_shared_from_this<Context> {
 
   struct LocalPublisher {
     const void* id;
-    bool latched;
+    QosProfile qos;
     std::size_t depth;
     std::vector<std::shared_ptr<const void>> last;  // ring of the last `depth` samples
+  };
+  struct LocalSink {
+    // Weak: a subscription holds the context, so a strong reference here would be a cycle.
+    std::weak_ptr<IntraProcessSink> sink;
+    const IntraProcessSink* id;
+    QosProfile qos;
   };
   struct LocalTopic {
     std::type_index type = typeid(void);
     std::vector<LocalPublisher> publishers;
-    std::vector<std::weak_ptr<IntraProcessSink>> sinks;
+    std::vector<LocalSink> sinks;
     // Snapshot of `sinks` that publish_local can use without holding the lock while delivering.
-    // Weak: a subscription holds the context, so a strong reference here would be a cycle.
-    std::shared_ptr<const std::vector<std::weak_ptr<IntraProcessSink>>> snapshot;
+    std::shared_ptr<const std::vector<LocalSink>> snapshot;
   };
   LocalTopic& local_topic(const std::string& topic, std::type_index type);
   void refresh_snapshot(LocalTopic& t);
+  // Counts a pair that does not match and says why; returns whether they match.
+  bool check_match(const std::string& topic, const QosProfile& offered, const QosProfile& requested,
+                   std::vector<std::string>& warnings);
 
   int32_t domain_id_;
   std::mutex dds_mutex_;
@@ -91,6 +111,8 @@ class Context : public std::enable_shared_from_this<Context> {
 
   mutable std::mutex local_mutex_;
   std::map<std::string, LocalTopic> local_topics_;
+  std::atomic<uint64_t> incompatible_qos_{0};
+  std::shared_ptr<spdlog::logger> logger_;
 
   std::atomic<bool> shutdown_{false};
   std::mutex shutdown_mutex_;

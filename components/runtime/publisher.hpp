@@ -28,9 +28,7 @@ class Publisher {
                           context_->topic(dds_topic_name(topic_), TS::descriptor()), q, nullptr);
     dds_delete_qos(q);
     check_dds(writer_, "creating a DDS writer for '" + topic_ + "'");
-    context_->add_local_publisher(
-        topic_, typeid(T), this, qos_.transient_local(),
-        qos_.history == History::kKeepAll ? SIZE_MAX : static_cast<std::size_t>(qos_.depth));
+    context_->add_local_publisher(topic_, typeid(T), this, qos_);
   }
   ~Publisher() {
     context_->remove_local_publisher(topic_, this);

@@ -44,6 +44,17 @@ dds_qos_t* QosProfile::to_dds() const {
   return q;
 }
 
+std::string incompatible_policies(const QosProfile& offered, const QosProfile& requested) {
+  const bool reliability = requested.reliability == Reliability::kReliable &&
+                           offered.reliability == Reliability::kBestEffort;
+  const bool durability = requested.durability == Durability::kTransientLocal &&
+                          offered.durability == Durability::kVolatile;
+  if (reliability && durability) return "reliability and durability";
+  if (reliability) return "reliability";
+  if (durability) return "durability";
+  return {};
+}
+
 std::string QosProfile::describe() const {
   std::string s = reliability == Reliability::kReliable ? "reliable" : "best_effort";
   s += durability == Durability::kTransientLocal ? ", transient_local" : ", volatile";

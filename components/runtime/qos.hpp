@@ -36,4 +36,11 @@ struct QosProfile {
   bool operator==(const QosProfile&) const = default;
 };
 
+// DDS's request/offer rule: a reader requesting reliable does not match a best-effort writer, one
+// requesting transient local does not match a volatile writer. Returns the policies that keep a
+// subscription requesting `requested` from a publisher offering `offered` ("reliability",
+// "durability", "reliability and durability"); empty when they match. Intra-process delivery
+// follows it as DDS does between processes.
+std::string incompatible_policies(const QosProfile& offered, const QosProfile& requested);
+
 }  // namespace lookout::runtime

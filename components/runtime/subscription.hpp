@@ -61,11 +61,15 @@ class Subscription : public Executable, public IntraProcessSink {
         callback_(std::move(callback)),
         logger_(std::move(logger)),
         max_sample_bytes_(options.max_sample_bytes > 0 ? options.max_sample_bytes
-                                                       : idl::default_max_sample_bytes<T>()) {
+                                                       : idl::default_max_sample_bytes<T>()),
+        incompatible_(new IncompatibleQos{topic_, qos_, logger_}) {
     dds_qos_t* q = qos_.to_dds();
+    dds_listener_t* listener = dds_create_listener(incompatible_.get());
+    dds_lset_requested_incompatible_qos(listener, &Subscription::on_incompatible_qos);
     reader_ =
         dds_create_reader(context_->participant(),
-                          context_->topic(dds_topic_name(topic_), TS::descriptor()), q, nullptr);
+                          context_->topic(dds_topic_name(topic_), TS::descriptor()), q, listener);
+    dds_delete_listener(listener);
     dds_delete_qos(q);
     check_dds(reader_, "creating a DDS reader for '" + topic_ + "'");
     condition_ = dds_create_readcondition(reader_, DDS_ANY_STATE);
@@ -73,7 +77,7 @@ class Subscription : public Executable, public IntraProcessSink {
   }
   // Registration needs shared_from_this-like ownership: the node calls it once owned.
   void connect(const std::shared_ptr<Subscription>& self) {
-    context_->add_local_subscription(topic_, typeid(T), self, qos_.transient_local());
+    context_->add_local_subscription(topic_, typeid(T), self, qos_);
   }
   ~Subscription() override {
     context_->remove_local_subscription(topic_, this);
@@ -130,6 +134,8 @@ class Subscription : public Executable, public IntraProcessSink {
   uint64_t rejected_count() const { return rejected_.load(); }
   uint64_t oversized_count() const { return oversized_.load(); }
   std::size_t max_sample_bytes() const { return max_sample_bytes_; }
+  // Publishers in other processes whose QoS does not match this subscription's (each warned of).
+  uint64_t incompatible_remote_count() const { return incompatible_->count.load(); }
   uint64_t dropped_count() const {
     std::lock_guard lock(mutex_);
     return dropped_;
@@ -149,6 +155,34 @@ class Subscription : public Executable, public IntraProcessSink {
           }
         },
         callback_);
+  }
+
+  // What Cyclone's listener thread needs to warn of a publisher in another process that does
+  // not match: DDS does not deliver its samples, and without this nobody would say so.
+  struct IncompatibleQos {
+    std::string topic;
+    QosProfile qos;
+    std::shared_ptr<spdlog::logger> logger;
+    std::atomic<uint64_t> count{0};
+  };
+  static void on_incompatible_qos(dds_entity_t, const dds_requested_incompatible_qos_status_t st,
+                                  void* arg) {
+    auto* s = static_cast<IncompatibleQos*>(arg);
+    if (st.total_count_change <= 0) return;
+    s->count.fetch_add(static_cast<uint64_t>(st.total_count_change));
+    std::string offered;
+    if (st.last_policy_id == DDS_RELIABILITY_QOS_POLICY_ID) {
+      offered = "best_effort (reliability)";
+    } else if (st.last_policy_id == DDS_DURABILITY_QOS_POLICY_ID) {
+      offered = "volatile (durability)";
+    } else {
+      offered =
+          "an incompatible QoS policy (DDS policy id " + std::to_string(st.last_policy_id) + ")";
+    }
+    s->logger->warn(
+        "incompatible QoS on '{}': a subscription requesting {} gets nothing from a publisher "
+        "in another process offering {} ({} such publisher(s) so far)",
+        s->topic, s->qos.describe(), offered, st.total_count);
   }
 
   // Frees what Cyclone allocated in a deserialized C sample (sequence buffers, strings).
@@ -221,6 +255,8 @@ class Subscription : public Executable, public IntraProcessSink {
   std::deque<std::shared_ptr<const T>> queue_;
   uint64_t dropped_ = 0;
   std::size_t max_sample_bytes_;
+  // Used by the reader's listener; freed after the destructor has deleted the reader.
+  std::unique_ptr<IncompatibleQos> incompatible_;
   std::atomic<uint64_t> rejected_{0};
   std::atomic<uint64_t> oversized_{0};
   RateLimitedLog reject_log_;

@@ -18,6 +18,12 @@ lookout_add_gtest(integration_sample_limits_test SOURCES sample_limits_test.cpp 
 target_compile_definitions(integration_sample_limits_test PRIVATE ${tools_defs})
 add_dependencies(integration_sample_limits_test lookout_test_raw_image_publisher)
 
+# QoS request/offer rules across processes: a raw best-effort publisher, a reliable subscription.
+lookout_add_gtest(integration_incompatible_qos_test SOURCES incompatible_qos_test.cpp
+                  LIBS lookout_runtime TIMEOUT 200 LABELS integration)
+target_compile_definitions(integration_incompatible_qos_test PRIVATE ${tools_defs})
+add_dependencies(integration_incompatible_qos_test lookout_test_raw_image_publisher)
+
 # At a stock kernel's socket buffer limits, which it sets for the whole machine: run it alone.
 lookout_add_gtest(integration_stock_kernel_test SOURCES stock_kernel_test.cpp TIMEOUT 300
                   LABELS integration)

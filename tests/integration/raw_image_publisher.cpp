@@ -1,8 +1,9 @@
 // Test helper: writes sensor_msgs/Image samples with the raw Cyclone DDS C API, as a foreign
 // (possibly buggy) publisher would: some malformed, some valid. Used to prove that invalid
 // samples are dropped before any callback sees them; or, with `oversized`, a 640x480 rgb8 image
-// (921600 bytes of pixels) then a valid 4x3 one, over and over, to prove size limits.
-//   lookout_test_raw_image_publisher TOPIC SECONDS [oversized]
+// (921600 bytes of pixels) then a valid 4x3 one, over and over, to prove size limits; or, with
+// `best_effort`, valid 4x3 images from a best-effort writer, to prove QoS mismatch warnings.
+//   lookout_test_raw_image_publisher TOPIC SECONDS [oversized|best_effort]
 #include <dds/dds.h>
 
 #include <chrono>
@@ -15,11 +16,13 @@
 #include "sensor_msgs.h"
 
 int main(int argc, char** argv) {
-  if (argc != 3 && !(argc == 4 && std::string(argv[3]) == "oversized")) {
-    std::fprintf(stderr, "usage: %s TOPIC SECONDS [oversized]\n", argv[0]);
+  const std::string mode = argc == 4 ? argv[3] : "";
+  if ((argc != 3 && argc != 4) || (argc == 4 && mode != "oversized" && mode != "best_effort")) {
+    std::fprintf(stderr, "usage: %s TOPIC SECONDS [oversized|best_effort]\n", argv[0]);
     return 2;
   }
-  const bool oversized = argc == 4;
+  const bool oversized = mode == "oversized";
+  const bool best_effort = mode == "best_effort";
   const char* env = std::getenv("LOOKOUT_DOMAIN_ID");
   const dds_domainid_t domain = env ? static_cast<dds_domainid_t>(std::atoi(env)) : 0;
   const dds_entity_t pp = dds_create_participant(domain, nullptr, nullptr);
@@ -27,7 +30,8 @@ int main(int argc, char** argv) {
   const dds_entity_t topic =
       dds_create_topic(pp, &sensor_msgs_msg_dds__Image__desc, name.c_str(), nullptr, nullptr);
   dds_qos_t* q = dds_create_qos();
-  dds_qset_reliability(q, DDS_RELIABILITY_RELIABLE, DDS_SECS(1));
+  dds_qset_reliability(q, best_effort ? DDS_RELIABILITY_BEST_EFFORT : DDS_RELIABILITY_RELIABLE,
+                       DDS_SECS(1));
   const dds_entity_t writer = dds_create_writer(pp, topic, q, nullptr);
   dds_delete_qos(q);
   if (writer < 0) return 1;
@@ -53,7 +57,11 @@ int main(int argc, char** argv) {
     sample("rgb8", 12, 36);
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
   }
-  while (!oversized && std::chrono::steady_clock::now() < until) {
+  while (best_effort && std::chrono::steady_clock::now() < until) {
+    sample("rgb8", 12, 36);
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  while (mode.empty() && std::chrono::steady_clock::now() < until) {
     sample("rgb8", 12, 20);  // data shorter than step x height
     sample("rgb9", 12, 36);  // unknown encoding
     sample("rgb8", 6, 18);   // step below width x 3
