@@ -52,6 +52,8 @@ class AliasFinder : public YAML::EventHandler {
 }  // namespace
 
 std::optional<int> find_alias(const std::string& text) {
+  // Neither can occur without its character: spare a second parse of large files (base64 data).
+  if (text.find_first_of("&*") == std::string::npos) return std::nullopt;
   std::istringstream in(text);
   YAML::Parser parser(in);
   AliasFinder finder;

@@ -1,14 +1,17 @@
 #include "components/search/conversions.hpp"
 
 #include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <numbers>
 #include <stdexcept>
 #include <string>
 
 #include "common/yaml_reader.hpp"
+#include "idl/validation.hpp"
 #include "planning/octomap_planner.hpp"
 
 namespace lookout::search {
@@ -143,6 +146,31 @@ nav_msgs::msg::OccupancyGrid load_map_file(const std::filesystem::path& map_yaml
     }
   }
   return m;
+}
+
+cv::Mat to_bgr(const sensor_msgs::msg::Image& image) {
+  if (const std::string problem = idl::validate(image); !problem.empty()) {
+    throw std::invalid_argument(problem);
+  }
+  // The OpenCV type of each encoding read, and its conversion to BGR (-1: none).
+  static const std::map<std::string, std::pair<int, int>> kEncodings = {
+      {"bgr8", {CV_8UC3, -1}},
+      {"rgb8", {CV_8UC3, cv::COLOR_RGB2BGR}},
+      {"mono8", {CV_8UC1, cv::COLOR_GRAY2BGR}},
+      {"bgra8", {CV_8UC4, cv::COLOR_BGRA2BGR}},
+      {"rgba8", {CV_8UC4, cv::COLOR_RGBA2BGR}}};
+  const auto encoding = kEncodings.find(image.encoding);
+  if (encoding == kEncodings.end()) {
+    throw std::invalid_argument("unsupported image encoding " + image.encoding +
+                                " (bgr8, rgb8, mono8, bgra8 and rgba8 are read)");
+  }
+  // Vision only reads the buffer: the const_cast does not let anything write it.
+  const cv::Mat view(static_cast<int>(image.height), static_cast<int>(image.width),
+                     encoding->second.first, const_cast<uint8_t*>(image.data.data()), image.step);
+  if (encoding->second.second < 0) return view;
+  cv::Mat bgr;
+  cv::cvtColor(view, bgr, encoding->second.second);
+  return bgr;
 }
 
 }  // namespace lookout::search

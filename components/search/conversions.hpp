@@ -3,6 +3,7 @@
 #pragma once
 
 #include <octomap/OcTree.h>
+#include <opencv2/core.hpp>
 
 #include <filesystem>
 #include <memory>
@@ -42,5 +43,12 @@ planning::PlannerOptions with_camera(planning::PlannerOptions base,
 // bottom row is the map's first, each pixel occupied (100), free (0) or unknown (-1). Throws
 // common::YamlError naming the file, line and key.
 nav_msgs::msg::OccupancyGrid load_map_file(const std::filesystem::path& map_yaml);
+
+// The image as vision reads it, BGR: a bgr8 image is wrapped without a copy (the result shares
+// the message's buffer and lives no longer than it), rgb8, mono8, bgra8 and rgba8 are converted.
+// The message is checked first as a remote sample is (idl::validate: step x height against the
+// data, the encoding's pixel size), so a frame from this process is held to the same rule.
+// Throws std::invalid_argument saying what is wrong.
+cv::Mat to_bgr(const sensor_msgs::msg::Image& image);
 
 }  // namespace lookout::search

@@ -1,5 +1,6 @@
 #include "components/search/vision.hpp"
 
+#include "components/search/conversions.hpp"
 #include "idl/validation.hpp"
 
 #include <opencv2/imgcodecs.hpp>
@@ -274,28 +275,12 @@ void Vision::try_process() {
   auto it = images_.find(key(info.header.stamp));
   if (it == images_.end()) return;
   const auto image = it->second;
-  // Vision works on BGR; the encodings a camera gives are converted (bgr8 is used as it is).
-  static const std::map<std::string, std::pair<int, int>> kEncodings = {
-      {"bgr8", {CV_8UC3, -1}},
-      {"rgb8", {CV_8UC3, cv::COLOR_RGB2BGR}},
-      {"mono8", {CV_8UC1, cv::COLOR_GRAY2BGR}},
-      {"bgra8", {CV_8UC4, cv::COLOR_BGRA2BGR}},
-      {"rgba8", {CV_8UC4, cv::COLOR_RGBA2BGR}}};
-  const auto encoding = kEncodings.find(image->encoding);
-  if (encoding == kEncodings.end()) {
-    finish(lookout_msgs::msg::LookResult::FAILED,
-           "unsupported image encoding " + image->encoding +
-               " (bgr8, rgb8, mono8, bgra8 and rgba8 are read)");
-    return;
-  }
-  // The subscription's buffer, wrapped without a copy; vision only reads it.
-  const cv::Mat view(static_cast<int>(image->height), static_cast<int>(image->width),
-                     encoding->second.first, const_cast<uint8_t*>(image->data.data()), image->step);
   vision::Frame frame;
-  if (encoding->second.second < 0) {
-    frame.image = view;
-  } else {
-    cv::cvtColor(view, frame.image, encoding->second.second);
+  try {
+    frame.image = to_bgr(*image);  // bgr8: the subscription's buffer, wrapped without a copy
+  } catch (const std::invalid_argument& e) {
+    finish(lookout_msgs::msg::LookResult::FAILED, e.what());
+    return;
   }
   frame.camera = vision::CameraState{info.ptz.pan, info.ptz.tilt, info.ptz.zoom};
   a.settled_info.reset();

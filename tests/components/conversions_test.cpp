@@ -204,4 +204,62 @@ TEST(Conversions, MapServerFile) {
 }
 
 }  // namespace
+// Frames as vision reads them: bgr8 shared, the other encodings converted, and a frame that
+// breaks the rules a remote one is held to refused with the reason.
+TEST(Conversions, ImagesToBgr) {
+  sensor_msgs::msg::Image img;
+  img.width = 2;
+  img.height = 1;
+  img.encoding = "bgr8";
+  img.step = 6;
+  img.data = {1, 2, 3, 4, 5, 6};
+  const cv::Mat bgr = to_bgr(img);
+  EXPECT_EQ(bgr.data, img.data.data()) << "bgr8 is wrapped, not copied";
+  EXPECT_EQ(bgr.at<cv::Vec3b>(0, 1), cv::Vec3b(4, 5, 6));
+
+  img.encoding = "rgb8";
+  EXPECT_EQ(to_bgr(img).at<cv::Vec3b>(0, 0), cv::Vec3b(3, 2, 1));
+  img.encoding = "rgba8";
+  img.step = 8;
+  img.data = {1, 2, 3, 255, 4, 5, 6, 255};
+  EXPECT_EQ(to_bgr(img).at<cv::Vec3b>(0, 1), cv::Vec3b(6, 5, 4));
+  img.encoding = "bgra8";
+  EXPECT_EQ(to_bgr(img).at<cv::Vec3b>(0, 1), cv::Vec3b(4, 5, 6));
+  img.encoding = "mono8";
+  img.step = 2;
+  img.data = {7, 9};
+  EXPECT_EQ(to_bgr(img).at<cv::Vec3b>(0, 1), cv::Vec3b(9, 9, 9));
+  // Padded rows: step beyond width x pixel size is honoured.
+  img.encoding = "bgr8";
+  img.height = 2;
+  img.step = 8;
+  img.data = {1, 2, 3, 4, 5, 6, 0, 0, 7, 8, 9, 10, 11, 12, 0, 0};
+  EXPECT_EQ(to_bgr(img).at<cv::Vec3b>(1, 1), cv::Vec3b(10, 11, 12));
+
+  auto error_of = [](const sensor_msgs::msg::Image& m) {
+    try {
+      to_bgr(m);
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  sensor_msgs::msg::Image bad = img;
+  bad.data.resize(15);  // one byte short of step x height
+  EXPECT_NE(error_of(bad), "no error");
+  bad = img;
+  bad.step = 5;  // less than a row of pixels
+  EXPECT_NE(error_of(bad), "no error");
+  bad = img;
+  bad.encoding = "yuv422";
+  EXPECT_NE(error_of(bad).find("yuv422"), std::string::npos) << error_of(bad);
+  bad = img;
+  bad.encoding = "32FC1";  // a known encoding vision does not read
+  bad.width = 1;
+  bad.step = 4;
+  bad.data.resize(8);
+  EXPECT_NE(error_of(bad).find("unsupported image encoding 32FC1"), std::string::npos)
+      << error_of(bad);
+}
+
 }  // namespace lookout::search

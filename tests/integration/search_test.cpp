@@ -128,6 +128,21 @@ TEST(Search, OfficeRoomFindsObjectsAndLocalizesThem) {
   EXPECT_EQ(e["state"], "done");
 }
 
+// A camera that gives rgba8 (the channels in another order, and an alpha): the vision component,
+// in the same process, converts the shared frame to BGR and finds what it finds in bgr8.
+TEST(Search, CameraOfAnotherEncodingIsReadAsBgr) {
+  const TempDir run("lookout-search");
+  auto args = search_args("sim_search.launch.yaml", "office_room.yaml", run);
+  args.insert(args.end(),
+              {"--set", "sim.image_encoding:=rgba8", "--set", "search.objects:=[book, cup]"});
+  ChildProcess p(args);
+  ASSERT_EQ(p.wait(600s), 0) << p.err();
+  const auto j = results(run);
+  EXPECT_EQ(j["state"], "done");
+  const auto names = expect_localized(j);
+  EXPECT_EQ(names, (std::set<std::string>{"book", "cup"})) << j.dump(2);
+}
+
 // The planner with the files a robot keeps instead of its stack's topics: an OctoMap file (as
 // octomap_server saves one) beside the objects file; it plans the same search.
 TEST(Search, PlannerFromAnOctoMapFile) {

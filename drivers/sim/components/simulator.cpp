@@ -4,7 +4,10 @@
 #include <cmath>
 #include <fstream>
 #include <limits>
+#include <map>
 #include <numbers>
+
+#include <opencv2/imgproc.hpp>
 
 #include "components/runtime/registry.hpp"
 #include "drivers/sim/components/messages.hpp"
@@ -72,6 +75,10 @@ Simulator::Simulator(const runtime::NodeOptions& options) : Node(options) {
   const auto truth_file = declare_parameter<std::string>(
       "ground_truth_file", "", {"also write the object poses (YAML) to this file; empty: no"});
   camera_frame_ = declare_parameter<std::string>("camera_frame", "camera", {"camera frame id"});
+  image_encoding_ = declare_parameter<std::string>(
+      "image_encoding", "bgr8",
+      {"encoding of camera/image_raw, as cameras give them",
+       std::vector<std::string>{"bgr8", "rgb8", "mono8", "bgra8", "rgba8"}});
   laser_frame_ = declare_parameter<std::string>("laser_frame", "laser", {"laser frame id"});
   base_frame_ = declare_parameter<std::string>("base_frame", "base_link", {"base frame id"});
   map_frame_ = declare_parameter<std::string>("map_frame", "map", {"map frame id"});
@@ -216,12 +223,21 @@ void Simulator::capture_locked() {
   image->header = header;
   image->width = static_cast<uint32_t>(frame.cols);
   image->height = static_cast<uint32_t>(frame.rows);
-  image->encoding = "bgr8";
+  image->encoding = image_encoding_;
   image->is_bigendian = 0;
-  image->step = static_cast<uint32_t>(frame.cols * 3);
+  // Rendered BGR, given as a camera of this encoding would (for the vision's conversions).
+  static const std::map<std::string, int> kConversions = {{"rgb8", cv::COLOR_BGR2RGB},
+                                                          {"mono8", cv::COLOR_BGR2GRAY},
+                                                          {"bgra8", cv::COLOR_BGR2BGRA},
+                                                          {"rgba8", cv::COLOR_BGR2RGBA}};
+  cv::Mat pixels = frame;
+  if (const auto c = kConversions.find(image_encoding_); c != kConversions.end()) {
+    cv::cvtColor(frame, pixels, c->second);
+  }
+  image->step = static_cast<uint32_t>(pixels.cols * pixels.elemSize());
   image->data.resize(static_cast<std::size_t>(image->step) * image->height);
-  for (int r = 0; r < frame.rows; ++r) {
-    const uint8_t* src = frame.ptr<uint8_t>(r);
+  for (int r = 0; r < pixels.rows; ++r) {
+    const uint8_t* src = pixels.ptr<uint8_t>(r);
     std::copy(src, src + image->step,
               image->data.data() + static_cast<std::size_t>(r) * image->step);
   }

@@ -72,6 +72,7 @@ class Simulator : public runtime::Node {
   std::optional<int> goal_node_locked(const lookout_msgs::msg::NavGoal& goal, std::string& error);
 
   std::string camera_frame_;
+  std::string image_encoding_;
   std::string laser_frame_;
   std::string base_frame_;
   std::string map_frame_;
