@@ -40,6 +40,7 @@ for t in "${targets[@]}"; do
     > "$log" 2>&1
   rc=$?
   set -e
+  rm -rf /dev/shm/lookout_fuzz_* 2>/dev/null || true  # the harnesses' scratch folders
   runs=$(grep -o 'stat::number_of_executed_units: [0-9]*' "$log" | tail -1 | grep -o '[0-9]*$' || echo 0)
   units=$(find "$corpus" -type f | wc -l)
   if [ "$rc" -ne 0 ]; then

@@ -19,8 +19,12 @@ namespace lookout::fuzz {
 // This process's scratch folder (libFuzzer's -fork and -jobs workers each get their own).
 inline const std::filesystem::path& scratch_dir() {
   static const std::filesystem::path dir = [] {
-    auto d =
-        std::filesystem::temp_directory_path() / ("lookout_fuzz_" + std::to_string(::getpid()));
+    // In memory where there is a tmpfs: rewriting a file on ext4 flushes it to disk at close.
+    std::error_code ec;
+    const auto base = std::filesystem::is_directory("/dev/shm", ec)
+                          ? std::filesystem::path("/dev/shm")
+                          : std::filesystem::temp_directory_path();
+    auto d = base / ("lookout_fuzz_" + std::to_string(::getpid()));
     std::filesystem::create_directories(d);
     return d;
   }();
@@ -37,6 +41,8 @@ inline std::filesystem::path write_input(const std::string& name, const uint8_t*
 
 // The documented error must say where: a message without the file's name is a finding too.
 inline void expect_names(const std::string& message, const std::string& what) {
+  // LOOKOUT_FUZZ_VERBOSE=1 shows every error (to see how far a seed gets).
+  if (std::getenv("LOOKOUT_FUZZ_VERBOSE") != nullptr) std::fprintf(stderr, "%s\n", message.c_str());
   if (message.find(what) == std::string::npos) {
     std::fprintf(stderr, "error does not name '%s': %s\n", what.c_str(), message.c_str());
     std::abort();

@@ -15,7 +15,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const auto nul = input.find('\0');
   const std::string entry = input.substr(0, nul);
   const std::string index = nul == std::string::npos
-                                ? "format: lookout-object-database\nversion: 2\nobjects: [fuzz]\n"
+                                ? "format: lookout-object-database\nversion: 3\nobjects: [fuzz]\n"
                                 : input.substr(nul + 1);
   lookout::fuzz::write_input("fuzz.yaml", reinterpret_cast<const uint8_t*>(entry.data()),
                              entry.size());
