@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <map>
 #include <sstream>
 
 namespace lookout::common {
@@ -108,11 +109,25 @@ void YamlReader::fail(const YAML::Node& at, const std::string& key,
   throw YamlError(file_, line_of(at), key, message);
 }
 
-void YamlReader::allow_keys(const YAML::Node& map, const std::string& path,
-                            std::initializer_list<const char*> keys) const {
+void YamlReader::unique_keys(const YAML::Node& map, const std::string& path) const {
   if (!map.IsMap()) fail(map, path, "must be a mapping");
+  // Every key once (Cartographer's rule): yaml-cpp keeps a repeated key, and lookups see only the
+  // first, so the second would be silently ignored.
+  std::map<std::string, int> seen;
   for (const auto& kv : map) {
     if (!kv.first.IsScalar()) fail(kv.first, path, "keys must be plain names");
+    const auto name = kv.first.Scalar();
+    if (const auto [it, fresh] = seen.emplace(name, line_of(kv.first)); !fresh) {
+      fail(kv.first, join_key(path, name),
+           "given twice (first on line " + std::to_string(it->second) + ")");
+    }
+  }
+}
+
+void YamlReader::allow_keys(const YAML::Node& map, const std::string& path,
+                            std::initializer_list<const char*> keys) const {
+  unique_keys(map, path);
+  for (const auto& kv : map) {
     const auto name = kv.first.Scalar();
     if (std::find_if(keys.begin(), keys.end(), [&](const char* k) { return name == k; }) ==
         keys.end()) {

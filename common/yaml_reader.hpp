@@ -1,6 +1,8 @@
-// The project's YAML reading layer for its own files (worlds, objects files): every error names
-// the file, the line and the key path (`objects[2].width`), unknown keys are refused, and numbers
-// are checked finite and in range before they are converted.
+// The project's YAML reading layer for its own files (worlds, objects files, vision options,
+// object databases, map files, launch files): every error names the file, the line and the key
+// path (`objects[2].width`), unknown keys and keys given twice are refused (every key is read
+// once, Cartographer's rule), and numbers are checked finite and in range before they are
+// converted.
 #pragma once
 
 #include <yaml-cpp/yaml.h>
@@ -56,6 +58,9 @@ class YamlReader {
 
   [[noreturn]] void fail(const YAML::Node& at, const std::string& key,
                          const std::string& message) const;
+  // A mapping whose keys are plain names, each given once.
+  void unique_keys(const YAML::Node& map, const std::string& path) const;
+  // unique_keys, and each key one of `keys`.
   void allow_keys(const YAML::Node& map, const std::string& path,
                   std::initializer_list<const char*> keys) const;
   YAML::Node require(const YAML::Node& map, const char* key, const std::string& path) const;

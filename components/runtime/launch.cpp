@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <set>
 #include <sstream>
 
@@ -21,16 +22,13 @@ std::string at(const std::string& file, const YAML::Node& n) {
   throw LaunchError(at(file, n) + ": " + what);
 }
 
-void check_keys(const std::string& file, const YAML::Node& map, const std::set<std::string>& keys,
-                const std::string& what) {
-  for (const auto& kv : map) {
-    const std::string key = kv.first.as<std::string>();
-    if (!keys.count(key)) {
-      std::string known;
-      for (const auto& k : keys) known += (known.empty() ? "" : ", ") + k;
-      fail(file, kv.first, "unknown key '" + key + "' in " + what + " (known: " + known + ")");
-    }
-  }
+// The project's YAML layer, its errors as LaunchError "FILE:LINE: KEY: MESSAGE": unknown keys and
+// keys given twice are refused.
+common::YamlReader reader_of(const std::string& file) {
+  return common::YamlReader(
+      file, [](const std::string& f, int line, const std::string& key, const std::string& message) {
+        throw LaunchError(SourceLocation{f, line}.str() + ": " + key + ": " + message);
+      });
 }
 
 std::string scalar(const std::string& file, const YAML::Node& n, const std::string& key) {
@@ -114,6 +112,56 @@ QosProfile parse_qos(const YAML::Node& node, const std::string& where) {
   return q;
 }
 
+// `parameter_files: [FILE...]`: files that several launch files share, each a map from component
+// name to that component's parameters (as under `parameters`; "$(dirname)" is the parameter
+// file's own folder). Applied in order, then the component's own `parameters` win. A section
+// that names no component of the launch file is an error, as a parameter nothing declares is.
+static void apply_parameter_files(LaunchDescription& d, const YAML::Node& files,
+                                  const std::string& dir, const common::YamlReader& reader) {
+  if (!files.IsSequence()) reader.fail(files, "parameter_files", "must be a list of file names");
+  std::vector<std::map<std::string, ParameterOverride>> from_files(d.components.size());
+  for (std::size_t i = 0; i < files.size(); ++i) {
+    const std::string key = "parameter_files[" + std::to_string(i) + "]";
+    YAML::Node name = YAML::Clone(files[i]);
+    substitute(name, dir);
+    std::filesystem::path path(reader.text(name, key));
+    if (path.is_relative()) path = std::filesystem::path(dir) / path;
+    const std::string pfile = path.lexically_normal().string();
+    std::error_code ec;
+    if (!std::filesystem::is_regular_file(pfile, ec)) {
+      reader.fail(files[i], key, "parameter file '" + pfile + "' does not exist");
+    }
+    const common::YamlReader preader = reader_of(pfile);
+    const YAML::Node root = common::YamlReader::load_file(pfile, preader);
+    const std::string pdir = std::filesystem::absolute(path).parent_path().string();
+    preader.unique_keys(root, "");
+    for (const auto& section : root) {
+      const std::string component = preader.text(section.first, "(component)");
+      const auto it = std::find_if(d.components.begin(), d.components.end(),
+                                   [&](const ComponentSpec& c) { return c.name == component; });
+      if (it == d.components.end()) {
+        preader.fail(section.first, component,
+                     "no component of that name in " + d.file + " takes these parameters");
+      }
+      YAML::Node copy = YAML::Clone(section.second);
+      substitute(copy, pdir);
+      std::map<std::string, ParameterOverride> values;
+      try {
+        values = flatten_parameters(copy, pfile);
+        const auto original = flatten_parameters(section.second, pfile);
+        for (auto& [k, v] : values) v.where = original.at(k).where;  // Clone loses marks
+      } catch (const ParameterError& e) {
+        throw LaunchError(e.what());
+      }
+      auto& merged = from_files[static_cast<std::size_t>(it - d.components.begin())];
+      for (auto& [k, v] : values) merged[k] = std::move(v);
+    }
+  }
+  for (std::size_t c = 0; c < d.components.size(); ++c) {
+    for (auto& [k, v] : from_files[c]) d.components[c].parameters.emplace(k, std::move(v));
+  }
+}
+
 // The launch file's YAML as a description; yaml-cpp's own exceptions escape it.
 static LaunchDescription parse_launch_yaml(
     const std::string& text, const std::string& file,
@@ -147,7 +195,9 @@ static LaunchDescription parse_launch_yaml(
   LaunchDescription d;
   d.file = file;
   if (!root.IsMap()) throw LaunchError(file + ": a launch file is a map with a 'components' list");
-  check_keys(file, root, {"domain_id", "executor", "log_level", "components"}, "the launch file");
+  const common::YamlReader reader = reader_of(file);
+  reader.allow_keys(root, "",
+                    {"domain_id", "executor", "log_level", "parameter_files", "components"});
   const std::string dir =
       std::filesystem::absolute(std::filesystem::path(file)).parent_path().string();
 
@@ -162,7 +212,7 @@ static LaunchDescription parse_launch_yaml(
   }
   if (auto n = root["executor"]) {
     if (!n.IsMap()) fail(file, n, "'executor' must be a map, e.g. {threads: 2}");
-    check_keys(file, n, {"threads"}, "'executor'");
+    reader.allow_keys(n, "executor", {"threads"});
     if (auto t = n["threads"]) {
       int threads = 0;
       try {
@@ -186,12 +236,13 @@ static LaunchDescription parse_launch_yaml(
     throw LaunchError(at(file, list ? list : root) + ": 'components' must be a non-empty list");
   }
   std::set<std::string> names;
+  int index = 0;
   for (const auto& c : list) {
     if (!c.IsMap()) fail(file, c, "each component is a map with 'name' and 'class'");
-    check_keys(file, c,
-               {"name", "class", "namespace", "process", "log_level", "parameters", "remappings",
-                "qos", "respawn", "respawn_delay"},
-               "a component");
+    const std::string path = "components[" + std::to_string(index++) + "]";
+    reader.allow_keys(c, path,
+                      {"name", "class", "namespace", "process", "log_level", "parameters",
+                       "remappings", "qos", "respawn", "respawn_delay"});
     ComponentSpec s;
     s.where = SourceLocation{file, c.Mark().line + 1};
     if (!c["name"]) fail(file, c, "component without 'name'");
@@ -261,6 +312,7 @@ static LaunchDescription parse_launch_yaml(
     }
     if (auto n = c["remappings"]) {
       if (!n.IsMap()) fail(file, n, "'remappings' must be a map of from: to");
+      reader.unique_keys(n, path + ".remappings");
       for (const auto& kv : n) {
         const std::string from = kv.first.as<std::string>();
         const std::string to = scalar(file, kv.second, "remappings." + from);
@@ -275,6 +327,7 @@ static LaunchDescription parse_launch_yaml(
     }
     if (auto n = c["qos"]) {
       if (!n.IsMap()) fail(file, n, "'qos' must be a map of topic: profile");
+      reader.unique_keys(n, path + ".qos");
       for (const auto& kv : n) {
         s.qos_overrides[kv.first.as<std::string>()] =
             parse_qos(kv.second, at(file, kv.first) + ": component '" + s.name + "'");
@@ -282,6 +335,7 @@ static LaunchDescription parse_launch_yaml(
     }
     d.components.push_back(std::move(s));
   }
+  if (auto files = root["parameter_files"]) apply_parameter_files(d, files, dir, reader);
   return d;
 }
 

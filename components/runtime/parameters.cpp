@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <functional>
+#include <map>
 #include <sstream>
 
 namespace lookout::runtime {
@@ -235,8 +236,14 @@ std::map<std::string, ParameterOverride> flatten_parameters(const YAML::Node& no
   }
   std::function<void(const YAML::Node&, const std::string&)> walk = [&](const YAML::Node& n,
                                                                         const std::string& prefix) {
+    std::map<std::string, int> seen;  // each name once: yaml-cpp would keep the first silently
     for (const auto& kv : n) {
       const std::string part = kv.first.as<std::string>();
+      if (const auto [it, fresh] = seen.emplace(part, kv.first.Mark().line + 1); !fresh) {
+        throw ParameterError(SourceLocation{file, kv.first.Mark().line + 1}.str() +
+                             ": parameter '" + printable(prefix + part) +
+                             "' is given twice (first on line " + std::to_string(it->second) + ")");
+      }
       if (!valid_name_part(part)) {
         throw ParameterError(SourceLocation{file, kv.first.Mark().line + 1}.str() +
                              ": parameter name '" + printable(prefix + part) +

@@ -288,11 +288,11 @@ TEST(Search, KilledVisionProcessIsRespawnedAndTheSearchGoesOn) {
     ASSERT_NE(at, std::string::npos) << line;
     launch.insert(at + line.size(), text);
   };
-  insert_after("class: lookout::sim::Simulator", "\n    process: robot");
-  insert_after("class: lookout::search::Planner", "\n    process: search");
+  insert_after("class: lookout::sim::Simulator", ", process: robot");
+  insert_after("class: lookout::search::Planner", ", process: search");
   insert_after("class: lookout::search::Vision",
-               "\n    process: vision\n    respawn: true\n    respawn_delay: 0.5");
-  insert_after("class: lookout::search::SearchManager", "\n    process: search");
+               ", process: vision, respawn: true, respawn_delay: 0.5");
+  insert_after("class: lookout::search::SearchManager", ", process: search");
   const TempDir dir("lookout-respawn");
   // The launch file now lives elsewhere: its $(dirname) paths point at the shipped folder.
   const std::string token = "$(dirname)";

@@ -2,6 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 
@@ -73,9 +76,9 @@ TEST(Launch, UnknownClassNamesLineAndComponent) {
 TEST(Launch, UnknownKeysAreErrors) {
   auto e = error_of("components:\n  - name: cam\n    class: Cam\n    params: {a: 1}\n");
   EXPECT_NE(e.find(":4"), std::string::npos) << e;
-  EXPECT_NE(e.find("unknown key 'params'"), std::string::npos) << e;
+  EXPECT_NE(e.find("components[0].params: unknown key"), std::string::npos) << e;
   e = error_of("component:\n  - name: cam\n");
-  EXPECT_NE(e.find("unknown key 'component'"), std::string::npos) << e;
+  EXPECT_NE(e.find("component: unknown key"), std::string::npos) << e;
 }
 
 TEST(Launch, StructuralErrors) {
@@ -190,4 +193,85 @@ TEST(Launch, RespawnIsAProcessSetting) {
   EXPECT_NE(e.find("'respawn_delay' must be 0 to 3600 seconds"), std::string::npos) << e;
   e = error_of("components:\n  - {name: a, class: Cam, process: p, respawn: sometimes}\n");
   EXPECT_NE(e.find("'respawn' must be true or false"), std::string::npos) << e;
+}
+
+// Every key once (Cartographer's rule): yaml-cpp keeps a repeated key and reads only the first.
+TEST(Launch, KeysGivenTwiceAreErrors) {
+  auto e = error_of("components:\n  - name: cam\n    class: Cam\n    name: other\n");
+  EXPECT_NE(e.find("/tmp/x.launch.yaml:4: components[0].name: given twice (first on line 2)"),
+            std::string::npos)
+      << e;
+  e = error_of("components:\n  - {name: cam, class: Cam, parameters: {rate: 1, rate: 2}}\n");
+  EXPECT_NE(e.find("parameter 'rate' is given twice"), std::string::npos) << e;
+  e = error_of("components:\n  - {name: cam, class: Cam, parameters: {a: {b: 1, b: 2}}}\n");
+  EXPECT_NE(e.find("parameter 'a.b' is given twice"), std::string::npos) << e;
+  e = error_of("executor: {threads: 1, threads: 2}\ncomponents:\n  - {name: cam, class: Cam}\n");
+  EXPECT_NE(e.find("executor.threads: given twice"), std::string::npos) << e;
+}
+
+// A parameter file shared by launch files: sections by component name, "$(dirname)" its own
+// folder, the launch file's own parameters winning; a section for no component is an error.
+TEST(Launch, ParameterFilesAreSharedAndOverridden) {
+  const auto dir =
+      std::filesystem::temp_directory_path() / ("lookout-params-" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir / "sub");
+  std::ofstream(dir / "sub" / "p.yaml") << "cam:\n  rate: 5\n  file: \"$(dirname)/w.yaml\"\n"
+                                        << "  nested: {a: 1}\n";
+  std::ofstream(dir / "x.launch.yaml")
+      << "parameter_files: [\"$(dirname)/sub/p.yaml\"]\n"
+      << "components:\n  - {name: cam, class: Cam, parameters: {rate: 7}}\n"
+      << "  - {name: other, class: Cam}\n";
+  const auto d = load_launch_file((dir / "x.launch.yaml").string(),
+                                  [](const std::string& c) { return c == "Cam"; });
+  const auto& p = d.components[0].parameters;
+  EXPECT_EQ(p.at("rate").value.as<int>(), 7);
+  EXPECT_EQ(p.at("file").value.Scalar(), (dir / "sub").string() + "/w.yaml");
+  EXPECT_EQ(p.at("nested.a").value.as<int>(), 1);
+  EXPECT_EQ(p.at("nested.a").where.str(), (dir / "sub" / "p.yaml").string() + ":4");
+  EXPECT_TRUE(d.components[1].parameters.empty());
+
+  std::ofstream(dir / "sub" / "p.yaml") << "camera:\n  rate: 5\n";
+  try {
+    load_launch_file((dir / "x.launch.yaml").string());
+    ADD_FAILURE() << "a section for no component";
+  } catch (const LaunchError& e) {
+    EXPECT_NE(std::string(e.what()).find((dir / "sub" / "p.yaml").string() + ":1: camera: no "
+                                                                             "component"),
+              std::string::npos)
+        << e.what();
+  }
+  std::ofstream(dir / "x.launch.yaml")
+      << "parameter_files: [nowhere.yaml]\ncomponents:\n  - {name: cam, class: Cam}\n";
+  try {
+    load_launch_file((dir / "x.launch.yaml").string());
+    ADD_FAILURE() << "a missing parameter file";
+  } catch (const LaunchError& e) {
+    EXPECT_NE(std::string(e.what()).find("parameter_files[0]: parameter file"), std::string::npos)
+        << e.what();
+    EXPECT_NE(std::string(e.what()).find("nowhere.yaml' does not exist"), std::string::npos)
+        << e.what();
+  }
+  std::filesystem::remove_all(dir);
+}
+
+// The two shipped search launch files are one search: the same components with the same
+// parameters (from one parameter file), in one process or two.
+TEST(Launch, ShippedSearchLaunchFilesShareTheirParameters) {
+  const char* source = std::getenv("LOOKOUT_SOURCE_DIR");  // CTest sets it
+  if (source == nullptr) GTEST_SKIP() << "LOOKOUT_SOURCE_DIR is not set (run through ctest)";
+  const std::string dir = std::string(source) + "/launch_scripts/";
+  const auto one = load_launch_file(dir + "sim_search.launch.yaml");
+  const auto two = load_launch_file(dir + "sim_search_split.launch.yaml");
+  ASSERT_EQ(one.components.size(), two.components.size());
+  for (std::size_t i = 0; i < one.components.size(); ++i) {
+    EXPECT_EQ(one.components[i].name, two.components[i].name);
+    EXPECT_EQ(one.components[i].class_name, two.components[i].class_name);
+    ASSERT_EQ(one.components[i].parameters.size(), two.components[i].parameters.size());
+    for (const auto& [k, v] : one.components[i].parameters) {
+      EXPECT_EQ(YAML::Dump(v.value), YAML::Dump(two.components[i].parameters.at(k).value)) << k;
+    }
+  }
+  EXPECT_EQ(one.processes().size(), 1u);
+  EXPECT_EQ(two.processes().size(), 2u);
+  EXPECT_FALSE(one.components[1].parameters.empty());
 }
