@@ -52,4 +52,13 @@ if(TARGET lookout_search_components)
                    lookout-objects)
   # The longest test (several minutes of searches): start it first so the others run beside it.
   set_tests_properties(integration_search_test PROPERTIES COST 100000)
+
+  # Soak: 20 searches in one container, asked for with `lookout search`; RSS flat within 10%.
+  lookout_add_gtest(integration_soak_test SOURCES soak_test.cpp TIMEOUT 3600
+                    LABELS "integration;slow")
+  target_compile_definitions(integration_soak_test PRIVATE ${tools_defs}
+                             LOOKOUT_SOURCE_DIR_PATH="${PROJECT_SOURCE_DIR}"
+                             LOOKOUT_SEARCH_TOOL="$<TARGET_FILE:lookout-search>"
+                             LOOKOUT_OBJECTS_TOOL="$<TARGET_FILE:lookout-objects>")
+  add_dependencies(integration_soak_test lookout_container lookout-search lookout-objects)
 endif()
