@@ -217,4 +217,17 @@ std::vector<int> YamlReader::pixel_rect(const YAML::Node& n, const std::string& 
   return out;
 }
 
+void YamlReader::crop_inside(const YAML::Node& n, const std::string& key,
+                             const std::vector<int>& rect, int width, int height,
+                             const std::string& image) const {
+  const bool inside = rect.size() == 4 && rect[2] > 0 && rect[3] > 0 && rect[0] >= 0 &&
+                      rect[1] >= 0 && static_cast<long long>(rect[0]) + rect[2] <= width &&
+                      static_cast<long long>(rect[1]) + rect[3] <= height;
+  if (!inside) {
+    fail(n, key,
+         "crop must lie inside the " + std::to_string(width) + "x" + std::to_string(height) + " " +
+             image);
+  }
+}
+
 }  // namespace lookout::common

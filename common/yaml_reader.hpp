@@ -76,6 +76,10 @@ class YamlReader {
                               std::size_t max_size) const;
   // Four integers [x, y, w, h] of a pixel rectangle, each within +-2^24.
   std::vector<int> pixel_rect(const YAML::Node& n, const std::string& key) const;
+  // Fails unless `rect` ([x, y, w, h], as pixel_rect gives) is a non-empty region inside a
+  // width x height `image` ("photo", "image"): a crop of a photo or texture.
+  void crop_inside(const YAML::Node& n, const std::string& key, const std::vector<int>& rect,
+                   int width, int height, const std::string& image) const;
 
   const std::string& file() const { return file_; }
 

@@ -3,8 +3,9 @@
 # world for its objects, room by room, and reports where each one is.
 #   launch_scripts/demo.sh [--world FILE] [--objects-file FILE] [--objects A,B] [--rooms 0,2]
 #                          [--planner P] [--split] [--launch FILE] [--resume RUN_DIR]
-# The simulator renders the world; the search knows only the objects file (default: the world's
-# own objects, written by `lookout objects` into the run folder), so --objects-file can give it
+# The simulator renders the world; the search knows only the objects file (default: the one the
+# world names, else the world's own objects written by `lookout objects` into the run folder), so
+# --objects-file can give it
 # other photos, or objects that are not there. P: octomap (the launch files' default), grid (the
 # paper's) or exhaustive (the baseline: every node, every pan direction, every object). Writes
 # runs/<date-time>/: results.json (as objects are found), search.log and map.png. --resume carries
@@ -47,6 +48,8 @@ else
 fi
 mkdir -p "$run_dir"
 export CYCLONEDDS_URI=${CYCLONEDDS_URI:-file://$root/config/cyclonedds_loopback.xml}
+# The objects file the world names (it was made with), else one written from its objects.
+[ -n "$objects_file" ] || objects_file=$("$build_dir/tools/lookout-objects" --world "$world" --named)
 if [ -z "$objects_file" ]; then
   objects_file="$run_dir/objects.yaml"
   "$build_dir/tools/lookout-objects" --world "$world" --out "$objects_file"

@@ -34,14 +34,8 @@ ObjectPhoto read_photo(const common::YamlReader& r, const YAML::Node& n, const s
     r.fail(file, file_key, "photo '" + p.string() + "' is not a readable image");
   if (n.IsMap() && crop) {
     const auto v = r.pixel_rect(crop, key + ".crop");
-    const cv::Rect rect(v[0], v[1], v[2], v[3]);
-    const cv::Rect bounds(0, 0, photo.image.cols, photo.image.rows);
-    if (rect.width <= 0 || rect.height <= 0 || (rect & bounds) != rect) {
-      r.fail(crop, key + ".crop",
-             "crop must lie inside the " + std::to_string(photo.image.cols) + "x" +
-                 std::to_string(photo.image.rows) + " photo");
-    }
-    photo.image = photo.image(rect).clone();
+    r.crop_inside(crop, key + ".crop", v, photo.image.cols, photo.image.rows, "photo");
+    photo.image = photo.image(cv::Rect(v[0], v[1], v[2], v[3])).clone();
   }
   return photo;
 }

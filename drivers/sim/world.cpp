@@ -112,12 +112,8 @@ class Parser : public common::YamlReader {
       cv::Mat img = cv::imread(p.string(), cv::IMREAD_COLOR);
       if (img.empty()) fail(tex, key, "texture file '" + p.string() + "' is not a readable image");
       if (crop) {
-        const cv::Rect bounds(0, 0, img.cols, img.rows);
-        if (crop->width <= 0 || crop->height <= 0 || (*crop & bounds) != *crop) {
-          fail(map["texture_crop"], join(path, "texture_crop"),
-               "crop must lie inside the " + std::to_string(img.cols) + "x" +
-                   std::to_string(img.rows) + " image");
-        }
+        crop_inside(map["texture_crop"], join(path, "texture_crop"),
+                    {crop->x, crop->y, crop->width, crop->height}, img.cols, img.rows, "image");
         img = img(*crop).clone();
       }
       it = cache_.emplace(cache_key, Texture::from_image(img)).first;
@@ -198,8 +194,8 @@ class Parser : public common::YamlReader {
 
 World Parser::parse(const YAML::Node& root) {
   allow_keys(root, "",
-             {"name", "texture_dir", "floor", "ceiling", "walls", "furniture", "doors", "nodes",
-              "edges", "objects", "start", "camera", "ptz", "laser", "base"});
+             {"name", "texture_dir", "objects_file", "floor", "ceiling", "walls", "furniture",
+              "doors", "nodes", "edges", "objects", "start", "camera", "ptz", "laser", "base"});
   World w;
   w.source = file();
   w.name = root["name"] ? text(root["name"], "name") : fs::path(file()).stem().string();
@@ -212,6 +208,18 @@ World Parser::parse(const YAML::Node& root) {
       fail(root["texture_dir"], "texture_dir",
            "folder '" + texture_dir_.lexically_normal().string() + "' does not exist");
     }
+  }
+
+  // The objects file the world was made with (what its robot knows); only named, never read here.
+  if (root["objects_file"]) {
+    fs::path f = text(root["objects_file"], "objects_file");
+    if (f.is_relative()) f = base_dir_ / f;
+    f = f.lexically_normal();
+    std::error_code ec;
+    if (!fs::is_regular_file(f, ec)) {
+      fail(root["objects_file"], "objects_file", "file '" + f.string() + "' does not exist");
+    }
+    w.objects_file = f.string();
   }
 
   if (const YAML::Node f = root["floor"]) {

@@ -102,6 +102,7 @@ struct SimObject {
 struct World {
   std::string source;  // the world file's path (or the name given to parse_world)
   std::string name;
+  std::string objects_file;  // the objects file it names (made with), resolved; empty if none
   Surface floor;
   Surface ceiling;
   double ceiling_height = 2.6;

@@ -3,6 +3,8 @@
 # Format: docs/world_format.md. Textures: Debian's opencv-doc photographs.
 name: office_room
 texture_dir: /usr/share/doc/opencv-doc/examples/data
+# What its robot knows of these objects (the search reads that file, never this one).
+objects_file: ../objects/office_room.yaml
 
 floor: {color: [128, 116, 100]}
 ceiling: {height: 2.6, color: [236, 236, 232]}

@@ -284,8 +284,10 @@ TEST(WorldTest, GroundTruthListsEveryObject) {
 // other).
 TEST(WorldTest, ShippedObjectsFileAgreesWithItsWorld) {
   const World w = load_world(source_dir() / "launch_scripts/worlds/office_room.yaml");
-  const auto known =
-      lookout::vision::load_objects_file(source_dir() / "launch_scripts/objects/office_room.yaml");
+  // The world names the file it was made with.
+  EXPECT_EQ(w.objects_file,
+            (source_dir() / "launch_scripts/objects/office_room.yaml").lexically_normal().string());
+  const auto known = lookout::vision::load_objects_file(w.objects_file);
   ASSERT_EQ(known.size(), w.objects.size());
   for (std::size_t i = 0; i < known.size(); ++i) {
     SCOPED_TRACE(known[i].name);
@@ -299,4 +301,19 @@ TEST(WorldTest, ShippedObjectsFileAgreesWithItsWorld) {
     EXPECT_EQ(known[i].photos[0].path, o.texture.texture_path);
     EXPECT_EQ(known[i].photo().size(), o.texture.texture->image().size());
   }
+}
+
+// Every key once: yaml-cpp keeps a repeated key and reads only the first, so a second `start`
+// (say) would be ignored without a word.
+TEST(WorldTest, KeyGivenTwiceIsAnError) {
+  const std::string box =
+      "  - {name: box, texture: box.png, width: 0.2, height: 0.1, depth: 0.1, position: [2.0, "
+      "1.0, 0.0]}";
+  expect_error(valid_world(box, "start: {node: 2}\n"), 15, "start",
+               "given twice (first on line 14)");
+}
+
+TEST(WorldTest, ObjectsFileItNamesMustExist) {
+  expect_error("objects_file: nowhere.yaml\n" + valid_world(), 1, "objects_file",
+               "file '/tmp/nowhere.yaml' does not exist");
 }

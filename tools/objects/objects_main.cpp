@@ -3,6 +3,7 @@
 // objects files only; this is how a simulated world's objects become what its robot knows.
 //
 //   lookout objects --world FILE [--out FILE]     (default: standard output)
+//   lookout objects --world FILE --named          the objects file the world names, if any
 #include <fstream>
 #include <iostream>
 #include <string>
@@ -14,7 +15,8 @@ namespace {
 
 int usage(const std::string& error) {
   std::cerr << "lookout objects: " << error
-            << "\nusage: lookout objects --world FILE [--out FILE]\n";
+            << "\nusage: lookout objects --world FILE [--out FILE]\n"
+               "       lookout objects --world FILE --named\n";
   return 2;
 }
 
@@ -22,11 +24,16 @@ int usage(const std::string& error) {
 
 int main(int argc, char** argv) {
   std::string world_file, out_file;
+  bool named = false;
   for (int i = 1; i < argc; ++i) {
     const std::string flag = argv[i];
     if (flag == "--help" || flag == "-h") {
       usage("the objects file of a world's objects");
       return 0;
+    }
+    if (flag == "--named") {
+      named = true;
+      continue;
     }
     if (i + 1 >= argc) return usage(flag + " needs a value");
     const std::string value = argv[++i];
@@ -41,6 +48,10 @@ int main(int argc, char** argv) {
   if (world_file.empty()) return usage("--world is required");
   try {
     const auto world = lookout::sim::load_world(world_file);
+    if (named) {  // the file the world was made with (docs/world_format.md), if it names one
+      if (!world.objects_file.empty()) std::cout << world.objects_file << "\n";
+      return 0;
+    }
     if (world.objects.empty())
       throw std::invalid_argument(world_file + ": the world has no objects");
     std::vector<lookout::vision::ObjectEntry> entries;
