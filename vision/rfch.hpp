@@ -4,99 +4,18 @@
 // efficient vote matrix (per-label box sums, one pass per label) with a naive reference.
 #pragma once
 
-#include <cstdint>
 #include <vector>
 
 #include <opencv2/core.hpp>
 
+#include "vision/cooccurrence.hpp"
 #include "vision/options.hpp"
+#include "vision/receptive_fields.hpp"
+#include "vision/rfch_labelling.hpp"
+#include "vision/rfch_model.hpp"
+#include "vision/rfch_training.hpp"
 
 namespace lookout::vision {
-
-// Receptive-field descriptors on the labelling lattice: every `stride`-th pixel in x and y of an
-// image of `size` pixels (stride 1: every pixel). `descriptors` has one row per lattice pixel
-// (row-major lattice order) and one CV_32F column per response.
-struct ReceptiveFields {
-  cv::Size size;  // of the image, pixels
-  int stride = 1;
-  cv::Mat descriptors;
-};
-
-// Lattice of an image labelled on every `stride`-th pixel: ceil(size / stride) in each direction.
-cv::Size lattice_size(cv::Size image_size, int stride);
-
-// Number of responses per pixel for these options.
-int descriptor_length(const ReceptiveFieldOptions& fields);
-
-// Accepts 8-bit grey (1 channel), BGR (3) or BGRA (4) images. The filters run on the whole image;
-// only the lattice of `stride` keeps descriptors. Throws std::invalid_argument on an empty image,
-// another type or a stride below 1.
-ReceptiveFields compute_receptive_fields(const cv::Mat& image, const ReceptiveFieldOptions& fields,
-                                         int stride = 1);
-
-// Cooccurrence histogram over label pairs (a <= b): the upper triangle of the symmetric K x K
-// matrix, index tri_index(a, b, K).
-using CooccurrenceHistogram = std::vector<double>;
-inline int tri_index(int a, int b, int k) {
-  if (a > b) std::swap(a, b);
-  return a * k - a * (a - 1) / 2 + (b - a);
-}
-inline int tri_size(int k) {
-  return k * (k + 1) / 2;
-}
-
-// What is learned from one training image of an object.
-struct RfchModel {
-  ReceptiveFieldOptions fields;
-  int radius_px = 10;               // in image pixels, whatever the stride
-  int label_stride = 1;             // labels and pairs on every label_stride-th pixel (RfchOptions)
-  cv::Mat centres;                  // K x D, CV_32F
-  float rejection_distance = 0.0f;  // pixels farther from every centre are unlabelled
-  CooccurrenceHistogram histogram;  // training pairs per labelled lattice pixel (density)
-  // With RfchOptions::best_training_scale: `histogram` is the first training scale's density and
-  // these are the other scales'; a region scores the best of its intersections with them all.
-  std::vector<CooccurrenceHistogram> scale_histograms;
-  double scale_mass_tolerance = 0.0;  // against scale_histograms; 0: none (RfchOptions)
-  // With RfchOptions::background_weight: one weight per bin for `histogram`, then one vector per
-  // scale histogram, learned by learn_background_weights; empty: every bin weighs 1.
-  std::vector<CooccurrenceHistogram> bin_weights;
-  // RfchOptions::frame_background_weight: vote matrices lower the bin weights further by the
-  // frame's own pairs; 0: none.
-  double frame_background_weight = 0.0;
-  bool normalize_by_smaller_mass = false;  // see RfchOptions
-  int clusters() const { return centres.rows; }
-};
-
-// Whether learn_rfch_model learns a training scale for an object region of `region` pixels: one
-// that leaves it under 2 x 2 pixels has nothing to learn.
-bool training_scale_learned(cv::Size region, double scale);
-
-// Learns centres, rejection distance and the training histogram from the pixels of `roi` (the
-// object). Throws std::invalid_argument on an empty image or ROI outside the image.
-RfchModel learn_rfch_model(const cv::Mat& image, const cv::Rect& roi, const RfchOptions& options);
-
-// Beyond the notes: weighs each bin of every training density by how much more often the object
-// than background shows its pairs, w = e / (e + weight * b), with e the training density and b the
-// pairs per lattice pixel of the background images (each resized to `image_size`), which must not
-// contain the object. Bins that background shows as often as the object then count less in the
-// intersection. Throws std::invalid_argument on an empty background image.
-void learn_background_weights(RfchModel& model, const std::vector<cv::Mat>& backgrounds,
-                              double weight, cv::Size image_size);
-
-// Labels (CV_16S, -1 = rejected) by nearest centre (AVX2 when the CPU has it) on the model's
-// lattice: one label per lattice pixel, lattice_size(fields.size, model.label_stride). Fields
-// computed with stride 1 are sampled on the lattice; another stride that differs from the model's
-// throws std::invalid_argument.
-cv::Mat label_pixels(const ReceptiveFields& fields, const RfchModel& model);
-// The same without AVX2 intrinsics; identical labels (for tests and benchmarks).
-cv::Mat label_pixels_portable(const ReceptiveFields& fields, const RfchModel& model);
-
-// Pairs (p, q), p labelled inside `region`, q labelled anywhere in the label image, q != p, within
-// `radius_px` label steps (Chebyshev distance; on a lattice of stride s the model's radius is
-// radius_px / s steps). Each pair inside the region is thus counted from both ends, the same way
-// for training and detection.
-CooccurrenceHistogram cooccurrence_histogram(const cv::Mat& labels, const cv::Rect& region,
-                                             int clusters, int radius_px);
 
 // Normalized intersection with the training histogram scaled to `region_pixels` pixels of object:
 // sum min(h, e) / sum e, so a region that is all object with the training statistics scores 1 and
