@@ -9,6 +9,7 @@ set(LOOKOUT_RFCH_SOURCES
   rfch_labelling.cpp
   cooccurrence.cpp
   rfch_training.cpp
+  histogram_intersection.cpp
   rfch.cpp
 )
 add_library(lookout_vision

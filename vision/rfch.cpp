@@ -1,7 +1,6 @@
 #include "vision/rfch.hpp"
 
 #include <algorithm>
-#include <optional>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -9,89 +8,6 @@
 #include <opencv2/core.hpp>
 
 namespace lookout::vision {
-namespace {
-
-// What a region's intersection with a training density is divided by: the expected mass (sum e),
-// the smaller of it and the region's mass (sum h) when the model says so, and against a smaller
-// training scale's density (not the first) no less than the region's mass over the tolerance.
-double intersection_denominator(double mass, double region_mass, const RfchModel& model,
-                                bool first_scale) {
-  if (model.normalize_by_smaller_mass) return std::min(mass, region_mass);
-  if (!first_scale && model.scale_mass_tolerance > 0.0) {
-    return std::max(mass, region_mass / model.scale_mass_tolerance);
-  }
-  return mass;
-}
-
-// The score from a region's (weighted) intersection with one training density and its sums:
-// sum w min(h, e) / sum w e, times sum e over intersection_denominator (unweighted, so that the
-// mass rules compare pair counts); without weights, sum min(h, e) / intersection_denominator.
-double weighted_score(double inter, double weighted_mass, double mass, double region_mass,
-                      const RfchModel& model, bool first_scale) {
-  const double denom = intersection_denominator(mass, region_mass, model, first_scale);
-  if (denom <= 0.0 || weighted_mass <= 0.0) return 0.0;
-  return inter / weighted_mass * (mass / denom);
-}
-
-// The bin weights a frame is scored with: the model's background weights (none: empty), each
-// lowered with a frame background weight (the model's unless given) to e / (e / w + mu * f), f the
-// frame's pairs per lattice pixel (`frame`, summed over `lattice_pixels`). Without frame weights
-// the model's own; with them, `storage` filled.
-const std::vector<CooccurrenceHistogram>& frame_bin_weights(
-    const RfchModel& model, const CooccurrenceHistogram& frame, double lattice_pixels,
-    std::vector<CooccurrenceHistogram>& storage, std::optional<double> frame_weight = {}) {
-  const double weight = frame_weight.value_or(model.frame_background_weight);
-  if (!(weight > 0.0) || !(lattice_pixels > 0.0) || frame.empty()) return model.bin_weights;
-  const size_t n = model.scale_histograms.size() + 1;
-  storage = model.bin_weights;
-  if (storage.empty()) storage.assign(n, CooccurrenceHistogram(model.histogram.size(), 1.0));
-  const double mu = weight / lattice_pixels;
-  for (size_t s = 0; s < n; ++s) {
-    const CooccurrenceHistogram& e = model.density(s);
-    CooccurrenceHistogram& w = storage[s];
-    for (size_t b = 0; b < e.size(); ++b) {
-      if (e[b] > 0.0 && w[b] > 0.0) w[b] = e[b] / (e[b] / w[b] + mu * frame[b]);
-    }
-  }
-  return storage;
-}
-
-template <typename T>
-double intersection_score(const T* h, double pixels, const RfchModel& model,
-                          const std::vector<CooccurrenceHistogram>& weights, size_t s) {
-  const CooccurrenceHistogram& density = model.density(s);
-  const double* w = weights.empty() ? nullptr : weights[s].data();
-  double inter = 0.0, weighted_mass = 0.0, mass = 0.0, region_mass = 0.0;
-  const size_t n = density.size();
-  for (size_t i = 0; i < n; ++i) {
-    const double v = static_cast<double>(h[i]);
-    const double e = density[i] * pixels;
-    const double wi = w != nullptr ? w[i] : 1.0;
-    inter += wi * std::min(v, e);
-    weighted_mass += wi * e;
-    mass += e;
-    region_mass += v;
-  }
-  return weighted_score(inter, weighted_mass, mass, region_mass, model, s == 0);
-}
-
-template <typename T>
-double intersection_score(const T* h, double pixels, const RfchModel& model,
-                          const std::vector<CooccurrenceHistogram>& weights) {
-  double best = 0.0;
-  for (size_t s = 0; s <= model.scale_histograms.size(); ++s) {
-    best = std::max(best, intersection_score(h, pixels, model, weights, s));
-  }
-  return best;
-}
-
-}  // namespace
-
-double normalized_intersection(const CooccurrenceHistogram& region, int region_pixels,
-                               const RfchModel& model) {
-  CV_Assert(region.size() == model.histogram.size());
-  return intersection_score(region.data(), region_pixels, model, model.bin_weights);
-}
 
 cv::Rect VoteMatrix::cell_rect(int row, int col) const {
   return cv::Rect(col * cell_px, row * cell_px, cell_px, cell_px) &
@@ -144,9 +60,8 @@ void score_windows(VoteMatrix& vm, const std::vector<int32_t>& cells, const Rfch
   CooccurrenceHistogram& frame = vm.frame_pairs;
   frame.assign(bins, 0.0);
   for (size_t i = 0; i < cells.size(); ++i) frame[i % bins] += cells[i];
-  std::vector<CooccurrenceHistogram> storage;
-  const auto& weights =
-      frame_bin_weights(model, frame, static_cast<double>(vm.labels.total()), storage);
+  const RegionSimilarity similarity(model, frame, static_cast<double>(vm.labels.total()),
+                                    model.frame_background_weight);
   // The training density is per labelled lattice pixel.
   auto cell_pixels = [&](int r, int c) {
     return lattice_rect(vm.cell_rect(r, c), model.label_stride).area();
@@ -180,8 +95,7 @@ void score_windows(VoteMatrix& vm, const std::vector<int32_t>& cells, const Rfch
       const double px = static_cast<double>(sat_px[r1 * stride + c1] - sat_px[r0 * stride + c1] -
                                             sat_px[r1 * stride + c0] + sat_px[r0 * stride + c0]);
       for (int i = 0; i < bins; ++i) window[i] = a[i] - b[i] - d[i] + e0[i];
-      vm.votes.at<float>(r, c) =
-          static_cast<float>(intersection_score(window.data(), px, model, weights));
+      vm.votes.at<float>(r, c) = static_cast<float>(similarity(window.data(), px));
     }
   }
 }
@@ -219,7 +133,7 @@ void accumulate_cells(const cv::Mat& labels, const RfchModel& model, int cell_px
   CV_Assert(labels.type() == CV_16S);
   const int k = model.clusters();
   const int s = model.label_stride;
-  const int w = labels.cols, h = labels.rows, r = model.radius_px / s;
+  const int w = labels.cols, h = labels.rows, r = model.lattice_radius();
   // Incremental histograms: `strip` holds, per lattice column, the label counts of the lattice
   // rows [y - r, y + r]; sliding along the row, `window` holds the counts of the (2r+1)^2 square
   // around (x, y). Every labelled pixel adds its window to row a_p of its cell's full K x K
@@ -301,24 +215,10 @@ std::vector<int32_t> cell_histograms(const cv::Mat& labels, const RfchModel& mod
   return folded;
 }
 
-// The per-scale sums of one cell (its weighted intersections `inter` and pair mass) scored: the
-// best scale's weighted_score.
-double best_scale_score(const std::vector<double>& inter, const std::vector<double>& weighted_mass,
-                        const std::vector<double>& density_mass, double pixels, double region_mass,
-                        const RfchModel& model) {
-  double best = 0.0;
-  for (size_t s = 0; s < inter.size(); ++s) {
-    best = std::max(best, weighted_score(inter[s], weighted_mass[s] * pixels,
-                                         density_mass[s] * pixels, region_mass, model, s == 0));
-  }
-  return best;
-}
-
 // One-cell regions scored straight from the counts: only nonzero bins add to the intersection, and
 // the expected mass is the cell's lattice pixels times the training density's mass.
 void score_cells(VoteMatrix& vm, const cv::Mat& labels, const RfchModel& model) {
   const int k = model.clusters();
-  const size_t n = model.scale_histograms.size() + 1;
   // With frame weights the frame's pairs must be known before any cell is scored: the cells'
   // nonzero bins are kept (row-major) and scored afterwards.
   const bool framed = model.frame_background_weight > 0.0;
@@ -337,57 +237,31 @@ void score_cells(VoteMatrix& vm, const cv::Mat& labels, const RfchModel& model) 
                      });
     CV_Assert(starts.size() == static_cast<size_t>(vm.rows()) * vm.cols() + 1);
   }
-  std::vector<CooccurrenceHistogram> storage;
-  const auto& weights =
-      frame_bin_weights(model, frame, static_cast<double>(labels.total()), storage);
-  const bool weighted = !weights.empty();
-  std::vector<double> density_mass(n, 0.0), weighted_mass(n, 0.0), inter(n);
-  for (size_t s = 0; s < n; ++s) {
-    const CooccurrenceHistogram& d = model.density(s);
-    for (size_t i = 0; i < d.size(); ++i) {
-      density_mass[s] += d[i];
-      weighted_mass[s] += weighted ? weights[s][i] * d[i] : d[i];
-    }
-  }
-  std::vector<int32_t> frame_full(framed ? 0 : static_cast<size_t>(k) * k, 0);  // K x K pairs
-  // One bin of a cell into the sums. Written out in each loop below rather than passed as a
-  // visitor: the nested lambdas cost the default path 8% (docs/BENCHMARKS.md, "Frame weights").
+  RegionSimilarity similarity(model, frame, static_cast<double>(labels.total()),
+                              model.frame_background_weight);
+  // The training density is per labelled lattice pixel.
+  auto cell_pixels = [&](int r, int c) {
+    return lattice_rect(vm.cell_rect(r, c), model.label_stride).area();
+  };
   if (framed) {
     size_t cell = 0;
     for (int r = 0; r < vm.rows(); ++r) {
       for (int c = 0; c < vm.cols(); ++c, ++cell) {
-        const double pixels = lattice_rect(vm.cell_rect(r, c), model.label_stride).area();
-        double region_mass = 0.0;
-        std::fill(inter.begin(), inter.end(), 0.0);
+        similarity.begin(cell_pixels(r, c));
         for (size_t i = starts[cell]; i < starts[cell + 1]; ++i) {
-          const auto [bin, v] = counts[i];
-          for (size_t s = 0; s < n; ++s) {
-            const double m = std::min<double>(v, model.density(s)[bin] * pixels);
-            inter[s] += weights[s][bin] * m;
-          }
-          region_mass += v;
+          similarity.add(counts[i].first, counts[i].second);
         }
-        vm.votes.at<float>(r, c) = static_cast<float>(
-            best_scale_score(inter, weighted_mass, density_mass, pixels, region_mass, model));
+        vm.votes.at<float>(r, c) = static_cast<float>(similarity.similarity());
       }
     }
     return;
   }
+  std::vector<int32_t> frame_full(static_cast<size_t>(k) * k, 0);  // K x K pairs
   accumulate_cells(labels, model, vm.cell_px, vm.image_size, vm.rows(), vm.cols(),
                    [&](int r, int c, const CellCounts& cell) {
-                     const double pixels =
-                         lattice_rect(vm.cell_rect(r, c), model.label_stride).area();
-                     double region_mass = 0.0;
-                     std::fill(inter.begin(), inter.end(), 0.0);
-                     for_each_bin(cell, k, [&](int bin, int32_t v) {
-                       for (size_t s = 0; s < n; ++s) {
-                         const double m = std::min<double>(v, model.density(s)[bin] * pixels);
-                         inter[s] += weighted ? model.bin_weights[s][bin] * m : m;
-                       }
-                       region_mass += v;
-                     });
-                     vm.votes.at<float>(r, c) = static_cast<float>(best_scale_score(
-                         inter, weighted_mass, density_mass, pixels, region_mass, model));
+                     similarity.begin(cell_pixels(r, c));
+                     for_each_bin(cell, k, [&](int bin, int32_t v) { similarity.add(bin, v); });
+                     vm.votes.at<float>(r, c) = static_cast<float>(similarity.similarity());
                      // The frame's pairs, row by row of present labels: a bin-by-bin sum in the
                      // loop above costs the vote matrix a tenth more.
                      for (const int a : cell.present) {
@@ -432,9 +306,8 @@ VoteMatrix compute_vote_matrix_naive(const cv::Mat& labels, const RfchModel& mod
       model.frame_background_weight > 0.0
           ? cooccurrence_histogram(labels, model.clusters(), model.lattice_radius())
           : CooccurrenceHistogram(model.histogram.size(), 0.0);
-  std::vector<CooccurrenceHistogram> storage;
-  const auto& weights =
-      frame_bin_weights(model, frame, static_cast<double>(labels.total()), storage);
+  const RegionSimilarity similarity(model, frame, static_cast<double>(labels.total()),
+                                    model.frame_background_weight);
   for (int r = 0; r < vm.rows(); ++r) {
     for (int c = 0; c < vm.cols(); ++c) {
       const cv::Rect region = cv::Rect((c - half) * cell_px, (r - half) * cell_px,
@@ -443,8 +316,7 @@ VoteMatrix compute_vote_matrix_naive(const cv::Mat& labels, const RfchModel& mod
       const cv::Rect lattice = lattice_rect(region, model.label_stride);
       const auto h =
           cooccurrence_histogram(labels, lattice, model.clusters(), model.lattice_radius());
-      vm.votes.at<float>(r, c) =
-          static_cast<float>(intersection_score(h.data(), lattice.area(), model, weights));
+      vm.votes.at<float>(r, c) = static_cast<float>(similarity(h.data(), lattice.area()));
     }
   }
   return vm;
@@ -513,10 +385,9 @@ double frame_weighted_vote(const VoteMatrix& vm, const RfchModel& model, int row
   const cv::Rect lattice = lattice_rect(region, model.label_stride);
   const auto h =
       cooccurrence_histogram(vm.labels, lattice, model.clusters(), model.lattice_radius());
-  std::vector<CooccurrenceHistogram> storage;
-  const auto& weights = frame_bin_weights(
-      model, vm.frame_pairs, static_cast<double>(vm.labels.total()), storage, frame_weight);
-  return intersection_score(h.data(), lattice.area(), model, weights);
+  const RegionSimilarity similarity(model, vm.frame_pairs, static_cast<double>(vm.labels.total()),
+                                    frame_weight);
+  return similarity(h.data(), lattice.area());
 }
 
 std::vector<Hypothesis> object_hypotheses(const VoteMatrix& vm, const RfchModel& model,
@@ -546,8 +417,7 @@ double image_similarity(const cv::Mat& image, const RfchModel& model) {
   const int side = std::max(rf.size.width, rf.size.height);
   const std::vector<int32_t> h = cell_histograms(labels, model, side, rf.size, 1, 1);
   // The background weights alone: a zoomed object fills the frame (frame_background_weight).
-  return intersection_score(h.data(), static_cast<double>(labels.total()), model,
-                            model.bin_weights);
+  return RegionSimilarity(model)(h.data(), static_cast<double>(labels.total()));
 }
 
 }  // namespace lookout::vision

@@ -9,6 +9,7 @@
 #include <opencv2/core.hpp>
 
 #include "vision/cooccurrence.hpp"
+#include "vision/histogram_intersection.hpp"
 #include "vision/options.hpp"
 #include "vision/receptive_fields.hpp"
 #include "vision/rfch_labelling.hpp"
@@ -16,14 +17,6 @@
 #include "vision/rfch_training.hpp"
 
 namespace lookout::vision {
-
-// Normalized intersection with the training histogram scaled to `region_pixels` pixels of object:
-// sum min(h, e) / sum e, so a region that is all object with the training statistics scores 1 and
-// rejected (background) pixels lower the score. The best over the model's scale histograms, each
-// divided by max(sum e, sum h / scale_mass_tolerance) when the model has a tolerance. With bin
-// weights w: sum w min(h, e) / sum w e, times the unweighted sum e over that divisor.
-double normalized_intersection(const CooccurrenceHistogram& region, int region_pixels,
-                               const RfchModel& model);
 
 // Similarity of a whole image (the recognition step's sanity check, paper 3.5).
 double image_similarity(const cv::Mat& image, const RfchModel& model);
