@@ -17,13 +17,9 @@
 namespace lookout::planning {
 
 // The plan and what it was computed from, for display and for tests.
-struct GridPlan {
-  ViewPlan plan;
+struct GridPlan : CoverPlan {
   OccupancyGrid grid;
-  RoomSegmentation rooms;
-  std::vector<int> room_of_cell;               // per grid cell
-  std::vector<int> node_ids;                   // GraphIndex position -> node id
-  std::vector<ObjectConstraints> constraints;  // per object
+  std::vector<int> room_of_cell;  // per grid cell
 };
 
 // Cells whose (object, cell) pairs a room's plan must cover: its occupied cells, plus its free
