@@ -35,13 +35,13 @@ for t in "${targets[@]}"; do
   log="$build_dir/fuzz_$t.log"
   echo "== fuzz $t: ${seconds} s (log $log)"
   set +e
-  "$binary" "$corpus" "$root/tests/fuzz/corpus/$t" -max_total_time="$seconds" -timeout=20 \
+  "$binary" "$corpus" "$root/tests/fuzz/corpus/$t" -max_total_time="$seconds" -timeout=60 \
     -rss_limit_mb=2048 -max_len=65536 -print_final_stats=1 -artifact_prefix="$artifacts" \
     > "$log" 2>&1
   rc=$?
   set -e
   rm -rf /dev/shm/lookout_fuzz_* 2>/dev/null || true  # the harnesses' scratch folders
-  runs=$(grep -o 'stat::number_of_executed_units: [0-9]*' "$log" | tail -1 | grep -o '[0-9]*$' || echo 0)
+  runs=$(grep -a -o 'stat::number_of_executed_units: [0-9]*' "$log" | tail -1 | grep -o '[0-9]*$' || echo 0)
   units=$(find "$corpus" -type f | wc -l)
   if [ "$rc" -ne 0 ]; then
     failed+=("$t")

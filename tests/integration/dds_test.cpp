@@ -17,8 +17,11 @@
 #include "msg/std_msgs.hpp"
 #include "tests/integration/child_process.hpp"
 #include "tests/integration/split_launch.hpp"
+#include "tests/runtime/test_nodes.hpp"
 
 using namespace lookout::runtime;
+using lookout::testing::make_node;
+using lookout::testing::occurrences;
 using namespace lookout::testing;
 using namespace std::chrono_literals;
 
@@ -35,13 +38,6 @@ std::filesystem::path camera_launch(const TempDir& dir, const std::string& extra
     remappings: {image_raw: /camera/image_raw}
 )" + extra);
   return dir / "camera.launch.yaml";
-}
-
-std::shared_ptr<Node> make_node(const std::shared_ptr<Context>& c, const std::string& name) {
-  NodeOptions o;
-  o.context = c;
-  o.name = name;
-  return std::make_shared<Node>(o);
 }
 
 }  // namespace

@@ -15,28 +15,16 @@
 #include "components/runtime/node.hpp"
 #include "msg/sensor_msgs.hpp"
 #include "tests/integration/child_process.hpp"
+#include "tests/runtime/test_nodes.hpp"
 
 using namespace lookout::runtime;
+using lookout::testing::make_node;
+using lookout::testing::occurrences;
 using namespace lookout::testing;
 using namespace std::chrono_literals;
 using sensor_msgs::msg::Image;
 
-namespace {
-
-std::shared_ptr<Node> make_node(const std::shared_ptr<Context>& c, const std::string& name) {
-  NodeOptions o;
-  o.context = c;
-  o.name = name;
-  return std::make_shared<Node>(o);
-}
-
-std::size_t count(const std::string& text, const std::string& what) {
-  std::size_t n = 0;
-  for (auto p = text.find(what); p != std::string::npos; p = text.find(what, p + 1)) ++n;
-  return n;
-}
-
-}  // namespace
+namespace {}  // namespace
 
 TEST(SampleLimits, OversizedImageIsRefusedBeforeTheCallbackAndTheNextOneArrives) {
   auto c = Context::create();
@@ -86,7 +74,7 @@ TEST(SampleLimits, OversizedImageIsRefusedBeforeTheCallbackAndTheNextOneArrives)
       << text;
   EXPECT_NE(text.find("the limit is 100000 bytes"), std::string::npos) << text;
   EXPECT_NE(text.find("refused on this topic so far"), std::string::npos) << text;
-  const std::size_t warnings = count(text, "refused a sensor_msgs/msg/Image");
+  const std::size_t warnings = occurrences(text, "refused a sensor_msgs/msg/Image");
   EXPECT_GE(warnings, 1u);
   EXPECT_LE(warnings, 1u + static_cast<std::size_t>(seconds / 5.0)) << text;
 }

@@ -1,4 +1,5 @@
 #include "components/runtime/executor.hpp"
+#include "tests/runtime/test_nodes.hpp"
 
 #include <gtest/gtest.h>
 #include <signal.h>
@@ -10,17 +11,12 @@
 #include "msg/std_msgs.hpp"
 
 using namespace lookout::runtime;
+using lookout::testing::make_node;
+using lookout::testing::occurrences;
 using namespace std::chrono_literals;
 using std_msgs::msg::String;
 
 namespace {
-
-std::shared_ptr<Node> make_node(const std::shared_ptr<Context>& c, const std::string& name) {
-  NodeOptions o;
-  o.context = c;
-  o.name = name;
-  return std::make_shared<Node>(o);
-}
 
 String text(const std::string& s) {
   String m;

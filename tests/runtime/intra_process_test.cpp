@@ -5,23 +5,15 @@
 #include "components/runtime/node.hpp"
 #include "msg/sensor_msgs.hpp"
 #include "msg/std_msgs.hpp"
+#include "tests/runtime/test_nodes.hpp"
 
 using namespace lookout::runtime;
+using lookout::testing::make_node;
+using lookout::testing::occurrences;
 using namespace std::chrono_literals;
 using sensor_msgs::msg::Image;
 
 namespace {
-
-std::shared_ptr<Node> make_node(const std::shared_ptr<Context>& c, const std::string& name,
-                                std::map<std::string, std::string> remap = {},
-                                const std::string& ns = "/") {
-  NodeOptions o;
-  o.context = c;
-  o.name = name;
-  o.namespace_ = ns;
-  o.remappings = std::move(remap);
-  return std::make_shared<Node>(o);
-}
 
 std::unique_ptr<Image> make_image(uint32_t w, uint32_t h) {
   auto img = std::make_unique<Image>();

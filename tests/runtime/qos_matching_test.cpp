@@ -10,25 +10,15 @@
 #include "components/runtime/executor.hpp"
 #include "components/runtime/node.hpp"
 #include "msg/std_msgs.hpp"
+#include "tests/runtime/test_nodes.hpp"
 
 using namespace lookout::runtime;
+using lookout::testing::make_node;
+using lookout::testing::occurrences;
 using namespace std::chrono_literals;
 using std_msgs::msg::String;
 
 namespace {
-
-std::shared_ptr<Node> make_node(const std::shared_ptr<Context>& c, const std::string& name) {
-  NodeOptions o;
-  o.context = c;
-  o.name = name;
-  return std::make_shared<Node>(o);
-}
-
-std::size_t count(const std::string& text, const std::string& what) {
-  std::size_t n = 0;
-  for (auto p = text.find(what); p != std::string::npos; p = text.find(what, p + 1)) ++n;
-  return n;
-}
 
 // The context's warnings, as a user reads them.
 struct CapturedLog {
@@ -93,7 +83,7 @@ TEST(QosMatching, ReliableSubscriptionGetsNothingFromABestEffortPublisherAndIsWa
             std::string::npos)
       << t;
   // Once per pair, however many samples.
-  EXPECT_EQ(count(t, "incompatible QoS"), 1u) << t;
+  EXPECT_EQ(occurrences(t, "incompatible QoS"), 1u) << t;
 }
 
 TEST(QosMatching, TransientLocalSubscriptionGetsNothingFromAVolatilePublisher) {
@@ -121,10 +111,10 @@ TEST(QosMatching, TransientLocalSubscriptionGetsNothingFromAVolatilePublisher) {
   EXPECT_EQ(late_got, 0);
   EXPECT_EQ(c->incompatible_qos_count(), 2u);
   const std::string t = log.text();
-  EXPECT_EQ(count(t,
-                  "incompatible QoS on '/map': a subscription requesting reliable, "
-                  "transient_local, keep_last 1 gets nothing from a publisher offering "
-                  "reliable, volatile, keep_last 10 in this process (durability"),
+  EXPECT_EQ(occurrences(t,
+                        "incompatible QoS on '/map': a subscription requesting reliable, "
+                        "transient_local, keep_last 1 gets nothing from a publisher offering "
+                        "reliable, volatile, keep_last 10 in this process (durability"),
             2u)
       << t;
 }
