@@ -10,7 +10,8 @@ set(LOOKOUT_RFCH_SOURCES
   cooccurrence.cpp
   rfch_training.cpp
   histogram_intersection.cpp
-  rfch.cpp
+  vote_matrix.cpp
+  hypotheses.cpp
 )
 add_library(lookout_vision
   distance.cpp

@@ -1,11 +1,16 @@
-#include "vision/rfch.hpp"
+#include "vision/vote_matrix.hpp"
 
 #include <algorithm>
+#include <cstdint>
 #include <stdexcept>
 #include <string>
 #include <utility>
+#include <vector>
 
 #include <opencv2/core.hpp>
+
+#include "vision/histogram_intersection.hpp"
+#include "vision/rfch_labelling.hpp"
 
 namespace lookout::vision {
 
@@ -51,6 +56,26 @@ cv::Rect lattice_rect(const cv::Rect& r, int stride) {
   return {x0, y0, first(r.x + r.width) - x0, first(r.y + r.height) - y0};
 }
 
+// The lattice pixels of one cell: what its training density is scaled by (the density is per
+// labelled lattice pixel).
+int cell_lattice_pixels(const VoteMatrix& vm, int stride, int row, int col) {
+  return lattice_rect(vm.cell_rect(row, col), stride).area();
+}
+
+// A cell's vote from its region's pairs counted afresh: the region is the square of
+// `window_cells` cells centred on the cell, clipped to the image (the naive reference, and one
+// cell scored again with other bin weights).
+double counted_vote(const VoteMatrix& vm, const cv::Mat& labels, const RfchModel& model,
+                    int window_cells, int row, int col, const RegionSimilarity& similarity) {
+  const int half = window_cells / 2;
+  const cv::Rect region = cv::Rect((col - half) * vm.cell_px, (row - half) * vm.cell_px,
+                                   window_cells * vm.cell_px, window_cells * vm.cell_px) &
+                          cv::Rect(0, 0, vm.image_size.width, vm.image_size.height);
+  const cv::Rect lattice = lattice_rect(region, model.label_stride);
+  const auto h = cooccurrence_histogram(labels, lattice, model.clusters(), model.lattice_radius());
+  return similarity(h.data(), lattice.area());
+}
+
 // Histograms of windows of several cells from the per-cell histograms (summed-area table over
 // the cell grid), then their intersections.
 void score_windows(VoteMatrix& vm, const std::vector<int32_t>& cells, const RfchModel& model,
@@ -62,10 +87,6 @@ void score_windows(VoteMatrix& vm, const std::vector<int32_t>& cells, const Rfch
   for (size_t i = 0; i < cells.size(); ++i) frame[i % bins] += cells[i];
   const RegionSimilarity similarity(model, frame, static_cast<double>(vm.labels.total()),
                                     model.frame_background_weight);
-  // The training density is per labelled lattice pixel.
-  auto cell_pixels = [&](int r, int c) {
-    return lattice_rect(vm.cell_rect(r, c), model.label_stride).area();
-  };
   // sat[(r+1)*(cols+1)+(c+1)] = sum of cells [0..r] x [0..c].
   const size_t stride = static_cast<size_t>(cols + 1);
   std::vector<int64_t> sat((rows + 1) * stride * bins, 0);
@@ -78,7 +99,8 @@ void score_windows(VoteMatrix& vm, const std::vector<int32_t>& cells, const Rfch
       const int64_t* left = &sat[((r + 1) * stride + c) * bins];
       const int64_t* diag = &sat[(r * stride + c) * bins];
       for (int i = 0; i < bins; ++i) o[i] = h[i] + up[i] + left[i] - diag[i];
-      sat_px[(r + 1) * stride + (c + 1)] = cell_pixels(r, c) + sat_px[r * stride + (c + 1)] +
+      sat_px[(r + 1) * stride + (c + 1)] = cell_lattice_pixels(vm, model.label_stride, r, c) +
+                                           sat_px[r * stride + (c + 1)] +
                                            sat_px[(r + 1) * stride + c] - sat_px[r * stride + c];
     }
   }
@@ -99,10 +121,6 @@ void score_windows(VoteMatrix& vm, const std::vector<int32_t>& cells, const Rfch
     }
   }
 }
-
-}  // namespace
-
-namespace {
 
 // The labels present in one cell and its full K x K pair counts (row a: pairs from pixels
 // labelled a). Rows of absent labels are zero, so a cell's nonzero bins are all in present rows.
@@ -239,9 +257,8 @@ void score_cells(VoteMatrix& vm, const cv::Mat& labels, const RfchModel& model) 
   }
   RegionSimilarity similarity(model, frame, static_cast<double>(labels.total()),
                               model.frame_background_weight);
-  // The training density is per labelled lattice pixel.
   auto cell_pixels = [&](int r, int c) {
-    return lattice_rect(vm.cell_rect(r, c), model.label_stride).area();
+    return cell_lattice_pixels(vm, model.label_stride, r, c);
   };
   if (framed) {
     size_t cell = 0;
@@ -299,8 +316,6 @@ VoteMatrix compute_vote_matrix(const cv::Mat& labels, const RfchModel& model, in
 VoteMatrix compute_vote_matrix_naive(const cv::Mat& labels, const RfchModel& model, int cell_px,
                                      int window_cells, cv::Size image_size) {
   VoteMatrix vm = empty_vote_matrix(labelled_image_size(labels, model, image_size), cell_px);
-  const int half = window_cells / 2;
-  const cv::Rect image(0, 0, vm.image_size.width, vm.image_size.height);
   // The frame's pairs, counted directly.
   const CooccurrenceHistogram frame =
       model.frame_background_weight > 0.0
@@ -310,13 +325,8 @@ VoteMatrix compute_vote_matrix_naive(const cv::Mat& labels, const RfchModel& mod
                                     model.frame_background_weight);
   for (int r = 0; r < vm.rows(); ++r) {
     for (int c = 0; c < vm.cols(); ++c) {
-      const cv::Rect region = cv::Rect((c - half) * cell_px, (r - half) * cell_px,
-                                       window_cells * cell_px, window_cells * cell_px) &
-                              image;
-      const cv::Rect lattice = lattice_rect(region, model.label_stride);
-      const auto h =
-          cooccurrence_histogram(labels, lattice, model.clusters(), model.lattice_radius());
-      vm.votes.at<float>(r, c) = static_cast<float>(similarity(h.data(), lattice.area()));
+      vm.votes.at<float>(r, c) =
+          static_cast<float>(counted_vote(vm, labels, model, window_cells, r, c, similarity));
     }
   }
   return vm;
@@ -334,40 +344,6 @@ VoteMatrix compute_vote_matrix(const cv::Mat& image, const RfchModel& model,
                              model, options);
 }
 
-std::vector<Hypothesis> find_hypotheses(const VoteMatrix& vm, double threshold,
-                                        double strongest_fraction) {
-  std::vector<Hypothesis> out;
-  for (int r = 0; r < vm.rows(); ++r) {
-    for (int c = 0; c < vm.cols(); ++c) {
-      const float v = vm.at(r, c);
-      if (v <= threshold) continue;
-      bool peak = true;
-      for (int dr = -1; dr <= 1 && peak; ++dr) {
-        for (int dc = -1; dc <= 1; ++dc) {
-          if (dr == 0 && dc == 0) continue;
-          const int rr = r + dr, cc = c + dc;
-          if (rr < 0 || cc < 0 || rr >= vm.rows() || cc >= vm.cols()) continue;
-          const float n = vm.at(rr, cc);
-          const bool earlier = dr < 0 || (dr == 0 && dc < 0);
-          // Strictly above earlier neighbours, at least equal to later ones: one peak per plateau.
-          if (n > v || (n == v && earlier)) {
-            peak = false;
-            break;
-          }
-        }
-      }
-      if (peak) out.push_back({r, c, v, vm.cell_centre(r, c)});
-    }
-  }
-  std::sort(out.begin(), out.end(),
-            [](const Hypothesis& a, const Hypothesis& b) { return a.score > b.score; });
-  if (!out.empty()) {
-    const float weakest = static_cast<float>(strongest_fraction) * out.front().score;
-    std::erase_if(out, [&](const Hypothesis& h) { return h.score < weakest; });
-  }
-  return out;
-}
-
 double frame_weighted_vote(const VoteMatrix& vm, const RfchModel& model, int row, int col,
                            double frame_weight) {
   if (vm.labels.empty() || vm.frame_pairs.size() != model.histogram.size()) {
@@ -378,36 +354,9 @@ double frame_weighted_vote(const VoteMatrix& vm, const RfchModel& model, int row
     throw std::invalid_argument("frame-weighted vote: no cell (" + std::to_string(row) + ", " +
                                 std::to_string(col) + ")");
   }
-  const int half = vm.window_cells / 2;
-  const cv::Rect region = cv::Rect((col - half) * vm.cell_px, (row - half) * vm.cell_px,
-                                   vm.window_cells * vm.cell_px, vm.window_cells * vm.cell_px) &
-                          cv::Rect(0, 0, vm.image_size.width, vm.image_size.height);
-  const cv::Rect lattice = lattice_rect(region, model.label_stride);
-  const auto h =
-      cooccurrence_histogram(vm.labels, lattice, model.clusters(), model.lattice_radius());
   const RegionSimilarity similarity(model, vm.frame_pairs, static_cast<double>(vm.labels.total()),
                                     frame_weight);
-  return similarity(h.data(), lattice.area());
-}
-
-std::vector<Hypothesis> object_hypotheses(const VoteMatrix& vm, const RfchModel& model,
-                                          double threshold, const VisionOptions& options) {
-  auto hyps = find_hypotheses(vm, threshold, options.hypothesis_strongest_fraction);
-  if (!(options.hypothesis_frame_weight > 0.0) || hyps.size() < 2 || vm.frame_pairs.empty()) {
-    return hyps;
-  }
-  std::vector<double> framed(hyps.size());
-  for (size_t i = 0; i < hyps.size(); ++i) {
-    framed[i] =
-        frame_weighted_vote(vm, model, hyps[i].row, hyps[i].col, options.hypothesis_frame_weight);
-  }
-  const double weakest =
-      options.hypothesis_strongest_fraction * *std::max_element(framed.begin(), framed.end());
-  std::vector<Hypothesis> kept{hyps.front()};
-  for (size_t i = 1; i < hyps.size(); ++i) {
-    if (framed[i] >= weakest) kept.push_back(hyps[i]);
-  }
-  return kept;
+  return counted_vote(vm, vm.labels, model, vm.window_cells, row, col, similarity);
 }
 
 double image_similarity(const cv::Mat& image, const RfchModel& model) {
