@@ -77,9 +77,13 @@ SearchManager::SearchManager(const runtime::NodeOptions& o) : Node(o) {
   // Latched, so a dashboard that joins mid-search sees where it stands at once.
   status_pub_ = create_publisher<lookout_msgs::msg::SearchStatus>("search/status",
                                                                   runtime::QosProfile::latched());
-  runtime::QosProfile keep_all = runtime::QosProfile::latched();
-  keep_all.history = runtime::History::kKeepAll;
-  found_pub_ = create_publisher<lookout_msgs::msg::ObjectFound>("search/found", keep_all);
+  // Every find stays on the topic for a dashboard that joins late, up to the last 1000 (about
+  // 4 MB of history): a container that serves search after search must not grow without bound
+  // (the soak test's residual growth was this history, kept whole).
+  runtime::QosProfile finds = runtime::QosProfile::latched();
+  finds.history = runtime::History::kKeepLast;
+  finds.depth = 1000;
+  found_pub_ = create_publisher<lookout_msgs::msg::ObjectFound>("search/found", finds);
 
   subscriptions_.push_back(create_subscription<lookout_msgs::msg::SearchRequest>(
       "search/request", "default",
