@@ -14,6 +14,7 @@ set(LOOKOUT_RFCH_SOURCES
   hypotheses.cpp
 )
 add_library(lookout_vision
+  camera_image.cpp
   distance.cpp
   localization.cpp
   objects_file.cpp

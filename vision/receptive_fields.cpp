@@ -2,34 +2,16 @@
 
 #include <cmath>
 #include <stdexcept>
-#include <string>
 
 #include <opencv2/imgproc.hpp>
+
+#include "vision/camera_image.hpp"
 
 namespace lookout::vision {
 namespace {
 
 cv::Mat to_bgr_float(const cv::Mat& image) {
-  if (image.empty()) throw std::invalid_argument("RFCH: empty image");
-  if (image.depth() != CV_8U) {
-    throw std::invalid_argument("RFCH: image must be 8-bit, got depth " +
-                                std::to_string(image.depth()));
-  }
-  cv::Mat bgr;
-  switch (image.channels()) {
-    case 1:
-      cv::cvtColor(image, bgr, cv::COLOR_GRAY2BGR);
-      break;
-    case 3:
-      bgr = image;
-      break;
-    case 4:
-      cv::cvtColor(image, bgr, cv::COLOR_BGRA2BGR);
-      break;
-    default:
-      throw std::invalid_argument("RFCH: image must have 1, 3 or 4 channels, got " +
-                                  std::to_string(image.channels()));
-  }
+  const cv::Mat bgr = camera_image_as(image, 3, "RFCH");
   cv::Mat f;
   bgr.convertTo(f, CV_32F, 1.0 / 255.0);
   return f;

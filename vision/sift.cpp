@@ -6,31 +6,16 @@
 #include <limits>
 #include <map>
 #include <stdexcept>
-#include <string>
 
 #include <opencv2/features2d.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "vision/camera_image.hpp"
+
 namespace lookout::vision {
 
 SiftFeatures extract_sift(const cv::Mat& image, const cv::Mat& mask, bool double_image) {
-  if (image.empty()) throw std::invalid_argument("SIFT: empty image");
-  if (image.depth() != CV_8U) throw std::invalid_argument("SIFT: image must be 8-bit");
-  cv::Mat grey;
-  switch (image.channels()) {
-    case 1:
-      grey = image;
-      break;
-    case 3:
-      cv::cvtColor(image, grey, cv::COLOR_BGR2GRAY);
-      break;
-    case 4:
-      cv::cvtColor(image, grey, cv::COLOR_BGRA2GRAY);
-      break;
-    default:
-      throw std::invalid_argument("SIFT: image must have 1, 3 or 4 channels, got " +
-                                  std::to_string(image.channels()));
-  }
+  const cv::Mat grey = camera_image_as(image, 1, "SIFT");
   SiftFeatures out;
   cv::Ptr<cv::SIFT> sift = cv::SIFT::create();
   if (double_image || grey.cols < 2 || grey.rows < 2) {
