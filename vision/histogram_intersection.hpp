@@ -10,6 +10,8 @@
 
 #include <algorithm>
 #include <cstddef>
+#include <cstdint>
+#include <utility>
 #include <vector>
 
 #include "vision/cooccurrence.hpp"
@@ -65,7 +67,9 @@ class RegionSimilarity {
   // intersection, so the masses come from the densities' totals (sum e = pixels * sum density)
   // instead of bin by bin: the same as operator() but for rounding.
   void begin(double lattice_pixels);
-  void add(int bin, double count);
+  void add(int bin, int32_t count);
+  // The same for `n` (bin, count) pairs in a row, as the framed vote matrix keeps a cell's bins.
+  void add(const std::pair<int, int32_t>* bins, size_t n);
   double similarity() const;
 
   // The bin weights regions are scored with, one vector per density; empty: every bin weighs 1.
@@ -87,19 +91,36 @@ class RegionSimilarity {
   std::vector<double> common_;
 };
 
-// Inline: once per nonzero bin of every vote cell.
+// Inline: once per nonzero bin of every vote cell. The members are read into locals first: the
+// sums' stores could otherwise alias them, and reloading them costs the vote matrix a few percent.
 inline void RegionSimilarity::begin(double lattice_pixels) {
   pixels_ = lattice_pixels;
   region_mass_ = 0.0;
   std::fill(common_.begin(), common_.end(), 0.0);
 }
 
-inline void RegionSimilarity::add(int bin, double count) {
-  for (size_t s = 0; s < density_.size(); ++s) {
-    const double w = weight_.empty() ? 1.0 : weight_[s][bin];
-    common_[s] += common_pairs(count, density_[s][bin] * pixels_, w);
+inline void RegionSimilarity::add(const std::pair<int, int32_t>* bins, size_t n) {
+  const double pixels = pixels_;
+  const size_t densities = density_.size();
+  const double* const* density = density_.data();
+  const double* const* weight = weight_.empty() ? nullptr : weight_.data();
+  double* common = common_.data();
+  double region_mass = region_mass_;
+  for (size_t i = 0; i < n; ++i) {
+    const int bin = bins[i].first;
+    const double count = bins[i].second;
+    for (size_t s = 0; s < densities; ++s) {
+      const double w = weight != nullptr ? weight[s][bin] : 1.0;
+      common[s] += common_pairs(count, density[s][bin] * pixels, w);
+    }
+    region_mass += count;
   }
-  region_mass_ += count;
+  region_mass_ = region_mass;
+}
+
+inline void RegionSimilarity::add(int bin, int32_t count) {
+  const std::pair<int, int32_t> one(bin, count);
+  add(&one, 1);
 }
 
 // Normalized intersection with the training histogram scaled to `region_pixels` pixels of object:

@@ -265,9 +265,7 @@ void score_cells(VoteMatrix& vm, const cv::Mat& labels, const RfchModel& model) 
     for (int r = 0; r < vm.rows(); ++r) {
       for (int c = 0; c < vm.cols(); ++c, ++cell) {
         similarity.begin(cell_pixels(r, c));
-        for (size_t i = starts[cell]; i < starts[cell + 1]; ++i) {
-          similarity.add(counts[i].first, counts[i].second);
-        }
+        similarity.add(&counts[starts[cell]], starts[cell + 1] - starts[cell]);
         vm.votes.at<float>(r, c) = static_cast<float>(similarity.similarity());
       }
     }

@@ -78,7 +78,7 @@ TEST(HistogramIntersection, WholeHistogramsAndNonzeroBinsScoreAlike) {
       std::shuffle(bins.begin(), bins.end(), shuffle);
       similarity.begin(lattice.area());
       for (const int b : bins) {
-        if (h[b] != 0.0) similarity.add(b, h[b]);
+        if (h[b] != 0.0) similarity.add(b, static_cast<int32_t>(h[b]));
       }
       EXPECT_NEAR(similarity.similarity(), whole, 1e-12) << lattice << " " << frame_weight;
       // Integer counts (the vote matrix's) score as their doubles do.
