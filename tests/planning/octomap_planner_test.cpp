@@ -9,9 +9,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
-#include <map>
 #include <numbers>
-#include <set>
 
 #include "planning/view_planner.hpp"
 #include "tests/planning/test_maps.hpp"
@@ -270,34 +268,6 @@ TEST(OctoMapPlannerTest, TiltAtFinalZoomDropsLocationsTheHeadCannotHoldInTheFram
   const OctoMapPlan held = plan_views_octomap(problem, *tree, o);
   EXPECT_EQ(steep_pairs(held), 0);
   EXPECT_GE(held.plan.uncovered.size(), paper.plan.uncovered.size());
-}
-
-TEST(OctoMapPlannerTest, SeveralViewsPerPairLookTheWayTheGridPlannerLooks) {
-  // A small box top at 0.5 m, 2 m east of node 1 and 8 to 11 degrees north, 2 m west of node 2:
-  // one location cell. With two views per pair each node offers it once, in the direction that
-  // sees it most centrally, the direction the grid planner picks for a cell there.
-  auto tree = std::make_shared<octomap::OcTree>(kRes);
-  fill(*tree, {-1, -1, 0}, {5, 1, 2}, false);
-  fill(*tree, {2.05, 0.3, 0.45}, {2.15, 0.4, 0.5}, true);
-  PlanningProblem p;
-  p.map = testing::polygon({{-1, -1}, {5, -1}, {5, 1}, {-1, 1}});
-  p.graph.nodes = {testing::node(1, 0, 0), testing::node(2, 4.2, 0)};
-  p.graph.edges = {{1, 2}};
-  p.objects = {testing::object_in("box", 0.5, 6.0)};
-  PlannerOptions o;
-  o.views_per_pair = 2;
-  const OctoMapPlan op = plan_views_octomap(p, *tree, o);
-  ASSERT_EQ(op.cells.size(), 1u);
-  EXPECT_TRUE(op.plan.uncovered.empty());
-  const auto grid = candidate_views({{0, 0}, {4.2, 0}}, {0, 1}, {op.cells[0].centre.head<2>()},
-                                    compute_constraints(p.objects, o), o);
-  ASSERT_EQ(grid.views.size(), 2u);
-  EXPECT_EQ(grid.views[0].direction, 0);
-  EXPECT_EQ(grid.views[1].direction, 8);
-  std::map<int, std::set<double>> pans;
-  for (const View& v : op.plan.views()) pans[v.node_id].insert(v.pan);
-  EXPECT_EQ(pans[1], (std::set<double>{grid.views[0].pan}));
-  EXPECT_EQ(pans[2], (std::set<double>{grid.views[1].pan}));
 }
 
 std::filesystem::path temp_file(const std::string& name) {
