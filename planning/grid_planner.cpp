@@ -1,77 +1,11 @@
 #include "planning/grid_planner.hpp"
 
+#include <algorithm>
 #include <deque>
 #include <set>
 #include <stdexcept>
-#include <utility>
 
 namespace lookout::planning {
-namespace {
-
-// The grid's visibility model in one room (2.1.2, 2.1.5): a pair for every object and target
-// cell, seen from a node when the cell centre is inside the field of view at a distance the
-// object admits (occupied cells do not block the view: they come from a laser below the camera,
-// 2.1.1); tilt views from the mean distance of the cells nearer than tilt_distance.
-class GridCoverage final : public CoverageModel {
- public:
-  GridCoverage(const OccupancyGrid& grid, std::vector<std::size_t> cells,
-               const std::vector<Eigen::Vector2d>& node_positions, const Room& room,
-               const std::vector<ObjectConstraints>& objects, const PlannerOptions& options)
-      : grid_(grid),
-        cells_(std::move(cells)),
-        node_positions_(node_positions),
-        room_(room),
-        objects_(objects),
-        options_(options) {
-    for (std::size_t c : cells_) centres_.push_back(grid_.centre(c));
-  }
-
-  std::size_t pair_count() const override { return objects_.size() * cells_.size(); }
-
-  ObjectCellPair pair(std::uint32_t id) const override {
-    return {static_cast<int>(id / cells_.size()), cells_[id % cells_.size()]};
-  }
-
-  void seen_from(std::size_t k, SeenPairs& per_direction) const override {
-    seen_in_plane(node_positions_[room_.nodes[k]], centres_, objects_, options_, per_direction);
-  }
-
-  std::vector<View> tilt_views(std::size_t node, double,
-                               const std::vector<std::uint32_t>& pairs) const override {
-    const Eigen::Vector2d origin = node_positions_[node];
-    View base, near;
-    near.tilt_view = true;
-    std::set<std::size_t> near_cells;
-    for (std::uint32_t id : pairs) {
-      const ObjectCellPair p = pair(id);
-      base.pairs.push_back(p);
-      if ((grid_.centre(p.cell) - origin).norm() < options_.tilt_distance) {
-        near.pairs.push_back(p);
-        near_cells.insert(p.cell);
-      }
-    }
-    std::vector<View> out{std::move(base)};
-    if (near_cells.empty()) return out;
-    double sum = 0.0;
-    for (std::size_t c : near_cells) sum += (grid_.centre(c) - origin).norm();
-    for (double tilt : select_tilts(sum / static_cast<double>(near_cells.size()), options_)) {
-      near.tilt = tilt;
-      out.push_back(near);
-    }
-    return out;
-  }
-
- private:
-  const OccupancyGrid& grid_;
-  std::vector<std::size_t> cells_;
-  std::vector<Eigen::Vector2d> centres_;
-  const std::vector<Eigen::Vector2d>& node_positions_;
-  const Room& room_;
-  const std::vector<ObjectConstraints>& objects_;
-  const PlannerOptions& options_;
-};
-
-}  // namespace
 
 std::vector<std::size_t> target_cells(const OccupancyGrid& grid,
                                       const std::vector<int>& room_of_cell, const GraphIndex& graph,
@@ -124,9 +58,12 @@ std::vector<std::size_t> target_cells(const OccupancyGrid& grid,
 
 GridPlan plan_views(const PlanningProblem& problem, const PlannerOptions& options,
                     const SetCoverSolver& solver) {
-  GridPlan out;
-  const SearchRooms search = begin_cover_plan(problem, options, out);
+  options.validate();
+  const SearchRooms search(problem);
   const GraphIndex& graph = search.graph;
+  GridPlan out;
+  out.constraints = compute_constraints(problem.objects, options);
+  out.rooms = search.rooms;
   if (problem.grid) {
     out.grid = *problem.grid;
   } else {
@@ -135,13 +72,67 @@ GridPlan plan_views(const PlanningProblem& problem, const PlannerOptions& option
     out.grid = rasterize(problem.map, options.cell_size);
   }
   out.room_of_cell = assign_cells(out.grid, graph, out.rooms);
+  out.node_ids = search.node_ids();
   std::vector<Eigen::Vector2d> node_positions;
   for (std::size_t n = 0; n < graph.size(); ++n) node_positions.push_back(graph.node(n).position());
+
+  const std::size_t n_obj = problem.objects.size();
   out.plan = plan_rooms(search, problem.objects, [&](const Room& room, RoomStats& st) {
-    const GridCoverage model(
-        out.grid, target_cells(out.grid, out.room_of_cell, graph, room, options, &st.area),
-        node_positions, room, out.constraints, options);
-    return cover_room(room, graph, model, options, solver, st);
+    RoomPlan planned;
+    const auto cells = target_cells(out.grid, out.room_of_cell, graph, room, options, &st.area);
+    std::vector<Eigen::Vector2d> centres;
+    for (std::size_t c : cells) centres.push_back(out.grid.centre(c));
+    const CandidateViews cands =
+        candidate_views(node_positions, room.nodes, centres, out.constraints, options);
+    SetCoverInstance inst{n_obj * cells.size(), cands.pairs, options.views_per_pair};
+    SetCoverResult cover = solver(inst);
+    if (options.improve_by_swaps)
+      cover = improve_by_swaps(inst, cover);
+    else if (options.prune_redundant_views)
+      cover = prune_redundant(inst, cover);
+    st.candidate_views = static_cast<int>(cands.views.size());
+    st.pairs = static_cast<int>(inst.num_elements);
+    auto pair_of = [&](std::uint32_t id) {
+      return ObjectCellPair{static_cast<int>(id / cells.size()), cells[id % cells.size()]};
+    };
+    for (std::size_t k = 0; k < cover.chosen.size(); ++k) {
+      const auto& cand = cands.views[cover.chosen[k]];
+      const Eigen::Vector2d origin = node_positions[cand.node];
+      View base;
+      base.node_id = graph.node(cand.node).id;
+      base.room = room.id;
+      base.pan = cand.pan;
+      View near = base;
+      near.tilt_view = true;
+      std::set<std::size_t> near_cells;
+      for (std::uint32_t id : cover.contributed[k]) {
+        const ObjectCellPair p = pair_of(id);
+        base.pairs.push_back(p);
+        base.objects.push_back(p.object);
+        if ((out.grid.centre(p.cell) - origin).norm() < options.tilt_distance) {
+          near.pairs.push_back(p);
+          near.objects.push_back(p.object);
+          near_cells.insert(p.cell);
+        }
+      }
+      for (View* v : {&base, &near}) {
+        std::sort(v->objects.begin(), v->objects.end());
+        v->objects.erase(std::unique(v->objects.begin(), v->objects.end()), v->objects.end());
+      }
+      auto& at_node = planned.views[cand.node];
+      at_node.push_back(base);
+      if (near_cells.empty()) continue;
+      double sum = 0.0;
+      for (std::size_t c : near_cells) sum += (out.grid.centre(c) - origin).norm();
+      for (double tilt : select_tilts(sum / static_cast<double>(near_cells.size()), options)) {
+        near.tilt = tilt;
+        at_node.push_back(near);
+        ++st.tilt_views;
+      }
+    }
+    for (std::uint32_t id : cover.uncovered) planned.uncovered.push_back(pair_of(id));
+    st.uncovered_pairs = static_cast<int>(cover.uncovered.size());
+    return planned;
   });
   return out;
 }

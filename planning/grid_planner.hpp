@@ -17,9 +17,13 @@
 namespace lookout::planning {
 
 // The plan and what it was computed from, for display and for tests.
-struct GridPlan : CoverPlan {
+struct GridPlan {
+  ViewPlan plan;
   OccupancyGrid grid;
-  std::vector<int> room_of_cell;  // per grid cell
+  RoomSegmentation rooms;
+  std::vector<int> room_of_cell;               // per grid cell
+  std::vector<int> node_ids;                   // GraphIndex position -> node id
+  std::vector<ObjectConstraints> constraints;  // per object
 };
 
 // Cells whose (object, cell) pairs a room's plan must cover: its occupied cells, plus its free

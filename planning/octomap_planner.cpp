@@ -3,8 +3,8 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <cstdint>
 #include <fstream>
+#include <map>
 #include <set>
 #include <sstream>
 #include <tuple>
@@ -366,262 +366,267 @@ std::vector<double> select_tilts_for(const Eigen::Vector3d& camera, double pan,
   return tilts;
 }
 
-namespace {
-
-// What the OctoMap planner knows of the whole map, for every room.
-struct OctoMapScene {
-  const octomap::OcTree& tree;
-  const std::vector<ObjectModel>& objects;
-  const std::vector<ObjectConstraints>& constraints;
-  const PlannerOptions& options;
-  const OctoMapPlannerOptions& octomap_options;
-  const std::vector<SupportLocation>& locations;
-  std::vector<Eigen::Vector3d> cameras;  // per GraphIndex position
-  std::vector<Eigen::Vector3d> targets;  // per location: where the visibility ray aims
-  double max_reach = 0.0;                // the largest distance any object admits
-};
-
-// The OctoMap planner's visibility model in one room (the paper's 5.3 asks for a 3D map): a pair
-// for every object and location cell with room for it, seen from a node at a pan when (enough
-// of) its locations are reached by a free ray, inside the frustum at a reachable tilt and within
-// the object's distance interval; tilts from the heights of the locations each chosen view
-// covers.
-class OctoMapCoverage final : public CoverageModel {
- public:
-  // `members`: the room's locations; `cell_base`: the plan's index of the room's first cell.
-  // Casts the rays, counting them into `rays_cast` and their time into `ray_seconds`.
-  OctoMapCoverage(const OctoMapScene& scene, const Room& room,
-                  const std::vector<std::size_t>& members, std::size_t cell_base,
-                  std::size_t& rays_cast, double& ray_seconds)
-      : scene_(scene), room_(room), members_(members), cell_base_(cell_base) {
-    cast_rays(rays_cast, ray_seconds);
-    group_cells();
-    const std::size_t n_obj = scene_.objects.size(), n_cells = cells.size();
-    if (n_obj * n_cells > 0xffffffffULL)
-      throw std::invalid_argument("octomap planner: too many (object, cell) pairs for 32-bit ids");
-    // Pairs no location of which has room for the object do not exist; the others get dense
-    // ids, object-major so that each view's ids come out ascending.
-    eligible_.assign(n_cells, std::vector<std::vector<std::size_t>>(n_obj));
-    dense_.assign(n_obj * n_cells, -1);
-    for (std::size_t c = 0; c < n_cells; ++c)
-      for (std::size_t o = 0; o < n_obj; ++o) eligible_[c][o] = eligible(cells[c], o);
-    for (std::size_t o = 0; o < n_obj; ++o)
-      for (std::size_t c = 0; c < n_cells; ++c)
-        if (!eligible_[c][o].empty()) {
-          dense_[o * n_cells + c] = static_cast<std::int64_t>(pair_of_.size());
-          pair_of_.push_back({static_cast<int>(o), cell_base_ + c});
-        }
-  }
-
-  // The room's location cells; ObjectCellPair::cell - cell_base indexes them.
-  std::vector<LocationCell> cells;
-
-  std::size_t pair_count() const override { return pair_of_.size(); }
-
-  ObjectCellPair pair(std::uint32_t id) const override { return pair_of_[id]; }
-
-  void seen_from(std::size_t k, SeenPairs& per_direction) const override {
-    const std::size_t n_obj = scene_.objects.size(), n_cells = cells.size();
-    const int n_dir = scene_.options.pan_directions;
-    for (int dir = 0; dir < n_dir; ++dir) {
-      const double pan = candidate_pan(dir, n_dir);
-      for (std::size_t o = 0; o < n_obj; ++o)
-        for (std::size_t c = 0; c < n_cells; ++c) {
-          const std::int64_t id = dense_[o * n_cells + c];
-          double off = 0.0;
-          if (id >= 0 && sees(k, pan, eligible_[c][o], o, &off))
-            per_direction[dir].push_back({static_cast<std::uint32_t>(id), off});
-        }
-    }
-  }
-
-  // Tilts from the covered locations' real heights; each pair goes to every tilt seeing part of
-  // it, and the tilt seeing the most pairs is the view's base, the others its tilt views.
-  std::vector<View> tilt_views(std::size_t node, double pan,
-                               const std::vector<std::uint32_t>& pairs) const override {
-    std::vector<Eigen::Vector3d> points;
-    std::vector<std::size_t> point_pair;  // index into `pairs`
-    for (std::size_t q = 0; q < pairs.size(); ++q) {
-      const ObjectCellPair& p = pair_of_[pairs[q]];
-      for (std::size_t b : eligible_[p.cell - cell_base_][p.object]) {
-        points.push_back(scene_.targets[members_[b]]);
-        point_pair.push_back(q);
-      }
-    }
-    std::vector<int> by;
-    const std::vector<double> tilts =
-        select_tilts_for(scene_.cameras[node], pan, points, scene_.options, &by);
-    std::vector<std::set<std::size_t>> pairs_in(tilts.size());
-    for (std::size_t i = 0; i < points.size(); ++i)
-      if (by[i] >= 0) pairs_in[by[i]].insert(point_pair[i]);
-    std::size_t base = 0;
-    for (std::size_t t = 0; t < tilts.size(); ++t)
-      if (pairs_in[t].size() > pairs_in[base].size()) base = t;
-    std::vector<View> views(tilts.size());
-    for (std::size_t t = 0; t < tilts.size(); ++t) {
-      views[t].tilt = tilts[t];
-      views[t].tilt_view = t != base;
-      for (std::size_t q : pairs_in[t]) views[t].pairs.push_back(pair_of_[pairs[q]]);
-    }
-    return views;
-  }
-
- private:
-  // Per room node and location: whether the object could be seen there at all (ray free, in the
-  // frustum at the tilt that looks straight at it), its distance and its bearing.
-  struct Sight {
-    bool visible = false;
-    float distance = 0.0f;
-    float bearing = 0.0f;
-    float horizontal = 0.0f;  // horizontal distance to the location
-    float rise = 0.0f;        // height of the location's top above the camera
-  };
-
-  void cast_rays(std::size_t& rays_cast, double& ray_seconds) {
-    const auto t0 = std::chrono::steady_clock::now();
-    sight_.assign(room_.nodes.size(), std::vector<Sight>(members_.size()));
-    for (std::size_t a = 0; a < room_.nodes.size(); ++a) {
-      const Eigen::Vector3d& cam = scene_.cameras[room_.nodes[a]];
-      for (std::size_t b = 0; b < members_.size(); ++b) {
-        const Eigen::Vector3d& t = scene_.targets[members_[b]];
-        const Eigen::Vector3d d = t - cam;
-        const double dist = d.norm();
-        Sight& s = sight_[a][b];
-        s.distance = static_cast<float>(dist);
-        s.bearing = static_cast<float>(std::atan2(d.y(), d.x()));
-        s.horizontal = static_cast<float>(d.head<2>().norm());
-        s.rise = static_cast<float>(scene_.locations[members_[b]].top.z() - cam.z());
-        if (dist == 0.0 || dist > scene_.max_reach) continue;
-        const double tilt = clamp_tilt(elevation(cam, t), scene_.options);
-        if (!in_camera_view(cam, s.bearing, tilt, t, scene_.options)) continue;
-        ++rays_cast;
-        s.visible = ray_visible(scene_.tree, cam, t, scene_.locations[members_[b]].support,
-                                scene_.octomap_options.unknown_blocks);
-      }
-    }
-    ray_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  }
-
-  // Location cells; with split_unseen_cells, a cell that no candidate view sees whole for some
-  // object is split into its locations, so what can be seen of it is still planned for.
-  void group_cells() {
-    pos_of_.assign(scene_.locations.size(), 0);
-    for (std::size_t b = 0; b < members_.size(); ++b) pos_of_[members_[b]] = b;
-    cells = group_locations(scene_.locations, members_, room_.id, scene_.octomap_options);
-    if (!scene_.octomap_options.split_unseen_cells) return;
-    const int n_dir = scene_.options.pan_directions;
-    std::vector<LocationCell> refined;
-    for (LocationCell& c : cells) {
-      bool whole = true;
-      for (std::size_t o = 0; o < scene_.objects.size() && whole; ++o) {
-        const auto e = eligible(c, o);
-        if (e.empty()) continue;
-        bool any = false;
-        for (std::size_t a = 0; a < room_.nodes.size() && !any; ++a)
-          for (int dir = 0; dir < n_dir && !any; ++dir)
-            any = sees(a, candidate_pan(dir, n_dir), e, o);
-        whole = any;
-      }
-      if (whole || c.locations.size() == 1) {
-        refined.push_back(std::move(c));
-        continue;
-      }
-      for (std::size_t m : c.locations) refined.push_back({room_.id, {m}, scene_.locations[m].top});
-    }
-    cells = std::move(refined);
-  }
-
-  // The members (positions in `members_`) of cell c with room for object o.
-  std::vector<std::size_t> eligible(const LocationCell& c, std::size_t o) const {
-    std::vector<std::size_t> e;
-    for (std::size_t m : c.locations)
-      if (scene_.locations[m].clearance + 1e-9 >= scene_.objects[o].height) e.push_back(pos_of_[m]);
-    return e;
-  }
-
-  // Whether room node a at `pan` sees enough of the members e (cell_visible_fraction) for object
-  // o. `off_axis`, when given, gets the largest angle between the pan and a member the node sees
-  // but for the pan: how centrally the view sees the cell.
-  bool sees(std::size_t a, double pan, const std::vector<std::size_t>& e, std::size_t o,
-            double* off_axis = nullptr) const {
-    const PlannerOptions& options = scene_.options;
-    const ObjectConstraints& limits = scene_.constraints[o];
-    std::size_t ok = 0;
-    double worst = 0.0;
-    for (std::size_t b : e) {
-      const Sight& s = sight_[a][b];
-      if (!s.visible || !limits.admits(s.distance) ||
-          (options.tilt_at_final_zoom &&
-           !limits.tilt_reachable(std::atan2(s.rise + scene_.objects[o].height / 2.0, s.horizontal),
-                                  s.distance, options)))
-        continue;
-      const double off = std::abs(wrap_angle(s.bearing - pan));
-      worst = std::max(worst, off);
-      if (off <= options.horizontal_fov / 2.0 + 1e-12) ++ok;
-    }
-    if (off_axis) *off_axis = worst;
-    return !e.empty() && static_cast<double>(ok) >=
-                             scene_.octomap_options.cell_visible_fraction * e.size() - 1e-9;
-  }
-
-  const OctoMapScene& scene_;
-  const Room& room_;
-  const std::vector<std::size_t>& members_;
-  std::size_t cell_base_;
-  std::vector<std::vector<Sight>> sight_;                        // [room node][member]
-  std::vector<std::size_t> pos_of_;                              // location -> position in members_
-  std::vector<std::vector<std::vector<std::size_t>>> eligible_;  // [cell][object]
-  std::vector<std::int64_t> dense_;  // o * cells + c -> pair id, -1 if no such pair
-  std::vector<ObjectCellPair> pair_of_;
-};
-
-}  // namespace
-
 OctoMapPlan plan_views_octomap(const PlanningProblem& problem, const octomap::OcTree& tree,
                                const PlannerOptions& options,
                                const OctoMapPlannerOptions& octomap_options,
                                const SetCoverSolver& solver) {
+  options.validate();
   octomap_options.validate();
-  OctoMapPlan out;
-  const SearchRooms search = begin_cover_plan(problem, options, out);
+  const SearchRooms search(problem);
   const GraphIndex& graph = search.graph;
-  OctoMapScene scene{
-      tree, problem.objects, out.constraints, options, octomap_options, out.locations, {}, {}, 0.0};
+  OctoMapPlan out;
+  out.constraints = compute_constraints(problem.objects, options);
+  out.rooms = search.rooms;
+  out.node_ids = search.node_ids();
+  std::vector<Eigen::Vector3d> cameras;
   for (std::size_t n = 0; n < graph.size(); ++n) {
     const Eigen::Vector2d p = graph.node(n).position();
-    scene.cameras.emplace_back(p.x(), p.y(), options.camera_height);
+    cameras.emplace_back(p.x(), p.y(), options.camera_height);
   }
-  double max_height = 0.0, min_height = 0.0;
-  for (std::size_t o = 0; o < problem.objects.size(); ++o) {
+
+  const std::size_t n_obj = problem.objects.size();
+  double max_height = 0.0, min_height = 0.0, max_reach = 0.0;
+  for (std::size_t o = 0; o < n_obj; ++o) {
     max_height = std::max(max_height, problem.objects[o].height);
     min_height =
         o == 0 ? problem.objects[o].height : std::min(min_height, problem.objects[o].height);
-    scene.max_reach = std::max(scene.max_reach, out.constraints[o].max_distance());
+    max_reach = std::max(max_reach, out.constraints[o].max_distance());
   }
   out.target_height = octomap_options.target_height.value_or(min_height / 2.0);
   std::optional<BoundingBox> bounds;
   if (!problem.map.segments.empty()) bounds = problem.map.bounds();
   out.locations =
       support_locations(tree, options, std::max(max_height, tree.getResolution()), bounds);
-  scene.targets.reserve(out.locations.size());
+  std::vector<Eigen::Vector3d> targets;
+  targets.reserve(out.locations.size());
   for (const auto& l : out.locations)
-    scene.targets.push_back(l.top + Eigen::Vector3d(0, 0, out.target_height));
-  std::vector<std::vector<std::size_t>> room_locations(out.rooms.rooms.size());
+    targets.push_back(l.top + Eigen::Vector3d(0, 0, out.target_height));
+
+  const std::size_t n_rooms = out.rooms.rooms.size();
+  std::vector<std::vector<std::size_t>> room_locations(n_rooms);
   for (std::size_t k = 0; k < out.locations.size(); ++k)
     room_locations[room_of_point(graph, out.rooms, out.locations[k].top.head<2>())].push_back(k);
 
+  const int n_dir = options.pan_directions;
+  const double half_h = options.horizontal_fov / 2.0;
+  double ray_seconds = 0.0;
+
   out.plan = plan_rooms(search, problem.objects, [&](const Room& room, RoomStats& st) {
+    RoomPlan planned;
     const auto& members = room_locations[room.id];
-    // The room's area: the voxel columns holding its locations.
-    std::set<std::pair<int, int>> columns;
-    for (std::size_t m : members)
-      columns.insert({out.locations[m].support[0], out.locations[m].support[1]});
-    st.area = static_cast<double>(columns.size()) * tree.getResolution() * tree.getResolution();
-    OctoMapCoverage model(scene, room, members, out.cells.size(), out.rays_cast, out.ray_seconds);
-    RoomPlan planned = cover_room(room, graph, model, options, solver, st);
-    for (LocationCell& c : model.cells) out.cells.push_back(std::move(c));
+    {
+      std::set<std::pair<int, int>> columns;
+      for (std::size_t m : members)
+        columns.insert({out.locations[m].support[0], out.locations[m].support[1]});
+      st.area = static_cast<double>(columns.size()) * tree.getResolution() * tree.getResolution();
+    }
+
+    // Per room node and location: whether the object could be seen there at all (ray free, in
+    // the frustum at the tilt that looks straight at it), its distance and its bearing.
+    struct Sight {
+      bool visible = false;
+      float distance = 0.0f;
+      float bearing = 0.0f;
+      float horizontal = 0.0f;  // horizontal distance to the location
+      float rise = 0.0f;        // height of the location's top above the camera
+    };
+    std::vector<std::vector<Sight>> sight(room.nodes.size(), std::vector<Sight>(members.size()));
+    const auto rt0 = std::chrono::steady_clock::now();
+    for (std::size_t a = 0; a < room.nodes.size(); ++a) {
+      const Eigen::Vector3d& cam = cameras[room.nodes[a]];
+      for (std::size_t b = 0; b < members.size(); ++b) {
+        const Eigen::Vector3d& t = targets[members[b]];
+        const Eigen::Vector3d d = t - cam;
+        const double dist = d.norm();
+        Sight& s = sight[a][b];
+        s.distance = static_cast<float>(dist);
+        s.bearing = static_cast<float>(std::atan2(d.y(), d.x()));
+        s.horizontal = static_cast<float>(d.head<2>().norm());
+        s.rise = static_cast<float>(out.locations[members[b]].top.z() - cam.z());
+        if (dist == 0.0 || dist > max_reach) continue;
+        const double tilt = clamp_tilt(elevation(cam, t), options);
+        if (!in_camera_view(cam, s.bearing, tilt, t, options)) continue;
+        ++out.rays_cast;
+        s.visible = ray_visible(tree, cam, t, out.locations[members[b]].support,
+                                octomap_options.unknown_blocks);
+      }
+    }
+    ray_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - rt0).count();
+
+    // Member positions (into `members`) of each cell, per object the ones with room for it.
+    std::vector<std::size_t> pos_of(out.locations.size(), 0);
+    for (std::size_t b = 0; b < members.size(); ++b) pos_of[members[b]] = b;
+    std::vector<LocationCell> cells =
+        group_locations(out.locations, members, room.id, octomap_options);
+    // Whether view (node a, pan dir) sees every admissible member of a cell for object o.
+    auto eligible = [&](const LocationCell& c, std::size_t o) {
+      std::vector<std::size_t> e;
+      for (std::size_t m : c.locations)
+        if (out.locations[m].clearance + 1e-9 >= problem.objects[o].height) e.push_back(pos_of[m]);
+      return e;
+    };
+    // `off_axis`, when given, gets the largest angle between the pan and a member the node sees
+    // but for the pan: how centrally the view sees the cell.
+    auto sees = [&](std::size_t a, double pan, const std::vector<std::size_t>& e, std::size_t o,
+                    double* off_axis = nullptr) {
+      std::size_t ok = 0;
+      double worst = 0.0;
+      for (std::size_t b : e) {
+        const Sight& s = sight[a][b];
+        if (!s.visible || !out.constraints[o].admits(s.distance) ||
+            (options.tilt_at_final_zoom &&
+             !out.constraints[o].tilt_reachable(
+                 std::atan2(s.rise + problem.objects[o].height / 2.0, s.horizontal), s.distance,
+                 options)))
+          continue;
+        const double off = std::abs(wrap_angle(s.bearing - pan));
+        worst = std::max(worst, off);
+        if (off <= half_h + 1e-12) ++ok;
+      }
+      if (off_axis) *off_axis = worst;
+      return !e.empty() &&
+             static_cast<double>(ok) >= octomap_options.cell_visible_fraction * e.size() - 1e-9;
+    };
+    if (octomap_options.split_unseen_cells) {
+      std::vector<LocationCell> refined;
+      for (LocationCell& c : cells) {
+        bool whole = true;
+        for (std::size_t o = 0; o < n_obj && whole; ++o) {
+          const auto e = eligible(c, o);
+          if (e.empty()) continue;
+          bool any = false;
+          for (std::size_t a = 0; a < room.nodes.size() && !any; ++a)
+            for (int dir = 0; dir < n_dir && !any; ++dir)
+              any = sees(a, candidate_pan(dir, n_dir), e, o);
+          whole = any;
+        }
+        if (whole || c.locations.size() == 1) {
+          refined.push_back(std::move(c));
+          continue;
+        }
+        for (std::size_t m : c.locations) refined.push_back({room.id, {m}, out.locations[m].top});
+      }
+      cells = std::move(refined);
+    }
+    const std::size_t cell_base = out.cells.size();
+    const std::size_t n_cells = cells.size();
+    if (n_obj * n_cells > 0xffffffffULL)
+      throw std::invalid_argument("octomap planner: too many (object, cell) pairs for 32-bit ids");
+
+    // Candidate views: every room node and pan direction, with the pairs it sees whole. Pairs
+    // no location of which has room for the object do not exist.
+    std::vector<std::vector<std::vector<std::size_t>>> elig(n_cells);
+    std::vector<bool> exists(n_obj * n_cells, false);
+    for (std::size_t c = 0; c < n_cells; ++c) {
+      elig[c].resize(n_obj);
+      for (std::size_t o = 0; o < n_obj; ++o) {
+        elig[c][o] = eligible(cells[c], o);
+        exists[o * n_cells + c] = !elig[c][o].empty();
+      }
+    }
+    // Dense pair ids for the cover, object-major so each view's ids come out ascending.
+    std::vector<std::uint32_t> dense(n_obj * n_cells, 0);
+    std::vector<ObjectCellPair> pair_of;
+    for (std::size_t o = 0; o < n_obj; ++o)
+      for (std::size_t c = 0; c < n_cells; ++c)
+        if (exists[o * n_cells + c]) {
+          dense[o * n_cells + c] = static_cast<std::uint32_t>(pair_of.size());
+          pair_of.push_back({static_cast<int>(o), cell_base + c});
+        }
+    struct Candidate {
+      std::size_t a;
+      double pan;
+    };
+    std::vector<Candidate> cands;
+    SetCoverInstance inst{pair_of.size(), {}, options.views_per_pair};
+    for (std::size_t a = 0; a < room.nodes.size(); ++a) {
+      std::vector<std::vector<std::uint32_t>> per_dir(n_dir);
+      std::vector<std::vector<double>> off_of(n_dir);
+      for (int dir = 0; dir < n_dir; ++dir) {
+        const double pan = candidate_pan(dir, n_dir);
+        for (std::size_t o = 0; o < n_obj; ++o)
+          for (std::size_t c = 0; c < n_cells; ++c) {
+            double off = 0.0;
+            if (exists[o * n_cells + c] && sees(a, pan, elig[c][o], o, &off)) {
+              per_dir[dir].push_back(dense[o * n_cells + c]);
+              off_of[dir].push_back(off);
+            }
+          }
+      }
+      if (options.views_per_pair > 1) {
+        // As in the grid planner: a pair's several views come from different nodes, so a node
+        // offers each pair in one direction only, the one that sees it most centrally.
+        std::map<std::uint32_t, std::pair<int, double>> best;
+        for (int dir = 0; dir < n_dir; ++dir)
+          for (std::size_t i = 0; i < per_dir[dir].size(); ++i) {
+            auto [it, fresh] = best.try_emplace(per_dir[dir][i], dir, off_of[dir][i]);
+            if (!fresh && off_of[dir][i] <= it->second.second) it->second = {dir, off_of[dir][i]};
+          }
+        for (auto& ids : per_dir) ids.clear();
+        for (const auto& [id, b] : best) per_dir[b.first].push_back(id);
+      }
+      for (int dir = 0; dir < n_dir; ++dir) {
+        if (per_dir[dir].empty()) continue;
+        cands.push_back({a, candidate_pan(dir, n_dir)});
+        inst.sets.push_back(std::move(per_dir[dir]));
+      }
+    }
+    SetCoverResult cover = solver(inst);
+    if (options.improve_by_swaps)
+      cover = improve_by_swaps(inst, cover);
+    else if (options.prune_redundant_views)
+      cover = prune_redundant(inst, cover);
+    st.candidate_views = static_cast<int>(cands.size());
+    st.pairs = static_cast<int>(inst.num_elements);
+
+    // Tilts from the covered locations' real heights; each pair goes to every tilt seeing part
+    // of it.
+    for (std::size_t k = 0; k < cover.chosen.size(); ++k) {
+      const Candidate& cand = cands[cover.chosen[k]];
+      const std::size_t node = room.nodes[cand.a];
+      const Eigen::Vector3d& cam = cameras[node];
+      std::vector<Eigen::Vector3d> points;
+      std::vector<std::size_t> point_pair;  // index into contributed[k]
+      for (std::size_t q = 0; q < cover.contributed[k].size(); ++q) {
+        const ObjectCellPair& p = pair_of[cover.contributed[k][q]];
+        for (std::size_t b : elig[p.cell - cell_base][p.object]) {
+          points.push_back(targets[members[b]]);
+          point_pair.push_back(q);
+        }
+      }
+      std::vector<int> by;
+      const std::vector<double> tilts = select_tilts_for(cam, cand.pan, points, options, &by);
+      std::vector<View> views(tilts.size());
+      std::vector<std::set<std::size_t>> pairs_in(tilts.size());
+      for (std::size_t i = 0; i < points.size(); ++i)
+        if (by[i] >= 0) pairs_in[by[i]].insert(point_pair[i]);
+      std::size_t base = 0;
+      for (std::size_t t = 0; t < tilts.size(); ++t)
+        if (pairs_in[t].size() > pairs_in[base].size()) base = t;
+      auto& at_node = planned.views[node];
+      for (std::size_t t = 0; t < tilts.size(); ++t) {
+        View& v = views[t];
+        v.node_id = graph.node(node).id;
+        v.room = room.id;
+        v.pan = cand.pan;
+        v.tilt = tilts[t];
+        v.tilt_view = t != base;
+        for (std::size_t q : pairs_in[t]) {
+          v.pairs.push_back(pair_of[cover.contributed[k][q]]);
+          v.objects.push_back(v.pairs.back().object);
+        }
+        std::sort(v.objects.begin(), v.objects.end());
+        v.objects.erase(std::unique(v.objects.begin(), v.objects.end()), v.objects.end());
+        if (v.tilt_view) ++st.tilt_views;
+        at_node.push_back(std::move(v));
+      }
+    }
+    for (std::uint32_t id : cover.uncovered) planned.uncovered.push_back(pair_of[id]);
+    st.uncovered_pairs = static_cast<int>(cover.uncovered.size());
+    for (LocationCell& c : cells) out.cells.push_back(std::move(c));
     return planned;
   });
+  out.ray_seconds = ray_seconds;
   return out;
 }
 

@@ -1,12 +1,11 @@
 // The OctoMap 3D-aware view planner (issue 7; the paper's own 5.3 discussion): the grid planner's
-// loop, the planning core's (view_planning.hpp: inputs, object constraints, greedy cover, plan
-// format and execution order), over 3D candidate locations and real visibility. A location is the
-// top face of an occupied voxel with free (or unknown) space above it for the object, within the
-// height bounds; locations are grouped into location cells. A cell is seen from a view when the
-// ray from the camera (node, camera_height above the floor) to each of its locations is free in
-// the OctoMap, inside the field of view at some reachable tilt and within the object's distance
-// interval. Tilts are then chosen from the actual heights of the locations each chosen view
-// covers.
+// inputs, object constraints, greedy cover, plan format and execution order, but over 3D candidate
+// locations and real visibility. A location is the top face of an occupied voxel with free (or
+// unknown) space above it for the object, within the height bounds; locations are grouped into
+// location cells. A cell is seen from a view when the ray from the camera (node, camera_height
+// above the floor) to each of its locations is free in the OctoMap, inside the field of view at
+// some reachable tilt and within the object's distance interval. Tilts are then chosen from the
+// actual heights of the locations each chosen view covers.
 #pragma once
 
 #include <octomap/OcTree.h>
@@ -20,13 +19,13 @@
 #include <string>
 #include <vector>
 
+#include "planning/grid_planner.hpp"
 #include "planning/object_constraints.hpp"
 #include "planning/options.hpp"
 #include "planning/rooms.hpp"
 #include "planning/set_cover.hpp"
 #include "planning/view_plan.hpp"
 #include "planning/view_planner.hpp"
-#include "planning/view_planning.hpp"
 
 namespace lookout::planning {
 
@@ -115,7 +114,11 @@ std::vector<double> select_tilts_for(const Eigen::Vector3d& camera, double pan,
                                      const PlannerOptions& options,
                                      std::vector<int>* covered_by = nullptr);
 
-struct OctoMapPlan : CoverPlan {
+struct OctoMapPlan {
+  ViewPlan plan;
+  RoomSegmentation rooms;
+  std::vector<int> node_ids;  // GraphIndex position -> node id
+  std::vector<ObjectConstraints> constraints;
   std::vector<SupportLocation> locations;
   // ObjectCellPair::cell in the plan indexes this.
   std::vector<LocationCell> cells;

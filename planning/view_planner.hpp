@@ -1,8 +1,7 @@
 // The planner interface the search manager runs (issue 7): one problem in, one ViewPlan out, so
-// the grid planner (paper 2.1), the OctoMap 3D-aware planner and the exhaustive baseline are
-// interchangeable behind `planner: grid | octomap | exhaustive`. All run the one planning core
-// (view_planning.hpp): its per-room loop and execution order, room by room and node by node, the
-// grid and OctoMap planners its greedy cover; ViewPlan removes found unique objects.
+// the grid planner (paper 2.1) and the OctoMap 3D-aware planner are interchangeable behind
+// `planner: grid | octomap`. Both use the same greedy cover, unique-object removal (ViewPlan) and
+// room-by-room, node-by-node execution order (order_visits).
 #pragma once
 
 #include <string>

@@ -103,47 +103,4 @@ ViewPlan plan_rooms(const SearchRooms& search, const std::vector<ObjectModel>& o
   return plan;
 }
 
-SearchRooms begin_cover_plan(const PlanningProblem& problem, const PlannerOptions& options,
-                             CoverPlan& out) {
-  options.validate();
-  SearchRooms search(problem);
-  out.rooms = search.rooms;
-  out.node_ids = search.node_ids();
-  out.constraints = compute_constraints(problem.objects, options);
-  return search;
-}
-
-RoomPlan cover_room(const Room& room, const GraphIndex& graph, const CoverageModel& model,
-                    const PlannerOptions& options, const SetCoverSolver& solver, RoomStats& stats) {
-  CandidateViews cands = candidate_views(
-      room.nodes, [&](std::size_t k, SeenPairs& seen) { model.seen_from(k, seen); }, options);
-  const SetCoverInstance inst{model.pair_count(), std::move(cands.pairs), options.views_per_pair};
-  SetCoverResult cover = solver(inst);
-  if (options.improve_by_swaps)
-    cover = improve_by_swaps(inst, cover);
-  else if (options.prune_redundant_views)
-    cover = prune_redundant(inst, cover);
-  stats.candidate_views = static_cast<int>(cands.views.size());
-  stats.pairs = static_cast<int>(inst.num_elements);
-
-  RoomPlan planned;
-  for (std::size_t k = 0; k < cover.chosen.size(); ++k) {
-    const CandidateViews::Candidate& cand = cands.views[cover.chosen[k]];
-    auto& at_node = planned.views[cand.node];
-    for (View& v : model.tilt_views(cand.node, cand.pan, cover.contributed[k])) {
-      v.node_id = graph.node(cand.node).id;
-      v.room = room.id;
-      v.pan = cand.pan;
-      for (const ObjectCellPair& p : v.pairs) v.objects.push_back(p.object);
-      std::sort(v.objects.begin(), v.objects.end());
-      v.objects.erase(std::unique(v.objects.begin(), v.objects.end()), v.objects.end());
-      if (v.tilt_view) ++stats.tilt_views;
-      at_node.push_back(std::move(v));
-    }
-  }
-  for (std::uint32_t id : cover.uncovered) planned.uncovered.push_back(model.pair(id));
-  stats.uncovered_pairs = static_cast<int>(cover.uncovered.size());
-  return planned;
-}
-
 }  // namespace lookout::planning

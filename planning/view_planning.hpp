@@ -1,8 +1,7 @@
 // The one planning core (paper 2, 2.1.4) that the grid, OctoMap and exhaustive planners share:
 // the planning problem, the rooms of its navigation graph (cut at the door nodes), the loop that
-// plans room by room, the cover step and the navigation plan in execution order. The planners
-// differ only in what they do for one room: the exhaustive one takes every view, the grid and
-// OctoMap ones give the cover step their visibility model.
+// plans room by room, and the navigation plan in execution order. The planners differ only in
+// what they do for one room.
 #pragma once
 
 #include <cstddef>
@@ -14,11 +13,8 @@
 #include "planning/map.hpp"
 #include "planning/object_constraints.hpp"
 #include "planning/occupancy_grid.hpp"
-#include "planning/options.hpp"
 #include "planning/rooms.hpp"
-#include "planning/set_cover.hpp"
 #include "planning/view_plan.hpp"
-#include "planning/views.hpp"
 
 namespace lookout::planning {
 
@@ -72,45 +68,5 @@ using RoomPlanner = std::function<RoomPlan(const Room& room, RoomStats& stats)>;
 // nearest node first from the start (2.1.4), and each room's searches counted.
 ViewPlan plan_rooms(const SearchRooms& search, const std::vector<ObjectModel>& objects,
                     const RoomPlanner& plan_room);
-
-// A cover planner's plan and what the grid and OctoMap planners both compute it from, for display
-// and for tests.
-struct CoverPlan {
-  ViewPlan plan;
-  RoomSegmentation rooms;
-  std::vector<int> node_ids;                   // GraphIndex position -> node id
-  std::vector<ObjectConstraints> constraints;  // per object (2.1.3)
-};
-
-// The cover planners' first step: checks the options, reads the problem's rooms and computes the
-// objects' distance constraints into `out` (all but its plan). Throws std::invalid_argument
-// naming the bad option, graph, start node, room or object.
-SearchRooms begin_cover_plan(const PlanningProblem& problem, const PlannerOptions& options,
-                             CoverPlan& out);
-
-// What the grid and OctoMap planners do differently within one room: where an object may be and
-// which of those (object, location) pairs a view sees (2D cells in the field of view, or support
-// locations a free ray reaches), and the tilts a chosen view needs. A room's pairs have ids 0 to
-// pair_count() - 1.
-class CoverageModel {
- public:
-  virtual ~CoverageModel() = default;
-  virtual std::size_t pair_count() const = 0;
-  // How the plan names pair `id`.
-  virtual ObjectCellPair pair(std::uint32_t id) const = 0;
-  // What node room.nodes[k] sees at each pan direction (per_direction has one empty list each).
-  virtual void seen_from(std::size_t k, SeenPairs& per_direction) const = 0;
-  // The views from `node` (GraphIndex position) at `pan` that search for `pairs`, the ids the
-  // cover chose it for, in the cover's order (2.1.5): their tilt, tilt_view and pairs.
-  virtual std::vector<View> tilt_views(std::size_t node, double pan,
-                                       const std::vector<std::uint32_t>& pairs) const = 0;
-};
-
-// The cover step of one room (2.1.4): candidate views at the room's nodes, the solver's cover of
-// every pair views_per_pair times (then improved by swaps or pruned, as the options say), and the
-// chosen views with their tilts, each listing the objects of its pairs. Fills the room's
-// candidate_views, pairs, tilt_views and uncovered_pairs.
-RoomPlan cover_room(const Room& room, const GraphIndex& graph, const CoverageModel& model,
-                    const PlannerOptions& options, const SetCoverSolver& solver, RoomStats& stats);
 
 }  // namespace lookout::planning

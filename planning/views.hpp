@@ -5,7 +5,6 @@
 
 #include <Eigen/Core>
 #include <cstdint>
-#include <functional>
 #include <vector>
 
 #include "planning/object_constraints.hpp"
@@ -30,7 +29,8 @@ struct ObjectCellPair {
   friend bool operator==(const ObjectCellPair&, const ObjectCellPair&) = default;
 };
 
-// Candidate views of a set of nodes, each with the (object, cell) pairs it sees.
+// Candidate views of a set of nodes over a set of cells. Pair ids are object * cells.size() + k
+// for cell k of `cells`.
 struct CandidateViews {
   struct Candidate {
     std::size_t node = 0;  // GraphIndex position
@@ -42,33 +42,10 @@ struct CandidateViews {
   std::vector<std::vector<std::uint32_t>> pairs;
 };
 
-// A pair a candidate view sees, and how far off its optical axis: the angle between the pan and
-// the pair's bearing, or for a pair of several points the largest such angle.
-struct SeenPair {
-  std::uint32_t id = 0;
-  double off_axis = 0.0;
-};
-// Per pan direction (as candidate_pan numbers them), the pairs seen, ids ascending.
-using SeenPairs = std::vector<std::vector<SeenPair>>;
-
-// Candidate views of `nodes` (GraphIndex positions): `seen_from(k, per_direction)` lists what
-// node nodes[k] sees at each pan direction, and every direction seeing a pair is a candidate. With
-// views_per_pair > 1 a pair's views must come from different nodes (paper 5.4: an object may be
-// recognizable from some directions only), so a node offers each pair in one direction only: the
-// one that sees it most centrally (the later of equals). The one rule of every planner.
-CandidateViews candidate_views(const std::vector<std::size_t>& nodes,
-                               const std::function<void(std::size_t, SeenPairs&)>& seen_from,
-                               const PlannerOptions& options);
-
-// The grid's visibility (2.1.2): the pairs seen from `origin` at each pan direction, those whose
-// cell centre is inside the field of view and at a distance the object admits; pair ids are
-// object * cell_centres.size() + k for cell k.
-void seen_in_plane(const Eigen::Vector2d& origin, const std::vector<Eigen::Vector2d>& cell_centres,
-                   const std::vector<ObjectConstraints>& objects, const PlannerOptions& options,
-                   SeenPairs& per_direction);
-
-// Candidate views of the grid planner: nodes (positions in node_positions) over cells, seen as
-// seen_in_plane says.
+// For every node position in `nodes` and every pan direction, the pairs (object, cell) such that
+// the cell centre is in the field of view and at a distance the object admits. With
+// views_per_pair > 1 a node offers each pair in its most central direction only, so that a
+// pair's views come from different nodes.
 CandidateViews candidate_views(const std::vector<Eigen::Vector2d>& node_positions,
                                const std::vector<std::size_t>& nodes,
                                const std::vector<Eigen::Vector2d>& cell_centres,
