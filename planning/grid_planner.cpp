@@ -1,7 +1,9 @@
 #include "planning/grid_planner.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <deque>
+#include <map>
 #include <set>
 #include <stdexcept>
 
@@ -59,11 +61,11 @@ std::vector<std::size_t> target_cells(const OccupancyGrid& grid,
 GridPlan plan_views(const PlanningProblem& problem, const PlannerOptions& options,
                     const SetCoverSolver& solver) {
   options.validate();
-  const SearchRooms search(problem);
-  const GraphIndex& graph = search.graph;
+  validate(problem.graph, problem.map);
   GridPlan out;
   out.constraints = compute_constraints(problem.objects, options);
-  out.rooms = search.rooms;
+  const GraphIndex graph(problem.graph);
+  out.rooms = split_rooms(graph);
   if (problem.grid) {
     out.grid = *problem.grid;
   } else {
@@ -72,13 +74,25 @@ GridPlan plan_views(const PlanningProblem& problem, const PlannerOptions& option
     out.grid = rasterize(problem.map, options.cell_size);
   }
   out.room_of_cell = assign_cells(out.grid, graph, out.rooms);
-  out.node_ids = search.node_ids();
   std::vector<Eigen::Vector2d> node_positions;
-  for (std::size_t n = 0; n < graph.size(); ++n) node_positions.push_back(graph.node(n).position());
+  for (std::size_t n = 0; n < graph.size(); ++n) {
+    node_positions.push_back(graph.node(n).position());
+    out.node_ids.push_back(graph.node(n).id);
+  }
+  const std::size_t start = start_index(graph, problem);
+  const std::vector<bool> searched = rooms_to_search(out.rooms, problem);
 
+  const std::size_t n_rooms = out.rooms.rooms.size();
+  std::vector<std::map<std::size_t, std::vector<View>>> views_by_node(n_rooms);
+  std::vector<RoomStats> stats(n_rooms);
+  std::vector<ObjectCellPair> uncovered;
   const std::size_t n_obj = problem.objects.size();
-  out.plan = plan_rooms(search, problem.objects, [&](const Room& room, RoomStats& st) {
-    RoomPlan planned;
+  for (const Room& room : out.rooms.rooms) {
+    const auto t0 = std::chrono::steady_clock::now();
+    RoomStats& st = stats[room.id];
+    st.room = room.id;
+    st.nodes = static_cast<int>(room.nodes.size());
+    if (!searched[static_cast<std::size_t>(room.id)]) continue;
     const auto cells = target_cells(out.grid, out.room_of_cell, graph, room, options, &st.area);
     std::vector<Eigen::Vector2d> centres;
     for (std::size_t c : cells) centres.push_back(out.grid.centre(c));
@@ -119,7 +133,7 @@ GridPlan plan_views(const PlanningProblem& problem, const PlannerOptions& option
         std::sort(v->objects.begin(), v->objects.end());
         v->objects.erase(std::unique(v->objects.begin(), v->objects.end()), v->objects.end());
       }
-      auto& at_node = planned.views[cand.node];
+      auto& at_node = views_by_node[room.id][cand.node];
       at_node.push_back(base);
       if (near_cells.empty()) continue;
       double sum = 0.0;
@@ -130,11 +144,75 @@ GridPlan plan_views(const PlanningProblem& problem, const PlannerOptions& option
         ++st.tilt_views;
       }
     }
-    for (std::uint32_t id : cover.uncovered) planned.uncovered.push_back(pair_of(id));
+    for (std::uint32_t id : cover.uncovered) uncovered.push_back(pair_of(id));
     st.uncovered_pairs = static_cast<int>(cover.uncovered.size());
-    return planned;
-  });
+    st.plan_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  }
+
+  out.plan = assemble_plan(graph, std::move(views_by_node), start, problem.objects,
+                           std::move(stats), std::move(uncovered));
   return out;
+}
+
+std::size_t start_index(const GraphIndex& graph, const PlanningProblem& problem) {
+  if (problem.start_node) {
+    if (!graph.contains(*problem.start_node)) {
+      throw std::invalid_argument("planning problem: start node " +
+                                  std::to_string(*problem.start_node) + " is not in the graph");
+    }
+    return graph.index_of(*problem.start_node);
+  }
+  for (std::size_t n = 0; n < graph.size(); ++n) {
+    if (!graph.node(n).is_door) return n;
+  }
+  return 0;
+}
+
+std::vector<bool> rooms_to_search(const RoomSegmentation& rooms, const PlanningProblem& problem) {
+  const std::size_t n = rooms.rooms.size();
+  std::vector<bool> out(n, problem.rooms.empty());
+  for (int r : problem.rooms) {
+    if (r < 0 || static_cast<std::size_t>(r) >= n) {
+      throw std::invalid_argument(
+          "planning problem: room " + std::to_string(r) + " is not in the graph (" +
+          (n == 1 ? std::string("room 0 only") : "rooms 0 to " + std::to_string(n - 1)) + ")");
+    }
+    out[static_cast<std::size_t>(r)] = true;
+  }
+  return out;
+}
+
+ViewPlan assemble_plan(const GraphIndex& graph, RoomNodeViews views_by_node, std::size_t start,
+                       const std::vector<ObjectModel>& objects, std::vector<RoomStats> stats,
+                       std::vector<ObjectCellPair> uncovered) {
+  const std::size_t n_rooms = views_by_node.size();
+  std::vector<std::vector<std::size_t>> to_visit(n_rooms);
+  for (std::size_t r = 0; r < n_rooms; ++r) {
+    if (r < stats.size()) stats[r].nodes_used = static_cast<int>(views_by_node[r].size());
+    for (auto& [node, vs] : views_by_node[r]) {
+      to_visit[r].push_back(node);
+      if (r < stats.size()) stats[r].searches += static_cast<int>(vs.size());
+      // Sweep the pan once per node: by pan, then tilt.
+      std::stable_sort(vs.begin(), vs.end(), [](const View& a, const View& b) {
+        return a.pan != b.pan ? a.pan < b.pan : a.tilt < b.tilt;
+      });
+    }
+  }
+  std::vector<View> ordered;
+  std::vector<int> room_order;
+  for (const RoomVisit& visit : order_visits(graph, to_visit, start)) {
+    room_order.push_back(visit.room);
+    for (std::size_t node : visit.nodes) {
+      for (View& v : views_by_node[visit.room][node]) ordered.push_back(std::move(v));
+    }
+  }
+  std::vector<std::string> names;
+  for (const auto& o : objects) names.push_back(o.name);
+  ViewPlan plan(std::move(names), std::move(ordered));
+  plan.room_stats = std::move(stats);
+  plan.room_order = std::move(room_order);
+  plan.uncovered = std::move(uncovered);
+  return plan;
 }
 
 }  // namespace lookout::planning

@@ -372,17 +372,19 @@ OctoMapPlan plan_views_octomap(const PlanningProblem& problem, const octomap::Oc
                                const SetCoverSolver& solver) {
   options.validate();
   octomap_options.validate();
-  const SearchRooms search(problem);
-  const GraphIndex& graph = search.graph;
+  validate(problem.graph, problem.map);
   OctoMapPlan out;
   out.constraints = compute_constraints(problem.objects, options);
-  out.rooms = search.rooms;
-  out.node_ids = search.node_ids();
+  const GraphIndex graph(problem.graph);
+  out.rooms = split_rooms(graph);
   std::vector<Eigen::Vector3d> cameras;
   for (std::size_t n = 0; n < graph.size(); ++n) {
     const Eigen::Vector2d p = graph.node(n).position();
     cameras.emplace_back(p.x(), p.y(), options.camera_height);
+    out.node_ids.push_back(graph.node(n).id);
   }
+  const std::size_t start = start_index(graph, problem);
+  const std::vector<bool> searched = rooms_to_search(out.rooms, problem);
 
   const std::size_t n_obj = problem.objects.size();
   double max_height = 0.0, min_height = 0.0, max_reach = 0.0;
@@ -409,10 +411,18 @@ OctoMapPlan plan_views_octomap(const PlanningProblem& problem, const octomap::Oc
 
   const int n_dir = options.pan_directions;
   const double half_h = options.horizontal_fov / 2.0;
+  std::vector<std::map<std::size_t, std::vector<View>>> views_by_node(n_rooms);
+  std::vector<RoomStats> stats(n_rooms);
+  std::vector<ObjectCellPair> uncovered;
+  const auto ray_t0 = std::chrono::steady_clock::now();
   double ray_seconds = 0.0;
 
-  out.plan = plan_rooms(search, problem.objects, [&](const Room& room, RoomStats& st) {
-    RoomPlan planned;
+  for (const Room& room : out.rooms.rooms) {
+    const auto t0 = std::chrono::steady_clock::now();
+    RoomStats& st = stats[room.id];
+    st.room = room.id;
+    st.nodes = static_cast<int>(room.nodes.size());
+    if (!searched[static_cast<std::size_t>(room.id)]) continue;
     const auto& members = room_locations[room.id];
     {
       std::set<std::pair<int, int>> columns;
@@ -603,7 +613,7 @@ OctoMapPlan plan_views_octomap(const PlanningProblem& problem, const octomap::Oc
       std::size_t base = 0;
       for (std::size_t t = 0; t < tilts.size(); ++t)
         if (pairs_in[t].size() > pairs_in[base].size()) base = t;
-      auto& at_node = planned.views[node];
+      auto& at_node = views_by_node[room.id][node];
       for (std::size_t t = 0; t < tilts.size(); ++t) {
         View& v = views[t];
         v.node_id = graph.node(node).id;
@@ -621,12 +631,17 @@ OctoMapPlan plan_views_octomap(const PlanningProblem& problem, const octomap::Oc
         at_node.push_back(std::move(v));
       }
     }
-    for (std::uint32_t id : cover.uncovered) planned.uncovered.push_back(pair_of[id]);
+    for (std::uint32_t id : cover.uncovered) uncovered.push_back(pair_of[id]);
     st.uncovered_pairs = static_cast<int>(cover.uncovered.size());
     for (LocationCell& c : cells) out.cells.push_back(std::move(c));
-    return planned;
-  });
+    st.plan_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  }
+  (void)ray_t0;
   out.ray_seconds = ray_seconds;
+
+  // The grid planner's execution order: next closest room, nearest node first.
+  out.plan = assemble_plan(graph, std::move(views_by_node), start, problem.objects,
+                           std::move(stats), std::move(uncovered));
   return out;
 }
 
