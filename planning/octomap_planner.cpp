@@ -475,25 +475,18 @@ OctoMapPlan plan_views_octomap(const PlanningProblem& problem, const octomap::Oc
         if (out.locations[m].clearance + 1e-9 >= problem.objects[o].height) e.push_back(pos_of[m]);
       return e;
     };
-    // `off_axis`, when given, gets the largest angle between the pan and a member the node sees
-    // but for the pan: how centrally the view sees the cell.
-    auto sees = [&](std::size_t a, double pan, const std::vector<std::size_t>& e, std::size_t o,
-                    double* off_axis = nullptr) {
+    auto sees = [&](std::size_t a, double pan, const std::vector<std::size_t>& e, std::size_t o) {
       std::size_t ok = 0;
-      double worst = 0.0;
       for (std::size_t b : e) {
         const Sight& s = sight[a][b];
-        if (!s.visible || !out.constraints[o].admits(s.distance) ||
-            (options.tilt_at_final_zoom &&
-             !out.constraints[o].tilt_reachable(
+        if (s.visible && out.constraints[o].admits(s.distance) &&
+            std::abs(wrap_angle(s.bearing - pan)) <= half_h + 1e-12 &&
+            (!options.tilt_at_final_zoom ||
+             out.constraints[o].tilt_reachable(
                  std::atan2(s.rise + problem.objects[o].height / 2.0, s.horizontal), s.distance,
                  options)))
-          continue;
-        const double off = std::abs(wrap_angle(s.bearing - pan));
-        worst = std::max(worst, off);
-        if (off <= half_h + 1e-12) ++ok;
+          ++ok;
       }
-      if (off_axis) *off_axis = worst;
       return !e.empty() &&
              static_cast<double>(ok) >= octomap_options.cell_visible_fraction * e.size() - 1e-9;
     };
@@ -551,29 +544,33 @@ OctoMapPlan plan_views_octomap(const PlanningProblem& problem, const octomap::Oc
     SetCoverInstance inst{pair_of.size(), {}, options.views_per_pair};
     for (std::size_t a = 0; a < room.nodes.size(); ++a) {
       std::vector<std::vector<std::uint32_t>> per_dir(n_dir);
-      std::vector<std::vector<double>> off_of(n_dir);
       for (int dir = 0; dir < n_dir; ++dir) {
         const double pan = candidate_pan(dir, n_dir);
         for (std::size_t o = 0; o < n_obj; ++o)
-          for (std::size_t c = 0; c < n_cells; ++c) {
-            double off = 0.0;
-            if (exists[o * n_cells + c] && sees(a, pan, elig[c][o], o, &off)) {
+          for (std::size_t c = 0; c < n_cells; ++c)
+            if (exists[o * n_cells + c] && sees(a, pan, elig[c][o], o))
               per_dir[dir].push_back(dense[o * n_cells + c]);
-              off_of[dir].push_back(off);
-            }
-          }
       }
       if (options.views_per_pair > 1) {
         // As in the grid planner: a pair's several views come from different nodes, so a node
-        // offers each pair in one direction only, the one that sees it most centrally.
-        std::map<std::uint32_t, std::pair<int, double>> best;
+        // offers each pair in one direction only, the middle one of those that see it.
+        std::map<std::uint32_t, std::vector<int>> dirs_of;
         for (int dir = 0; dir < n_dir; ++dir)
-          for (std::size_t i = 0; i < per_dir[dir].size(); ++i) {
-            auto [it, fresh] = best.try_emplace(per_dir[dir][i], dir, off_of[dir][i]);
-            if (!fresh && off_of[dir][i] <= it->second.second) it->second = {dir, off_of[dir][i]};
-          }
+          for (std::uint32_t id : per_dir[dir]) dirs_of[id].push_back(dir);
         for (auto& ids : per_dir) ids.clear();
-        for (const auto& [id, b] : best) per_dir[b.first].push_back(id);
+        for (const auto& [id, dirs] : dirs_of) {
+          // The directions seeing a pair form one run around the circle; find where it starts.
+          std::size_t start = 0;
+          for (std::size_t k = 0; k < dirs.size(); ++k) {
+            const int prev = dirs[(k + dirs.size() - 1) % dirs.size()];
+            if (dirs.size() == 1 || (dirs[k] - prev + n_dir) % n_dir != 1) {
+              start = k;
+              break;
+            }
+          }
+          per_dir[dirs[(start + dirs.size() / 2) % dirs.size()]].push_back(id);
+        }
+        for (auto& ids : per_dir) std::sort(ids.begin(), ids.end());
       }
       for (int dir = 0; dir < n_dir; ++dir) {
         if (per_dir[dir].empty()) continue;
