@@ -15,6 +15,16 @@ target_link_libraries(lookout_runtime PUBLIC lookout_idl lookout_common CycloneD
 
 add_executable(lookout_container container_main.cpp)
 target_link_libraries(lookout_container PRIVATE lookout_runtime)
+# A container runs for hours and frees frames, SIFT pyramids and maps as often as it makes them.
+# With glibc's allocator its resident memory kept growing from that fragmentation (soak test: +7%
+# to +12% over 18 searches while the live heap grew 0.3 MB); with jemalloc it stays flat at the
+# same speed (docs/RELIABILITY.md). Linked into the container, jemalloc serves every library in
+# it (OpenCV, Cyclone DDS). The sanitizers bring their own allocator, so those builds keep glibc's.
+if(NOT LOOKOUT_SANITIZE AND NOT LOOKOUT_FUZZ)
+  find_library(LOOKOUT_JEMALLOC NAMES jemalloc REQUIRED)
+  target_link_libraries(lookout_container PRIVATE
+    "-Wl,--push-state,--no-as-needed" ${LOOKOUT_JEMALLOC} "-Wl,--pop-state")
+endif()
 
 # lookout_add_component_library(NAME SOURCES... [LIBS ...]): a library of components that
 # register themselves; it is linked whole into the container (and into tests that ask).

@@ -13,7 +13,7 @@ packages=(
   cyclonedds-dev cyclonedds-tools
   libopencv-dev opencv-doc
   libeigen3-dev liboctomap-dev libglpk-dev
-  libspdlog-dev libfmt-dev libyaml-cpp-dev nlohmann-json3-dev
+  libspdlog-dev libfmt-dev libyaml-cpp-dev nlohmann-json3-dev libjemalloc-dev
   libgtest-dev googletest libgmock-dev libbenchmark-dev
   clang-format clang libclang-rt-14-dev
   libcivetweb-dev chromium nodejs npm

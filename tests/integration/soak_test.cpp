@@ -1,8 +1,11 @@
 // Soak: 20 searches back to back in one container, each asked for with `lookout search` as a user
-// asks, each ending with its objects found; the container's resident memory (VmRSS) may grow at
-// most 10% from the end of the 2nd search to the end of the 20th (issue 21). The 1st search warms
-// up what is made once (the planner's maps, vision's caches, allocator pools), so it is the
-// baseline's predecessor, not the baseline. Prints each search's time and the RSS after each.
+// asks, each ending with its objects found; the container's resident memory may grow at most 10%
+// from the 2nd search to the 20th (issue 21). What is compared is each search's peak resident set
+// (VmHWM, reset before the search through clear_refs): the container hands freed memory back every
+// few seconds, so VmRSS at one instant depends on when that last happened, while the peak is what
+// the search needed. The 1st search warms up what is made once (the planner's maps, vision's
+// caches, allocator pools), so it is the baseline's predecessor, not the baseline. Prints each
+// search's time, its peak and the RSS after it.
 #include <gtest/gtest.h>
 
 #include <chrono>
@@ -24,14 +27,21 @@ constexpr int kSearches = 20;
 // the system knows (`lookout search` without --objects) and must find all six.
 const std::vector<std::string> kObjects{"book", "rice", "mousepad", "cup", "robot", "trackball"};
 
-// The VmRSS line of /proc/PID/status, kB; -1 when it cannot be read.
-long rss_kb(pid_t pid) {
+// A line of /proc/PID/status ("VmRSS", "VmHWM"), kB; -1 when it cannot be read.
+long status_kb(pid_t pid, const std::string& key) {
   std::ifstream in("/proc/" + std::to_string(pid) + "/status");
   std::string line;
   while (std::getline(in, line)) {
-    if (line.rfind("VmRSS:", 0) == 0) return std::stol(line.substr(6));
+    if (line.rfind(key + ":", 0) == 0) return std::stol(line.substr(key.size() + 1));
   }
   return -1;
+}
+
+// Starts a new peak: VmHWM becomes the current RSS (proc(5), clear_refs value 5).
+bool reset_peak(pid_t pid) {
+  std::ofstream out("/proc/" + std::to_string(pid) + "/clear_refs");
+  out << "5\n";
+  return static_cast<bool>(out.flush());
 }
 
 }  // namespace
@@ -56,11 +66,13 @@ TEST(Soak, TwentySearchesInOneContainerEndAndItsMemoryStaysFlat) {
     running = container.err().find("running 4 component(s)") != std::string::npos;
   }
   ASSERT_TRUE(running) << container.err();
-  std::printf("container pid %d, RSS at start %ld kB\n", container.pid(), rss_kb(container.pid()));
+  std::printf("container pid %d, RSS at start %ld kB\n", container.pid(),
+              status_kb(container.pid(), "VmRSS"));
 
-  long rss_after_2nd = -1, rss_after_last = -1;
+  long peak_2nd = -1, peak_last = -1;
   std::vector<double> times;
   for (int i = 1; i <= kSearches; ++i) {
+    ASSERT_TRUE(reset_peak(container.pid())) << "cannot write /proc/PID/clear_refs";
     const auto start = std::chrono::steady_clock::now();
     ChildProcess tool({LOOKOUT_SEARCH_TOOL, "--id", std::to_string(1000 + i), "--timeout", "600"});
     const auto code = tool.wait(700s);
@@ -77,25 +89,26 @@ TEST(Soak, TwentySearchesInOneContainerEndAndItsMemoryStaysFlat) {
           << "search " << i << " did not find " << o << ":\n"
           << out;
     }
-    const long rss = rss_kb(container.pid());
-    std::printf("search %2d: %6.1f s, container RSS %ld kB\n", i, seconds, rss);
+    const long peak = status_kb(container.pid(), "VmHWM");
+    std::printf("search %2d: %6.1f s, container peak RSS %ld kB, RSS after %ld kB\n", i, seconds,
+                peak, status_kb(container.pid(), "VmRSS"));
     std::fflush(stdout);
-    if (i == 2) rss_after_2nd = rss;
-    if (i == kSearches) rss_after_last = rss;
+    if (i == 2) peak_2nd = peak;
+    if (i == kSearches) peak_last = peak;
   }
-  ASSERT_GT(rss_after_2nd, 0);
-  ASSERT_GT(rss_after_last, 0);
+  ASSERT_GT(peak_2nd, 0);
+  ASSERT_GT(peak_last, 0);
   double total = 0, slowest = 0;
   for (double t : times) {
     total += t;
     slowest = std::max(slowest, t);
   }
-  const double growth = 100.0 * (rss_after_last - rss_after_2nd) / rss_after_2nd;
+  const double growth = 100.0 * (peak_last - peak_2nd) / peak_2nd;
   std::printf(
-      "RSS after search 2: %ld kB, after search %d: %ld kB (%+.1f%%); searches: mean %.1f s, "
+      "peak RSS in search 2: %ld kB, in search %d: %ld kB (%+.1f%%); searches: mean %.1f s, "
       "slowest %.1f s\n",
-      rss_after_2nd, kSearches, rss_after_last, growth, total / kSearches, slowest);
-  EXPECT_LE(rss_after_last, rss_after_2nd * 1.10)
+      peak_2nd, kSearches, peak_last, growth, total / kSearches, slowest);
+  EXPECT_LE(peak_last, peak_2nd * 1.10)
       << "the container grew " << growth << "% from search 2 to search " << kSearches;
   EXPECT_EQ(container.stop(), 0) << container.err();
 }
