@@ -47,6 +47,9 @@ NodeOptions sim_options(const std::shared_ptr<Context>& c,
   params.insert({"scan_rate", "0"});
   params.insert({"state_rate", "0"});
   params.insert({"octomap_resolution", "0"});  // no OctoMap build (3 s) unless a test asks
+  // Exact reported poses: the tests check the kinematics; the localization's error has its own.
+  params.insert({"pose_error_xy", "0"});
+  params.insert({"pose_error_theta_deg", "0"});
   for (const auto& [k, v] : params) o.parameters[k] = ParameterOverride{YAML::Load(v), o.where};
   return o;
 }
@@ -300,6 +303,85 @@ TEST(SimulatorComponentTest, BadGoalsFailWithoutMovingAndTheNextGoalWorks) {
   ASSERT_TRUE(ex.spin_until([&] { return client.last_base(5, BaseState::ARRIVED); }, 10s));
   EXPECT_NEAR(client.last_base(5, BaseState::ARRIVED)->pose.theta, 1.0, 1e-9);
   EXPECT_EQ(sim->robot_time(), t);
+}
+
+// The reported pose is off by the localization's error (default 0.05 m per axis and 2 degrees):
+// held while the robot stands, drawn anew on each arrival, the same per noise_seed; the frames are
+// rendered from the true pose, so they are those of a robot without the error.
+TEST(SimulatorComponentTest, ReportedPoseCarriesTheLocalizationsErrorAndFramesTheTruePose) {
+  struct Run {
+    std::vector<BaseState> arrivals;       // one per goal
+    std::vector<CameraFrameInfo> at_rest;  // a settled frame after each arrival
+    std::vector<std::shared_ptr<const Image>> images;
+  };
+  const auto run = [](std::map<std::string, std::string> params) {
+    auto c = Context::create();
+    auto sim = std::make_shared<Simulator>(sim_options(c, std::move(params)));
+    Client client(c);
+    Executor ex(c);
+    ex.add_node(sim);
+    ex.add_node(client.node);
+    Run r;
+    for (uint32_t goal = 1; goal <= 30; ++goal) {
+      client.go(goal, goal % 2 ? 8 : 7);
+      EXPECT_TRUE(ex.spin_until([&] { return client.last_base(goal, BaseState::ARRIVED); }, 10s));
+      if (!client.last_base(goal, BaseState::ARRIVED)) return r;
+      r.arrivals.push_back(*client.last_base(goal, BaseState::ARRIVED));
+      const std::size_t images = client.image_log.size();
+      client.command(goal, 20 * kDeg, -5 * kDeg, 1.0);
+      EXPECT_TRUE(ex.spin_until(
+          [&] {
+            return client.image_log.size() > images && !client.info_log.empty() &&
+                   client.info_log.back().ptz.command_id == goal &&
+                   client.info_log.back().ptz.settled;
+          },
+          10s));
+      r.at_rest.push_back(client.info_log.back());
+      r.images.push_back(client.image_log.back());
+    }
+    return r;
+  };
+  const Run exact = run({});
+  const Run noisy = run({{"pose_error_xy", "0.05"}, {"pose_error_theta_deg", "2"}});
+  const Run again = run({{"pose_error_xy", "0.05"}, {"pose_error_theta_deg", "2"}});
+  const Run other_seed =
+      run({{"pose_error_xy", "0.05"}, {"pose_error_theta_deg", "2"}, {"noise_seed", "7"}});
+  ASSERT_EQ(exact.arrivals.size(), 30u);
+  ASSERT_EQ(noisy.arrivals.size(), 30u);
+  ASSERT_EQ(again.arrivals.size(), 30u);
+  ASSERT_EQ(other_seed.arrivals.size(), 30u);
+  double sum_xy = 0, sum_theta = 0, max_xy = 0;
+  std::vector<double> dxs;
+  for (std::size_t i = 0; i < 30; ++i) {
+    const auto& t = exact.arrivals[i].pose;
+    const auto& n = noisy.arrivals[i].pose;
+    const double dx = n.x - t.x, dy = n.y - t.y;
+    const double dtheta = std::remainder(n.theta - t.theta, 2 * std::numbers::pi);
+    dxs.push_back(dx);
+    sum_xy += dx * dx + dy * dy;
+    sum_theta += dtheta * dtheta;
+    max_xy = std::max({max_xy, std::abs(dx), std::abs(dy)});
+    EXPECT_EQ(noisy.arrivals[i].node_id, exact.arrivals[i].node_id);
+    // Held at rest: the frame taken after arriving carries the arrival's reported pose.
+    EXPECT_EQ(noisy.at_rest[i].base_pose.x, n.x);
+    EXPECT_EQ(noisy.at_rest[i].base_pose.y, n.y);
+    EXPECT_EQ(noisy.at_rest[i].base_pose.theta, n.theta);
+    // Rendered where the robot truly is.
+    EXPECT_EQ(mean_abs_diff(*noisy.images[i], *exact.images[i]), 0.0) << "frame " << i;
+    // Reproducible per seed, different with another.
+    EXPECT_EQ(again.arrivals[i].pose.x, n.x);
+    EXPECT_EQ(again.arrivals[i].pose.theta, n.theta);
+    EXPECT_NE(other_seed.arrivals[i].pose.x, n.x);
+  }
+  // Drawn anew on each arrival.
+  for (std::size_t i = 1; i < dxs.size(); ++i) EXPECT_NE(dxs[i], dxs[i - 1]);
+  // Of the configured size: 60 draws per axis for position, 30 for heading.
+  const double sigma_xy = std::sqrt(sum_xy / 60.0), sigma_theta = std::sqrt(sum_theta / 30.0);
+  EXPECT_GT(sigma_xy, 0.035);
+  EXPECT_LT(sigma_xy, 0.065);
+  EXPECT_LT(max_xy, 0.25);
+  EXPECT_GT(sigma_theta, 1.3 * kDeg);
+  EXPECT_LT(sigma_theta, 2.7 * kDeg);
 }
 
 TEST(SimulatorComponentTest, NanAndOutOfRangePtzCommandsAreRejectedWithoutACrash) {

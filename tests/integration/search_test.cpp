@@ -35,12 +35,17 @@ std::vector<std::string> search_args(const std::string& launch, const std::strin
                                      const std::filesystem::path& run_dir) {
   const std::string w = kSource + "/launch_scripts/worlds/" + world;
   const std::string objects = objects_file_of(w, run_dir);
-  return {LOOKOUT_CONTAINER, kSource + "/launch_scripts/" + launch,
-          "--set",           "sim.world:=" + w,
-          "--set",           "planner.objects_file:=" + objects,
-          "--set",           "vision.objects_file:=" + objects,
-          "--set",           "search.objects_file:=" + objects,
-          "--set",           "search.run_dir:=" + run_dir.string()};
+  std::vector<std::string> args{LOOKOUT_CONTAINER, kSource + "/launch_scripts/" + launch,
+                                "--set",           "sim.world:=" + w,
+                                "--set",           "planner.objects_file:=" + objects,
+                                "--set",           "vision.objects_file:=" + objects,
+                                "--set",           "search.objects_file:=" + objects,
+                                "--set",           "search.run_dir:=" + run_dir.string()};
+  // These searches measure the search's own localization, so the robot reports its true pose; the
+  // soak test searches with the simulator's localization error (its default).
+  args.insert(args.end(),
+              {"--set", "sim.pose_error_xy:=0", "--set", "sim.pose_error_theta_deg:=0"});
+  return args;
 }
 
 nlohmann::json results(const std::filesystem::path& run_dir) {

@@ -6,6 +6,7 @@
 #include <limits>
 #include <map>
 #include <numbers>
+#include <random>
 
 #include <opencv2/imgproc.hpp>
 
@@ -51,7 +52,8 @@ Simulator::Simulator(const runtime::NodeOptions& options) : Node(options) {
       "frame_on_motion", true,
       {"publish a frame (and, after driving, a scan) as soon as a motion completes"});
   noise_seed_ = static_cast<uint64_t>(declare_parameter<int64_t>(
-      "noise_seed", 1, {"seed of camera and laser noise", 0.0, 9.007199254740992e15}));
+      "noise_seed", 1,
+      {"seed of camera, laser and localization noise", 0.0, 9.007199254740992e15}));
   const double map_resolution = declare_parameter<double>(
       "map_resolution", 0.05, {"occupancy grid cell size, metres", 0.01, 1.0});
   const double octomap_resolution = declare_parameter<double>(
@@ -60,6 +62,19 @@ Simulator::Simulator(const runtime::NodeOptions& options) : Node(options) {
   if (octomap_resolution > 0 && octomap_resolution < 0.01) {
     reject_parameter("octomap_resolution", "must be 0 (no OctoMap) or at least 0.01");
   }
+  // A real robot knows its pose from its localization (AMCL's error at rest is a few centimetres
+  // and a degree or two), so the pose it reports is off by an error drawn anew on each arrival and
+  // held while it stays; what it sees is rendered from where it truly is (issue 23).
+  pose_error_xy_ = declare_parameter<double>(
+      "pose_error_xy", 0.05,
+      {"standard deviation of the reported base position's error, metres, per axis; 0: exact", 0.0,
+       1.0});
+  pose_error_theta_ =
+      declare_parameter<double>(
+          "pose_error_theta_deg", 2.0,
+          {"standard deviation of the reported base heading's error, degrees; 0: exact", 0.0,
+           45.0}) *
+      std::numbers::pi / 180.0;
   pose_goal_tolerance_ = declare_parameter<double>(
       "pose_goal_tolerance", 0.1,
       {"a pose goal (node_id < 0) must be this close to a graph node, metres", 0.0, 10.0});
@@ -100,6 +115,7 @@ Simulator::Simulator(const runtime::NodeOptions& options) : Node(options) {
   // A malformed world throws WorldError, whose message is file:line: key: problem.
   robot_ = std::make_unique<SimulatedRobot>(world_file);
   const World& w = robot_->world();
+  draw_pose_error_locked();
 
   image_pub_ = create_publisher<sensor_msgs::msg::Image>("camera/image_raw", "sensor_data");
   frame_info_pub_ =
@@ -210,9 +226,10 @@ void Simulator::capture_locked() {
   info->header = header;
   info->frame_seq = seq;
   info->ptz = ptz_state_locked(s);
-  info->base_pose.x = s.base.x;
-  info->base_pose.y = s.base.y;
-  info->base_pose.theta = s.base.theta;
+  const Pose2D reported = reported_pose_locked(s);
+  info->base_pose.x = reported.x;
+  info->base_pose.y = reported.y;
+  info->base_pose.theta = reported.theta;
   info->camera_height = robot_->world().camera.mount_height;
 
   auto cam =
@@ -292,15 +309,28 @@ void Simulator::publish_ptz_state_locked(const RobotSnapshot& s) {
   ptz_state_pub_->publish(ptz_state_locked(s));
 }
 
+void Simulator::draw_pose_error_locked() {
+  std::mt19937_64 random(mix(noise_seed_, 3, ++arrivals_));
+  std::normal_distribution<double> normal;
+  pose_error_ = {pose_error_xy_ * normal(random), pose_error_xy_ * normal(random),
+                 pose_error_theta_ * normal(random)};
+}
+
+Pose2D Simulator::reported_pose_locked(const RobotSnapshot& s) const {
+  return {s.base.x + pose_error_.x, s.base.y + pose_error_.y,
+          std::remainder(s.base.theta + pose_error_.theta, 2 * std::numbers::pi)};
+}
+
 void Simulator::publish_base_state_locked(const RobotSnapshot& s) {
   lookout_msgs::msg::BaseState m;
   m.header.stamp = to_stamp(s.time);
   m.header.frame_id = map_frame_;
   m.goal_id = goal_id_;
   m.status = base_status_;
-  m.pose.x = s.base.x;
-  m.pose.y = s.base.y;
-  m.pose.theta = s.base.theta;
+  const Pose2D reported = reported_pose_locked(s);
+  m.pose.x = reported.x;
+  m.pose.y = reported.y;
+  m.pose.theta = reported.theta;
   m.node_id = s.node;
   m.distance_travelled = s.distance_travelled;
   m.robot_time = s.time;
@@ -399,6 +429,7 @@ void Simulator::on_goal(const lookout_msgs::msg::NavGoal& g) {
       publish_base_state_locked(before);
     }
     base_status_ = BaseState::ARRIVED;
+    if (out.duration > 0) draw_pose_error_locked();
     publish_base_state_locked(robot_->snapshot());
     logger().debug("base goal {}: node {}, {:.3f} m in {:.3f} s", g.goal_id, *node, out.length,
                    out.duration);

@@ -68,6 +68,10 @@ class Simulator : public runtime::Node {
   lookout_msgs::msg::PtzState ptz_state_locked(const RobotSnapshot& s) const;
   void publish_ptz_state_locked(const RobotSnapshot& s);
   void publish_base_state_locked(const RobotSnapshot& s);
+  // The localization's error: drawn at start and on each arrival after a drive.
+  void draw_pose_error_locked();
+  // The base pose as the robot reports it (true pose plus the localization's error).
+  Pose2D reported_pose_locked(const RobotSnapshot& s) const;
   void report_ptz_error_locked(uint32_t command_id, const std::string& what);
   std::optional<int> goal_node_locked(const lookout_msgs::msg::NavGoal& goal, std::string& error);
 
@@ -80,6 +84,10 @@ class Simulator : public runtime::Node {
   bool frame_on_motion_ = true;
   int64_t camera_frames_ = -1;
   double pose_goal_tolerance_ = 0.1;
+  double pose_error_xy_ = 0.05;    // metres, standard deviation per axis
+  double pose_error_theta_ = 0.0;  // radians, standard deviation
+  Pose2D pose_error_;              // the current error of the reported pose
+  uint64_t arrivals_ = 0;          // draws of the error so far (its noise sequence)
   std::set<int> blocked_nodes_;
 
   mutable std::mutex mutex_;
