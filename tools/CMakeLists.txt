@@ -2,6 +2,6 @@
 # tool is built into one folder.
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/tools)
 add_executable(lookout lookout_main.cpp)
-foreach(tool topic plan train render octomap vision eval search objects)
+foreach(tool topic plan train render octomap vision eval search objects world)
   add_subdirectory(${tool})
 endforeach()

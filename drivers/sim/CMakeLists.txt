@@ -19,6 +19,10 @@ target_link_libraries(lookout_sim_world PUBLIC ${OpenCV_LIBS} Eigen3::Eigen look
 # The renderer's inner loops dominate a search's run time: optimise even in debug-ish builds.
 target_compile_options(lookout_sim_world PRIVATE $<$<CONFIG:RelWithDebInfo>:-O3>)
 
+# Generated worlds and their objects files (issue 23; docs/world_format.md, Generated worlds).
+add_library(lookout_sim_generator world_generator.cpp)
+target_link_libraries(lookout_sim_generator PUBLIC lookout_sim_world PRIVATE lookout_vision yaml-cpp)
+
 # The world as the planner's input types, when the planning library is part of the build.
 if(TARGET lookout_planning)
   add_library(lookout_sim_planning planning_map.cpp)

@@ -1,0 +1,6 @@
+# Generated worlds (issue 23): drivers/sim/world_generator.hpp. Added from tests/tools (the tests
+# of `lookout world generate`) until tests/CMakeLists.txt lists this folder.
+lookout_add_gtest(sim_world_generator_test SOURCES ${CMAKE_CURRENT_LIST_DIR}/world_generator_test.cpp
+                  LIBS lookout_sim_generator lookout_vision)
+target_compile_definitions(sim_world_generator_test
+                           PRIVATE LOOKOUT_TEST_WORK_DIR="${CMAKE_CURRENT_BINARY_DIR}/world_generator")

@@ -1,0 +1,100 @@
+// lookout-world: worlds nobody tuned for (issue 23; docs/world_format.md, Generated worlds).
+//
+//   lookout world generate --seed N [--rooms K] [--objects M] --out FILE
+//
+// writes the world FILE and its objects file beside it (FILE's stem + ".objects.yaml"), which
+// the world names with its `objects_file` key; the same seed writes the same bytes.
+#include <filesystem>
+#include <iostream>
+#include <string>
+
+#include "drivers/sim/world_generator.hpp"
+#include "tools/cli.hpp"
+
+namespace {
+
+int usage(const std::string& error) {
+  std::cerr << "lookout world: " << error
+            << "\nusage: lookout world generate --seed N [--rooms K] [--objects M] --out FILE\n"
+               "  --seed N     0.."
+            << 0xffffffffu
+            << " (the same seed gives the same world)\n"
+               "  --rooms K    "
+            << lookout::sim::kMinGeneratedRooms << ".." << lookout::sim::kMaxGeneratedRooms
+            << " (default 2)\n"
+               "  --objects M  objects placed, "
+            << lookout::sim::kMinGeneratedObjects << ".." << lookout::sim::kMaxGeneratedObjects
+            << " (default 3 per room); the objects file adds one or two absent ones\n"
+               "  --out FILE   the world file; its objects file is written beside it\n";
+  return 2;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  namespace sim = lookout::sim;
+  using lookout::tools::parse_integer;
+  const std::string verb = argc > 1 ? argv[1] : "";
+  if (verb == "--help" || verb == "-h") {
+    usage("generated worlds with their objects files");
+    return 0;
+  }
+  if (verb != "generate")
+    return usage(verb.empty() ? "a command is required" : "unknown command '" + verb + "'");
+  long long seed = -1;
+  int rooms = 2, objects = -1;
+  std::string out_file;
+  try {
+    for (int i = 2; i < argc; ++i) {
+      const std::string flag = argv[i];
+      if (flag == "--help" || flag == "-h") {
+        usage("generated worlds with their objects files");
+        return 0;
+      }
+      if (i + 1 >= argc) return usage(flag + " needs a value");
+      const std::string value = argv[++i];
+      if (flag == "--seed") {
+        seed = parse_integer(flag, value, 0, 0xffffffffLL);
+      } else if (flag == "--rooms") {
+        rooms = static_cast<int>(
+            parse_integer(flag, value, sim::kMinGeneratedRooms, sim::kMaxGeneratedRooms));
+      } else if (flag == "--objects") {
+        objects = static_cast<int>(
+            parse_integer(flag, value, sim::kMinGeneratedObjects, sim::kMaxGeneratedObjects));
+      } else if (flag == "--out") {
+        out_file = value;
+      } else {
+        return usage("unknown option " + flag);
+      }
+    }
+  } catch (const std::invalid_argument& e) {
+    return usage(e.what());
+  }
+  if (seed < 0) return usage("--seed is required");
+  if (out_file.empty()) return usage("--out is required");
+  const std::filesystem::path out(out_file);
+  if (out.filename().empty() || out.extension() == ".")
+    return usage("--out: '" + out_file + "' is not a file name");
+  if (!out.parent_path().empty() && !std::filesystem::is_directory(out.parent_path()))
+    return usage("--out: folder '" + out.parent_path().string() + "' does not exist");
+  if (objects < 0) objects = sim::default_generated_objects(rooms);
+  try {
+    sim::GeneratorOptions options;
+    options.objects_file = out.stem().string() + ".objects.yaml";
+    const auto world =
+        sim::generate_world(static_cast<std::uint32_t>(seed), rooms, objects, options);
+    const auto objects_path = sim::write_generated_world(world, out, options);
+    std::cout << "world: " << out.string() << "\nobjects file: " << objects_path.string()
+              << "\nrooms: " << world.rooms.size() << "\nplaced:";
+    for (const auto& n : world.placed) std::cout << " " << n;
+    std::cout << "\nabsent:";
+    for (const auto& n : world.absent) std::cout << " " << n;
+    std::cout << "\ntrained from another photo:";
+    for (const auto& n : world.appearance_changed) std::cout << " " << n;
+    std::cout << "\n";
+  } catch (const std::exception& e) {
+    std::cerr << "lookout world: " << e.what() << "\n";
+    return 1;
+  }
+  return 0;
+}
