@@ -104,6 +104,16 @@ void VisionOptions::validate() const {
   require_range("sift_ratio", sift_ratio, 0.1, 1.0);
   require_range("sanity_check_factor", sanity_check_factor, 0.0, 10.0);
   require_range("ransac_reprojection_px", ransac_reprojection_px, 0.1, 100.0);
+  require_range("recognition_min_matches", recognition_min_matches, 1, 10000);
+  require_range("recognition_min_inliers", recognition_min_inliers, 4, 10000);
+  require_range("recognition_min_outline_px", recognition_min_outline_px, 0.0, 1e7);
+  require_range("recognition_max_outline_image_area", recognition_max_outline_image_area, 0.01,
+                1e4);
+  require_range("recognition_max_aspect_change", recognition_max_aspect_change, 1.0, 100.0);
+  if (recognition_max_distance_ratio != 0.0) {
+    require_range("recognition_max_distance_ratio", recognition_max_distance_ratio, 1.0, 100.0);
+  }
+  require_range("sift_distance_min_inliers", sift_distance_min_inliers, 1, 10000);
 }
 
 namespace {
@@ -266,7 +276,14 @@ VisionOptions load_vision_options(const std::filesystem::path& path) {
       {"sift_coarse_frames", r.boolean(o.sift_coarse_frames)},
       {"sanity_check_factor", r.real(o.sanity_check_factor)},
       {"geometric_check", r.boolean(o.geometric_check)},
-      {"ransac_reprojection_px", r.real(o.ransac_reprojection_px)}};
+      {"ransac_reprojection_px", r.real(o.ransac_reprojection_px)},
+      {"recognition_min_matches", r.integer(o.recognition_min_matches)},
+      {"recognition_min_inliers", r.integer(o.recognition_min_inliers)},
+      {"recognition_min_outline_px", r.real(o.recognition_min_outline_px)},
+      {"recognition_max_outline_image_area", r.real(o.recognition_max_outline_image_area)},
+      {"recognition_max_aspect_change", r.real(o.recognition_max_aspect_change)},
+      {"recognition_max_distance_ratio", r.real(o.recognition_max_distance_ratio)},
+      {"sift_distance_min_inliers", r.integer(o.sift_distance_min_inliers)}};
   try {
     r.read_map(root, "", top);
   } catch (const YAML::Exception& e) {

@@ -228,8 +228,44 @@ struct VisionOptions {
   bool training_fit_camera_image = true;
 
   // Recognition (paper 3.5).
-  double recognition_fraction = 0.05;  // of the object's training SIFT features
-  double sift_ratio = 0.8;             // Lowe's ratio test
+  // Without the geometric check only: the paper's rule, matches at least this fraction of the
+  // object's training SIFT features. With the check it is not used: it made the decision depend
+  // on how many features a training photo happens to have (4 chance matches pass for a 42-feature
+  // photo, 8 true ones fail for a 400-feature one; issue 23).
+  double recognition_fraction = 0.05;
+  double sift_ratio = 0.8;  // Lowe's ratio test
+  // Beyond the paper: at least this many matches after the ratio test, whatever the training
+  // photo's feature count (a homography fits any 4, so fewer prove nothing). 6: the evaluation's
+  // 1x recognitions on eval_wall/eval_office (development seeds 0 and 1) keep their rate, and the
+  // wrong-object trials' chance matches stay under it (docs/EVALUATION.md, "Recognition that
+  // holds up").
+  int recognition_min_matches = 6;
+  // With the geometric check: at least this many matches at distinct places on one homography
+  // (RANSAC, ransac_reprojection_px); SIFT's several keys at one point count once. Chance matches
+  // in a frame of another object reach 4-5 (every 4 fit exactly); true ones at the final zoom
+  // reach dozens. Tuned with recognition_min_matches, same evaluation.
+  int recognition_min_inliers = 6;
+  // With the geometric check, the training region's outline mapped by the homography must be
+  // convex, not mirrored, of at least this area (px^2; a 10 x 10 px object is below what RFCH
+  // detects, paper 3.2's cell is 15 px) and at most recognition_max_outline_image_area times the
+  // image's (a frame zoomed past the object shows a part of it, retake_zoom_factor; more than 16
+  // images' worth is a degenerate homography).
+  double recognition_min_outline_px = 100.0;
+  double recognition_max_outline_image_area = 16.0;
+  // ... its width/height at most this many times the training region's, or its inverse: an
+  // upright face seen 70 degrees off axis narrows 3x; a homography of chance matches is far
+  // stranger.
+  double recognition_max_aspect_change = 3.0;
+  // ... and the distance its size gives (distance_from_outline) within this factor of the
+  // estimate that led to the frame (vote matrix or SIFT; their median errors are 4-40%,
+  // docs/EVALUATION.md), so that a chance plane far too large or small for the object is refused.
+  // 0: not checked.
+  double recognition_max_distance_ratio = 3.0;
+  // Beyond the paper: a recognition's SIFT distance (paper 3.3.2, and the outline's) replaces the
+  // estimate that led to the frame only when this many matches on one homography back it, and
+  // the middle step's SIFT distance likewise: the paper's "rough" estimate from 4
+  // (sift_rough_matches) reported objects metres away on unseen worlds (issue 23).
+  int sift_distance_min_inliers = 10;
   // Beyond the paper, for speed: the three-step search describes a frame by SIFT from the frame's
   // own resolution (a quarter of the cost of Lowe's doubled image, extract_sift) for its distance
   // estimates and recognition; the doubled frame is described too only when the coarse one does

@@ -3,16 +3,70 @@
 #include <opencv2/calib3d.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include <algorithm>
 #include <cmath>
+#include <set>
+#include <sstream>
+#include <utility>
 
 #include "vision/rfch.hpp"
 
 namespace lookout::vision {
 
+const char* to_string(RecognitionReason reason) {
+  switch (reason) {
+    case RecognitionReason::Accepted:
+      return "accepted";
+    case RecognitionReason::SanityFailed:
+      return "sanity check failed";
+    case RecognitionReason::TooFewMatches:
+      return "too few matches";
+    case RecognitionReason::FractionTooLow:
+      return "matches under the fraction of training features";
+    case RecognitionReason::TooFewInliers:
+      return "too few matches on one plane";
+    case RecognitionReason::OutlineNotConvex:
+      return "outline twisted or not convex";
+    case RecognitionReason::OutlineArea:
+      return "outline area implausible";
+    case RecognitionReason::OutlineAspect:
+      return "outline aspect unlike the object's";
+    case RecognitionReason::ScaleInconsistent:
+      return "outline size inconsistent with the distance";
+  }
+  return "?";
+}
+
+std::string describe(const Recognition& r) {
+  std::ostringstream s;
+  s.precision(3);
+  s << (r.found ? "accepted" : "refused") << " (" << to_string(r.reason) << "): sanity "
+    << r.sanity_similarity << ", " << r.ratio_matches << " matches";
+  if (!r.outline.empty() || r.inliers > 0) s << ", " << r.inliers << " inliers";
+  s << " of " << r.training_features << " training features";
+  if (!r.outline.empty())
+    s << ", outline " << r.outline_area_px << " px2, aspect x" << r.aspect_change;
+  if (r.outline_distance_m) s << ", outline at " << *r.outline_distance_m << " m";
+  if (r.expected_distance_m) s << " (estimate " << *r.expected_distance_m << " m)";
+  if (r.distance) {
+    s << ", SIFT distance " << r.distance->distance_m << " m from " << r.distance->matches
+      << " matches";
+  }
+  return s.str();
+}
+
+int distinct_matches(const std::vector<SiftMatch>& matches) {
+  std::set<std::pair<long, long>> at;
+  for (const auto& m : matches)
+    at.emplace(std::lround(m.image_point.x), std::lround(m.image_point.y));
+  return static_cast<int>(at.size());
+}
+
 std::vector<SiftMatch> geometric_inliers(const std::vector<SiftMatch>& matches,
                                          const ObjectModel& object, const VisionOptions& options,
-                                         std::vector<cv::Point2f>* outline) {
+                                         std::vector<cv::Point2f>* outline, cv::Mat* homography) {
   if (outline) outline->clear();
+  if (homography) homography->release();
   if (matches.size() < 4) return {};
   std::vector<cv::Point2f> src, dst;
   for (const auto& m : matches) {
@@ -27,6 +81,7 @@ std::vector<SiftMatch> geometric_inliers(const std::vector<SiftMatch>& matches,
   for (size_t i = 0; i < matches.size(); ++i) {
     if (inlier[i]) kept.push_back(matches[i]);
   }
+  if (homography) *homography = h;
   if (outline) {
     const cv::Rect& r = object.roi;
     std::vector<cv::Point2f> corners{{float(r.x), float(r.y)},
@@ -60,13 +115,57 @@ std::optional<double> distance_from_outline(const std::vector<cv::Point2f>& outl
   return std::min(from_height, from_width);
 }
 
+namespace {
+
+// The geometric rules on the outline, in order; Accepted when it passes them all.
+RecognitionReason check_outline(Recognition& out, const ObjectModel& object, const cv::Mat& image,
+                                const CameraModel& camera, double zoom, double tilt_rad,
+                                const VisionOptions& o) {
+  const auto& q = out.outline;
+  if (q.size() != 4) return RecognitionReason::OutlineNotConvex;
+  for (const auto& p : q) {
+    if (!std::isfinite(p.x) || !std::isfinite(p.y) || std::abs(p.x) > 1e6 || std::abs(p.y) > 1e6) {
+      return RecognitionReason::OutlineNotConvex;
+    }
+  }
+  // The training corners run clockwise in image coordinates (y down): a mapped outline that runs
+  // the other way is the object seen mirrored, which no camera does.
+  const double signed_area = cv::contourArea(q, true);
+  if (!cv::isContourConvex(q) || signed_area <= 0.0) return RecognitionReason::OutlineNotConvex;
+  out.outline_area_px = signed_area;
+  if (out.outline_area_px < o.recognition_min_outline_px ||
+      out.outline_area_px > o.recognition_max_outline_image_area * image.cols * image.rows) {
+    return RecognitionReason::OutlineArea;
+  }
+  const double w_px = (cv::norm(q[1] - q[0]) + cv::norm(q[2] - q[3])) / 2.0;
+  const double h_px = (cv::norm(q[3] - q[0]) + cv::norm(q[2] - q[1])) / 2.0;
+  const double change = (w_px / h_px) / (static_cast<double>(object.roi.width) / object.roi.height);
+  out.aspect_change = std::max(change, 1.0 / change);
+  if (out.aspect_change > o.recognition_max_aspect_change) return RecognitionReason::OutlineAspect;
+  out.outline_distance_m = distance_from_outline(q, object, camera.focal_px(zoom), tilt_rad);
+  if (!out.outline_distance_m) return RecognitionReason::OutlineNotConvex;
+  if (out.expected_distance_m && *out.expected_distance_m > 0.0 &&
+      o.recognition_max_distance_ratio > 0.0) {
+    const double ratio = *out.outline_distance_m / *out.expected_distance_m;
+    if (std::max(ratio, 1.0 / ratio) > o.recognition_max_distance_ratio) {
+      return RecognitionReason::ScaleInconsistent;
+    }
+  }
+  return RecognitionReason::Accepted;
+}
+
+}  // namespace
+
 Recognition recognize(const cv::Mat& image, double zoom, const ObjectModel& object,
                       const CameraModel& camera, const VisionOptions& options,
-                      const SiftFeatures* image_features, bool skip_sanity, double tilt_rad) {
+                      const SiftFeatures* image_features, bool skip_sanity, double tilt_rad,
+                      std::optional<double> expected_distance_m) {
   Recognition out;
   out.training_features = static_cast<int>(object.sift.size());
+  out.expected_distance_m = expected_distance_m;
   out.sanity_similarity = image_similarity(image, object.rfch);
   out.sanity_passed = out.sanity_similarity >= options.sanity_check_factor * object.threshold;
+  out.reason = RecognitionReason::SanityFailed;
   if (!out.sanity_passed && !skip_sanity) return out;
   SiftFeatures own;
   if (image_features == nullptr) {
@@ -74,30 +173,56 @@ Recognition recognize(const cv::Mat& image, double zoom, const ObjectModel& obje
     image_features = &own;
   }
   std::vector<SiftMatch> matches = match_sift(object.sift, *image_features, options.sift_ratio);
-  if (options.geometric_check) matches = geometric_inliers(matches, object, options, &out.outline);
+  out.ratio_matches = static_cast<int>(matches.size());
+  cv::Mat h;
+  if (options.geometric_check) {
+    matches = geometric_inliers(matches, object, options, &out.outline, &h);
+    out.inliers = distinct_matches(matches);
+  }
   out.matches = static_cast<int>(matches.size());
   out.fraction =
       out.training_features > 0 ? static_cast<double>(out.matches) / out.training_features : 0.0;
-  out.found = out.matches > 0 && out.fraction >= options.recognition_fraction;
+  if (out.ratio_matches < options.recognition_min_matches) {
+    out.reason = RecognitionReason::TooFewMatches;
+  } else if (!options.geometric_check) {
+    // The paper's rule, kept without the geometric check (nothing else then tells chance matches
+    // from the object's).
+    out.reason = out.fraction >= options.recognition_fraction ? RecognitionReason::Accepted
+                                                              : RecognitionReason::FractionTooLow;
+  } else if (out.inliers < options.recognition_min_inliers) {
+    out.reason = RecognitionReason::TooFewInliers;
+  } else {
+    out.reason = check_outline(out, object, image, camera, zoom, tilt_rad, options);
+  }
+  out.found = out.reason == RecognitionReason::Accepted;
   if (!matches.empty()) {
     cv::Point2d sum(0, 0);
     for (const auto& m : matches) sum += cv::Point2d(m.image_point);
     out.image_point = sum / static_cast<double>(matches.size());
   }
-  if (!out.outline.empty()) {
-    cv::Point2d c(0, 0);
-    for (const auto& p : out.outline) c += cv::Point2d(p);
-    out.image_point = c / 4.0;
+  if (out.found && !h.empty()) {
+    // The training region's centre mapped by the inliers' homography: the object's centre even
+    // when the inliers cluster on one part of it or the frame shows only a part.
+    const cv::Rect& r = object.roi;
+    std::vector<cv::Point2f> c{{r.x + r.width / 2.0f, r.y + r.height / 2.0f}}, mapped;
+    cv::perspectiveTransform(c, mapped, h);
+    if (std::isfinite(mapped[0].x) && std::isfinite(mapped[0].y)) out.image_point = mapped[0];
   }
+  if (!out.found) return out;
   out.distance = estimate_distance_from_sift(matches, object.width_m, object.roi.width, image.cols,
                                              camera.hfov_rad(zoom), options);
-  if (auto d = distance_from_outline(out.outline, object, camera.focal_px(zoom), tilt_rad);
-      d && out.distance && out.matches >= options.sift_adequate_matches) {
+  // A SIFT distance from a handful of matches (the paper's "rough" one, from 4) moved objects
+  // metres away: below the minimum the estimate that led here stands.
+  if (out.distance && out.distance->matches < options.sift_distance_min_inliers) {
+    out.distance.reset();
+  }
+  if (out.outline_distance_m && out.distance && out.inliers >= options.sift_distance_min_inliers) {
     // The homography maps the whole training region: its size in the image measures the
     // distance far better than the median of single keypoints' scale ratios (a keypoint's
     // scale is quantized and biased by which scales survive matching).
-    out.distance->distance_m = *d;
-    out.distance->apparent_width_px = object.width_m * camera.focal_px(zoom) / *d;
+    out.distance->distance_m = *out.outline_distance_m;
+    out.distance->apparent_width_px =
+        object.width_m * camera.focal_px(zoom) / *out.outline_distance_m;
   }
   return out;
 }

@@ -1,9 +1,13 @@
 // Recognition (paper 3.5): an RFCH sanity check on the whole zoomed image, then SIFT matching;
-// the object is found when its matches reach a fraction (5%) of its training features. Beyond the
-// paper: an optional geometric check (homography with RANSAC) keeping only matches on one plane.
+// the paper finds the object when its matches reach a fraction (5%) of its training features.
+// Beyond the paper, with the geometric check (homography with RANSAC), the decision does not
+// depend on how many features the training photo happens to have: enough matches, enough of them
+// on one plane, and the training region's outline mapped by that plane convex, of sensible area
+// and aspect, and of a size that fits the object's distance. Every decision carries its reason.
 #pragma once
 
 #include <optional>
+#include <string>
 #include <vector>
 
 #include <opencv2/core.hpp>
@@ -16,32 +20,65 @@
 
 namespace lookout::vision {
 
+// Why a candidate was accepted or refused, the first rule it failed.
+enum class RecognitionReason {
+  Accepted,
+  SanityFailed,       // RFCH similarity of the whole image under the sanity check's
+  TooFewMatches,      // fewer than recognition_min_matches after the ratio test
+  FractionTooLow,     // without the geometric check: the paper's recognition_fraction rule
+  TooFewInliers,      // fewer than recognition_min_inliers distinct matches on one homography
+  OutlineNotConvex,   // the mapped outline is twisted, non-convex, mirrored or not finite
+  OutlineArea,        // ... smaller than recognition_min_outline_px or far larger than the image
+  OutlineAspect,      // ... its aspect differs from the training region's too much
+  ScaleInconsistent,  // ... its size puts the object too far from the estimated distance
+};
+const char* to_string(RecognitionReason reason);
+
 struct Recognition {
   bool found = false;
+  RecognitionReason reason = RecognitionReason::SanityFailed;
   bool sanity_passed = false;
   double sanity_similarity = 0.0;  // RFCH similarity of the whole image
+  int ratio_matches = 0;           // after the ratio test
   int matches = 0;                 // after the ratio test (and the geometric check if on)
+  int inliers = 0;                 // distinct correspondences among them (geometric check only)
   int training_features = 0;
   double fraction = 0.0;                     // matches / training_features
-  std::optional<DistanceEstimate> distance;  // SIFT scale ratios (paper 3.3.2)
+  std::optional<DistanceEstimate> distance;  // SIFT (paper 3.3.2) backed by enough inliers
   cv::Point2d image_point;                   // centre of the object in the image
   std::vector<cv::Point2f> outline;          // training ROI corners mapped (geometric check only)
+  double outline_area_px = 0.0;              // area of the outline
+  double aspect_change = 0.0;  // outline's width/height over the training region's (>= 1)
+  std::optional<double> outline_distance_m;   // distance_from_outline
+  std::optional<double> expected_distance_m;  // the estimate it was checked against
 };
+
+// One line for logs: the decision, its reason and the counts behind it.
+std::string describe(const Recognition& recognition);
 
 // `image_features` may be given when already extracted from `image`. Set `skip_sanity` to run
 // SIFT regardless of the RFCH check (it is still computed and reported). With the geometric
 // check, the distance comes from the size of the mapped outline (distance_from_outline) when
-// enough matches agree; `tilt_rad` is the camera's tilt for it.
+// enough inliers agree; `tilt_rad` is the camera's tilt for it; `expected_distance_m` (the
+// estimate that led to this frame, when there is one) is what the outline's size is checked
+// against.
 Recognition recognize(const cv::Mat& image, double zoom, const ObjectModel& object,
                       const CameraModel& camera, const VisionOptions& options,
                       const SiftFeatures* image_features = nullptr, bool skip_sanity = false,
-                      double tilt_rad = 0.0);
+                      double tilt_rad = 0.0,
+                      std::optional<double> expected_distance_m = std::nullopt);
 
 // The matches consistent with one homography (RANSAC, options.ransac_reprojection_px), and the
-// training region's outline mapped by it when `outline` is given; empty below 4 matches.
+// training region's outline mapped by it when `outline` is given, the homography itself when
+// `homography` is; empty below 4 matches.
 std::vector<SiftMatch> geometric_inliers(const std::vector<SiftMatch>& matches,
                                          const ObjectModel& object, const VisionOptions& options,
-                                         std::vector<cv::Point2f>* outline = nullptr);
+                                         std::vector<cv::Point2f>* outline = nullptr,
+                                         cv::Mat* homography = nullptr);
+
+// Matches at distinct places: SIFT gives several keys at one point (one per orientation), and
+// their matches are one piece of evidence, not several.
+int distinct_matches(const std::vector<SiftMatch>& matches);
 
 // Depth of an upright object's front face from its outline in the image (corners top-left,
 // top-right, bottom-right, bottom-left): f * H * cos(tilt) / mean vertical edge, or

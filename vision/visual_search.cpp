@@ -87,12 +87,19 @@ void VisualSearch::recognize_in(const Task& task, const PendingObject& object, c
                                 const std::optional<DistanceEstimate>& estimate, double final_zoom,
                                 const FrameSift& features) {
   const ObjectModel& model = db_.get(object.name);
+  // The outline's size is checked against the estimate that led to this frame.
+  std::optional<double> expected;
+  if (estimate) {
+    expected = estimate->distance_m;
+  } else if (object.previous) {
+    expected = object.previous->distance_m;
+  }
   Recognition rec = recognize(frame.image, frame.camera.zoom, model, camera_model_, options_,
-                              &features(false), false, frame.camera.tilt_rad);
+                              &features(false), false, frame.camera.tilt_rad, expected);
   if (rec.sanity_passed && !rec.found && options_.sift_coarse_frames) {
     // The finest keys are only in the doubled frame: an object they alone recognize.
     rec = recognize(frame.image, frame.camera.zoom, model, camera_model_, options_, &features(true),
-                    false, frame.camera.tilt_rad);
+                    false, frame.camera.tilt_rad, expected);
   }
   Transition t{task.request.id,   task.request.step, object.name, Decision::Recognized,
                frame.camera.zoom, final_zoom,        estimate,    std::nullopt};
@@ -280,8 +287,11 @@ void VisualSearch::process(const Frame& frame) {
           matches = geometric_inliers(matches, model, options_);
           if (static_cast<int>(matches.size()) < options_.sift_adequate_matches) matches.clear();
         }
-        return estimate_distance_from_sift(matches, model.width_m, model.roi.width,
-                                           image_size.width, hfov, options_);
+        auto ds = estimate_distance_from_sift(matches, model.width_m, model.roi.width,
+                                              image_size.width, hfov, options_);
+        // A few matches' median moved objects metres away (sift_distance_min_inliers).
+        if (ds && ds->matches < options_.sift_distance_min_inliers) ds.reset();
+        return ds;
       };
       if (const auto ds = sift_distance()) {
         d = *ds;

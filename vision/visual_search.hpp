@@ -62,7 +62,7 @@ enum class Decision {
   RepeatMiddle,     // middle -> middle: not within 1.8x of the new desired middle zoom
   ToFinal,          // middle -> final
   SanityFailed,     // recognition: RFCH check on the whole image failed, SIFT not run
-  NotRecognized,    // recognition: too few SIFT matches
+  NotRecognized,    // recognition refused by SIFT (Recognition::reason says why)
   Recognized,
 };
 const char* to_string(Decision decision);

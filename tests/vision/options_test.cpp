@@ -58,6 +58,28 @@ TEST(VisionOptions, ValidateNamesTheKeyAndTheRange) {
   VisionOptions r;
   r.sift_rough_matches = 11;  // above the adequate count
   EXPECT_THROW(r.validate(), std::invalid_argument);
+  VisionOptions h;
+  h.recognition_min_inliers = 3;  // a homography fits any 4 matches
+  EXPECT_THROW(h.validate(), std::invalid_argument);
+  VisionOptions d;
+  d.recognition_max_distance_ratio = 0.5;  // a factor is at least 1 (0: off)
+  EXPECT_THROW(d.validate(), std::invalid_argument);
+  d.recognition_max_distance_ratio = 0.0;
+  EXPECT_NO_THROW(d.validate());
+  VisionOptions a;
+  a.recognition_max_aspect_change = 0.9;
+  EXPECT_THROW(a.validate(), std::invalid_argument);
+}
+
+TEST(VisionOptions, RecognitionDefaultsDoNotDependOnTrainingFeatures) {
+  const VisionOptions o;
+  EXPECT_EQ(o.recognition_min_matches, 6);
+  EXPECT_EQ(o.recognition_min_inliers, 6);
+  EXPECT_DOUBLE_EQ(o.recognition_min_outline_px, 100.0);
+  EXPECT_DOUBLE_EQ(o.recognition_max_outline_image_area, 16.0);
+  EXPECT_DOUBLE_EQ(o.recognition_max_aspect_change, 3.0);
+  EXPECT_DOUBLE_EQ(o.recognition_max_distance_ratio, 3.0);
+  EXPECT_EQ(o.sift_distance_min_inliers, 10);
 }
 
 std::filesystem::path write_yaml(const std::string& name, const std::string& text) {
@@ -85,8 +107,18 @@ TEST(LoadVisionOptions, ReadsNestedKeysAndKeepsDefaults) {
       "  fields:\n    scales_px: [1.5]\n    intensity_weight: 0.5\nthreshold:\n  blend: 0.5\n"
       "distance_vote_mass_max_box_cells: 5\ndistance_vote_mass_full_cell_vote: 0.3\n"
       "distance_label_region_margin_cells: -1\nhypothesis_strongest_fraction: 0\n"
-      "hypothesis_frame_weight: 0\n");
+      "hypothesis_frame_weight: 0\n"
+      "recognition_min_matches: 9\nrecognition_min_inliers: 7\nrecognition_min_outline_px: 50\n"
+      "recognition_max_outline_image_area: 4\nrecognition_max_aspect_change: 2.5\n"
+      "recognition_max_distance_ratio: 2\nsift_distance_min_inliers: 12\n");
   const VisionOptions o = load_vision_options(p);
+  EXPECT_EQ(o.recognition_min_matches, 9);
+  EXPECT_EQ(o.recognition_min_inliers, 7);
+  EXPECT_DOUBLE_EQ(o.recognition_min_outline_px, 50.0);
+  EXPECT_DOUBLE_EQ(o.recognition_max_outline_image_area, 4.0);
+  EXPECT_DOUBLE_EQ(o.recognition_max_aspect_change, 2.5);
+  EXPECT_DOUBLE_EQ(o.recognition_max_distance_ratio, 2.0);
+  EXPECT_EQ(o.sift_distance_min_inliers, 12);
   EXPECT_EQ(o.vote_cell_px, 10);
   EXPECT_TRUE(o.geometric_check);
   EXPECT_EQ(o.rfch.clusters, 40);
