@@ -384,6 +384,36 @@ TEST(SimulatorComponentTest, ReportedPoseCarriesTheLocalizationsErrorAndFramesTh
   EXPECT_LT(sigma_theta, 2.7 * kDeg);
 }
 
+// A pose goal is where the robot believes it should be: turning in place at the pose it reports
+// works however far that is from the node, and it then reports the heading it was asked for.
+TEST(SimulatorComponentTest, PoseGoalsAreTakenInTheRobotsOwnEstimate) {
+  auto c = Context::create();
+  auto sim = std::make_shared<Simulator>(
+      sim_options(c, {{"pose_error_xy", "0.3"}, {"pose_error_theta_deg", "5"}}));
+  Client client(c);
+  Executor ex(c);
+  ex.add_node(sim);
+  ex.add_node(client.node);
+  client.go(1, 2);
+  ASSERT_TRUE(ex.spin_until([&] { return client.last_base(1, BaseState::ARRIVED); }, 10s));
+  const BaseState at_node = *client.last_base(1, BaseState::ARRIVED);
+  const Eigen::Vector2d node = sim->world().graph.find(2)->position;
+  // Farther from the node than pose_goal_tolerance (0.1 m): a goal in true coordinates would fail.
+  ASSERT_GT((Eigen::Vector2d(at_node.pose.x, at_node.pose.y) - node).norm(), 0.1);
+  client.go(2, -1, at_node.pose.x, at_node.pose.y, 1.0);
+  ASSERT_TRUE(ex.spin_until(
+      [&] {
+        return client.last_base(2, BaseState::ARRIVED) || client.last_base(2, BaseState::FAILED);
+      },
+      10s));
+  ASSERT_TRUE(client.last_base(2, BaseState::ARRIVED))
+      << client.last_base(2, BaseState::FAILED)->error;
+  const BaseState& turned = *client.last_base(2, BaseState::ARRIVED);
+  EXPECT_EQ(turned.node_id, 2);
+  EXPECT_NEAR(turned.pose.theta, 1.0, 1e-9);
+  EXPECT_NEAR(turned.pose.x, at_node.pose.x, 1e-12);  // the error is held while it stands
+}
+
 TEST(SimulatorComponentTest, NanAndOutOfRangePtzCommandsAreRejectedWithoutACrash) {
   auto c = Context::create();
   auto sim = std::make_shared<Simulator>(sim_options(c));

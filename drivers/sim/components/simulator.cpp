@@ -380,11 +380,13 @@ std::optional<int> Simulator::goal_node_locked(const lookout_msgs::msg::NavGoal&
     error = "the goal pose is not finite";
     return std::nullopt;
   }
-  // The simulated base drives along graph edges only: a pose goal must be at a node.
+  // The simulated base drives along graph edges only: a pose goal must be at a node. The goal is
+  // where the robot believes it should be, so it ends where its localization's error puts it.
+  const Eigen::Vector2d goal(g.pose.x - pose_error_.x, g.pose.y - pose_error_.y);
   const NavNode* best = nullptr;
   double best_d = std::numeric_limits<double>::infinity();
   for (const auto& n : robot_->world().graph.nodes) {
-    const double d = (n.position - Eigen::Vector2d(g.pose.x, g.pose.y)).norm();
+    const double d = (n.position - goal).norm();
     if (d < best_d) {
       best_d = d;
       best = &n;
@@ -414,7 +416,7 @@ void Simulator::on_goal(const lookout_msgs::msg::NavGoal& g) {
       out = robot_->drive_to(*node);
       error = out.error;
       // A pose goal's heading: the base turns in place once there.
-      if (out.accepted && g.node_id < 0) robot_->face(g.pose.theta);
+      if (out.accepted && g.node_id < 0) robot_->face(g.pose.theta - pose_error_.theta);
     }
     goal_id_ = g.goal_id;
     if (!node || !out.accepted) {
