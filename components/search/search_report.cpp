@@ -117,6 +117,14 @@ nlohmann::json results_json(const SearchRecord& r) {
     }
     j["found"].push_back(o);
   }
+  // Where every placed object truly is (simulator runs only), so that an evaluation can tell the
+  // objects missed from those that were never there (`lookout eval search`).
+  if (!truth.empty()) {
+    j["ground_truth"] = nlohmann::json::array();
+    for (const auto& [name, position] : truth) {
+      j["ground_truth"].push_back({{"object", name}, {"true_position", position}});
+    }
+  }
   return j;
 }
 

@@ -80,6 +80,24 @@ TEST(SearchReport, ResultsJsonHasTheDocumentedKeys) {
   }
 }
 
+// With the simulator's ground truth: the error of each find, and where every placed object is,
+// found or not (what `lookout eval search` tells missed from absent objects by).
+TEST(SearchReport, ResultsJsonCarriesTheGroundTruthWhenThereIsOne) {
+  SearchRecord r = a_record();
+  EXPECT_FALSE(results_json(r).contains("ground_truth"));
+  const std::string truth =
+      "objects:\n"
+      "  - {name: book, centre: [1, 2, 0.4], front_centre: [1, 2.1, 0.5]}\n"
+      "  - {name: cup, centre: [3, 1, 0.8], front_centre: [3, 1.05, 0.8]}\n";
+  r.ground_truth = &truth;
+  const auto j = results_json(r);
+  EXPECT_NEAR(j["found"][0]["error_m"].get<double>(), 0.1, 1e-9);
+  ASSERT_EQ(j["ground_truth"].size(), 2u);
+  EXPECT_EQ(j["ground_truth"][0]["object"], "book");
+  EXPECT_EQ(j["ground_truth"][1]["object"], "cup");
+  EXPECT_EQ(j["ground_truth"][1]["true_position"][1].get<double>(), 1.05);
+}
+
 // What --resume reads back is what was written: request, finds, views searched, counts.
 TEST(SearchReport, ResultsFileReadsBackForResume) {
   const fs::path dir = fs::temp_directory_path() / ("lookout-resume-" + std::to_string(getpid()));

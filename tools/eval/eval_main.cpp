@@ -1,19 +1,24 @@
 // lookout-eval: evaluations on the simulator. `lookout eval vision` runs the paper's vision
 // evaluation (sections 4.1 and 4.2; tools/eval/vision_eval.hpp): Markdown tables on stdout,
-// progress on stderr, optional PNG plots of Figures 7 to 10 and a JSON file.
+// progress on stderr, optional PNG plots of Figures 7 to 10 and a JSON file. `lookout eval
+// search` reports on finished whole searches (tools/eval/search_eval.hpp; the runs are made by
+// launch_scripts/eval_search.sh).
 //
+//   lookout eval search [--json FILE] [--found-m M] [--wrong-m M] RUN_DIR...
 //   lookout eval vision [--worlds DIR] [--png DIR] [--json FILE] [--options FILE]
 //                       [--world NAME]... [--objects A,B] [--nodes 1,2] [--images N]
 //                       [--hand T] [--stride PX] [--scales 1,0.5] [--tolerance F]
 //                       [--label-fraction F] [--seed N] [--quick]
 //                       [--from-nodes]
 #include <exception>
+#include <fstream>
 #include <iostream>
 #include <sstream>
 #include <string>
 #include <vector>
 
 #include "tools/cli.hpp"
+#include "tools/eval/search_eval.hpp"
 #include "tools/eval/vision_eval.hpp"
 #include "vision/options.hpp"
 
@@ -42,7 +47,14 @@ constexpr const char* kUsage =
     "rfch.frame_background_weight\n"
     "  --seed N        perturbation seed (default 0, the figures in docs/EVALUATION.md)\n"
     "  --quick         detection and distance only (no recognition, no whole search)\n"
-    "  --from-nodes    robot at the nodes (centre line), not straight in front of each object\n";
+    "  --from-nodes    robot at the nodes (centre line), not straight in front of each object\n"
+    "usage: lookout eval search [--json FILE] [--found-m M] [--wrong-m M] RUN_DIR...\n"
+    "  RUN_DIR         a finished simulated search's run folder (its results.json); its\n"
+    "                  exhaustive/ subfolder, when there is one, is the baseline of the same "
+    "world\n"
+    "  --found-m M     a find within M of the truth is found (default 0.15)\n"
+    "  --wrong-m M     a find farther than M is a wrong report (default 0.30)\n"
+    "  --json FILE     every outcome as JSON\n";
 
 int usage(const std::string& error) {
   std::cerr << "lookout eval: " << error << "\n" << kUsage;
@@ -61,6 +73,51 @@ std::vector<std::string> split(const std::string& flag, const std::string& text)
   return out;
 }
 
+// lookout eval search: a Markdown report on stdout (and JSON) over the runs given.
+int evaluate_searches(int argc, char** argv) {
+  lookout::tools::SearchEvalThresholds thresholds;
+  std::string json;
+  std::vector<std::string> dirs;
+  try {
+    for (int i = 2; i < argc; ++i) {
+      const std::string flag = argv[i];
+      if (flag.rfind("--", 0) != 0) {
+        dirs.push_back(flag);
+        continue;
+      }
+      if (i + 1 >= argc) return usage(flag + " needs a value");
+      const std::string value = argv[++i];
+      if (flag == "--json") {
+        json = value;
+      } else if (flag == "--found-m") {
+        thresholds.found_m = lookout::tools::parse_number(flag, value);
+      } else if (flag == "--wrong-m") {
+        thresholds.wrong_m = lookout::tools::parse_number(flag, value);
+      } else {
+        return usage("unknown flag " + flag);
+      }
+    }
+    if (dirs.empty()) return usage("search: which run folders?");
+    if (!(thresholds.found_m > 0 && thresholds.found_m <= thresholds.wrong_m))
+      return usage("--found-m must be positive and at most --wrong-m");
+    std::vector<lookout::tools::RunEvaluation> runs;
+    for (const auto& d : dirs) runs.push_back(lookout::tools::evaluate_run(d, thresholds));
+    lookout::tools::write_search_report(runs, thresholds, std::cout);
+    if (!json.empty()) {
+      std::ofstream out(json);
+      out << lookout::tools::search_report_json(runs).dump(2) << "\n";
+      if (!out.flush()) {
+        std::cerr << "lookout eval: cannot write " << json << "\n";
+        return 1;
+      }
+    }
+  } catch (const std::invalid_argument& e) {
+    std::cerr << "lookout eval: " << e.what() << "\n";
+    return 1;
+  }
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -71,6 +128,7 @@ int main(int argc, char** argv) {
     std::cout << kUsage;
     return 0;
   }
+  if (what == "search") return evaluate_searches(argc, argv);
   if (what != "vision")
     return usage(what.empty() ? "what to evaluate?" : "unknown evaluation '" + what + "'");
   lookout::tools::VisionEvalConfig config;
