@@ -62,3 +62,15 @@ if(TARGET lookout_search_components)
                              LOOKOUT_OBJECTS_TOOL="$<TARGET_FILE:lookout-objects>")
   add_dependencies(integration_soak_test lookout_container lookout-search lookout-objects)
 endif()
+
+# A whole search on a small generated world with its absent object (issue 23): it ends, and never
+# reports what the world does not hold. About 6 s.
+if(TARGET lookout_search_components AND TARGET lookout-world)
+  lookout_add_gtest(integration_generated_world_test SOURCES generated_world_test.cpp
+                    LIBS lookout_runtime nlohmann_json::nlohmann_json TIMEOUT 300
+                    LABELS integration)
+  target_compile_definitions(integration_generated_world_test PRIVATE ${tools_defs}
+                             LOOKOUT_SOURCE_DIR_PATH="${PROJECT_SOURCE_DIR}"
+                             LOOKOUT_WORLD_TOOL="$<TARGET_FILE:lookout-world>")
+  add_dependencies(integration_generated_world_test lookout_container lookout-world)
+endif()
