@@ -487,7 +487,7 @@ bool connect_graph(Layout& w) {
         if (find_set(parent, a) == find_set(parent, b) || has_edge(a, b)) continue;
         const Node &na = w.nodes[static_cast<std::size_t>(a)],
                    &nb = w.nodes[static_cast<std::size_t>(b)];
-        if (na.door || nb.door) continue;
+        if (na.door || nb.door || na.room != nb.room) continue;  // rooms meet at doors only
         const double dist = (na.p - nb.p).norm();
         if (dist < best_d && edge_clear(w, na.p, nb.p)) best_a = a, best_b = b, best_d = dist;
       }

@@ -4,3 +4,12 @@ lookout_add_gtest(sim_world_generator_test SOURCES ${CMAKE_CURRENT_LIST_DIR}/wor
                   LIBS lookout_sim_generator lookout_vision)
 target_compile_definitions(sim_world_generator_test
                            PRIVATE LOOKOUT_TEST_WORK_DIR="${CMAKE_CURRENT_BINARY_DIR}/world_generator")
+
+# The same worlds as the planner sees them (its line map, occupancy grid and rooms).
+if(TARGET lookout_sim_planning)
+  lookout_add_gtest(sim_world_generator_planning_test
+                    SOURCES ${CMAKE_CURRENT_LIST_DIR}/world_generator_planning_test.cpp
+                    LIBS lookout_sim_generator lookout_sim_planning)
+  target_compile_definitions(sim_world_generator_planning_test
+                             PRIVATE LOOKOUT_TEST_WORK_DIR="${CMAKE_CURRENT_BINARY_DIR}/world_generator")
+endif()
