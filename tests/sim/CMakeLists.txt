@@ -1,5 +1,8 @@
-# Generated worlds (issue 23): drivers/sim/world_generator.hpp. Added from tests/tools (the tests
-# of `lookout world generate`) until tests/CMakeLists.txt lists this folder.
+# Generated worlds (issue 23): drivers/sim/world_generator.hpp (the simulator's components and
+# world library are tested in tests/drivers; `lookout world generate` in tests/tools).
+if(NOT TARGET lookout_sim_generator)
+  return()
+endif()
 lookout_add_gtest(sim_world_generator_test SOURCES ${CMAKE_CURRENT_LIST_DIR}/world_generator_test.cpp
                   LIBS lookout_sim_generator lookout_vision)
 target_compile_definitions(sim_world_generator_test

@@ -7,11 +7,10 @@ if(TARGET lookout-detect AND TARGET lookout-train)
 endif()
 
 # `lookout world generate` (issue 23): bad arguments exit 2, good ones write the world and its
-# objects file, deterministically; and the generator library's own tests (tests/sim).
+# objects file, deterministically (the generator library's own tests are in tests/sim).
 if(TARGET lookout-world)
   add_test(NAME tools_world_generate
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/world_generate_test.sh ${PROJECT_BINARY_DIR}/tools
                    ${CMAKE_CURRENT_BINARY_DIR}/world_generate)
   set_tests_properties(tools_world_generate PROPERTIES TIMEOUT 120)
-  add_subdirectory(${PROJECT_SOURCE_DIR}/tests/sim ${PROJECT_BINARY_DIR}/tests/sim)
 endif()
