@@ -235,36 +235,43 @@ struct VisionOptions {
   double recognition_fraction = 0.05;
   double sift_ratio = 0.8;  // Lowe's ratio test
   // Beyond the paper: at least this many matches after the ratio test, whatever the training
-  // photo's feature count (a homography fits any 4, so fewer prove nothing). 6: the evaluation's
-  // 1x recognitions on eval_wall/eval_office (development seeds 0 and 1) keep their rate, and the
-  // wrong-object trials' chance matches stay under it (docs/EVALUATION.md, "Recognition that
-  // holds up").
+  // photo's feature count (a homography fits any 4, so fewer prove nothing).
   int recognition_min_matches = 6;
   // With the geometric check: at least this many matches at distinct places on one homography
   // (RANSAC, ransac_reprojection_px); SIFT's several keys at one point count once. Chance matches
-  // in a frame of another object reach 4-5 (every 4 fit exactly); true ones at the final zoom
-  // reach dozens. Tuned with recognition_min_matches, same evaluation.
+  // of 15 opencv-doc photos trained as objects in frames of 18 other scenes reached 4-5 (every 4
+  // fit exactly; the paper's 5% accepted 71 of those frames), true ones dozens at the final zoom.
+  // With 4 (and 4 matches) the evaluation's 1x recognitions on eval_office and eval_wall (seed 0)
+  // reported 18 and 2 wrong objects of 662 trials each, with 6 none (docs/EVALUATION.md,
+  // "Recognition that holds up").
   int recognition_min_inliers = 6;
   // With the geometric check, the training region's outline mapped by the homography must be
   // convex, not mirrored, of at least this area (px^2; a 10 x 10 px object is below what RFCH
   // detects, paper 3.2's cell is 15 px) and at most recognition_max_outline_image_area times the
   // image's (a frame zoomed past the object shows a part of it, retake_zoom_factor; more than 16
-  // images' worth is a degenerate homography).
+  // images' worth is a degenerate homography). Not tuned: no true recognition of the evaluation
+  // comes near either bound.
   double recognition_min_outline_px = 100.0;
   double recognition_max_outline_image_area = 16.0;
   // ... its width/height at most this many times the training region's, or its inverse: an
   // upright face seen 70 degrees off axis narrows 3x; a homography of chance matches is far
-  // stranger.
+  // stranger. Not tuned.
   double recognition_max_aspect_change = 3.0;
   // ... and the distance its size gives (distance_from_outline) within this factor of the
-  // estimate that led to the frame (vote matrix or SIFT; their median errors are 4-40%,
-  // docs/EVALUATION.md), so that a chance plane far too large or small for the object is refused.
-  // 0: not checked.
+  // estimate that led to the frame (vote matrix or SIFT), so that a plane of chance matches far
+  // too large or small for the object is refused; a refused one is looked at once more at the
+  // zoom that fits the outline's distance (VisualSearch), since the estimate may be the wrong
+  // one. 0: not checked. On the evaluation's office (seed 0) with 0 or 5 a wrong plane reported
+  // the rice 10.3 m off at 4 m; with 3 none, and with the second look all objects found that were
+  // found before, and one more (docs/EVALUATION.md, "Recognition that holds up").
   double recognition_max_distance_ratio = 3.0;
-  // Beyond the paper: a recognition's SIFT distance (paper 3.3.2, and the outline's) replaces the
-  // estimate that led to the frame only when this many matches on one homography back it, and
-  // the middle step's SIFT distance likewise: the paper's "rough" estimate from 4
-  // (sift_rough_matches) reported objects metres away on unseen worlds (issue 23).
+  // Beyond the paper: the median of keypoint scale ratios (paper 3.3.2) gives a recognition's or
+  // the middle step's distance only when this many matches on one homography back it: the
+  // paper's "rough" estimate from 4 (sift_rough_matches) reported objects metres away on unseen
+  // worlds (issue 23). With the geometric check a recognition's distance is its verified
+  // outline's (Adequate from this many inliers, else Rough): with the vote matrix's estimate
+  // instead, recognitions from 6-9 inliers put office_room's mousepad 2.4 m and three_rooms' cup
+  // 0.8 m off. 10: the paper's "adequate" count.
   int sift_distance_min_inliers = 10;
   // Beyond the paper, for speed: the three-step search describes a frame by SIFT from the frame's
   // own resolution (a quarter of the cost of Lowe's doubled image, extract_sift) for its distance

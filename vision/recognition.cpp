@@ -216,10 +216,20 @@ Recognition recognize(const cv::Mat& image, double zoom, const ObjectModel& obje
   if (out.distance && out.distance->matches < options.sift_distance_min_inliers) {
     out.distance.reset();
   }
-  if (out.outline_distance_m && out.distance && out.inliers >= options.sift_distance_min_inliers) {
+  if (out.outline_distance_m) {
     // The homography maps the whole training region: its size in the image measures the
     // distance far better than the median of single keypoints' scale ratios (a keypoint's
-    // scale is quantized and biased by which scales survive matching).
+    // scale is quantized and biased by which scales survive matching), and it passed the checks
+    // above, the estimate's 3x among them. Without it a recognition from 6-9 inliers kept the
+    // vote matrix's estimate, 0.8-2.4 m off on office_room and three_rooms.
+    if (!out.distance) {
+      out.distance.emplace();
+      out.distance->method = DistanceEstimate::Method::Sift;
+      out.distance->matches = out.inliers;
+    }
+    out.distance->quality = out.inliers >= options.sift_distance_min_inliers
+                                ? DistanceEstimate::Quality::Adequate
+                                : DistanceEstimate::Quality::Rough;
     out.distance->distance_m = *out.outline_distance_m;
     out.distance->apparent_width_px =
         object.width_m * camera.focal_px(zoom) / *out.outline_distance_m;

@@ -126,6 +126,29 @@ void VisualSearch::recognize_in(const Task& task, const PendingObject& object, c
   };
   if (!rec.found) {
     transitions_.push_back(t);
+    if (rec.reason == RecognitionReason::ScaleInconsistent && rec.outline_distance_m &&
+        !task.retake) {
+      // A plane of the object's matches at a distance the estimate did not expect: the estimate
+      // may be the wrong one (office_room's rice at 2.5 m was estimated more than 3x too close).
+      // Looked at once more at the zoom that fits the outline's distance, where the object, if it
+      // is one, is recognized again with that distance to check against.
+      DistanceEstimate outline;
+      outline.method = DistanceEstimate::Method::Sift;
+      outline.quality = DistanceEstimate::Quality::Rough;
+      outline.distance_m = *rec.outline_distance_m;
+      outline.matches = rec.inliers;
+      const double fit_zoom =
+          required_magnification(outline.distance_m, model.width_m, model.height_m,
+                                 model.training_size_px(), camera_model_)
+              .magnification;
+      Task r;
+      r.retake = true;
+      r.request.camera = point_camera_at(frame.camera, rec.image_point, fit_zoom, camera_model_);
+      r.request.step = SearchStep::Final;
+      r.objects.push_back({object.name, outline});
+      push_request(std::move(r));
+      return;
+    }
     // Too little of the object for SIFT, perhaps: taken at Eq. 1's zoom.
     CameraState at_final = frame.camera;
     at_final.zoom = camera_model_.clamp_zoom(final_zoom);

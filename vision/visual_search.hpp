@@ -16,7 +16,9 @@
 // Eq. 1 zoom. The final step recognizes (3.5), and a recognized object is localized in the map and
 // dropped from every pending request. Beyond the paper, an object recognized in a frame zoomed
 // past 1.5x the Eq. 1 zoom of its distance (retake_zoom_factor) is taken once more at that zoom,
-// and that recognition, when there is one, replaces the first.
+// and that recognition, when there is one, replaces the first. An object refused because its
+// mapped outline puts it too far from the estimate (recognition_max_distance_ratio) is taken once
+// at the zoom that fits the outline's distance, checked against that distance.
 #pragma once
 
 #include <deque>

@@ -357,6 +357,16 @@ void Vision::publish_detections(const vision::Frame& frame,
   for (std::size_t i = a.transitions_seen; i < transitions.size(); ++i) {
     const auto& t = transitions[i];
     log_transition(frame, t);
+    // Why each candidate was accepted or refused: the library returns it, the component logs it.
+    if (t.recognition) {
+      if (t.recognition->found) {
+        logger().info("view {} frame {} (zoom {:.2f}): '{}' {}", a.request.view_id, a.images,
+                      frame.camera.zoom, t.object, vision::describe(*t.recognition));
+      } else {
+        logger().debug("view {} frame {} (zoom {:.2f}): '{}' {}", a.request.view_id, a.images,
+                       frame.camera.zoom, t.object, vision::describe(*t.recognition));
+      }
+    }
     if (!t.distance) continue;
     lookout_msgs::msg::Hypothesis h;
     h.object = t.object;

@@ -124,21 +124,30 @@ TEST(RecognitionDecision, AScaleInconsistentWithTheDistanceIsRefused) {
   EXPECT_TRUE(recognize(scene, 1.0, box, cam, unchecked, nullptr, true, 0.0, 2.5).found);
 }
 
-TEST(RecognitionDecision, ASiftDistanceNeedsEnoughInliers) {
+TEST(RecognitionDecision, FewInliersGiveTheOutlinesDistanceNotTheKeypointMedian) {
   // leuvenB at half size against leuvenA's training: the same facade, recognized from 6-9
-  // inliers, fewer than sift_distance_min_inliers: no SIFT distance, the estimate stands.
+  // inliers, fewer than sift_distance_min_inliers: the keypoints' median is not used, the
+  // verified outline's size is, as a rough estimate.
   const VisionOptions o = geometric();
   const ObjectModel facade = train("leuvenA.jpg", 2.0, o);
   const Recognition r =
       recognize(frame_of("leuvenB.jpg", 0.5), 1.0, facade, CameraModel(o), o, nullptr, true);
   ASSERT_TRUE(r.found) << describe(r);
   EXPECT_LT(r.inliers, o.sift_distance_min_inliers) << describe(r);
-  EXPECT_FALSE(r.distance.has_value()) << describe(r);
-  // At full size plenty back it.
+  ASSERT_TRUE(r.distance.has_value()) << describe(r);
+  ASSERT_TRUE(r.outline_distance_m.has_value());
+  EXPECT_EQ(r.distance->quality, DistanceEstimate::Quality::Rough);
+  EXPECT_DOUBLE_EQ(r.distance->distance_m, *r.outline_distance_m);
+  // At full size plenty back it, and the facade is nearer (half as far; the 6-9 inliers' outline
+  // reads it 0.73x, within the 3x check).
   const Recognition full =
       recognize(frame_of("leuvenB.jpg"), 1.0, facade, CameraModel(o), o, nullptr, true);
   ASSERT_TRUE(full.found) << describe(full);
-  EXPECT_TRUE(full.distance.has_value()) << describe(full);
+  ASSERT_TRUE(full.distance.has_value()) << describe(full);
+  EXPECT_EQ(full.distance->quality, DistanceEstimate::Quality::Adequate);
+  const double ratio = full.distance->distance_m / r.distance->distance_m;
+  EXPECT_GT(ratio, 0.35);
+  EXPECT_LT(ratio, 0.8);
 }
 
 TEST(RecognitionDecision, EveryReasonHasAName) {
