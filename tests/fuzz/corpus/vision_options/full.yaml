@@ -42,3 +42,10 @@ sift_adequate_matches: 20
 sift_rough_matches: 8
 geometric_check: 1
 ransac_reprojection_px: 5
+recognition_min_matches: 6
+recognition_min_inliers: 6
+recognition_min_outline_px: 100
+recognition_max_outline_image_area: 16
+recognition_max_aspect_change: 3
+recognition_max_distance_ratio: 3
+sift_distance_min_inliers: 10
