@@ -56,6 +56,7 @@ add_subdirectory(components)
 # Libraries that later work adds; each folder owns its CMakeLists.txt.
 add_subdirectory(planning)
 add_subdirectory(vision)
+add_subdirectory(localization)
 add_subdirectory(drivers)
 add_subdirectory(tools)
 # The search components wrap planning/, vision/ and the world parser, so they come after them.

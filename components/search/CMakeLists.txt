@@ -2,5 +2,6 @@
 # does (topics, map and objects files) and link no simulator library.
 lookout_add_component_library(lookout_search_components
   SOURCES conversions.cpp object_catalogue.cpp planner.cpp vision.cpp search_manager.cpp search_report.cpp
-  LIBS lookout_planning lookout_planning_octomap lookout_vision lookout_common
+          scan_localizer.cpp
+  LIBS lookout_planning lookout_planning_octomap lookout_localization lookout_vision lookout_common
        nlohmann_json::nlohmann_json)

@@ -16,7 +16,10 @@
 
 namespace lookout::search {
 
-planning::OccupancyGrid to_planning_grid(const nav_msgs::msg::OccupancyGrid& m, double cell_size) {
+namespace {
+
+// Throws std::invalid_argument on a map neither the planner nor scan matching can use.
+void check_map(const nav_msgs::msg::OccupancyGrid& m) {
   const auto& info = m.info;
   const double res = info.resolution;
   const auto& q = info.origin.orientation;
@@ -30,6 +33,19 @@ planning::OccupancyGrid to_planning_grid(const nav_msgs::msg::OccupancyGrid& m, 
   if (std::abs(q.x) > 1e-6 || std::abs(q.y) > 1e-6 || std::abs(q.z) > 1e-6) {
     throw std::invalid_argument("/map: a rotated origin is not supported");
   }
+}
+
+// ROS's trinary reading of a cell: at least 50 is occupied.
+bool occupied(int8_t v) {
+  return v >= 50;
+}
+
+}  // namespace
+
+planning::OccupancyGrid to_planning_grid(const nav_msgs::msg::OccupancyGrid& m, double cell_size) {
+  check_map(m);
+  const auto& info = m.info;
+  const double res = info.resolution;
   const Eigen::Vector2d origin(info.origin.position.x, info.origin.position.y);
   planning::BoundingBox box{origin, origin + Eigen::Vector2d(info.width * res, info.height * res)};
   planning::OccupancyGrid grid(box, cell_size, planning::CellState::kUnknown);
@@ -39,7 +55,7 @@ planning::OccupancyGrid to_planning_grid(const nav_msgs::msg::OccupancyGrid& m, 
       if (v < 0) continue;
       const auto c = grid.cell_at(origin + Eigen::Vector2d((i + 0.5) * res, (j + 0.5) * res));
       if (!c) continue;
-      if (v >= 50) {
+      if (occupied(v)) {
         grid.set_state(*c, planning::CellState::kOccupied);
       } else if (grid.state(*c) == planning::CellState::kUnknown) {
         grid.set_state(*c, planning::CellState::kFree);
@@ -47,6 +63,19 @@ planning::OccupancyGrid to_planning_grid(const nav_msgs::msg::OccupancyGrid& m, 
     }
   }
   return grid;
+}
+
+localization::OccupiedCells to_occupied_cells(const nav_msgs::msg::OccupancyGrid& m) {
+  check_map(m);
+  localization::OccupiedCells c;
+  c.resolution = m.info.resolution;
+  c.width = static_cast<int>(m.info.width);
+  c.height = static_cast<int>(m.info.height);
+  c.first_centre = {m.info.origin.position.x + c.resolution / 2,
+                    m.info.origin.position.y + c.resolution / 2};
+  c.occupied.reserve(m.data.size());
+  for (int8_t v : m.data) c.occupied.push_back(occupied(v));
+  return c;
 }
 
 planning::NavigationGraph to_planning_graph(const lookout_msgs::msg::NavGraph& g) {

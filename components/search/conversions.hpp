@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <memory>
 
+#include "localization/scan_matcher.hpp"
 #include "msg/lookout_msgs.hpp"
 #include "msg/nav_msgs.hpp"
 #include "msg/octomap_msgs.hpp"
@@ -22,6 +23,10 @@ namespace lookout::search {
 // lies in it is, else free when any is free, else unknown. Throws std::invalid_argument on a map
 // the planner cannot use.
 planning::OccupancyGrid to_planning_grid(const nav_msgs::msg::OccupancyGrid& map, double cell_size);
+
+// The map's occupied cells on its own raster (no resampling: scan matching is to the centimetre).
+// Throws std::invalid_argument as to_planning_grid does.
+localization::OccupiedCells to_occupied_cells(const nav_msgs::msg::OccupancyGrid& map);
 
 // Nodes and edges as they are; planning::validate checks them.
 planning::NavigationGraph to_planning_graph(const lookout_msgs::msg::NavGraph& graph);

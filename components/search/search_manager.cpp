@@ -3,6 +3,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <numbers>
 
 #include "components/runtime/registry.hpp"
@@ -62,6 +63,15 @@ SearchManager::SearchManager(const runtime::NodeOptions& o) : Node(o) {
       declare_parameter<double>("pan_limit_deg", 70.0,
                                 {"camera pan beyond which the base turns instead", 0, 180}) *
       std::numbers::pi / 180.0;
+  if (declare_parameter<bool>("pose_refinement", true,
+                              {"refine the pose estimate at each stop by matching a laser scan "
+                               "against /map, and place found objects from it"})) {
+    localizer_.emplace(localization::ScanMatchOptions{},
+                       declare_parameter<double>("laser_mount_forward", 0.0,
+                                                 {"metres the laser sits ahead of the base centre "
+                                                  "(its frame faces forward)",
+                                                  -2.0, 2.0}));
+  }
   if (models.empty()) reject_parameter("objects_file", "is required");
   const auto known = vision::load_objects_file(models);
   for (const auto& k : known) {
@@ -105,7 +115,20 @@ SearchManager::SearchManager(const runtime::NodeOptions& o) : Node(o) {
       "map", runtime::QosProfile::latched(), [this](const nav_msgs::msg::OccupancyGrid& m) {
         std::lock_guard lock(mutex_);
         map_ = m;
+        if (!localizer_) return;
+        try {
+          localizer_->set_map(m);
+        } catch (const std::invalid_argument& e) {
+          logger().warn("scan matching keeps its last map: {}", e.what());
+        }
       }));
+  if (localizer_) {
+    subscriptions_.push_back(create_subscription<sensor_msgs::msg::LaserScan>(
+        "scan", "sensor_data", [this](const sensor_msgs::msg::LaserScan& s) {
+          std::lock_guard lock(mutex_);
+          localizer_->add_scan(s);
+        }));
+  }
   subscriptions_.push_back(create_subscription<lookout_msgs::msg::NavGraph>(
       "nav_graph", runtime::QosProfile::latched(), [this](const lookout_msgs::msg::NavGraph& g) {
         std::lock_guard lock(mutex_);
@@ -307,6 +330,7 @@ void SearchManager::drive_to(int node, std::optional<double> heading) {
   auto goal = std::make_unique<lookout_msgs::msg::NavGoal>();
   goal->header.frame_id = "map";
   goal->goal_id = ++goal_id_;
+  rest_since_ = std::numeric_limits<double>::infinity();
   goal->node_id = node;
   if (heading) {
     // A pose goal at the node's position: the base only turns.
@@ -363,6 +387,10 @@ void SearchManager::on_base(const lookout_msgs::msg::BaseState& state) {
     path_nodes_.push_back(state.node_id);
   if ((state_ != State::kDriving && state_ != State::kTurning) || state.goal_id != goal_id_) return;
   using B = lookout_msgs::msg::BaseState;
+  if (state.status == B::ARRIVED && state.goal_id != arrived_goal_id_) {
+    arrived_goal_id_ = state.goal_id;
+    rest_since_ = runtime::to_seconds(state.header.stamp);
+  }
   if (state.status == B::ARRIVED) {
     if (state_ == State::kTurning) {
       look(*current_view_);
@@ -419,12 +447,16 @@ void SearchManager::on_result(const lookout_msgs::msg::LookResult& result) {
     auto it = std::find(sought_.begin(), sought_.end(), f.object);
     if (it == sought_.end()) continue;
     Found entry{f};
-    if (base_) entry.msg.robot_pose = base_->pose;
+    std::string placed;
+    if (base_) {
+      entry.msg.robot_pose = base_->pose;
+      if (localizer_) placed = place_from_refined_pose(entry.msg);
+    }
     entry.msg.robot_time = robot_time_;
     found_.push_back(entry);
-    logger().info("found '{}' at ({:.2f}, {:.2f}, {:.2f}) m, {:.2f} m away by {}", f.object,
-                  f.position.x, f.position.y, f.position.z, f.distance,
-                  idl::distance_method_name(f.distance_method));
+    logger().info("found '{}' at ({:.2f}, {:.2f}, {:.2f}) m, {:.2f} m away by {}{}", f.object,
+                  entry.msg.position.x, entry.msg.position.y, entry.msg.position.z, f.distance,
+                  idl::distance_method_name(f.distance_method), placed);
     found_pub_->publish(entry.msg);
     if (unique_.count(f.object)) {
       sought_.erase(it);
@@ -442,6 +474,27 @@ void SearchManager::on_result(const lookout_msgs::msg::LookResult& result) {
   }
   current_view_.reset();
   advance();
+}
+
+std::string SearchManager::place_from_refined_pose(lookout_msgs::msg::ObjectFound& found) {
+  const localization::ScanMatch& m = localizer_->refine(base_->pose, rest_since_);
+  if (!m.accepted) {
+    logger().debug("view {}: {}", found.view_id, m.describe());
+    return " (pose estimate kept: " + m.reason + ")";
+  }
+  const localization::Pose2D estimate{base_->pose.x, base_->pose.y, base_->pose.theta};
+  const Eigen::Vector3d p = localization::correct_point(
+      {found.position.x, found.position.y, found.position.z}, estimate, m.pose);
+  found.position.x = p.x();
+  found.position.y = p.y();
+  found.robot_pose.x = m.pose.x;
+  found.robot_pose.y = m.pose.y;
+  found.robot_pose.theta = m.pose.theta;
+  logger().debug("view {}: {}", found.view_id, m.describe());
+  return fmt::format(
+      " (pose refined by the laser: {:.3f} m, {:.2f} deg)",
+      std::hypot(m.pose.x - estimate.x, m.pose.y - estimate.y),
+      std::remainder(m.pose.theta - estimate.theta, 2 * std::numbers::pi) * 180 / std::numbers::pi);
 }
 
 void SearchManager::on_tick() {

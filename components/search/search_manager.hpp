@@ -7,7 +7,9 @@
 //               search/plan        lookout_msgs/ViewPlan        latched
 //               base/state         lookout_msgs/BaseState       default
 //               vision/result      lookout_msgs/LookResult      default
-//               map, nav_graph     for map.png (latched)
+//               map, nav_graph     for map.png and scan matching (latched)
+//               scan               sensor_msgs/LaserScan         sensor_data: the pose at each stop
+//                                  refined against the map (scan_localizer.hpp)
 //               sim/ground_truth   std_msgs/String (YAML); only for the report's error column
 //   publishes   planner/request    lookout_msgs/SearchRequest   default
 //               search/plan_update lookout_msgs/PlanUpdate      default
@@ -26,6 +28,7 @@
 #include <set>
 
 #include "components/runtime/node.hpp"
+#include "components/search/scan_localizer.hpp"
 #include "components/search/search_report.hpp"
 #include "msg/lookout_msgs.hpp"
 #include "msg/nav_msgs.hpp"
@@ -60,6 +63,8 @@ class SearchManager : public runtime::Node {
   void drive_to(int node, std::optional<double> heading);
   void look(const lookout_msgs::msg::PlannedView& view);
   void node_unreachable(int node, const std::string& why);
+  // Moves a find to where it lies seen from the pose the laser refines; says how, for the log.
+  std::string place_from_refined_pose(lookout_msgs::msg::ObjectFound& found);
   void finish(const std::string& why, bool failed = false);
   void publish_status(const std::string& message);
   // A plain record of the search so far, for the report (search_report.hpp).
@@ -80,6 +85,7 @@ class SearchManager : public runtime::Node {
   double result_timeout_ = 120.0;
   double goal_timeout_ = 60.0;
   double pan_limit_ = 1.2;
+  std::optional<ScanLocalizer> localizer_;  // without it (pose_refinement off) the estimate stands
 
   std::mutex mutex_;
   State state_ = State::kIdle;
@@ -98,7 +104,9 @@ class SearchManager : public runtime::Node {
   std::vector<int> unreachable_nodes_;
   std::vector<Found> found_;
   std::optional<lookout_msgs::msg::BaseState> base_;
-  std::vector<int> path_nodes_;  // the nodes the base stopped at, in order, from where it began
+  double rest_since_ = 0.0;       // robot time the base last stopped; +inf while it drives
+  uint32_t arrived_goal_id_ = 0;  // the goal that stop ended
+  std::vector<int> path_nodes_;   // the nodes the base stopped at, in order, from where it began
   int current_node_ = -1;
   uint32_t goal_id_ = 0;
   int goal_node_ = -1;

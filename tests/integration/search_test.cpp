@@ -32,7 +32,7 @@ std::string objects_file_of(const std::string& world_path, const std::filesystem
 }
 
 std::vector<std::string> search_args(const std::string& launch, const std::string& world,
-                                     const std::filesystem::path& run_dir) {
+                                     const std::filesystem::path& run_dir, bool true_pose = true) {
   const std::string w = kSource + "/launch_scripts/worlds/" + world;
   const std::string objects = objects_file_of(w, run_dir);
   std::vector<std::string> args{LOOKOUT_CONTAINER, kSource + "/launch_scripts/" + launch,
@@ -42,9 +42,12 @@ std::vector<std::string> search_args(const std::string& launch, const std::strin
                                 "--set",           "search.objects_file:=" + objects,
                                 "--set",           "search.run_dir:=" + run_dir.string()};
   // These searches measure the search's own localization, so the robot reports its true pose; the
-  // soak test searches with the simulator's localization error (its default).
-  args.insert(args.end(),
-              {"--set", "sim.pose_error_xy:=0", "--set", "sim.pose_error_theta_deg:=0"});
+  // soak test and PoseErrorIsTakenOutByTheLaser search with the simulator's localization error
+  // (its default).
+  if (true_pose) {
+    args.insert(args.end(),
+                {"--set", "sim.pose_error_xy:=0", "--set", "sim.pose_error_theta_deg:=0"});
+  }
   return args;
 }
 
@@ -131,6 +134,21 @@ TEST(Search, OfficeRoomFindsObjectsAndLocalizesThem) {
   const auto e = exhaustive_search("office_room.yaml");
   print_costs({&j, &e});
   EXPECT_EQ(e["state"], "done");
+}
+
+// The robot reports its pose with AMCL's error (sigma 5 cm and 2 degrees, drawn anew at each stop):
+// 2 degrees alone move an object 4.7 m away by 16 cm. The search manager matches a laser scan
+// at each stop against /map and places its finds from the refined pose (without it: errors up to
+// 0.32 m on this world in three runs; with it 0.01-0.05 m).
+TEST(Search, PoseErrorIsTakenOutByTheLaser) {
+  const TempDir run("lookout-search");
+  ChildProcess p(search_args("sim_search.launch.yaml", "office_room.yaml", run, false));
+  ASSERT_EQ(p.wait(600s), 0) << p.err();
+  const auto j = results(run);
+  EXPECT_EQ(j["state"], "done");
+  expect_every_object(j);
+  for (const auto& f : j["found"]) EXPECT_LE(f["error_m"].get<double>(), 0.10) << f.dump();
+  EXPECT_NE(p.err().find("pose refined by the laser"), std::string::npos);
 }
 
 // A camera that gives rgba8 (the channels in another order, and an alpha): the vision component,
