@@ -11,6 +11,7 @@ add_library(lookout_sim_world
   world.cpp
   camera.cpp
   laser.cpp
+  laser_map.cpp
   base.cpp
   ptz.cpp
   ground_truth.cpp)

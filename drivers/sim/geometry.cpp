@@ -94,7 +94,10 @@ std::optional<double> ray_segment(const Eigen::Vector2d& origin, const Eigen::Ve
   const Eigen::Vector2d ao = a - origin;
   const double t = cross(ao, e) / denom;
   const double s = cross(ao, dir) / denom;
-  if (t < 0 || s < 0 || s > 1) return std::nullopt;
+  // A ray through a segment's end point (two walls' shared corner) hits it, whatever the
+  // rounding: without the tolerance a beam aimed exactly at a corner slips out between the walls.
+  constexpr double kEndTolerance = 1e-9;
+  if (t < 0 || s < -kEndTolerance || s > 1 + kEndTolerance) return std::nullopt;
   return t;
 }
 

@@ -2,6 +2,8 @@
 lookout_add_gtest(sim_world_test SOURCES world_test.cpp LIBS lookout_sim_world lookout_vision)
 lookout_add_gtest(sim_camera_render_test SOURCES camera_render_test.cpp LIBS lookout_sim_world)
 lookout_add_gtest(sim_laser_test SOURCES laser_test.cpp LIBS lookout_sim_world)
+lookout_add_gtest(sim_laser_map_test SOURCES laser_map_test.cpp LIBS lookout_sim_world)
+target_compile_definitions(sim_laser_map_test PRIVATE LOOKOUT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 lookout_add_gtest(sim_base_test SOURCES base_test.cpp LIBS lookout_sim_world)
 lookout_add_gtest(sim_ptz_test SOURCES ptz_test.cpp LIBS lookout_sim_world)
 
