@@ -14,3 +14,13 @@ if(TARGET lookout-world)
                    ${CMAKE_CURRENT_BINARY_DIR}/world_generate)
   set_tests_properties(tools_world_generate PROPERTIES TIMEOUT 120)
 endif()
+
+# `lookout plan` and `lookout octomap` from a map_server map, an objects file and an OctoMap
+# file (what a robot has) instead of the world's geometry and objects.
+if(TARGET lookout-plan AND TARGET lookout-octomap AND TARGET lookout-objects)
+  add_test(NAME tools_plan_from_map
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/plan_from_map_test.sh ${PROJECT_BINARY_DIR}/tools
+                   ${CMAKE_CURRENT_BINARY_DIR}/plan_from_map
+                   ${PROJECT_SOURCE_DIR}/launch_scripts/worlds ${Python3_EXECUTABLE})
+  set_tests_properties(tools_plan_from_map PROPERTIES TIMEOUT 300)
+endif()

@@ -4,7 +4,7 @@ if(TARGET lookout_sim_octomap AND TARGET lookout_planning_octomap AND TARGET loo
   # True coverage of a plan in a world, shared by the tool, the tests and the benchmark.
   add_library(lookout_plan_coverage STATIC coverage.cpp)
   target_link_libraries(lookout_plan_coverage PUBLIC lookout_sim_octomap lookout_sim_planning
-                                                     lookout_planning_octomap)
+                                                     lookout_planning_octomap lookout_tool_problem)
   add_executable(lookout-octomap octomap_main.cpp)
   target_link_libraries(lookout-octomap PRIVATE lookout_plan_coverage)
 else()

@@ -9,18 +9,12 @@
 #include "drivers/sim/octomap_builder.hpp"
 #include "drivers/sim/planning_map.hpp"
 #include "planning/octomap_planner.hpp"
+#include "tools/problem.hpp"
 
 namespace lookout::tools {
 
 planning::PlanningProblem planning_problem(const sim::World& world) {
-  const sim::PlanningInput input = sim::to_planning_input(world);
-  planning::PlanningProblem problem;
-  problem.map = input.map;
-  problem.graph = input.graph;
-  problem.start_node = world.start_node;
-  for (const auto& o : world.objects)
-    problem.objects.push_back({o.name, o.box.width, o.box.height, o.unique, {}, {}, {}, {}});
-  return problem;
+  return planning_problem(world, ProblemSources{}, 0.0);
 }
 
 std::vector<TrueLocation> true_locations(const sim::World& world,

@@ -1,11 +1,15 @@
 // lookout-octomap: builds the 3D OctoMap of a world file by simulated depth sweeps from its
 // navigation nodes, or evaluates the grid and OctoMap planners' true coverage on it (issue 7).
 //   lookout-octomap --world FILE --out FILE.bt [--resolution M] [--step DEG]
-//   lookout-octomap --world FILE --evaluate [--map FILE.bt|.ot] [--resolution M] [--step DEG]
+//   lookout-octomap --world FILE --evaluate [--octomap FILE.bt|.ot] [--map map.yaml]
+//                   [--objects-file FILE] [--resolution M] [--step DEG]
 //                   [--detection-vote-cells N] [--tilt-at-final-zoom] [--views-per-pair N]
+// With --octomap, --map and --objects-file the planners plan from what a robot has (an OctoMap, a
+// map_server map, an objects file); the world gives the graph, the camera and the true coverage.
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <iostream>
 #include <memory>
 #include <string>
@@ -16,13 +20,14 @@
 #include "planning/view_planner.hpp"
 #include "tools/cli.hpp"
 #include "tools/octomap/coverage.hpp"
+#include "tools/problem.hpp"
 
 namespace {
 
 using namespace lookout;
 
 struct Args {
-  std::string world, out, map;
+  std::string world, out, octomap, map, objects_file;
   bool evaluate = false;
   sim::OctoMapBuildOptions build;
   // The robot model of the launch files (planner and evaluation alike); defaults: the paper's.
@@ -34,7 +39,8 @@ struct Args {
 [[noreturn]] void usage(const std::string& error) {
   std::cerr << "lookout-octomap: " << error << "\n"
             << "usage: lookout-octomap --world FILE --out FILE.bt [--resolution M] [--step DEG]\n"
-            << "       lookout-octomap --world FILE --evaluate [--map FILE.bt|.ot]\n"
+            << "       lookout-octomap --world FILE --evaluate [--octomap FILE.bt|.ot]\n"
+            << "                       [--map map.yaml] [--objects-file FILE]\n"
             << "                       [--resolution M] [--step DEG]\n"
             << "                       [--detection-vote-cells N] [--tilt-at-final-zoom]\n"
             << "                       [--views-per-pair N]\n";
@@ -68,8 +74,14 @@ Args parse(int argc, char** argv) {
       a.world = value;
     } else if (key == "--out") {
       a.out = value;
+    } else if (key == "--octomap") {
+      a.octomap = value;
     } else if (key == "--map") {
-      a.map = value;
+      // An OctoMap here is the option's old meaning, kept: --octomap now names it.
+      const std::string ext = std::filesystem::path(value).extension().string();
+      (ext == ".bt" || ext == ".ot" ? a.octomap : a.map) = value;
+    } else if (key == "--objects-file") {
+      a.objects_file = value;
     } else if (key == "--resolution") {
       a.build.resolution = number(key, value);
       if (!(a.build.resolution > 0.0)) usage("--resolution must be > 0");
@@ -85,6 +97,8 @@ Args parse(int argc, char** argv) {
   }
   if (a.world.empty()) usage("--world is required");
   if (!a.evaluate && a.out.empty()) usage("--out is required (or --evaluate)");
+  if (!a.evaluate && !(a.octomap.empty() && a.map.empty() && a.objects_file.empty()))
+    usage("--octomap, --map and --objects-file are for --evaluate (a map is built from a world)");
   return a;
 }
 
@@ -107,8 +121,8 @@ int main(int argc, char** argv) {
     std::shared_ptr<octomap::OcTree> tree;
     sim::OctoMapBuildStats st;
     const auto t0 = std::chrono::steady_clock::now();
-    if (!args.map.empty()) {
-      tree = planning::load_octomap(args.map);
+    if (!args.octomap.empty()) {
+      tree = planning::load_octomap(args.octomap);
     } else {
       tree = sim::build_octomap(world, args.build, &st);
     }
@@ -120,15 +134,16 @@ int main(int argc, char** argv) {
                   tree->getResolution(), build_s, args.out.c_str());
       return 0;
     }
-    const planning::PlanningProblem problem = tools::planning_problem(world);
     planning::PlannerOptions options = sim::planner_options(world);
     options.detection_vote_cells = args.detection_vote_cells;
     options.tilt_at_final_zoom = args.tilt_at_final_zoom;
     options.views_per_pair = args.views_per_pair;
     options.validate();
+    const planning::PlanningProblem problem = tools::planning_problem(
+        world, {args.world, args.map, args.objects_file, {}}, options.cell_size);
     std::printf("%s: octomap %zu leaf voxels at %.3f m (%s, %.2f s)\n", world.name.c_str(),
                 tree->getNumLeafNodes(), tree->getResolution(),
-                args.map.empty() ? "built" : args.map.c_str(), build_s);
+                args.octomap.empty() ? "built" : args.octomap.c_str(), build_s);
     std::printf("%-16s %6s %8s %10s %8s %10s %9s %8s %9s\n", "planner", "views", "pairs",
                 "coverable", "covered", "coverage", "occluded", "outside", "plan_ms");
     planning::PlannerOptions free_cells = options;

@@ -3,7 +3,8 @@
 if(TARGET lookout_sim_planning)
   find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
   add_executable(lookout-plan plan_main.cpp)
-  target_link_libraries(lookout-plan PRIVATE lookout_sim_planning lookout_planning ${OpenCV_LIBS})
+  target_link_libraries(lookout-plan PRIVATE lookout_tool_problem lookout_sim_planning lookout_planning
+                                             ${OpenCV_LIBS})
   if(TARGET lookout_planning_octomap AND TARGET lookout_sim_octomap)
     target_link_libraries(lookout-plan PRIVATE lookout_planning_octomap lookout_sim_octomap)
     target_compile_definitions(lookout-plan PRIVATE LOOKOUT_HAVE_OCTOMAP=1)

@@ -1,7 +1,10 @@
 // lookout-plan: plans the views of a search in a world file and shows the plan (issue 3).
-//   lookout-plan --world FILE [--objects NAME,...] [--solver greedy|ilp] [--json OUT] [--png OUT]
+//   lookout-plan --world FILE [--map map.yaml] [--objects-file FILE] [--objects NAME,...]
+//                [--solver greedy|ilp] [--json OUT] [--png OUT]
 //                [--cell-size M] [--directions N] [--views-per-pair N] [--start NODE]
 //                [--rooms ID,...] [--planner grid|octomap] [--octomap FILE.bt|.ot] [--resolution M]
+// With --map and --objects-file it plans from what a robot has (a map_server map, an objects
+// file); the world then gives only the navigation graph, the start node and the camera.
 // Prints one row per room like the paper's Table 1. Angles in the JSON are radians (map frame).
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
@@ -22,6 +25,7 @@
 #include "drivers/sim/world.hpp"
 #include "planning/grid_planner.hpp"
 #include "tools/cli.hpp"
+#include "tools/problem.hpp"
 #ifdef LOOKOUT_HAVE_GLPK
 #include "planning/ilp_cover.hpp"
 #endif
@@ -35,7 +39,7 @@ namespace {
 using namespace lookout;
 
 struct Args {
-  std::string world, json, png, solver = "greedy", planner = "grid", octomap;
+  std::string world, map, objects_file, json, png, solver = "greedy", planner = "grid", octomap;
   double resolution = 0.05;
   std::vector<std::string> objects;
   std::vector<int> rooms;
@@ -46,7 +50,8 @@ struct Args {
 [[noreturn]] void usage(const std::string& error) {
   std::cerr
       << "lookout-plan: " << error << "\n"
-      << "usage: lookout-plan --world FILE [--objects NAME,...] [--solver greedy|ilp]\n"
+      << "usage: lookout-plan --world FILE [--map map.yaml] [--objects-file FILE]\n"
+      << "                    [--objects NAME,...] [--solver greedy|ilp]\n"
       << "                    [--json OUT] [--png OUT] [--cell-size M] [--directions N]\n"
       << "                    [--views-per-pair N] [--start NODE] [--rooms ID,...]\n"
       << "                    [--planner grid|octomap] [--octomap FILE.bt|.ot] [--resolution M]\n";
@@ -78,6 +83,10 @@ Args parse(int argc, char** argv) {
     const std::string value = argv[++i];
     if (key == "--world") {
       a.world = value;
+    } else if (key == "--map") {
+      a.map = value;
+    } else if (key == "--objects-file") {
+      a.objects_file = value;
     } else if (key == "--objects") {
       a.objects = tools::split_list(value);
     } else if (key == "--rooms") {
@@ -302,21 +311,11 @@ int main(int argc, char** argv) {
   const Args args = parse(argc, argv);
   try {
     const sim::World world = sim::load_world(args.world);
-    const sim::PlanningInput input = sim::to_planning_input(world);
-    planning::PlanningProblem problem;
-    problem.map = input.map;
-    problem.graph = input.graph;
-    problem.start_node = args.start ? *args.start : world.start_node;
-    problem.rooms = args.rooms;
-    const std::set<std::string> wanted(args.objects.begin(), args.objects.end());
-    for (const std::string& name : wanted)
-      if (!world.find_object(name))
-        throw std::invalid_argument("--objects: no object named '" + name + "' in " + args.world);
-    for (const auto& o : world.objects) {
-      if (!wanted.empty() && !wanted.count(o.name)) continue;
-      problem.objects.push_back({o.name, o.box.width, o.box.height, o.unique, {}, {}, {}, {}});
-    }
     const planning::PlannerOptions options = sim::planner_options(world, args.options);
+    planning::PlanningProblem problem = tools::planning_problem(
+        world, {args.world, args.map, args.objects_file, args.objects}, options.cell_size);
+    if (args.start) problem.start_node = *args.start;
+    problem.rooms = args.rooms;
     planning::SetCoverSolver solver = planning::lazy_greedy_cover;
     if (args.solver == "ilp") {
 #ifdef LOOKOUT_HAVE_GLPK
@@ -350,7 +349,7 @@ int main(int argc, char** argv) {
                     st.room, st.nodes, st.nodes_used, st.searches, st.tilt_views, st.pairs,
                     st.uncovered_pairs);
       const planning::OccupancyGrid background =
-          planning::rasterize(problem.map, options.cell_size);
+          problem.grid ? *problem.grid : planning::rasterize(problem.map, options.cell_size);
       const PlanReport report{op.plan,     op.rooms,
                               op.node_ids, background,
                               "octomap",   [&op](std::size_t c) { return op.cells.at(c).centre; },
