@@ -49,32 +49,26 @@ bool valid_name(const std::string& name) {
 
 }  // namespace
 
-ObjectModel train_object(const ObjectTrainingInput& input, const VisionOptions& options) {
-  options.validate();
-  if (!valid_name(input.name)) {
-    throw std::invalid_argument("training: object name '" + input.name +
-                                "' must be 1-64 letters, digits, '_' or '-'");
-  }
-  if (input.image.empty()) throw std::invalid_argument("training: empty image for " + input.name);
-  if (!(input.width_m > 0.0) || !(input.height_m > 0.0)) {
-    throw std::invalid_argument("training: width_m and height_m must be positive for " +
-                                input.name);
-  }
-  const cv::Rect bounds(0, 0, input.image.cols, input.image.rows);
-  const cv::Rect roi = input.roi.value_or(bounds);
+namespace {
+
+// One photo's model: scaled to fit the camera image when the options say so, its RFCH model,
+// background weights, SIFT features and threshold. `which` names the photo in errors.
+PhotoModel train_photo(const cv::Mat& image, const std::optional<cv::Rect>& region,
+                       const ObjectTrainingInput& input, const std::string& which,
+                       const VisionOptions& options) {
+  if (image.empty()) throw std::invalid_argument("training: empty image for " + which);
+  const cv::Rect bounds(0, 0, image.cols, image.rows);
+  const cv::Rect roi = region.value_or(bounds);
   if (roi.area() <= 0 || (roi & bounds) != roi) {
-    throw std::invalid_argument("training: region of interest outside the image for " + input.name);
+    throw std::invalid_argument("training: region of interest outside the image for " + which);
   }
-  ObjectModel m;
-  m.name = input.name;
-  m.width_m = input.width_m;
-  m.height_m = input.height_m;
-  m.training_image = input.image.clone();
+  PhotoModel m;
+  m.training_image = image.clone();
   m.roi = roi;
   const double fit = std::min({1.0, static_cast<double>(options.image_width_px) / roi.width,
                                static_cast<double>(options.image_height_px) / roi.height});
   if (options.training_fit_camera_image && fit < 1.0) {
-    cv::resize(input.image, m.training_image, cv::Size(), fit, fit, cv::INTER_AREA);
+    cv::resize(image, m.training_image, cv::Size(), fit, fit, cv::INTER_AREA);
     const cv::Rect scaled(static_cast<int>(std::floor(roi.x * fit)),
                           static_cast<int>(std::floor(roi.y * fit)),
                           std::max(1, static_cast<int>(std::lround(roi.width * fit))),
@@ -88,13 +82,9 @@ ObjectModel train_object(const ObjectTrainingInput& input, const VisionOptions& 
   mask(m.roi).setTo(255);
   m.sift = extract_sift(m.training_image, mask);
   if (m.sift.size() == 0) {
-    throw std::invalid_argument("training: no SIFT features in the training region of " +
-                                input.name);
+    throw std::invalid_argument("training: no SIFT features in the training region of " + which);
   }
   if (input.manual_threshold) {
-    if (!(*input.manual_threshold >= 0.0 && *input.manual_threshold <= 1.0)) {
-      throw std::invalid_argument("training: manual threshold must be in [0, 1]");
-    }
     m.threshold = *input.manual_threshold;
     m.threshold_method = "manual";
   } else {
@@ -105,20 +95,61 @@ ObjectModel train_object(const ObjectTrainingInput& input, const VisionOptions& 
   return m;
 }
 
+}  // namespace
+
+ObjectModel train_object(const ObjectTrainingInput& input, const VisionOptions& options) {
+  options.validate();
+  if (!valid_name(input.name)) {
+    throw std::invalid_argument("training: object name '" + input.name +
+                                "' must be 1-64 letters, digits, '_' or '-'");
+  }
+  if (input.image.empty()) throw std::invalid_argument("training: empty image for " + input.name);
+  if (!(input.width_m > 0.0) || !(input.height_m > 0.0)) {
+    throw std::invalid_argument("training: width_m and height_m must be positive for " +
+                                input.name);
+  }
+  if (input.more_photos.size() + 1 > kMaxPhotosPerObject) {
+    throw std::invalid_argument("training: " + std::to_string(input.more_photos.size() + 1) +
+                                " photos of " + input.name + ", at most " +
+                                std::to_string(kMaxPhotosPerObject) + " are trained");
+  }
+  if (input.manual_threshold &&
+      !(*input.manual_threshold >= 0.0 && *input.manual_threshold <= 1.0)) {
+    throw std::invalid_argument("training: manual threshold must be in [0, 1]");
+  }
+  ObjectModel m;
+  static_cast<PhotoModel&>(m) = train_photo(input.image, input.roi, input, input.name, options);
+  m.name = input.name;
+  m.width_m = input.width_m;
+  m.height_m = input.height_m;
+  for (size_t i = 0; i < input.more_photos.size(); ++i) {
+    const TrainingPhoto& p = input.more_photos[i];
+    m.more_photos.push_back(train_photo(
+        p.image, p.roi, input, input.name + " (photo " + std::to_string(i + 2) + ")", options));
+  }
+  return m;
+}
+
 bool trained_with(const ObjectModel& model, const VisionOptions& options) {
-  const RfchModel& r = model.rfch;
   const RfchOptions& o = options.rfch;
-  const auto kept =
-      std::count_if(o.training_scales.begin(), o.training_scales.end(),
-                    [&](double s) { return training_scale_learned(model.roi.size(), s); });
-  const size_t histograms = o.best_training_scale && kept > 1 ? static_cast<size_t>(kept) : 1;
-  return r.fields == o.fields && r.label_stride == o.label_stride_px &&
-         r.radius_px == o.radius_px && r.clusters() == o.clusters &&
-         r.normalize_by_smaller_mass == o.normalize_by_smaller_mass &&
-         r.scale_mass_tolerance == o.scale_mass_tolerance &&
-         r.scale_histograms.size() + 1 == histograms &&
-         r.bin_weights.empty() == !(o.background_weight > 0.0) &&
-         r.frame_background_weight == o.frame_background_weight;
+  for (size_t i = 0; i < model.photo_count(); ++i) {
+    const PhotoModel& p = model.photo(i);
+    const RfchModel& r = p.rfch;
+    const auto kept =
+        std::count_if(o.training_scales.begin(), o.training_scales.end(),
+                      [&](double s) { return training_scale_learned(p.roi.size(), s); });
+    const size_t histograms = o.best_training_scale && kept > 1 ? static_cast<size_t>(kept) : 1;
+    if (!(r.fields == o.fields && r.label_stride == o.label_stride_px &&
+          r.radius_px == o.radius_px && r.clusters() == o.clusters &&
+          r.normalize_by_smaller_mass == o.normalize_by_smaller_mass &&
+          r.scale_mass_tolerance == o.scale_mass_tolerance &&
+          r.scale_histograms.size() + 1 == histograms &&
+          r.bin_weights.empty() == !(o.background_weight > 0.0) &&
+          r.frame_background_weight == o.frame_background_weight)) {
+      return false;
+    }
+  }
+  return true;
 }
 
 void ObjectDatabase::add(ObjectModel model) {
@@ -230,6 +261,59 @@ YAML::Emitter& begin_document(YAML::Emitter& out) {
   return out << YAML::BeginMap;
 }
 
+// The training image of photo `i` (0: the first) of object `name`.
+std::string photo_file_name(const std::string& name, size_t i) {
+  return i == 0 ? name + ".png" : name + "." + std::to_string(i) + ".png";
+}
+
+// One photo's keys of an entry: roi, threshold, threshold_method, rfch, sift.
+void emit_photo(YAML::Emitter& out, const PhotoModel& o) {
+  out << YAML::Key << "roi" << YAML::Value << YAML::Flow << YAML::BeginSeq << o.roi.x << o.roi.y
+      << o.roi.width << o.roi.height << YAML::EndSeq;
+  out << YAML::Key << "threshold" << YAML::Value << o.threshold;
+  out << YAML::Key << "threshold_method" << YAML::Value << o.threshold_method;
+  const auto& r = o.rfch;
+  out << YAML::Key << "rfch" << YAML::Value << YAML::BeginMap;
+  out << YAML::Key << "normalized_colour" << YAML::Value
+      << static_cast<int>(r.fields.normalized_colour);
+  out << YAML::Key << "intensity" << YAML::Value << static_cast<int>(r.fields.intensity);
+  out << YAML::Key << "gradient_magnitude" << YAML::Value
+      << static_cast<int>(r.fields.gradient_magnitude);
+  out << YAML::Key << "laplacian" << YAML::Value << static_cast<int>(r.fields.laplacian);
+  out << YAML::Key << "scales_px" << YAML::Value << YAML::Flow << r.fields.scales_px;
+  out << YAML::Key << "normalize_by_smaller_mass" << YAML::Value
+      << static_cast<int>(r.normalize_by_smaller_mass);
+  out << YAML::Key << "scale_mass_tolerance" << YAML::Value << r.scale_mass_tolerance;
+  out << YAML::Key << "frame_background_weight" << YAML::Value << r.frame_background_weight;
+  out << YAML::Key << "intensity_weight" << YAML::Value << r.fields.intensity_weight;
+  out << YAML::Key << "derivative_weight" << YAML::Value << r.fields.derivative_weight;
+  out << YAML::Key << "radius_px" << YAML::Value << r.radius_px;
+  out << YAML::Key << "label_stride_px" << YAML::Value << r.label_stride;
+  out << YAML::Key << "rejection_distance" << YAML::Value << r.rejection_distance;
+  emit_matrix<float>(out, "centres", r.centres);
+  emit_matrix<double>(out, "histogram", cv::Mat(r.histogram, true).reshape(1, 1));
+  if (!r.scale_histograms.empty())
+    emit_matrix<double>(out, "scale_histograms", as_rows(r.scale_histograms));
+  if (!r.bin_weights.empty()) emit_matrix<double>(out, "bin_weights", as_rows(r.bin_weights));
+  out << YAML::EndMap;
+  out << YAML::Key << "sift" << YAML::Value << YAML::BeginMap;
+  cv::Mat keypoints(static_cast<int>(o.sift.keypoints.size()), 7, CV_64F);
+  for (int i = 0; i < keypoints.rows; ++i) {
+    const cv::KeyPoint& k = o.sift.keypoints[static_cast<std::size_t>(i)];
+    double* row = keypoints.ptr<double>(i);
+    row[0] = k.pt.x;
+    row[1] = k.pt.y;
+    row[2] = k.size;
+    row[3] = k.angle;
+    row[4] = k.response;
+    row[5] = k.octave;
+    row[6] = k.class_id;
+  }
+  emit_matrix<double>(out, "keypoints", keypoints);
+  emit_matrix<float>(out, "descriptors", o.sift.descriptors, true);
+  out << YAML::EndMap;
+}
+
 }  // namespace
 
 void ObjectDatabase::save(const std::filesystem::path& dir) const {
@@ -248,55 +332,27 @@ void ObjectDatabase::save(const std::filesystem::path& dir) const {
     const auto png = dir / (o.name + ".png");
     if (!cv::imwrite(png.string(), o.training_image))
       throw DatabaseError("cannot write " + png.string());
+    for (size_t i = 0; i < o.more_photos.size(); ++i) {
+      const auto more = dir / photo_file_name(o.name, i + 1);
+      if (!cv::imwrite(more.string(), o.more_photos[i].training_image))
+        throw DatabaseError("cannot write " + more.string());
+    }
     YAML::Emitter out;
     begin_document(out);
     out << YAML::Key << "name" << YAML::Value << o.name;
     out << YAML::Key << "width_m" << YAML::Value << o.width_m;
     out << YAML::Key << "height_m" << YAML::Value << o.height_m;
-    out << YAML::Key << "roi" << YAML::Value << YAML::Flow << YAML::BeginSeq << o.roi.x << o.roi.y
-        << o.roi.width << o.roi.height << YAML::EndSeq;
-    out << YAML::Key << "threshold" << YAML::Value << o.threshold;
-    out << YAML::Key << "threshold_method" << YAML::Value << o.threshold_method;
-    const auto& r = o.rfch;
-    out << YAML::Key << "rfch" << YAML::Value << YAML::BeginMap;
-    out << YAML::Key << "normalized_colour" << YAML::Value
-        << static_cast<int>(r.fields.normalized_colour);
-    out << YAML::Key << "intensity" << YAML::Value << static_cast<int>(r.fields.intensity);
-    out << YAML::Key << "gradient_magnitude" << YAML::Value
-        << static_cast<int>(r.fields.gradient_magnitude);
-    out << YAML::Key << "laplacian" << YAML::Value << static_cast<int>(r.fields.laplacian);
-    out << YAML::Key << "scales_px" << YAML::Value << YAML::Flow << r.fields.scales_px;
-    out << YAML::Key << "normalize_by_smaller_mass" << YAML::Value
-        << static_cast<int>(r.normalize_by_smaller_mass);
-    out << YAML::Key << "scale_mass_tolerance" << YAML::Value << r.scale_mass_tolerance;
-    out << YAML::Key << "frame_background_weight" << YAML::Value << r.frame_background_weight;
-    out << YAML::Key << "intensity_weight" << YAML::Value << r.fields.intensity_weight;
-    out << YAML::Key << "derivative_weight" << YAML::Value << r.fields.derivative_weight;
-    out << YAML::Key << "radius_px" << YAML::Value << r.radius_px;
-    out << YAML::Key << "label_stride_px" << YAML::Value << r.label_stride;
-    out << YAML::Key << "rejection_distance" << YAML::Value << r.rejection_distance;
-    emit_matrix<float>(out, "centres", r.centres);
-    emit_matrix<double>(out, "histogram", cv::Mat(r.histogram, true).reshape(1, 1));
-    if (!r.scale_histograms.empty())
-      emit_matrix<double>(out, "scale_histograms", as_rows(r.scale_histograms));
-    if (!r.bin_weights.empty()) emit_matrix<double>(out, "bin_weights", as_rows(r.bin_weights));
-    out << YAML::EndMap;
-    out << YAML::Key << "sift" << YAML::Value << YAML::BeginMap;
-    cv::Mat keypoints(static_cast<int>(o.sift.keypoints.size()), 7, CV_64F);
-    for (int i = 0; i < keypoints.rows; ++i) {
-      const cv::KeyPoint& k = o.sift.keypoints[static_cast<std::size_t>(i)];
-      double* row = keypoints.ptr<double>(i);
-      row[0] = k.pt.x;
-      row[1] = k.pt.y;
-      row[2] = k.size;
-      row[3] = k.angle;
-      row[4] = k.response;
-      row[5] = k.octave;
-      row[6] = k.class_id;
+    emit_photo(out, o);
+    if (!o.more_photos.empty()) {
+      out << YAML::Key << "more_photos" << YAML::Value << YAML::BeginSeq;
+      for (const auto& p : o.more_photos) {
+        out << YAML::BeginMap;
+        emit_photo(out, p);
+        out << YAML::EndMap;
+      }
+      out << YAML::EndSeq;
     }
-    emit_matrix<double>(out, "keypoints", keypoints);
-    emit_matrix<float>(out, "descriptors", o.sift.descriptors, true);
-    out << YAML::EndMap << YAML::EndMap;
+    out << YAML::EndMap;
     write_file(dir / (o.name + ".yaml"), out);
   }
 }
@@ -421,15 +477,17 @@ class EntryReader : public common::YamlReader {
     return text(require(map, key, ""), key);
   }
   // Value `v` of field `field` of key point `i` (a row of matrix `at`) as a float, as an int.
-  float keypoint_float(const YAML::Node& at, int i, const char* field, double v) const {
+  float keypoint_float(const YAML::Node& at, const std::string& key, int i, const char* field,
+                       double v) const {
     if (std::abs(v) > std::numeric_limits<float>::max()) {
-      fail(at, keypoint_key(i, field), text_of(v) + " is out of the range of a 32-bit float");
+      fail(at, keypoint_key(key, i, field), text_of(v) + " is out of the range of a 32-bit float");
     }
     return static_cast<float>(v);
   }
-  int keypoint_int(const YAML::Node& at, int i, const char* field, double v) const {
+  int keypoint_int(const YAML::Node& at, const std::string& key, int i, const char* field,
+                   double v) const {
     if (!(v == std::floor(v) && v >= INT_MIN && v <= INT_MAX)) {
-      fail(at, keypoint_key(i, field), "must be an integer, got " + text_of(v));
+      fail(at, keypoint_key(key, i, field), "must be an integer, got " + text_of(v));
     }
     return static_cast<int>(v);
   }
@@ -501,8 +559,8 @@ class EntryReader : public common::YamlReader {
   }
 
  private:
-  static std::string keypoint_key(int i, const char* field) {
-    return "sift.keypoints[" + std::to_string(i) + "]." + field;
+  static std::string keypoint_key(const std::string& key, int i, const char* field) {
+    return key + "[" + std::to_string(i) + "]." + field;
   }
   static std::string text_of(double v) {
     std::ostringstream s;
@@ -513,120 +571,120 @@ class EntryReader : public common::YamlReader {
 
 }  // namespace
 
-ObjectModel ObjectDatabase::load_entry(const std::filesystem::path& path) {
-  const EntryReader in(path.string());
-  const YAML::Node root = in.load(path, "(format)");
-  in.allow_keys(
-      root, "",
-      {"name", "width_m", "height_m", "roi", "threshold", "threshold_method", "rfch", "sift"});
-  ObjectModel m;
-  m.name = in.string(root, "name");
-  if (!valid_name(m.name))
-    in.fail(root["name"], "name", "'" + m.name + "' is not a valid object name");
-  m.width_m = in.real(root, "", "width_m", 1e-4, 100.0);
-  m.height_m = in.real(root, "", "height_m", 1e-4, 100.0);
-  const YAML::Node roi_node = in.require(root, "roi", "");
-  const std::vector<int> roi = in.pixel_rect(roi_node, "roi");
+namespace {
+
+// One photo's keys of an entry (roi, threshold, threshold_method, rfch, sift) in `root`, whose
+// keys are named under `at` ("" for the first photo), and its training image `png`.
+PhotoModel read_photo(const EntryReader& in, const YAML::Node& root, const std::string& at,
+                      const std::filesystem::path& png, const YAML::Node& name_node) {
+  auto key = [&](const char* k) { return common::join_key(at, k); };
+  PhotoModel m;
+  const YAML::Node roi_node = in.require(root, "roi", at);
+  const std::vector<int> roi = in.pixel_rect(roi_node, key("roi"));
   m.roi = cv::Rect(roi[0], roi[1], roi[2], roi[3]);
-  m.threshold = in.real(root, "", "threshold", 0.0, 1.0);
-  m.threshold_method = in.string(root, "threshold_method");
+  m.threshold = in.real(root, at, "threshold", 0.0, 1.0);
+  m.threshold_method = in.text(in.require(root, "threshold_method", at), key("threshold_method"));
   if (m.threshold_method != "automatic" && m.threshold_method != "manual") {
-    in.fail(root["threshold_method"], "threshold_method", "must be \"automatic\" or \"manual\"");
+    in.fail(root["threshold_method"], key("threshold_method"),
+            "must be \"automatic\" or \"manual\"");
   }
-  const YAML::Node rfch = in.require(root, "rfch", "");
-  in.allow_keys(rfch, "rfch",
+  const std::string ra = key("rfch");
+  auto rkey = [&](const char* k) { return common::join_key(ra, k); };
+  const YAML::Node rfch = in.require(root, "rfch", at);
+  in.allow_keys(rfch, ra,
                 {"normalized_colour", "intensity", "gradient_magnitude", "laplacian", "scales_px",
                  "intensity_weight", "derivative_weight", "radius_px", "label_stride_px",
                  "normalize_by_smaller_mass", "scale_mass_tolerance", "frame_background_weight",
                  "rejection_distance", "centres", "histogram", "scale_histograms", "bin_weights"});
   RfchModel& r = m.rfch;
-  r.fields.normalized_colour = in.integer(rfch, "rfch", "normalized_colour", 0, 1) != 0;
-  r.fields.intensity = in.integer(rfch, "rfch", "intensity", 0, 1) != 0;
-  r.fields.gradient_magnitude = in.integer(rfch, "rfch", "gradient_magnitude", 0, 1) != 0;
-  r.fields.laplacian = in.integer(rfch, "rfch", "laplacian", 0, 1) != 0;
-  const YAML::Node scales_node = in.require(rfch, "scales_px", "rfch");
-  r.fields.scales_px = in.numbers(scales_node, "rfch.scales_px", 1, 4);
+  r.fields.normalized_colour = in.integer(rfch, ra, "normalized_colour", 0, 1) != 0;
+  r.fields.intensity = in.integer(rfch, ra, "intensity", 0, 1) != 0;
+  r.fields.gradient_magnitude = in.integer(rfch, ra, "gradient_magnitude", 0, 1) != 0;
+  r.fields.laplacian = in.integer(rfch, ra, "laplacian", 0, 1) != 0;
+  const YAML::Node scales_node = in.require(rfch, "scales_px", ra);
+  r.fields.scales_px = in.numbers(scales_node, rkey("scales_px"), 1, 4);
   for (double s : r.fields.scales_px) {
-    if (!(s >= 0.3 && s <= 16.0)) in.fail(scales_node, "rfch.scales_px", "must be in [0.3, 16]");
+    if (!(s >= 0.3 && s <= 16.0)) in.fail(scales_node, rkey("scales_px"), "must be in [0.3, 16]");
   }
-  r.fields.derivative_weight = in.real(rfch, "rfch", "derivative_weight", 0.0, 100.0);
+  r.fields.derivative_weight = in.real(rfch, ra, "derivative_weight", 0.0, 100.0);
   // Optional: intensity at full weight when absent.
   r.fields.intensity_weight =
-      rfch["intensity_weight"] ? in.real(rfch, "rfch", "intensity_weight", 0.0, 100.0) : 1.0;
-  r.radius_px = in.integer(rfch, "rfch", "radius_px", 1, 64);
+      rfch["intensity_weight"] ? in.real(rfch, ra, "intensity_weight", 0.0, 100.0) : 1.0;
+  r.radius_px = in.integer(rfch, ra, "radius_px", 1, 64);
   // Optional: every pixel labelled when absent.
   r.label_stride = rfch["label_stride_px"]
-                       ? in.integer(rfch, "rfch", "label_stride_px", 1, std::min(8, r.radius_px))
+                       ? in.integer(rfch, ra, "label_stride_px", 1, std::min(8, r.radius_px))
                        : 1;
-  r.normalize_by_smaller_mass = in.integer(rfch, "rfch", "normalize_by_smaller_mass", 0, 1) != 0;
+  r.normalize_by_smaller_mass = in.integer(rfch, ra, "normalize_by_smaller_mass", 0, 1) != 0;
   // Optional: none when absent.
-  r.scale_mass_tolerance = rfch["scale_mass_tolerance"]
-                               ? in.real(rfch, "rfch", "scale_mass_tolerance", 0.0, 1000.0)
-                               : 0.0;
+  r.scale_mass_tolerance =
+      rfch["scale_mass_tolerance"] ? in.real(rfch, ra, "scale_mass_tolerance", 0.0, 1000.0) : 0.0;
   if (r.scale_mass_tolerance > 0.0 && r.scale_mass_tolerance < 1.0) {
-    in.fail(rfch["scale_mass_tolerance"], "rfch.scale_mass_tolerance",
+    in.fail(rfch["scale_mass_tolerance"], rkey("scale_mass_tolerance"),
             "must be 0 (none) or at least 1");
   }
   // Optional: none when absent, so the object votes as its threshold was learned.
   r.frame_background_weight = rfch["frame_background_weight"]
-                                  ? in.real(rfch, "rfch", "frame_background_weight", 0.0, 1000.0)
+                                  ? in.real(rfch, ra, "frame_background_weight", 0.0, 1000.0)
                                   : 0.0;
-  r.rejection_distance = static_cast<float>(in.real(rfch, "rfch", "rejection_distance", 0.0, 1e6));
-  r.centres = in.matrix(rfch, "rfch", "centres", CV_32F);
+  r.rejection_distance = static_cast<float>(in.real(rfch, ra, "rejection_distance", 0.0, 1e6));
+  r.centres = in.matrix(rfch, ra, "centres", CV_32F);
   const int d = descriptor_length(r.fields);
   if (r.centres.cols != d) {
-    in.fail(rfch["centres"], "rfch.centres",
+    in.fail(rfch["centres"], rkey("centres"),
             "has " + std::to_string(r.centres.cols) + " columns, the receptive fields give " +
                 std::to_string(d));
   }
   if (r.centres.rows < 2 || r.centres.rows > 255) {
-    in.fail(rfch["centres"], "rfch.centres", "needs 2 to 255 rows");
+    in.fail(rfch["centres"], rkey("centres"), "needs 2 to 255 rows");
   }
-  const cv::Mat hist = in.matrix(rfch, "rfch", "histogram", CV_64F);
+  const cv::Mat hist = in.matrix(rfch, ra, "histogram", CV_64F);
   const auto bins = static_cast<std::size_t>(tri_size(r.centres.rows));
   if (hist.total() != bins) {
-    in.fail(rfch["histogram"], "rfch.histogram",
+    in.fail(rfch["histogram"], rkey("histogram"),
             "has " + std::to_string(hist.total()) + " bins, expected " + std::to_string(bins));
   }
   r.histogram.assign(hist.ptr<double>(), hist.ptr<double>() + hist.total());
   for (double v : r.histogram) {
-    if (!(v >= 0.0)) in.fail(rfch["histogram"], "rfch.histogram", "holds a negative value");
+    if (!(v >= 0.0)) in.fail(rfch["histogram"], rkey("histogram"), "holds a negative value");
   }
   // Optional: one histogram (averaged over the training scales) when absent.
   if (rfch["scale_histograms"]) {
-    const cv::Mat scales = in.matrix(rfch, "rfch", "scale_histograms", CV_64F);
+    const cv::Mat scales = in.matrix(rfch, ra, "scale_histograms", CV_64F);
     if (static_cast<std::size_t>(scales.cols) != bins || scales.rows < 1 || scales.rows > 8) {
-      in.fail(rfch["scale_histograms"], "rfch.scale_histograms",
+      in.fail(rfch["scale_histograms"], rkey("scale_histograms"),
               "needs 1 to 8 rows of " + std::to_string(bins) + " bins");
     }
     r.scale_histograms = from_rows(scales);
     for (double v : cv::Mat_<double>(scales)) {
       if (!(v >= 0.0)) {
-        in.fail(rfch["scale_histograms"], "rfch.scale_histograms", "holds a negative value");
+        in.fail(rfch["scale_histograms"], rkey("scale_histograms"), "holds a negative value");
       }
     }
   }
   // Optional: every bin weighs 1 when absent.
   if (rfch["bin_weights"]) {
-    const cv::Mat weights = in.matrix(rfch, "rfch", "bin_weights", CV_64F);
+    const cv::Mat weights = in.matrix(rfch, ra, "bin_weights", CV_64F);
     const int rows = static_cast<int>(r.scale_histograms.size()) + 1;
     if (static_cast<std::size_t>(weights.cols) != bins || weights.rows != rows) {
-      in.fail(rfch["bin_weights"], "rfch.bin_weights",
+      in.fail(rfch["bin_weights"], rkey("bin_weights"),
               "needs " + std::to_string(rows) + " rows of " + std::to_string(bins) + " bins");
     }
     r.bin_weights = from_rows(weights);
     for (double v : cv::Mat_<double>(weights)) {
       if (!(v >= 0.0 && v <= 1.0)) {
-        in.fail(rfch["bin_weights"], "rfch.bin_weights", "holds a value outside [0, 1]");
+        in.fail(rfch["bin_weights"], rkey("bin_weights"), "holds a value outside [0, 1]");
       }
     }
   }
-  const YAML::Node sift = in.require(root, "sift", "");
-  in.allow_keys(sift, "sift", {"keypoints", "descriptors"});
-  const cv::Mat keypoints = in.matrix(sift, "sift", "keypoints", CV_64F);
+  const std::string sa = key("sift");
+  const YAML::Node sift = in.require(root, "sift", at);
+  in.allow_keys(sift, sa, {"keypoints", "descriptors"});
+  const cv::Mat keypoints = in.matrix(sift, sa, "keypoints", CV_64F);
   const YAML::Node keypoints_node = sift["keypoints"];
+  const std::string ka = common::join_key(sa, "keypoints");
   if (keypoints.cols != 7) {
-    in.fail(keypoints_node, "sift.keypoints",
+    in.fail(keypoints_node, ka,
             "has " + std::to_string(keypoints.cols) +
                 " columns, must be 7: [x, y, size, angle, response, octave, class_id]");
   }
@@ -634,33 +692,70 @@ ObjectModel ObjectDatabase::load_entry(const std::filesystem::path& path) {
   for (int i = 0; i < keypoints.rows; ++i) {
     const double* k = keypoints.ptr<double>(i);
     cv::KeyPoint p;
-    p.pt.x = in.keypoint_float(keypoints_node, i, "x", k[0]);
-    p.pt.y = in.keypoint_float(keypoints_node, i, "y", k[1]);
-    p.size = in.keypoint_float(keypoints_node, i, "size", k[2]);
-    p.angle = in.keypoint_float(keypoints_node, i, "angle", k[3]);
-    p.response = in.keypoint_float(keypoints_node, i, "response", k[4]);
-    p.octave = in.keypoint_int(keypoints_node, i, "octave", k[5]);
-    p.class_id = in.keypoint_int(keypoints_node, i, "class_id", k[6]);
+    p.pt.x = in.keypoint_float(keypoints_node, ka, i, "x", k[0]);
+    p.pt.y = in.keypoint_float(keypoints_node, ka, i, "y", k[1]);
+    p.size = in.keypoint_float(keypoints_node, ka, i, "size", k[2]);
+    p.angle = in.keypoint_float(keypoints_node, ka, i, "angle", k[3]);
+    p.response = in.keypoint_float(keypoints_node, ka, i, "response", k[4]);
+    p.octave = in.keypoint_int(keypoints_node, ka, i, "octave", k[5]);
+    p.class_id = in.keypoint_int(keypoints_node, ka, i, "class_id", k[6]);
     m.sift.keypoints.push_back(p);
   }
-  m.sift.descriptors = in.matrix(sift, "sift", "descriptors", CV_32F, true);
+  m.sift.descriptors = in.matrix(sift, sa, "descriptors", CV_32F, true);
   if (m.sift.descriptors.rows != static_cast<int>(m.sift.keypoints.size()) ||
       m.sift.descriptors.cols != 128) {
-    in.fail(sift["descriptors"], "sift.descriptors",
+    in.fail(sift["descriptors"], common::join_key(sa, "descriptors"),
             "must have one 128-wide row per key point (" + std::to_string(m.sift.keypoints.size()) +
                 " key points, " + std::to_string(m.sift.descriptors.rows) + " x " +
                 std::to_string(m.sift.descriptors.cols) + ")");
   }
-  const auto png = path.parent_path() / (m.name + ".png");
   m.training_image = cv::imread(png.string(), cv::IMREAD_UNCHANGED);
   if (m.training_image.empty()) {
-    in.fail(root["name"], "name", "training image " + png.string() + " is missing or unreadable");
+    in.fail(name_node, at.empty() ? "name" : at,
+            "training image " + png.string() + " is missing or unreadable");
   }
   if ((m.roi & cv::Rect(0, 0, m.training_image.cols, m.training_image.rows)) != m.roi ||
       m.roi.area() <= 0) {
-    in.fail(roi_node, "roi",
+    in.fail(roi_node, key("roi"),
             "is not inside the " + std::to_string(m.training_image.cols) + "x" +
                 std::to_string(m.training_image.rows) + " training image");
+  }
+  return m;
+}
+
+}  // namespace
+
+ObjectModel ObjectDatabase::load_entry(const std::filesystem::path& path) {
+  const EntryReader in(path.string());
+  const YAML::Node root = in.load(path, "(format)");
+  in.allow_keys(root, "",
+                {"name", "width_m", "height_m", "roi", "threshold", "threshold_method", "rfch",
+                 "sift", "more_photos"});
+  ObjectModel m;
+  m.name = in.string(root, "name");
+  if (!valid_name(m.name))
+    in.fail(root["name"], "name", "'" + m.name + "' is not a valid object name");
+  m.width_m = in.real(root, "", "width_m", 1e-4, 100.0);
+  m.height_m = in.real(root, "", "height_m", 1e-4, 100.0);
+  const auto dir = path.parent_path();
+  static_cast<PhotoModel&>(m) =
+      read_photo(in, root, "", dir / photo_file_name(m.name, 0), root["name"]);
+  // Optional: the object's other photos; one photo when absent.
+  if (root["more_photos"]) {
+    const YAML::Node more = in.list(root, "more_photos", "", true);
+    if (more.size() < 1 || more.size() + 1 > kMaxPhotosPerObject) {
+      in.fail(more, "more_photos",
+              "needs 1 to " + std::to_string(kMaxPhotosPerObject - 1) + " photos, got " +
+                  std::to_string(more.size()));
+    }
+    for (std::size_t i = 0; i < more.size(); ++i) {
+      const std::string at = "more_photos[" + std::to_string(i) + "]";
+      const YAML::Node node = more[i];
+      if (!node.IsMap())
+        in.fail(node, at, "must be a map {roi, threshold, threshold_method, rfch, sift}");
+      in.allow_keys(node, at, {"roi", "threshold", "threshold_method", "rfch", "sift"});
+      m.more_photos.push_back(read_photo(in, node, at, dir / photo_file_name(m.name, i + 1), node));
+    }
   }
   return m;
 }

@@ -1,6 +1,6 @@
-// The object database: per object its name, training image and region of interest, real size,
-// RFCH model, detection threshold and SIFT features; trained from an image and saved to and
-// loaded from a directory.
+// The object database: per object its name and real size, and per training photo (one or more:
+// views, scales) its image and region of interest, RFCH model, detection threshold and SIFT
+// features; trained from photos and saved to and loaded from a directory.
 //
 // On-disk format (YAML, version 3; written with yaml-cpp, read with common::YamlReader), in
 // directory DIR:
@@ -22,12 +22,17 @@
 //             histogram, then of each scale histogram, with rfch.background_weight) },
 //     sift: { keypoints (N x 7 f64 matrix, a row [x, y, size, angle, response, octave, class_id]
 //             per key point), descriptors (N x 128 f32 matrix, one row per key point; u8 when
-//             every value is a whole number in [0, 255], as SIFT's are) }
+//             every value is a whole number in [0, 255], as SIFT's are) },
+//     more_photos (optional, absent with one photo: every file written before several photos
+//             were trained loads as a one-photo object): a list of 1 to 15 maps
+//             {roi, threshold, threshold_method, rfch, sift}, each as above, for the object's
+//             second, third, ... training photo
 //   A matrix is {rows: R, cols: C, type: f32 | f64 | u8, data: !!binary BASE64}: its R x C
 //   values, row-major, as little-endian IEEE 754 floats (f32) or doubles (f64), or bytes (u8),
 //   base64-encoded (RFC 4648, '=' padded; YAML white space in it is ignored), at most 2^24
 //   elements, every value finite.
-//   DIR/<name>.png        the training image (the region of interest is within it)
+//   DIR/<name>.png        the (first) training image (the region of interest is within it)
+//   DIR/<name>.<i>.png    the training image of more_photos[i - 1], i = 1, 2, ...
 // Loading checks every key (unknown ones too), shape, count and range, refuses YAML anchors and
 // aliases and files over 32 MiB, checks a matrix's data is base64 of exactly rows x cols values
 // before it is allocated, and throws DatabaseError "FILE:LINE: KEY: MESSAGE". Versions 1 (written
@@ -54,10 +59,9 @@ class DatabaseError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-struct ObjectModel {
-  std::string name;
-  double width_m = 0.0;
-  double height_m = 0.0;
+// What vision learns from one training photo of an object. Each photo's region shows the
+// object's width x height face, so each has its own size-to-pixel relation (its region's size).
+struct PhotoModel {
   cv::Mat training_image;  // as trained (scaled to fit the camera image, see VisionOptions)
   cv::Rect roi;            // the object in training_image
   RfchModel rfch;
@@ -67,24 +71,46 @@ struct ObjectModel {
   cv::Size training_size_px() const { return roi.size(); }
 };
 
-struct ObjectTrainingInput {
-  std::string name;  // letters, digits, '_' and '-'
+// An object: its name and size, and its training photos. The object is its first photo's model
+// (so code that knows one photo reads model.rfch, model.sift, ...); more_photos holds the
+// others, in the objects file's order.
+struct ObjectModel : PhotoModel {
+  std::string name;
+  double width_m = 0.0;
+  double height_m = 0.0;
+  std::vector<PhotoModel> more_photos;
+  size_t photo_count() const { return more_photos.size() + 1; }
+  const PhotoModel& photo(size_t i) const { return i == 0 ? *this : more_photos.at(i - 1); }
+};
+
+// The most training photos an object may have (the database refuses more).
+inline constexpr size_t kMaxPhotosPerObject = 16;
+
+struct TrainingPhoto {
   cv::Mat image;
   std::optional<cv::Rect> roi;  // whole image when absent
+};
+
+struct ObjectTrainingInput {
+  std::string name;                        // letters, digits, '_' and '-'
+  cv::Mat image;                           // the first photo
+  std::optional<cv::Rect> roi;             // whole image when absent
+  std::vector<TrainingPhoto> more_photos;  // the object's other photos, each trained alike
   double width_m = 0.0;
   double height_m = 0.0;
   std::vector<cv::Mat> backgrounds;        // negatives for the automatic threshold
-  std::optional<double> manual_threshold;  // overrides the automatic one
+  std::optional<double> manual_threshold;  // overrides the automatic one, for every photo
 };
 
-// Throws std::invalid_argument on bad input (empty image, ROI outside, non-positive size, a
-// training region with no SIFT features).
+// Trains every photo (each its own RFCH model, automatic threshold and SIFT features). Throws
+// std::invalid_argument on bad input (empty image, ROI outside, non-positive size, a training
+// region with no SIFT features, more than kMaxPhotosPerObject photos).
 ObjectModel train_object(const ObjectTrainingInput& input, const VisionOptions& options);
 
 // Whether `model`'s RFCH model has what these options train: the same receptive fields, label
 // stride, radius, clusters, mass rules and training-scale count, and background weights exactly
-// when the options ask for them (the weight's value itself is not stored). A database cached
-// under older defaults fails this and is retrained.
+// when the options ask for them (the weight's value itself is not stored), for every photo. A
+// database cached under older defaults fails this and is retrained.
 bool trained_with(const ObjectModel& model, const VisionOptions& options);
 
 class ObjectDatabase {

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <set>
 #include <sstream>
 #include <utility>
@@ -44,6 +45,7 @@ std::string describe(const Recognition& r) {
     << r.sanity_similarity << ", " << r.ratio_matches << " matches";
   if (!r.outline.empty() || r.inliers > 0) s << ", " << r.inliers << " inliers";
   s << " of " << r.training_features << " training features";
+  if (r.photos > 1) s << " (photo " << r.photo + 1 << " of " << r.photos << ")";
   if (!r.outline.empty())
     s << ", outline " << r.outline_area_px << " px2, aspect x" << r.aspect_change;
   if (r.outline_distance_m) s << ", outline at " << *r.outline_distance_m << " m";
@@ -63,7 +65,7 @@ int distinct_matches(const std::vector<SiftMatch>& matches) {
 }
 
 std::vector<SiftMatch> geometric_inliers(const std::vector<SiftMatch>& matches,
-                                         const ObjectModel& object, const VisionOptions& options,
+                                         const PhotoModel& photo, const VisionOptions& options,
                                          std::vector<cv::Point2f>* outline, cv::Mat* homography) {
   if (outline) outline->clear();
   if (homography) homography->release();
@@ -83,7 +85,7 @@ std::vector<SiftMatch> geometric_inliers(const std::vector<SiftMatch>& matches,
   }
   if (homography) *homography = h;
   if (outline) {
-    const cv::Rect& r = object.roi;
+    const cv::Rect& r = photo.roi;
     std::vector<cv::Point2f> corners{{float(r.x), float(r.y)},
                                      {float(r.x + r.width), float(r.y)},
                                      {float(r.x + r.width), float(r.y + r.height)},
@@ -118,7 +120,8 @@ std::optional<double> distance_from_outline(const std::vector<cv::Point2f>& outl
 namespace {
 
 // The geometric rules on the outline, in order; Accepted when it passes them all.
-RecognitionReason check_outline(Recognition& out, const ObjectModel& object, const cv::Mat& image,
+RecognitionReason check_outline(Recognition& out, const ObjectModel& object,
+                                const PhotoModel& photo, const cv::Mat& image,
                                 const CameraModel& camera, double zoom, double tilt_rad,
                                 const VisionOptions& o) {
   const auto& q = out.outline;
@@ -139,7 +142,7 @@ RecognitionReason check_outline(Recognition& out, const ObjectModel& object, con
   }
   const double w_px = (cv::norm(q[1] - q[0]) + cv::norm(q[2] - q[3])) / 2.0;
   const double h_px = (cv::norm(q[3] - q[0]) + cv::norm(q[2] - q[1])) / 2.0;
-  const double change = (w_px / h_px) / (static_cast<double>(object.roi.width) / object.roi.height);
+  const double change = (w_px / h_px) / (static_cast<double>(photo.roi.width) / photo.roi.height);
   out.aspect_change = std::max(change, 1.0 / change);
   if (out.aspect_change > o.recognition_max_aspect_change) return RecognitionReason::OutlineAspect;
   out.outline_distance_m = distance_from_outline(q, object, camera.focal_px(zoom), tilt_rad);
@@ -154,29 +157,25 @@ RecognitionReason check_outline(Recognition& out, const ObjectModel& object, con
   return RecognitionReason::Accepted;
 }
 
-}  // namespace
-
-Recognition recognize(const cv::Mat& image, double zoom, const ObjectModel& object,
-                      const CameraModel& camera, const VisionOptions& options,
-                      const SiftFeatures* image_features, bool skip_sanity, double tilt_rad,
-                      std::optional<double> expected_distance_m) {
+// recognize() on one training photo. `features` gives the image's SIFT features, extracted at
+// most once whatever the number of photos.
+Recognition recognize_photo(const cv::Mat& image, double zoom, const ObjectModel& object,
+                            const PhotoModel& photo, const CameraModel& camera,
+                            const VisionOptions& options,
+                            const std::function<const SiftFeatures&()>& features, bool skip_sanity,
+                            double tilt_rad, std::optional<double> expected_distance_m) {
   Recognition out;
-  out.training_features = static_cast<int>(object.sift.size());
+  out.training_features = static_cast<int>(photo.sift.size());
   out.expected_distance_m = expected_distance_m;
-  out.sanity_similarity = image_similarity(image, object.rfch);
-  out.sanity_passed = out.sanity_similarity >= options.sanity_check_factor * object.threshold;
+  out.sanity_similarity = image_similarity(image, photo.rfch);
+  out.sanity_passed = out.sanity_similarity >= options.sanity_check_factor * photo.threshold;
   out.reason = RecognitionReason::SanityFailed;
   if (!out.sanity_passed && !skip_sanity) return out;
-  SiftFeatures own;
-  if (image_features == nullptr) {
-    own = extract_sift(image);
-    image_features = &own;
-  }
-  std::vector<SiftMatch> matches = match_sift(object.sift, *image_features, options.sift_ratio);
+  std::vector<SiftMatch> matches = match_sift(photo.sift, features(), options.sift_ratio);
   out.ratio_matches = static_cast<int>(matches.size());
   cv::Mat h;
   if (options.geometric_check) {
-    matches = geometric_inliers(matches, object, options, &out.outline, &h);
+    matches = geometric_inliers(matches, photo, options, &out.outline, &h);
     out.inliers = distinct_matches(matches);
   }
   out.matches = static_cast<int>(matches.size());
@@ -192,7 +191,7 @@ Recognition recognize(const cv::Mat& image, double zoom, const ObjectModel& obje
   } else if (out.inliers < options.recognition_min_inliers) {
     out.reason = RecognitionReason::TooFewInliers;
   } else {
-    out.reason = check_outline(out, object, image, camera, zoom, tilt_rad, options);
+    out.reason = check_outline(out, object, photo, image, camera, zoom, tilt_rad, options);
   }
   out.found = out.reason == RecognitionReason::Accepted;
   if (!matches.empty()) {
@@ -203,13 +202,14 @@ Recognition recognize(const cv::Mat& image, double zoom, const ObjectModel& obje
   if (out.found && !h.empty()) {
     // The training region's centre mapped by the inliers' homography: the object's centre even
     // when the inliers cluster on one part of it or the frame shows only a part.
-    const cv::Rect& r = object.roi;
+    const cv::Rect& r = photo.roi;
     std::vector<cv::Point2f> c{{r.x + r.width / 2.0f, r.y + r.height / 2.0f}}, mapped;
     cv::perspectiveTransform(c, mapped, h);
     if (std::isfinite(mapped[0].x) && std::isfinite(mapped[0].y)) out.image_point = mapped[0];
   }
   if (!out.found) return out;
-  out.distance = estimate_distance_from_sift(matches, object.width_m, object.roi.width, image.cols,
+  // The photo's own size-to-pixel relation: its region shows the object's width.
+  out.distance = estimate_distance_from_sift(matches, object.width_m, photo.roi.width, image.cols,
                                              camera.hfov_rad(zoom), options);
   // A SIFT distance from a handful of matches (the paper's "rough" one, from 4) moved objects
   // metres away: below the minimum the estimate that led here stands.
@@ -235,6 +235,53 @@ Recognition recognize(const cv::Mat& image, double zoom, const ObjectModel& obje
         object.width_m * camera.focal_px(zoom) / *out.outline_distance_m;
   }
   return out;
+}
+
+// How far a decision got: accepted above every refusal, a refusal further down the rules above
+// an earlier one (the enumeration's order), then more inliers, more matches, a higher sanity
+// similarity relative to the photo's threshold.
+bool better(const Recognition& a, double a_threshold, const Recognition& b, double b_threshold) {
+  auto stage = [](const Recognition& r) { return r.found ? 1000 : static_cast<int>(r.reason); };
+  if (stage(a) != stage(b)) return stage(a) > stage(b);
+  if (a.inliers != b.inliers) return a.inliers > b.inliers;
+  if (a.matches != b.matches) return a.matches > b.matches;
+  if (a.ratio_matches != b.ratio_matches) return a.ratio_matches > b.ratio_matches;
+  const auto relative = [](double similarity, double threshold) {
+    return threshold > 0.0 ? similarity / threshold : similarity;
+  };
+  return relative(a.sanity_similarity, a_threshold) > relative(b.sanity_similarity, b_threshold);
+}
+
+}  // namespace
+
+Recognition recognize(const cv::Mat& image, double zoom, const ObjectModel& object,
+                      const CameraModel& camera, const VisionOptions& options,
+                      const SiftFeatures* image_features, bool skip_sanity, double tilt_rad,
+                      std::optional<double> expected_distance_m) {
+  SiftFeatures own;
+  const std::function<const SiftFeatures&()> features = [&]() -> const SiftFeatures& {
+    if (image_features == nullptr) {
+      own = extract_sift(image);
+      image_features = &own;
+    }
+    return *image_features;
+  };
+  // Each photo shows the object's face in its own view or scale; the object is recognized when
+  // one of them is (as a second object would be), so the photos are not pooled: each keeps its
+  // own homography, outline and size-to-pixel relation, which pooled matches would mix.
+  Recognition best;
+  const size_t photos = object.photo_count();
+  for (size_t i = 0; i < photos; ++i) {
+    Recognition r = recognize_photo(image, zoom, object, object.photo(i), camera, options, features,
+                                    skip_sanity, tilt_rad, expected_distance_m);
+    r.photo = static_cast<int>(i);
+    r.photos = static_cast<int>(photos);
+    if (i == 0 || better(r, object.photo(i).threshold, best,
+                         object.photo(static_cast<size_t>(best.photo)).threshold)) {
+      best = std::move(r);
+    }
+  }
+  return best;
 }
 
 }  // namespace lookout::vision

@@ -4,6 +4,7 @@
 // depend on how many features the training photo happens to have: enough matches, enough of them
 // on one plane, and the training region's outline mapped by that plane convex, of sensible area
 // and aspect, and of a size that fits the object's distance. Every decision carries its reason.
+// An object trained on several photos is matched against each, and the best decision is kept.
 #pragma once
 
 #include <optional>
@@ -51,6 +52,8 @@ struct Recognition {
   double aspect_change = 0.0;  // outline's width/height over the training region's (>= 1)
   std::optional<double> outline_distance_m;   // distance_from_outline
   std::optional<double> expected_distance_m;  // the estimate it was checked against
+  int photo = 0;   // the training photo the decision is of (ObjectModel::photo)
+  int photos = 1;  // how many the object has
 };
 
 // One line for logs: the decision, its reason and the counts behind it.
@@ -61,18 +64,21 @@ std::string describe(const Recognition& recognition);
 // check, the distance comes from the size of the mapped outline (distance_from_outline) when
 // enough inliers agree; `tilt_rad` is the camera's tilt for it; `expected_distance_m` (the
 // estimate that led to this frame, when there is one) is what the outline's size is checked
-// against.
+// against. With several training photos each is checked (its own sanity check, matches and
+// outline, with its own region's size) and the one that got furthest is kept: an accepted one
+// with the most inliers, else the refusal furthest down the rules (RecognitionReason's order).
 Recognition recognize(const cv::Mat& image, double zoom, const ObjectModel& object,
                       const CameraModel& camera, const VisionOptions& options,
                       const SiftFeatures* image_features = nullptr, bool skip_sanity = false,
                       double tilt_rad = 0.0,
                       std::optional<double> expected_distance_m = std::nullopt);
 
-// The matches consistent with one homography (RANSAC, options.ransac_reprojection_px), and the
-// training region's outline mapped by it when `outline` is given, the homography itself when
-// `homography` is; empty below 4 matches.
+// The matches (of `photo`'s features; an ObjectModel is its first photo) consistent with one
+// homography (RANSAC, options.ransac_reprojection_px), and the photo's training region's outline
+// mapped by it when `outline` is given, the homography itself when `homography` is; empty below
+// 4 matches.
 std::vector<SiftMatch> geometric_inliers(const std::vector<SiftMatch>& matches,
-                                         const ObjectModel& object, const VisionOptions& options,
+                                         const PhotoModel& photo, const VisionOptions& options,
                                          std::vector<cv::Point2f>* outline = nullptr,
                                          cv::Mat* homography = nullptr);
 

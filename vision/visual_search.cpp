@@ -139,7 +139,8 @@ void VisualSearch::recognize_in(const Task& task, const PendingObject& object, c
       outline.matches = rec.inliers;
       const double fit_zoom =
           required_magnification(outline.distance_m, model.width_m, model.height_m,
-                                 model.training_size_px(), camera_model_)
+                                 model.photo(static_cast<size_t>(rec.photo)).training_size_px(),
+                                 camera_model_)
               .magnification;
       Task r;
       r.retake = true;
@@ -160,12 +161,14 @@ void VisualSearch::recognize_in(const Task& task, const PendingObject& object, c
   std::optional<DistanceEstimate> d = rec.distance;
   if (!d) d = estimate;
   if (!d) d = object.previous;
+  // The photo the object was recognized on.
+  const PhotoModel& photo = model.photo(static_cast<size_t>(rec.photo));
   if (!d) {
-    const VoteMatrix vm = compute_vote_matrix(frame.image, model.rfch, options_);
+    const VoteMatrix vm = compute_vote_matrix(frame.image, photo.rfch, options_);
     // Only the strongest hypothesis is wanted, and every rule of object_hypotheses keeps it.
-    const auto hyps = find_hypotheses(vm, model.threshold);
+    const auto hyps = find_hypotheses(vm, photo.threshold);
     if (!hyps.empty()) {
-      d = estimate_distance_from_votes(vm, hyps.front(), model.threshold, model.width_m,
+      d = estimate_distance_from_votes(vm, hyps.front(), photo.threshold, model.width_m,
                                        model.height_m, camera_model_.hfov_rad(frame.camera.zoom),
                                        options_);
     }
@@ -182,7 +185,7 @@ void VisualSearch::recognize_in(const Task& task, const PendingObject& object, c
       localize_object(robot_, mount_, frame.camera, rec.image_point, d->distance_m, camera_model_);
   f.recognition = std::move(rec);
   const double fit_zoom = required_magnification(d->distance_m, model.width_m, model.height_m,
-                                                 model.training_size_px(), camera_model_)
+                                                 photo.training_size_px(), camera_model_)
                               .magnification;
   // Localized from the part it showed, then taken again whole.
   auto again =
@@ -259,9 +262,33 @@ void VisualSearch::process(const Frame& frame) {
   for (const auto& o : task.objects) {
     if (found_entry(o.name) != found_.end()) continue;
     const ObjectModel& model = db_.get(o.name);
-    const VoteMatrix vm = compute_vote_matrix(
-        fields_for(model.rfch.fields, model.rfch.label_stride), model.rfch, options_);
-    const auto hyps = object_hypotheses(vm, model.rfch, model.threshold, options_);
+    // Attention on every training photo, each against its own threshold; the object's
+    // hypotheses are those of the photo whose strongest one beats its threshold by the largest
+    // ratio. Each photo's threshold is learned on that photo's own densities (and
+    // backgrounds), so raw similarities of different photos are not comparable, their ratio to
+    // the threshold is; and the paper scores a frame against one training histogram an object,
+    // so the best photo's matrix, its distance estimate and its zoom windows are kept as they
+    // are rather than mixed (several photos' windows would only add frames).
+    VoteMatrix vm;
+    std::vector<Hypothesis> hyps;
+    size_t best_photo = 0;
+    double best_ratio = -1.0;
+    for (size_t i = 0; i < model.photo_count(); ++i) {
+      const PhotoModel& p = model.photo(i);
+      VoteMatrix pvm =
+          compute_vote_matrix(fields_for(p.rfch.fields, p.rfch.label_stride), p.rfch, options_);
+      auto phyps = object_hypotheses(pvm, p.rfch, p.threshold, options_);
+      if (phyps.empty()) continue;
+      const double ratio =
+          p.threshold > 0.0 ? phyps.front().score / p.threshold : phyps.front().score;
+      if (ratio > best_ratio) {
+        best_ratio = ratio;
+        best_photo = i;
+        vm = std::move(pvm);
+        hyps = std::move(phyps);
+      }
+    }
+    const PhotoModel& photo = model.photo(best_photo);
     Transition t{task.request.id, task.request.step, o.name, Decision::NoHypothesis, zc, 0.0,
                  std::nullopt,    std::nullopt};
     if (hyps.empty()) {
@@ -270,9 +297,9 @@ void VisualSearch::process(const Frame& frame) {
     }
     const double hfov = camera_model_.hfov_rad(zc);
     DistanceEstimate d = estimate_distance_from_votes(
-        vm, hyps.front(), model.threshold, model.width_m, model.height_m, hfov, options_);
+        vm, hyps.front(), photo.threshold, model.width_m, model.height_m, hfov, options_);
     ZoomRequirement zf = required_magnification(d.distance_m, model.width_m, model.height_m,
-                                                model.training_size_px(), camera_model_);
+                                                photo.training_size_px(), camera_model_);
     // SIFT refines the distance when the object is big enough in this frame for it, by this
     // frame's votes or by the estimate that led here: an object larger than the training image
     // (a middle window zoomed on a close one) splits into several vote clusters, and the
@@ -280,7 +307,7 @@ void VisualSearch::process(const Frame& frame) {
     double sift_distance_m = d.distance_m;
     if (o.previous && o.previous->distance_m < d.distance_m &&
         required_magnification(o.previous->distance_m, model.width_m, model.height_m,
-                               model.training_size_px(), camera_model_)
+                               photo.training_size_px(), camera_model_)
                 .unclamped < options_.sift_distance_below_magnification * zc) {
       sift_distance_m = o.previous->distance_m;
     }
@@ -301,25 +328,38 @@ void VisualSearch::process(const Frame& frame) {
         if (in_window)
           local = extract_sift_in(frame.image, window_px, !options_.sift_coarse_frames);
         const SiftFeatures& features = in_window ? local : frame_sift(false);
-        auto matches = match_sift(model.sift, features, options_.sift_ratio);
-        // With the geometric check, only matches that agree on one plane give a distance: a few
-        // chance matches on a small, far object are otherwise taken for a close one. A
-        // homography fits any four matches, so it is evidence only with an adequate number of
-        // inliers.
-        if (options_.geometric_check) {
-          matches = geometric_inliers(matches, model, options_);
-          if (static_cast<int>(matches.size()) < options_.sift_adequate_matches) matches.clear();
+        // Every photo's matches, each with its own region's size; the estimate of the most
+        // matches is kept.
+        std::optional<DistanceEstimate> best;
+        size_t best_of = 0;
+        for (size_t i = 0; i < model.photo_count(); ++i) {
+          const PhotoModel& p = model.photo(i);
+          auto matches = match_sift(p.sift, features, options_.sift_ratio);
+          // With the geometric check, only matches that agree on one plane give a distance: a
+          // few chance matches on a small, far object are otherwise taken for a close one. A
+          // homography fits any four matches, so it is evidence only with an adequate number of
+          // inliers.
+          if (options_.geometric_check) {
+            matches = geometric_inliers(matches, p, options_);
+            if (static_cast<int>(matches.size()) < options_.sift_adequate_matches) {
+              matches.clear();
+            }
+          }
+          auto ds = estimate_distance_from_sift(matches, model.width_m, p.roi.width,
+                                                image_size.width, hfov, options_);
+          // A few matches' median moved objects metres away (sift_distance_min_inliers).
+          if (ds && ds->matches < options_.sift_distance_min_inliers) ds.reset();
+          if (ds && (!best || ds->matches > best->matches)) {
+            best = ds;
+            best_of = i;
+          }
         }
-        auto ds = estimate_distance_from_sift(matches, model.width_m, model.roi.width,
-                                              image_size.width, hfov, options_);
-        // A few matches' median moved objects metres away (sift_distance_min_inliers).
-        if (ds && ds->matches < options_.sift_distance_min_inliers) ds.reset();
-        return ds;
+        return std::pair{best, best_of};
       };
-      if (const auto ds = sift_distance()) {
+      if (const auto [ds, of] = sift_distance(); ds) {
         d = *ds;
         zf = required_magnification(d.distance_m, model.width_m, model.height_m,
-                                    model.training_size_px(), camera_model_);
+                                    model.photo(of).training_size_px(), camera_model_);
       }
     }
     t.final_zoom = zf.magnification;

@@ -18,7 +18,10 @@
 // past 1.5x the Eq. 1 zoom of its distance (retake_zoom_factor) is taken once more at that zoom,
 // and that recognition, when there is one, replaces the first. An object refused because its
 // mapped outline puts it too far from the estimate (recognition_max_distance_ratio) is taken once
-// at the zoom that fits the outline's distance, checked against that distance.
+// at the zoom that fits the outline's distance, checked against that distance. An object trained
+// on several photos gets a vote matrix per photo, and its hypotheses, distance and zooms are those
+// of the photo whose strongest hypothesis beats its own threshold by the largest ratio;
+// recognition and SIFT distances match every photo (recognize()).
 #pragma once
 
 #include <deque>

@@ -155,14 +155,19 @@ void Vision::train(const std::string& models, const std::vector<std::string>& ba
     if (backgrounds.empty()) expected.rfch.background_weight = 0.0;
     const auto names = db_.names();
     const auto stale = std::find_if(names.begin(), names.end(), [&](const std::string& n) {
-      return !vision::trained_with(db_.get(n), expected);
+      if (!vision::trained_with(db_.get(n), expected)) return true;
+      // Trained on another number of photos than the objects file gives.
+      const auto k = std::find_if(catalogue.begin(), catalogue.end(),
+                                  [&](const vision::KnownObject& o) { return o.name == n; });
+      return k != catalogue.end() && k->photos.size() != db_.get(n).photo_count();
     });
     if (stale == names.end()) {
       logger().info("loaded {} objects from {}", db_.size(), cache);
       return;
     }
-    logger().warn("the database {} was trained with other RFCH options ('{}' first): retraining",
-                  cache, *stale);
+    logger().warn(
+        "the database {} was trained with other RFCH options or photos ('{}' first): retraining",
+        cache, *stale);
     db_ = {};
   }
   std::vector<cv::Mat> negatives;
@@ -176,19 +181,24 @@ void Vision::train(const std::string& models, const std::vector<std::string>& ba
     const auto t0 = std::chrono::steady_clock::now();
     vision::ObjectTrainingInput in;
     in.name = obj.name;
-    // Training takes one photo an object for now; further ones are read and checked, not used.
+    // Every photo is trained (each its own RFCH model, threshold and SIFT features).
     in.image = obj.photo();
-    if (obj.photos.size() > 1) {
-      logger().warn("'{}': {} photos given, training uses the first ({})", obj.name,
-                    obj.photos.size(), obj.photos.front().path);
+    for (std::size_t i = 1; i < obj.photos.size(); ++i) {
+      in.more_photos.push_back({obj.photos[i].image, std::nullopt});
     }
     in.width_m = obj.width_m;
     in.height_m = obj.height_m;
     in.backgrounds = negatives;
     db_.add(vision::train_object(in, options_));
     const auto& m = db_.get(obj.name);
-    logger().info("trained '{}' ({}/{}): {} SIFT features, threshold {:.3f}, {:.1f} s", obj.name,
-                  ++k, catalogue.size(), m.sift.size(), m.threshold,
+    std::string photos;
+    for (std::size_t i = 0; i < m.photo_count(); ++i) {
+      const auto& p = m.photo(i);
+      photos += fmt::format("{}{} SIFT features, threshold {:.3f}", i == 0 ? "" : "; ",
+                            p.sift.size(), p.threshold);
+    }
+    logger().info("trained '{}' ({}/{}) on {} photo{}: {}, {:.1f} s", obj.name, ++k,
+                  catalogue.size(), m.photo_count(), m.photo_count() == 1 ? "" : "s", photos,
                   std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
   }
   if (!cache.empty()) {

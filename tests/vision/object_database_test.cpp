@@ -62,11 +62,13 @@ class Database : public ::testing::Test {
             ::testing::UnitTest::GetInstance()->current_test_info()->name());
     fs::remove_all(dir_);
     ObjectDatabase db;
-    db.add(*model_);
+    fill(db);
     db.save(dir_);
   }
   void TearDown() override { fs::remove_all(dir_); }
-  fs::path entry() const { return dir_ / "box.yaml"; }
+  // The database each test starts from, and the entry its tests rewrite.
+  virtual void fill(ObjectDatabase& db) const { db.add(*model_); }
+  virtual fs::path entry() const { return dir_ / "box.yaml"; }
   void rewrite_entry(const std::string& from, const std::string& to) {
     std::string text = read_text(entry());
     const size_t at = text.find(from);
@@ -627,6 +629,165 @@ TEST_F(Database, IndexNamingAMissingEntryIsAClearError) {
   } catch (const DatabaseError& e) {
     EXPECT_TRUE(Holds(e.what(), "nowhere/objects.yaml:0: (file): cannot open the file"));
   }
+}
+
+// Every field of one training photo, as saved and loaded.
+void expect_same_photo(const PhotoModel& a, const PhotoModel& b, const std::string& which) {
+  SCOPED_TRACE(which);
+  EXPECT_EQ(a.roi, b.roi);
+  EXPECT_EQ(a.threshold, b.threshold);
+  EXPECT_EQ(a.threshold_method, b.threshold_method);
+  EXPECT_EQ(a.rfch.fields, b.rfch.fields);
+  EXPECT_EQ(a.rfch.radius_px, b.rfch.radius_px);
+  EXPECT_EQ(a.rfch.label_stride, b.rfch.label_stride);
+  EXPECT_EQ(cv::norm(a.rfch.centres, b.rfch.centres, cv::NORM_INF), 0.0);
+  EXPECT_EQ(a.rfch.rejection_distance, b.rfch.rejection_distance);
+  EXPECT_EQ(a.rfch.histogram, b.rfch.histogram);
+  EXPECT_EQ(a.rfch.scale_histograms, b.rfch.scale_histograms);
+  EXPECT_EQ(a.rfch.bin_weights, b.rfch.bin_weights);
+  EXPECT_EQ(a.rfch.scale_mass_tolerance, b.rfch.scale_mass_tolerance);
+  EXPECT_EQ(a.rfch.frame_background_weight, b.rfch.frame_background_weight);
+  EXPECT_EQ(a.rfch.normalize_by_smaller_mass, b.rfch.normalize_by_smaller_mass);
+  ASSERT_EQ(a.sift.size(), b.sift.size());
+  for (size_t i = 0; i < a.sift.size(); ++i) {
+    const cv::KeyPoint &p = a.sift.keypoints[i], &q = b.sift.keypoints[i];
+    EXPECT_TRUE(p.pt == q.pt && p.size == q.size && p.angle == q.angle &&
+                p.response == q.response && p.octave == q.octave && p.class_id == q.class_id)
+        << "key point " << i;
+  }
+  EXPECT_EQ(cv::norm(a.sift.descriptors, b.sift.descriptors, cv::NORM_INF), 0.0);
+  ASSERT_EQ(a.training_image.size(), b.training_image.size());
+  EXPECT_EQ(cv::norm(a.training_image, b.training_image, cv::NORM_INF), 0.0);
+}
+
+// An object trained on two photos: each photo its own model, and the database keeps them all.
+// The database holds it and the carton trained on one photo.
+class TwoPhotoDatabase : public Database {
+ protected:
+  static void SetUpTestSuite() {
+    two_ = new ObjectModel(train_object(testing::two_photo_training_input(), VisionOptions{}));
+    one_ = new ObjectModel(train_object(testing::box_training_input(false), VisionOptions{}));
+  }
+  static void TearDownTestSuite() {
+    delete two_;
+    delete one_;
+  }
+  void fill(ObjectDatabase& db) const override {
+    db.add(*two_);
+    db.add(*one_);
+  }
+  fs::path entry() const override { return dir_ / "twofaced.yaml"; }
+  static ObjectModel* two_;
+  static ObjectModel* one_;
+};
+ObjectModel* TwoPhotoDatabase::two_ = nullptr;
+ObjectModel* TwoPhotoDatabase::one_ = nullptr;
+
+TEST_F(TwoPhotoDatabase, TrainingLearnsEveryPhotoOnItsOwn) {
+  const ObjectModel& m = *two_;
+  ASSERT_EQ(m.photo_count(), 2u);
+  EXPECT_EQ(&m.photo(0), static_cast<const PhotoModel*>(&m));
+  EXPECT_EQ(m.photo(0).roi, cv::Rect(0, 0, 320, 220));  // box.png fitted to the camera image
+  EXPECT_EQ(m.photo(1).roi, cv::Rect(0, 0, 240, 165));  // the butterfly, already small enough
+  EXPECT_EQ(m.photo(1).training_image.size(), cv::Size(240, 165));
+  EXPECT_GT(m.photo(1).sift.size(), 20u);
+  EXPECT_EQ(m.photo(1).rfch.bin_weights.size(), m.photo(1).rfch.densities());
+  EXPECT_GT(m.photo(1).threshold, 0.0);
+  EXPECT_NE(m.photo(1).threshold, m.photo(0).threshold);
+  EXPECT_TRUE(trained_with(m, VisionOptions{}));
+  // Every photo is compared to the options, not only the first.
+  ObjectModel stale = m;
+  stale.more_photos[0].rfch.label_stride = 3;
+  EXPECT_FALSE(trained_with(stale, VisionOptions{}));
+  EXPECT_THROW(m.photo(2), std::out_of_range);
+}
+
+TEST_F(TwoPhotoDatabase, SavesAndLoadsEveryPhoto) {
+  EXPECT_TRUE(fs::exists(dir_ / "twofaced.png"));
+  EXPECT_TRUE(fs::exists(dir_ / "twofaced.1.png"));
+  EXPECT_FALSE(fs::exists(dir_ / "box.1.png"));
+  const ObjectDatabase db = ObjectDatabase::load(dir_);
+  ASSERT_EQ(db.names(), (std::vector<std::string>{"twofaced", "box"}));
+  const ObjectModel& m = db.get("twofaced");
+  EXPECT_EQ(m.width_m, two_->width_m);
+  EXPECT_EQ(m.height_m, two_->height_m);
+  ASSERT_EQ(m.photo_count(), 2u);
+  for (size_t i = 0; i < 2; ++i) {
+    expect_same_photo(m.photo(i), two_->photo(i), "photo " + std::to_string(i));
+  }
+  EXPECT_EQ(db.get("box").photo_count(), 1u);
+  // The loaded second photo votes exactly as the trained one.
+  const cv::Mat scene = testing::to_camera_size(testing::load_photo("butterfly.jpg"));
+  EXPECT_EQ(cv::norm(compute_vote_matrix(scene, m.photo(1).rfch, {}).votes,
+                     compute_vote_matrix(scene, two_->photo(1).rfch, {}).votes, cv::NORM_INF),
+            0.0);
+  // Saved again: the same bytes. A one-photo entry has no more_photos (as every entry written
+  // before several photos were trained, which therefore still loads).
+  const fs::path again = dir_ / "again";
+  db.save(again);
+  const std::string text = read_text(entry());
+  EXPECT_EQ(read_text(again / "twofaced.yaml"), text);
+  EXPECT_EQ(read_text(again / "box.yaml"), read_text(dir_ / "box.yaml"));
+  EXPECT_TRUE(Holds(text, "\nmore_photos:\n  - roi: [0, 0, 240, 165]\n"));
+  EXPECT_EQ(read_text(dir_ / "box.yaml").find("more_photos"), std::string::npos);
+  EXPECT_TRUE(Holds(read_text(dir_ / "objects.yaml"), "version: 3\n"));
+}
+
+TEST_F(TwoPhotoDatabase, ErrorsNameTheKeyOfTheirPhoto) {
+  // The second photo's centres (the second "centres:" of the entry) of the wrong width.
+  const std::string text = read_text(entry());
+  const size_t second = text.find("centres: {rows: 80, cols: 10", text.find("more_photos:"));
+  ASSERT_NE(second, std::string::npos);
+  std::ofstream(entry()) << std::string(text).replace(second, 28, "centres: {rows: 80, cols: 11");
+  EXPECT_TRUE(Holds(load_error(), "twofaced.yaml:")) << load_error();
+  EXPECT_TRUE(Holds(load_error(), ": more_photos[0].rfch.centres.data: holds 3200 bytes"))
+      << load_error();
+  std::ofstream(entry()) << text;
+  rewrite_entry("\n  - roi: [0, 0, 240, 165]\n", "\n  - roi: [0, 0, 240, 165]\n    extra: 1\n");
+  EXPECT_TRUE(Holds(load_error(), "more_photos[0]")) << load_error();
+  EXPECT_TRUE(Holds(load_error(), "extra")) << load_error();
+  std::ofstream(entry()) << text;
+  rewrite_entry("\n  - roi: [0, 0, 240, 165]\n", "\n  - roi: [0, 0, 241, 165]\n");
+  EXPECT_TRUE(Holds(load_error(), ": more_photos[0].roi: is not inside the 240x165 training image"))
+      << load_error();
+  std::ofstream(entry()) << text;
+  fs::remove(dir_ / "twofaced.1.png");
+  EXPECT_TRUE(Holds(load_error(), ": more_photos[0]: training image ")) << load_error();
+  EXPECT_TRUE(Holds(load_error(), "twofaced.1.png is missing or unreadable")) << load_error();
+  std::ofstream(entry()) << text.substr(0, text.find("\nmore_photos:")) + "\nmore_photos: []\n";
+  EXPECT_TRUE(Holds(load_error(), ": more_photos: needs 1 to 15 photos, got 0")) << load_error();
+}
+
+// The message train_object throws with, "" when it trains.
+std::string training_error(const ObjectTrainingInput& in) {
+  try {
+    train_object(in, {});
+  } catch (const std::invalid_argument& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(Training, RejectsABadFurtherPhotoNamingIt) {
+  const VisionOptions o;
+  auto in = testing::two_photo_training_input("twofaced", false);
+  auto bad = in;
+  bad.more_photos[0].roi = cv::Rect(200, 100, 100, 100);
+  EXPECT_TRUE(Holds(training_error(bad),
+                    "region of interest outside the image for twofaced "
+                    "(photo 2)"));
+  bad = in;
+  bad.more_photos[0].image = cv::Mat(200, 300, CV_8UC3, cv::Scalar(40, 120, 200));
+  EXPECT_TRUE(
+      Holds(training_error(bad), "no SIFT features in the training region of twofaced (photo 2)"));
+  bad = in;
+  bad.more_photos.assign(kMaxPhotosPerObject, in.more_photos[0]);
+  EXPECT_THROW(train_object(bad, o), std::invalid_argument);
+  // A manual threshold is every photo's.
+  in.manual_threshold = 0.3;
+  const ObjectModel m = train_object(in, o);
+  EXPECT_EQ(m.more_photos.at(0).threshold, 0.3);
+  EXPECT_EQ(m.more_photos.at(0).threshold_method, "manual");
 }
 
 TEST(Training, RejectsBadInput) {

@@ -80,6 +80,68 @@ TEST_F(BoxRecognition, SanityCheckStopsSiftOnAPlainImage) {
   EXPECT_EQ(r.matches, 0);
 }
 
+// An object trained on two photos (the carton, and a butterfly photo of the same size at another
+// pixel size) is recognized in a frame of either, on the photo the frame shows, with that photo's
+// size-to-pixel relation; the carton alone does not recognize the butterfly's frame.
+class TwoPhotoRecognition : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    model_ = new ObjectModel(train_object(testing::two_photo_training_input(), VisionOptions{}));
+  }
+  static void TearDownTestSuite() { delete model_; }
+  // Face `photo` (0: the carton, 1: the butterfly) `distance_m` straight ahead, on a real scene.
+  static cv::Mat frame_of(int photo, double distance_m, const VisionOptions& o) {
+    cv::RNG rng(5);
+    const cv::Mat face = photo == 0 ? testing::load_photo("box.png") : testing::second_face_photo();
+    return testing::composite(face, testing::kBoxWidthM, distance_m, load_photo("stuff.jpg"),
+                              {170, 110}, 1.0, 2.0, rng, o);
+  }
+  static ObjectModel* model_;
+};
+ObjectModel* TwoPhotoRecognition::model_ = nullptr;
+
+TEST_F(TwoPhotoRecognition, RecognizedFromAFrameShowingEitherPhoto) {
+  VisionOptions geometric;
+  geometric.geometric_check = true;
+  for (const VisionOptions& o : {VisionOptions{}, geometric}) {
+    for (int photo : {0, 1}) {
+      SCOPED_TRACE("photo " + std::to_string(photo) + (o.geometric_check ? ", geometric" : ""));
+      const double distance_m = 0.6;
+      const Recognition r = recognize(frame_of(photo, distance_m, o), 1.0, *model_, CameraModel(o),
+                                      o, nullptr, false, 0.0, distance_m);
+      EXPECT_TRUE(r.found) << describe(r);
+      EXPECT_EQ(r.photo, photo) << describe(r);
+      EXPECT_EQ(r.photos, 2);
+      EXPECT_EQ(r.training_features, static_cast<int>(model_->photo(photo).sift.size()));
+      EXPECT_NE(describe(r).find("(photo " + std::to_string(photo + 1) + " of 2)"),
+                std::string::npos)
+          << describe(r);
+      EXPECT_NEAR(r.image_point.x, 170, 12) << describe(r);
+      EXPECT_NEAR(r.image_point.y, 110, 12) << describe(r);
+      ASSERT_TRUE(r.distance) << describe(r);
+      // The butterfly's 240 px measured with the carton's 320 would put it 4/3 too far.
+      EXPECT_NEAR(r.distance->distance_m, distance_m, 0.12 * distance_m) << describe(r);
+    }
+  }
+}
+
+TEST_F(TwoPhotoRecognition, TheFirstPhotoAloneDoesNotRecognizeTheSecond) {
+  VisionOptions o;
+  o.geometric_check = true;
+  const ObjectModel carton = train_object(testing::box_training_input(), o);
+  const cv::Mat frame = frame_of(1, 0.6, o);
+  const Recognition alone = recognize(frame, 1.0, carton, CameraModel(o), o, nullptr, true);
+  EXPECT_FALSE(alone.found) << describe(alone);
+  EXPECT_EQ(alone.photos, 1);
+  EXPECT_EQ(describe(alone).find("(photo "), std::string::npos);
+  // Nor is the two-photo object recognized in a scene of neither.
+  for (const char* name : {"messi5.jpg", "left.jpg", "board.jpg"}) {
+    const Recognition r =
+        recognize(to_camera_size(load_photo(name)), 1.0, *model_, CameraModel(o), o, nullptr, true);
+    EXPECT_FALSE(r.found) << name << ": " << describe(r);
+  }
+}
+
 // (training point, image point, distance) of every match, sorted: SIFT gives several keys at one
 // point (one per orientation), so matches are compared as a whole.
 using MatchList = std::vector<std::tuple<float, float, float, float, float>>;

@@ -62,6 +62,26 @@ inline ObjectTrainingInput box_training_input(bool with_backgrounds = true) {
   return in;
 }
 
+// A second face of the same size as the carton's, for objects trained on two photos: the
+// butterfly of butterfly.jpg cropped to the carton's aspect (493 x 339 of 493 x 356) and scaled
+// to 240 px wide, so its pixels give the face's width in another ratio than the carton's 320.
+inline cv::Mat second_face_photo() {
+  cv::Mat face;
+  cv::resize(load_photo("butterfly.jpg")(cv::Rect(0, 8, 493, 339)), face, cv::Size(240, 165), 0, 0,
+             cv::INTER_AREA);
+  return face;
+}
+
+// The carton (box.png, first) and second_face_photo() as two training photos of one object
+// `name`, kBoxWidthM x kBoxHeightM.
+inline ObjectTrainingInput two_photo_training_input(const std::string& name = "twofaced",
+                                                    bool with_backgrounds = true) {
+  ObjectTrainingInput in = box_training_input(with_backgrounds);
+  in.name = name;
+  in.more_photos.push_back({second_face_photo(), std::nullopt});
+  return in;
+}
+
 // Pinhole composite: `object` (width_m wide) at `distance_m` straight ahead of a camera at `zoom`,
 // its centre at `centre_px`, pasted onto `background` resized to the camera image, plus Gaussian
 // noise of `noise_sigma` grey levels. Returns the object's rectangle in `rect_out`.

@@ -334,5 +334,40 @@ TEST_F(Search, FindsAndLocalizesTheCartonOnAWallThroughTheCameraInterface) {
   }
 }
 
+// An object trained on two photos (the carton and a butterfly of its size), its second photo on
+// the wall: attention on the photo whose hypothesis beats its threshold most, the zooms from that
+// photo's size, recognition on it.
+TEST_F(Search, FindsAnObjectShowingItsSecondPhotoOnAWall) {
+  const double depth = 1.5, px_per_m = 800;
+  cv::Mat wall(3 * 800, 4 * 800, CV_8UC3, cv::Scalar::all(255));
+  const cv::Mat face = testing::second_face_photo();
+  cv::Mat scaled;
+  cv::resize(face, scaled, cv::Size(), kBoxWidthM * px_per_m / face.cols,
+             kBoxWidthM * px_per_m / face.cols, cv::INTER_LINEAR);
+  const cv::Point centre(wall.cols / 2 - static_cast<int>(0.2 * px_per_m),
+                         wall.rows / 2 + static_cast<int>(0.1 * px_per_m));
+  scaled.copyTo(wall(
+      cv::Rect(centre.x - scaled.cols / 2, centre.y - scaled.rows / 2, scaled.cols, scaled.rows)));
+  const testing::PlaneScene scene(wall, 4.0, depth, options_);
+  ObjectDatabase db;
+  db.add(train_object(testing::two_photo_training_input(), options_));
+  WallCamera camera(scene);
+  const RobotPose robot{5.0, 1.0, 0.0};
+  VisualSearch s(db, {"twofaced"}, {0, 0, 1}, robot, options_);
+  const auto found = run_visual_search(s, camera);
+  ASSERT_EQ(found.size(), 1u) << "frames " << camera.captures;
+  EXPECT_EQ(found[0].recognition.photo, 1) << describe(found[0].recognition);
+  EXPECT_EQ(found[0].recognition.photos, 2);
+  EXPECT_NEAR(found[0].position_m.x(), 5.0 + depth, 0.1 * depth);
+  EXPECT_NEAR(found[0].position_m.y(), 1.0 + 0.2, 0.05);
+  EXPECT_NEAR(found[0].position_m.z(), 1.0 - 0.1, 0.05);
+  // The carton alone finds nothing there.
+  ObjectDatabase carton;
+  carton.add(*db_->find("box"));
+  WallCamera again(scene);
+  VisualSearch alone(carton, {"box"}, {0, 0, 1}, robot, options_);
+  EXPECT_TRUE(run_visual_search(alone, again).empty());
+}
+
 }  // namespace
 }  // namespace lookout::vision
