@@ -36,23 +36,17 @@ struct Args {
   int views_per_pair = 1;
 };
 
-[[noreturn]] void usage(const std::string& error) {
-  std::cerr << "lookout-octomap: " << error << "\n"
-            << "usage: lookout-octomap --world FILE --out FILE.bt [--resolution M] [--step DEG]\n"
-            << "       lookout-octomap --world FILE --evaluate [--octomap FILE.bt|.ot]\n"
-            << "                       [--map map.yaml] [--objects-file FILE]\n"
-            << "                       [--resolution M] [--step DEG]\n"
-            << "                       [--detection-vote-cells N] [--tilt-at-final-zoom]\n"
-            << "                       [--views-per-pair N]\n";
-  std::exit(2);
-}
+const tools::Usage cli(
+    "lookout-octomap",
+    "usage: lookout-octomap --world FILE --out FILE.bt [--resolution M] [--step DEG]\n"
+    "       lookout-octomap --world FILE --evaluate [--octomap FILE.bt|.ot]\n"
+    "                       [--map map.yaml] [--objects-file FILE]\n"
+    "                       [--resolution M] [--step DEG]\n"
+    "                       [--detection-vote-cells N] [--tilt-at-final-zoom]\n"
+    "                       [--views-per-pair N]\n");
 
-double number(const std::string& key, const std::string& text) {
-  try {
-    return tools::parse_number(key, text);
-  } catch (const std::invalid_argument& e) {
-    usage(e.what());
-  }
+[[noreturn]] void usage(const std::string& error) {
+  cli.fail(error);
 }
 
 Args parse(int argc, char** argv) {
@@ -68,8 +62,7 @@ Args parse(int argc, char** argv) {
       a.tilt_at_final_zoom = true;
       continue;
     }
-    if (i + 1 >= argc) usage(key + " needs a value");
-    const std::string value = argv[++i];
+    const std::string value = cli.value(argc, argv, i);
     if (key == "--world") {
       a.world = value;
     } else if (key == "--out") {
@@ -83,14 +76,14 @@ Args parse(int argc, char** argv) {
     } else if (key == "--objects-file") {
       a.objects_file = value;
     } else if (key == "--resolution") {
-      a.build.resolution = number(key, value);
+      a.build.resolution = cli.number(key, value);
       if (!(a.build.resolution > 0.0)) usage("--resolution must be > 0");
     } else if (key == "--step") {
-      a.build.angular_step_deg = number(key, value);
+      a.build.angular_step_deg = cli.number(key, value);
     } else if (key == "--detection-vote-cells") {
-      a.detection_vote_cells = number(key, value);
+      a.detection_vote_cells = cli.number(key, value);
     } else if (key == "--views-per-pair") {
-      a.views_per_pair = static_cast<int>(number(key, value));
+      a.views_per_pair = static_cast<int>(cli.integer(key, value, 0, 1 << 30));
     } else {
       usage("unknown option " + key);
     }

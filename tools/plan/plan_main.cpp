@@ -47,31 +47,24 @@ struct Args {
   planning::PlannerOptions options;
 };
 
+const tools::Usage cli(
+    "lookout-plan",
+    "usage: lookout-plan --world FILE [--map map.yaml] [--objects-file FILE]\n"
+    "                    [--objects NAME,...] [--solver greedy|ilp]\n"
+    "                    [--json OUT] [--png OUT] [--cell-size M] [--directions N]\n"
+    "                    [--views-per-pair N] [--start NODE] [--rooms ID,...]\n"
+    "                    [--planner grid|octomap] [--octomap FILE.bt|.ot] [--resolution M]\n");
+
 [[noreturn]] void usage(const std::string& error) {
-  std::cerr
-      << "lookout-plan: " << error << "\n"
-      << "usage: lookout-plan --world FILE [--map map.yaml] [--objects-file FILE]\n"
-      << "                    [--objects NAME,...] [--solver greedy|ilp]\n"
-      << "                    [--json OUT] [--png OUT] [--cell-size M] [--directions N]\n"
-      << "                    [--views-per-pair N] [--start NODE] [--rooms ID,...]\n"
-      << "                    [--planner grid|octomap] [--octomap FILE.bt|.ot] [--resolution M]\n";
-  std::exit(2);
+  cli.fail(error);
 }
 
 double number(const std::string& key, const std::string& text) {
-  try {
-    return tools::parse_number(key, text);
-  } catch (const std::invalid_argument& e) {
-    usage(e.what());
-  }
+  return cli.number(key, text);
 }
 
 int integer(const std::string& key, const std::string& text) {
-  try {
-    return static_cast<int>(tools::parse_integer(key, text, 0, 1 << 30));
-  } catch (const std::invalid_argument& e) {
-    usage(e.what());
-  }
+  return static_cast<int>(cli.integer(key, text, 0, 1 << 30));
 }
 
 Args parse(int argc, char** argv) {
@@ -79,8 +72,7 @@ Args parse(int argc, char** argv) {
   for (int i = 1; i < argc; ++i) {
     const std::string key = argv[i];
     if (key == "-h" || key == "--help") usage("help");
-    if (i + 1 >= argc) usage(key + " needs a value");
-    const std::string value = argv[++i];
+    const std::string value = cli.value(argc, argv, i);
     if (key == "--world") {
       a.world = value;
     } else if (key == "--map") {

@@ -30,12 +30,13 @@ struct Options {
   double timeout = 3600.0;
 };
 
+const tools::Usage cli("lookout search",
+                       "usage: lookout search [--objects A,B] [--rooms 0,2] "
+                       "[--planner grid|octomap|exhaustive]\n"
+                       "                      [--id N] [--domain N] [--timeout SECONDS]\n");
+
 [[noreturn]] void usage(const std::string& what) {
-  std::cerr << "lookout search: " << what << "\n"
-            << "usage: lookout search [--objects A,B] [--rooms 0,2] "
-               "[--planner grid|octomap|exhaustive]\n"
-            << "                      [--id N] [--domain N] [--timeout SECONDS]\n";
-  std::exit(2);
+  cli.fail(what);
 }
 
 Options parse(int argc, char** argv) {
@@ -46,31 +47,26 @@ Options parse(int argc, char** argv) {
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "-h" || a == "--help") usage("asks for a search and follows it");
-    if (i + 1 >= argc) usage(a + " needs a value");
-    const std::string v = argv[++i];
-    try {
-      if (a == "--objects") {
-        o.request.objects = tools::split_list(v);
-      } else if (a == "--rooms") {
-        for (const auto& r : tools::split_list(v))
-          o.request.rooms.push_back(static_cast<int32_t>(tools::parse_integer(a, r, 0, 1 << 30)));
-      } else if (a == "--planner") {
-        if (v != "grid" && v != "octomap" && v != "exhaustive") {
-          usage("--planner: '" + v + "' is not grid, octomap or exhaustive");
-        }
-        o.request.planner = v;
-      } else if (a == "--id") {
-        o.request.request_id = static_cast<uint32_t>(tools::parse_integer(a, v, 2, 0xffffffffLL));
-      } else if (a == "--domain") {
-        o.domain = static_cast<int>(tools::parse_integer(a, v, 0, 232));
-      } else if (a == "--timeout") {
-        o.timeout = tools::parse_number(a, v);
-        if (!(o.timeout > 0)) usage("--timeout must be positive");
-      } else {
-        usage("unknown option " + a);
+    const std::string v = cli.value(argc, argv, i);
+    if (a == "--objects") {
+      o.request.objects = tools::split_list(v);
+    } else if (a == "--rooms") {
+      for (const auto& r : tools::split_list(v))
+        o.request.rooms.push_back(static_cast<int32_t>(cli.integer(a, r, 0, 1 << 30)));
+    } else if (a == "--planner") {
+      if (v != "grid" && v != "octomap" && v != "exhaustive") {
+        usage("--planner: '" + v + "' is not grid, octomap or exhaustive");
       }
-    } catch (const std::invalid_argument& e) {
-      usage(e.what());
+      o.request.planner = v;
+    } else if (a == "--id") {
+      o.request.request_id = static_cast<uint32_t>(cli.integer(a, v, 2, 0xffffffffLL));
+    } else if (a == "--domain") {
+      o.domain = static_cast<int>(cli.integer(a, v, 0, 232));
+    } else if (a == "--timeout") {
+      o.timeout = cli.number(a, v);
+      if (!(o.timeout > 0)) usage("--timeout must be positive");
+    } else {
+      usage("unknown option " + a);
     }
   }
   return o;
