@@ -57,6 +57,13 @@ struct Photo {
   const char* file;
   int width_px;
   int height_px;
+  // The part of the photo the object's face shows, x, y, w, h (w = 0: all of it).
+  std::array<int, 4> crop{0, 0, 0, 0};
+  int face_width_px() const { return crop[2] > 0 ? crop[2] : width_px; }
+  int face_height_px() const { return crop[2] > 0 ? crop[3] : height_px; }
+  std::vector<int> crop_list() const {
+    return crop[2] > 0 ? std::vector<int>(crop.begin(), crop.end()) : std::vector<int>{};
+  }
 };
 
 // An object kind of the pool: the photo the world renders and, for an appearance pair, another
@@ -84,12 +91,27 @@ const std::vector<Kind>& object_kinds() {
       {"cards", {"cards.png", 640, 480}, std::nullopt},
       {"sudoku", {"sudoku.png", 558, 563}, std::nullopt},
       {"chicky", {"chicky_512.png", 512, 512}, std::nullopt},
-      // Appearance pairs: two photos of one scene.
-      {"aero", {"aero1.jpg", 640, 480}, Photo{"aero3.jpg", 640, 480}},
-      {"rubberwhale", {"rubberwhale1.png", 584, 388}, Photo{"rubberwhale2.png", 584, 388}},
-      {"suzanne", {"Blender_Suzanne1.jpg", 640, 480}, Photo{"Blender_Suzanne2.jpg", 640, 480}},
-      {"aloe", {"aloeL.jpg", 1282, 1110}, Photo{"aloeR.jpg", 1282, 1110}},
-      {"basketball", {"basketball1.png", 640, 480}, Photo{"basketball2.png", 640, 480}},
+      // Refused as appearance pairs, so single photos: no homography maps aero1 onto aero3 (5 of
+      // 47 SIFT matches on one plane), nor Blender_Suzanne1 onto Blender_Suzanne2 (the head seen
+      // from another side, 1.7 times closer), so no crop of the second shows what the first does,
+      // and the object's size would not be the trained photo's.
+      {"aero", {"aero1.jpg", 640, 480}, std::nullopt},
+      {"suzanne", {"Blender_Suzanne1.jpg", 640, 480}, std::nullopt},
+      // Appearance pairs: two photos of one scene, each cropped to the extent both show, so the
+      // object's width x height is the trained photo's crop as it is the rendered one's. The
+      // crops come from a RANSAC homography of SIFT matches from the first photo to the second
+      // (the first's part inside the second's frame mapped back, the second's crop the mean
+      // edges of the first crop mapped): its corners land within 1-3% of the trained crop's,
+      // which tests/sim/world_generator_test.cpp checks by matching the crops again.
+      {"rubberwhale",
+       {"rubberwhale1.png", 584, 388, {0, 0, 584, 387}},
+       Photo{"rubberwhale2.png", 584, 388, {1, 0, 582, 387}}},
+      {"aloe",
+       {"aloeL.jpg", 1282, 1110, {70, 0, 1212, 1106}},
+       Photo{"aloeR.jpg", 1282, 1110, {12, 1, 1217, 1108}}},
+      {"basketball",
+       {"basketball1.png", 640, 480, {3, 6, 624, 474}},
+       Photo{"basketball2.png", 640, 480, {3, 0, 626, 477}}},
   };
   return kinds;
 }
@@ -132,6 +154,7 @@ struct Obj {
   Box box;
   int yaw_deg = 0;
   std::string texture;
+  std::vector<int> texture_crop;  // empty: the whole photo
 };
 
 struct WallSeg {
@@ -515,7 +538,7 @@ bool place_object(Layout& w, Obj o, const Photo& photo, int room, Rng& rng) {
     if (w.pieces[i].support() && w.pieces[i].room == room) supports.push_back(i);
   }
   const bool on_floor = supports.empty() || rng.chance(40);
-  const double aspect = static_cast<double>(photo.width_px) / photo.height_px;
+  const double aspect = static_cast<double>(photo.face_width_px()) / photo.face_height_px();
   const double longest = on_floor ? rng.metres(0.30, 0.60) : rng.metres(0.12, 0.32);
   const double width = std::round((aspect >= 1 ? longest : longest * aspect) * 1000) / 1000;
   const double height = std::round((aspect >= 1 ? longest / aspect : longest) * 1000) / 1000;
@@ -569,6 +592,7 @@ bool place_object(Layout& w, Obj o, const Photo& photo, int room, Rng& rng) {
     if (o.box.position.z() + height > w.ceiling - 0.05 || collides(o.box)) return false;
   }
   o.texture = photo.file;
+  o.texture_crop = photo.crop_list();
   w.objects.push_back(o);
   if (!coverable(w, w.objects.size() - 1)) {
     w.objects.pop_back();
@@ -662,6 +686,9 @@ std::string emit_world(const Layout& w, std::uint32_t seed, const GeneratorOptio
   for (const auto& o : w.objects) {
     out << YAML::Flow << YAML::BeginMap << YAML::Key << "name" << YAML::Value << o.name << YAML::Key
         << "texture" << YAML::Value << o.texture;
+    if (!o.texture_crop.empty()) {
+      out << YAML::Key << "texture_crop" << YAML::Value << YAML::Flow << o.texture_crop;
+    }
     emit_box(out, o.box, o.yaw_deg);
     out << YAML::EndMap;
   }
@@ -886,18 +913,26 @@ GeneratedWorld generate_world(std::uint32_t seed, int rooms, int objects,
     const Photo& train = c->trained_from_partner ? *c->kind->partner : c->kind->photo;
     out.placed.push_back(o.name);
     if (c->trained_from_partner) out.appearance_changed.push_back(o.name);
-    entries.push_back(
-        {o.name, o.box.width, o.box.height, o.box.depth, true, {{dir + train.file, {}}}});
+    entries.push_back({o.name,
+                       o.box.width,
+                       o.box.height,
+                       o.box.depth,
+                       true,
+                       {{dir + train.file, train.crop_list()}}});
   }
   for (std::size_t i = 0; i < n_absent; ++i) {
     const Kind& k = *rest[i];
-    const double aspect = static_cast<double>(k.photo.width_px) / k.photo.height_px;
+    const double aspect = static_cast<double>(k.photo.face_width_px()) / k.photo.face_height_px();
     const double longest = rng.metres(0.15, 0.35);
     const double width = std::round((aspect >= 1 ? longest : longest * aspect) * 1000) / 1000;
     const double height = std::round((aspect >= 1 ? longest / aspect : longest) * 1000) / 1000;
     out.absent.push_back(k.name);
-    entries.push_back(
-        {k.name, width, height, rng.metres(0.03, 0.15), true, {{dir + k.photo.file, {}}}});
+    entries.push_back({k.name,
+                       width,
+                       height,
+                       rng.metres(0.03, 0.15),
+                       true,
+                       {{dir + k.photo.file, k.photo.crop_list()}}});
   }
   std::string header = "# The objects file of generated world " + std::to_string(seed) +
                        " (lookout world generate). Absent (in no room; never to be reported):";

@@ -5,7 +5,8 @@
 // the vision component's background photos. Each world comes with its objects file, which also
 // names one or two objects the world does not hold (absent: a search must never report them),
 // and trains about a third of the objects from another photo of the same scene than the one the
-// simulator renders (appearance change). docs/world_format.md, "Generated worlds".
+// simulator renders (appearance change), both photos cropped to the extent they both show, so
+// that the object's size holds for either. docs/world_format.md, "Generated worlds".
 #pragma once
 
 #include <Eigen/Core>

@@ -2,12 +2,15 @@
 // world and its objects file load and validate; the same seed gives the same bytes; every object
 // stands in a room, clear of furniture, in sight of a navigation node; the absent objects are in
 // the objects file only; no object is made of a vision background photo; a share of the objects
-// is trained from the other photo of an appearance pair.
+// is trained from the other photo of an appearance pair, cropped to show what the rendered one
+// shows.
 #include "drivers/sim/world_generator.hpp"
 
 #include "drivers/sim/geometry.hpp"
 #include "drivers/sim/world.hpp"
 #include "vision/objects_file.hpp"
+#include "vision/recognition.hpp"
+#include "vision/sift.hpp"
 
 #include <gtest/gtest.h>
 
@@ -189,9 +192,12 @@ TEST(WorldGenerator, SeedsZeroToTwentyNineLoadAndHoldUp) {
           std::count(g.appearance_changed.begin(), g.appearance_changed.end(), o.name) > 0;
       EXPECT_EQ(rendered != trained, is_changed) << rendered << " / " << trained;
       changed += is_changed ? 1 : 0;
-      // Size plausible for the photo: the face has the photo's aspect, a sensible size.
-      const cv::Mat photo = cv::imread(o.texture.texture_path);
+      // Size plausible for the photo: the face has the (cropped) photo's aspect, a sensible size.
+      cv::Mat photo = cv::imread(o.texture.texture_path);
       ASSERT_FALSE(photo.empty());
+      if (const auto& c = o.texture.texture_crop; !c.empty()) {
+        photo = photo(cv::Rect(c[0], c[1], c[2], c[3]));
+      }
       EXPECT_NEAR(o.box.width / o.box.height, static_cast<double>(photo.cols) / photo.rows,
                   0.02 * photo.cols / photo.rows);
       EXPECT_GE(std::max(o.box.width, o.box.height), 0.1);
@@ -224,6 +230,61 @@ TEST(WorldGenerator, SeedsZeroToTwentyNineLoadAndHoldUp) {
   EXPECT_GT(yaws.size(), 20u);
   EXPECT_GT(changed, placed / 5);
   EXPECT_LT(changed, placed / 2);
+}
+
+// An appearance pair's trained photo shows the extent the rendered one shows: SIFT matches
+// between the rendered crop and the trained one, on one homography, map the rendered crop's
+// corners onto the trained crop's, so the object's width x height holds for both and its
+// distance from the trained photo's pixels is right. Four rooms place every pair.
+TEST(WorldGenerator, AppearancePairsShowTheSameExtentInBothPhotos) {
+  const Loaded l = generate_and_load(3, 4, sim::default_generated_objects(4));
+  std::set<std::string> checked;
+  for (const auto& name : l.generated.appearance_changed) {
+    SCOPED_TRACE(name);
+    const sim::SimObject* o = l.world.find_object(name);
+    ASSERT_NE(o, nullptr);
+    const auto k =
+        std::find_if(l.known.begin(), l.known.end(), [&](const auto& k) { return k.name == name; });
+    ASSERT_NE(k, l.known.end());
+    cv::Mat rendered = cv::imread(o->texture.texture_path);
+    ASSERT_FALSE(rendered.empty());
+    const auto& c = o->texture.texture_crop;
+    ASSERT_EQ(c.size(), 4u);
+    rendered = rendered(cv::Rect(c[0], c[1], c[2], c[3]));
+    const cv::Mat& trained = k->photo();
+    // From the photos' own resolution (no doubling): the aloe's 1212 x 1106 crops are large.
+    const auto matches =
+        lookout::vision::match_sift(lookout::vision::extract_sift(rendered, cv::Mat(), false),
+                                    lookout::vision::extract_sift(trained, cv::Mat(), false), 0.8);
+    lookout::vision::PhotoModel face;
+    face.roi = cv::Rect(0, 0, rendered.cols, rendered.rows);
+    std::vector<cv::Point2f> outline;
+    const auto inliers = lookout::vision::geometric_inliers(
+        matches, face, lookout::vision::VisionOptions{}, &outline);
+    EXPECT_GE(inliers.size(), 100u) << "of " << matches.size();
+    ASSERT_EQ(outline.size(), 4u);
+    const std::vector<cv::Point2f> frame{{0, 0},
+                                         {float(trained.cols), 0},
+                                         {float(trained.cols), float(trained.rows)},
+                                         {0, float(trained.rows)}};
+    for (std::size_t i = 0; i < 4; ++i) {
+      EXPECT_NEAR(outline[i].x, frame[i].x, 0.04 * trained.cols) << "corner " << i;
+      EXPECT_NEAR(outline[i].y, frame[i].y, 0.04 * trained.rows) << "corner " << i;
+    }
+    // The mapped width and height, the size-to-pixel relation, within 2%.
+    const double w = (cv::norm(outline[1] - outline[0]) + cv::norm(outline[2] - outline[3])) / 2;
+    const double h = (cv::norm(outline[3] - outline[0]) + cv::norm(outline[2] - outline[1])) / 2;
+    EXPECT_NEAR(w / trained.cols, 1.0, 0.02);
+    EXPECT_NEAR(h / trained.rows, 1.0, 0.02);
+    EXPECT_NEAR(o->box.width / o->box.height, static_cast<double>(trained.cols) / trained.rows,
+                0.02 * trained.cols / trained.rows);
+    checked.insert(name);
+  }
+  EXPECT_EQ(checked, (std::set<std::string>{"aloe", "basketball", "rubberwhale"}));
+  // The pairs no homography relates are never trained from their second photo.
+  const auto pool = sim::generator_object_photos();
+  for (const char* refused : {"aero3.jpg", "Blender_Suzanne2.jpg"})
+    EXPECT_EQ(std::count(pool.begin(), pool.end(), refused), 0) << refused;
 }
 
 TEST(WorldGenerator, SameSeedSameBytesOtherSeedsDiffer) {
