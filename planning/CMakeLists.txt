@@ -10,6 +10,7 @@ add_library(lookout_planning STATIC
   views.cpp
   set_cover.cpp
   view_plan.cpp
+  view_planning.cpp
   grid_planner.cpp
   view_planner.cpp
   exhaustive_planner.cpp)

@@ -1,13 +1,94 @@
 #include "planning/grid_planner.hpp"
 
-#include <algorithm>
-#include <chrono>
+#include <cmath>
 #include <deque>
-#include <map>
+#include <memory>
+#include <numeric>
+#include <optional>
 #include <set>
 #include <stdexcept>
 
 namespace lookout::planning {
+namespace {
+
+// The grid planner's visibility (2.1.2, 2.1.5): a cell is seen in a pan direction when its centre
+// is in the 1x camera's horizontal field of view at a distance the object admits; the cells of a
+// view nearer than tilt_distance also get tilt views, from their mean distance.
+class GridSight final : public RoomSight {
+ public:
+  GridSight(const std::vector<Eigen::Vector2d>& node_positions, std::vector<std::size_t> cells,
+            std::vector<Eigen::Vector2d> centres, const std::vector<ObjectConstraints>& objects,
+            const PlannerOptions& options, double area)
+      : node_positions_(node_positions),
+        cells_(std::move(cells)),
+        centres_(std::move(centres)),
+        objects_(objects),
+        options_(options),
+        area_(area) {}
+
+  std::size_t cells() const override { return centres_.size(); }
+  std::size_t cell_id(std::size_t c) const override { return cells_[c]; }
+  double area() const override { return area_; }
+
+  void seen_in(std::size_t node, std::size_t object, std::size_t c, std::vector<int>& directions,
+               std::optional<double>& bearing) const override {
+    const Eigen::Vector2d d = centres_[c] - node_positions_[node];
+    const double dist = d.norm();
+    if (dist == 0.0 || !objects_[object].admits(dist)) return;
+    bearing = std::atan2(d.y(), d.x());
+    const int n_dir = options_.pan_directions;
+    for (int dir = 0; dir < n_dir; ++dir) {
+      if (std::abs(wrap_angle(*bearing - candidate_pan(dir, n_dir))) <=
+          options_.horizontal_fov / 2.0 + 1e-12)
+        directions.push_back(dir);
+    }
+  }
+
+  std::vector<Shot> shots(std::size_t node, double /*pan*/,
+                          const std::vector<ObjectCellPair>& pairs) const override {
+    const Eigen::Vector2d origin = node_positions_[node];
+    Shot level;
+    Shot near{0.0, true, {}};
+    std::set<std::size_t> near_cells;
+    for (std::size_t q = 0; q < pairs.size(); ++q) {
+      level.pairs.push_back(q);
+      if ((centres_[pairs[q].cell] - origin).norm() < options_.tilt_distance) {
+        near.pairs.push_back(q);
+        near_cells.insert(pairs[q].cell);
+      }
+    }
+    std::vector<Shot> out{level};
+    if (near_cells.empty()) return out;
+    double sum = 0.0;
+    for (std::size_t c : near_cells) sum += (centres_[c] - origin).norm();
+    for (double tilt : select_tilts(sum / static_cast<double>(near_cells.size()), options_)) {
+      near.tilt = tilt;
+      out.push_back(near);
+    }
+    return out;
+  }
+
+ private:
+  const std::vector<Eigen::Vector2d>& node_positions_;  // per GraphIndex position
+  std::vector<std::size_t> cells_;                      // room cell -> grid cell
+  std::vector<Eigen::Vector2d> centres_;                // per room cell
+  const std::vector<ObjectConstraints>& objects_;
+  const PlannerOptions& options_;
+  double area_;
+};
+
+}  // namespace
+
+CandidateViews candidate_views(const std::vector<Eigen::Vector2d>& node_positions,
+                               const std::vector<std::size_t>& nodes,
+                               const std::vector<Eigen::Vector2d>& cell_centres,
+                               const std::vector<ObjectConstraints>& objects,
+                               const PlannerOptions& options) {
+  std::vector<std::size_t> cells(cell_centres.size());
+  std::iota(cells.begin(), cells.end(), std::size_t{0});
+  const GridSight sight(node_positions, std::move(cells), cell_centres, objects, options, 0.0);
+  return offer_views(nodes, objects.size(), sight, options);
+}
 
 std::vector<std::size_t> target_cells(const OccupancyGrid& grid,
                                       const std::vector<int>& room_of_cell, const GraphIndex& graph,
@@ -60,12 +141,8 @@ std::vector<std::size_t> target_cells(const OccupancyGrid& grid,
 
 GridPlan plan_views(const PlanningProblem& problem, const PlannerOptions& options,
                     const SetCoverSolver& solver) {
-  options.validate();
-  validate(problem.graph, problem.map);
   GridPlan out;
-  out.constraints = compute_constraints(problem.objects, options);
-  const GraphIndex graph(problem.graph);
-  out.rooms = split_rooms(graph);
+  const PlanSetup setup = begin_cover_plan(problem, options, out);
   if (problem.grid) {
     out.grid = *problem.grid;
   } else {
@@ -73,146 +150,20 @@ GridPlan plan_views(const PlanningProblem& problem, const PlannerOptions& option
       throw std::invalid_argument("planning problem: line map has no segments and no grid given");
     out.grid = rasterize(problem.map, options.cell_size);
   }
-  out.room_of_cell = assign_cells(out.grid, graph, out.rooms);
+  out.room_of_cell = assign_cells(out.grid, setup.graph, out.rooms);
   std::vector<Eigen::Vector2d> node_positions;
-  for (std::size_t n = 0; n < graph.size(); ++n) {
-    node_positions.push_back(graph.node(n).position());
-    out.node_ids.push_back(graph.node(n).id);
-  }
-  const std::size_t start = start_index(graph, problem);
-  const std::vector<bool> searched = rooms_to_search(out.rooms, problem);
-
-  const std::size_t n_rooms = out.rooms.rooms.size();
-  std::vector<std::map<std::size_t, std::vector<View>>> views_by_node(n_rooms);
-  std::vector<RoomStats> stats(n_rooms);
-  std::vector<ObjectCellPair> uncovered;
-  const std::size_t n_obj = problem.objects.size();
-  for (const Room& room : out.rooms.rooms) {
-    const auto t0 = std::chrono::steady_clock::now();
-    RoomStats& st = stats[room.id];
-    st.room = room.id;
-    st.nodes = static_cast<int>(room.nodes.size());
-    if (!searched[static_cast<std::size_t>(room.id)]) continue;
-    const auto cells = target_cells(out.grid, out.room_of_cell, graph, room, options, &st.area);
+  for (std::size_t n = 0; n < setup.graph.size(); ++n)
+    node_positions.push_back(setup.graph.node(n).position());
+  out.plan = plan_rooms(setup, problem.objects, options, solver, [&](const Room& room) {
+    double area = 0.0;
+    std::vector<std::size_t> cells =
+        target_cells(out.grid, out.room_of_cell, setup.graph, room, options, &area);
     std::vector<Eigen::Vector2d> centres;
     for (std::size_t c : cells) centres.push_back(out.grid.centre(c));
-    const CandidateViews cands =
-        candidate_views(node_positions, room.nodes, centres, out.constraints, options);
-    SetCoverInstance inst{n_obj * cells.size(), cands.pairs, options.views_per_pair};
-    SetCoverResult cover = solver(inst);
-    if (options.improve_by_swaps)
-      cover = improve_by_swaps(inst, cover);
-    else if (options.prune_redundant_views)
-      cover = prune_redundant(inst, cover);
-    st.candidate_views = static_cast<int>(cands.views.size());
-    st.pairs = static_cast<int>(inst.num_elements);
-    auto pair_of = [&](std::uint32_t id) {
-      return ObjectCellPair{static_cast<int>(id / cells.size()), cells[id % cells.size()]};
-    };
-    for (std::size_t k = 0; k < cover.chosen.size(); ++k) {
-      const auto& cand = cands.views[cover.chosen[k]];
-      const Eigen::Vector2d origin = node_positions[cand.node];
-      View base;
-      base.node_id = graph.node(cand.node).id;
-      base.room = room.id;
-      base.pan = cand.pan;
-      View near = base;
-      near.tilt_view = true;
-      std::set<std::size_t> near_cells;
-      for (std::uint32_t id : cover.contributed[k]) {
-        const ObjectCellPair p = pair_of(id);
-        base.pairs.push_back(p);
-        base.objects.push_back(p.object);
-        if ((out.grid.centre(p.cell) - origin).norm() < options.tilt_distance) {
-          near.pairs.push_back(p);
-          near.objects.push_back(p.object);
-          near_cells.insert(p.cell);
-        }
-      }
-      for (View* v : {&base, &near}) {
-        std::sort(v->objects.begin(), v->objects.end());
-        v->objects.erase(std::unique(v->objects.begin(), v->objects.end()), v->objects.end());
-      }
-      auto& at_node = views_by_node[room.id][cand.node];
-      at_node.push_back(base);
-      if (near_cells.empty()) continue;
-      double sum = 0.0;
-      for (std::size_t c : near_cells) sum += (out.grid.centre(c) - origin).norm();
-      for (double tilt : select_tilts(sum / static_cast<double>(near_cells.size()), options)) {
-        near.tilt = tilt;
-        at_node.push_back(near);
-        ++st.tilt_views;
-      }
-    }
-    for (std::uint32_t id : cover.uncovered) uncovered.push_back(pair_of(id));
-    st.uncovered_pairs = static_cast<int>(cover.uncovered.size());
-    st.plan_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  }
-
-  out.plan = assemble_plan(graph, std::move(views_by_node), start, problem.objects,
-                           std::move(stats), std::move(uncovered));
+    return std::make_unique<GridSight>(node_positions, std::move(cells), std::move(centres),
+                                       out.constraints, options, area);
+  });
   return out;
-}
-
-std::size_t start_index(const GraphIndex& graph, const PlanningProblem& problem) {
-  if (problem.start_node) {
-    if (!graph.contains(*problem.start_node)) {
-      throw std::invalid_argument("planning problem: start node " +
-                                  std::to_string(*problem.start_node) + " is not in the graph");
-    }
-    return graph.index_of(*problem.start_node);
-  }
-  for (std::size_t n = 0; n < graph.size(); ++n) {
-    if (!graph.node(n).is_door) return n;
-  }
-  return 0;
-}
-
-std::vector<bool> rooms_to_search(const RoomSegmentation& rooms, const PlanningProblem& problem) {
-  const std::size_t n = rooms.rooms.size();
-  std::vector<bool> out(n, problem.rooms.empty());
-  for (int r : problem.rooms) {
-    if (r < 0 || static_cast<std::size_t>(r) >= n) {
-      throw std::invalid_argument(
-          "planning problem: room " + std::to_string(r) + " is not in the graph (" +
-          (n == 1 ? std::string("room 0 only") : "rooms 0 to " + std::to_string(n - 1)) + ")");
-    }
-    out[static_cast<std::size_t>(r)] = true;
-  }
-  return out;
-}
-
-ViewPlan assemble_plan(const GraphIndex& graph, RoomNodeViews views_by_node, std::size_t start,
-                       const std::vector<ObjectModel>& objects, std::vector<RoomStats> stats,
-                       std::vector<ObjectCellPair> uncovered) {
-  const std::size_t n_rooms = views_by_node.size();
-  std::vector<std::vector<std::size_t>> to_visit(n_rooms);
-  for (std::size_t r = 0; r < n_rooms; ++r) {
-    if (r < stats.size()) stats[r].nodes_used = static_cast<int>(views_by_node[r].size());
-    for (auto& [node, vs] : views_by_node[r]) {
-      to_visit[r].push_back(node);
-      if (r < stats.size()) stats[r].searches += static_cast<int>(vs.size());
-      // Sweep the pan once per node: by pan, then tilt.
-      std::stable_sort(vs.begin(), vs.end(), [](const View& a, const View& b) {
-        return a.pan != b.pan ? a.pan < b.pan : a.tilt < b.tilt;
-      });
-    }
-  }
-  std::vector<View> ordered;
-  std::vector<int> room_order;
-  for (const RoomVisit& visit : order_visits(graph, to_visit, start)) {
-    room_order.push_back(visit.room);
-    for (std::size_t node : visit.nodes) {
-      for (View& v : views_by_node[visit.room][node]) ordered.push_back(std::move(v));
-    }
-  }
-  std::vector<std::string> names;
-  for (const auto& o : objects) names.push_back(o.name);
-  ViewPlan plan(std::move(names), std::move(ordered));
-  plan.room_stats = std::move(stats);
-  plan.room_order = std::move(room_order);
-  plan.uncovered = std::move(uncovered);
-  return plan;
 }
 
 }  // namespace lookout::planning

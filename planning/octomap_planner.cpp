@@ -366,131 +366,75 @@ std::vector<double> select_tilts_for(const Eigen::Vector3d& camera, double pan,
   return tilts;
 }
 
-OctoMapPlan plan_views_octomap(const PlanningProblem& problem, const octomap::OcTree& tree,
-                               const PlannerOptions& options,
-                               const OctoMapPlannerOptions& octomap_options,
-                               const SetCoverSolver& solver) {
-  options.validate();
-  octomap_options.validate();
-  validate(problem.graph, problem.map);
-  OctoMapPlan out;
-  out.constraints = compute_constraints(problem.objects, options);
-  const GraphIndex graph(problem.graph);
-  out.rooms = split_rooms(graph);
-  std::vector<Eigen::Vector3d> cameras;
-  for (std::size_t n = 0; n < graph.size(); ++n) {
-    const Eigen::Vector2d p = graph.node(n).position();
-    cameras.emplace_back(p.x(), p.y(), options.camera_height);
-    out.node_ids.push_back(graph.node(n).id);
-  }
-  const std::size_t start = start_index(graph, problem);
-  const std::vector<bool> searched = rooms_to_search(out.rooms, problem);
+namespace {
 
-  const std::size_t n_obj = problem.objects.size();
-  double max_height = 0.0, min_height = 0.0, max_reach = 0.0;
-  for (std::size_t o = 0; o < n_obj; ++o) {
-    max_height = std::max(max_height, problem.objects[o].height);
-    min_height =
-        o == 0 ? problem.objects[o].height : std::min(min_height, problem.objects[o].height);
-    max_reach = std::max(max_reach, out.constraints[o].max_distance());
-  }
-  out.target_height = octomap_options.target_height.value_or(min_height / 2.0);
-  std::optional<BoundingBox> bounds;
-  if (!problem.map.segments.empty()) bounds = problem.map.bounds();
-  out.locations =
-      support_locations(tree, options, std::max(max_height, tree.getResolution()), bounds);
-  std::vector<Eigen::Vector3d> targets;
-  targets.reserve(out.locations.size());
-  for (const auto& l : out.locations)
-    targets.push_back(l.top + Eigen::Vector3d(0, 0, out.target_height));
+// What the OctoMap planner knows of the whole map, for every room's sight.
+struct OctoMapScene {
+  const octomap::OcTree& tree;
+  const std::vector<ObjectModel>& objects;
+  const PlannerOptions& options;
+  const OctoMapPlannerOptions& octomap_options;
+  OctoMapPlan& out;                                 // locations, constraints, cells, ray counts
+  std::vector<Eigen::Vector3d> cameras;             // per GraphIndex position
+  std::vector<Eigen::Vector3d> targets;             // per location: where the ray aims
+  std::vector<std::vector<std::size_t>> locations;  // per room, indices into out.locations
+};
 
-  const std::size_t n_rooms = out.rooms.rooms.size();
-  std::vector<std::vector<std::size_t>> room_locations(n_rooms);
-  for (std::size_t k = 0; k < out.locations.size(); ++k)
-    room_locations[room_of_point(graph, out.rooms, out.locations[k].top.head<2>())].push_back(k);
-
-  const int n_dir = options.pan_directions;
-  const double half_h = options.horizontal_fov / 2.0;
-  std::vector<std::map<std::size_t, std::vector<View>>> views_by_node(n_rooms);
-  std::vector<RoomStats> stats(n_rooms);
-  std::vector<ObjectCellPair> uncovered;
-  const auto ray_t0 = std::chrono::steady_clock::now();
-  double ray_seconds = 0.0;
-
-  for (const Room& room : out.rooms.rooms) {
-    const auto t0 = std::chrono::steady_clock::now();
-    RoomStats& st = stats[room.id];
-    st.room = room.id;
-    st.nodes = static_cast<int>(room.nodes.size());
-    if (!searched[static_cast<std::size_t>(room.id)]) continue;
-    const auto& members = room_locations[room.id];
-    {
-      std::set<std::pair<int, int>> columns;
-      for (std::size_t m : members)
-        columns.insert({out.locations[m].support[0], out.locations[m].support[1]});
-      st.area = static_cast<double>(columns.size()) * tree.getResolution() * tree.getResolution();
-    }
+// The OctoMap planner's visibility (issue 7): a room's locations grouped into cells, a cell seen
+// from a node in a pan direction when (cell_visible_fraction of) its locations with room for the
+// object are: the ray from the camera free, inside the frustum at a reachable tilt and at a
+// distance the object admits. A chosen view's tilts come from the real heights it covers.
+class OctoMapSight final : public RoomSight {
+ public:
+  OctoMapSight(OctoMapScene& scene, const Room& room)
+      : s_(scene),
+        members_(scene.locations[static_cast<std::size_t>(room.id)]),
+        local_(scene.cameras.size(), 0),
+        pos_of_(scene.out.locations.size(), 0) {
+    const auto& locations = s_.out.locations;
+    std::set<std::pair<int, int>> columns;
+    for (std::size_t m : members_)
+      columns.insert({locations[m].support[0], locations[m].support[1]});
+    const double res = s_.tree.getResolution();
+    area_ = static_cast<double>(columns.size()) * res * res;
+    for (std::size_t a = 0; a < room.nodes.size(); ++a) local_[room.nodes[a]] = a;
 
     // Per room node and location: whether the object could be seen there at all (ray free, in
     // the frustum at the tilt that looks straight at it), its distance and its bearing.
-    struct Sight {
-      bool visible = false;
-      float distance = 0.0f;
-      float bearing = 0.0f;
-      float horizontal = 0.0f;  // horizontal distance to the location
-      float rise = 0.0f;        // height of the location's top above the camera
-    };
-    std::vector<std::vector<Sight>> sight(room.nodes.size(), std::vector<Sight>(members.size()));
+    double max_reach = 0.0;
+    for (const auto& c : s_.out.constraints) max_reach = std::max(max_reach, c.max_distance());
+    sight_.assign(room.nodes.size(), std::vector<Sight>(members_.size()));
     const auto rt0 = std::chrono::steady_clock::now();
     for (std::size_t a = 0; a < room.nodes.size(); ++a) {
-      const Eigen::Vector3d& cam = cameras[room.nodes[a]];
-      for (std::size_t b = 0; b < members.size(); ++b) {
-        const Eigen::Vector3d& t = targets[members[b]];
+      const Eigen::Vector3d& cam = s_.cameras[room.nodes[a]];
+      for (std::size_t b = 0; b < members_.size(); ++b) {
+        const Eigen::Vector3d& t = s_.targets[members_[b]];
         const Eigen::Vector3d d = t - cam;
         const double dist = d.norm();
-        Sight& s = sight[a][b];
-        s.distance = static_cast<float>(dist);
-        s.bearing = static_cast<float>(std::atan2(d.y(), d.x()));
-        s.horizontal = static_cast<float>(d.head<2>().norm());
-        s.rise = static_cast<float>(out.locations[members[b]].top.z() - cam.z());
+        Sight& sg = sight_[a][b];
+        sg.distance = static_cast<float>(dist);
+        sg.bearing = static_cast<float>(std::atan2(d.y(), d.x()));
+        sg.horizontal = static_cast<float>(d.head<2>().norm());
+        sg.rise = static_cast<float>(locations[members_[b]].top.z() - cam.z());
         if (dist == 0.0 || dist > max_reach) continue;
-        const double tilt = clamp_tilt(elevation(cam, t), options);
-        if (!in_camera_view(cam, s.bearing, tilt, t, options)) continue;
-        ++out.rays_cast;
-        s.visible = ray_visible(tree, cam, t, out.locations[members[b]].support,
-                                octomap_options.unknown_blocks);
+        const double tilt = clamp_tilt(elevation(cam, t), s_.options);
+        if (!in_camera_view(cam, sg.bearing, tilt, t, s_.options)) continue;
+        ++s_.out.rays_cast;
+        sg.visible = ray_visible(s_.tree, cam, t, locations[members_[b]].support,
+                                 s_.octomap_options.unknown_blocks);
       }
     }
-    ray_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - rt0).count();
+    s_.out.ray_seconds +=
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - rt0).count();
 
-    // Member positions (into `members`) of each cell, per object the ones with room for it.
-    std::vector<std::size_t> pos_of(out.locations.size(), 0);
-    for (std::size_t b = 0; b < members.size(); ++b) pos_of[members[b]] = b;
+    for (std::size_t b = 0; b < members_.size(); ++b) pos_of_[members_[b]] = b;
     std::vector<LocationCell> cells =
-        group_locations(out.locations, members, room.id, octomap_options);
-    // Whether view (node a, pan dir) sees every admissible member of a cell for object o.
-    auto eligible = [&](const LocationCell& c, std::size_t o) {
-      std::vector<std::size_t> e;
-      for (std::size_t m : c.locations)
-        if (out.locations[m].clearance + 1e-9 >= problem.objects[o].height) e.push_back(pos_of[m]);
-      return e;
-    };
-    auto sees = [&](std::size_t a, double pan, const std::vector<std::size_t>& e, std::size_t o) {
-      std::size_t ok = 0;
-      for (std::size_t b : e) {
-        const Sight& s = sight[a][b];
-        if (s.visible && out.constraints[o].admits(s.distance) &&
-            std::abs(wrap_angle(s.bearing - pan)) <= half_h + 1e-12 &&
-            (!options.tilt_at_final_zoom ||
-             out.constraints[o].tilt_reachable(
-                 std::atan2(s.rise + problem.objects[o].height / 2.0, s.horizontal), s.distance,
-                 options)))
-          ++ok;
-      }
-      return !e.empty() &&
-             static_cast<double>(ok) >= octomap_options.cell_visible_fraction * e.size() - 1e-9;
-    };
-    if (octomap_options.split_unseen_cells) {
+        group_locations(locations, members_, room.id, s_.octomap_options);
+    const std::size_t n_obj = s_.objects.size();
+    const int n_dir = s_.options.pan_directions;
+    if (s_.octomap_options.split_unseen_cells) {
+      // Cells that no single candidate view sees whole are split into their locations, so what
+      // can be seen of them is still planned for.
       std::vector<LocationCell> refined;
       for (LocationCell& c : cells) {
         bool whole = true;
@@ -507,138 +451,141 @@ OctoMapPlan plan_views_octomap(const PlanningProblem& problem, const octomap::Oc
           refined.push_back(std::move(c));
           continue;
         }
-        for (std::size_t m : c.locations) refined.push_back({room.id, {m}, out.locations[m].top});
+        for (std::size_t m : c.locations) refined.push_back({room.id, {m}, locations[m].top});
       }
       cells = std::move(refined);
     }
-    const std::size_t cell_base = out.cells.size();
-    const std::size_t n_cells = cells.size();
-    if (n_obj * n_cells > 0xffffffffULL)
-      throw std::invalid_argument("octomap planner: too many (object, cell) pairs for 32-bit ids");
-
-    // Candidate views: every room node and pan direction, with the pairs it sees whole. Pairs
-    // no location of which has room for the object do not exist.
-    std::vector<std::vector<std::vector<std::size_t>>> elig(n_cells);
-    std::vector<bool> exists(n_obj * n_cells, false);
-    for (std::size_t c = 0; c < n_cells; ++c) {
-      elig[c].resize(n_obj);
-      for (std::size_t o = 0; o < n_obj; ++o) {
-        elig[c][o] = eligible(cells[c], o);
-        exists[o * n_cells + c] = !elig[c][o].empty();
-      }
-    }
-    // Dense pair ids for the cover, object-major so each view's ids come out ascending.
-    std::vector<std::uint32_t> dense(n_obj * n_cells, 0);
-    std::vector<ObjectCellPair> pair_of;
-    for (std::size_t o = 0; o < n_obj; ++o)
-      for (std::size_t c = 0; c < n_cells; ++c)
-        if (exists[o * n_cells + c]) {
-          dense[o * n_cells + c] = static_cast<std::uint32_t>(pair_of.size());
-          pair_of.push_back({static_cast<int>(o), cell_base + c});
-        }
-    struct Candidate {
-      std::size_t a;
-      double pan;
-    };
-    std::vector<Candidate> cands;
-    SetCoverInstance inst{pair_of.size(), {}, options.views_per_pair};
-    for (std::size_t a = 0; a < room.nodes.size(); ++a) {
-      std::vector<std::vector<std::uint32_t>> per_dir(n_dir);
-      for (int dir = 0; dir < n_dir; ++dir) {
-        const double pan = candidate_pan(dir, n_dir);
-        for (std::size_t o = 0; o < n_obj; ++o)
-          for (std::size_t c = 0; c < n_cells; ++c)
-            if (exists[o * n_cells + c] && sees(a, pan, elig[c][o], o))
-              per_dir[dir].push_back(dense[o * n_cells + c]);
-      }
-      if (options.views_per_pair > 1) {
-        // As in the grid planner: a pair's several views come from different nodes, so a node
-        // offers each pair in one direction only, the middle one of those that see it.
-        std::map<std::uint32_t, std::vector<int>> dirs_of;
-        for (int dir = 0; dir < n_dir; ++dir)
-          for (std::uint32_t id : per_dir[dir]) dirs_of[id].push_back(dir);
-        for (auto& ids : per_dir) ids.clear();
-        for (const auto& [id, dirs] : dirs_of) {
-          // The directions seeing a pair form one run around the circle; find where it starts.
-          std::size_t start = 0;
-          for (std::size_t k = 0; k < dirs.size(); ++k) {
-            const int prev = dirs[(k + dirs.size() - 1) % dirs.size()];
-            if (dirs.size() == 1 || (dirs[k] - prev + n_dir) % n_dir != 1) {
-              start = k;
-              break;
-            }
-          }
-          per_dir[dirs[(start + dirs.size() / 2) % dirs.size()]].push_back(id);
-        }
-        for (auto& ids : per_dir) std::sort(ids.begin(), ids.end());
-      }
-      for (int dir = 0; dir < n_dir; ++dir) {
-        if (per_dir[dir].empty()) continue;
-        cands.push_back({a, candidate_pan(dir, n_dir)});
-        inst.sets.push_back(std::move(per_dir[dir]));
-      }
-    }
-    SetCoverResult cover = solver(inst);
-    if (options.improve_by_swaps)
-      cover = improve_by_swaps(inst, cover);
-    else if (options.prune_redundant_views)
-      cover = prune_redundant(inst, cover);
-    st.candidate_views = static_cast<int>(cands.size());
-    st.pairs = static_cast<int>(inst.num_elements);
-
-    // Tilts from the covered locations' real heights; each pair goes to every tilt seeing part
-    // of it.
-    for (std::size_t k = 0; k < cover.chosen.size(); ++k) {
-      const Candidate& cand = cands[cover.chosen[k]];
-      const std::size_t node = room.nodes[cand.a];
-      const Eigen::Vector3d& cam = cameras[node];
-      std::vector<Eigen::Vector3d> points;
-      std::vector<std::size_t> point_pair;  // index into contributed[k]
-      for (std::size_t q = 0; q < cover.contributed[k].size(); ++q) {
-        const ObjectCellPair& p = pair_of[cover.contributed[k][q]];
-        for (std::size_t b : elig[p.cell - cell_base][p.object]) {
-          points.push_back(targets[members[b]]);
-          point_pair.push_back(q);
-        }
-      }
-      std::vector<int> by;
-      const std::vector<double> tilts = select_tilts_for(cam, cand.pan, points, options, &by);
-      std::vector<View> views(tilts.size());
-      std::vector<std::set<std::size_t>> pairs_in(tilts.size());
-      for (std::size_t i = 0; i < points.size(); ++i)
-        if (by[i] >= 0) pairs_in[by[i]].insert(point_pair[i]);
-      std::size_t base = 0;
-      for (std::size_t t = 0; t < tilts.size(); ++t)
-        if (pairs_in[t].size() > pairs_in[base].size()) base = t;
-      auto& at_node = views_by_node[room.id][node];
-      for (std::size_t t = 0; t < tilts.size(); ++t) {
-        View& v = views[t];
-        v.node_id = graph.node(node).id;
-        v.room = room.id;
-        v.pan = cand.pan;
-        v.tilt = tilts[t];
-        v.tilt_view = t != base;
-        for (std::size_t q : pairs_in[t]) {
-          v.pairs.push_back(pair_of[cover.contributed[k][q]]);
-          v.objects.push_back(v.pairs.back().object);
-        }
-        std::sort(v.objects.begin(), v.objects.end());
-        v.objects.erase(std::unique(v.objects.begin(), v.objects.end()), v.objects.end());
-        if (v.tilt_view) ++st.tilt_views;
-        at_node.push_back(std::move(v));
-      }
-    }
-    for (std::uint32_t id : cover.uncovered) uncovered.push_back(pair_of[id]);
-    st.uncovered_pairs = static_cast<int>(cover.uncovered.size());
-    for (LocationCell& c : cells) out.cells.push_back(std::move(c));
-    st.plan_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    // Pairs no location of which has room for the object do not exist.
+    elig_.resize(cells.size());
+    for (std::size_t c = 0; c < cells.size(); ++c)
+      for (std::size_t o = 0; o < n_obj; ++o) elig_[c].push_back(eligible(cells[c], o));
+    cell_base_ = s_.out.cells.size();
+    for (LocationCell& c : cells) s_.out.cells.push_back(std::move(c));
   }
-  (void)ray_t0;
-  out.ray_seconds = ray_seconds;
 
-  // The grid planner's execution order: next closest room, nearest node first.
-  out.plan = assemble_plan(graph, std::move(views_by_node), start, problem.objects,
-                           std::move(stats), std::move(uncovered));
+  std::size_t cells() const override { return elig_.size(); }
+  std::size_t cell_id(std::size_t c) const override { return cell_base_ + c; }
+  double area() const override { return area_; }
+  bool exists(std::size_t object, std::size_t c) const override {
+    return !elig_[c][object].empty();
+  }
+
+  void seen_in(std::size_t node, std::size_t object, std::size_t c, std::vector<int>& directions,
+               std::optional<double>& /*bearing*/) const override {
+    const std::size_t a = local_[node];
+    const int n_dir = s_.options.pan_directions;
+    for (int dir = 0; dir < n_dir; ++dir)
+      if (sees(a, candidate_pan(dir, n_dir), elig_[c][object], object)) directions.push_back(dir);
+  }
+
+  // Tilts from the covered locations' real heights; each pair goes to every tilt seeing part of
+  // it, and the tilt seeing the most pairs is the view's level one.
+  std::vector<Shot> shots(std::size_t node, double pan,
+                          const std::vector<ObjectCellPair>& pairs) const override {
+    std::vector<Eigen::Vector3d> points;
+    std::vector<std::size_t> point_pair;  // index into pairs
+    for (std::size_t q = 0; q < pairs.size(); ++q) {
+      for (std::size_t b : elig_[pairs[q].cell][static_cast<std::size_t>(pairs[q].object)]) {
+        points.push_back(s_.targets[members_[b]]);
+        point_pair.push_back(q);
+      }
+    }
+    std::vector<int> by;
+    const std::vector<double> tilts =
+        select_tilts_for(s_.cameras[node], pan, points, s_.options, &by);
+    std::vector<std::set<std::size_t>> pairs_in(tilts.size());
+    for (std::size_t i = 0; i < points.size(); ++i)
+      if (by[i] >= 0) pairs_in[static_cast<std::size_t>(by[i])].insert(point_pair[i]);
+    std::size_t level = 0;
+    for (std::size_t t = 0; t < tilts.size(); ++t)
+      if (pairs_in[t].size() > pairs_in[level].size()) level = t;
+    std::vector<Shot> out;
+    for (std::size_t t = 0; t < tilts.size(); ++t)
+      out.push_back({tilts[t], t != level, {pairs_in[t].begin(), pairs_in[t].end()}});
+    return out;
+  }
+
+ private:
+  struct Sight {
+    bool visible = false;
+    float distance = 0.0f;
+    float bearing = 0.0f;
+    float horizontal = 0.0f;  // horizontal distance to the location
+    float rise = 0.0f;        // height of the location's top above the camera
+  };
+
+  // Member positions (into members_) of a cell's locations with room for object o.
+  std::vector<std::size_t> eligible(const LocationCell& c, std::size_t o) const {
+    std::vector<std::size_t> e;
+    for (std::size_t m : c.locations)
+      if (s_.out.locations[m].clearance + 1e-9 >= s_.objects[o].height) e.push_back(pos_of_[m]);
+    return e;
+  }
+
+  // Whether room node a at `pan` sees enough of the members `e` for object o.
+  bool sees(std::size_t a, double pan, const std::vector<std::size_t>& e, std::size_t o) const {
+    const ObjectConstraints& oc = s_.out.constraints[o];
+    const PlannerOptions& opt = s_.options;
+    std::size_t ok = 0;
+    for (std::size_t b : e) {
+      const Sight& sg = sight_[a][b];
+      if (sg.visible && oc.admits(sg.distance) &&
+          std::abs(wrap_angle(sg.bearing - pan)) <= opt.horizontal_fov / 2.0 + 1e-12 &&
+          (!opt.tilt_at_final_zoom ||
+           oc.tilt_reachable(std::atan2(sg.rise + s_.objects[o].height / 2.0, sg.horizontal),
+                             sg.distance, opt)))
+        ++ok;
+    }
+    return !e.empty() &&
+           static_cast<double>(ok) >= s_.octomap_options.cell_visible_fraction * e.size() - 1e-9;
+  }
+
+  OctoMapScene& s_;
+  const std::vector<std::size_t>& members_;
+  std::vector<std::size_t> local_;   // GraphIndex position -> index into room.nodes
+  std::vector<std::size_t> pos_of_;  // location -> index into members_
+  std::vector<std::vector<Sight>> sight_;
+  std::vector<std::vector<std::vector<std::size_t>>> elig_;  // per room cell and object
+  std::size_t cell_base_ = 0;
+  double area_ = 0.0;
+};
+
+}  // namespace
+
+OctoMapPlan plan_views_octomap(const PlanningProblem& problem, const octomap::OcTree& tree,
+                               const PlannerOptions& options,
+                               const OctoMapPlannerOptions& octomap_options,
+                               const SetCoverSolver& solver) {
+  octomap_options.validate();
+  OctoMapPlan out;
+  const PlanSetup setup = begin_cover_plan(problem, options, out);
+  OctoMapScene scene{tree, problem.objects, options, octomap_options, out, {}, {}, {}};
+  for (std::size_t n = 0; n < setup.graph.size(); ++n) {
+    const Eigen::Vector2d p = setup.graph.node(n).position();
+    scene.cameras.emplace_back(p.x(), p.y(), options.camera_height);
+  }
+  double max_height = 0.0, min_height = 0.0;
+  for (std::size_t o = 0; o < problem.objects.size(); ++o) {
+    max_height = std::max(max_height, problem.objects[o].height);
+    min_height =
+        o == 0 ? problem.objects[o].height : std::min(min_height, problem.objects[o].height);
+  }
+  out.target_height = octomap_options.target_height.value_or(min_height / 2.0);
+  std::optional<BoundingBox> bounds;
+  if (!problem.map.segments.empty()) bounds = problem.map.bounds();
+  out.locations =
+      support_locations(tree, options, std::max(max_height, tree.getResolution()), bounds);
+  for (const auto& l : out.locations)
+    scene.targets.push_back(l.top + Eigen::Vector3d(0, 0, out.target_height));
+  scene.locations.resize(out.rooms.rooms.size());
+  for (std::size_t k = 0; k < out.locations.size(); ++k) {
+    const int room = room_of_point(setup.graph, out.rooms, out.locations[k].top.head<2>());
+    scene.locations[static_cast<std::size_t>(room)].push_back(k);
+  }
+  // The grid planner's loop, cover and execution order, with 3D visibility.
+  out.plan = plan_rooms(setup, problem.objects, options, solver, [&](const Room& room) {
+    return std::make_unique<OctoMapSight>(scene, room);
+  });
   return out;
 }
 

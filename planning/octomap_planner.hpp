@@ -5,7 +5,8 @@
 // location cells. A cell is seen from a view when the ray from the camera (node, camera_height
 // above the floor) to each of its locations is free in the OctoMap, inside the field of view at
 // some reachable tilt and within the object's distance interval. Tilts are then chosen from the
-// actual heights of the locations each chosen view covers.
+// actual heights of the locations each chosen view covers. The loop, the cover and the order are
+// the planning core's (view_planning.hpp); this planner gives it the 3D visibility.
 #pragma once
 
 #include <octomap/OcTree.h>
@@ -26,6 +27,7 @@
 #include "planning/set_cover.hpp"
 #include "planning/view_plan.hpp"
 #include "planning/view_planner.hpp"
+#include "planning/view_planning.hpp"
 
 namespace lookout::planning {
 
@@ -114,11 +116,7 @@ std::vector<double> select_tilts_for(const Eigen::Vector3d& camera, double pan,
                                      const PlannerOptions& options,
                                      std::vector<int>* covered_by = nullptr);
 
-struct OctoMapPlan {
-  ViewPlan plan;
-  RoomSegmentation rooms;
-  std::vector<int> node_ids;  // GraphIndex position -> node id
-  std::vector<ObjectConstraints> constraints;
+struct OctoMapPlan : CoverPlan {
   std::vector<SupportLocation> locations;
   // ObjectCellPair::cell in the plan indexes this.
   std::vector<LocationCell> cells;

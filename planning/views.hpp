@@ -43,9 +43,10 @@ struct CandidateViews {
 };
 
 // For every node position in `nodes` and every pan direction, the pairs (object, cell) such that
-// the cell centre is in the field of view and at a distance the object admits. With
-// views_per_pair > 1 a node offers each pair in its most central direction only, so that a
-// pair's views come from different nodes.
+// the cell centre is in the field of view and at a distance the object admits: the grid planner's
+// candidates (grid_planner.cpp, through the planning core's offer_views). With views_per_pair > 1
+// a node offers each pair in one direction only (offered_direction: the middle of the run of
+// directions that see it), so that a pair's views come from different nodes.
 CandidateViews candidate_views(const std::vector<Eigen::Vector2d>& node_positions,
                                const std::vector<std::size_t>& nodes,
                                const std::vector<Eigen::Vector2d>& cell_centres,

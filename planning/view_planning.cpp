@@ -1,0 +1,219 @@
+#include "planning/view_planning.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+namespace lookout::planning {
+
+std::size_t start_index(const GraphIndex& graph, const PlanningProblem& problem) {
+  if (problem.start_node) {
+    if (!graph.contains(*problem.start_node)) {
+      throw std::invalid_argument("planning problem: start node " +
+                                  std::to_string(*problem.start_node) + " is not in the graph");
+    }
+    return graph.index_of(*problem.start_node);
+  }
+  for (std::size_t n = 0; n < graph.size(); ++n) {
+    if (!graph.node(n).is_door) return n;
+  }
+  return 0;
+}
+
+std::vector<bool> rooms_to_search(const RoomSegmentation& rooms, const PlanningProblem& problem) {
+  const std::size_t n = rooms.rooms.size();
+  std::vector<bool> out(n, problem.rooms.empty());
+  for (int r : problem.rooms) {
+    if (r < 0 || static_cast<std::size_t>(r) >= n) {
+      throw std::invalid_argument(
+          "planning problem: room " + std::to_string(r) + " is not in the graph (" +
+          (n == 1 ? std::string("room 0 only") : "rooms 0 to " + std::to_string(n - 1)) + ")");
+    }
+    out[static_cast<std::size_t>(r)] = true;
+  }
+  return out;
+}
+
+PlanSetup set_up(const PlanningProblem& problem) {
+  validate(problem.graph, problem.map);
+  PlanSetup s{GraphIndex(problem.graph), {}, {}, 0, {}};
+  s.rooms = split_rooms(s.graph);
+  for (std::size_t n = 0; n < s.graph.size(); ++n) s.node_ids.push_back(s.graph.node(n).id);
+  s.start = start_index(s.graph, problem);
+  s.searched = rooms_to_search(s.rooms, problem);
+  return s;
+}
+
+PlanSetup begin_cover_plan(const PlanningProblem& problem, const PlannerOptions& options,
+                           CoverPlan& out) {
+  options.validate();
+  PlanSetup setup = set_up(problem);
+  out.rooms = setup.rooms;
+  out.node_ids = setup.node_ids;
+  out.constraints = compute_constraints(problem.objects, options);
+  return setup;
+}
+
+std::vector<RoomStats> room_stats(const RoomSegmentation& rooms) {
+  std::vector<RoomStats> stats(rooms.rooms.size());
+  for (const Room& room : rooms.rooms) {
+    stats[static_cast<std::size_t>(room.id)].room = room.id;
+    stats[static_cast<std::size_t>(room.id)].nodes = static_cast<int>(room.nodes.size());
+  }
+  return stats;
+}
+
+ViewPlan assemble_plan(const GraphIndex& graph, RoomNodeViews views_by_node, std::size_t start,
+                       const std::vector<ObjectModel>& objects, std::vector<RoomStats> stats,
+                       std::vector<ObjectCellPair> uncovered) {
+  const std::size_t n_rooms = views_by_node.size();
+  std::vector<std::vector<std::size_t>> to_visit(n_rooms);
+  for (std::size_t r = 0; r < n_rooms; ++r) {
+    if (r < stats.size()) stats[r].nodes_used = static_cast<int>(views_by_node[r].size());
+    for (auto& [node, vs] : views_by_node[r]) {
+      to_visit[r].push_back(node);
+      if (r < stats.size()) stats[r].searches += static_cast<int>(vs.size());
+      // Sweep the pan once per node: by pan, then tilt.
+      std::stable_sort(vs.begin(), vs.end(), [](const View& a, const View& b) {
+        return a.pan != b.pan ? a.pan < b.pan : a.tilt < b.tilt;
+      });
+    }
+  }
+  std::vector<View> ordered;
+  std::vector<int> room_order;
+  for (const RoomVisit& visit : order_visits(graph, to_visit, start)) {
+    room_order.push_back(visit.room);
+    for (std::size_t node : visit.nodes) {
+      for (View& v : views_by_node[visit.room][node]) ordered.push_back(std::move(v));
+    }
+  }
+  std::vector<std::string> names;
+  for (const auto& o : objects) names.push_back(o.name);
+  ViewPlan plan(std::move(names), std::move(ordered));
+  plan.room_stats = std::move(stats);
+  plan.room_order = std::move(room_order);
+  plan.uncovered = std::move(uncovered);
+  return plan;
+}
+
+int offered_direction(const std::vector<int>& directions, int n_directions,
+                      std::optional<double> bearing) {
+  const std::size_t n = directions.size();
+  // The run may wrap past direction 0: it starts where a direction does not follow the previous.
+  std::size_t start = 0;
+  for (std::size_t k = 0; k < n; ++k) {
+    const int prev = directions[(k + n - 1) % n];
+    if (n == 1 || (directions[k] - prev + n_directions) % n_directions != 1) {
+      start = k;
+      break;
+    }
+  }
+  const int upper = directions[(start + n / 2) % n];
+  if (n % 2 == 1 || !bearing) return upper;
+  const int lower = directions[(start + n / 2 - 1) % n];
+  auto off = [&](int dir) {
+    return std::abs(wrap_angle(*bearing - candidate_pan(dir, n_directions)));
+  };
+  return off(lower) < off(upper) ? lower : upper;
+}
+
+CandidateViews offer_views(const std::vector<std::size_t>& nodes, std::size_t objects,
+                           const RoomSight& sight, const PlannerOptions& options,
+                           std::vector<ObjectCellPair>* pairs) {
+  const int n_dir = options.pan_directions;
+  const std::size_t n_cells = sight.cells();
+  if (objects * n_cells > 0xffffffffULL)
+    throw std::invalid_argument("candidate views: too many (object, cell) pairs for 32-bit ids");
+  if (pairs) {
+    pairs->clear();
+    for (std::size_t o = 0; o < objects; ++o)
+      for (std::size_t c = 0; c < n_cells; ++c)
+        if (sight.exists(o, c)) pairs->push_back({static_cast<int>(o), c});
+  }
+  CandidateViews out;
+  std::vector<std::vector<std::uint32_t>> per_dir(n_dir);
+  std::vector<int> dirs;
+  for (std::size_t node : nodes) {
+    for (auto& ids : per_dir) ids.clear();
+    std::uint32_t id = 0;  // counts existing pairs in the order `pairs` lists them
+    for (std::size_t o = 0; o < objects; ++o) {
+      for (std::size_t c = 0; c < n_cells; ++c) {
+        if (!sight.exists(o, c)) continue;
+        dirs.clear();
+        std::optional<double> bearing;
+        sight.seen_in(node, o, c, dirs, bearing);
+        if (!dirs.empty() && options.views_per_pair > 1) {
+          per_dir[offered_direction(dirs, n_dir, bearing)].push_back(id);
+        } else {
+          for (int dir : dirs) per_dir[dir].push_back(id);
+        }
+        ++id;
+      }
+    }
+    for (int dir = 0; dir < n_dir; ++dir) {
+      if (per_dir[dir].empty()) continue;
+      out.views.push_back({node, dir, candidate_pan(dir, n_dir)});
+      out.pairs.push_back(per_dir[dir]);
+    }
+  }
+  return out;
+}
+
+ViewPlan plan_rooms(const PlanSetup& setup, const std::vector<ObjectModel>& objects,
+                    const PlannerOptions& options, const SetCoverSolver& solver,
+                    const SightOfRoom& sight_of) {
+  RoomNodeViews views_by_node(setup.rooms.rooms.size());
+  std::vector<RoomStats> stats = room_stats(setup.rooms);
+  std::vector<ObjectCellPair> uncovered;
+  for (const Room& room : setup.rooms.rooms) {
+    const auto t0 = std::chrono::steady_clock::now();
+    RoomStats& st = stats[static_cast<std::size_t>(room.id)];
+    if (!setup.searched[static_cast<std::size_t>(room.id)]) continue;
+    const std::unique_ptr<RoomSight> sight = sight_of(room);
+    st.area = sight->area();
+    std::vector<ObjectCellPair> pair_of;  // cover id -> (object, room cell)
+    CandidateViews cands = offer_views(room.nodes, objects.size(), *sight, options, &pair_of);
+    const SetCoverInstance inst{pair_of.size(), std::move(cands.pairs), options.views_per_pair};
+    SetCoverResult cover = solver(inst);
+    if (options.improve_by_swaps)
+      cover = improve_by_swaps(inst, cover);
+    else if (options.prune_redundant_views)
+      cover = prune_redundant(inst, cover);
+    st.candidate_views = static_cast<int>(cands.views.size());
+    st.pairs = static_cast<int>(inst.num_elements);
+    auto in_plan = [&](const ObjectCellPair& p) {
+      return ObjectCellPair{p.object, sight->cell_id(p.cell)};
+    };
+    for (std::size_t k = 0; k < cover.chosen.size(); ++k) {
+      const CandidateViews::Candidate& cand = cands.views[cover.chosen[k]];
+      std::vector<ObjectCellPair> pairs;
+      for (std::uint32_t id : cover.contributed[k]) pairs.push_back(pair_of[id]);
+      auto& at_node = views_by_node[static_cast<std::size_t>(room.id)][cand.node];
+      for (const Shot& shot : sight->shots(cand.node, cand.pan, pairs)) {
+        View v;
+        v.node_id = setup.node_ids[cand.node];
+        v.room = room.id;
+        v.pan = cand.pan;
+        v.tilt = shot.tilt;
+        v.tilt_view = shot.tilt_view;
+        for (std::size_t q : shot.pairs) {
+          v.pairs.push_back(in_plan(pairs[q]));
+          v.objects.push_back(pairs[q].object);
+        }
+        std::sort(v.objects.begin(), v.objects.end());
+        v.objects.erase(std::unique(v.objects.begin(), v.objects.end()), v.objects.end());
+        if (v.tilt_view) ++st.tilt_views;
+        at_node.push_back(std::move(v));
+      }
+    }
+    for (std::uint32_t id : cover.uncovered) uncovered.push_back(in_plan(pair_of[id]));
+    st.uncovered_pairs = static_cast<int>(cover.uncovered.size());
+    st.plan_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  }
+  return assemble_plan(setup.graph, std::move(views_by_node), setup.start, objects,
+                       std::move(stats), std::move(uncovered));
+}
+
+}  // namespace lookout::planning
