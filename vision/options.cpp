@@ -114,6 +114,8 @@ void VisionOptions::validate() const {
     require_range("recognition_max_distance_ratio", recognition_max_distance_ratio, 1.0, 100.0);
   }
   require_range("sift_distance_min_inliers", sift_distance_min_inliers, 1, 10000);
+  require_range("floor_max_bottom_m", floor_max_bottom_m, 0.0, 10.0);
+  require_range("floor_max_distance_change", floor_max_distance_change, 0.0, 10.0);
 }
 
 namespace {
@@ -283,7 +285,9 @@ VisionOptions load_vision_options(const std::filesystem::path& path) {
       {"recognition_max_outline_image_area", r.real(o.recognition_max_outline_image_area)},
       {"recognition_max_aspect_change", r.real(o.recognition_max_aspect_change)},
       {"recognition_max_distance_ratio", r.real(o.recognition_max_distance_ratio)},
-      {"sift_distance_min_inliers", r.integer(o.sift_distance_min_inliers)}};
+      {"sift_distance_min_inliers", r.integer(o.sift_distance_min_inliers)},
+      {"floor_max_bottom_m", r.real(o.floor_max_bottom_m)},
+      {"floor_max_distance_change", r.real(o.floor_max_distance_change)}};
   try {
     r.read_map(root, "", top);
   } catch (const YAML::Exception& e) {

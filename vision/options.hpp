@@ -273,6 +273,15 @@ struct VisionOptions {
   // instead, recognitions from 6-9 inliers put office_room's mousepad 2.4 m and three_rooms' cup
   // 0.8 m off. 10: the paper's "adequate" count.
   int sift_distance_min_inliers = 10;
+  // Beyond the paper: an object on the floor has its centre at half its height. Where the
+  // estimate puts the object's bottom below this height (metres), it is placed where its viewing
+  // ray crosses that plane instead, if that moves it along the ray by at most
+  // `floor_max_distance_change` of its distance: seen from above, the ray's crossing is better
+  // conditioned than a distance from a few SIFT matches. Of the test seeds' finds more than
+  // 0.15 m off with the pose refined, 7 of 11 were floor objects estimated 0.05-0.30 m too high
+  // (docs/EVALUATION.md, "The pose refined, objects on the floor"). 0: off.
+  double floor_max_bottom_m = 0.3;
+  double floor_max_distance_change = 0.5;
   // Beyond the paper, for speed: the three-step search describes a frame by SIFT from the frame's
   // own resolution (a quarter of the cost of Lowe's doubled image, extract_sift) for its distance
   // estimates and recognition; the doubled frame is described too only when the coarse one does

@@ -183,6 +183,13 @@ void VisualSearch::recognize_in(const Task& task, const PendingObject& object, c
   f.camera = frame.camera;
   f.position_m =
       localize_object(robot_, mount_, frame.camera, rec.image_point, d->distance_m, camera_model_);
+  if (options_.floor_max_bottom_m > 0.0) {
+    if (auto on_floor =
+            rest_on_floor(camera_position(robot_, mount_), f.position_m, model.height_m,
+                          options_.floor_max_bottom_m, options_.floor_max_distance_change)) {
+      f.position_m = *on_floor;
+    }
+  }
   f.recognition = std::move(rec);
   const double fit_zoom = required_magnification(d->distance_m, model.width_m, model.height_m,
                                                  photo.training_size_px(), camera_model_)

@@ -48,5 +48,29 @@ TEST(Localization, PointingAtAPixelCentresIt) {
   EXPECT_GT(to.tilt_rad, from.tilt_rad);  // above centre: tilt increases
 }
 
+TEST(Localization, AnObjectOnTheFloorRestsWhereItsRayMeetsHalfItsHeight) {
+  // Camera 1 m up; a 0.4 m tall object truly 2 m ahead on the floor (centre at 0.2 m), seen
+  // along the ray to it but estimated 1.6 m away: 0.36 m up, 0.4 m short.
+  const Eigen::Vector3d camera(0, 0, 1), truth(2, 0, 0.2);
+  const Eigen::Vector3d estimate = camera + 0.8 * (truth - camera);
+  const auto on_floor = rest_on_floor(camera, estimate, 0.4, 0.3, 0.5);
+  ASSERT_TRUE(on_floor);
+  EXPECT_NEAR((*on_floor - truth).norm(), 0.0, 1e-9);
+  // On a table (bottom estimated 0.9 m up): left where it is.
+  EXPECT_FALSE(rest_on_floor(camera, {2, 0, 1.0}, 0.2, 0.3, 0.5));
+  // The plane crossing would more than halve or double the distance: not trusted.
+  EXPECT_FALSE(rest_on_floor(camera, camera + 0.5 * (truth - camera), 0.4, 0.3, 0.5));
+  // Seen level or from below: the ray never meets the plane ahead.
+  EXPECT_FALSE(rest_on_floor({0, 0, 0.1}, {2, 0, 0.2}, 0.4, 0.3, 0.5));
+  EXPECT_FALSE(rest_on_floor(camera, {2, 0, 1.0}, 2.0, 0.3, 0.5));
+  // The camera position is the mount turned with the robot.
+  CameraMount mount;
+  mount.position_m = {0.1, 0.0, 1.2};
+  const Eigen::Vector3d c = camera_position({1.0, 2.0, kPi / 2}, mount);
+  EXPECT_NEAR(c.x(), 1.0, 1e-12);
+  EXPECT_NEAR(c.y(), 2.1, 1e-12);
+  EXPECT_NEAR(c.z(), 1.2, 1e-12);
+}
+
 }  // namespace
 }  // namespace lookout::vision
