@@ -189,7 +189,8 @@ TEST(SimMessagesTest, OccupancyGridMarksWallsVisibleBoxesFreeAndUnknownSpace) {
   EXPECT_DOUBLE_EQ(g.info.origin.orientation.w, 1.0);
   EXPECT_EQ(cell(g, 2.0, 0.0), 100);   // south wall
   EXPECT_EQ(cell(g, 4.0, 1.5), 100);   // east wall
-  EXPECT_EQ(cell(g, 3.5, 2.5), 100);   // the table, which the laser sees
+  EXPECT_EQ(cell(g, 3.5, 2.21), 100);  // the table's south face, which the laser sees
+  EXPECT_EQ(cell(g, 3.5, 2.5), -1);    // inside the table: no beam gets there
   EXPECT_EQ(cell(g, 0.5, 2.5), 0);     // the lamp floats above the laser: free floor
   EXPECT_EQ(cell(g, 1.0, 2.0), 0);     // node 4, unconnected but in the room
   EXPECT_EQ(cell(g, 2.0, 1.5), 0);     // open floor

@@ -1,153 +1,33 @@
 #include "drivers/sim/components/messages.hpp"
 
+#include "drivers/sim/laser_map.hpp"
 #include "planning/octomap_planner.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <deque>
-#include <limits>
 #include <map>
 #include <stdexcept>
 
 namespace lookout::sim {
-
-namespace {
-
-bool inside(const std::vector<Eigen::Vector2d>& polygon, const Eigen::Vector2d& p) {
-  bool in = false;
-  for (std::size_t i = 0, j = polygon.size() - 1; i < polygon.size(); j = i++) {
-    const Eigen::Vector2d& a = polygon[i];
-    const Eigen::Vector2d& b = polygon[j];
-    if ((a.y() > p.y()) != (b.y() > p.y()) &&
-        p.x() < (b.x() - a.x()) * (p.y() - a.y()) / (b.y() - a.y()) + a.x()) {
-      in = !in;
-    }
-  }
-  return in;
-}
-
-class Raster {
- public:
-  Raster(Eigen::Vector2d origin, double resolution, int width, int height)
-      : origin_(origin),
-        res_(resolution),
-        w_(width),
-        h_(height),
-        cells_(static_cast<std::size_t>(width) * static_cast<std::size_t>(height), -1) {}
-
-  bool cell_of(const Eigen::Vector2d& p, int& cx, int& cy) const {
-    cx = static_cast<int>(std::floor((p.x() - origin_.x()) / res_));
-    cy = static_cast<int>(std::floor((p.y() - origin_.y()) / res_));
-    return cx >= 0 && cy >= 0 && cx < w_ && cy < h_;
-  }
-  Eigen::Vector2d centre(int cx, int cy) const {
-    return origin_ + Eigen::Vector2d((cx + 0.5) * res_, (cy + 0.5) * res_);
-  }
-  int8_t& at(int cx, int cy) {
-    return cells_[static_cast<std::size_t>(cy) * static_cast<std::size_t>(w_) +
-                  static_cast<std::size_t>(cx)];
-  }
-  // Every cell the segment passes through (dense sampling: no 4-connected gap).
-  void segment(const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
-    const double len = (b - a).norm();
-    const int steps = std::max(1, static_cast<int>(std::ceil(len / (res_ * 0.1))));
-    for (int i = 0; i <= steps; ++i) {
-      int cx, cy;
-      if (cell_of(a + (b - a) * (static_cast<double>(i) / steps), cx, cy)) at(cx, cy) = 100;
-    }
-  }
-  void polygon(const std::vector<Eigen::Vector2d>& fp) {
-    for (std::size_t i = 0; i < fp.size(); ++i) segment(fp[i], fp[(i + 1) % fp.size()]);
-    for (int cy = 0; cy < h_; ++cy) {
-      for (int cx = 0; cx < w_; ++cx) {
-        if (inside(fp, centre(cx, cy))) at(cx, cy) = 100;
-      }
-    }
-  }
-  // Unknown cells 4-connected to a seed become free.
-  void flood_free(const Eigen::Vector2d& seed) {
-    int sx, sy;
-    if (!cell_of(seed, sx, sy) || at(sx, sy) != -1) return;
-    std::deque<std::pair<int, int>> open{{sx, sy}};
-    at(sx, sy) = 0;
-    while (!open.empty()) {
-      const auto [x, y] = open.front();
-      open.pop_front();
-      const int nx[4] = {x + 1, x - 1, x, x};
-      const int ny[4] = {y, y, y + 1, y - 1};
-      for (int k = 0; k < 4; ++k) {
-        if (nx[k] < 0 || ny[k] < 0 || nx[k] >= w_ || ny[k] >= h_ || at(nx[k], ny[k]) != -1) {
-          continue;
-        }
-        at(nx[k], ny[k]) = 0;
-        open.emplace_back(nx[k], ny[k]);
-      }
-    }
-  }
-  std::vector<int8_t> take() { return std::move(cells_); }
-
- private:
-  Eigen::Vector2d origin_;
-  double res_;
-  int w_, h_;
-  std::vector<int8_t> cells_;
-};
-
-}  // namespace
 
 nav_msgs::msg::OccupancyGrid occupancy_grid(const World& world, double resolution,
                                             const std::string& frame_id) {
   if (!(resolution > 0) || !std::isfinite(resolution)) {
     throw std::invalid_argument("occupancy_grid: resolution must be positive");
   }
-  // The message carries a float: rasterize with exactly that, so readers find the same cells.
+  // The message carries a float: build with exactly that, so readers find the same cells.
   resolution = static_cast<double>(static_cast<float>(resolution));
-  const double h = world.laser.mount_height;
-  std::vector<std::vector<Eigen::Vector2d>> boxes;
-  auto add_box = [&](const Box& b) {
-    if (b.position.z() <= h && b.position.z() + b.height >= h) boxes.push_back(b.footprint());
-  };
-  for (const auto& f : world.furniture) add_box(f.box);
-  for (const auto& o : world.objects) add_box(o.box);
-
-  Eigen::Vector2d lo(std::numeric_limits<double>::infinity(),
-                     std::numeric_limits<double>::infinity());
-  Eigen::Vector2d hi = -lo;
-  auto extend = [&](const Eigen::Vector2d& p) {
-    lo = lo.cwiseMin(p);
-    hi = hi.cwiseMax(p);
-  };
-  for (const auto& w : world.walls) {
-    extend(w.a);
-    extend(w.b);
-  }
-  for (const auto& fp : boxes) {
-    for (const auto& p : fp) extend(p);
-  }
-  for (const auto& n : world.graph.nodes) extend(n.position);
-  // A margin of unknown cells around what the laser could see, as a mapping run leaves.
-  const double margin = 2 * resolution;
-  lo -= Eigen::Vector2d(margin, margin);
-  hi += Eigen::Vector2d(margin, margin);
-  const int width = std::max(1, static_cast<int>(std::ceil((hi.x() - lo.x()) / resolution)));
-  const int height = std::max(1, static_cast<int>(std::ceil((hi.y() - lo.y()) / resolution)));
-
-  Raster raster(lo, resolution, width, height);
-  for (const auto& w : world.walls) {
-    if (w.height >= h) raster.segment(w.a, w.b);
-  }
-  for (const auto& fp : boxes) raster.polygon(fp);
-  for (const auto& n : world.graph.nodes) raster.flood_free(n.position);
-
+  LaserMap map = build_laser_map(world, resolution);
   nav_msgs::msg::OccupancyGrid grid;
   grid.header.frame_id = frame_id;
   grid.info.resolution = static_cast<float>(resolution);
-  grid.info.width = static_cast<uint32_t>(width);
-  grid.info.height = static_cast<uint32_t>(height);
-  grid.info.origin.position.x = lo.x();
-  grid.info.origin.position.y = lo.y();
+  grid.info.width = static_cast<uint32_t>(map.width);
+  grid.info.height = static_cast<uint32_t>(map.height);
+  grid.info.origin.position.x = map.origin.x();
+  grid.info.origin.position.y = map.origin.y();
   grid.info.origin.orientation.w = 1.0;
-  grid.data = raster.take();
+  grid.data = std::move(map.cells);
   return grid;
 }
 

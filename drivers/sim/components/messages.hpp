@@ -1,5 +1,6 @@
 // The simulated world as ROS-style messages: modeled time as a stamp, the occupancy grid a
-// laser-built map would give, the navigation graph with its rooms, and the camera's intrinsics.
+// map the laser builds from the nodes, the navigation graph with its rooms, and the camera's
+// intrinsics.
 #pragma once
 
 #include <octomap/OcTree.h>
@@ -23,10 +24,10 @@ namespace lookout::sim {
 using runtime::to_seconds;
 using runtime::to_stamp;
 
-// What the laser sees, rasterized: walls at least as high as the laser and the footprints of the
-// boxes whose vertical extent crosses its height are occupied (100); cells reachable from a
-// navigation node without crossing them are free (0); the rest (outside the walls, inside
-// boxes the laser cannot see into) is unknown (-1). Row-major from the origin corner, as ROS.
+// The map a robot's laser mapping would give (drivers/sim/laser_map.hpp): scans at every
+// navigation node around the full circle; beam ends occupied (100), the cells the beams pass free
+// (0), the rest unknown (-1), so walls and boxes show only where the laser sees them and space
+// behind them stays unknown. Row-major from the origin corner, as ROS.
 // Throws std::invalid_argument unless 0 < resolution.
 nav_msgs::msg::OccupancyGrid occupancy_grid(const World& world, double resolution,
                                             const std::string& frame_id);
