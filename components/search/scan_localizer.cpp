@@ -29,16 +29,16 @@ void ScanLocalizer::add_scan(const sensor_msgs::msg::LaserScan& msg) {
   scan_time_ = t;
 }
 
-const localization::ScanMatch& ScanLocalizer::refine(const geometry_msgs::msg::Pose2D& estimate,
-                                                     double rest_since) {
+localization::ScanMatch ScanLocalizer::refine(const geometry_msgs::msg::Pose2D& estimate,
+                                              double rest_since) {
   if (last_ && last_->first == rest_since) return last_->second;
   const localization::Pose2D guess{estimate.x, estimate.y, estimate.theta};
   if (!field_ || !scan_ || scan_time_ < rest_since) {
     // Not kept: a map or a scan may still come during this rest.
-    unmatched_ = {};
-    unmatched_.pose = guess;
-    unmatched_.reason = !field_ ? "no map" : "no laser scan taken since the robot stopped";
-    return unmatched_;
+    localization::ScanMatch none;
+    none.pose = guess;
+    none.reason = !field_ ? "no map" : "no laser scan taken since the robot stopped";
+    return none;
   }
   last_.emplace(rest_since, localization::match_scan(*field_, *scan_, guess, options_));
   return last_->second;

@@ -26,8 +26,7 @@ class ScanLocalizer {
 
   // The pose the robot had while at rest since `rest_since` (robot time, seconds), refined from
   // the newest scan of that rest; matched once per rest.
-  const localization::ScanMatch& refine(const geometry_msgs::msg::Pose2D& estimate,
-                                        double rest_since);
+  localization::ScanMatch refine(const geometry_msgs::msg::Pose2D& estimate, double rest_since);
 
  private:
   localization::ScanMatchOptions options_;
@@ -36,7 +35,6 @@ class ScanLocalizer {
   std::optional<localization::Scan> scan_;
   double scan_time_ = -1.0;
   std::optional<std::pair<double, localization::ScanMatch>> last_;  // rest it is for, and match
-  localization::ScanMatch unmatched_;
 };
 
 }  // namespace lookout::search

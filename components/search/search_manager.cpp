@@ -477,7 +477,7 @@ void SearchManager::on_result(const lookout_msgs::msg::LookResult& result) {
 }
 
 std::string SearchManager::place_from_refined_pose(lookout_msgs::msg::ObjectFound& found) {
-  const localization::ScanMatch& m = localizer_->refine(base_->pose, rest_since_);
+  const localization::ScanMatch m = localizer_->refine(base_->pose, rest_since_);
   if (!m.accepted) {
     logger().debug("view {}: {}", found.view_id, m.describe());
     return " (pose estimate kept: " + m.reason + ")";

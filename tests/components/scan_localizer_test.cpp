@@ -64,7 +64,7 @@ TEST(ScanLocalizer, RefinesFromAScanTakenAtRestOnly) {
   l.add_scan(scan_from(1.0, 1.0, 0.2, 9.0));
   EXPECT_EQ(l.refine(estimate, 10.0).reason, "no laser scan taken since the robot stopped");
   l.add_scan(scan_from(1.5, 1.5, 0.5, 10.0));
-  const auto& m = l.refine(estimate, 10.0);
+  const auto m = l.refine(estimate, 10.0);
   ASSERT_TRUE(m.accepted) << m.describe();
   EXPECT_NEAR(m.pose.x, 1.5, 0.02);
   EXPECT_NEAR(m.pose.y, 1.5, 0.02);
