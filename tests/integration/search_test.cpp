@@ -139,7 +139,8 @@ TEST(Search, OfficeRoomFindsObjectsAndLocalizesThem) {
 // The robot reports its pose with AMCL's error (sigma 5 cm and 2 degrees, drawn anew at each stop):
 // 2 degrees alone move an object 4.7 m away by 16 cm. The search manager matches a laser scan
 // at each stop against /map and places its finds from the refined pose (without it: errors up to
-// 0.32 m on this world in three runs; with it 0.01-0.05 m).
+// 0.32 m on this world in three runs; with it 0.01-0.05 m, once 0.107 m). The bound is the issue's
+// 0.15 m: searches do not repeat exactly, and 0.10 m failed once.
 TEST(Search, PoseErrorIsTakenOutByTheLaser) {
   const TempDir run("lookout-search");
   ChildProcess p(search_args("sim_search.launch.yaml", "office_room.yaml", run, false));
@@ -147,7 +148,7 @@ TEST(Search, PoseErrorIsTakenOutByTheLaser) {
   const auto j = results(run);
   EXPECT_EQ(j["state"], "done");
   expect_every_object(j);
-  for (const auto& f : j["found"]) EXPECT_LE(f["error_m"].get<double>(), 0.10) << f.dump();
+  for (const auto& f : j["found"]) EXPECT_LE(f["error_m"].get<double>(), 0.15) << f.dump();
   EXPECT_NE(p.err().find("pose refined by the laser"), std::string::npos);
 }
 
