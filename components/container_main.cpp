@@ -2,7 +2,8 @@
 //
 //   lookout_container LAUNCH.yaml [--process NAME] [--only NAME] [--duration SECONDS]
 //                                 [--domain N] [--check] [--set COMPONENT.KEY:=VALUE]...
-//                                 [--resume RUN_DIR]
+//                                 [--resume RUN_DIR] [--log-level LEVEL]  (overrides the file's
+//                                 levels)
 //   lookout_container --run CLASS [--name NAME] [--namespace NS] [-p key:=value]...
 //                                 [-r from:=to]... [--log-level LEVEL] [--duration SECONDS]
 //   lookout_container --list
@@ -49,6 +50,7 @@ struct Args {
   std::string run_name;
   std::string run_namespace = "/";
   std::string log_level = "info";
+  bool log_level_given = false;  // with a launch file: overrides every component's level
   std::vector<std::string> params;
   std::vector<std::string> remaps;
   std::vector<std::string> sets;
@@ -58,7 +60,7 @@ struct Args {
   std::cerr << "lookout_container: " << what << "\n"
             << "usage: lookout_container LAUNCH.yaml [--process NAME] [--only NAME] "
                "[--duration SECONDS] [--domain N] [--check] [--set COMPONENT.KEY:=VALUE]... "
-               "[--resume RUN_DIR]\n"
+               "[--resume RUN_DIR] [--log-level LEVEL]\n"
             << "       lookout_container --run CLASS [--name NAME] [--namespace NS] "
                "[-p key:=value]... [-r from:=to]... [--log-level LEVEL] [--duration SECONDS]\n"
             << "       lookout_container --list\n";
@@ -111,6 +113,7 @@ Args parse_args(int argc, char** argv) {
       a.sets.push_back("search.resume:=true");
     } else if (s == "--log-level") {
       a.log_level = value();
+      a.log_level_given = true;
     } else if (s == "-h" || s == "--help") {
       usage_error("help");
     } else if (!s.empty() && s[0] == '-') {
@@ -208,6 +211,7 @@ int supervise(const Args& a, const LaunchDescription& d, const char* self) {
     if (a.duration) args.insert(args.end(), {"--duration", std::to_string(*a.duration)});
     for (const auto& set : a.sets) args.insert(args.end(), {"--set", set});
     if (a.domain) args.insert(args.end(), {"--domain", std::to_string(*a.domain)});
+    if (a.log_level_given) args.insert(args.end(), {"--log-level", a.log_level});
     sigprocmask(SIG_BLOCK, &stop_signals, &before);
     pid_t pid = fork();
     if (pid < 0) {
@@ -342,6 +346,10 @@ int main(int argc, char** argv) {
         load_launch_file(a.launch, [&](const std::string& c) { return registry.contains(c); });
     // Command-line overrides of launch-file parameters: --set camera.rate:=10.
     for (const auto& set : a.sets) d.set_parameter(set);
+    if (a.log_level_given) {
+      const auto level = parse_log_level(a.log_level);
+      for (auto& c : d.components) c.log_level = level;
+    }
     const auto processes = d.processes();
     if (!a.process_given && a.only.empty() && processes.size() > 1 && !a.check) {
       return supervise(a, d, "/proc/self/exe");
