@@ -6,6 +6,8 @@
 #include <string>
 #include <vector>
 
+#include "common/camera.hpp"
+
 namespace lookout::vision {
 
 // Which receptive-field responses make up a pixel's descriptor (rfch_notes.md, step 1). Each
@@ -109,12 +111,30 @@ struct ThresholdOptions {
 };
 
 struct VisionOptions {
-  // Camera (paper 1.2; simulator card: about 47.5 degrees at 1x).
-  int image_width_px = 320;
-  int image_height_px = 240;
-  double hfov_at_1x_deg = 47.5;
-  double min_zoom = 1.0;
-  double max_zoom = 13.0;
+  // Camera (paper 1.2): the paper's camera (common/camera.hpp) by default; camera() gives the
+  // description these make.
+  int image_width_px = kPaperCamera.width_px;
+  int image_height_px = kPaperCamera.height_px;
+  double hfov_at_1x_deg = kPaperCamera.hfov_deg;
+  double min_zoom = kPaperCamera.zoom_min;
+  double max_zoom = kPaperCamera.zoom_max;
+  CameraDescription camera() const {
+    CameraDescription c;
+    c.width_px = image_width_px;
+    c.height_px = image_height_px;
+    c.hfov_deg = hfov_at_1x_deg;
+    c.zoom_min = min_zoom;
+    c.zoom_max = max_zoom;
+    return c;
+  }
+  // Takes the image size, field of view and zoom range of `c` (a live camera's).
+  void set_camera(const CameraDescription& c) {
+    image_width_px = c.width_px;
+    image_height_px = c.height_px;
+    hfov_at_1x_deg = c.hfov_deg;
+    min_zoom = c.zoom_min;
+    max_zoom = c.zoom_max;
+  }
 
   // Detection (paper 3.2).
   int vote_cell_px = 15;

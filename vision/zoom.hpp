@@ -17,26 +17,25 @@ struct CameraState {
   double zoom = 1.0;
 };
 
+// The camera's pinhole relations (common/camera.hpp) for the options' camera.
 class CameraModel {
  public:
-  explicit CameraModel(const VisionOptions& options);
-  int width_px() const { return width_; }
-  int height_px() const { return height_; }
+  explicit CameraModel(const VisionOptions& options) : camera_(options.camera()) {}
+  explicit CameraModel(const CameraDescription& camera) : camera_(camera) {}
+  const CameraDescription& description() const { return camera_; }
+  int width_px() const { return camera_.width_px; }
+  int height_px() const { return camera_.height_px; }
   // A zoom of z divides tan(fov / 2) by z (focal length times z).
-  double hfov_rad(double zoom) const;
-  double vfov_rad(double zoom) const;
-  double focal_px(double zoom) const;
-  double clamp_zoom(double zoom) const;
+  double hfov_rad(double zoom) const { return camera_.hfov_rad(zoom); }
+  double vfov_rad(double zoom) const { return camera_.vfov_rad(zoom); }
+  double focal_px(double zoom) const { return camera_.focal_length_px(zoom); }
+  double clamp_zoom(double zoom) const { return camera_.clamp_zoom(zoom); }
   // Zoom whose horizontal (vertical) field of view is `angle_rad`.
-  double zoom_for_hfov(double angle_rad) const;
-  double zoom_for_vfov(double angle_rad) const;
+  double zoom_for_hfov(double angle_rad) const { return camera_.zoom_for_hfov(angle_rad); }
+  double zoom_for_vfov(double angle_rad) const { return camera_.zoom_for_vfov(angle_rad); }
 
  private:
-  int width_;
-  int height_;
-  double tan_half_h1_;
-  double min_zoom_;
-  double max_zoom_;
+  CameraDescription camera_;
 };
 
 struct ZoomRequirement {
