@@ -1,5 +1,6 @@
 #include "drivers/sim/world_generator.hpp"
 
+#include "drivers/sim/face_view.hpp"
 #include "drivers/sim/geometry.hpp"
 #include "drivers/sim/options.hpp"
 #include "drivers/sim/world.hpp"
@@ -24,8 +25,7 @@ constexpr double kPi = 3.14159265358979323846;
 constexpr double kDoorGap = 1.0;    // metres of wall left out for a doorway
 constexpr double kDoorWidth = 0.9;  // the door's `width` in the file
 constexpr double kMaxViewDistance = 4.0;
-constexpr double kMaxViewAngleDeg = 60.0;  // between an object's face normal and the node
-constexpr double kMinTiltDeg = -28.0;      // the head reaches -30; two degrees of margin
+constexpr double kMinTiltDeg = -28.0;  // the head reaches -30; two degrees of margin
 
 // std::mt19937 is the same sequence everywhere; the draws on it are integer arithmetic written
 // here (the standard's distributions may differ between libraries).
@@ -255,18 +255,15 @@ bool edge_clear(const Layout& w, const Eigen::Vector2d& a, const Eigen::Vector2d
 // and viewing angle, no wall, furniture or other object in between.
 bool coverable_from(const Layout& w, std::size_t index, const Eigen::Vector2d& node) {
   const Obj& o = w.objects[index];
-  const Eigen::Vector2d f = o.box.forward();
-  const Eigen::Vector2d face = o.box.position.head<2>() + f * (o.box.depth / 2);
-  const Eigen::Vector2d to_node = node - face;
-  const double d = to_node.norm();
-  if (d < 0.8 || d > kMaxViewDistance) return false;
-  if (f.dot(to_node / d) < std::cos(kMaxViewAngleDeg * kPi / 180.0)) return false;
   const double cam_h = CameraOptions{}.mount_height;
-  const double zc = o.box.position.z() + o.box.height / 2;
-  if (std::atan2(zc - cam_h, d) < kMinTiltDeg * kPi / 180.0) return false;
-  if (crosses_wall(w, node, face)) return false;
+  const FaceView v = front_face_view(o.box, {node.x(), node.y(), cam_h});
+  const double d = v.horizontal_distance;
+  if (d < 0.8 || d > kMaxViewDistance) return false;
+  if (!v.within_view_angle()) return false;
+  if (v.elevation < kMinTiltDeg * kPi / 180.0) return false;
+  if (crosses_wall(w, node, v.centre.head<2>())) return false;
   const Eigen::Vector3d from(node.x(), node.y(), cam_h);
-  const Eigen::Vector3d to(face.x(), face.y(), zc);
+  const Eigen::Vector3d& to = v.centre;
   const double len = (to - from).norm();
   for (double t = 0.0; t < len - 0.02; t += 0.02) {
     const Eigen::Vector3d q = from + (to - from) * (t / len);

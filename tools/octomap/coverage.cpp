@@ -5,6 +5,7 @@
 #include <numbers>
 #include <unordered_map>
 
+#include "drivers/sim/face_view.hpp"
 #include "drivers/sim/geometry.hpp"
 #include "drivers/sim/octomap_builder.hpp"
 #include "drivers/sim/planning_map.hpp"
@@ -53,6 +54,50 @@ std::vector<TrueLocation> true_locations(const sim::World& world,
   return out;
 }
 
+const char* name_of(Sight sight) {
+  switch (sight) {
+    case Sight::kRange:
+      return "range";
+    case Sight::kTilt:
+      return "tilt";
+    case Sight::kAngle:
+      return "angle";
+    case Sight::kFrustum:
+      return "frustum";
+    case Sight::kOccluded:
+      return "occlusion";
+    case Sight::kSeen:
+      return "seen";
+  }
+  return "?";
+}
+
+Sight sight(const sim::WorldRayCaster& caster, const Eigen::Vector3d& camera,
+            const SightTarget& target, const planning::ObjectConstraints& constraints,
+            const planning::PlannerOptions& options, const std::optional<CameraView>& view) {
+  const Eigen::Vector3d d = target.point - camera;
+  if (!constraints.admits(d.norm())) return Sight::kRange;
+  const double elevation = std::atan2(d.z(), d.head<2>().norm());
+  if (!view) {
+    const double tilt = std::clamp(elevation, options.tilt_min, options.tilt_max);
+    if (!planning::in_camera_view(camera, std::atan2(d.y(), d.x()), tilt, target.point, options))
+      return Sight::kTilt;
+  }
+  // A head that cannot hold the centre in its final zoom's frame does not recognize it.
+  if (options.tilt_at_final_zoom && !constraints.tilt_reachable(elevation, d.norm(), options))
+    return Sight::kTilt;
+  if (target.normal) {
+    const Eigen::Vector2d to_camera = -d.head<2>();
+    const double n = to_camera.norm();
+    if (n > 0 && target.normal->dot(to_camera / n) < std::cos(sim::kMaxFaceViewAngle))
+      return Sight::kAngle;
+  }
+  if (view && !planning::in_camera_view(camera, view->pan, view->tilt, target.point, options))
+    return Sight::kFrustum;
+  if (caster.segment_blocked(camera, target.point)) return Sight::kOccluded;
+  return Sight::kSeen;
+}
+
 CoverageResult true_coverage(const sim::World& world, const planning::ViewPlan& plan,
                              const std::vector<planning::ObjectModel>& objects,
                              const planning::PlannerOptions& options, double spacing) {
@@ -90,40 +135,19 @@ CoverageResult true_coverage(const sim::World& world, const planning::ViewPlan& 
       if (!fits || loc.surface.z() + h > world.ceiling_height) continue;
       ++r.pairs;
       const Eigen::Vector3d centre = loc.surface + Eigen::Vector3d(0, 0, h / 2);
-      bool coverable = false;
-      for (const auto& [id, cam] : camera) {
-        (void)id;
-        const Eigen::Vector3d d = centre - cam;
-        if (!constraints[o].admits(d.norm())) continue;
-        const double pan = std::atan2(d.y(), d.x());
-        const double tilt =
-            std::clamp(std::atan2(d.z(), d.head<2>().norm()), options.tilt_min, options.tilt_max);
-        if (!planning::in_camera_view(cam, pan, tilt, centre, options)) continue;
-        // A head that cannot hold the centre in its final zoom's frame does not recognize it.
-        if (options.tilt_at_final_zoom &&
-            !constraints[o].tilt_reachable(std::atan2(d.z(), d.head<2>().norm()), d.norm(),
-                                           options))
-          continue;
-        if (caster.segment_blocked(cam, centre)) continue;
-        coverable = true;
-        break;
-      }
+      const SightTarget target{centre, std::nullopt};
+      const bool coverable = std::any_of(camera.begin(), camera.end(), [&](const auto& c) {
+        return sight(caster, c.second, target, constraints[o], options) == Sight::kSeen;
+      });
       if (!coverable) continue;
       ++r.coverable;
       bool covered = false, framed = false;
       for (std::size_t v : views_for) {
         const auto& view = plan.views()[v];
-        const Eigen::Vector3d& cam = camera.at(view.node_id);
-        if (!constraints[o].admits((centre - cam).norm())) continue;
-        if (!planning::in_camera_view(cam, view.pan, view.tilt, centre, options)) continue;
-        if (options.tilt_at_final_zoom) {
-          const Eigen::Vector3d d = centre - cam;
-          if (!constraints[o].tilt_reachable(std::atan2(d.z(), d.head<2>().norm()), d.norm(),
-                                             options))
-            continue;
-        }
-        framed = true;
-        if (!caster.segment_blocked(cam, centre)) {
+        const Sight s = sight(caster, camera.at(view.node_id), target, constraints[o], options,
+                              CameraView{view.pan, view.tilt});
+        framed = framed || s == Sight::kOccluded || s == Sight::kSeen;
+        if (s == Sight::kSeen) {
           covered = true;
           break;
         }

@@ -9,8 +9,10 @@
 
 #include <Eigen/Core>
 #include <cstddef>
+#include <optional>
 #include <vector>
 
+#include "drivers/sim/octomap_builder.hpp"
 #include "drivers/sim/planning_map.hpp"
 #include "drivers/sim/world.hpp"
 #include "planning/grid_planner.hpp"
@@ -31,6 +33,31 @@ struct TrueLocation {
 // furniture) and on furniture tops within the height bounds.
 std::vector<TrueLocation> true_locations(const sim::World& world,
                                          const planning::PlannerOptions& options, double spacing);
+
+// A pan and tilt of the head (map frame, radians), at 1x.
+struct CameraView {
+  double pan = 0.0, tilt = 0.0;
+};
+
+// A point an object shows the camera: its centre (the locations of true_coverage), or its front
+// face's centre with the face's normal, and then the viewing angle counts too.
+struct SightTarget {
+  Eigen::Vector3d point{0, 0, 0};
+  std::optional<Eigen::Vector2d> normal;
+};
+
+// Whether a camera sees a target, or the first check that fails, in this order: the distance is
+// outside the object's interval (range); no tilt of the head frames it (tilt: with a view, only
+// options.tilt_at_final_zoom's test, the view's own frustum being the frustum check); the face is
+// seen at more than sim::kMaxFaceViewAngle (angle); it is outside the view's 1x frustum
+// (frustum); something lies in between in the caster's geometry (occluded). Without a view, at
+// any pan and the tilt within the limits nearest to the target's elevation.
+enum class Sight { kRange, kTilt, kAngle, kFrustum, kOccluded, kSeen };
+const char* name_of(Sight sight);
+
+Sight sight(const sim::WorldRayCaster& caster, const Eigen::Vector3d& camera,
+            const SightTarget& target, const planning::ObjectConstraints& constraints,
+            const planning::PlannerOptions& options, const std::optional<CameraView>& view = {});
 
 struct CoverageResult {
   std::size_t pairs = 0;      // (object, location) pairs where the object fits
