@@ -4,7 +4,8 @@
 // search` reports on finished whole searches (tools/eval/search_eval.hpp; the runs are made by
 // launch_scripts/eval_search.sh).
 //
-//   lookout eval search [--json FILE] [--found-m M] [--wrong-m M] RUN_DIR...
+//   lookout eval search [--json FILE] [--found-m M] [--wrong-m M]
+//                       [--detection-vote-cells C] [--tilt-at-final-zoom 0|1] RUN_DIR...
 //   lookout eval vision [--worlds DIR] [--png DIR] [--json FILE] [--options FILE]
 //                       [--world NAME]... [--objects A,B] [--nodes 1,2] [--images N]
 //                       [--hand T] [--stride PX] [--scales 1,0.5] [--tolerance F]
@@ -48,12 +49,17 @@ constexpr const char* kUsage =
     "  --seed N        perturbation seed (default 0, the figures in docs/EVALUATION.md)\n"
     "  --quick         detection and distance only (no recognition, no whole search)\n"
     "  --from-nodes    robot at the nodes (centre line), not straight in front of each object\n"
-    "usage: lookout eval search [--json FILE] [--found-m M] [--wrong-m M] RUN_DIR...\n"
+    "usage: lookout eval search [--json FILE] [--found-m M] [--wrong-m M]\n"
+    "                           [--detection-vote-cells C] [--tilt-at-final-zoom 0|1] RUN_DIR...\n"
     "  RUN_DIR         a finished simulated search's run folder (its results.json); its\n"
     "                  exhaustive/ subfolder, when there is one, is the baseline of the same "
-    "world\n"
+    "world;\n"
+    "                  with its world.yaml, each miss is classified (not coverable, not covered\n"
+    "                  by the plan, covered but not recognized) and its reason given\n"
     "  --found-m M     a find within M of the truth is found (default 0.15)\n"
     "  --wrong-m M     a find farther than M is a wrong report (default 0.30)\n"
+    "  --detection-vote-cells C, --tilt-at-final-zoom 0|1: the planner's options the misses are\n"
+    "                  classified with (default 2 and 1, sim_search.params.yaml's)\n"
     "  --json FILE     every outcome as JSON\n";
 
 int usage(const std::string& error) {
@@ -76,6 +82,7 @@ std::vector<std::string> split(const std::string& flag, const std::string& text)
 // lookout eval search: a Markdown report on stdout (and JSON) over the runs given.
 int evaluate_searches(int argc, char** argv) {
   lookout::tools::SearchEvalThresholds thresholds;
+  lookout::planning::PlannerOptions planner = lookout::tools::shipped_search_planner_options();
   std::string json;
   std::vector<std::string> dirs;
   try {
@@ -93,6 +100,10 @@ int evaluate_searches(int argc, char** argv) {
         thresholds.found_m = lookout::tools::parse_number(flag, value);
       } else if (flag == "--wrong-m") {
         thresholds.wrong_m = lookout::tools::parse_number(flag, value);
+      } else if (flag == "--detection-vote-cells") {
+        planner.detection_vote_cells = lookout::tools::parse_number(flag, value);
+      } else if (flag == "--tilt-at-final-zoom") {
+        planner.tilt_at_final_zoom = lookout::tools::parse_integer(flag, value, 0, 1) != 0;
       } else {
         return usage("unknown flag " + flag);
       }
@@ -100,8 +111,9 @@ int evaluate_searches(int argc, char** argv) {
     if (dirs.empty()) return usage("search: which run folders?");
     if (!(thresholds.found_m > 0 && thresholds.found_m <= thresholds.wrong_m))
       return usage("--found-m must be positive and at most --wrong-m");
+    planner.validate();
     std::vector<lookout::tools::RunEvaluation> runs;
-    for (const auto& d : dirs) runs.push_back(lookout::tools::evaluate_run(d, thresholds));
+    for (const auto& d : dirs) runs.push_back(lookout::tools::evaluate_run(d, thresholds, planner));
     lookout::tools::write_search_report(runs, thresholds, std::cout);
     if (!json.empty()) {
       std::ofstream out(json);

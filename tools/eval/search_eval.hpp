@@ -4,6 +4,9 @@
 // reported. Per placed object: found within `found_m`, found farther but within `wrong_m`
 // (imprecise), a wrong report (farther than `wrong_m`) or missed. A run folder may hold the
 // exhaustive baseline's run of the same world in `exhaustive/`, whose robot time is compared.
+// When the folder holds the world (world.yaml, and the objects file it names), each miss is
+// classified: not coverable, not covered by the plan, or covered but not recognized
+// (tools/eval/search_misses.hpp).
 #pragma once
 
 #include <nlohmann/json.hpp>
@@ -13,6 +16,9 @@
 #include <ostream>
 #include <string>
 #include <vector>
+
+#include "planning/options.hpp"
+#include "tools/eval/search_misses.hpp"
 
 namespace lookout::tools {
 
@@ -26,12 +32,19 @@ enum class SearchOutcome { kFound, kImprecise, kWrong, kMissed };
 struct ObjectOutcome {
   std::string object;
   SearchOutcome outcome = SearchOutcome::kMissed;
-  double error_m = -1.0;        // -1 when missed
-  std::string distance_method;  // of the find
+  double error_m = -1.0;           // -1 when missed
+  std::string distance_method;     // of the find
+  std::optional<MissReason> miss;  // why it was missed, when the world is known
+  std::string miss_text;           // describe(*miss)
 };
 
 struct SearchCounts {
   int placed = 0, found = 0, imprecise = 0, wrong = 0, missed = 0;
+  // Misses by class; not coverable ones also by reason (Sight's order: range, tilt, angle,
+  // frustum, occlusion).
+  int not_coverable = 0, not_covered = 0, not_recognized = 0, unclassified = 0;
+  int not_coverable_by[6] = {0, 0, 0, 0, 0, 0};
+  void add(const SearchCounts& other);
 };
 
 struct RunEvaluation {
@@ -47,10 +60,16 @@ struct RunEvaluation {
   SearchCounts counts() const;
 };
 
+// The planner options of the shipped search (launch_scripts/sim_search.params.yaml's `planner`:
+// detection_vote_cells 2, tilt_at_final_zoom), which the misses are classified with; the world's
+// camera and head are laid over them (sim::planner_options).
+planning::PlannerOptions shipped_search_planner_options();
+
 // Throws std::invalid_argument naming the file on a missing or malformed results.json, or one
-// without the simulator's ground truth.
-RunEvaluation evaluate_run(const std::filesystem::path& run_dir,
-                           const SearchEvalThresholds& thresholds = {});
+// without the simulator's ground truth, or a world file that does not load.
+RunEvaluation evaluate_run(
+    const std::filesystem::path& run_dir, const SearchEvalThresholds& thresholds = {},
+    const planning::PlannerOptions& planner = shipped_search_planner_options());
 
 // A Markdown table (one row per run), the misses and wrong reports by name, and the totals
 // against the goals of issue 23.
