@@ -93,17 +93,6 @@ Header parse_header(const std::string& text, const std::string& magic, const std
   throw OctoMapError(file + ": header ends before 'data'");
 }
 
-// Camera-frame coordinates of p for a camera at `camera`, panned and tilted (x forward).
-Eigen::Vector3d to_camera(const Eigen::Vector3d& camera, double pan, double tilt,
-                          const Eigen::Vector3d& p) {
-  const Eigen::Vector3d d = p - camera;
-  const double cp = std::cos(pan), sp = std::sin(pan);
-  const double fx = cp * d.x() + sp * d.y();  // along the pan bearing, horizontal
-  const double fy = -sp * d.x() + cp * d.y();
-  const double ct = std::cos(tilt), st = std::sin(tilt);
-  return {ct * fx + st * d.z(), fy, -st * fx + ct * d.z()};
-}
-
 double elevation(const Eigen::Vector3d& camera, const Eigen::Vector3d& p) {
   const Eigen::Vector3d d = p - camera;
   return std::atan2(d.z(), std::hypot(d.x(), d.y()));
@@ -322,6 +311,16 @@ bool ray_visible(const octomap::OcTree& tree, const Eigen::Vector3d& origin,
   octomap::OcTreeKey end;
   if (!tree.coordToKeyChecked(t, end)) return false;
   return !blocks(end);
+}
+
+Eigen::Vector3d to_camera(const Eigen::Vector3d& camera, double pan, double tilt,
+                          const Eigen::Vector3d& p) {
+  const Eigen::Vector3d d = p - camera;
+  const double cp = std::cos(pan), sp = std::sin(pan);
+  const double fx = cp * d.x() + sp * d.y();  // along the pan bearing, horizontal
+  const double fy = -sp * d.x() + cp * d.y();
+  const double ct = std::cos(tilt), st = std::sin(tilt);
+  return {ct * fx + st * d.z(), fy, -st * fx + ct * d.z()};
 }
 
 bool in_camera_view(const Eigen::Vector3d& camera, double pan, double tilt,

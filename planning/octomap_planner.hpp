@@ -102,6 +102,11 @@ bool ray_visible(const octomap::OcTree& tree, const Eigen::Vector3d& origin,
                  const Eigen::Vector3d& target, const octomap::OcTreeKey& target_voxel,
                  bool unknown_blocks = false);
 
+// Camera-frame coordinates of p for a camera at `camera`, panned and tilted: x forward along
+// the optical axis, y to the left, z up.
+Eigen::Vector3d to_camera(const Eigen::Vector3d& camera, double pan, double tilt,
+                          const Eigen::Vector3d& p);
+
 // Whether point p is inside the 1x camera's frustum at `camera` with the given pan and tilt
 // (exact pinhole test, horizontal and vertical fields of view from `options`).
 bool in_camera_view(const Eigen::Vector3d& camera, double pan, double tilt,

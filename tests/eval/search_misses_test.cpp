@@ -137,11 +137,29 @@ TEST(SearchMisses, AViewThatSeesItIsNamedCoveredButNotRecognized) {
   EXPECT_EQ(c.reason.sight, Sight::kSeen);
   EXPECT_EQ(c.reason.view, 1);
   EXPECT_NEAR(c.reason.distance_m, 2.0, 1e-9);
+  // 0.3 rad left of the object: it is right of the image's centre, on the camera's horizon.
+  const double f = 160 / std::tan(47.5 / 2 * kPi / 180);
+  EXPECT_NEAR(c.reason.image_px.x(), 160 + f * std::tan(0.3), 0.5);
+  EXPECT_NEAR(c.reason.image_px.y(), 120, 1e-6);
+  EXPECT_TRUE(c.reason.whole_face_in_frame);
   const std::string text = describe(c.reason, "w.yaml");
   EXPECT_NE(text.find("covered but not recognized (view 1"), std::string::npos) << text;
   EXPECT_NE(text.find("lookout render --world w.yaml --pose 1.500,2.000,17.2 --pan 0 --tilt 0.0"),
             std::string::npos)
       << text;
+}
+
+TEST(SearchMisses, AFaceWhoseCentreIsJustInTheFrameIsPartlyOutOfIt) {
+  // 0.4 rad off: the centre inside the half field of view (0.41), the face's far edge (0.1 rad
+  // from its centre) out.
+  const auto c = classify(room("", kInFront), {{1, 0.4, 0.0}});
+  EXPECT_EQ(c.reason.kind, MissClass::kNotRecognized);
+  EXPECT_FALSE(c.reason.whole_face_in_frame);
+  EXPECT_NE(describe(c.reason, "w.yaml").find("partly out of the frame"), std::string::npos);
+  // A view with the whole face in the frame is the one named, even after a partial one.
+  const auto whole = classify(room("", kInFront), {{1, 0.4, 0.0}, {1, -0.2, 0.0}});
+  EXPECT_EQ(whole.reason.view, 1);
+  EXPECT_TRUE(whole.reason.whole_face_in_frame);
 }
 
 TEST(SearchMisses, EvalSearchClassifiesTheMissesOfARunFolder) {

@@ -111,6 +111,8 @@ nlohmann::json miss_json(const MissReason& m, const std::string& text) {
   if (m.pose) {
     j["pan_deg"] = m.pose->pan * 180.0 / std::numbers::pi;
     j["tilt_deg"] = m.pose->tilt * 180.0 / std::numbers::pi;
+    j["image_px"] = {m.image_px.x(), m.image_px.y()};
+    j["whole_face_in_frame"] = m.whole_face_in_frame;
   }
   return j;
 }

@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "drivers/sim/face_view.hpp"
+#include "planning/octomap_planner.hpp"
 
 namespace lookout::tools {
 namespace {
@@ -25,10 +26,11 @@ double range_shortfall(const MissReason& r) {
 }
 
 // Whether `a` is a better candidate than `b`: further along the checks, then (out of range)
-// nearer the interval, then nearer the object.
+// nearer the interval, (seen) with the whole face in the frame, then nearer the object.
 bool better(const MissReason& a, const MissReason& b) {
   if (a.sight != b.sight) return static_cast<int>(a.sight) > static_cast<int>(b.sight);
   if (a.sight == Sight::kRange) return range_shortfall(a) < range_shortfall(b);
+  if (a.whole_face_in_frame != b.whole_face_in_frame) return a.whole_face_in_frame;
   return a.distance_m < b.distance_m;
 }
 
@@ -65,6 +67,25 @@ MissReason classify_miss(const sim::World& world, const sim::WorldRayCaster& cas
     r.max_distance_m = constraints.max_distance();
     r.sight =
         sight(caster, camera, SightTarget{face.centre, face.normal}, constraints, options, pose);
+    if (pose) {
+      const Eigen::Vector3d c = planning::to_camera(camera, pose->pan, pose->tilt, face.centre);
+      const double f = options.focal_length_pixels();
+      if (c.x() > 0) {
+        r.image_px = {options.image_width / 2.0 - f * c.y() / c.x(),
+                      options.image_height / 2.0 - f * c.z() / c.x()};
+      }
+      const Eigen::Vector3d across(-face.normal.y(), face.normal.x(), 0.0), up(0, 0, 1);
+      r.whole_face_in_frame = true;
+      for (double a : {-0.5, 0.5}) {
+        for (double b : {-0.5, 0.5}) {
+          const Eigen::Vector3d corner =
+              face.centre + a * object.box.width * across + b * object.box.height * up;
+          r.whole_face_in_frame =
+              r.whole_face_in_frame &&
+              planning::in_camera_view(camera, pose->pan, pose->tilt, corner, options);
+        }
+      }
+    }
     return r;
   };
   std::optional<MissReason> best_node;
@@ -128,7 +149,9 @@ std::string describe(const MissReason& r, const std::string& world_file) {
       why = "occlusion: " + at + ", something in between";
       break;
     case Sight::kSeen:
-      why = at + ", " + fixed(r.angle * kDeg, 0) + " deg off the face";
+      why = at + ", " + fixed(r.angle * kDeg, 0) + " deg off the face, its centre at pixel (" +
+            fixed(r.image_px.x(), 0) + ", " + fixed(r.image_px.y(), 0) + ")" +
+            (r.whole_face_in_frame ? "" : ", partly out of the frame");
       break;
   }
   std::string view;

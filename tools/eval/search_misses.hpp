@@ -44,6 +44,10 @@ struct MissReason {
   double angle = 0.0;                                 // viewing angle off the face's normal (rad)
   double elevation = 0.0;                             // of the face's centre above the camera (rad)
   double min_distance_m = 0.0, max_distance_m = 0.0;  // the object's interval
+  // With a view: where the face's centre falls in its 1x image (pixels from the top left; off
+  // the image when outside the frustum), and whether the whole face (its four corners) is in it.
+  Eigen::Vector2d image_px{-1, -1};
+  bool whole_face_in_frame = false;
   // Nodes that see it (not covered, not recognized).
   std::vector<int> seeing_nodes;
   // How many of the graph's nodes fail at each check (Sight's order; the last, kSeen, see it).
