@@ -65,7 +65,7 @@ struct CameraDescription {
   double mount_height_m = 1.0;
   double mount_forward_m = 0.0;
 
-  // Degrees to radians as the project has always computed them (deg * pi / 180, in that order).
+  // Degrees to radians, deg * pi / 180 in that order (as vision and the renderer compute them).
   static constexpr double rad(double deg) { return deg * std::numbers::pi / 180.0; }
 
   // Horizontal field of view at zoom 1, radians.

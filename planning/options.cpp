@@ -1,5 +1,6 @@
 #include "planning/options.hpp"
 
+#include <algorithm>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -45,6 +46,20 @@ void PlannerOptions::validate() const {
   require(std::isfinite(detection_vote_cells) && detection_vote_cells >= 1.0 &&
               detection_vote_cells <= 16.0,
           "detection_vote_cells", detection_vote_cells, "[1, 16]");
+}
+
+PlannerOptions with_camera(PlannerOptions base, const CameraDescription& camera) {
+  base.image_width = camera.width_px;
+  base.image_height = camera.height_px;
+  // At the widest zoom; the 1x value itself when that is 1x.
+  base.horizontal_fov =
+      camera.zoom_min == 1.0 ? camera.hfov_rad() : camera.hfov_rad(camera.zoom_min);
+  base.camera_height = camera.mount_height_m;
+  base.zoom_min = camera.zoom_min;
+  base.zoom_max = camera.zoom_max;
+  base.tilt_min = CameraDescription::rad(std::max(camera.tilt_min_deg, -90.0));
+  base.tilt_max = CameraDescription::rad(std::min(camera.tilt_max_deg, 90.0));
+  return base;
 }
 
 }  // namespace lookout::planning

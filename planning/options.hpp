@@ -6,6 +6,8 @@
 #include <cmath>
 #include <numbers>
 
+#include "common/camera.hpp"
+
 namespace lookout::planning {
 
 struct PlannerOptions {
@@ -21,19 +23,22 @@ struct PlannerOptions {
   // Lower and upper bounds of where objects may be, height above floor (2.1.5).
   double object_height_min = 0.0;
   double object_height_max = 2.0;
-  // Camera height above the floor (1.2).
-  double camera_height = 1.0;
-  // Mechanical tilt range of the camera; tilt views are clamped to it.
+  // The camera (1.2): the paper's (common/camera.hpp) by default; with_camera below sets these
+  // from a camera description. Camera height above the floor.
+  double camera_height = kPaperCamera.mount_height_m;
+  // Mechanical tilt range of the camera; tilt views are clamped to it. By default the full half
+  // turn (the paper's views are not clamped); with_camera takes the head's.
   double tilt_min = -std::numbers::pi / 2.0;
   double tilt_max = std::numbers::pi / 2.0;
-  // Image size in pixels (1.2).
-  int image_width = 320;
-  int image_height = 240;
-  // Zoom range (1.2).
-  double zoom_min = 1.0;
-  double zoom_max = 13.0;
-  // Horizontal field of view at zoom_min; the vertical one follows from the aspect ratio.
-  double horizontal_fov = 47.5 * std::numbers::pi / 180.0;
+  // Image size in pixels.
+  int image_width = kPaperCamera.width_px;
+  int image_height = kPaperCamera.height_px;
+  // Zoom range.
+  double zoom_min = kPaperCamera.zoom_min;
+  double zoom_max = kPaperCamera.zoom_max;
+  // Horizontal field of view at zoom_min (the paper's is 1x); the vertical one follows from the
+  // aspect ratio.
+  double horizontal_fov = kPaperCamera.hfov_rad();
   // RFCH vote cell edge in pixels (3.2): the detection range ends where an object fills one cell.
   int vote_cell_pixels = 15;
   // How many vote cells the object's smaller side must span to be detected at 1x: the paper's 1
@@ -57,19 +62,23 @@ struct PlannerOptions {
 
   // Vertical field of view at zoom_min, from the horizontal one and the image aspect ratio.
   double vertical_fov() const {
-    return 2.0 * std::atan(std::tan(horizontal_fov / 2.0) * image_height / image_width);
+    return pinhole::vertical_fov(horizontal_fov, image_width, image_height);
   }
   // Vertical field of view at magnification `zoom` (at least zoom_min).
   double vertical_fov_at(double zoom) const {
-    return 2.0 * std::atan(std::tan(vertical_fov() / 2.0) * zoom_min / std::max(zoom, zoom_min));
+    return pinhole::fov_at_zoom(vertical_fov(), std::max(zoom, zoom_min) / zoom_min);
   }
   // Focal length in pixels at zoom_min (square pixels).
   double focal_length_pixels() const {
-    return image_width / (2.0 * std::tan(horizontal_fov / 2.0));
+    return pinhole::focal_length_px(image_width, horizontal_fov);
   }
 
   // Throws std::invalid_argument naming the first bad key and its allowed range.
   void validate() const;
 };
+
+// `base` with the camera of `camera`: image size, field of view at its widest zoom, height, zoom
+// range and tilt limits (within the half turn the planner's tilts span).
+PlannerOptions with_camera(PlannerOptions base, const CameraDescription& camera);
 
 }  // namespace lookout::planning

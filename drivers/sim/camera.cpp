@@ -176,15 +176,15 @@ CameraRenderer::CameraRenderer(const World& world, CameraOptions options)
 }
 
 double CameraRenderer::focal_length_px(double zoom) const {
-  return options_.width / 2.0 / std::tan(options_.hfov_deg * std::numbers::pi / 360.0) * zoom;
+  return pinhole::focal_length_px(options_.width, CameraDescription::rad(options_.hfov_deg), zoom);
 }
 
 double CameraRenderer::horizontal_fov(double zoom) const {
-  return 2.0 * std::atan(options_.width / 2.0 / focal_length_px(zoom));
+  return pinhole::fov_of(options_.width, focal_length_px(zoom));
 }
 
 double CameraRenderer::vertical_fov(double zoom) const {
-  return 2.0 * std::atan(options_.height / 2.0 / focal_length_px(zoom));
+  return pinhole::fov_of(options_.height, focal_length_px(zoom));
 }
 
 Eigen::Vector3d CameraRenderer::optical_centre(const Pose2D& robot) const {

@@ -1,8 +1,5 @@
 #include "drivers/sim/planning_map.hpp"
 
-#include <algorithm>
-#include <numbers>
-
 namespace lookout::sim {
 
 PlanningInput to_planning_input(const World& world) {
@@ -26,16 +23,7 @@ PlanningInput to_planning_input(const World& world) {
 }
 
 planning::PlannerOptions planner_options(const World& world, planning::PlannerOptions base) {
-  constexpr double deg = std::numbers::pi / 180.0;
-  base.image_width = world.camera.width;
-  base.image_height = world.camera.height;
-  base.horizontal_fov = world.camera.hfov_deg * deg;
-  base.camera_height = world.camera.mount_height;
-  base.zoom_min = world.ptz.zoom_min;
-  base.zoom_max = world.ptz.zoom_max;
-  base.tilt_min = std::max(world.ptz.tilt_min_deg, -90.0) * deg;
-  base.tilt_max = std::min(world.ptz.tilt_max_deg, 90.0) * deg;
-  return base;
+  return planning::with_camera(base, camera_description(world.camera, world.ptz));
 }
 
 }  // namespace lookout::sim

@@ -6,6 +6,11 @@ lookout_add_gtest(sim_laser_map_test SOURCES laser_map_test.cpp LIBS lookout_sim
 target_compile_definitions(sim_laser_map_test PRIVATE LOOKOUT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 lookout_add_gtest(sim_base_test SOURCES base_test.cpp LIBS lookout_sim_world)
 lookout_add_gtest(sim_ptz_test SOURCES ptz_test.cpp LIBS lookout_sim_world)
+# One camera description (common/camera.hpp) behind the simulator's, planner's and vision's.
+lookout_add_gtest(sim_camera_description_test SOURCES camera_description_test.cpp
+                  LIBS lookout_sim_planning lookout_vision)
+target_compile_definitions(sim_camera_description_test
+                           PRIVATE LOOKOUT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # tools/CMakeLists.txt adds tools/render; until it does, build the tool here for its test.
 if(NOT TARGET lookout-render)

@@ -283,8 +283,7 @@ void Simulator::scan_locked() {
 }
 
 lookout_msgs::msg::PtzState Simulator::ptz_state_locked(const RobotSnapshot& s) const {
-  constexpr double deg = std::numbers::pi / 180.0;
-  const PtzOptions& head = robot_->world().ptz;
+  const CameraDescription head = camera_description(robot_->world().camera, robot_->world().ptz);
   lookout_msgs::msg::PtzState m;
   m.header.stamp = to_stamp(s.time);
   m.header.frame_id = base_frame_;
@@ -296,10 +295,10 @@ lookout_msgs::msg::PtzState Simulator::ptz_state_locked(const RobotSnapshot& s) 
   m.horizontal_fov = s.horizontal_fov;
   m.vertical_fov = s.vertical_fov;
   m.error = ptz_error_;
-  m.pan_min = head.pan_min_deg * deg;
-  m.pan_max = head.pan_max_deg * deg;
-  m.tilt_min = head.tilt_min_deg * deg;
-  m.tilt_max = head.tilt_max_deg * deg;
+  m.pan_min = head.pan_min_rad();
+  m.pan_max = head.pan_max_rad();
+  m.tilt_min = head.tilt_min_rad();
+  m.tilt_max = head.tilt_max_rad();
   m.zoom_min = head.zoom_min;
   m.zoom_max = head.zoom_max;
   return m;
