@@ -95,41 +95,57 @@ std::unique_ptr<octomap::OcTree> to_octree(const octomap_msgs::msg::Octomap& map
       map.id, map.resolution, std::string(map.data.begin(), map.data.end()), "/octomap_binary");
 }
 
-planning::PlannerOptions with_camera(planning::PlannerOptions base,
-                                     const sensor_msgs::msg::CameraInfo& camera,
-                                     const lookout_msgs::msg::CameraFrameInfo& frame) {
-  const auto& head = frame.ptz;
-  const double fx = camera.k[0];
+CameraDescription with_head(CameraDescription camera, const lookout_msgs::msg::PtzState& head) {
   auto finite = [](std::initializer_list<double> v) {
     return std::all_of(v.begin(), v.end(), [](double x) { return std::isfinite(x); });
   };
+  if (!finite({head.zoom, head.zoom_min, head.zoom_max, head.pan_min, head.pan_max, head.tilt_min,
+               head.tilt_max}) ||
+      head.zoom_min <= 0 || head.zoom_max < head.zoom_min || head.zoom <= 0 ||
+      head.pan_max < head.pan_min || head.tilt_max < head.tilt_min) {
+    throw std::invalid_argument(
+        "PTZ state: zoom " + std::to_string(head.zoom) + " in [" + std::to_string(head.zoom_min) +
+        ", " + std::to_string(head.zoom_max) + "], pan limits [" + std::to_string(head.pan_min) +
+        ", " + std::to_string(head.pan_max) + "], tilt limits [" + std::to_string(head.tilt_min) +
+        ", " + std::to_string(head.tilt_max) + "] are not a head's");
+  }
+  constexpr double deg = 180.0 / std::numbers::pi;
+  camera.zoom_min = head.zoom_min;
+  camera.zoom_max = head.zoom_max;
+  camera.pan_min_deg = head.pan_min * deg;
+  camera.pan_max_deg = head.pan_max * deg;
+  camera.tilt_min_deg = head.tilt_min * deg;
+  camera.tilt_max_deg = head.tilt_max * deg;
+  return camera;
+}
+
+CameraDescription camera_description(const sensor_msgs::msg::CameraInfo& camera,
+                                     const lookout_msgs::msg::CameraFrameInfo& frame) {
+  const double fx = camera.k[0];
   if (camera.width == 0 || camera.height == 0 || camera.width > 100000 || camera.height > 100000) {
     throw std::invalid_argument("camera info: image size " + std::to_string(camera.width) + "x" +
                                 std::to_string(camera.height) + " is not a camera's");
   }
-  if (!finite({fx}) || fx <= 0) throw std::invalid_argument("camera info: focal length k[0] <= 0");
-  if (!finite({head.zoom, head.zoom_min, head.zoom_max, head.tilt_min, head.tilt_max,
-               frame.camera_height}) ||
-      head.zoom_min <= 0 || head.zoom_max < head.zoom_min || head.zoom <= 0 ||
-      head.tilt_max < head.tilt_min) {
-    throw std::invalid_argument(
-        "PTZ state: zoom " + std::to_string(head.zoom) + " in [" + std::to_string(head.zoom_min) +
-        ", " + std::to_string(head.zoom_max) + "], tilt limits [" + std::to_string(head.tilt_min) +
-        ", " + std::to_string(head.tilt_max) + "] are not a head's");
+  if (!std::isfinite(fx) || fx <= 0) {
+    throw std::invalid_argument("camera info: focal length k[0] <= 0");
   }
-  if (frame.camera_height <= 0) throw std::invalid_argument("frame info: camera height <= 0");
-  // The focal length grows with zoom: at the widest it is fx scaled back from the zoom now.
-  const double fx_widest = fx * head.zoom_min / head.zoom;
-  constexpr double kRightAngle = std::numbers::pi / 2;
-  base.image_width = static_cast<int>(camera.width);
-  base.image_height = static_cast<int>(camera.height);
-  base.horizontal_fov = 2.0 * std::atan(camera.width / 2.0 / fx_widest);
-  base.camera_height = frame.camera_height;
-  base.zoom_min = head.zoom_min;
-  base.zoom_max = head.zoom_max;
-  base.tilt_min = std::max(head.tilt_min, -kRightAngle);
-  base.tilt_max = std::min(head.tilt_max, kRightAngle);
-  return base;
+  CameraDescription c = with_head(CameraDescription{}, frame.ptz);
+  if (!std::isfinite(frame.camera_height) || frame.camera_height <= 0) {
+    throw std::invalid_argument("frame info: camera height <= 0");
+  }
+  c.width_px = static_cast<int>(camera.width);
+  c.height_px = static_cast<int>(camera.height);
+  // The focal length grows with zoom: at 1x it is fx scaled back from the zoom now.
+  c.hfov_deg = pinhole::fov_of(camera.width, fx / frame.ptz.zoom) * 180.0 / std::numbers::pi;
+  c.mount_height_m = frame.camera_height;
+  c.mount_forward_m = 0.0;  // the frame info does not say: over the base's centre
+  return c;
+}
+
+planning::PlannerOptions with_camera(planning::PlannerOptions base,
+                                     const sensor_msgs::msg::CameraInfo& camera,
+                                     const lookout_msgs::msg::CameraFrameInfo& frame) {
+  return planning::with_camera(base, camera_description(camera, frame));
 }
 
 nav_msgs::msg::OccupancyGrid load_map_file(const std::filesystem::path& map_yaml) {

@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <memory>
 
+#include "common/camera.hpp"
 #include "localization/scan_matcher.hpp"
 #include "msg/lookout_msgs.hpp"
 #include "msg/nav_msgs.hpp"
@@ -35,10 +36,19 @@ planning::NavigationGraph to_planning_graph(const lookout_msgs::msg::NavGraph& g
 // tree. Throws planning::OctoMapError on a full (non-binary) map, another tree type or bad data.
 std::unique_ptr<octomap::OcTree> to_octree(const octomap_msgs::msg::Octomap& map);
 
-// The camera and head in `base`: image size and the field of view at the widest zoom from the
-// camera info (its focal length scaled from the zoom `frame.ptz` reports), the camera's height
-// and the head's tilt and zoom limits (tilt clamped to +-90 degrees) from the frame's PTZ state.
-// Throws std::invalid_argument naming what is wrong.
+// `camera` with the head's zoom range and pan and tilt limits from its PTZ state. Throws
+// std::invalid_argument naming what is wrong.
+CameraDescription with_head(CameraDescription camera, const lookout_msgs::msg::PtzState& head);
+
+// The live camera: image size and the field of view at 1x from the camera info (its focal length
+// scaled back from the zoom `frame.ptz` reports), the camera's height from the frame info and the
+// head from its PTZ state (with_head). Throws std::invalid_argument naming what is wrong.
+CameraDescription camera_description(const sensor_msgs::msg::CameraInfo& camera,
+                                     const lookout_msgs::msg::CameraFrameInfo& frame);
+
+// The camera and head in `base` (planning::with_camera of camera_description): image size, the
+// field of view at the widest zoom, the camera's height, zoom range and tilt limits (clamped to
+// +-90 degrees). Throws std::invalid_argument naming what is wrong.
 planning::PlannerOptions with_camera(planning::PlannerOptions base,
                                      const sensor_msgs::msg::CameraInfo& camera,
                                      const lookout_msgs::msg::CameraFrameInfo& frame);

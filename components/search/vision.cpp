@@ -68,17 +68,15 @@ Vision::Vision(const runtime::NodeOptions& o) : Node(o) {
        "the simulator's clock; 0: none",
        0.0, 60.0});
   const auto pan_limits = declare_parameter<std::vector<double>>(
-      "pan_limits_deg", {-100.0, 100.0}, {"the head's pan range, degrees", -180.0, 180.0});
+      "pan_limits_deg", {kPaperCamera.pan_min_deg, kPaperCamera.pan_max_deg},
+      {"the head's pan range, degrees, until its PTZ state gives it", -180.0, 180.0});
   const auto tilt_limits = declare_parameter<std::vector<double>>(
-      "tilt_limits_deg", {-30.0, 90.0}, {"the head's tilt range, degrees", -90.0, 90.0});
+      "tilt_limits_deg", {kPaperCamera.tilt_min_deg, kPaperCamera.tilt_max_deg},
+      {"the head's tilt range, degrees, until its PTZ state gives it", -90.0, 90.0});
   for (const auto& [key, l] :
        {std::pair{"pan_limits_deg", &pan_limits}, std::pair{"tilt_limits_deg", &tilt_limits}}) {
     if (l->size() != 2 || (*l)[0] >= (*l)[1]) reject_parameter(key, "is [min, max] with min < max");
   }
-  pan_limits_ = {pan_limits[0] * std::numbers::pi / 180.0,
-                 pan_limits[1] * std::numbers::pi / 180.0};
-  tilt_limits_ = {tilt_limits[0] * std::numbers::pi / 180.0,
-                  tilt_limits[1] * std::numbers::pi / 180.0};
   options_.geometric_check = declare_parameter<bool>("geometric_check", options_.geometric_check,
                                                      {"verify SIFT matches with a homography"});
   options_.sift_coarse_frames =
@@ -93,6 +91,12 @@ Vision::Vision(const runtime::NodeOptions& o) : Node(o) {
       {"RFCH pairs the frame is full of weigh less (rfch.frame_background_weight; 0: off)", 0.0,
        1000.0});
   options_.validate();
+  // Until the camera describes itself (describe_camera): the options' camera, the limits above.
+  camera_ = options_.camera();
+  camera_.pan_min_deg = pan_limits[0];
+  camera_.pan_max_deg = pan_limits[1];
+  camera_.tilt_min_deg = tilt_limits[0];
+  camera_.tilt_max_deg = tilt_limits[1];
   if (models.empty() && cache.empty()) {
     reject_parameter("objects_file", "give it or 'database'");
   }
@@ -108,6 +112,9 @@ Vision::Vision(const runtime::NodeOptions& o) : Node(o) {
   info_sub_ = create_subscription<lookout_msgs::msg::CameraFrameInfo>(
       "camera/frame_info", "default",
       [this](const lookout_msgs::msg::CameraFrameInfo& i) { on_frame_info(i); });
+  camera_info_sub_ = create_subscription<sensor_msgs::msg::CameraInfo>(
+      "camera/camera_info", "sensor_data",
+      [this](const sensor_msgs::msg::CameraInfo& c) { on_camera_info(c); });
   runtime::SubscriptionOptions image_options;
   image_options.max_sample_bytes =
       static_cast<std::size_t>(declare_parameter<int>(
@@ -243,8 +250,8 @@ void Vision::command(const vision::CameraState& wanted, bool retry) {
   // A window beyond the head's reach is looked at from as close as it goes: the frame then
   // reports where the camera really pointed, and the search uses that.
   vision::CameraState state = wanted;
-  state.pan_rad = std::clamp(state.pan_rad, pan_limits_.first, pan_limits_.second);
-  state.tilt_rad = std::clamp(state.tilt_rad, tilt_limits_.first, tilt_limits_.second);
+  state.pan_rad = std::clamp(state.pan_rad, camera_.pan_min_rad(), camera_.pan_max_rad());
+  state.tilt_rad = std::clamp(state.tilt_rad, camera_.tilt_min_rad(), camera_.tilt_max_rad());
   a.pending = state;
   a.command_id = next_command_id_++;
   a.settled_info.reset();
@@ -258,8 +265,54 @@ void Vision::command(const vision::CameraState& wanted, bool retry) {
   ptz_pub_->publish(std::move(c));
 }
 
+void Vision::on_camera_info(const sensor_msgs::msg::CameraInfo& c) {
+  std::lock_guard lock(mutex_);
+  camera_info_ = c;
+  describe_camera();
+}
+
+void Vision::describe_camera() {
+  // The camera info and the frame info of one frame share its stamp (as the planner takes them).
+  if (!camera_info_ || !frame_info_ ||
+      key(camera_info_->header.stamp) != key(frame_info_->header.stamp)) {
+    return;
+  }
+  try {
+    CameraDescription live = camera_description(*camera_info_, *frame_info_);
+    if (live.width_px != options_.image_width_px || live.height_px != options_.image_height_px) {
+      camera_problems_.warn(
+          logger(), "the camera's images are {}x{}, the objects were trained for {}x{}",
+          live.width_px, live.height_px, options_.image_width_px, options_.image_height_px);
+    }
+    // The database was trained for the options' image size: frames of another are refused.
+    live.width_px = options_.image_width_px;
+    live.height_px = options_.image_height_px;
+    if (!camera_described_) {
+      logger().info(
+          "camera: {:.1f} deg wide at 1x, {:.2f} m high, zoom {:.0f}x to {:.0f}x, pan {:.0f} to "
+          "{:.0f} deg, tilt {:.0f} to {:.0f} deg",
+          live.hfov_deg, live.mount_height_m, live.zoom_min, live.zoom_max, live.pan_min_deg,
+          live.pan_max_deg, live.tilt_min_deg, live.tilt_max_deg);
+      camera_described_ = true;
+    }
+    camera_ = live;
+  } catch (const std::invalid_argument& e) {
+    camera_problems_.warn(logger(), "{}; keeping the camera as it was", e.what());
+  }
+  camera_info_.reset();
+  frame_info_.reset();
+}
+
+vision::VisionOptions Vision::camera_options() const {
+  vision::VisionOptions o = options_;
+  o.set_camera(camera_);
+  return o;
+}
+
 void Vision::on_frame_info(const lookout_msgs::msg::CameraFrameInfo& info) {
   std::lock_guard lock(mutex_);
+  frame_info_ = info;
+  describe_camera();
   if (!active_ || info.ptz.command_id != active_->command_id || !info.ptz.settled) return;
   if (!active_->settled_info) active_->settled_info = info;
   try_process();
@@ -300,10 +353,10 @@ void Vision::try_process() {
     if (!a.search) {
       const vision::RobotPose robot{info.base_pose.x, info.base_pose.y, info.base_pose.theta};
       vision::CameraMount mount;
-      mount.position_m.z() = info.camera_height > 0 ? info.camera_height : 1.0;
+      mount.position_m.z() = info.camera_height > 0 ? info.camera_height : camera_.mount_height_m;
       a.search = std::make_unique<vision::VisualSearch>(
           db_, a.request.objects, vision::CameraState{a.request.pan, a.request.tilt, 1.0}, robot,
-          options_, mount);
+          camera_options(), mount);
     }
     const auto request = a.search->next_request();
     const auto step = request ? request->step : vision::SearchStep::Initial;
@@ -392,7 +445,7 @@ void Vision::publish_detections(const vision::Frame& frame,
   a.transitions_seen = transitions.size();
   // The windows still to visit, drawn where they lie in this frame.
   if (auto next = a.search->next_request()) {
-    const vision::CameraModel model(options_);
+    const vision::CameraModel model(camera_);
     const double f = model.focal_px(frame.camera.zoom);
     lookout_msgs::msg::ZoomWindow w;
     w.objects = next->objects;

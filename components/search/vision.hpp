@@ -5,6 +5,7 @@
 //   subscribes  vision/look           lookout_msgs/LookRequest      default
 //               camera/image_raw      sensor_msgs/Image (zero-copy)  sensor_data
 //               camera/frame_info     lookout_msgs/CameraFrameInfo   default
+//               camera/camera_info    sensor_msgs/CameraInfo         sensor_data
 //   publishes   ptz/command           lookout_msgs/PtzCommand        default
 //               vision/result         lookout_msgs/LookResult        default
 //               search/detections     lookout_msgs/Detections        sensor_data (dashboards)
@@ -18,6 +19,11 @@
 //
 // Objects are trained at start from the photos of the objects file (vision/objects_file.hpp),
 // against background photos for the automatic thresholds; `database` caches the result.
+// The camera (field of view, zoom range, head limits, height) is the live one, from the camera
+// info and frame info of one frame as the planner takes it (conversions.hpp camera_description);
+// the image size stays the options' (the objects are trained for it). Until the first such pair
+// it is the options' camera with `pan_limits_deg` and `tilt_limits_deg`.
+//
 // A view whose frame does not come within `view_timeout` is asked again `retries` times, then
 // ends as TIMED_OUT with whatever it had found.
 #pragma once
@@ -26,6 +32,7 @@
 #include <mutex>
 #include <optional>
 
+#include "common/camera.hpp"
 #include "components/runtime/logging.hpp"
 #include "components/runtime/node.hpp"
 #include "msg/builtin_interfaces.hpp"
@@ -59,6 +66,11 @@ class Vision : public runtime::Node {
 
   void on_look(const lookout_msgs::msg::LookRequest& request);
   void on_frame_info(const lookout_msgs::msg::CameraFrameInfo& info);
+  void on_camera_info(const sensor_msgs::msg::CameraInfo& info);
+  // With the lock held: the live camera from a camera info and a frame info of one stamp.
+  void describe_camera();
+  // The options with the live camera.
+  vision::VisionOptions camera_options() const;
   void on_image(std::shared_ptr<const sensor_msgs::msg::Image> image);
   void on_watchdog();
   // `retry`: the same request again after a timeout (not another zoom).
@@ -78,8 +90,11 @@ class Vision : public runtime::Node {
   vision::VisionOptions options_;
   vision::ObjectDatabase db_;
   double view_timeout_ = 5.0;
-  std::pair<double, double> pan_limits_;
-  std::pair<double, double> tilt_limits_;
+  CameraDescription camera_;  // the live camera (describe_camera)
+  bool camera_described_ = false;
+  std::optional<sensor_msgs::msg::CameraInfo> camera_info_;
+  std::optional<lookout_msgs::msg::CameraFrameInfo> frame_info_;
+  runtime::RateLimitedLog camera_problems_{30.0};
   int retries_ = 1;
   double processing_per_object_s_ = 2.0;
   std::mutex mutex_;
@@ -96,6 +111,7 @@ class Vision : public runtime::Node {
   std::shared_ptr<runtime::Subscription<lookout_msgs::msg::LookRequest>> look_sub_;
   std::shared_ptr<runtime::Subscription<sensor_msgs::msg::Image>> image_sub_;
   std::shared_ptr<runtime::Subscription<lookout_msgs::msg::CameraFrameInfo>> info_sub_;
+  std::shared_ptr<runtime::Subscription<sensor_msgs::msg::CameraInfo>> camera_info_sub_;
   std::shared_ptr<runtime::Timer> watchdog_;
 };
 

@@ -9,6 +9,7 @@
 #include <fstream>
 #include <numbers>
 #include <string>
+#include <utility>
 
 #include "common/yaml_reader.hpp"
 #include "planning/octomap_planner.hpp"
@@ -168,6 +169,24 @@ TEST(Conversions, CameraFromCameraInfoAndPtzState) {
   auto no_focal = c;
   no_focal.k[0] = 0;
   EXPECT_THROW(with_camera({}, no_focal, f), std::invalid_argument);
+
+  // The same camera as a description (common/camera.hpp), as vision takes it: at 1x.
+  f.ptz.pan_min = -1.5;
+  f.ptz.pan_max = 1.5;
+  const CameraDescription d = camera_description(c, f);
+  EXPECT_EQ(d.width_px, 320);
+  EXPECT_EQ(d.height_px, 240);
+  EXPECT_NEAR(d.hfov_deg, 47.5, 1e-9);
+  EXPECT_NEAR(d.focal_length_px(2.0), 2 * f1, 1e-9);
+  EXPECT_DOUBLE_EQ(d.mount_height_m, 1.2);
+  EXPECT_DOUBLE_EQ(d.pan_min_rad(), -1.5);
+  EXPECT_DOUBLE_EQ(d.pan_max_rad(), 1.5);
+  EXPECT_DOUBLE_EQ(d.tilt_min_rad(), -0.5);
+  EXPECT_DOUBLE_EQ(d.tilt_max_rad(), 2.0);  // the head's as it is; the planner clamps it
+  EXPECT_DOUBLE_EQ(d.zoom_max, 13.0);
+  auto reversed = f;
+  std::swap(reversed.ptz.pan_min, reversed.ptz.pan_max);
+  EXPECT_THROW(camera_description(c, reversed), std::invalid_argument);
 }
 
 // A map_server map: the image's top row is the map's last; dark is occupied, light free, grey
