@@ -145,7 +145,8 @@ bool trained_with(const ObjectModel& model, const VisionOptions& options) {
           r.scale_mass_tolerance == o.scale_mass_tolerance &&
           r.scale_histograms.size() + 1 == histograms &&
           r.bin_weights.empty() == !(o.background_weight > 0.0) &&
-          r.frame_background_weight == o.frame_background_weight)) {
+          r.frame_background_weight == o.frame_background_weight &&
+          r.training_gains == o.training_gains)) {
       return false;
     }
   }
@@ -295,6 +296,7 @@ void emit_photo(YAML::Emitter& out, const PhotoModel& o) {
   if (!r.scale_histograms.empty())
     emit_matrix<double>(out, "scale_histograms", as_rows(r.scale_histograms));
   if (!r.bin_weights.empty()) emit_matrix<double>(out, "bin_weights", as_rows(r.bin_weights));
+  out << YAML::Key << "training_gains" << YAML::Value << YAML::Flow << r.training_gains;
   out << YAML::EndMap;
   out << YAML::Key << "sift" << YAML::Value << YAML::BeginMap;
   cv::Mat keypoints(static_cast<int>(o.sift.keypoints.size()), 7, CV_64F);
@@ -595,7 +597,8 @@ PhotoModel read_photo(const EntryReader& in, const YAML::Node& root, const std::
                 {"normalized_colour", "intensity", "gradient_magnitude", "laplacian", "scales_px",
                  "intensity_weight", "derivative_weight", "radius_px", "label_stride_px",
                  "normalize_by_smaller_mass", "scale_mass_tolerance", "frame_background_weight",
-                 "rejection_distance", "centres", "histogram", "scale_histograms", "bin_weights"});
+                 "training_gains", "rejection_distance", "centres", "histogram", "scale_histograms",
+                 "bin_weights"});
   RfchModel& r = m.rfch;
   r.fields.normalized_colour = in.integer(rfch, ra, "normalized_colour", 0, 1) != 0;
   r.fields.intensity = in.integer(rfch, ra, "intensity", 0, 1) != 0;
@@ -627,6 +630,13 @@ PhotoModel read_photo(const EntryReader& in, const YAML::Node& root, const std::
   r.frame_background_weight = rfch["frame_background_weight"]
                                   ? in.real(rfch, ra, "frame_background_weight", 0.0, 1000.0)
                                   : 0.0;
+  // Optional: the photo's brightness alone when absent (written before the gains were learned).
+  if (const YAML::Node gains = rfch["training_gains"]) {
+    r.training_gains = in.numbers(gains, rkey("training_gains"), 1, 4);
+    for (double g : r.training_gains) {
+      if (!(g >= 0.3 && g <= 2.0)) in.fail(gains, rkey("training_gains"), "must be in [0.3, 2]");
+    }
+  }
   r.rejection_distance = static_cast<float>(in.real(rfch, ra, "rejection_distance", 0.0, 1e6));
   r.centres = in.matrix(rfch, ra, "centres", CV_32F);
   const int d = descriptor_length(r.fields);

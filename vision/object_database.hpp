@@ -14,6 +14,7 @@
 //             label_stride_px (int, optional, 1 when absent), normalize_by_smaller_mass (int 0/1),
 //             scale_mass_tolerance (real, optional, 0 = none when absent),
 //             frame_background_weight (real, optional, 0 = none when absent),
+//             training_gains (list of 1 to 4 reals in [0.3, 2], optional, [1] when absent),
 //             rejection_distance (real), centres (K x D f32 matrix),
 //             histogram (1 x K(K+1)/2 f64 matrix, training pairs per lattice pixel),
 //             scale_histograms (optional, S x K(K+1)/2 f64: the other training scales'

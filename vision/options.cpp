@@ -64,6 +64,10 @@ void VisionOptions::validate() const {
     throw std::invalid_argument("vision option 'rfch.training_scales' must hold 1 to 8 scales");
   }
   for (double s : rfch.training_scales) require_range("rfch.training_scales[]", s, 0.05, 4.0);
+  if (rfch.training_gains.empty() || rfch.training_gains.size() > 4) {
+    throw std::invalid_argument("vision option 'rfch.training_gains' must hold 1 to 4 gains");
+  }
+  for (double g : rfch.training_gains) require_range("rfch.training_gains[]", g, 0.3, 2.0);
   if (rfch.scale_mass_tolerance != 0.0) {
     require_range("rfch.scale_mass_tolerance", rfch.scale_mass_tolerance, 1.0, 1000.0);
   }
@@ -90,6 +94,7 @@ void VisionOptions::validate() const {
   require_range("sift_distance_window", sift_distance_window, 0.0, 100.0);
   require_range("sift_adequate_matches", sift_adequate_matches, 1, 10000);
   require_range("sift_rough_matches", sift_rough_matches, 1, sift_adequate_matches);
+  require_range("confirm_max_disagreement", confirm_max_disagreement, 0.01, 10.0);
   require_range("sift_distance_below_magnification", sift_distance_below_magnification, 1.0, 100.0);
   require_range("middle_repeat_factor", middle_repeat_factor, 1.0, 10.0);
   require_range("recognition_skip_factor", recognition_skip_factor, 1.0, 10.0);
@@ -225,6 +230,7 @@ VisionOptions load_vision_options(const std::filesystem::path& path) {
       {"rejection_quantile", r.real(o.rfch.rejection_quantile)},
       {"rejection_factor", r.real(o.rfch.rejection_factor)},
       {"training_scales", r.reals(o.rfch.training_scales)},
+      {"training_gains", r.reals(o.rfch.training_gains)},
       {"best_training_scale", r.boolean(o.rfch.best_training_scale)},
       {"scale_mass_tolerance", r.real(o.rfch.scale_mass_tolerance)},
       {"background_weight", r.real(o.rfch.background_weight)},
@@ -261,6 +267,8 @@ VisionOptions load_vision_options(const std::filesystem::path& path) {
       {"distance_vote_mass_background_quantile", r.real(o.distance_vote_mass_background_quantile)},
       {"sift_adequate_matches", r.integer(o.sift_adequate_matches)},
       {"sift_rough_matches", r.integer(o.sift_rough_matches)},
+      {"confirm_rough_recognitions", r.boolean(o.confirm_rough_recognitions)},
+      {"confirm_max_disagreement", r.real(o.confirm_max_disagreement)},
       {"sift_distance_inliers", r.boolean(o.sift_distance_inliers)},
       {"sift_distance_window", r.real(o.sift_distance_window)},
       {"sift_distance_below_magnification", r.real(o.sift_distance_below_magnification)},

@@ -50,6 +50,14 @@ struct RfchOptions {
   // 18 px trackball): with scale_mass_tolerance it takes the wall's 4 m detection from 12% to
   // 48-56% (docs/EVALUATION.md, "## Vision"). Scales below 1 are learned at four sampling phases.
   std::vector<double> training_scales = {1.0, 0.25, 0.06};
+  // Beyond the notes: the rejection distance also keeps the training region's labels at these
+  // brightness gains (the largest of the gains' quantiles), since a camera sees a face darker or
+  // brighter than its photo: the simulator shades a face at 0.82-1.0 of its photo with a
+  // per-frame gain of +-4%, and a real camera's exposure varies as much. Centres and histograms
+  // stay the photo's. {1.0}: the photo's brightness alone (the notes). With it, a mostly white
+  // object (the generator's `cards`, 8 of the 22 misses on the test seeds, covered but not
+  // recognized) shaded at 0.82 had every receptive field rejected (vote matrix maximum 0).
+  std::vector<double> training_gains = {1.0, 0.8};
   // Beyond the notes: with several training scales, keep one histogram per scale and let a region
   // score its best match over them (the object at the distance that fits it best), instead of
   // one histogram averaged over the scales. The centres are learned from all scales either way.
@@ -293,6 +301,17 @@ struct VisionOptions {
   // instead, recognitions from 6-9 inliers put office_room's mousepad 2.4 m and three_rooms' cup
   // 0.8 m off. 10: the paper's "adequate" count.
   int sift_distance_min_inliers = 10;
+  // Beyond the paper: a recognition from fewer inliers than that is reported only when it is
+  // confirmed: by another recognition of the object in the same view, or by one more frame
+  // centred on it at the zoom that fits its distance, placing it within
+  // confirm_max_disagreement times its distance of the first. On the 30 test seeds of
+  // 2026-12-21 (docs/EVALUATION.md) 26 reports came from 6-9 inliers: 19 within 0.15 m and 4
+  // more than 0.3 m off (0.43-1.81 m, every wrong report but two). A chance plane rarely comes
+  // back at the same place in a second frame; a true one does. Designed after reading those
+  // wrong reports (their errors were 19-57% of their distance; the true ones' a few percent);
+  // the 0.2 between the two is not tuned.
+  bool confirm_rough_recognitions = true;
+  double confirm_max_disagreement = 0.2;
   // Beyond the paper: an object on the floor has its centre at half its height. Where the
   // estimate puts the object's bottom below this height (metres), it is placed where its viewing
   // ray crosses that plane instead, if that moves it along the ray by at most

@@ -30,7 +30,8 @@ struct RfchModel {
   // RfchOptions::frame_background_weight: vote matrices lower the bin weights further by the
   // frame's own pairs; 0: none.
   double frame_background_weight = 0.0;
-  bool normalize_by_smaller_mass = false;  // see RfchOptions
+  std::vector<double> training_gains{1.0};  // the brightness gains learned (RfchOptions)
+  bool normalize_by_smaller_mass = false;   // see RfchOptions
   int clusters() const { return centres.rows; }
   // The cooccurrence radius in label steps (pairs are counted on the lattice).
   int lattice_radius() const { return radius_px / label_stride; }

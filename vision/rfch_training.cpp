@@ -108,11 +108,28 @@ RfchModel learn_rfch_model(const cv::Mat& image, const cv::Rect& roi, const Rfch
     const std::vector<float> d = nearest_centre_distances(e.fields.descriptors, model.centres);
     nearest.insert(nearest.end(), d.begin(), d.end());
   }
-  const size_t q = std::min(nearest.size() - 1,
-                            static_cast<size_t>(options.rejection_quantile * (nearest.size() - 1)));
-  std::nth_element(nearest.begin(), nearest.begin() + q, nearest.end());
+  const auto quantile = [&](std::vector<float>& distances) {
+    const size_t q = std::min(distances.size() - 1, static_cast<size_t>(options.rejection_quantile *
+                                                                        (distances.size() - 1)));
+    std::nth_element(distances.begin(), distances.begin() + q, distances.end());
+    return distances[q];
+  };
+  float rejection = quantile(nearest);
+  // The photo at the other brightness gains (saturating, as a camera's pixels do) is labelled
+  // as well as the photo itself: its pixels keep their labels (centres and histograms stay the
+  // photo's, which learned from the darker copies too would split their pairs over other
+  // labels and lose the carton to the book in box_in_scene.png).
+  model.training_gains = options.training_gains;
+  for (double gain : model.training_gains) {
+    if (gain == 1.0) continue;
+    cv::Mat lit;
+    object.convertTo(lit, -1, gain, 0.0);
+    std::vector<float> d = nearest_centre_distances(
+        compute_receptive_fields(lit, options.fields).descriptors, model.centres);
+    rejection = std::max(rejection, quantile(d));
+  }
   model.rejection_distance =
-      std::max(1e-4f, nearest[q] * static_cast<float>(options.rejection_factor));
+      std::max(1e-4f, rejection * static_cast<float>(options.rejection_factor));
 
   // The training density: pairs per lattice pixel (averaged over a scale's phases), averaged over
   // the scales or one per scale.

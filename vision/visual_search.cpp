@@ -42,6 +42,10 @@ const char* to_string(Decision d) {
       return "not_recognized";
     case Decision::Recognized:
       return "recognized";
+    case Decision::ToConfirm:
+      return "to_confirm";
+    case Decision::Unconfirmed:
+      return "unconfirmed";
   }
   return "?";
 }
@@ -61,7 +65,7 @@ VisualSearch::VisualSearch(const ObjectDatabase& database, std::vector<std::stri
   first.request.step = SearchStep::Initial;
   for (const auto& name : objects) {
     db_.get(name);  // throws when unknown
-    first.objects.push_back({name, std::nullopt});
+    first.objects.push_back({name, std::nullopt, std::nullopt});
   }
   if (!first.objects.empty()) push_request(std::move(first));
 }
@@ -121,11 +125,13 @@ void VisualSearch::recognize_in(const Task& task, const PendingObject& object, c
     r.retake = true;
     r.request.camera = camera;
     r.request.step = SearchStep::Final;
-    r.objects.push_back({object.name, d});
+    r.objects.push_back({object.name, d, std::nullopt});
     return r;
   };
   if (!rec.found) {
+    if (object.unconfirmed) t.decision = Decision::Unconfirmed;  // not seen again: not reported
     transitions_.push_back(t);
+    if (object.unconfirmed) return;
     if (rec.reason == RecognitionReason::ScaleInconsistent && rec.outline_distance_m &&
         !task.retake) {
       // A plane of the object's matches at a distance the estimate did not expect: the estimate
@@ -146,7 +152,7 @@ void VisualSearch::recognize_in(const Task& task, const PendingObject& object, c
       r.retake = true;
       r.request.camera = point_camera_at(frame.camera, rec.image_point, fit_zoom, camera_model_);
       r.request.step = SearchStep::Final;
-      r.objects.push_back({object.name, outline});
+      r.objects.push_back({object.name, outline, std::nullopt});
       push_request(std::move(r));
       return;
     }
@@ -174,8 +180,10 @@ void VisualSearch::recognize_in(const Task& task, const PendingObject& object, c
     }
   }
   t.distance = d;
-  transitions_.push_back(t);
-  if (!d) return;  // recognized but not localizable: reported as not found
+  if (!d) {
+    transitions_.push_back(t);
+    return;  // recognized but not localizable: reported as not found
+  }
   FoundObject f;
   f.name = object.name;
   f.distance = *d;
@@ -190,10 +198,40 @@ void VisualSearch::recognize_in(const Task& task, const PendingObject& object, c
       f.position_m = *on_floor;
     }
   }
+  const bool adequate = rec.inliers >= options_.sift_distance_min_inliers;
   f.recognition = std::move(rec);
   const double fit_zoom = required_magnification(d->distance_m, model.width_m, model.height_m,
                                                  photo.training_size_px(), camera_model_)
                               .magnification;
+  if (options_.confirm_rough_recognitions && !adequate) {
+    // A handful of inliers fit a chance plane too (test seeds: 4 of 26 such reports more than
+    // 0.3 m off, one 1.8 m): confirmed by another recognition of the object in this view at the
+    // same place, or by a second frame centred on it at the zoom that fits its distance.
+    const FoundObject* other = object.unconfirmed ? &*object.unconfirmed : nullptr;
+    if (auto earlier = found_entry(object.name); !other && earlier != found_.end()) {
+      other = &*earlier;
+    }
+    if (other == nullptr && !task.retake) {
+      t.decision = Decision::ToConfirm;
+      transitions_.push_back(t);
+      Task c;
+      c.retake = true;
+      c.request.camera = point_camera_at(frame.camera, f.image_point, fit_zoom, camera_model_);
+      c.request.step = SearchStep::Final;
+      c.objects.push_back({object.name, d, std::move(f)});
+      push_request(std::move(c));
+      return;
+    }
+    // (A retake with nothing to compare with is itself the second look its first frame asked
+    // for, checked against that frame's distance.)
+    if (other != nullptr && (other->position_m - f.position_m).norm() >
+                                options_.confirm_max_disagreement * d->distance_m) {
+      t.decision = Decision::Unconfirmed;
+      transitions_.push_back(t);
+      return;  // an earlier recognition that disagrees stays; an unconfirmed one is dropped
+    }
+  }
+  transitions_.push_back(t);
   // Localized from the part it showed, then taken again whole.
   auto again =
       retake(fit_zoom, point_camera_at(frame.camera, f.image_point, fit_zoom, camera_model_), d);
@@ -404,7 +442,7 @@ void VisualSearch::process(const Frame& frame) {
         next.request.camera =
             point_camera_at(frame.camera, centre, zf.magnification, camera_model_);
         next.request.step = SearchStep::Final;
-        next.objects.push_back({o.name, d});
+        next.objects.push_back({o.name, d, std::nullopt});
         final_tasks.push_back(std::move(next));
       }
     } else {
@@ -440,7 +478,7 @@ void VisualSearch::process(const Frame& frame) {
     for (const auto& wo : win.objects) {
       if (std::none_of(next.objects.begin(), next.objects.end(),
                        [&](const PendingObject& p) { return p.name == wo.name; })) {
-        next.objects.push_back({wo.name, estimates[wo.name]});
+        next.objects.push_back({wo.name, estimates[wo.name], std::nullopt});
       }
     }
     push_request(std::move(next));

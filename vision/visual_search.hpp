@@ -18,10 +18,13 @@
 // past 1.5x the Eq. 1 zoom of its distance (retake_zoom_factor) is taken once more at that zoom,
 // and that recognition, when there is one, replaces the first. An object refused because its
 // mapped outline puts it too far from the estimate (recognition_max_distance_ratio) is taken once
-// at the zoom that fits the outline's distance, checked against that distance. An object trained
-// on several photos gets a vote matrix per photo, and its hypotheses, distance and zooms are those
-// of the photo whose strongest hypothesis beats its own threshold by the largest ratio;
-// recognition and SIFT distances match every photo (recognize()).
+// at the zoom that fits the outline's distance, checked against that distance. A recognition
+// from few inliers (under sift_distance_min_inliers, the paper's "rough" SIFT distance) is
+// reported only when a second frame, centred on it at the zoom that fits its distance, recognizes
+// the object within confirm_max_disagreement of the same place (confirm_rough_recognitions). An
+// object trained on several photos gets a vote matrix per photo, and its hypotheses, distance and
+// zooms are those of the photo whose strongest hypothesis beats its own threshold by the largest
+// ratio; recognition and SIFT distances match every photo (recognize()).
 #pragma once
 
 #include <deque>
@@ -69,6 +72,10 @@ enum class Decision {
   SanityFailed,     // recognition: RFCH check on the whole image failed, SIFT not run
   NotRecognized,    // recognition refused by SIFT (Recognition::reason says why)
   Recognized,
+  // Recognized from fewer inliers than an adequate distance needs: taken once more, centred at
+  // the zoom that fits it, and reported only when that frame recognizes it where this one did.
+  ToConfirm,
+  Unconfirmed,  // the confirming frame did not recognize it, or put it elsewhere
 };
 const char* to_string(Decision decision);
 
@@ -126,6 +133,8 @@ class VisualSearch {
   struct PendingObject {
     std::string name;
     std::optional<DistanceEstimate> previous;  // the estimate that led here
+    // A recognition from few inliers that this frame is to confirm (confirm_rough_recognitions).
+    std::optional<FoundObject> unconfirmed;
   };
   struct Task {
     CameraRequest request;

@@ -80,6 +80,9 @@ TEST(VisionOptions, RecognitionDefaultsDoNotDependOnTrainingFeatures) {
   EXPECT_DOUBLE_EQ(o.recognition_max_aspect_change, 3.0);
   EXPECT_DOUBLE_EQ(o.recognition_max_distance_ratio, 3.0);
   EXPECT_EQ(o.sift_distance_min_inliers, 10);
+  EXPECT_TRUE(o.confirm_rough_recognitions);
+  EXPECT_DOUBLE_EQ(o.confirm_max_disagreement, 0.2);
+  EXPECT_EQ(o.rfch.training_gains, (std::vector<double>{1.0, 0.8}));
 }
 
 std::filesystem::path write_yaml(const std::string& name, const std::string& text) {

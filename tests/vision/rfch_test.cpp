@@ -1,6 +1,7 @@
 #include "vision/rfch.hpp"
 
 #include <algorithm>
+#include <iostream>
 #include <stdexcept>
 #include <vector>
 
@@ -60,6 +61,20 @@ TEST_F(BoxModel, FastLabellingEqualsThePortableSearch) {
 
 TEST_F(BoxModel, TrainingImageMatchesItselfPerfectly) {
   EXPECT_NEAR(image_similarity(load_photo("box.png"), *model_), 1.0, 1e-9);
+}
+
+// The rejection distance is the largest of the learned gains' (the box's own photo sets it:
+// its darker copy's pixels lie nearer the centres); centres and histogram stay the photo's.
+TEST_F(BoxModel, TheLearnedGainsWidenOnlyTheRejectionDistance) {
+  ASSERT_EQ(model_->training_gains, (std::vector<double>{1.0, 0.8}));
+  const cv::Mat box = load_photo("box.png");
+  RfchOptions photo_only;
+  photo_only.training_gains = {1.0};
+  const RfchModel alone = learn_rfch_model(box, {0, 0, box.cols, box.rows}, photo_only);
+  EXPECT_EQ(alone.centres.rows, model_->centres.rows);
+  EXPECT_LT(cv::norm(alone.centres, model_->centres, cv::NORM_INF), 1e-6);
+  EXPECT_GE(model_->rejection_distance, alone.rejection_distance);
+  EXPECT_EQ(model_->histogram, alone.histogram);
 }
 
 TEST(Rfch, MultiScaleTrainingAveragesTheScalesHistograms) {
@@ -442,6 +457,27 @@ TEST(Rfch, ADarkerObjectMatchesBetterWithTheDefaultIntensityWeight) {
   const double at_default = image_similarity(darker, learn_rfch_model(box, all, weighted));
   EXPECT_LT(at_full, 0.7);               // 0.67
   EXPECT_GT(at_default, at_full + 0.1);  // 0.82
+}
+
+// A mostly white object (opencv-doc's cards: white cards with small red pips) on a face shaded
+// at 0.82 of its photo: learned at the photo's brightness alone, every receptive field of the
+// darker face is farther than the rejection distance from every centre (issue 23: `cards` was
+// missed in 9 of 30 test worlds with a vote matrix maximum of 0); with the default gains the
+// rejection distance keeps them.
+TEST(Rfch, AWhiteObjectShadedDarkerIsLabelledWhenLearnedAtTheDefaultGains) {
+  const cv::Mat cards = to_camera_size(load_photo("cards.png"));
+  cv::Mat shaded;
+  cards.convertTo(shaded, -1, 0.82);
+  RfchOptions photo_only;
+  photo_only.training_gains = {1.0};
+  const RfchOptions gains;
+  const cv::Rect all(0, 0, cards.cols, cards.rows);
+  const double without = image_similarity(shaded, learn_rfch_model(cards, all, photo_only));
+  const double with = image_similarity(shaded, learn_rfch_model(cards, all, gains));
+  std::cout << "cards shaded at 0.82: similarity " << without << " learned at the photo's "
+            << "brightness alone, " << with << " at the default gains\n";
+  EXPECT_LT(without, 0.02);
+  EXPECT_GT(with, without + 0.05);
 }
 
 TEST(Rfch, HypothesesAreThresholdedLocalMaximaSortedByScore) {

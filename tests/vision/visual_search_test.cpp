@@ -77,6 +77,9 @@ TEST_F(Search, NoHypothesisEndsTheSearch) {
 }
 
 TEST_F(Search, CloseObjectIsRecognizedAtOnceAndLocalized) {
+  // The composite gives the carton fewer inliers than an adequate distance needs; the
+  // confirming frame that asks for is tested on its own below.
+  options_.confirm_rough_recognitions = false;
   // At 0.22 m the carton is wider than the image: Eq. 1 asks for less than 1.2x.
   VisualSearch close(*db_, {"box"}, {}, {}, options_);
   close.process({box_at(0.22, 1.0), {0, 0, 1}});
@@ -95,6 +98,9 @@ TEST_F(Search, CloseObjectIsRecognizedAtOnceAndLocalized) {
 }
 
 TEST_F(Search, ShortCutGoesFromInitialStraightToFinal) {
+  // The composite gives the carton fewer inliers than an adequate distance needs; the
+  // confirming frame that asks for is tested on its own below.
+  options_.confirm_rough_recognitions = false;
   VisualSearch s(*db_, {"box"}, {}, {}, options_);
   s.process({box_at(0.5, 1.0), {0, 0, 1}});
   EXPECT_EQ(decisions(s, 0), std::vector<Decision>{Decision::ShortcutToFinal});
@@ -149,6 +155,9 @@ TEST_F(Search, FarObjectGoesThroughTheMiddleStep) {
 }
 
 TEST_F(Search, MiddleFrameOfAnObjectLargerThanTrainedIsMeasuredBySift) {
+  // The composite gives the carton fewer inliers than an adequate distance needs; the
+  // confirming frame that asks for is tested on its own below.
+  options_.confirm_rough_recognitions = false;
   // The carton, twice its training size, splits into vote clusters and the strongest alone puts
   // it several times too far; the estimate that led here says it is big enough for SIFT, and
   // SIFT measures it.
@@ -206,6 +215,9 @@ TEST_F(Search, AnObjectNotRecognizedFarPastTheFinalZoomIsTakenAtIt) {
 }
 
 TEST_F(Search, AFailedRetakeKeepsTheFirstRecognition) {
+  // The composite gives the carton fewer inliers than an adequate distance needs; the
+  // confirming frame that asks for is tested on its own below.
+  options_.confirm_rough_recognitions = false;
   VisualSearch s(*db_, {"box"}, {}, {}, options_);
   double final_zoom = 0.0;
   const CameraState over = answer_middle_zoomed_past_final(s, final_zoom);
@@ -216,6 +228,39 @@ TEST_F(Search, AFailedRetakeKeepsTheFirstRecognition) {
   s.process({white(), retake->camera});  // the object gone from the retake's frame
   ASSERT_EQ(s.found().size(), 1u);
   EXPECT_EQ(s.found()[0].camera.zoom, over.zoom);
+  EXPECT_TRUE(s.done());
+}
+
+// A recognition from fewer inliers than an adequate distance needs (here every one: the minimum
+// raised past what the carton gives) is reported only when a second frame, centred on it at the
+// zoom that fits it, recognizes it at the same place.
+TEST_F(Search, ARecognitionFromFewInliersIsReportedOnlyWhenASecondFrameConfirmsIt) {
+  options_.sift_distance_min_inliers = 10000;
+  for (const bool object_in_second_frame : {true, false}) {
+    VisualSearch s(*db_, {"box"}, {}, {}, options_);
+    s.process({box_at(0.22, 1.0), {0, 0, 1}});
+    EXPECT_EQ(decisions(s, 0),
+              (std::vector<Decision>{Decision::RecognizeNow, Decision::ToConfirm}));
+    EXPECT_TRUE(s.found().empty());
+    const auto confirm = s.next_request();
+    ASSERT_TRUE(confirm && confirm->step == SearchStep::Final);
+    s.process(
+        {object_in_second_frame ? box_at(0.22, confirm->camera.zoom) : white(), confirm->camera});
+    EXPECT_TRUE(s.done());
+    if (object_in_second_frame) {
+      EXPECT_EQ(decisions(s, confirm->id), std::vector<Decision>{Decision::Recognized});
+      ASSERT_EQ(s.found().size(), 1u);
+      EXPECT_NEAR(s.found()[0].position_m.x(), 0.22, 0.03);
+    } else {
+      EXPECT_EQ(decisions(s, confirm->id), std::vector<Decision>{Decision::Unconfirmed});
+      EXPECT_TRUE(s.found().empty());
+    }
+  }
+  // Off: the first recognition is reported at once.
+  options_.confirm_rough_recognitions = false;
+  VisualSearch s(*db_, {"box"}, {}, {}, options_);
+  s.process({box_at(0.22, 1.0), {0, 0, 1}});
+  EXPECT_EQ(s.found().size(), 1u);
   EXPECT_TRUE(s.done());
 }
 

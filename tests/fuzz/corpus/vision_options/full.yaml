@@ -24,6 +24,7 @@ rfch:
   rejection_quantile: 0.95
   rejection_factor: 1.5
   training_scales: [1, 0.5]
+  training_gains: [1, 0.8]
   best_training_scale: 1
   scale_mass_tolerance: 3
   background_weight: 8
