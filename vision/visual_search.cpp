@@ -198,7 +198,10 @@ void VisualSearch::recognize_in(const Task& task, const PendingObject& object, c
       f.position_m = *on_floor;
     }
   }
-  const bool adequate = rec.inliers >= options_.sift_distance_min_inliers;
+  // Adequate: a SIFT distance from sift_distance_min_inliers inliers (with the geometric check)
+  // or from sift_adequate_matches matches (without it).
+  const bool adequate =
+      rec.distance && rec.distance->quality == DistanceEstimate::Quality::Adequate;
   f.recognition = std::move(rec);
   const double fit_zoom = required_magnification(d->distance_m, model.width_m, model.height_m,
                                                  photo.training_size_px(), camera_model_)
