@@ -271,11 +271,14 @@ void write_search_report(const std::vector<RunEvaluation>& runs,
   const int reports = total.found + total.imprecise + total.wrong;
   out << "\nTotals over " << runs.size() << " run(s): " << total.placed << " placed objects, "
       << total.found << " found within " << fixed(thresholds.found_m, 2) << " m ("
-      << percent(total.found, total.placed) << "; goal 95% of coverable objects, here of all "
-      << "placed), " << total.imprecise << " imprecise, " << total.wrong << " wrong reports ("
-      << percent(total.wrong, reports) << " of reports; goal under 1%), " << total.missed
-      << " missed; " << absent_reported << " of " << absent
-      << " absent objects reported (goal 0).\n";
+      << percent(total.found, total.placed)
+      << " of placed; "
+      // Coverable: placed and not a miss that no node could see (a found object was seen).
+      << percent(total.found, total.placed - total.not_coverable) << " of the "
+      << total.placed - total.not_coverable << " coverable, goal 95%), " << total.imprecise
+      << " imprecise, " << total.wrong << " wrong reports (" << percent(total.wrong, reports)
+      << " of reports; goal under 1%), " << total.missed << " missed; " << absent_reported << " of "
+      << absent << " absent objects reported (goal 0).\n";
   if (total.missed > 0) {
     const auto& by = total.not_coverable_by;
     out << "Misses: " << total.not_coverable << " not coverable (range "
