@@ -96,9 +96,10 @@ int CaptureSource::api_preference() const {
       return cv::CAP_V4L2;
     case Kind::kRtsp:
     case Kind::kHttp:
-      return cv::CAP_FFMPEG;
     case Kind::kFile:
-      break;
+      // FFmpeg for files too: CAP_ANY would probe every camera backend on a file it cannot
+      // read (libdc1394 through libusb, which leaks its device list).
+      return cv::CAP_FFMPEG;
   }
   return cv::CAP_ANY;
 }

@@ -36,8 +36,8 @@ struct CaptureSource {
 
   // A live camera (a device or a stream): it gives frames until it fails. A file ends.
   bool live() const { return kind != Kind::kFile; }
-  // What VideoCapture's backend should be: cv::CAP_V4L2 for devices, cv::CAP_FFMPEG for streams,
-  // cv::CAP_ANY for files.
+  // What VideoCapture's backend should be: cv::CAP_V4L2 for devices, cv::CAP_FFMPEG for files
+  // and streams (no probing of camera backends on a file it cannot read).
   int api_preference() const;
   // For messages: "V4L2 device /dev/video0", "RTSP stream rtsp://...", "video file x.avi".
   std::string describe() const;

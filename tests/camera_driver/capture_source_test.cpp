@@ -53,7 +53,7 @@ TEST(CaptureSource, SaysWhatVideoCaptureShouldUse) {
   EXPECT_EQ(parse_capture_source("3").api_preference(), cv::CAP_V4L2);
   EXPECT_EQ(parse_capture_source("rtsp://cam/x").api_preference(), cv::CAP_FFMPEG);
   EXPECT_EQ(parse_capture_source("http://cam/x").api_preference(), cv::CAP_FFMPEG);
-  EXPECT_EQ(parse_capture_source("a.avi").api_preference(), cv::CAP_ANY);
+  EXPECT_EQ(parse_capture_source("a.avi").api_preference(), cv::CAP_FFMPEG);
   EXPECT_TRUE(parse_capture_source("0").live());
   EXPECT_TRUE(parse_capture_source("rtsp://cam/x").live());
   EXPECT_FALSE(parse_capture_source("a.avi").live());
