@@ -422,9 +422,13 @@ void Vision::publish_detections(const vision::Frame& frame,
     log_transition(frame, t);
     // Why each candidate was accepted or refused: the library returns it, the component logs it.
     if (t.recognition) {
-      if (t.recognition->found) {
-        logger().info("view {} frame {} (zoom {:.2f}): '{}' {}", a.request.view_id, a.images,
-                      frame.camera.zoom, t.object, vision::describe(*t.recognition));
+      // A recognition held for a confirming frame, or dropped by it, says so where it is logged.
+      const char* held = t.decision == vision::Decision::ToConfirm     ? ", to be confirmed"
+                         : t.decision == vision::Decision::Unconfirmed ? ", not confirmed"
+                                                                       : "";
+      if (t.recognition->found || *held != '\0') {
+        logger().info("view {} frame {} (zoom {:.2f}): '{}' {}{}", a.request.view_id, a.images,
+                      frame.camera.zoom, t.object, vision::describe(*t.recognition), held);
       } else {
         logger().debug("view {} frame {} (zoom {:.2f}): '{}' {}", a.request.view_id, a.images,
                        frame.camera.zoom, t.object, vision::describe(*t.recognition));
