@@ -8,6 +8,8 @@ set(LOOKOUT_IDL_FILES
     ${CMAKE_CURRENT_SOURCE_DIR}/sensor_msgs.idl
     ${CMAKE_CURRENT_SOURCE_DIR}/nav_msgs.idl
     ${CMAKE_CURRENT_SOURCE_DIR}/octomap_msgs.idl
+    ${CMAKE_CURRENT_SOURCE_DIR}/unique_identifier_msgs.idl
+    ${CMAKE_CURRENT_SOURCE_DIR}/action_msgs.idl
     ${CMAKE_CURRENT_SOURCE_DIR}/lookout_msgs.idl)
 
 idlc_generate(TARGET lookout_idl_c FILES ${LOOKOUT_IDL_FILES} INCLUDES ${CMAKE_CURRENT_SOURCE_DIR}
