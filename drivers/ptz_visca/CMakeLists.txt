@@ -3,3 +3,10 @@
 # DDS, no runtime; the head driver component wraps it.
 add_library(lookout_ptz_visca STATIC visca.cpp visca_ip.cpp head_options.cpp)
 target_include_directories(lookout_ptz_visca PUBLIC ${PROJECT_SOURCE_DIR})
+
+# The head driver component (ViscaHead) and its transports (termios serial, VISCA over IP on
+# UDP): the I/O and the runtime live here, apart from the pure library above. Linked whole into
+# lookout_container.
+lookout_add_component_library(lookout_ptz_visca_components
+  SOURCES components/transport.cpp components/visca_head.cpp
+  LIBS lookout_ptz_visca)
