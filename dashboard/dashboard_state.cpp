@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "common/camera.hpp"
 #include "idl/names.hpp"
 #include "idl/validation.hpp"
 
@@ -147,6 +148,11 @@ json to_json(const PtzState& p) {
           {"settled", p.settled},
           {"horizontal_fov", number(p.horizontal_fov)},
           {"vertical_fov", number(p.vertical_fov)},
+          // The planner's views are at the widest zoom: the field of view scaled back to it.
+          {"widest_horizontal_fov",
+           p.zoom > 0 && p.zoom_min > 0
+               ? number(pinhole::fov_at_zoom(p.horizontal_fov, p.zoom_min / p.zoom))
+               : json(nullptr)},
           {"error", p.error}};
 }
 

@@ -8,6 +8,8 @@
 
 #include <opencv2/calib3d.hpp>
 
+#include "common/camera.hpp"
+
 namespace lookout::vision {
 
 double distance_from_apparent_width(double width_m, double apparent_width_px, int image_width_px,
@@ -15,7 +17,8 @@ double distance_from_apparent_width(double width_m, double apparent_width_px, in
   if (!(apparent_width_px > 0.0) || !(width_m > 0.0) || image_width_px <= 0 || !(hfov_rad > 0.0)) {
     throw std::invalid_argument("distance: widths and field of view must be positive");
   }
-  return width_m * (image_width_px / (2.0 * apparent_width_px)) / std::tan(hfov_rad / 2.0);
+  // Similar triangles: the object spans apparent_width_px at the focal length in pixels.
+  return width_m * pinhole::focal_length_px(image_width_px, hfov_rad) / apparent_width_px;
 }
 
 std::vector<cv::Point> associated_cells(const VoteMatrix& votes, const Hypothesis& hypothesis,

@@ -47,9 +47,10 @@
   }
 
   function viewFov(s) {
-    // The planner's views are at 1x zoom: the camera's field of view scaled back to 1x.
-    if (s.ptz && s.ptz.horizontal_fov && s.ptz.zoom) return s.ptz.horizontal_fov * s.ptz.zoom;
-    return 47.5 * Math.PI / 180;
+    // The planner's views are at the widest zoom; until the head's state gives that field of
+    // view, a view is drawn as a narrow wedge (its direction only).
+    if (s.ptz && s.ptz.widest_horizontal_fov) return s.ptz.widest_horizontal_fov;
+    return 4 * Math.PI / 180;
   }
 
   function drawMap() {

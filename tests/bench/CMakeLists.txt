@@ -1,6 +1,6 @@
 # Benchmarks. Run them with launch_scripts/bench.sh; record figures in docs/BENCHMARKS.md.
 if(LOOKOUT_BUILD_BENCHMARKS)
-  add_executable(bench_transport bench_transport.cpp)
+  add_executable(bench_transport bench_transport_main.cpp)
   target_link_libraries(bench_transport PRIVATE lookout_runtime)
   # A smoke run so the benchmark cannot rot; its figures are not checked (tests never time).
   lookout_dds_test_environment(env)

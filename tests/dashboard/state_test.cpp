@@ -2,6 +2,7 @@
 // how a new or restarted search resets the old one, and that bad samples are refused.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <opencv2/imgcodecs.hpp>
 #include <thread>
 
@@ -396,4 +397,15 @@ TEST(FrameJpeg, EncoderKeepsToItsRateAndDropsFrames) {
   }
   // The last frame submitted is the one shown in the end.
   EXPECT_EQ(out.back().stamp, "99.0");
+}
+
+TEST(DashboardJson, TheHeadsWidestFieldOfViewIsItsViewAtZoomMinScaledBack) {
+  PtzState p;
+  p.zoom_min = 1.0;
+  p.zoom = 4.0;
+  p.horizontal_fov = 2.0 * std::atan(std::tan(0.8 / 2.0) / 4.0);  // 0.8 rad at 1x, zoomed 4x
+  const json j = to_json(p);
+  EXPECT_NEAR(j["widest_horizontal_fov"].get<double>(), 0.8, 1e-9);
+  p.zoom_min = 0.0;  // a head that has not said its range yet
+  EXPECT_TRUE(to_json(p)["widest_horizontal_fov"].is_null());
 }

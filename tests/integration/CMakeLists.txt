@@ -1,5 +1,5 @@
 # Integration tests: processes talking over loopback DDS, each test binary on its own domain.
-add_executable(lookout_test_raw_image_publisher raw_image_publisher.cpp)
+add_executable(lookout_test_raw_image_publisher raw_image_publisher_main.cpp)
 target_link_libraries(lookout_test_raw_image_publisher PRIVATE lookout_idl)
 
 set(tools_defs LOOKOUT_CONTAINER="$<TARGET_FILE:lookout_container>"

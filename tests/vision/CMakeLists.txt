@@ -3,7 +3,7 @@ lookout_add_gtests(vision LIBS lookout_vision)
 
 if(LOOKOUT_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)
-  add_executable(bench_vision vision_benchmark.cpp)
+  add_executable(bench_vision vision_benchmark_main.cpp)
   target_link_libraries(bench_vision PRIVATE lookout_vision benchmark::benchmark)
 endif()
 
