@@ -4,3 +4,5 @@ add_subdirectory(sim)
 add_subdirectory(camera)
 # The pan/tilt/zoom head's VISCA protocol, a pure library (issue 24).
 add_subdirectory(ptz_visca)
+# The Nav2 bridge: the base of a robot that ROS 2 Nav2 drives (issue 24).
+add_subdirectory(nav2_bridge)

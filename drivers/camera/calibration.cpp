@@ -296,4 +296,21 @@ double ZoomTable::zoom_for_hfov(double hfov_deg) const {
   return lo->zoom + t * (hi->zoom - lo->zoom);
 }
 
+CameraCalibration calibration_at_zoom(const CameraCalibration& c, double calibration_zoom,
+                                      double zoom, const ZoomTable* table) {
+  if (!(std::isfinite(calibration_zoom) && calibration_zoom > 0 && std::isfinite(zoom) &&
+        zoom > 0)) {
+    throw std::invalid_argument("zoom " + shortest(zoom) + " at a calibration zoom of " +
+                                shortest(calibration_zoom) + ": both must be positive");
+  }
+  const double scale = table
+                           ? focal(table->hfov_deg(zoom)) / focal(table->hfov_deg(calibration_zoom))
+                           : zoom / calibration_zoom;
+  CameraCalibration out = c;
+  out.K[0] *= scale;
+  out.K[4] *= scale;
+  for (std::size_t i : {0, 3, 5, 7}) out.P[i] *= scale;
+  return out;
+}
+
 }  // namespace lookout::drivers::camera

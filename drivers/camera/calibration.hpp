@@ -101,4 +101,13 @@ class ZoomTable {
   std::vector<Point> points_;
 };
 
+// The calibration `c`, measured at zoom `calibration_zoom`, at zoom `zoom`: K's and P's focal
+// lengths (and P's Tx, Ty, which scale with them) multiplied by how much the focal length grows
+// from one zoom to the other, from the zoom table's fields of view, or as an ideal lens's
+// magnification (zoom / calibration_zoom) without one (`table` null). The principal point, the
+// distortion and R stay: a zoom lens calibrated at one zoom is described at another only that far.
+// Throws std::invalid_argument unless both zooms are positive and finite.
+CameraCalibration calibration_at_zoom(const CameraCalibration& c, double calibration_zoom,
+                                      double zoom, const ZoomTable* table);
+
 }  // namespace lookout::drivers::camera
