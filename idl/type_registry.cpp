@@ -16,6 +16,7 @@ const std::vector<TypeInfo>& all_types() {
       info.type_name = TS::kTypeName;
       info.ros_name = TS::kRosName;
       info.descriptor = TS::descriptor();
+      info.msg_definition = Ros2MessageDefinition<T>::kText;
       info.to_text = [](const void* c_sample, std::string* text, std::string* error) {
         T m;
         TS::from_c(*static_cast<const typename TS::CType*>(c_sample), m);
@@ -39,6 +40,13 @@ const std::vector<TypeInfo>& all_types() {
 const TypeInfo* find_type(const std::string& type_name) {
   for (const auto& t : all_types()) {
     if (t.type_name == type_name) return &t;
+  }
+  return nullptr;
+}
+
+const TypeInfo* find_ros_type(const std::string& ros_name) {
+  for (const auto& t : all_types()) {
+    if (t.ros_name == ros_name) return &t;
   }
   return nullptr;
 }

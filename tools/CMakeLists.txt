@@ -9,6 +9,6 @@ if(TARGET lookout_sim_planning)
   target_link_libraries(lookout_tool_problem PUBLIC lookout_sim_planning lookout_planning
                                              PRIVATE lookout_search_components lookout_vision)
 endif()
-foreach(tool topic plan train render octomap vision eval search objects world)
+foreach(tool topic record plan train render octomap vision eval search objects world)
   add_subdirectory(${tool})
 endforeach()

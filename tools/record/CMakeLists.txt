@@ -1,0 +1,12 @@
+# MCAP recording and replay: the file format (pure C++) and `lookout record` / `lookout play`.
+add_library(lookout_mcap STATIC mcap.cpp)
+target_include_directories(lookout_mcap PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(lookout_mcap PUBLIC spdlog::spdlog)
+
+add_library(lookout_bag_dds STATIC bag_dds.cpp)
+target_link_libraries(lookout_bag_dds PUBLIC lookout_runtime PRIVATE yaml-cpp)
+
+add_executable(lookout-record record_main.cpp)
+target_link_libraries(lookout-record PRIVATE lookout_mcap lookout_bag_dds lookout_runtime)
+add_executable(lookout-play play_main.cpp)
+target_link_libraries(lookout-play PRIVATE lookout_mcap lookout_bag_dds lookout_runtime)

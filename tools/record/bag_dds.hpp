@@ -1,0 +1,54 @@
+// What `lookout record` and `lookout play` share on the DDS side: the writers DDS has discovered
+// (as `lookout topic list` sees them) and their QoS in rosbag2's `offered_qos_profiles` form.
+#pragma once
+
+#include <dds/dds.h>
+
+#include <cstdint>
+#include <map>
+#include <string>
+#include <vector>
+
+namespace lookout::bag {
+
+// One writer's QoS, in the terms of a ROS 2 QoS profile.
+struct WriterQos {
+  bool reliable = false;
+  bool transient_local = false;
+  bool keep_all = false;
+  bool history_known = false;  // discovery does not always carry a writer's history
+  int32_t depth = 0;
+  dds_duration_t deadline = DDS_INFINITY;
+  dds_duration_t lifespan = DDS_INFINITY;
+  bool liveliness_manual = false;
+  dds_duration_t lease = DDS_INFINITY;
+};
+
+struct DiscoveredTopic {
+  std::string topic;      // ROS name: /camera/image_raw
+  std::string type_name;  // DDS type name
+  std::vector<WriterQos> writers;
+};
+
+// Every alive writer on a ROS topic (rt/...) that the built-in DCPSPublication reader has seen,
+// by topic, leaving out writers of `own_participant` (0: none).
+std::map<std::string, DiscoveredTopic> discover(dds_entity_t publication_reader,
+                                                dds_entity_t own_participant = 0);
+
+// rosbag2's offered_qos_profiles metadata: a YAML list with one profile per writer (Humble's
+// numeric enums: reliability 1 reliable 2 best effort, durability 1 transient local 2
+// volatile, history 1 keep last 2 keep all 3 unknown).
+std::string offered_qos_profiles(const std::vector<WriterQos>& writers);
+
+// Reads offered_qos_profiles (numeric or named enums); throws std::runtime_error naming the
+// problem. An empty text gives no profiles.
+std::vector<WriterQos> parse_offered_qos_profiles(const std::string& yaml);
+
+// The reader QoS that matches every writer (best effort unless all are reliable, volatile unless
+// all are transient local), with a history of `depth` samples.
+dds_qos_t* matching_reader_qos(const std::vector<WriterQos>& writers, int32_t depth);
+// The writer QoS that offers what the recorded writers offered (reliable if any was, transient
+// local if any was, the deepest history).
+dds_qos_t* replay_writer_qos(const std::vector<WriterQos>& writers);
+
+}  // namespace lookout::bag
