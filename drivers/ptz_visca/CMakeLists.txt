@@ -7,6 +7,8 @@ target_include_directories(lookout_ptz_visca PUBLIC ${PROJECT_SOURCE_DIR})
 # The head driver component (ViscaHead) and its transports (termios serial, VISCA over IP on
 # UDP): the I/O and the runtime live here, apart from the pure library above. Linked whole into
 # lookout_container.
+add_library(lookout_ptz_visca_transport STATIC components/transport.cpp)
+target_link_libraries(lookout_ptz_visca_transport PUBLIC lookout_ptz_visca)
 lookout_add_component_library(lookout_ptz_visca_components
-  SOURCES components/transport.cpp components/visca_head.cpp
-  LIBS lookout_ptz_visca)
+  SOURCES components/visca_head.cpp
+  LIBS lookout_ptz_visca_transport)

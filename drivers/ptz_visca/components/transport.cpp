@@ -37,7 +37,9 @@ speed_t speed_of(int baud) {
 }
 
 // Waits up to `timeout` for `fd` to be readable; false when it is not. EINTR counts as nothing.
-bool readable(int fd, std::chrono::milliseconds timeout, const std::string& what) {
+// On a UDP socket POLLERR is an ICMP error (no one listening) that the next recv reports.
+bool readable(int fd, std::chrono::milliseconds timeout, const std::string& what,
+              bool socket = false) {
   pollfd p{fd, POLLIN, 0};
   const int n = ::poll(&p, 1, static_cast<int>(timeout.count()));
   if (n < 0) {
@@ -45,6 +47,7 @@ bool readable(int fd, std::chrono::milliseconds timeout, const std::string& what
     throw TransportError(what + ": poll failed: " + errno_text());
   }
   if (n == 0) return false;
+  if (socket && (p.revents & POLLERR) != 0) return true;
   if ((p.revents & (POLLERR | POLLNVAL)) != 0) throw TransportError(what + ": the port failed");
   return (p.revents & (POLLIN | POLLHUP)) != 0;
 }
@@ -240,7 +243,7 @@ void UdpTransport::send_reset() {
 std::vector<Incoming> UdpTransport::receive(std::chrono::milliseconds timeout) {
   if (fd_ < 0) throw TransportError(describe() + ": not open");
   std::vector<Incoming> out;
-  if (!readable(fd_, timeout, describe())) return out;
+  if (!readable(fd_, timeout, describe(), true)) return out;
   // Every datagram waiting, each read whole (a longer one is cut at the buffer and refused).
   for (;;) {
     std::uint8_t buffer[64];
