@@ -24,3 +24,6 @@ if(TARGET lookout-plan AND TARGET lookout-octomap AND TARGET lookout-objects)
                    ${PROJECT_SOURCE_DIR}/launch_scripts/worlds ${Python3_EXECUTABLE})
   set_tests_properties(tools_plan_from_map PROPERTIES TIMEOUT 300)
 endif()
+
+# lookout record and lookout play (issue 26): tests/tools/record.
+add_subdirectory(record)
