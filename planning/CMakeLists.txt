@@ -6,6 +6,7 @@ add_library(lookout_planning STATIC
   options.cpp
   object_constraints.cpp
   occupancy_grid.cpp
+  graph_from_map.cpp
   rooms.cpp
   views.cpp
   set_cover.cpp

@@ -26,6 +26,19 @@ OccupancyGrid::OccupancyGrid(const BoundingBox& box, double resolution, CellStat
   cells_.assign(static_cast<std::size_t>(width_) * height_, fill);
 }
 
+OccupancyGrid::OccupancyGrid(const Eigen::Vector2d& origin, double resolution, int width,
+                             int height, CellState fill)
+    : origin_(origin), resolution_(resolution), width_(width), height_(height) {
+  if (!(std::isfinite(resolution) && resolution > 0.0))
+    throw std::invalid_argument("occupancy grid: cell size " + std::to_string(resolution) +
+                                " m must be > 0");
+  if (!origin.allFinite()) throw std::invalid_argument("occupancy grid: non-finite origin");
+  if (width < 0 || height < 0 || static_cast<double>(width) * height > 4e8)
+    throw std::invalid_argument("occupancy grid: " + std::to_string(width) + " x " +
+                                std::to_string(height) + " cells");
+  cells_.assign(static_cast<std::size_t>(width_) * height_, fill);
+}
+
 std::optional<std::size_t> OccupancyGrid::cell_at(const Eigen::Vector2d& p) const {
   const double fi = std::floor((p.x() - origin_.x()) / resolution_);
   const double fj = std::floor((p.y() - origin_.y()) / resolution_);

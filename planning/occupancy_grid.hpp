@@ -21,6 +21,10 @@ class OccupancyGrid {
   OccupancyGrid() = default;
   // Covers `box` plus a one cell margin. Throws std::invalid_argument on resolution <= 0.
   OccupancyGrid(const BoundingBox& box, double resolution, CellState fill);
+  // Exactly `width` x `height` cells from the corner `origin` (a saved map's own raster). Throws
+  // std::invalid_argument on resolution <= 0, a non-finite origin or a negative size.
+  OccupancyGrid(const Eigen::Vector2d& origin, double resolution, int width, int height,
+                CellState fill);
 
   int width() const { return width_; }
   int height() const { return height_; }

@@ -16,3 +16,14 @@ if(TARGET lookout_sim_planning)
   target_compile_definitions(sim_world_generator_planning_test
                              PRIVATE LOOKOUT_TEST_WORK_DIR="${CMAKE_CURRENT_BINARY_DIR}/world_generator")
 endif()
+
+# A navigation graph built from the laser map alone (planning/graph_from_map.hpp, issue 24): its
+# rooms against the world's, on the shipped worlds and development seeds 0-5.
+if(TARGET lookout_sim_planning)
+  lookout_add_gtest(sim_graph_from_map_worlds_test
+                    SOURCES ${CMAKE_CURRENT_LIST_DIR}/graph_from_map_worlds_test.cpp
+                    LIBS lookout_sim_generator lookout_sim_planning)
+  target_compile_definitions(sim_graph_from_map_worlds_test
+                             PRIVATE LOOKOUT_TEST_WORK_DIR="${CMAKE_CURRENT_BINARY_DIR}/world_generator"
+                                     LOOKOUT_SOURCE_DIR_DEFAULT="${PROJECT_SOURCE_DIR}")
+endif()
