@@ -239,14 +239,13 @@ int main(int argc, char** argv) {
         }
         return context->ok();
       });
+      // A pause between passes, so a recording of a single instant does not spin.
+      if (o.loop) sleep_until(*context, Clock::now() + std::chrono::milliseconds(100));
     } while (o.loop && context->ok());
     for (const auto& [id, p] : played) log->info("{}: {} message(s)", p.topic, p.count);
     log->info("played {} message(s) from {}", total, o.file);
     // Reliable and latched samples reach the subscribers before the writers go.
-    for (const auto& [id, p] : played) dds_wait_for_acks(p.writer, DDS_SECS(2));
-    bool latched = false;
-    for (const auto& [id, p] : played) latched = latched || p.latched;
-    (void)latched;
+    for (const auto& [id, p] : played) dds_wait_for_acks(p.writer, DDS_SECS(10));
     return 0;
   } catch (const mcap::McapError& e) {
     log->error("{}", e.what());
