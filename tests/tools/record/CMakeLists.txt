@@ -13,3 +13,12 @@ target_compile_definitions(record_play_test PRIVATE
                            LOOKOUT_RECORD="$<TARGET_FILE:lookout-record>"
                            LOOKOUT_PLAY="$<TARGET_FILE:lookout-play>")
 add_dependencies(record_play_test lookout-record lookout-play)
+
+# The recording read by @mcap/core and decoded by @foxglove/rosmsg2-serialization (npm packages
+# installed into the build folder, as the dashboard's browser test does).
+lookout_dds_test_environment(mcap_node_env)
+add_test(NAME record_mcap_node_test
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mcap_node_test.sh ${PROJECT_SOURCE_DIR}
+                 ${CMAKE_CURRENT_BINARY_DIR}/node $<TARGET_FILE:record_play_test>)
+set_tests_properties(record_mcap_node_test PROPERTIES ENVIRONMENT "${mcap_node_env}" TIMEOUT 600
+                     SKIP_RETURN_CODE 77 LABELS integration)
