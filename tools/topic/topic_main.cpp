@@ -24,6 +24,7 @@
 #include "components/runtime/context.hpp"
 #include "components/runtime/names.hpp"
 #include "idl/type_registry.hpp"
+#include "tools/record/bag_dds.hpp"
 
 namespace {
 
@@ -99,31 +100,23 @@ Options parse(int argc, char** argv) {
   return o;
 }
 
-// Reads what DDS has discovered so far.
+// Reads what DDS has discovered so far (as lookout record does): per topic, the QoS of its most
+// demanding writer, and how many writers it has.
 void collect_publications(dds_entity_t reader, std::map<std::string, Publication>& out,
                           std::map<std::string, int>& writers) {
-  void* samples[64] = {nullptr};
-  dds_sample_info_t infos[64];
-  const dds_return_t n = dds_read(reader, samples, infos, 64, 64);
-  for (dds_return_t i = 0; i < n; ++i) {
-    if (!infos[i].valid_data || infos[i].instance_state != DDS_IST_ALIVE) continue;
-    const auto* ep = static_cast<const dds_builtintopic_endpoint_t*>(samples[i]);
-    const std::string ros = runtime::ros_topic_name(ep->topic_name);
-    if (ros.empty()) continue;
-    Publication p;
-    p.topic = ros;
-    p.type_name = ep->type_name;
-    dds_duration_t blocking;
-    if (ep->qos) {
-      dds_qget_reliability(ep->qos, &p.reliability, &blocking);
-      dds_qget_durability(ep->qos, &p.durability);
+  for (const auto& [topic, t] : bag::discover(reader)) {
+    writers[topic] = static_cast<int>(t.writers.size());
+    for (const auto& w : t.writers) {
+      Publication p;
+      p.topic = topic;
+      p.type_name = t.type_name;
+      p.reliability = w.reliable ? DDS_RELIABILITY_RELIABLE : DDS_RELIABILITY_BEST_EFFORT;
+      p.durability = w.transient_local ? DDS_DURABILITY_TRANSIENT_LOCAL : DDS_DURABILITY_VOLATILE;
+      // Prefer the most demanding QoS seen, so the reader matches every writer it can.
+      auto it = out.find(topic);
+      if (it == out.end() || p.durability > it->second.durability) out[topic] = p;
     }
-    ++writers[ros];
-    // Prefer the most demanding QoS seen, so the reader matches every writer it can.
-    auto it = out.find(ros);
-    if (it == out.end() || p.durability > it->second.durability) out[ros] = p;
   }
-  if (n > 0) dds_return_loan(reader, samples, n);
 }
 
 std::string describe_type(const std::string& type_name) {
