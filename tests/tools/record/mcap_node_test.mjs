@@ -2,17 +2,19 @@
 // chunk indexes, CRCs) and the stream reader (every record in order, chunk CRCs); every channel
 // and schema found, the message counts those published; an Image, an OccupancyGrid and a
 // SearchStatus decoded with @foxglove/rosmsg2-serialization from the schema text in the file.
-//   node mcap_node_test.mjs FILE.mcap EXPECTED.json
+// Every type's schema parses, and its CDR is what @foxglove/rosmsg2-serialization writes again for
+// the message it decoded (the .msg text and the IDL lay the bytes out alike).
+//   node mcap_node_test.mjs FILE.mcap EXPECTED.json [ALL_TYPES.mcap]
 import assert from "node:assert/strict";
 import fs from "node:fs";
 import { createRequire } from "node:module";
 import path from "node:path";
 
-const [file, expectedFile] = process.argv.slice(2);
+const [file, expectedFile, allTypesFile] = process.argv.slice(2);
 const require = createRequire(path.join(path.dirname(file), "package.json"));
 const { McapIndexedReader, McapStreamReader } = require("@mcap/core");
 const { parse } = require("@foxglove/rosmsg");
-const { MessageReader } = require("@foxglove/rosmsg2-serialization");
+const { MessageReader, MessageWriter } = require("@foxglove/rosmsg2-serialization");
 
 const expected = JSON.parse(fs.readFileSync(expectedFile, "utf8"));
 const bytes = new Uint8Array(fs.readFileSync(file));
@@ -100,12 +102,24 @@ check("the stream reader reads every record to the footer with CRCs validated", 
   }
 });
 
+// The same bytes, up to the final padding: Cyclone pads a sample to 4 bytes, the writer not.
+function assertReencodes(definitions, message, data, what) {
+  const again = new MessageWriter(definitions).writeMessage(message);
+  const n = Math.min(again.byteLength, data.byteLength);
+  assert.ok(Math.abs(again.byteLength - data.byteLength) < 4,
+            `${what}: ${again.byteLength} bytes written again, ${data.byteLength} recorded`);
+  assert.deepEqual([...again.subarray(4, n)], [...data.subarray(4, n)], what);
+}
+
 // Decoding with the schema text from the file, as Foxglove decodes ROS 2 messages.
 function decode(topic) {
   const c = byTopic.get(topic);
   const schema = indexed.schemasById.get(c.schemaId);
-  const reader = new MessageReader(parse(new TextDecoder().decode(schema.data), { ros2: true }));
-  return reader.readMessage(firstMessage.get(topic).data);
+  const definitions = parse(new TextDecoder().decode(schema.data), { ros2: true });
+  const data = firstMessage.get(topic).data;
+  const m = new MessageReader(definitions).readMessage(data);
+  assertReencodes(definitions, m, data, topic);
+  return m;
 }
 check("a sensor_msgs/Image decodes with its fields", () => {
   const m = decode("/camera/image_raw");
@@ -148,6 +162,33 @@ check("a lookout_msgs/SearchStatus decodes with its fields", () => {
   assert.equal(m.robot_time, want.robot_time);
   assert.equal(m.message, want.message);
 });
+
+if (allTypesFile) {
+  check("every type's schema parses and lays out its CDR as the IDL does", () => {
+    const stream = new McapStreamReader({ validateCrcs: true });
+    stream.append(new Uint8Array(fs.readFileSync(allTypesFile)));
+    const schemas = new Map();
+    const channels = new Map();
+    let decoded = 0;
+    for (let r; (r = stream.nextRecord()); ) {
+      if (r.type === "Schema") schemas.set(r.id, r);
+      if (r.type === "Channel") channels.set(r.id, r);
+      if (r.type !== "Message") continue;
+      const schema = schemas.get(channels.get(r.channelId).schemaId);
+      let definitions;
+      try {
+        definitions = parse(new TextDecoder().decode(schema.data), { ros2: true });
+      } catch (e) {
+        throw new Error(`${schema.name}: ${e.message}`);
+      }
+      const m = new MessageReader(definitions).readMessage(r.data);
+      assertReencodes(definitions, m, r.data, schema.name);
+      ++decoded;
+    }
+    assert.ok(decoded > 30, `${decoded} types`);
+    console.log(`  ${decoded} types`);
+  });
+}
 
 if (failures.length > 0) {
   console.log(`${failures.length} check(s) failed: ${failures.join("; ")}`);

@@ -25,8 +25,8 @@ if [ ! -f "$work/node_modules/@mcap/core/package.json" ] ||
 fi
 
 # A short run recorded by lookout record: the C++ test publishes it and keeps the file.
-rm -f "$work/run.mcap" "$work/run.mcap.expected.json"
+rm -f "$work/run.mcap" "$work/run.mcap.expected.json" "$work/run.mcap.all_types.mcap"
 LOOKOUT_MCAP_KEEP="$work/run.mcap" "$record_test" --gtest_filter=RecordPlay.RecordsWhatWasPublished
 export NODE_PATH="$work/node_modules"
 exec node "$source_dir/tests/tools/record/mcap_node_test.mjs" "$work/run.mcap" \
-  "$work/run.mcap.expected.json"
+  "$work/run.mcap.expected.json" "$work/run.mcap.all_types.mcap"

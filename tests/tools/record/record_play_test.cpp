@@ -22,6 +22,7 @@
 
 #include "components/runtime/context.hpp"
 #include "components/runtime/names.hpp"
+#include "idl/type_registry.hpp"
 #include "msg/all_types.hpp"
 #include "tests/integration/child_process.hpp"
 #include "tools/record/mcap.hpp"
@@ -275,6 +276,36 @@ void write_expected(const std::string& path) {
       << ", \"message\": " << json_string(st.message) << "}\n}\n";
 }
 
+// One channel per project type, each with one zeroed sample as Cyclone serializes it: every
+// generated .msg text, for the Node test to parse and check against the CDR layout.
+void write_all_types(Dds& dds, const std::string& path) {
+  mcap::Writer w(path);
+  int n = 0;
+  for (const auto& type : idl::all_types()) {
+    const uint16_t schema = w.add_schema(type.ros_name, "ros2msg", type.msg_definition);
+    const uint16_t channel = w.add_channel(schema, "/all/" + type.ros_name, "cdr", {});
+    const dds_entity_t t =
+        dds_create_topic(dds.participant(), type.descriptor,
+                         ("all_types_" + std::to_string(n++)).c_str(), nullptr, nullptr);
+    ASSERT_GT(t, 0) << type.ros_name;
+    const dds_entity_t writer = dds_create_writer(dds.participant(), t, nullptr, nullptr);
+    const dds_entity_t reader = dds_create_reader(dds.participant(), t, nullptr, nullptr);
+    void* sample = dds_alloc(type.descriptor->m_size);
+    ASSERT_EQ(dds_write(writer, sample), 0) << type.ros_name;
+    dds_free(sample);
+    ddsi_serdata* sd = nullptr;
+    dds_sample_info_t info;
+    ASSERT_EQ(dds_takecdr(reader, &sd, 1, &info, DDS_ANY_STATE), 1) << type.ros_name;
+    std::vector<uint8_t> bytes(ddsi_serdata_size(sd));
+    ddsi_serdata_to_ser(sd, 0, bytes.size(), bytes.data());
+    ddsi_serdata_unref(sd);
+    w.write(channel, 1, 1, bytes.data(), bytes.size());
+    dds_delete(reader);
+    dds_delete(writer);
+  }
+  w.close();
+}
+
 TEST(RecordPlay, RecordsWhatWasPublished) {
   TempDir dir("lookout-record-test");
   const char* keep = std::getenv("LOOKOUT_MCAP_KEEP");
@@ -333,7 +364,10 @@ TEST(RecordPlay, RecordsWhatWasPublished) {
   for (int i = 0; i < kStatuses; ++i) EXPECT_EQ(statuses[i], status(i)) << i;
   ASSERT_EQ(grids.size(), 1u);
   EXPECT_EQ(grids[0], grid());
-  if (keep) write_expected(std::string(keep) + ".expected.json");
+  if (keep) {
+    write_expected(std::string(keep) + ".expected.json");
+    write_all_types(dds, std::string(keep) + ".all_types.mcap");
+  }
 }
 
 TEST(RecordPlay, PlaysARecordingBack) {
