@@ -191,9 +191,15 @@ bool CameraDriver::pause(double seconds) {
 bool CameraDriver::open_source() {
   try {
     grabber_->open();
+    if (failed_opens_ > 0) logger().info("{} is back", grabber_->source().describe());
+    failed_opens_ = 0;
     return true;
   } catch (const std::exception& e) {
-    logger().error("{}; retrying every {} s", e.what(), options_.reconnect_delay);
+    // Said at once, then once a minute or so: a camera that stays away does not flood the log.
+    const int every = std::max(1, static_cast<int>(60.0 / options_.reconnect_delay));
+    if (failed_opens_++ % every == 0) {
+      logger().error("{}; retrying every {} s", e.what(), options_.reconnect_delay);
+    }
     return false;
   }
 }
@@ -211,7 +217,7 @@ void CameraDriver::run() {
   };
   auto next = std::chrono::steady_clock::now();
   Frame frame;
-  while (!pause(0)) {
+  while (pause(0)) {
     if (!grabber_->is_open()) {
       if (!open_source()) {
         if (!pause(options_.reconnect_delay)) break;

@@ -87,6 +87,7 @@ class CameraDriver : public runtime::Node {
   std::optional<std::chrono::system_clock::time_point> settled_since_;
   std::optional<lookout_msgs::msg::BaseState> base_;
   bool warned_no_head_ = false;
+  int failed_opens_ = 0;  // attempts to open the source in a row that failed (capture thread)
 
   std::mutex stop_mutex_;
   std::condition_variable stop_cv_;
