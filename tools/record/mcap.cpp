@@ -681,7 +681,9 @@ void Reader::scan(const std::function<bool(const Message&)>* f) {
 }
 
 void Reader::read_messages(const std::function<bool(const Message&)>& f) {
-  if (!has_summary_) {
+  // A summary without chunk indexes (a writer that does not chunk) says nothing of where the
+  // messages are: scan for them.
+  if (!has_summary_ || chunk_indexes_.empty()) {
     scan(&f);
     return;
   }

@@ -94,6 +94,8 @@ struct Recorded {
   uint16_t channel = 0;
   dds_entity_t reader = 0;
   uint64_t count = 0;
+  Clock::time_point since;
+  bool warned = false;
 };
 
 class Recorder {
@@ -114,7 +116,11 @@ class Recorder {
   // Subscribes to topics that appeared since the last call.
   void discover() {
     for (const auto& [topic, t] : bag::discover(discovery_, participant_)) {
-      if (recorded_.count(topic) || skipped_.count(topic)) continue;
+      if (auto it = recorded_.find(topic); it != recorded_.end()) {
+        warn_unmatched(it->second, t);
+        continue;
+      }
+      if (skipped_.count(topic)) continue;
       if (!o_.all && !o_.topics.count(topic)) continue;
       const idl::TypeInfo* type = idl::find_type(t.type_name);
       if (!type) {
@@ -139,6 +145,7 @@ class Recorder {
       Recorded r;
       r.topic = topic;
       r.reader = reader;
+      r.since = Clock::now();
       r.channel =
           writer_.add_channel(schema->second, topic, "cdr",
                               {{"offered_qos_profiles", bag::offered_qos_profiles(t.writers)}});
@@ -147,6 +154,19 @@ class Recorder {
       log_->info("recording {} [{}] from {} publisher(s)", topic, type->ros_name, t.writers.size());
       recorded_.emplace(topic, r);
     }
+  }
+
+  // A topic with publishers none of which matches the recorder's reader gets nothing: say so
+  // (a publisher built from other IDL has another type; or its QoS changed).
+  void warn_unmatched(Recorded& r, const bag::DiscoveredTopic& t) {
+    if (r.warned || t.writers.empty() || Clock::now() - r.since < std::chrono::seconds(3)) return;
+    dds_subscription_matched_status_t st{};
+    if (dds_get_subscription_matched_status(r.reader, &st) < 0 || st.current_count > 0) return;
+    log_->warn(
+        "{}: none of its {} publisher(s) matches the recorder (a different type "
+        "definition, or QoS): nothing of it is recorded",
+        r.topic, t.writers.size());
+    r.warned = true;
   }
 
   // Waits up to `timeout` for samples and writes what arrived.

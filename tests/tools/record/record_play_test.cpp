@@ -489,4 +489,32 @@ TEST(RecordPlay, AKilledRecorderLeavesAFileReadableUpToItsLastChunk) {
   dds_delete(images);
 }
 
+// --max-size stops the recording (no split) with a whole file: summary and all.
+TEST(RecordPlay, MaxSizeStopsTheRecording) {
+  TempDir dir("lookout-record-max-size-test");
+  const std::string file = (dir / "small.mcap").string();
+  Dds dds;
+  const dds_entity_t images =
+      dds.endpoint<sensor_msgs::msg::Image>(true, "/camera/image_raw", false, true);
+  ChildProcess recorder(
+      {tool("LOOKOUT_RECORD", LOOKOUT_RECORD), "--all", "--max-size", "0.01", "--out", file});
+  ASSERT_TRUE(wait_matched(images)) << recorder.err();
+  int published = 0;
+  std::optional<int> code;
+  ASSERT_TRUE(wait_until([&] {
+    Dds::write(images, image(published++));
+    code = recorder.wait(std::chrono::milliseconds(0));
+    return code.has_value();
+  })) << recorder.err();
+  EXPECT_EQ(code, 0) << recorder.err();
+  EXPECT_NE(recorder.err().find("reached --max-size"), std::string::npos) << recorder.err();
+  mcap::Reader reader(file);
+  EXPECT_TRUE(reader.has_summary());
+  ASSERT_TRUE(reader.statistics());
+  EXPECT_GT(reader.statistics()->message_count, 0u);
+  EXPECT_LE(reader.statistics()->message_count, static_cast<uint64_t>(published));
+  EXPECT_GE(fs::file_size(file), 10240u);
+  dds_delete(images);
+}
+
 }  // namespace
