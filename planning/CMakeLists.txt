@@ -36,3 +36,7 @@ find_package(octomap REQUIRED)
 add_library(lookout_planning_octomap STATIC octomap_planner.cpp)
 target_include_directories(lookout_planning_octomap SYSTEM PUBLIC ${OCTOMAP_INCLUDE_DIRS})
 target_link_libraries(lookout_planning_octomap PUBLIC lookout_planning ${OCTOMAP_LIBRARIES})
+
+# The navigation graph file (issue 24), read by the YAML layer of common/ the world files use.
+add_library(lookout_planning_graph_file STATIC graph_file.cpp)
+target_link_libraries(lookout_planning_graph_file PUBLIC lookout_planning lookout_common)

@@ -519,7 +519,9 @@ MapGraph graph_from_map(const OccupancyGrid& map, const GraphFromMapOptions& opt
   b.make_connected();
   out.rooms = static_cast<std::size_t>(b.rooms);
   for (std::size_t k = 0; k < b.nodes.size(); ++k) {
-    const Eigen::Vector2d p = map.centre(b.nodes[k].cell);
+    // Rounded to the micrometre, so that a graph file written with enough digits reads back
+    // the very same positions.
+    const Eigen::Vector2d p = (map.centre(b.nodes[k].cell) * 1e6).array().round() / 1e6;
     const bool door = b.nodes[k].room < 0;
     out.doors += door;
     out.graph.nodes.push_back({static_cast<int>(k) + 1, p.x(), p.y(), door});

@@ -7,8 +7,9 @@ add_executable(lookout lookout_main.cpp)
 if(TARGET lookout_sim_planning)
   add_library(lookout_tool_problem STATIC problem.cpp)
   target_link_libraries(lookout_tool_problem PUBLIC lookout_sim_planning lookout_planning
+                                             lookout_planning_graph_file
                                              PRIVATE lookout_search_components lookout_vision)
 endif()
-foreach(tool topic record plan train render octomap vision eval search objects world)
+foreach(tool topic record plan train render octomap vision eval search objects world graph)
   add_subdirectory(${tool})
 endforeach()

@@ -65,6 +65,20 @@ planning::OccupancyGrid to_planning_grid(const nav_msgs::msg::OccupancyGrid& m, 
   return grid;
 }
 
+planning::OccupancyGrid to_native_grid(const nav_msgs::msg::OccupancyGrid& m) {
+  check_map(m);
+  const auto& info = m.info;
+  planning::OccupancyGrid grid({info.origin.position.x, info.origin.position.y}, info.resolution,
+                               static_cast<int>(info.width), static_cast<int>(info.height),
+                               planning::CellState::kUnknown);
+  for (std::size_t c = 0; c < grid.size(); ++c) {
+    const int8_t v = m.data[c];
+    if (v >= 0)
+      grid.set_state(c, occupied(v) ? planning::CellState::kOccupied : planning::CellState::kFree);
+  }
+  return grid;
+}
+
 localization::OccupiedCells to_occupied_cells(const nav_msgs::msg::OccupancyGrid& m) {
   check_map(m);
   localization::OccupiedCells c;
@@ -154,9 +168,9 @@ nav_msgs::msg::OccupancyGrid load_map_file(const std::filesystem::path& map_yaml
   r.allow_keys(
       root, "",
       {"image", "resolution", "origin", "negate", "occupied_thresh", "free_thresh", "mode"});
-  if (root["mode"] && r.text(root["mode"], "mode") != "trinary") {
-    r.fail(root["mode"], "mode", "only trinary maps are read (occupied, free, unknown)");
-  }
+  const std::string mode = root["mode"] ? r.text(root["mode"], "mode") : "trinary";
+  if (mode != "trinary" && mode != "scale" && mode != "raw")
+    r.fail(root["mode"], "mode", "'" + mode + "' is not trinary, scale or raw");
   std::filesystem::path image = r.text(r.require(root, "image", ""), "image");
   if (image.is_relative()) image = map_yaml.parent_path() / image;
   const double resolution = r.positive(r.require(root, "resolution", ""), "resolution");
@@ -186,8 +200,16 @@ nav_msgs::msg::OccupancyGrid load_map_file(const std::filesystem::path& map_yaml
     // The image's top row is the map's last (map_server's convention).
     int8_t* cell = m.data.data() + static_cast<std::size_t>(img.rows - 1 - row) * img.cols;
     for (int col = 0; col < img.cols; ++col) {
+      if (mode == "raw") {
+        cell[col] = px[col] <= 100 ? static_cast<int8_t>(px[col]) : int8_t{-1};
+        continue;
+      }
       const double p = negate ? px[col] / 255.0 : (255 - px[col]) / 255.0;
-      cell[col] = p > occupied ? 100 : p < free ? 0 : -1;
+      if (p > occupied || p < free || mode == "trinary") {
+        cell[col] = p > occupied ? 100 : p < free ? 0 : -1;
+      } else {  // scale: in between, in proportion
+        cell[col] = static_cast<int8_t>(1 + std::lround(98 * (p - free) / (occupied - free)));
+      }
     }
   }
   return m;

@@ -25,6 +25,11 @@ namespace lookout::search {
 // the planner cannot use.
 planning::OccupancyGrid to_planning_grid(const nav_msgs::msg::OccupancyGrid& map, double cell_size);
 
+// The map on its own raster, cell for cell (no resampling: the navigation graph builder measures
+// clearance to the map's resolution): occupied (>= 50), free, or unknown (-1). Throws
+// std::invalid_argument as to_planning_grid does.
+planning::OccupancyGrid to_native_grid(const nav_msgs::msg::OccupancyGrid& map);
+
 // The map's occupied cells on its own raster (no resampling: scan matching is to the centimetre).
 // Throws std::invalid_argument as to_planning_grid does.
 localization::OccupiedCells to_occupied_cells(const nav_msgs::msg::OccupancyGrid& map);
@@ -54,8 +59,10 @@ planning::PlannerOptions with_camera(planning::PlannerOptions base,
                                      const lookout_msgs::msg::CameraFrameInfo& frame);
 
 // A ROS map_server map (map.yaml: image, resolution, origin, negate, occupied_thresh,
-// free_thresh, optional mode trinary) as the OccupancyGrid map_server would publish: the image's
-// bottom row is the map's first, each pixel occupied (100), free (0) or unknown (-1). Throws
+// free_thresh, optional mode) as the OccupancyGrid map_server would publish: the image's bottom
+// row is the map's first. Mode trinary (the default): each pixel occupied (100), free (0) or
+// unknown (-1); scale: between the thresholds a cell is 1..99 in proportion; raw: the pixel's
+// value is the cell's (0..100; above is unknown), thresholds and negate unused. Throws
 // common::YamlError naming the file, line and key.
 nav_msgs::msg::OccupancyGrid load_map_file(const std::filesystem::path& map_yaml);
 

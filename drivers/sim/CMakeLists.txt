@@ -16,7 +16,8 @@ add_library(lookout_sim_world
   ptz.cpp
   ground_truth.cpp)
 target_include_directories(lookout_sim_world PUBLIC ${PROJECT_SOURCE_DIR} ${OpenCV_INCLUDE_DIRS})
-target_link_libraries(lookout_sim_world PUBLIC ${OpenCV_LIBS} Eigen3::Eigen lookout_common)
+target_link_libraries(lookout_sim_world PUBLIC ${OpenCV_LIBS} Eigen3::Eigen lookout_common
+                                        lookout_planning_graph_file)
 # The renderer's inner loops dominate a search's run time: optimise even in debug-ish builds.
 target_compile_options(lookout_sim_world PRIVATE $<$<CONFIG:RelWithDebInfo>:-O3>)
 

@@ -3,6 +3,7 @@
 #include "drivers/sim/geometry.hpp"
 
 #include "common/yaml_reader.hpp"
+#include "planning/graph_file.hpp"
 
 #include <yaml-cpp/yaml.h>
 #include <opencv2/imgcodecs.hpp>
@@ -282,42 +283,12 @@ World Parser::parse(const YAML::Node& root) {
     furniture_nodes_.push_back(n);
   }
 
-  const YAML::Node nodes = list("nodes", true);
-  if (nodes.size() == 0) fail(nodes, "nodes", "needs at least one node");
-  std::set<int> node_ids;
-  for (std::size_t i = 0; i < nodes.size(); ++i) {
-    const YAML::Node n = nodes[i];
-    const std::string path = "nodes[" + std::to_string(i) + "]";
-    allow_keys(n, path, {"id", "position", "door"});
-    NavNode node;
-    node.id = integer(require(n, "id", path), join(path, "id"));
-    if (!node_ids.insert(node.id).second) {
-      fail(n["id"], join(path, "id"), "node id " + std::to_string(node.id) + " is used twice");
-    }
-    const auto p = numbers(require(n, "position", path), join(path, "position"), 2, 2);
-    node.position = {p[0], p[1]};
-    if (n["door"]) node.door = boolean(n["door"], join(path, "door"));
-    w.graph.nodes.push_back(node);
-    node_nodes_.push_back(n);
-  }
-
-  const YAML::Node edges = list("edges", false);
-  std::set<std::pair<int, int>> edge_set;
-  for (std::size_t i = 0; i < edges.size(); ++i) {
-    const YAML::Node n = edges[i];
-    const std::string key = "edges[" + std::to_string(i) + "]";
-    if (!n.IsSequence() || n.size() != 2) fail(n, key, "must be a pair of node ids [a, b]");
-    NavEdge e{integer(n[0], key + "[0]"), integer(n[1], key + "[1]")};
-    for (int id : {e.a, e.b}) {
-      if (!node_ids.count(id)) fail(n, key, "node " + std::to_string(id) + " does not exist");
-    }
-    if (e.a == e.b) fail(n, key, "edge joins node " + std::to_string(e.a) + " to itself");
-    if (!edge_set.insert({std::min(e.a, e.b), std::max(e.a, e.b)}).second) {
-      fail(n, key, "edge " + std::to_string(e.a) + "-" + std::to_string(e.b) + " is listed twice");
-    }
-    w.graph.edges.push_back(e);
-    edge_nodes_.push_back(n);
-  }
+  // The graph section, read as a graph file is (planning/graph_file.hpp).
+  planning::GraphSection section = planning::read_graph_section(*this, root);
+  for (const auto& n : section.graph.nodes) w.graph.nodes.push_back({n.id, {n.x, n.y}, n.is_door});
+  for (const auto& e : section.graph.edges) w.graph.edges.push_back({e.from, e.to});
+  node_nodes_ = std::move(section.node_yaml);
+  edge_nodes_ = std::move(section.edge_yaml);
 
   const YAML::Node doors = list("doors", false);
   for (std::size_t i = 0; i < doors.size(); ++i) {

@@ -2,10 +2,11 @@
 // navigation nodes, or evaluates the grid and OctoMap planners' true coverage on it (issue 7).
 //   lookout-octomap --world FILE --out FILE.bt [--resolution M] [--step DEG]
 //   lookout-octomap --world FILE --evaluate [--octomap FILE.bt|.ot] [--map map.yaml]
-//                   [--objects-file FILE] [--resolution M] [--step DEG]
+//                   [--graph graph.yaml] [--objects-file FILE] [--resolution M] [--step DEG]
 //                   [--detection-vote-cells N] [--tilt-at-final-zoom] [--views-per-pair N]
 // With --octomap, --map and --objects-file the planners plan from what a robot has (an OctoMap, a
-// map_server map, an objects file); the world gives the graph, the camera and the true coverage.
+// map_server map, an objects file) and --graph a navigation graph file (`lookout graph`); the world
+// gives the camera, the true coverage and, without --graph, the graph.
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -27,7 +28,7 @@ namespace {
 using namespace lookout;
 
 struct Args {
-  std::string world, out, octomap, map, objects_file;
+  std::string world, out, octomap, map, graph, objects_file;
   bool evaluate = false;
   sim::OctoMapBuildOptions build;
   // The robot model of the launch files (planner and evaluation alike); defaults: the paper's.
@@ -40,7 +41,7 @@ const tools::Usage cli(
     "lookout-octomap",
     "usage: lookout-octomap --world FILE --out FILE.bt [--resolution M] [--step DEG]\n"
     "       lookout-octomap --world FILE --evaluate [--octomap FILE.bt|.ot]\n"
-    "                       [--map map.yaml] [--objects-file FILE]\n"
+    "                       [--map map.yaml] [--graph graph.yaml] [--objects-file FILE]\n"
     "                       [--resolution M] [--step DEG]\n"
     "                       [--detection-vote-cells N] [--tilt-at-final-zoom]\n"
     "                       [--views-per-pair N]\n");
@@ -73,6 +74,8 @@ Args parse(int argc, char** argv) {
       // An OctoMap here is the option's old meaning, kept: --octomap now names it.
       const std::string ext = std::filesystem::path(value).extension().string();
       (ext == ".bt" || ext == ".ot" ? a.octomap : a.map) = value;
+    } else if (key == "--graph") {
+      a.graph = value;
     } else if (key == "--objects-file") {
       a.objects_file = value;
     } else if (key == "--resolution") {
@@ -90,8 +93,11 @@ Args parse(int argc, char** argv) {
   }
   if (a.world.empty()) usage("--world is required");
   if (!a.evaluate && a.out.empty()) usage("--out is required (or --evaluate)");
-  if (!a.evaluate && !(a.octomap.empty() && a.map.empty() && a.objects_file.empty()))
-    usage("--octomap, --map and --objects-file are for --evaluate (a map is built from a world)");
+  if (!a.evaluate &&
+      !(a.octomap.empty() && a.map.empty() && a.graph.empty() && a.objects_file.empty()))
+    usage(
+        "--octomap, --map, --graph and --objects-file are for --evaluate (a map is built from a "
+        "world)");
   return a;
 }
 
@@ -133,7 +139,7 @@ int main(int argc, char** argv) {
     options.views_per_pair = args.views_per_pair;
     options.validate();
     const planning::PlanningProblem problem = tools::planning_problem(
-        world, {args.world, args.map, args.objects_file, {}}, options.cell_size);
+        &world, {args.world, args.map, args.objects_file, {}, args.graph, {}}, options.cell_size);
     std::printf("%s: octomap %zu leaf voxels at %.3f m (%s, %.2f s)\n", world.name.c_str(),
                 tree->getNumLeafNodes(), tree->getResolution(),
                 args.octomap.empty() ? "built" : args.octomap.c_str(), build_s);

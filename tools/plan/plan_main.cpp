@@ -1,10 +1,12 @@
 // lookout-plan: plans the views of a search in a world file and shows the plan (issue 3).
-//   lookout-plan --world FILE [--map map.yaml] [--objects-file FILE] [--objects NAME,...]
-//                [--solver greedy|ilp] [--json OUT] [--png OUT]
+//   lookout-plan [--world FILE] [--map map.yaml] [--graph graph.yaml] [--objects-file FILE]
+//                [--objects NAME,...] [--solver greedy|ilp] [--json OUT] [--png OUT]
 //                [--cell-size M] [--directions N] [--views-per-pair N] [--start NODE]
 //                [--rooms ID,...] [--planner grid|octomap] [--octomap FILE.bt|.ot] [--resolution M]
 // With --map and --objects-file it plans from what a robot has (a map_server map, an objects
-// file); the world then gives only the navigation graph, the start node and the camera.
+// file); the world then gives only the navigation graph, the start node and the camera. With
+// --graph (a navigation graph file, `lookout graph` writes one) or without a world, whose graph
+// is then built from the map, no world is needed: the camera is the paper's.
 // Prints one row per room like the paper's Table 1. Angles in the JSON are radians (map frame).
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
@@ -12,11 +14,13 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <functional>
 #include <iostream>
 #include <map>
 #include <numbers>
+#include <optional>
 #include <set>
 #include <string>
 #include <vector>
@@ -39,7 +43,8 @@ namespace {
 using namespace lookout;
 
 struct Args {
-  std::string world, map, objects_file, json, png, solver = "greedy", planner = "grid", octomap;
+  std::string world, map, graph, objects_file, json, png, solver = "greedy", planner = "grid",
+                                                          octomap;
   double resolution = 0.05;
   std::vector<std::string> objects;
   std::vector<int> rooms;
@@ -49,11 +54,12 @@ struct Args {
 
 const tools::Usage cli(
     "lookout-plan",
-    "usage: lookout-plan --world FILE [--map map.yaml] [--objects-file FILE]\n"
-    "                    [--objects NAME,...] [--solver greedy|ilp]\n"
+    "usage: lookout-plan [--world FILE] [--map map.yaml] [--graph graph.yaml]\n"
+    "                    [--objects-file FILE] [--objects NAME,...] [--solver greedy|ilp]\n"
     "                    [--json OUT] [--png OUT] [--cell-size M] [--directions N]\n"
     "                    [--views-per-pair N] [--start NODE] [--rooms ID,...]\n"
-    "                    [--planner grid|octomap] [--octomap FILE.bt|.ot] [--resolution M]\n");
+    "                    [--planner grid|octomap] [--octomap FILE.bt|.ot] [--resolution M]\n"
+    "  without --world: --map and --objects-file, and --graph or a graph built from the map\n");
 
 [[noreturn]] void usage(const std::string& error) {
   cli.fail(error);
@@ -77,6 +83,8 @@ Args parse(int argc, char** argv) {
       a.world = value;
     } else if (key == "--map") {
       a.map = value;
+    } else if (key == "--graph") {
+      a.graph = value;
     } else if (key == "--objects-file") {
       a.objects_file = value;
     } else if (key == "--objects") {
@@ -109,7 +117,8 @@ Args parse(int argc, char** argv) {
       usage("unknown option " + key);
     }
   }
-  if (a.world.empty()) usage("--world is required");
+  if (a.world.empty() && (a.map.empty() || a.objects_file.empty()))
+    usage("--world is required, or --map and --objects-file");
   return a;
 }
 
@@ -302,10 +311,16 @@ void write_outputs(const Args& args, const PlanReport& report, const planning::L
 int main(int argc, char** argv) {
   const Args args = parse(argc, argv);
   try {
-    const sim::World world = sim::load_world(args.world);
-    const planning::PlannerOptions options = sim::planner_options(world, args.options);
-    planning::PlanningProblem problem = tools::planning_problem(
-        world, {args.world, args.map, args.objects_file, args.objects}, options.cell_size);
+    std::optional<sim::World> world;
+    if (!args.world.empty()) world = sim::load_world(args.world);
+    const planning::PlannerOptions options =
+        world ? sim::planner_options(*world, args.options) : args.options;
+    const std::string name =
+        world ? world->name : std::filesystem::path(args.map).parent_path().filename().string();
+    tools::ProblemSources sources{args.world,   args.map,   args.objects_file,
+                                  args.objects, args.graph, {}};
+    planning::PlanningProblem problem =
+        tools::planning_problem(world ? &*world : nullptr, sources, options.cell_size);
     if (args.start) problem.start_node = *args.start;
     problem.rooms = args.rooms;
     planning::SetCoverSolver solver = planning::lazy_greedy_cover;
@@ -322,9 +337,11 @@ int main(int argc, char** argv) {
       if (!args.octomap.empty()) {
         tree = planning::load_octomap(args.octomap);
       } else {
+        if (!world)
+          throw std::invalid_argument("--planner octomap: --octomap or --world is needed");
         sim::OctoMapBuildOptions build;
         build.resolution = args.resolution;
-        tree = sim::build_octomap(world, build);
+        tree = sim::build_octomap(*world, build);
       }
       const auto t0 = std::chrono::steady_clock::now();
       const auto op = planning::plan_views_octomap(problem, *tree, options, {}, solver);
@@ -333,7 +350,7 @@ int main(int argc, char** argv) {
       std::printf(
           "%s (%s, octomap): %zu views at %zu nodes, %zu uncovered pairs, %.1f ms; "
           "%zu locations in %zu cells, %zu rays\n",
-          world.name.c_str(), args.solver.c_str(), op.plan.active_view_count(),
+          name.c_str(), args.solver.c_str(), op.plan.active_view_count(),
           op.plan.node_order().size(), op.plan.uncovered.size(), seconds * 1e3, op.locations.size(),
           op.cells.size(), op.rays_cast);
       for (const auto& st : op.plan.room_stats)
@@ -357,9 +374,9 @@ int main(int argc, char** argv) {
     const double seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     const auto& plan = gp.plan;
-    std::printf("%s (%s): %zu views at %zu nodes, %zu uncovered pairs, %.1f ms\n",
-                world.name.c_str(), args.solver.c_str(), plan.active_view_count(),
-                plan.node_order().size(), plan.uncovered.size(), seconds * 1e3);
+    std::printf("%s (%s): %zu views at %zu nodes, %zu uncovered pairs, %.1f ms\n", name.c_str(),
+                args.solver.c_str(), plan.active_view_count(), plan.node_order().size(),
+                plan.uncovered.size(), seconds * 1e3);
     std::printf("%-5s %-8s %9s %6s %11s %9s %6s %10s %8s\n", "room", "objects", "area_m2", "nodes",
                 "nodes_used", "searches", "tilt", "uncovered", "time_ms");
     for (const auto& st : plan.room_stats) {

@@ -4,10 +4,20 @@
 //
 // writes the world FILE and its objects file beside it (FILE's stem + ".objects.yaml"), which
 // the world names with its `objects_file` key; the same seed writes the same bytes.
+//
+//   lookout world map --world FILE --out map.yaml [--resolution M]
+//
+// writes the map a robot would save in that world, as a ROS map_server map (map.yaml and a PGM
+// beside it, FILE's stem + ".pgm"): the simulator's laser map (drivers/sim/laser_map.hpp, what
+// it publishes on /map), occupied black, free white, unknown grey.
+#include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <string>
 
+#include "drivers/sim/laser_map.hpp"
+#include "drivers/sim/world.hpp"
 #include "drivers/sim/world_generator.hpp"
 #include "tools/cli.hpp"
 
@@ -16,6 +26,7 @@ namespace {
 int usage(const std::string& error) {
   std::cerr << "lookout world: " << error
             << "\nusage: lookout world generate --seed N [--rooms K] [--objects M] --out FILE\n"
+               "       lookout world map --world FILE --out map.yaml [--resolution M]\n"
                "  --seed N     0.."
             << 0xffffffffu
             << " (the same seed gives the same world)\n"
@@ -25,8 +36,71 @@ int usage(const std::string& error) {
                "  --objects M  objects placed, "
             << lookout::sim::kMinGeneratedObjects << ".." << lookout::sim::kMaxGeneratedObjects
             << " (default 3 per room); the objects file adds one or two absent ones\n"
-               "  --out FILE   the world file; its objects file is written beside it\n";
+               "  --out FILE   the world file; its objects file is written beside it\n"
+               "map: the simulator's laser map of the world as a map_server map (map.yaml and "
+               "its PGM)\n"
+               "  --resolution M  cell size (default 0.05)\n";
   return 2;
+}
+
+// The laser map as map_server saves one (map_saver's trinary image: 0 occupied, 254 free, 205
+// unknown; the image's top row is the map's last).
+void write_map(const lookout::sim::LaserMap& m, const std::filesystem::path& yaml) {
+  std::filesystem::path image = yaml;
+  image.replace_extension(".pgm");
+  std::ofstream pgm(image, std::ios::binary);
+  pgm << "P5\n" << m.width << " " << m.height << "\n255\n";
+  for (int row = m.height - 1; row >= 0; --row)
+    for (int col = 0; col < m.width; ++col) {
+      const int8_t v = m.cells[static_cast<std::size_t>(row) * m.width + col];
+      pgm.put(static_cast<char>(v < 0 ? 205 : v >= 50 ? 0 : 254));
+    }
+  if (!pgm.good()) throw std::runtime_error("cannot write " + image.string());
+  std::ofstream out(yaml);
+  char origin[128];
+  std::snprintf(origin, sizeof origin, "[%.6g, %.6g, 0.0]", m.origin.x(), m.origin.y());
+  out << "image: " << image.filename().string() << "\nresolution: " << m.resolution
+      << "\norigin: " << origin
+      << "\nnegate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.196\nmode: trinary\n";
+  if (!out.good()) throw std::runtime_error("cannot write " + yaml.string());
+}
+
+int map_command(int argc, char** argv) {
+  std::string world_file, out_file;
+  double resolution = 0.05;
+  try {
+    for (int i = 2; i < argc; ++i) {
+      const std::string flag = argv[i];
+      if (i + 1 >= argc) return usage(flag + " needs a value");
+      const std::string value = argv[++i];
+      if (flag == "--world") {
+        world_file = value;
+      } else if (flag == "--out") {
+        out_file = value;
+      } else if (flag == "--resolution") {
+        resolution = lookout::tools::parse_number(flag, value);
+        if (resolution < 0.005 || resolution > 1.0)
+          return usage("--resolution: " + value + " m is not in [0.005, 1]");
+      } else {
+        return usage("unknown option " + flag);
+      }
+    }
+  } catch (const std::invalid_argument& e) {
+    return usage(e.what());
+  }
+  if (world_file.empty()) return usage("--world is required");
+  if (out_file.empty()) return usage("--out is required");
+  try {
+    const auto world = lookout::sim::load_world(world_file);
+    const auto m = lookout::sim::build_laser_map(world, resolution);
+    write_map(m, out_file);
+    std::cout << "map: " << out_file << " (" << m.width << " x " << m.height << " cells of "
+              << resolution << " m)\n";
+  } catch (const std::exception& e) {
+    std::cerr << "lookout world: " << e.what() << "\n";
+    return 1;
+  }
+  return 0;
 }
 
 }  // namespace
@@ -39,6 +113,7 @@ int main(int argc, char** argv) {
     usage("generated worlds with their objects files");
     return 0;
   }
+  if (verb == "map") return map_command(argc, argv);
   if (verb != "generate")
     return usage(verb.empty() ? "a command is required" : "unknown command '" + verb + "'");
   long long seed = -1;
