@@ -1,6 +1,9 @@
 # Unit tests of the planning library (behaviour, never wall time) and its benchmark.
 lookout_add_gtests(planning LIBS lookout_planning
-                   EXCEPT ilp_cover_test.cpp octomap_planner_test.cpp octomap_coverage_test.cpp)
+                   EXCEPT ilp_cover_test.cpp octomap_planner_test.cpp octomap_coverage_test.cpp
+                          graph_file_test.cpp)
+lookout_add_gtest(planning_graph_file_test SOURCES graph_file_test.cpp
+                  LIBS lookout_planning_graph_file)
 if(TARGET lookout_planning_ilp)
   lookout_add_gtest(planning_ilp_cover_test SOURCES ilp_cover_test.cpp LIBS lookout_planning_ilp)
 endif()
