@@ -3,5 +3,6 @@
 lookout_add_component_library(lookout_search_components
   SOURCES conversions.cpp object_catalogue.cpp planner.cpp vision.cpp search_manager.cpp search_report.cpp
           scan_localizer.cpp
-  LIBS lookout_planning lookout_planning_octomap lookout_localization lookout_vision lookout_common
+  LIBS lookout_planning lookout_planning_octomap lookout_planning_graph_file lookout_localization
+       lookout_vision lookout_common
        nlohmann_json::nlohmann_json)

@@ -8,6 +8,7 @@
 #include "components/runtime/registry.hpp"
 #include "components/search/conversions.hpp"
 #include "planning/exhaustive_planner.hpp"
+#include "planning/graph_file.hpp"
 #include "planning/octomap_planner.hpp"
 #include "planning/rooms.hpp"
 
@@ -18,6 +19,22 @@ Planner::Planner(const runtime::NodeOptions& o) : Node(o) {
       "objects_file", "", {"objects file: the objects the robot knows (docs/objects_format.md)"});
   const auto map_file = declare_parameter<std::string>(
       "map_file", "", {"ROS map_server map.yaml; empty: the map from /map"});
+  const auto graph_file = declare_parameter<std::string>(
+      "graph_file", "",
+      {"navigation graph file (docs/world_format.md; lookout graph writes one); empty: /nav_graph "
+       "or, with build_graph_from_map, one built from the map"});
+  build_graph_ = declare_parameter<bool>(
+      "build_graph_from_map", false,
+      {"without graph_file: build the navigation graph from the map (planning/graph_from_map) "
+       "instead of waiting for /nav_graph"});
+  graph_options_.spacing = declare_parameter<double>(
+      "graph_spacing", graph_options_.spacing, {"built graph: metres between nodes", 0.05, 10.0});
+  graph_options_.robot_radius =
+      declare_parameter<double>("robot_radius", graph_options_.robot_radius,
+                                {"built graph: clearance of nodes and edges, m", 0.0, 2.0});
+  graph_options_.door_width = declare_parameter<double>(
+      "door_width", graph_options_.door_width,
+      {"built graph: passages narrower than this between rooms get a door node, m", 0.1, 10.0});
   options_.cell_size =
       declare_parameter<double>("cell_size", options_.cell_size, {"grid cell, m", 0.05, 5.0});
   options_.pan_directions = declare_parameter<int>("pan_directions", options_.pan_directions,
@@ -30,6 +47,9 @@ Planner::Planner(const runtime::NodeOptions& o) : Node(o) {
   options_.cover_free_cells = declare_parameter<bool>(
       "cover_free_cells", options_.cover_free_cells,
       {"grid planner: also cover free cells, not only occupied ones (objects on open floor)"});
+  options_.fewest_objects_per_view = declare_parameter<bool>(
+      "fewest_objects_per_view", options_.fewest_objects_per_view,
+      {"give each object's pairs to as few of the chosen views as cover them"});
   options_.tilt_at_final_zoom = declare_parameter<bool>(
       "tilt_at_final_zoom", options_.tilt_at_final_zoom,
       {"octomap planner: a location counts only if the head's tilt range holds it in the frame "
@@ -43,13 +63,30 @@ Planner::Planner(const runtime::NodeOptions& o) : Node(o) {
   if (objects_file.empty()) reject_parameter("objects_file", "is required");
   try {
     options_.validate();
+    planning::validate(graph_options_);
   } catch (const std::invalid_argument& e) {
     throw runtime::ParameterError(o.where.str() + ": component '" + name() + "': " + e.what());
   }
+  if (!graph_file.empty()) build_graph_ = false;
+  own_graph_ = !graph_file.empty() || build_graph_;
   catalogue_ = vision::load_objects_file(objects_file);
   // Files fail at start: a bad map or OctoMap file stops the launch with its error.
-  if (!map_file.empty())
-    problem_.grid = to_planning_grid(load_map_file(map_file), options_.cell_size);
+  if (!map_file.empty()) {
+    const nav_msgs::msg::OccupancyGrid map = load_map_file(map_file);
+    problem_.grid = to_planning_grid(map, options_.cell_size);
+    if (build_graph_) build_graph(map, map_file);
+  }
+  if (!graph_file.empty()) {
+    problem_.graph = planning::load_graph_file(graph_file);
+    try {
+      planning::validate(problem_.graph, {});
+    } catch (const std::invalid_argument& e) {
+      throw std::invalid_argument(graph_file + ": " + e.what());
+    }
+    have_graph_ = true;
+    logger().info("graph from {}: {} nodes, {} edges", graph_file, problem_.graph.nodes.size(),
+                  problem_.graph.edges.size());
+  }
   if (!octomap_file.empty()) octree_ = planning::load_octomap(octomap_file);
   plan_pub_ =
       create_publisher<lookout_msgs::msg::ViewPlan>("search/plan", runtime::QosProfile::latched());
@@ -65,9 +102,11 @@ Planner::Planner(const runtime::NodeOptions& o) : Node(o) {
         "map", runtime::QosProfile::latched(),
         [this](const nav_msgs::msg::OccupancyGrid& m) { on_map(m); }));
   }
-  subscriptions_.push_back(create_subscription<lookout_msgs::msg::NavGraph>(
-      "nav_graph", runtime::QosProfile::latched(),
-      [this](const lookout_msgs::msg::NavGraph& g) { on_graph(g); }));
+  if (!own_graph_) {
+    subscriptions_.push_back(create_subscription<lookout_msgs::msg::NavGraph>(
+        "nav_graph", runtime::QosProfile::latched(),
+        [this](const lookout_msgs::msg::NavGraph& g) { on_graph(g); }));
+  }
   if (!octree_) {
     subscriptions_.push_back(create_subscription<octomap_msgs::msg::Octomap>(
         "octomap_binary", runtime::QosProfile::latched(),
@@ -82,19 +121,51 @@ Planner::Planner(const runtime::NodeOptions& o) : Node(o) {
   subscriptions_.push_back(create_subscription<lookout_msgs::msg::BaseState>(
       "base/state", "default", [this](const lookout_msgs::msg::BaseState& s) {
         std::lock_guard lock(mutex_);
-        if (s.node_id < 0) return;
-        robot_node_ = s.node_id;
+        if (own_graph_) {
+          // The base's node ids are of its own graph: the robot is at this graph's node nearest
+          // its pose.
+          robot_pose_ = Eigen::Vector2d(s.pose.x, s.pose.y);
+          locate_robot();
+        } else {
+          if (s.node_id < 0) return;
+          robot_node_ = s.node_id;
+        }
         if (waiting_) retry_waiting();
       }));
-  logger().info("{} known objects; map from {}, OctoMap from {}; waiting for requests on '{}'",
-                catalogue_.size(), map_file.empty() ? "/map" : map_file,
-                octomap_file.empty() ? "/octomap_binary" : octomap_file, request_sub->topic_name());
+  logger().info(
+      "{} known objects; map from {}, graph from {}, OctoMap from {}; waiting for requests on "
+      "'{}'",
+      catalogue_.size(), map_file.empty() ? "/map" : map_file,
+      !graph_file.empty() ? graph_file
+      : build_graph_      ? "the map (built)"
+                          : "/nav_graph",
+      octomap_file.empty() ? "/octomap_binary" : octomap_file, request_sub->topic_name());
+}
+
+void Planner::build_graph(const nav_msgs::msg::OccupancyGrid& map, const std::string& from) {
+  const planning::MapGraph built = planning::graph_from_map(to_native_grid(map), graph_options_);
+  const planning::GraphIndex index(built.graph);
+  const std::size_t rooms = planning::split_rooms(index).rooms.size();
+  problem_.graph = built.graph;
+  have_graph_ = true;
+  logger().info(
+      "graph built from {}: {} nodes ({} doors), {} edges, {} rooms (spacing {:.2f} m, robot "
+      "radius {:.2f} m, door width {:.2f} m)",
+      from, built.graph.nodes.size(), built.doors, built.graph.edges.size(), rooms,
+      graph_options_.spacing, graph_options_.robot_radius, graph_options_.door_width);
+  locate_robot();
+}
+
+void Planner::locate_robot() {
+  if (!have_graph_ || !robot_pose_) return;
+  const planning::GraphIndex index(problem_.graph);
+  robot_node_ = index.node(index.nearest_node(*robot_pose_, true)).id;
 }
 
 std::string Planner::missing_for(const std::string& planner_name) const {
   std::vector<std::string> missing;
   if (!problem_.grid) missing.push_back("/map");
-  if (!have_graph_) missing.push_back("/nav_graph");
+  if (!have_graph_) missing.push_back(build_graph_ ? "the graph (built from /map)" : "/nav_graph");
   if (!have_camera_) missing.push_back("the camera (camera_info and frame_info)");
   if (robot_node_ < 0) missing.push_back("the robot's node (base/state)");
   const std::string which = planner_name.empty() ? default_planner_ : planner_name;
@@ -193,6 +264,14 @@ void Planner::on_map(const nav_msgs::msg::OccupancyGrid& m) {
   }
   logger().info("map from /map: {} x {} cells of {:.2f} m", problem_.grid->width(),
                 problem_.grid->height(), options_.cell_size);
+  if (build_graph_ && !have_graph_) {
+    try {
+      build_graph(m, "/map");
+    } catch (const std::invalid_argument& e) {
+      logger().error("no graph from /map: {}; waiting for another map", e.what());
+      return;
+    }
+  }
   retry_waiting();
 }
 

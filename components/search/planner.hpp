@@ -4,7 +4,8 @@
 //   subscribes  planner/request       lookout_msgs/SearchRequest   default
 //               search/plan_update    lookout_msgs/PlanUpdate      default
 //               map                   nav_msgs/OccupancyGrid       latched (without `map_file`)
-//               nav_graph             lookout_msgs/NavGraph        latched
+//               nav_graph             lookout_msgs/NavGraph        latched (without `graph_file`
+//                                                                  or `build_graph_from_map`)
 //               octomap_binary        octomap_msgs/Octomap         latched (without `octomap`)
 //               camera/camera_info    sensor_msgs/CameraInfo       sensor_data (image size, focal
 //                                                                  length)
@@ -21,6 +22,10 @@
 //
 // The known objects come from the objects file `objects_file`; the map from `/map` (resampled to
 // `cell_size`: a cell is occupied when any map cell in it is) or a map_server file `map_file`;
+// the navigation graph from `/nav_graph`, a graph file `graph_file` (docs/world_format.md) or,
+// with `build_graph_from_map`, built from the map (planning/graph_from_map.hpp: `graph_spacing`,
+// `robot_radius`, `door_width`); with a graph of its own the robot's node is the one nearest its
+// pose on base/state (the base's node ids are of another graph);
 // the camera from the first frame whose camera info and frame info both come. A request waits
 // until what it needs has come, and the log says what it waits for.
 //
@@ -42,6 +47,7 @@
 #include "msg/nav_msgs.hpp"
 #include "msg/octomap_msgs.hpp"
 #include "msg/sensor_msgs.hpp"
+#include "planning/graph_from_map.hpp"
 #include "planning/grid_planner.hpp"
 #include "planning/view_planner.hpp"
 
@@ -58,6 +64,11 @@ class Planner : public runtime::Node {
   void on_update(const lookout_msgs::msg::PlanUpdate& update);
   void on_map(const nav_msgs::msg::OccupancyGrid& map);
   void on_graph(const lookout_msgs::msg::NavGraph& graph);
+  // With the mutex held: the graph built from `map` (named `from` in the log); throws
+  // std::invalid_argument on a map without room for the robot.
+  void build_graph(const nav_msgs::msg::OccupancyGrid& map, const std::string& from);
+  // With the mutex held: robot_node_ from robot_pose_ on a graph of the planner's own.
+  void locate_robot();
   void on_octomap(const octomap_msgs::msg::Octomap& map);
   void on_camera_info(const sensor_msgs::msg::CameraInfo& camera);
   void on_frame_info(const lookout_msgs::msg::CameraFrameInfo& frame);
@@ -83,6 +94,10 @@ class Planner : public runtime::Node {
   bool have_camera_ = false;
   planning::PlanningProblem problem_;  // map, full graph, every known object
   bool have_graph_ = false;
+  bool own_graph_ = false;    // from graph_file or built: not /nav_graph's
+  bool build_graph_ = false;  // built from the map
+  planning::GraphFromMapOptions graph_options_;
+  std::optional<Eigen::Vector2d> robot_pose_;  // from base/state, with a graph of its own
   planning::PlannerOptions options_;
   std::map<std::string, std::unique_ptr<planning::ViewPlanner>> planners_;
   const planning::ViewPlanner* planner_ = nullptr;  // of the current request
