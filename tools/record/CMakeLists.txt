@@ -10,3 +10,8 @@ add_executable(lookout-record record_main.cpp)
 target_link_libraries(lookout-record PRIVATE lookout_mcap lookout_bag_dds lookout_runtime)
 add_executable(lookout-play play_main.cpp)
 target_link_libraries(lookout-play PRIVATE lookout_mcap lookout_bag_dds lookout_runtime)
+
+# The Recorder component: lookout record inside the container (messages of its process come
+# zero-copy). lookout_add_component_library links it into lookout_container.
+lookout_add_component_library(lookout_record_components SOURCES recorder_component.cpp
+                              LIBS lookout_mcap lookout_bag_dds)

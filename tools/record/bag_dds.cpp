@@ -179,4 +179,47 @@ dds_qos_t* replay_writer_qos(const std::vector<WriterQos>& writers) {
   return q;
 }
 
+const ddsi_sertype* sertype_of(dds_entity_t participant, const dds_topic_descriptor_t* descriptor,
+                               const std::string& ros_name) {
+  std::string name = "lookout_bag_sertype_" + ros_name;
+  for (char& c : name) c = c == '/' ? '_' : c;
+  const dds_entity_t topic =
+      dds_create_topic(participant, descriptor, name.c_str(), nullptr, nullptr);
+  if (topic < 0) throw std::runtime_error("cannot create a private topic for " + ros_name);
+  dds_qos_t* q = dds_create_qos();
+  dds_qset_reliability(q, DDS_RELIABILITY_RELIABLE, DDS_SECS(1));
+  dds_qset_history(q, DDS_HISTORY_KEEP_LAST, 1);
+  const dds_entity_t w = dds_create_writer(participant, topic, q, nullptr);
+  const dds_entity_t r = dds_create_reader(participant, topic, q, nullptr);
+  dds_delete_qos(q);
+  void* sample = dds_alloc(descriptor->m_size);  // zeroed: empty strings and sequences
+  const ddsi_sertype* out = nullptr;
+  ddsi_serdata* sd = nullptr;
+  dds_sample_info_t info;
+  if (w > 0 && r > 0 && dds_write(w, sample) >= 0 &&
+      dds_takecdr(r, &sd, 1, &info, DDS_ANY_STATE) == 1) {
+    out = sd->type;
+    ddsi_serdata_unref(sd);
+  }
+  dds_free(sample);
+  dds_delete(r);
+  dds_delete(w);
+  if (!out) throw std::runtime_error("cannot learn how Cyclone serializes " + ros_name);
+  return out;
+}
+
+runtime::QosProfile matching_profile(const std::vector<WriterQos>& writers, int32_t depth) {
+  runtime::QosProfile p;
+  const bool reliable = !writers.empty() && std::all_of(writers.begin(), writers.end(),
+                                                        [](const auto& w) { return w.reliable; });
+  const bool latched =
+      !writers.empty() &&
+      std::all_of(writers.begin(), writers.end(), [](const auto& w) { return w.transient_local; });
+  p.reliability = reliable ? runtime::Reliability::kReliable : runtime::Reliability::kBestEffort;
+  p.durability = latched ? runtime::Durability::kTransientLocal : runtime::Durability::kVolatile;
+  p.history = runtime::History::kKeepLast;
+  p.depth = depth;
+  return p;
+}
+
 }  // namespace lookout::bag

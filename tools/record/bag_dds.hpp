@@ -3,11 +3,14 @@
 #pragma once
 
 #include <dds/dds.h>
+#include <dds/ddsi/ddsi_serdata.h>
 
 #include <cstdint>
 #include <map>
 #include <string>
 #include <vector>
+
+#include "components/runtime/qos.hpp"
 
 namespace lookout::bag {
 
@@ -50,5 +53,15 @@ dds_qos_t* matching_reader_qos(const std::vector<WriterQos>& writers, int32_t de
 // The writer QoS that offers what the recorded writers offered (reliable if any was, transient
 // local if any was, the deepest history).
 dds_qos_t* replay_writer_qos(const std::vector<WriterQos>& writers);
+
+// The sertype Cyclone serializes the type with (that of a zeroed sample written and taken back on
+// a private topic of the participant; Cyclone keeps one sertype per type), for serialized
+// samples of it (ddsi_serdata_from_ser_iov, ddsi_serdata_from_sample). The participant's topics
+// of the type hold it. Throws std::runtime_error naming the type.
+const ddsi_sertype* sertype_of(dds_entity_t participant, const dds_topic_descriptor_t* descriptor,
+                               const std::string& ros_name);
+
+// The runtime QoS profile of matching_reader_qos.
+runtime::QosProfile matching_profile(const std::vector<WriterQos>& writers, int32_t depth);
 
 }  // namespace lookout::bag

@@ -85,36 +85,6 @@ Options parse(int argc, char** argv) {
   return o;
 }
 
-// The sertype Cyclone serializes a type with: that of a zeroed sample written and taken back on a
-// private topic of the participant (Cyclone shares one sertype per type). Serialized samples
-// must carry the writer's sertype.
-const ddsi_sertype* sertype_of(dds_entity_t participant, const idl::TypeInfo& type) {
-  std::string name = "lookout_play_sertype_" + type.ros_name;
-  for (char& c : name) c = c == '/' ? '_' : c;
-  const dds_entity_t topic = runtime::check_dds(
-      dds_create_topic(participant, type.descriptor, name.c_str(), nullptr, nullptr),
-      "creating a private topic for " + type.ros_name);
-  dds_qos_t* q = dds_create_qos();
-  dds_qset_reliability(q, DDS_RELIABILITY_RELIABLE, DDS_SECS(1));
-  dds_qset_history(q, DDS_HISTORY_KEEP_LAST, 1);
-  const dds_entity_t w = dds_create_writer(participant, topic, q, nullptr);
-  const dds_entity_t r = dds_create_reader(participant, topic, q, nullptr);
-  dds_delete_qos(q);
-  void* sample = dds_alloc(type.descriptor->m_size);  // zeroed: empty strings and sequences
-  const ddsi_sertype* out = nullptr;
-  ddsi_serdata* sd = nullptr;
-  dds_sample_info_t info;
-  if (dds_write(w, sample) >= 0 && dds_takecdr(r, &sd, 1, &info, DDS_ANY_STATE) == 1) {
-    out = sd->type;  // the real topic of this type holds it too
-    ddsi_serdata_unref(sd);
-  }
-  dds_free(sample);
-  dds_delete(r);
-  dds_delete(w);
-  if (!out) throw std::runtime_error("cannot learn how Cyclone serializes " + type.ros_name);
-  return out;
-}
-
 struct Played {
   std::string topic;
   dds_entity_t writer = 0;
@@ -174,7 +144,8 @@ int main(int argc, char** argv) {
       }
       Played p;
       p.topic = channel.topic;
-      if (!sertypes.count(type->ros_name)) sertypes[type->ros_name] = sertype_of(pp, *type);
+      if (!sertypes.count(type->ros_name))
+        sertypes[type->ros_name] = bag::sertype_of(pp, type->descriptor, type->ros_name);
       p.sertype = sertypes[type->ros_name];
       const dds_entity_t topic =
           context->topic(runtime::dds_topic_name(channel.topic), type->descriptor);

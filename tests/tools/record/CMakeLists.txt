@@ -4,7 +4,10 @@ if(NOT TARGET lookout-record)
   return()
 endif()
 lookout_add_gtests(record LIBS lookout_mcap lookout_bag_dds lookout_idl
-                   EXCEPT record_play_test.cpp)
+                   EXCEPT record_play_test.cpp recorder_component_test.cpp)
+# The Recorder component in one process with its publishers.
+lookout_add_gtest(record_recorder_component_test SOURCES recorder_component_test.cpp
+                  LIBS lookout_record_components lookout_runtime)
 
 # lookout record and lookout play as a user runs them, against raw DDS publishers and readers.
 lookout_add_gtest(record_play_test SOURCES record_play_test.cpp
