@@ -46,7 +46,7 @@ class Rig {
       params.insert({"port", std::to_string(camera.open_udp())});
     }
     // Generous: a loaded machine may be slow to answer, and nothing here waits on the clock.
-    params.insert({"reply_timeout", "0.5"});
+    params.insert({"reply_timeout", "2.0"});
     params.insert({"poll_period", "0.05"});
     params.insert({"state_rate", "20"});
     NodeOptions o;

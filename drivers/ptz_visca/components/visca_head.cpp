@@ -179,14 +179,16 @@ ViscaHead::ViscaHead(const runtime::NodeOptions& o) : Node(o) {
   error_pub_ = create_publisher<std_msgs::msg::String>("ptz/error", "default");
   command_sub_ = create_subscription<lookout_msgs::msg::PtzCommand>(
       "ptz/command", "default", [this](const lookout_msgs::msg::PtzCommand& c) { on_command(c); });
-  state_timer_ = create_timer(std::chrono::duration<double>(1.0 / d.state_rate_hz),
-                              [this] { publish_state(); });
+  // The camera I/O starts with the first tick, so a launch file's --check opens no port.
+  state_timer_ = create_timer(std::chrono::duration<double>(1.0 / d.state_rate_hz), [this] {
+    std::call_once(started_, [this] { thread_ = std::thread([this] { run(); }); });
+    publish_state();
+  });
   logger().info(
       "VISCA head on {}, camera {}: pan {} to {} deg, tilt {} to {} deg, zoom 1x to {}x, "
       "polled every {} s",
       transport_->describe(), h.address, h.pan_min_deg, h.pan_max_deg, h.tilt_min_deg,
       h.tilt_max_deg, h.max_zoom(), d.poll_period_s);
-  thread_ = std::thread([this] { run(); });
 }
 
 ViscaHead::~ViscaHead() {

@@ -12,7 +12,8 @@
 // head's pose comes from Pan-tiltPosInq and CAM_ZoomPosInq every poll_period. The state is
 // settled only when those answers show the head at the commanded pose (within the tolerances)
 // and stopped: both motions completed, or two answers in a row the same. All camera I/O runs on
-// the driver's own thread, so a slow or silent camera never holds up the executor.
+// the driver's own thread (started when the executor first runs the component), so a slow or
+// silent camera never holds up the executor.
 #pragma once
 
 #include <condition_variable>
@@ -123,6 +124,7 @@ class ViscaHead : public runtime::Node {
 
   // The I/O thread's own.
   std::unique_ptr<Transport> transport_;
+  std::once_flag started_;
   std::thread thread_;
   bool session_ = false;          // the reset was answered since the transport opened
   bool answering_ = true;         // false from a missed reply until the next one
