@@ -27,3 +27,13 @@ endif()
 
 # lookout record and lookout play (issue 26): tests/tools/record.
 add_subdirectory(record)
+
+# `lookout world map`, `lookout graph --map` and `lookout plan --map --graph --objects-file`
+# without a world (issue 24).
+if(TARGET lookout-graph AND TARGET lookout-plan AND TARGET lookout-world AND TARGET lookout-objects)
+  add_test(NAME tools_graph_from_map
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/graph_from_map_test.sh ${PROJECT_BINARY_DIR}/tools
+                   ${CMAKE_CURRENT_BINARY_DIR}/graph_from_map
+                   ${PROJECT_SOURCE_DIR}/launch_scripts/worlds ${Python3_EXECUTABLE})
+  set_tests_properties(tools_graph_from_map PROPERTIES TIMEOUT 300)
+endif()
