@@ -1,0 +1,201 @@
+// The planner component with a graph of its own (issue 24), in-process: from a graph file
+// (`graph_file`) or built from its map file (`build_graph_from_map`), without /nav_graph; the
+// robot's node is the graph's node nearest the pose on base/state; a bad graph file stops it at
+// start naming the file, line and key.
+#include "components/search/planner.hpp"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <set>
+
+#include "components/runtime/executor.hpp"
+#include "components/search/conversions.hpp"
+#include "planning/graph_file.hpp"
+
+using namespace lookout::runtime;
+using namespace std::chrono_literals;
+namespace fs = std::filesystem;
+
+namespace {
+
+// Two 4 x 3 m rooms side by side with a 1 m doorway, as a map_server map (0.05 m cells,
+// trinary PGM), and an objects file with one object.
+fs::path make_files() {
+  const fs::path dir =
+      fs::temp_directory_path() / ("planner_graph_test_" + std::to_string(getpid()));
+  fs::create_directories(dir);
+  const double res = 0.05;
+  const int w = 170, h = 70;  // origin (-0.25, -0.25): 8.5 x 3.5 m
+  std::ofstream pgm(dir / "map.pgm", std::ios::binary);
+  pgm << "P5\n" << w << " " << h << "\n255\n";
+  for (int row = 0; row < h; ++row)
+    for (int i = 0; i < w; ++i) {
+      const int j = h - 1 - row;
+      const double x = -0.25 + (i + 0.5) * res, y = -0.25 + (j + 0.5) * res;
+      const bool outer = x < 0 || y < 0 || x > 8 || y > 3;
+      const bool wall = x > 3.95 && x < 4.05 && (y < 1.0 || y > 2.0);
+      pgm.put(static_cast<char>(outer || wall ? 0 : 254));
+    }
+  pgm.close();
+  std::ofstream(dir / "map.yaml") << "image: map.pgm\nresolution: 0.05\norigin: [-0.25, -0.25, "
+                                     "0.0]\nnegate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.196\n";
+  std::ofstream(dir / "objects.yaml")
+      << "photo_dir: /usr/share/doc/opencv-doc/examples/data\nobjects:\n"
+         "  - {name: rice, width: 0.19, height: 0.13, depth: 0.07, photos: [box.png]}\n";
+  return dir;
+}
+
+NodeOptions planner_options(const std::shared_ptr<Context>& c,
+                            const std::map<std::string, std::string>& params) {
+  NodeOptions o;
+  o.context = c;
+  o.name = "planner";
+  o.class_name = "lookout::search::Planner";
+  o.where = {"test.launch.yaml", 7};
+  for (const auto& [k, v] : params) o.parameters[k] = ParameterOverride{YAML::Load(v), o.where};
+  return o;
+}
+
+struct Client {
+  explicit Client(const std::shared_ptr<Context>& c) {
+    NodeOptions o;
+    o.context = c;
+    o.name = "client";
+    node = std::make_shared<Node>(o);
+    plans = node->create_subscription<lookout_msgs::msg::ViewPlan>(
+        "/search/plan", QosProfile::latched(),
+        [this](const lookout_msgs::msg::ViewPlan& p) { plan_log.push_back(p); });
+    info =
+        node->create_publisher<sensor_msgs::msg::CameraInfo>("/camera/camera_info", "sensor_data");
+    frame = node->create_publisher<lookout_msgs::msg::CameraFrameInfo>("/camera/frame_info");
+    base = node->create_publisher<lookout_msgs::msg::BaseState>("/base/state");
+    request = node->create_publisher<lookout_msgs::msg::SearchRequest>("/planner/request");
+    map = node->create_publisher<nav_msgs::msg::OccupancyGrid>("/map", QosProfile::latched());
+  }
+
+  // A camera frame, the robot at (x, y) with a node id of another graph, and a request.
+  void ask(double x, double y) {
+    sensor_msgs::msg::CameraInfo ci;
+    ci.header.stamp.sec = 1;
+    ci.width = 320;
+    ci.height = 240;
+    ci.k[0] = 277.0;
+    info->publish(ci);
+    lookout_msgs::msg::CameraFrameInfo fi;
+    fi.header.stamp.sec = 1;
+    fi.ptz.zoom = fi.ptz.zoom_min = 1.0;
+    fi.ptz.zoom_max = 16.0;
+    fi.ptz.pan_min = -3.0;
+    fi.ptz.pan_max = 3.0;
+    fi.ptz.tilt_min = -0.5;
+    fi.ptz.tilt_max = 0.5;
+    fi.camera_height = 1.2;
+    frame->publish(fi);
+    lookout_msgs::msg::BaseState s;
+    s.node_id = 9999;
+    s.pose.x = x;
+    s.pose.y = y;
+    base->publish(s);
+    lookout_msgs::msg::SearchRequest r;
+    r.request_id = 5;
+    request->publish(r);
+  }
+
+  std::shared_ptr<Node> node;
+  std::shared_ptr<Subscription<lookout_msgs::msg::ViewPlan>> plans;
+  std::shared_ptr<Publisher<sensor_msgs::msg::CameraInfo>> info;
+  std::shared_ptr<Publisher<lookout_msgs::msg::CameraFrameInfo>> frame;
+  std::shared_ptr<Publisher<lookout_msgs::msg::BaseState>> base;
+  std::shared_ptr<Publisher<lookout_msgs::msg::SearchRequest>> request;
+  std::shared_ptr<Publisher<nav_msgs::msg::OccupancyGrid>> map;
+  std::vector<lookout_msgs::msg::ViewPlan> plan_log;
+};
+
+// Plans with `params` and returns the plan (request 5).
+lookout_msgs::msg::ViewPlan plan_with(const std::map<std::string, std::string>& params, double x,
+                                      double y, const fs::path& map_topic = {}) {
+  auto c = Context::create();
+  auto planner = std::make_shared<lookout::search::Planner>(planner_options(c, params));
+  Client client(c);
+  Executor ex(c);
+  ex.add_node(planner);
+  ex.add_node(client.node);
+  if (!map_topic.empty()) client.map->publish(lookout::search::load_map_file(map_topic));
+  client.ask(x, y);
+  EXPECT_TRUE(ex.spin_until([&] { return !client.plan_log.empty(); }, 30s));
+  return client.plan_log.empty() ? lookout_msgs::msg::ViewPlan{} : client.plan_log.back();
+}
+
+}  // namespace
+
+TEST(PlannerGraph, BuildsTheGraphFromItsMapFile) {
+  const fs::path dir = make_files();
+  const auto plan = plan_with({{"objects_file", (dir / "objects.yaml").string()},
+                               {"map_file", (dir / "map.yaml").string()},
+                               {"build_graph_from_map", "true"}},
+                              6.0, 1.5);
+  EXPECT_EQ(plan.error, "");
+  EXPECT_EQ(plan.request_id, 5u);
+  ASSERT_FALSE(plan.views.empty());
+  std::set<int> rooms;
+  for (const auto& v : plan.views) rooms.insert(v.room_id);
+  EXPECT_EQ(rooms.size(), 2u) << "both rooms of the built graph are searched";
+  // The robot stands in the right room: the plan starts there, at a node of the built graph.
+  const auto built = lookout::planning::graph_from_map(
+      lookout::search::to_native_grid(lookout::search::load_map_file(dir / "map.yaml")));
+  double x = -1;
+  for (const auto& n : built.graph.nodes)
+    if (n.id == plan.views.front().node_id) x = n.x;
+  EXPECT_GT(x, 4.0) << "the first view is at node " << plan.views.front().node_id;
+}
+
+TEST(PlannerGraph, BuildsTheGraphFromTheMapTopic) {
+  const fs::path dir = make_files();
+  const auto plan = plan_with(
+      {{"objects_file", (dir / "objects.yaml").string()}, {"build_graph_from_map", "true"}}, 1.0,
+      1.5, dir / "map.yaml");
+  EXPECT_EQ(plan.error, "");
+  ASSERT_FALSE(plan.views.empty());
+  std::set<int> rooms;
+  for (const auto& v : plan.views) rooms.insert(v.room_id);
+  EXPECT_EQ(rooms.size(), 2u);
+}
+
+TEST(PlannerGraph, ReadsAGraphFile) {
+  const fs::path dir = make_files();
+  lookout::planning::NavigationGraph g;
+  g.nodes = {{10, 1.0, 1.5, false},
+             {11, 3.0, 1.5, false},
+             {12, 4.0, 1.5, true},
+             {13, 5.0, 1.5, false},
+             {14, 7.0, 1.5, false}};
+  g.edges = {{10, 11}, {11, 12}, {12, 13}, {13, 14}};
+  lookout::planning::write_graph_file(dir / "graph.yaml", g, "five nodes");
+  const auto plan = plan_with({{"objects_file", (dir / "objects.yaml").string()},
+                               {"map_file", (dir / "map.yaml").string()},
+                               {"graph_file", (dir / "graph.yaml").string()}},
+                              1.2, 1.4);
+  EXPECT_EQ(plan.error, "");
+  ASSERT_FALSE(plan.views.empty());
+  EXPECT_EQ(plan.views.front().node_id, 10) << "the robot's nearest node";
+  for (const auto& v : plan.views) EXPECT_TRUE(v.node_id >= 10 && v.node_id <= 14) << v.node_id;
+}
+
+TEST(PlannerGraph, ABadGraphFileStopsItAtStart) {
+  const fs::path dir = make_files();
+  std::ofstream(dir / "bad.yaml") << "nodes:\n  - {id: 1, position: [1, 1]}\nedges: [[1, 2]]\n";
+  auto c = Context::create();
+  try {
+    lookout::search::Planner p(
+        planner_options(c, {{"objects_file", (dir / "objects.yaml").string()},
+                            {"graph_file", (dir / "bad.yaml").string()}}));
+    ADD_FAILURE() << "no error";
+  } catch (const std::exception& e) {
+    EXPECT_NE(std::string(e.what()).find("bad.yaml:3: edges[0]: node 2 does not exist"),
+              std::string::npos)
+        << e.what();
+  }
+}
