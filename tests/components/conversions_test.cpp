@@ -222,6 +222,63 @@ TEST(Conversions, MapServerFile) {
   std::filesystem::remove_all(dir);
 }
 
+// map_server's other modes: scale puts a grey between the thresholds in proportion (1..99), raw
+// takes the pixel as the value (above 100: unknown); another mode names the key.
+TEST(Conversions, MapServerModes) {
+  const auto dir = std::filesystem::temp_directory_path() / "lookout-map-mode-test";
+  std::filesystem::create_directories(dir);
+  cv::Mat img(1, 4, CV_8UC1);
+  img.at<uint8_t>(0, 0) = 0;
+  img.at<uint8_t>(0, 1) = 128;  // p = 0.498: between 0.196 and 0.65
+  img.at<uint8_t>(0, 2) = 254;
+  img.at<uint8_t>(0, 3) = 50;
+  ASSERT_TRUE(cv::imwrite((dir / "map.pgm").string(), img));
+  auto with_mode = [&](const std::string& mode) {
+    std::ofstream(dir / "map.yaml") << "image: map.pgm\nresolution: 0.1\norigin: [0, 0, 0]\n"
+                                       "occupied_thresh: 0.65\nfree_thresh: 0.196\nmode: "
+                                    << mode << "\n";
+    return load_map_file(dir / "map.yaml").data;
+  };
+  EXPECT_EQ(with_mode("trinary"), (std::vector<int8_t>{100, -1, 0, 100}));
+  const auto scale = with_mode("scale");
+  EXPECT_EQ(scale[0], 100);
+  EXPECT_EQ(scale[1], 1 + std::lround(98 * (127.0 / 255 - 0.196) / (0.65 - 0.196)));
+  EXPECT_EQ(scale[2], 0);
+  EXPECT_EQ(with_mode("raw"), (std::vector<int8_t>{0, -1, -1, 50}));
+  try {
+    with_mode("fancy");
+    ADD_FAILURE() << "mode fancy read";
+  } catch (const common::YamlError& e) {
+    EXPECT_NE(std::string(e.what()).find("map.yaml:6: mode: 'fancy' is not trinary, scale or raw"),
+              std::string::npos)
+        << e.what();
+  }
+  std::filesystem::remove_all(dir);
+}
+
+// The map on its own raster: the same cells, corner and resolution.
+TEST(Conversions, NativeGrid) {
+  nav_msgs::msg::OccupancyGrid m;
+  m.info.resolution = 0.05f;
+  m.info.width = 3;
+  m.info.height = 2;
+  m.info.origin.position.x = -1.0;
+  m.info.origin.position.y = 2.0;
+  m.info.origin.orientation.w = 1.0;
+  m.data = {0, 100, -1, 49, 50, 0};
+  const planning::OccupancyGrid g = to_native_grid(m);
+  ASSERT_EQ(g.width(), 3);
+  ASSERT_EQ(g.height(), 2);
+  EXPECT_DOUBLE_EQ(g.origin().x(), -1.0);
+  EXPECT_NEAR(g.centre(g.index(2, 1)).y(), 2.075, 1e-6);
+  using planning::CellState;
+  const std::vector<CellState> want = {CellState::kFree, CellState::kOccupied, CellState::kUnknown,
+                                       CellState::kFree, CellState::kOccupied, CellState::kFree};
+  for (std::size_t c = 0; c < g.size(); ++c) EXPECT_EQ(g.state(c), want[c]) << c;
+  m.data.pop_back();
+  EXPECT_THROW(to_native_grid(m), std::invalid_argument);
+}
+
 }  // namespace
 // Frames as vision reads them: bgr8 shared, the other encodings converted, and a frame that
 // breaks the rules a remote one is held to refused with the reason.
