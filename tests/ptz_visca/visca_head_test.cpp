@@ -291,3 +291,35 @@ TEST(ViscaHeadParameters, BadOnesFailEarlyNamingThem) {
   EXPECT_TRUE(contains(message({{"reply_timeout", "0"}}), "reply_timeout"));
   EXPECT_EQ(message({}), "no error");  // no camera there: the driver starts and keeps trying
 }
+
+TEST(ViscaHeadDevice, MissingSerialDeviceIsSaidOnceAndNoStateIsMadeUp) {
+  NodeOptions o;
+  o.context = Context::create();
+  o.name = "head";
+  o.class_name = "lookout::visca::ViscaHead";
+  o.where = {"test.launch.yaml", 11};
+  for (const auto& [k, v] : std::map<std::string, std::string>{
+           {"transport", "serial"}, {"device", "/nonexistent/ttyVISCA"}, {"state_rate", "20"}}) {
+    o.parameters[k] = ParameterOverride{YAML::Load(v), o.where};
+  }
+  auto head = ComponentRegistry::instance().create(o.class_name, o);
+  NodeOptions c;
+  c.context = o.context;
+  c.name = "client";
+  auto client = std::make_shared<Node>(c);
+  std::vector<std::string> errors;
+  int states = 0;
+  auto error_sub = client->create_subscription<std_msgs::msg::String>(
+      "/ptz/error", "default", [&](const std_msgs::msg::String& m) { errors.push_back(m.data); });
+  auto state_sub = client->create_subscription<PtzState>("/ptz/state", "default",
+                                                         [&](const PtzState&) { ++states; });
+  Executor ex(o.context);
+  ex.add_node(head);
+  ex.add_node(client);
+  ASSERT_TRUE(ex.spin_until([&] { return !errors.empty(); }, 30s));
+  EXPECT_TRUE(contains(errors[0], "/nonexistent/ttyVISCA")) << errors[0];
+  EXPECT_TRUE(contains(errors[0], "cannot open")) << errors[0];
+  ex.spin_until([] { return false; }, 2500ms);  // two more retries
+  EXPECT_EQ(errors.size(), 1u);
+  EXPECT_EQ(states, 0);
+}

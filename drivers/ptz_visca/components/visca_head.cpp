@@ -312,6 +312,7 @@ void ViscaHead::run() {
       if (!transport_->is_open()) {
         transport_->open();
         logger().info("opened {}", transport_->describe());
+        last_transport_error_.clear();
         session_ = false;
       }
       if (!session_) {
@@ -362,10 +363,15 @@ void ViscaHead::run() {
         }
       }
     } catch (const TransportError& e) {
-      logger().error("{}; retrying in {} s", e.what(), retry.count() / 1000.0);
-      {
+      // Said once while it lasts (a device unplugged fails the same way at every retry).
+      if (e.what() != last_transport_error_) {
+        logger().error("{}; retrying every {} s", e.what(), retry.count() / 1000.0);
+        last_transport_error_ = e.what();
         std::lock_guard lock(mutex_);
         errors_.push_back(std::string("PTZ head: ") + e.what());
+      }
+      {
+        std::lock_guard lock(mutex_);
         error_ = e.what();
         settled_ = false;
       }

@@ -137,7 +137,8 @@ class ViscaHead : public runtime::Node {
   bool zoom_done_ = false;
   std::optional<PanTiltPosition> last_pan_tilt_;  // the previous poll, for "stopped"
   std::optional<std::uint16_t> last_zoom_;
-  std::string last_refusal_;  // the last error reply published (mutex_)
+  std::string last_transport_error_;  // the last I/O failure said, until the port opens
+  std::string last_refusal_;          // the last error reply published (mutex_)
   runtime::RateLimitedLog bad_log_{5.0};
 };
 
