@@ -214,9 +214,19 @@ struct Builder {
   }
 
   // The segment between two cells keeps the robot's clearance and stays in rooms r0 or r1.
+  // A segment through a cell corner touches all four cells there, whichever way the grid walk
+  // breaks the tie: it is walked also shifted a hair to either side.
   bool clear_segment(std::size_t a, std::size_t b, int r0, int r1) const {
-    for (std::size_t c : map.traverse(map.centre(a), map.centre(b))) {
-      if (!nav[c] || (label[c] != r0 && label[c] != r1)) return false;
+    const Eigen::Vector2d pa = map.centre(a), pb = map.centre(b);
+    const Eigen::Vector2d d = pb - pa;
+    const double length = d.norm();
+    const Eigen::Vector2d side =
+        length > 0 ? Eigen::Vector2d(-d.y(), d.x()) * (1e-4 * map.resolution() / length)
+                   : Eigen::Vector2d(0, 0);
+    for (const Eigen::Vector2d& shift : {Eigen::Vector2d(0, 0), side, Eigen::Vector2d(-side)}) {
+      for (std::size_t c : map.traverse(pa + shift, pb + shift)) {
+        if (!nav[c] || (label[c] != r0 && label[c] != r1)) return false;
+      }
     }
     return true;
   }

@@ -139,7 +139,8 @@ void check_world(const sim::World& world, const std::string& name) {
 
 TEST(GraphFromMapWorlds, ShippedWorlds) {
   const fs::path worlds = fs::path(LOOKOUT_SOURCE_DIR_DEFAULT) / "launch_scripts" / "worlds";
-  for (const char* name : {"three_rooms", "office_room", "occluded_room", "eval_office"})
+  for (const char* name :
+       {"three_rooms", "office_room", "occluded_room", "eval_office", "eval_wall"})
     check_world(sim::load_world(worlds / (std::string(name) + ".yaml")), name);
 }
 
