@@ -44,6 +44,11 @@ class GridSight final : public RoomSight {
     }
   }
 
+  // The cell's far corner: an object anywhere in the cell is at most that far.
+  double reach(std::size_t node, std::size_t /*object*/, std::size_t c) const override {
+    return (centres_[c] - node_positions_[node]).norm() + options_.cell_size * std::sqrt(0.5);
+  }
+
   std::vector<Shot> shots(std::size_t node, double /*pan*/,
                           const std::vector<ObjectCellPair>& pairs) const override {
     const Eigen::Vector2d origin = node_positions_[node];

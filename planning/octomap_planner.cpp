@@ -477,6 +477,15 @@ class OctoMapSight final : public RoomSight {
       if (sees(a, candidate_pan(dir, n_dir), elig_[c][object], object)) directions.push_back(dir);
   }
 
+  // The farthest of the cell's locations with room for the object, from the node's camera.
+  double reach(std::size_t node, std::size_t object, std::size_t c) const override {
+    const std::size_t a = local_[node];
+    double r = 0.0;
+    for (std::size_t b : elig_[c][object])
+      r = std::max(r, static_cast<double>(sight_[a][b].distance));
+    return r;
+  }
+
   // Tilts from the covered locations' real heights; each pair goes to every tilt seeing part of
   // it, and the tilt seeing the most pairs is the view's level one.
   std::vector<Shot> shots(std::size_t node, double pan,

@@ -12,8 +12,27 @@ ViewPlan::ViewPlan(std::vector<std::string> object_names, std::vector<View> view
       index_(object_names_.size()) {
   for (std::size_t v = 0; v < views_.size(); ++v) {
     auto& objs = views_[v].objects;
-    std::sort(objs.begin(), objs.end());
-    objs.erase(std::unique(objs.begin(), objs.end()), objs.end());
+    auto& reach = views_[v].reach;
+    if (!reach.empty() && reach.size() != objs.size())
+      throw std::invalid_argument("view plan: view " + std::to_string(v) + " has " +
+                                  std::to_string(reach.size()) + " reaches for " +
+                                  std::to_string(objs.size()) + " objects");
+    // Ascending and unique, each object with the farthest of its reaches.
+    std::vector<std::pair<int, double>> entries;
+    for (std::size_t k = 0; k < objs.size(); ++k)
+      entries.push_back({objs[k], reach.empty() ? 0.0 : reach[k]});
+    std::sort(entries.begin(), entries.end());
+    objs.clear();
+    std::vector<double> merged;
+    for (const auto& [o, r] : entries) {
+      if (!objs.empty() && objs.back() == o) {
+        merged.back() = std::max(merged.back(), r);
+        continue;
+      }
+      objs.push_back(o);
+      merged.push_back(r);
+    }
+    if (!reach.empty()) reach = std::move(merged);
     for (int o : objs) {
       if (o < 0 || static_cast<std::size_t>(o) >= index_.size())
         throw std::out_of_range("view plan: view " + std::to_string(v) + " names object " +
@@ -57,7 +76,11 @@ RemovalResult ViewPlan::remove_object(int object) {
   RemovalResult result;
   for (std::size_t v : index_[object]) {
     auto& objs = views_[v].objects;
-    objs.erase(std::remove(objs.begin(), objs.end(), object), objs.end());
+    const auto at = std::find(objs.begin(), objs.end(), object);
+    if (at == objs.end()) continue;
+    auto& reach = views_[v].reach;
+    if (!reach.empty()) reach.erase(reach.begin() + (at - objs.begin()));
+    objs.erase(at);
     result.touched.push_back(v);
     if (objs.empty() && !dropped_[v]) {
       dropped_[v] = true;

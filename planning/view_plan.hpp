@@ -19,6 +19,10 @@ struct View {
   bool tilt_view = false;
   // Object indices (into ViewPlan::object_names) to search for, ascending.
   std::vector<int> objects;
+  // Per entry of `objects`: the farthest of that object's planned locations from the camera,
+  // metres (2.1.3: the view looks for it only that far; its farther locations are other views').
+  // Empty when the planner bounds no distance (the exhaustive one).
+  std::vector<double> reach;
   // The (object, cell) pairs the view was planned to cover.
   std::vector<ObjectCellPair> pairs;
 };

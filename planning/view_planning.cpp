@@ -201,9 +201,9 @@ ViewPlan plan_rooms(const PlanSetup& setup, const std::vector<ObjectModel>& obje
         for (std::size_t q : shot.pairs) {
           v.pairs.push_back(in_plan(pairs[q]));
           v.objects.push_back(pairs[q].object);
+          v.reach.push_back(
+              sight->reach(cand.node, static_cast<std::size_t>(pairs[q].object), pairs[q].cell));
         }
-        std::sort(v.objects.begin(), v.objects.end());
-        v.objects.erase(std::unique(v.objects.begin(), v.objects.end()), v.objects.end());
         if (v.tilt_view) ++st.tilt_views;
         at_node.push_back(std::move(v));
       }

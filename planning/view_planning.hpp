@@ -103,6 +103,8 @@ class RoomSight {
   // (object, c), and may set `bearing` to the pair's bearing from the node (offered_direction).
   virtual void seen_in(std::size_t node, std::size_t object, std::size_t c,
                        std::vector<int>& directions, std::optional<double>& bearing) const = 0;
+  // How far from `node`'s camera (object, c) can lie, metres: the farthest of its locations.
+  virtual double reach(std::size_t node, std::size_t object, std::size_t c) const = 0;
   // The camera stops of the view from `node` at `pan` chosen for `pairs`, in the order to take.
   virtual std::vector<Shot> shots(std::size_t node, double pan,
                                   const std::vector<ObjectCellPair>& pairs) const = 0;

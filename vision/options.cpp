@@ -115,6 +115,8 @@ void VisionOptions::validate() const {
   require_range("recognition_max_outline_image_area", recognition_max_outline_image_area, 0.01,
                 1e4);
   require_range("recognition_max_aspect_change", recognition_max_aspect_change, 1.0, 100.0);
+  if (planned_reach_factor != 0.0)
+    require_range("planned_reach_factor", planned_reach_factor, 1.0, 100.0);
   if (recognition_max_distance_ratio != 0.0) {
     require_range("recognition_max_distance_ratio", recognition_max_distance_ratio, 1.0, 100.0);
   }
@@ -293,6 +295,7 @@ VisionOptions load_vision_options(const std::filesystem::path& path) {
       {"recognition_max_outline_image_area", r.real(o.recognition_max_outline_image_area)},
       {"recognition_max_aspect_change", r.real(o.recognition_max_aspect_change)},
       {"recognition_max_distance_ratio", r.real(o.recognition_max_distance_ratio)},
+      {"planned_reach_factor", r.real(o.planned_reach_factor)},
       {"sift_distance_min_inliers", r.integer(o.sift_distance_min_inliers)},
       {"floor_max_bottom_m", r.real(o.floor_max_bottom_m)},
       {"floor_max_distance_change", r.real(o.floor_max_distance_change)}};

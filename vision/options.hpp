@@ -321,6 +321,12 @@ struct VisionOptions {
   // (docs/EVALUATION.md, "The pose refined, objects on the floor"). 0: off.
   double floor_max_bottom_m = 0.3;
   double floor_max_distance_change = 0.5;
+  // The paper's distance interval (2.1.3) at look time: a view is planned to find an object only
+  // as far as its planned locations reach (the view's reach for it); a hypothesis of the first
+  // step whose distance estimate is more than this many times that reach is not followed, as its
+  // farther locations are other views'. The factor is the estimates' error the recognition check
+  // allows (recognition_max_distance_ratio); not tuned. 0: every hypothesis followed.
+  double planned_reach_factor = 3.0;
   // Beyond the paper, for speed: the three-step search describes a frame by SIFT from the frame's
   // own resolution (a quarter of the cost of Lowe's doubled image, extract_sift) for its distance
   // estimates and recognition; the doubled frame is described too only when the coarse one does

@@ -1,6 +1,7 @@
 #include "vision/visual_search.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <map>
 #include <memory>
 #include <stdexcept>
@@ -46,13 +47,15 @@ const char* to_string(Decision d) {
       return "to_confirm";
     case Decision::Unconfirmed:
       return "unconfirmed";
+    case Decision::BeyondReach:
+      return "beyond_reach";
   }
   return "?";
 }
 
 VisualSearch::VisualSearch(const ObjectDatabase& database, std::vector<std::string> objects,
                            const CameraState& view, const RobotPose& robot, VisionOptions options,
-                           CameraMount mount)
+                           CameraMount mount, std::vector<double> reach)
     : db_(database),
       options_(std::move(options)),
       camera_model_(options_),
@@ -63,9 +66,13 @@ VisualSearch::VisualSearch(const ObjectDatabase& database, std::vector<std::stri
   first.request.camera = view;
   first.request.camera.zoom = camera_model_.clamp_zoom(view.zoom);
   first.request.step = SearchStep::Initial;
-  for (const auto& name : objects) {
-    db_.get(name);  // throws when unknown
-    first.objects.push_back({name, std::nullopt, std::nullopt});
+  if (!reach.empty() && reach.size() != objects.size())
+    throw std::invalid_argument("visual search: " + std::to_string(reach.size()) + " reaches for " +
+                                std::to_string(objects.size()) + " objects");
+  for (std::size_t k = 0; k < objects.size(); ++k) {
+    db_.get(objects[k]);  // throws when unknown
+    const double r = reach.empty() || !std::isfinite(reach[k]) ? 0.0 : std::max(reach[k], 0.0);
+    first.objects.push_back({objects[k], std::nullopt, std::nullopt, r});
   }
   if (!first.objects.empty()) push_request(std::move(first));
 }
@@ -412,6 +419,13 @@ void VisualSearch::process(const Frame& frame) {
     }
     t.final_zoom = zf.magnification;
     t.distance = d;
+    if (task.request.step == SearchStep::Initial && o.reach > 0.0 &&
+        options_.planned_reach_factor > 0.0 &&
+        d.distance_m > options_.planned_reach_factor * o.reach) {
+      t.decision = Decision::BeyondReach;
+      transitions_.push_back(t);
+      continue;
+    }
     if (zc * options_.recognition_skip_factor >= zf.magnification) {
       t.decision = Decision::RecognizeNow;
       transitions_.push_back(t);

@@ -76,6 +76,8 @@ enum class Decision {
   // the zoom that fits it, and reported only when that frame recognizes it where this one did.
   ToConfirm,
   Unconfirmed,  // the confirming frame did not recognize it, or put it elsewhere
+  // The first step's estimate puts it beyond the view's reach for it (planned_reach_factor).
+  BeyondReach,
 };
 const char* to_string(Decision decision);
 
@@ -111,9 +113,11 @@ class VisualSearch {
   // `view` is the camera direction of the view (zoom normally 1); `database` must outlive the
   // search. Throws std::invalid_argument on invalid options, std::out_of_range on an object
   // missing from the database.
+  // `reach`, when not empty, gives per object how far the view was planned to find it (metres;
+  // 0 or less: unbounded); it must then have one entry per object.
   VisualSearch(const ObjectDatabase& database, std::vector<std::string> objects,
                const CameraState& view, const RobotPose& robot, VisionOptions options = {},
-               CameraMount mount = {});
+               CameraMount mount = {}, std::vector<double> reach = {});
 
   // The request to answer next; nullopt when the search of this view is over.
   std::optional<CameraRequest> next_request() const;
@@ -135,6 +139,7 @@ class VisualSearch {
     std::optional<DistanceEstimate> previous;  // the estimate that led here
     // A recognition from few inliers that this frame is to confirm (confirm_rough_recognitions).
     std::optional<FoundObject> unconfirmed;
+    double reach = 0.0;  // how far the view was planned to find it (first step); 0: unbounded
   };
   struct Task {
     CameraRequest request;

@@ -47,9 +47,6 @@ Planner::Planner(const runtime::NodeOptions& o) : Node(o) {
   options_.cover_free_cells = declare_parameter<bool>(
       "cover_free_cells", options_.cover_free_cells,
       {"grid planner: also cover free cells, not only occupied ones (objects on open floor)"});
-  options_.fewest_objects_per_view = declare_parameter<bool>(
-      "fewest_objects_per_view", options_.fewest_objects_per_view,
-      {"give each object's pairs to as few of the chosen views as cover them"});
   options_.tilt_at_final_zoom = declare_parameter<bool>(
       "tilt_at_final_zoom", options_.tilt_at_final_zoom,
       {"octomap planner: a location counts only if the head's tilt range holds it in the frame "
@@ -461,6 +458,7 @@ void Planner::publish_plan(const std::string& why) {
     pv.pan = v.pan;
     pv.tilt = v.tilt;
     for (int o : v.objects) pv.objects.push_back(plan.object_names()[static_cast<std::size_t>(o)]);
+    pv.reach = v.reach;
     pv.covered_pairs = static_cast<uint32_t>(v.pairs.size());
     using PV = lookout_msgs::msg::PlannedView;
     // A searched view stays done even when a later find leaves it with nothing to look for.

@@ -363,8 +363,12 @@ void SearchManager::look(const lookout_msgs::msg::PlannedView& view) {
   req->pan = wrap(view.pan - heading);
   req->tilt = view.tilt;
   req->node_id = view.node_id;
-  for (const auto& o : view.objects) {
-    if (std::find(sought_.begin(), sought_.end(), o) != sought_.end()) req->objects.push_back(o);
+  const bool bounded = view.reach.size() == view.objects.size();
+  for (std::size_t k = 0; k < view.objects.size(); ++k) {
+    const auto& o = view.objects[k];
+    if (std::find(sought_.begin(), sought_.end(), o) == sought_.end()) continue;
+    req->objects.push_back(o);
+    if (bounded) req->reach.push_back(view.reach[k]);
   }
   current_view_ = view;
   state_ = State::kLooking;

@@ -237,6 +237,10 @@ void Vision::on_look(const lookout_msgs::msg::LookRequest& request) {
     if (!db_.find(name)) return reply_failed("unknown object '" + name + "'");
   }
   if (request.objects.empty()) return reply_failed("no objects to look for");
+  if (!request.reach.empty() && request.reach.size() != request.objects.size()) {
+    logger().warn("view {}: {} reaches for {} objects; looking without the plan's distances",
+                  request.view_id, request.reach.size(), request.objects.size());
+  }
   if (!std::isfinite(request.pan) || !std::isfinite(request.tilt)) {
     return reply_failed("pan and tilt must be finite");
   }
@@ -356,7 +360,9 @@ void Vision::try_process() {
       mount.position_m.z() = info.camera_height > 0 ? info.camera_height : camera_.mount_height_m;
       a.search = std::make_unique<vision::VisualSearch>(
           db_, a.request.objects, vision::CameraState{a.request.pan, a.request.tilt, 1.0}, robot,
-          camera_options(), mount);
+          camera_options(), mount,
+          a.request.reach.size() == a.request.objects.size() ? a.request.reach
+                                                             : std::vector<double>{});
     }
     const auto request = a.search->next_request();
     const auto step = request ? request->step : vision::SearchStep::Initial;

@@ -88,5 +88,51 @@ TEST(ViewPlanTest, RemovalFromARealPlanKeepsOtherObjectsCovered) {
   EXPECT_EQ(large_cells.size(), gp.grid.occupied_cells().size());
 }
 
+TEST(ViewPlanTest, EachObjectKeepsItsReachThroughSortingAndRemoval) {
+  View a = view(1, {2, 0, 2});
+  a.reach = {1.5, 3.0, 2.5};  // object 2 twice: the farther reach stays
+  View b = view(2, {1, 0});
+  b.reach = {4.0, 0.5};
+  ViewPlan plan({"book", "cup", "robot"}, {a, b});
+  EXPECT_EQ(plan.views()[0].objects, (std::vector<int>{0, 2}));
+  EXPECT_EQ(plan.views()[0].reach, (std::vector<double>{3.0, 2.5}));
+  EXPECT_EQ(plan.views()[1].reach, (std::vector<double>{0.5, 4.0}));
+  plan.remove_object("book");
+  EXPECT_EQ(plan.views()[0].objects, (std::vector<int>{2}));
+  EXPECT_EQ(plan.views()[0].reach, (std::vector<double>{2.5}));
+  EXPECT_EQ(plan.views()[1].reach, (std::vector<double>{4.0}));
+  View bad = view(1, {0, 1});
+  bad.reach = {1.0};
+  EXPECT_THROW(ViewPlan({"book", "cup"}, {bad}), std::invalid_argument);
+}
+
+TEST(ViewPlanTest, APlannedViewReachesItsObjectsPairsAndNoFarther) {
+  using testing::node;
+  PlanningProblem p;
+  p.map = testing::polygon({{0, 0}, {8, 0}, {8, 4}, {0, 4}});
+  p.graph.nodes = {node(15, 2, 2), node(18, 6, 2)};
+  p.graph.edges = {{15, 18}};
+  p.objects = {testing::object_in("large", 0.5, 10.0), testing::object_in("small", 0.2, 3.0)};
+  const GridPlan gp = plan_views(p);
+  const PlannerOptions options;
+  ASSERT_FALSE(gp.plan.views().empty());
+  for (const View& v : gp.plan.views()) {
+    ASSERT_EQ(v.reach.size(), v.objects.size());
+    const Eigen::Vector2d at = v.node_id == 15 ? Eigen::Vector2d(2, 2) : Eigen::Vector2d(6, 2);
+    for (std::size_t k = 0; k < v.objects.size(); ++k) {
+      const int o = v.objects[k];
+      // Every planned cell of the object lies within the reach, which is no farther than the
+      // object's distance interval allows (plus the cell's half diagonal).
+      for (const auto& pair : v.pairs) {
+        if (pair.object != o) continue;
+        EXPECT_LE((gp.grid.centre(pair.cell) - at).norm(), v.reach[k] + 1e-9);
+      }
+      EXPECT_LE(v.reach[k], gp.constraints[static_cast<std::size_t>(o)].max_distance() +
+                                options.cell_size * std::sqrt(0.5) + 1e-9);
+      EXPECT_GT(v.reach[k], 0.0);
+    }
+  }
+}
+
 }  // namespace
 }  // namespace lookout::planning

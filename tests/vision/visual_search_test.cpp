@@ -154,6 +154,39 @@ TEST_F(Search, FarObjectGoesThroughTheMiddleStep) {
   EXPECT_NEAR(s.found()[0].distance.distance_m, 1.0, 0.1);
 }
 
+TEST_F(Search, AHypothesisFarBeyondTheViewsReachIsNotFollowed) {
+  // The carton at 3 m: its first frame's estimate is about 3 m.
+  const cv::Mat far = box_at(3.0, 1.0);
+  {
+    // Planned to be found within 0.5 m from here: 3 m is more than planned_reach_factor (3)
+    // times that, so the view's other locations are left to the views that cover them.
+    VisualSearch s(*db_, {"box"}, {}, {}, options_, {}, {0.5});
+    s.process({far, {0, 0, 1}});
+    EXPECT_EQ(decisions(s, 0), std::vector<Decision>{Decision::BeyondReach});
+    EXPECT_TRUE(s.done());
+  }
+  {
+    // Planned within 2 m: 3 m is within the estimate's error, the hypothesis is followed.
+    VisualSearch s(*db_, {"box"}, {}, {}, options_, {}, {2.0});
+    s.process({far, {0, 0, 1}});
+    ASSERT_EQ(decisions(s, 0).size(), 1u);
+    EXPECT_NE(decisions(s, 0)[0], Decision::BeyondReach);
+    EXPECT_FALSE(s.done());
+  }
+  {
+    // No reach (the exhaustive planner's views), or the check off: followed.
+    VisualSearch unbounded(*db_, {"box"}, {}, {}, options_, {}, {0.0});
+    unbounded.process({far, {0, 0, 1}});
+    EXPECT_NE(decisions(unbounded, 0)[0], Decision::BeyondReach);
+    options_.planned_reach_factor = 0.0;
+    VisualSearch off(*db_, {"box"}, {}, {}, options_, {}, {0.5});
+    off.process({far, {0, 0, 1}});
+    EXPECT_NE(decisions(off, 0)[0], Decision::BeyondReach);
+  }
+  EXPECT_THROW(VisualSearch(*db_, {"box"}, {}, {}, options_, {}, {1.0, 2.0}),
+               std::invalid_argument);
+}
+
 TEST_F(Search, MiddleFrameOfAnObjectLargerThanTrainedIsMeasuredBySift) {
   // The composite gives the carton fewer inliers than an adequate distance needs; the
   // confirming frame that asks for is tested on its own below.
