@@ -168,6 +168,16 @@ class FakeNav2 {
         timeout);
     return found;
   }
+  // Until the bridge reports the robot at (x, y): it has the pose (a node goal's heading
+  // depends on it).
+  bool wait_pose(double x, double y) {
+    return spin_until(
+        [&] {
+          std::lock_guard l(mutex_);
+          return !base_.empty() && base_.back().pose.x == x && base_.back().pose.y == y;
+        },
+        30s);
+  }
   std::size_t goal_poses() {
     std::lock_guard l(mutex_);
     return poses_.size();
@@ -209,6 +219,7 @@ TEST(Nav2BridgeDds, GoalsSucceedAbortAndTimeOutAsTheSimulatorsBaseReportsThem) {
   nav2.publish_graph();
   nav2.publish_pose(0.05, -0.02, 0.0);               // at node 0
   nav2.set_status(0, GoalStatus::STATUS_SUCCEEDED);  // an old goal, before the bridge's
+  ASSERT_TRUE(nav2.wait_pose(0.05, -0.02)) << bridge.err();
 
   // Success: node 1 is at (2, 0), straight ahead; the pose says where it is, the status when.
   uint32_t id = 0;
