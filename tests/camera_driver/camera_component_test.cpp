@@ -160,3 +160,18 @@ TEST(CameraDriverComponent, AFileEndsAndTheDriverStopsOrLoops) {
     ex.remove_node(camera);
   }
 }
+
+TEST(CameraDriverComponent, ALiveSourceThatIsNotThereIsRetriedNotFatal) {
+  // A camera may come after the driver (plugged in, a stream starting): it starts and retries
+  // (logged as "cannot open V4L2 device ...; retrying every 0.05 s") until it is destroyed.
+  auto c = Context::create();
+  auto camera = std::make_shared<CameraDriver>(
+      camera_options(c, {{"source", "/dev/video_lookout_none"}, {"reconnect_delay", "0.05"}}));
+  Executor ex(c);
+  ex.add_node(camera);
+  ex.spin_until([] { return false; }, 500ms);  // some attempts
+  EXPECT_FALSE(camera->finished());
+  EXPECT_EQ(camera->frames_published(), 0u);
+  ex.remove_node(camera);
+  camera.reset();  // stops the retrying thread
+}
