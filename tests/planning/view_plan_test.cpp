@@ -17,6 +17,17 @@ View view(int node, std::vector<int> objects) {
   return v;
 }
 
+// An 8 x 4 m room seen from nodes 15 (2, 2) and 18 (6, 2), a large and a small object.
+PlanningProblem two_node_room() {
+  using testing::node;
+  PlanningProblem p;
+  p.map = testing::polygon({{0, 0}, {8, 0}, {8, 4}, {0, 4}});
+  p.graph.nodes = {node(15, 2, 2), node(18, 6, 2)};
+  p.graph.edges = {{15, 18}};
+  p.objects = {testing::object_in("large", 0.5, 10.0), testing::object_in("small", 0.2, 3.0)};
+  return p;
+}
+
 TEST(ViewPlanTest, RemovingAnObjectDropsOnlyViewsLeftEmpty) {
   ViewPlan plan({"book", "cup", "robot"},
                 {view(1, {0, 1}), view(1, {1}), view(2, {2}), view(3, {1, 2}), view(3, {0})});
@@ -57,13 +68,7 @@ TEST(ViewPlanTest, RemovalWorkIsTheNumberOfViewsHoldingTheObject) {
 }
 
 TEST(ViewPlanTest, RemovalFromARealPlanKeepsOtherObjectsCovered) {
-  using testing::node;
-  PlanningProblem p;
-  p.map = testing::polygon({{0, 0}, {8, 0}, {8, 4}, {0, 4}});
-  p.graph.nodes = {node(15, 2, 2), node(18, 6, 2)};
-  p.graph.edges = {{15, 18}};
-  p.objects = {testing::object_in("large", 0.5, 10.0), testing::object_in("small", 0.2, 3.0)};
-  GridPlan gp = plan_views(p);
+  GridPlan gp = plan_views(two_node_room());
   ViewPlan& plan = gp.plan;
   const std::vector<View> before = plan.views();
   const auto holding = plan.views_with(1);
@@ -107,13 +112,7 @@ TEST(ViewPlanTest, EachObjectKeepsItsReachThroughSortingAndRemoval) {
 }
 
 TEST(ViewPlanTest, APlannedViewReachesItsObjectsPairsAndNoFarther) {
-  using testing::node;
-  PlanningProblem p;
-  p.map = testing::polygon({{0, 0}, {8, 0}, {8, 4}, {0, 4}});
-  p.graph.nodes = {node(15, 2, 2), node(18, 6, 2)};
-  p.graph.edges = {{15, 18}};
-  p.objects = {testing::object_in("large", 0.5, 10.0), testing::object_in("small", 0.2, 3.0)};
-  const GridPlan gp = plan_views(p);
+  const GridPlan gp = plan_views(two_node_room());
   const PlannerOptions options;
   ASSERT_FALSE(gp.plan.views().empty());
   for (const View& v : gp.plan.views()) {
