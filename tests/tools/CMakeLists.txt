@@ -30,7 +30,8 @@ add_subdirectory(record)
 
 # `lookout world map`, `lookout graph --map` and `lookout plan --map --graph --objects-file`
 # without a world (issue 24).
-if(TARGET lookout-graph AND TARGET lookout-plan AND TARGET lookout-world AND TARGET lookout-objects)
+if(TARGET lookout-graph AND TARGET lookout-plan AND TARGET lookout-world AND TARGET lookout-objects
+   AND TARGET lookout-octomap)
   add_test(NAME tools_graph_from_map
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/graph_from_map_test.sh ${PROJECT_BINARY_DIR}/tools
                    ${CMAKE_CURRENT_BINARY_DIR}/graph_from_map

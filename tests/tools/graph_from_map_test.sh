@@ -85,4 +85,12 @@ rc=0
 [[ $rc -eq 1 ]] || fail "bad graph exited $rc"
 grep -Eq "bad.yaml:[0-9]+: edges\[0\]: node 99999 does not exist" "$work/err.txt" ||
   fail "bad graph: $(cat "$work/err.txt")"
+# lookout octomap --evaluate on a built graph: the true coverage is measured from its nodes.
+"$tools/lookout" world map --world "$worlds/occluded_room.yaml" --out "$work/occ.yaml" > /dev/null
+"$tools/lookout" graph --map "$work/occ.yaml" --out "$work/occ_graph.yaml" > /dev/null
+"$tools/lookout" octomap --world "$worlds/occluded_room.yaml" --evaluate --map "$work/occ.yaml" \
+  --graph "$work/occ_graph.yaml" --resolution 0.1 --step 2 > "$work/eval.txt" ||
+  fail "lookout octomap --evaluate --graph: $(cat "$work/eval.txt")"
+awk '$1 == "octomap" && $2 > 0 { found = 1 } END { exit !found }' "$work/eval.txt" ||
+  fail "octomap --evaluate --graph: no octomap row with views: $(cat "$work/eval.txt")"
 echo "lookout world map, lookout graph --map and lookout plan --graph: ok"

@@ -100,13 +100,19 @@ Sight sight(const sim::WorldRayCaster& caster, const Eigen::Vector3d& camera,
 
 CoverageResult true_coverage(const sim::World& world, const planning::ViewPlan& plan,
                              const std::vector<planning::ObjectModel>& objects,
-                             const planning::PlannerOptions& options, double spacing) {
+                             const planning::PlannerOptions& options, double spacing,
+                             const planning::NavigationGraph* graph) {
   const sim::WorldRayCaster caster(world);
   const auto constraints = planning::compute_constraints(objects, options);
   const auto locations = true_locations(world, options, spacing);
   std::unordered_map<int, Eigen::Vector3d> camera;
-  for (const auto& n : world.graph.nodes)
-    camera[n.id] = {n.position.x(), n.position.y(), options.camera_height};
+  // The cameras stand at the nodes of the graph the plan was made on: the world's, or another.
+  if (graph) {
+    for (const auto& n : graph->nodes) camera[n.id] = {n.x, n.y, options.camera_height};
+  } else {
+    for (const auto& n : world.graph.nodes)
+      camera[n.id] = {n.position.x(), n.position.y(), options.camera_height};
+  }
   // Index of each plan object among `objects`, by name.
   std::vector<int> plan_object(objects.size(), -1);
   for (std::size_t o = 0; o < objects.size(); ++o)

@@ -73,8 +73,11 @@ struct CoverageResult {
   }
 };
 
+// `graph`: the graph the plan was made on when it is not the world's (a graph file, or one built
+// from a map): the cameras stand at its nodes.
 CoverageResult true_coverage(const sim::World& world, const planning::ViewPlan& plan,
                              const std::vector<planning::ObjectModel>& objects,
-                             const planning::PlannerOptions& options, double spacing = 0.05);
+                             const planning::PlannerOptions& options, double spacing = 0.05,
+                             const planning::NavigationGraph* graph = nullptr);
 
 }  // namespace lookout::tools

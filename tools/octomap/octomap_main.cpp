@@ -154,7 +154,8 @@ int main(int argc, char** argv) {
       const auto p0 = std::chrono::steady_clock::now();
       const planning::ViewPlan plan = p->plan(problem);
       const double ms = since(p0) * 1e3;
-      const auto c = tools::true_coverage(world, plan, problem.objects, options);
+      const auto c =
+          tools::true_coverage(world, plan, problem.objects, options, 0.05, &problem.graph);
       const std::string name = p == &grid_free ? "grid+free_cells" : p->name();
       print_coverage(name.c_str(), c, ms);
     }
