@@ -6,6 +6,7 @@
 
 #include "common/yaml_reader.hpp"
 #include "components/runtime/registry.hpp"
+#include "drivers/image_message.hpp"
 
 namespace lookout::drivers::camera {
 namespace {
@@ -316,16 +317,7 @@ void CameraDriver::publish(const Frame& frame) {
   const cv::Mat& pixels = frame.image;  // BGR 8-bit at the calibration's size
   auto image = std::make_unique<sensor_msgs::msg::Image>();
   image->header = header;
-  image->width = static_cast<uint32_t>(pixels.cols);
-  image->height = static_cast<uint32_t>(pixels.rows);
-  image->encoding = "bgr8";  // what vision wraps without a copy
-  image->step = static_cast<uint32_t>(pixels.cols * pixels.elemSize());
-  image->data.resize(static_cast<std::size_t>(image->step) * image->height);
-  for (int r = 0; r < pixels.rows; ++r) {
-    const uint8_t* src = pixels.ptr<uint8_t>(r);
-    std::copy(src, src + image->step,
-              image->data.data() + static_cast<std::size_t>(r) * image->step);
-  }
+  fill_image(pixels, "bgr8", *image);  // what vision wraps without a copy
 
   // The infos go first: a consumer that gets the image can already pair it by stamp.
   frame_info_pub_->publish(std::move(info));

@@ -11,6 +11,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "components/runtime/registry.hpp"
+#include "drivers/image_message.hpp"
 #include "drivers/sim/components/messages.hpp"
 #include "drivers/sim/ground_truth.hpp"
 #include "drivers/sim/octomap_builder.hpp"
@@ -238,9 +239,6 @@ void Simulator::capture_locked() {
 
   auto image = std::make_unique<sensor_msgs::msg::Image>();
   image->header = header;
-  image->width = static_cast<uint32_t>(frame.cols);
-  image->height = static_cast<uint32_t>(frame.rows);
-  image->encoding = image_encoding_;
   image->is_bigendian = 0;
   // Rendered BGR, given as a camera of this encoding would (for the vision's conversions).
   static const std::map<std::string, int> kConversions = {{"rgb8", cv::COLOR_BGR2RGB},
@@ -251,13 +249,7 @@ void Simulator::capture_locked() {
   if (const auto c = kConversions.find(image_encoding_); c != kConversions.end()) {
     cv::cvtColor(frame, pixels, c->second);
   }
-  image->step = static_cast<uint32_t>(pixels.cols * pixels.elemSize());
-  image->data.resize(static_cast<std::size_t>(image->step) * image->height);
-  for (int r = 0; r < pixels.rows; ++r) {
-    const uint8_t* src = pixels.ptr<uint8_t>(r);
-    std::copy(src, src + image->step,
-              image->data.data() + static_cast<std::size_t>(r) * image->step);
-  }
+  drivers::fill_image(pixels, image_encoding_, *image);
 
   // The info goes first: a consumer that gets the image can already pair it by stamp.
   frame_info_pub_->publish(std::move(info));
