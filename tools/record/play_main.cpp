@@ -216,7 +216,10 @@ int main(int argc, char** argv) {
     for (const auto& [id, p] : played) log->info("{}: {} message(s)", p.topic, p.count);
     log->info("played {} message(s) from {}", total, o.file);
     // Reliable and latched samples reach the subscribers before the writers go.
-    for (const auto& [id, p] : played) dds_wait_for_acks(p.writer, DDS_SECS(10));
+    // (Not when stopped by a signal: then it ends at once.)
+    if (context->ok()) {
+      for (const auto& [id, p] : played) dds_wait_for_acks(p.writer, DDS_SECS(10));
+    }
     return 0;
   } catch (const mcap::McapError& e) {
     log->error("{}", e.what());

@@ -3,6 +3,7 @@
 #include <dds/ddsi/ddsi_serdata.h>
 
 #include <chrono>
+#include <filesystem>
 
 #include "components/runtime/registry.hpp"
 #include "idl/type_registry.hpp"
@@ -35,13 +36,14 @@ Recorder::Recorder(const runtime::NodeOptions& options) : Node(options) {
       declare_parameter<double>("chunk_size", 4096.0, {"KiB a chunk holds", 1.0, 1048576.0});
   queue_limit_ = static_cast<std::size_t>(declare_parameter<double>(
       "queue", 256.0, {"messages waiting to be written before more are dropped", 1.0, 1e6}));
-  try {
-    writer_ = std::make_unique<mcap::Writer>(
-        out_, mcap::WriterOptions{"ros2", "lookout Recorder",
-                                  static_cast<std::size_t>(chunk_kb * 1024.0)});
-  } catch (const mcap::McapError& e) {
-    reject_parameter("out", e.what());
+  // The file is created when the component runs, not here: `lookout_container --check`
+  // constructs components, and must not truncate a recording.
+  const std::filesystem::path parent = std::filesystem::path(out_).parent_path();
+  if (!parent.empty() && !std::filesystem::is_directory(parent)) {
+    reject_parameter("out", "the folder " + parent.string() + " does not exist");
   }
+  writer_options_ =
+      mcap::WriterOptions{"ros2", "lookout Recorder", static_cast<std::size_t>(chunk_kb * 1024.0)};
   discovery_ = dds_create_reader(context()->participant(), DDS_BUILTIN_TOPIC_DCPSPUBLICATION,
                                  nullptr, nullptr);
   runtime::check_dds(discovery_, "creating the discovery reader");
@@ -59,13 +61,14 @@ Recorder::~Recorder() {
   }
   cv_.notify_all();
   if (thread_.joinable()) thread_.join();
+  dds_delete(discovery_);
+  if (!writer_) return;  // it never ran: no file
   try {
     writer_->close();
     logger().info("wrote {} message(s) to {} ({} dropped)", written_.load(), out_, dropped_.load());
   } catch (const std::exception& e) {
     logger().error("{}", e.what());
   }
-  dds_delete(discovery_);
 }
 
 template <class T>
@@ -95,6 +98,19 @@ void Recorder::subscribe(const std::string& topic, uint16_t channel,
 }
 
 void Recorder::discover() {
+  {
+    std::lock_guard lock(mutex_);
+    if (full_) return;
+    if (!writer_) {
+      try {
+        writer_ = std::make_unique<mcap::Writer>(out_, writer_options_);
+      } catch (const mcap::McapError& e) {
+        logger().error("not recording: {}", e.what());
+        full_ = true;
+        return;
+      }
+    }
+  }
   const std::set<std::string> wanted(topics_.begin(), topics_.end());
   // Its own process's publishers too: they are where the zero-copy messages come from.
   for (const auto& [topic, t] : bag::discover(discovery_)) {
@@ -175,7 +191,8 @@ void Recorder::write_loop() {
       }
     }
     try {
-      if (writer_->chunk_open() && Clock::now() - chunk_opened > std::chrono::seconds(1)) {
+      if (writer_ && writer_->chunk_open() &&
+          Clock::now() - chunk_opened > std::chrono::seconds(1)) {
         writer_->flush_chunk();
       }
     } catch (const std::exception& e) {

@@ -49,7 +49,8 @@ class Recorder : public runtime::Node {
   std::string out_;
   double max_size_mb_ = 0;
   std::size_t queue_limit_ = 0;
-  std::unique_ptr<mcap::Writer> writer_;  // used by the writer thread once it runs
+  mcap::WriterOptions writer_options_;
+  std::unique_ptr<mcap::Writer> writer_;  // made at the first discovery; under mutex_
   dds_entity_t discovery_ = 0;
   std::map<std::string, uint16_t> schemas_;
   std::set<std::string> recorded_, skipped_;

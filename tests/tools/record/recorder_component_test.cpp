@@ -139,6 +139,16 @@ TEST(RecorderComponent, RecordsItsOwnProcessZeroCopy) {
   EXPECT_EQ(maps, 1);
 }
 
+// lookout_container --check constructs components: that must not truncate a recording.
+TEST(RecorderComponent, ConstructedButNeverRunItWritesNoFile) {
+  lookout::testing::TempDir dir("lookout-recorder-check-test");
+  const std::string file = (dir / "kept.mcap").string();
+  lookout::testing::write_file(file, "an earlier recording");
+  auto c = runtime::Context::create();
+  { record::Recorder recorder(recorder_options(c, {{"out", file}})); }
+  EXPECT_EQ(lookout::testing::read_file(file), "an earlier recording");
+}
+
 TEST(RecorderComponent, WithoutAFileItIsAParameterError) {
   auto c = runtime::Context::create();
   EXPECT_THROW(record::Recorder(recorder_options(c, {})), runtime::ParameterError);
