@@ -66,6 +66,10 @@ Planner::Planner(const runtime::NodeOptions& o) : Node(o) {
   }
   if (!graph_file.empty()) build_graph_ = false;
   own_graph_ = !graph_file.empty() || build_graph_;
+  // A graph of its own is published for the base driver (the Nav2 bridge turns node goals into
+  // poses with it) and the report, as a robot's graph on /nav_graph would be.
+  if (own_graph_)
+    graph_pub_ = create_publisher<lookout_msgs::msg::NavGraph>("nav_graph", "latched");
   catalogue_ = vision::load_objects_file(objects_file);
   // Files fail at start: a bad map or OctoMap file stops the launch with its error.
   if (!map_file.empty()) {
@@ -83,6 +87,7 @@ Planner::Planner(const runtime::NodeOptions& o) : Node(o) {
     have_graph_ = true;
     logger().info("graph from {}: {} nodes, {} edges", graph_file, problem_.graph.nodes.size(),
                   problem_.graph.edges.size());
+    publish_own_graph();
   }
   if (!octomap_file.empty()) octree_ = planning::load_octomap(octomap_file);
   plan_pub_ =
@@ -145,12 +150,42 @@ void Planner::build_graph(const nav_msgs::msg::OccupancyGrid& map, const std::st
   const std::size_t rooms = planning::split_rooms(index).rooms.size();
   problem_.graph = built.graph;
   have_graph_ = true;
+  publish_own_graph();
   logger().info(
       "graph built from {}: {} nodes ({} doors), {} edges, {} rooms (spacing {:.2f} m, robot "
       "radius {:.2f} m, door width {:.2f} m)",
       from, built.graph.nodes.size(), built.doors, built.graph.edges.size(), rooms,
       graph_options_.spacing, graph_options_.robot_radius, graph_options_.door_width);
   locate_robot();
+}
+
+void Planner::publish_own_graph() {
+  const planning::GraphIndex index(problem_.graph);
+  planning::RoomSegmentation rooms;
+  try {
+    rooms = planning::split_rooms(index);
+  } catch (const std::invalid_argument&) {
+    rooms.room_of_node.assign(index.size(), -1);  // every node a door: no rooms
+  }
+  lookout_msgs::msg::NavGraph g;
+  g.header.frame_id = "map";
+  for (std::size_t i = 0; i < index.size(); ++i) {
+    const planning::NavigationNode& n = index.node(i);
+    lookout_msgs::msg::NavNode m;
+    m.id = n.id;
+    m.x = n.x;
+    m.y = n.y;
+    m.is_door = n.is_door;
+    m.room_id = rooms.room_of_node[i];
+    g.nodes.push_back(m);
+  }
+  for (const auto& e : problem_.graph.edges) {
+    lookout_msgs::msg::NavEdge m;
+    m.source = e.from;
+    m.target = e.to;
+    g.edges.push_back(m);
+  }
+  graph_pub_->publish(g);
 }
 
 void Planner::locate_robot() {
@@ -228,6 +263,13 @@ void Planner::describe_camera() {
   if (!camera_info_ || !frame_info_ ||
       camera_info_->header.stamp.sec != frame_info_->header.stamp.sec ||
       camera_info_->header.stamp.nanosec != frame_info_->header.stamp.nanosec) {
+    return;
+  }
+  // A camera driver that has no head state yet sends a fixed camera (one zoom, no pan or tilt):
+  // no plan for the head, so wait for a frame taken with the head's state.
+  if (const auto& h = frame_info_->ptz;
+      h.zoom_min == h.zoom_max && h.pan_min == h.pan_max && h.tilt_min == h.tilt_max) {
+    frame_info_.reset();
     return;
   }
   try {

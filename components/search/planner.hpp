@@ -69,6 +69,8 @@ class Planner : public runtime::Node {
   void build_graph(const nav_msgs::msg::OccupancyGrid& map, const std::string& from);
   // With the mutex held: robot_node_ from robot_pose_ on a graph of the planner's own.
   void locate_robot();
+  // The graph of its own on nav_graph (latched), with each node's room.
+  void publish_own_graph();
   void on_octomap(const octomap_msgs::msg::Octomap& map);
   void on_camera_info(const sensor_msgs::msg::CameraInfo& camera);
   void on_frame_info(const lookout_msgs::msg::CameraFrameInfo& frame);
@@ -116,6 +118,7 @@ class Planner : public runtime::Node {
   int robot_node_ = -1;
   bool have_plan_ = false;
   std::shared_ptr<runtime::Publisher<lookout_msgs::msg::ViewPlan>> plan_pub_;
+  std::shared_ptr<runtime::Publisher<lookout_msgs::msg::NavGraph>> graph_pub_;  // own graph only
   std::vector<std::shared_ptr<runtime::Executable>> subscriptions_;
 };
 

@@ -74,3 +74,26 @@ if(TARGET lookout_search_components AND TARGET lookout-world)
                              LOOKOUT_WORLD_TOOL="$<TARGET_FILE:lookout-world>")
   add_dependencies(integration_generated_world_test lookout_container lookout-world)
 endif()
+
+# launch_scripts/robot.launch.yaml: its files and parameters check (--check), and a search on it
+# with the real drivers against emulators: the VISCA emulator over UDP, the camera on an
+# opencv-doc video, a Nav2 that always arrives (fake_nav2.hpp). About a minute.
+if(TARGET lookout_search_components AND TARGET lookout_camera_components
+   AND TARGET lookout_ptz_visca_components AND TARGET lookout_nav2_bridge_components)
+  lookout_add_cli_test(robot_launch_check
+                       COMMAND lookout_container ${PROJECT_SOURCE_DIR}/launch_scripts/robot.launch.yaml
+                               --check
+                       LABELS integration OUTPUT "launch file is valid: 6 component")
+  if(TARGET lookout-world AND TARGET lookout-search)  # visca_emulator: tests/ptz_visca, later
+    lookout_add_gtest(integration_robot_launch_test SOURCES robot_launch_test.cpp
+                      LIBS lookout_runtime nlohmann_json::nlohmann_json TIMEOUT 600
+                      LABELS integration)
+    target_compile_definitions(integration_robot_launch_test PRIVATE ${tools_defs}
+                               LOOKOUT_SOURCE_DIR_PATH="${PROJECT_SOURCE_DIR}"
+                               LOOKOUT_WORLD_TOOL="$<TARGET_FILE:lookout-world>"
+                               LOOKOUT_SEARCH_TOOL="$<TARGET_FILE:lookout-search>"
+                               VISCA_EMULATOR="$<TARGET_FILE:visca_emulator>")
+    add_dependencies(integration_robot_launch_test lookout_container lookout-world lookout-search
+                     visca_emulator)
+  endif()
+endif()
