@@ -97,12 +97,11 @@ TEST(RobotLaunch, SearchRunsOnTheRealDriversAgainstEmulators) {
   ChildProcess mapper({LOOKOUT_WORLD_TOOL, "map", "--world",
                        kSource + "/launch_scripts/worlds/office_room.yaml", "--out", map});
   ASSERT_EQ(mapper.wait(120s), 0) << mapper.err();
-  // One object, so vision trains one and the plan is short.
+  // One large object (office_room's robot), so vision trains one and few views see it all.
   const std::string objects = (dir / "objects.yaml").string();
   write_file(objects,
              "photo_dir: /usr/share/doc/opencv-doc/examples/data\nobjects:\n"
-             "  - {name: cup, width: 0.10, height: 0.14, depth: 0.10,\n"
-             "     photos: [{file: fruits.jpg, crop: [86, 0, 340, 480]}]}\n");
+             "  - {name: robot, width: 0.55, height: 0.63, depth: 0.50, photos: [ml.png]}\n");
 
   ChildProcess emulator({VISCA_EMULATOR, "--udp", "0"});
   const int port = port_of(emulator);
@@ -143,7 +142,8 @@ TEST(RobotLaunch, SearchRunsOnTheRealDriversAgainstEmulators) {
            std::string("head.reply_timeout:=2.0"),
            "planner.map_file:=" + map,
            "planner.objects_file:=" + objects,
-           // Few views: one per (object, cell) pair, four pan directions.
+           // Few views: nodes 2 m apart, one view per (object, cell) pair, four pan directions.
+           std::string("planner.graph_spacing:=2.0"),
            std::string("planner.views_per_pair:=1"),
            std::string("planner.pan_directions:=4"),
            "vision.objects_file:=" + objects,
@@ -163,7 +163,7 @@ TEST(RobotLaunch, SearchRunsOnTheRealDriversAgainstEmulators) {
   ASSERT_GT(probe->remote_subscription_count(), 0u) << container.err();
 
   // As a user would: lookout search follows the search to its end (exit 0 found or not).
-  ChildProcess search({LOOKOUT_SEARCH_TOOL, "--objects", "cup", "--timeout", "600"});
+  ChildProcess search({LOOKOUT_SEARCH_TOOL, "--objects", "robot", "--timeout", "600"});
   const auto searched = search.wait(700s);
   ASSERT_TRUE(searched) << "lookout search did not end\n" << search.out() << container.err();
   EXPECT_EQ(*searched, 0) << search.out() << search.err() << container.err();
