@@ -275,3 +275,37 @@ TEST(Launch, ShippedSearchLaunchFilesShareTheirParameters) {
   EXPECT_EQ(two.processes().size(), 2u);
   EXPECT_FALSE(one.components[1].parameters.empty());
 }
+
+// The robot's launch file searches as the simulated one does: the planner's, vision's and the
+// search manager's parameters from search.params.yaml are the same in both (robot.launch.yaml
+// sets its own files and drivers, not the search's tuning).
+TEST(Launch, RobotLaunchFileSharesTheSearchParameters) {
+  const char* source = std::getenv("LOOKOUT_SOURCE_DIR");  // CTest sets it
+  if (source == nullptr) GTEST_SKIP() << "LOOKOUT_SOURCE_DIR is not set (run through ctest)";
+  const std::string dir = std::string(source) + "/launch_scripts/";
+  const auto sim = load_launch_file(dir + "sim_search.launch.yaml");
+  const auto robot = load_launch_file(dir + "robot.launch.yaml");
+  const YAML::Node shared = YAML::LoadFile(dir + "search.params.yaml");
+  auto component = [](const LaunchDescription& d, const std::string& name) {
+    for (const auto& c : d.components) {
+      if (c.name == name) return &c;
+    }
+    return static_cast<const ComponentSpec*>(nullptr);
+  };
+  int compared = 0;
+  for (const auto& section : shared) {
+    const std::string name = section.first.as<std::string>();
+    const ComponentSpec* a = component(sim, name);
+    const ComponentSpec* b = component(robot, name);
+    ASSERT_TRUE(a && b) << name;
+    EXPECT_EQ(a->class_name, b->class_name);
+    for (const auto& kv : section.second) {
+      const std::string key = kv.first.as<std::string>();
+      ASSERT_TRUE(a->parameters.count(key) && b->parameters.count(key)) << name << "." << key;
+      EXPECT_EQ(YAML::Dump(a->parameters.at(key).value), YAML::Dump(b->parameters.at(key).value))
+          << name << "." << key;
+      ++compared;
+    }
+  }
+  EXPECT_GT(compared, 0);
+}
