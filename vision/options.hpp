@@ -322,11 +322,14 @@ struct VisionOptions {
   double floor_max_bottom_m = 0.3;
   double floor_max_distance_change = 0.5;
   // The paper's distance interval (2.1.3) at look time: a view is planned to find an object only
-  // as far as its planned locations reach (the view's reach for it); a hypothesis of the first
-  // step whose distance estimate is more than this many times that reach is not followed, as its
-  // farther locations are other views'. The factor is the estimates' error the recognition check
-  // allows (recognition_max_distance_ratio); not tuned. 0: every hypothesis followed.
-  double planned_reach_factor = 3.0;
+  // as far as its planned locations reach (the view's reach for it); with a factor f > 0, a
+  // hypothesis of the first step whose distance estimate is more than f times that reach is not
+  // followed, as its farther locations are other views'. Off (0) by default: with f = 3 (the
+  // estimates' error the recognition check allows) the planned search took 14% less robot time
+  // on test seeds 1060-1069 but found 53 of 57 coverable objects instead of 57 of 58, as it no
+  // longer found objects from beyond the planned range where their own views saw them poorly
+  // (docs/EVALUATION.md, "The view's reach").
+  double planned_reach_factor = 0.0;
   // Beyond the paper, for speed: the three-step search describes a frame by SIFT from the frame's
   // own resolution (a quarter of the cost of Lowe's doubled image, extract_sift) for its distance
   // estimates and recognition; the doubled frame is described too only when the coarse one does

@@ -157,6 +157,7 @@ TEST_F(Search, FarObjectGoesThroughTheMiddleStep) {
 TEST_F(Search, AHypothesisFarBeyondTheViewsReachIsNotFollowed) {
   // The carton at 3 m: its first frame's estimate is about 3 m.
   const cv::Mat far = box_at(3.0, 1.0);
+  options_.planned_reach_factor = 3.0;
   {
     // Planned to be found within 0.5 m from here: 3 m is more than planned_reach_factor (3)
     // times that, so the view's other locations are left to the views that cover them.
@@ -174,7 +175,7 @@ TEST_F(Search, AHypothesisFarBeyondTheViewsReachIsNotFollowed) {
     EXPECT_FALSE(s.done());
   }
   {
-    // No reach (the exhaustive planner's views), or the check off: followed.
+    // No reach (the exhaustive planner's views), or the check off (the default): followed.
     VisualSearch unbounded(*db_, {"box"}, {}, {}, options_, {}, {0.0});
     unbounded.process({far, {0, 0, 1}});
     EXPECT_NE(decisions(unbounded, 0)[0], Decision::BeyondReach);
