@@ -147,6 +147,9 @@ TEST(RobotLaunch, SearchRunsOnTheRealDriversAgainstEmulators) {
            std::string("planner.views_per_pair:=1"),
            std::string("planner.pan_directions:=4"),
            "vision.objects_file:=" + objects,
+           // A settled frame may be late on a loaded machine (sanitizers): a view that timed out
+           // would be no view searched.
+           std::string("vision.view_timeout:=30.0"),
            "search.objects_file:=" + objects,
            "search.run_dir:=" + run.path().string(),
            std::string("search.shutdown_when_done:=true"),
