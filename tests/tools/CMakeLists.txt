@@ -5,6 +5,15 @@ if(TARGET lookout-detect AND TARGET lookout-train)
                    ${CMAKE_CURRENT_BINARY_DIR}/vision_tools)
   set_tests_properties(tools_vision_detect_recognize PROPERTIES TIMEOUT 300)
 endif()
+# lookout detect / recognize on frames of an MCAP recording (--mcap --topic --index, issue 26).
+if(TARGET lookout-detect AND TARGET lookout-train AND TARGET lookout_bag_dds)
+  lookout_add_gtest(tools_vision_mcap_test SOURCES vision_mcap_test.cpp
+                    LIBS lookout_mcap lookout_bag_dds lookout_runtime lookout_idl lookout_vision
+                         nlohmann_json::nlohmann_json)
+  target_compile_definitions(tools_vision_mcap_test PRIVATE
+                             LOOKOUT_TOOLS_DIR="${PROJECT_BINARY_DIR}/tools")
+  add_dependencies(tools_vision_mcap_test lookout-detect lookout-recognize lookout-train)
+endif()
 
 # `lookout world generate` (issue 23): bad arguments exit 2, good ones write the world and its
 # objects file, deterministically (the generator library's own tests are in tests/sim).

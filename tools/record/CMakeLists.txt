@@ -6,6 +6,10 @@ target_link_libraries(lookout_mcap PUBLIC spdlog::spdlog)
 add_library(lookout_bag_dds STATIC bag_dds.cpp)
 target_link_libraries(lookout_bag_dds PUBLIC lookout_runtime PRIVATE yaml-cpp)
 
+# A recorded frame read back (lookout detect and recognize --mcap).
+add_library(lookout_bag_image STATIC bag_image.cpp)
+target_link_libraries(lookout_bag_image PUBLIC lookout_runtime PRIVATE lookout_mcap lookout_bag_dds)
+
 add_executable(lookout-record record_main.cpp)
 target_link_libraries(lookout-record PRIVATE lookout_mcap lookout_bag_dds lookout_runtime)
 add_executable(lookout-play play_main.cpp)

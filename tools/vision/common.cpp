@@ -3,19 +3,27 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include <cerrno>
+#include <cstdlib>
 #include <fstream>
 #include <iostream>
 #include <stdexcept>
 
+#include "components/search/conversions.hpp"
 #include "tools/cli.hpp"
+#include "tools/record/bag_image.hpp"
 
 namespace lookout::tools {
 
 VisionToolArgs parse_vision_args(int argc, char** argv, const std::string& tool) {
   auto usage = [&](const std::string& error) {
-    std::cerr << "lookout " << tool << ": " << error << "\nusage: lookout " << tool
-              << " --db DIR --image FILE [--objects A,B] [--hfov DEG] [--json OUT] [--png OUT]\n"
-              << "  --hfov: horizontal field of view of the camera at 1x, degrees\n";
+    std::cerr
+        << "lookout " << tool << ": " << error << "\nusage: lookout " << tool
+        << " --db DIR (--image FILE | --mcap FILE --topic TOPIC [--index N]) [--objects A,B]"
+        << " [--hfov DEG] [--json OUT] [--png OUT]\n"
+        << "  --mcap, --topic, --index: the N-th (0-based, default 0) sensor_msgs/Image message\n"
+        << "    on TOPIC of a recording (lookout record) instead of an image file\n"
+        << "  --hfov: horizontal field of view of the camera at 1x, degrees\n";
     std::exit(error == "help" ? 0 : 2);
   };
   VisionToolArgs a;
@@ -28,6 +36,18 @@ VisionToolArgs parse_vision_args(int argc, char** argv, const std::string& tool)
       a.db = value;
     } else if (key == "--image") {
       a.image = value;
+    } else if (key == "--mcap") {
+      a.mcap = value;
+    } else if (key == "--topic") {
+      a.topic = value;
+    } else if (key == "--index") {
+      char* end = nullptr;
+      errno = 0;
+      const unsigned long long v = std::strtoull(value.c_str(), &end, 10);
+      if (value.empty() || value[0] == '-' || *end != '\0' || errno != 0) {
+        usage("--index needs a message number (0, 1, ...)");
+      }
+      a.index = static_cast<std::size_t>(v);
     } else if (key == "--json") {
       a.json = value;
     } else if (key == "--png") {
@@ -43,7 +63,12 @@ VisionToolArgs parse_vision_args(int argc, char** argv, const std::string& tool)
       usage("unknown option " + key);
     }
   }
-  if (a.db.empty() || a.image.empty()) usage("--db and --image are required");
+  if (a.db.empty()) usage("--db is required");
+  if (a.image.empty() && a.mcap.empty()) usage("--image or --mcap is required");
+  if (!a.image.empty() && !a.mcap.empty()) usage("--image and --mcap exclude each other");
+  if (!a.mcap.empty() && a.topic.empty()) usage("--mcap needs --topic");
+  if (a.mcap.empty() && (!a.topic.empty() || a.index != 0))
+    usage("--topic and --index need --mcap");
   return a;
 }
 
@@ -52,8 +77,22 @@ VisionInput load_vision_input(const VisionToolArgs& args) {
   in.db = vision::ObjectDatabase::load(args.db);
   if (args.hfov_deg) in.options.hfov_at_1x_deg = *args.hfov_deg;
   in.options.validate();
-  cv::Mat image = cv::imread(args.image, cv::IMREAD_COLOR);
-  if (image.empty()) throw std::runtime_error(args.image + ": not an image OpenCV can read");
+  cv::Mat image;
+  if (args.mcap.empty()) {
+    image = cv::imread(args.image, cv::IMREAD_COLOR);
+    if (image.empty()) throw std::runtime_error(args.image + ": not an image OpenCV can read");
+    in.source = args.image;
+  } else {
+    const auto frame = bag::read_recorded_image(args.mcap, args.topic, args.index);
+    in.source = args.mcap + " " + frame.topic + " [" + std::to_string(args.index) + "]";
+    try {
+      image = search::to_bgr(frame.image).clone();  // to_bgr may share the message's buffer
+    } catch (const std::invalid_argument& e) {
+      throw std::runtime_error(in.source + ": " + frame.image.encoding + " " +
+                               std::to_string(frame.image.width) + "x" +
+                               std::to_string(frame.image.height) + " image: " + e.what());
+    }
+  }
   const cv::Size size(in.options.image_width_px, in.options.image_height_px);
   if (image.size() != size) cv::resize(image, image, size, 0, 0, cv::INTER_AREA);
   in.image = image;

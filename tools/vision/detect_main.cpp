@@ -3,7 +3,8 @@
 // neighbours) with scores, the distance estimated from the vote matrix and from SIFT, and what
 // the three-step search decides; then the zoom windows (after reduction and sharing).
 //
-//   lookout detect --db DIR --image FILE [--objects A,B] [--hfov DEG] [--json OUT] [--png OUT]
+//   lookout detect --db DIR (--image FILE | --mcap FILE --topic T [--index N]) [--objects A,B]
+//   [--hfov DEG] [--json OUT] [--png OUT]
 //
 // JSON (units in the field names): {image, width_px, height_px, hfov_deg, objects: [{name,
 // threshold, vote_matrix: {rows, cols, cell_px, max_similarity}, hypotheses: [{x_px, y_px,
@@ -37,7 +38,7 @@ int main(int argc, char** argv) {
     search.process(vision::Frame{in.image, vision::CameraState{0, 0, 1}});
 
     nlohmann::json j;
-    j["image"] = args.image;
+    j["image"] = in.source;
     j["width_px"] = in.image.cols;
     j["height_px"] = in.image.rows;
     j["hfov_deg"] = in.options.hfov_at_1x_deg;

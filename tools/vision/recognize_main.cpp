@@ -2,7 +2,8 @@
 // check, the matched features against the object's training features (found at 5%), the SIFT
 // distance, and the object's outline when the geometric check is on.
 //
-//   lookout recognize --db DIR --image FILE [--objects A,B] [--hfov DEG] [--json OUT] [--png OUT]
+//   lookout recognize --db DIR (--image FILE | --mcap FILE --topic T [--index N]) [--objects A,B]
+//   [--hfov DEG] [--json OUT] [--png OUT]
 //
 // JSON (units in the field names): {image, objects: [{name, found, sanity_passed,
 // sanity_similarity, matched_features, training_features, fraction, distance_sift_m, x_px,
@@ -27,7 +28,7 @@ int main(int argc, char** argv) {
     const vision::CameraModel camera(in.options);
     const vision::SiftFeatures features = vision::extract_sift(in.image);
     nlohmann::json j;
-    j["image"] = args.image;
+    j["image"] = in.source;
     cv::Mat png = in.image.clone();
     for (std::size_t k = 0; k < in.objects.size(); ++k) {
       const auto& model = in.db.get(in.objects[k]);
