@@ -85,7 +85,7 @@ TEST(DashboardProcess, ShowsLatchedAndLiveTopicsAndSurvivesBadSamples) {
   lookout_msgs::msg::ViewPlan plan;
   plan.request_id = 1;
   plan.planner = "grid";
-  plan.views = {{0, 1, 0, 0.3, 0.0, {"book", "cup"}, 4, 0}};
+  plan.views = {{0, 1, 0, 0.3, 0.0, {"book", "cup"}, {}, 4, 0}};
   plan_pub->publish(plan);
   found_pub->publish(found("book", 1.0));
   found_pub->publish(found("cup", 2.0));
