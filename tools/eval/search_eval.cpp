@@ -32,8 +32,10 @@ void classify_misses(const std::filesystem::path& run_dir, const nlohmann::json&
     const sim::World world = sim::load_world(world_file);
     const planning::PlannerOptions options = sim::planner_options(world, planner);
     // The objects as the search's planner knew them: the objects file the world names.
-    const planning::PlanningProblem problem = planning_problem(
-        world, ProblemSources{world_file.string(), "", world.objects_file, {}}, options.cell_size);
+    ProblemSources sources;
+    sources.world = world_file.string();
+    sources.objects_file = world.objects_file;
+    const planning::PlanningProblem problem = planning_problem(world, sources, options.cell_size);
     const auto constraints = planning::compute_constraints(problem.objects, options);
     const sim::WorldRayCaster caster(world, /*include_objects=*/true);
     for (auto& o : r.placed) {
