@@ -4,7 +4,8 @@ find_package(GTest REQUIRED)
 include(GoogleTest)
 
 set(LOOKOUT_LOOPBACK_CONFIG ${PROJECT_SOURCE_DIR}/config/cyclonedds_loopback.xml)
-set_property(GLOBAL PROPERTY LOOKOUT_NEXT_DOMAIN_ID 100)
+# Tests take 20..230; 0..19 stay free for searches and evaluations run by hand beside CTest.
+set_property(GLOBAL PROPERTY LOOKOUT_NEXT_DOMAIN_ID 20)
 
 # Returns a domain id no other test uses (Cyclone allows 0..230).
 function(lookout_allocate_domain_id out_var)
