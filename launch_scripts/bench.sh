@@ -6,7 +6,7 @@ root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 "$root/launch_scripts/setup.sh"
 build_dir=${LOOKOUT_BUILD_DIR:-$root/build}
 export CYCLONEDDS_URI=${CYCLONEDDS_URI:-file://$root/config/cyclonedds_loopback.xml}
-export LOOKOUT_DOMAIN_ID=${LOOKOUT_DOMAIN_ID:-42}
+export LOOKOUT_DOMAIN_ID=${LOOKOUT_DOMAIN_ID:-19}
 echo "== bench_transport"
 "$build_dir/tests/bench/bench_transport" --count 1000
 for b in "$build_dir"/tests/*/bench_* "$build_dir"/tests/*/*_benchmark; do
