@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <map>
+#include <numbers>
 #include <set>
 #include <stdexcept>
 
@@ -266,6 +268,42 @@ double route_finish_seconds(const GraphIndex& graph, const std::vector<RoomJob>&
     route.push_back(static_cast<std::size_t>(it - jobs.begin()));
   }
   return finish_of(travel, jobs, 0, robot.ready_seconds, route);
+}
+
+std::vector<RoomJob> room_jobs(const ViewPlan& plan, const GraphIndex& graph,
+                               const SearchTimeModel& model) {
+  std::vector<RoomJob> jobs;
+  std::map<int, std::size_t> job_of_room;
+  // Where the head and base were after the room's previous view.
+  std::map<int, const View*> previous;
+  for (std::size_t v : plan.active_views()) {
+    const View& view = plan.views()[v];
+    if (!graph.contains(view.node_id)) {
+      throw std::invalid_argument("room jobs: a view of room " + std::to_string(view.room) +
+                                  " is at node " + std::to_string(view.node_id) +
+                                  ", which is not in the graph");
+    }
+    const std::size_t at = graph.index_of(view.node_id);
+    auto [it, added] = job_of_room.try_emplace(view.room, jobs.size());
+    if (added) jobs.push_back({view.room, at, at, 0.0});
+    RoomJob& job = jobs[it->second];
+    double seconds = model.processing_per_object_s * static_cast<double>(view.objects.size());
+    if (const auto p = previous.find(view.room); p != previous.end()) {
+      const View& last = *p->second;
+      if (last.node_id != view.node_id) {
+        // A node the room's previous one cannot reach is skipped by the robot: no drive.
+        const double metres = graph.path_distances(job.exit)[at];
+        if (std::isfinite(metres)) seconds += metres / model.base_speed;
+      }
+      const double turn = std::abs(std::remainder(view.pan - last.pan, 2.0 * std::numbers::pi));
+      seconds +=
+          std::max(turn / model.pan_speed, std::abs(view.tilt - last.tilt) / model.tilt_speed);
+    }
+    previous[view.room] = &view;
+    job.exit = at;
+    job.search_seconds += seconds;
+  }
+  return jobs;
 }
 
 const char* to_string(AllocationRule rule) {

@@ -12,10 +12,12 @@
 #pragma once
 
 #include <cstddef>
+#include <numbers>
 #include <string>
 #include <vector>
 
 #include "planning/map.hpp"
+#include "planning/view_plan.hpp"
 
 namespace lookout::planning {
 
@@ -65,6 +67,22 @@ RoomAllocation allocate_rooms(const GraphIndex& graph, const std::vector<RoomJob
 // +infinity if a room is unreachable. Throws std::invalid_argument on a room not in `jobs`.
 double route_finish_seconds(const GraphIndex& graph, const std::vector<RoomJob>& jobs,
                             const RobotStart& robot, const std::vector<int>& rooms, double speed);
+
+// What a room's search costs in robot time, as the simulator models it (its defaults): the
+// processing of each image, per object sought in it (paper 4.5), head turns and drives between
+// the room's nodes. Zoom frames are not in a plan, so they are not counted.
+struct SearchTimeModel {
+  double processing_per_object_s = 2.0;
+  double base_speed = 0.5;                  // m/s
+  double pan_speed = std::numbers::pi / 2;  // rad/s (90 deg/s)
+  double tilt_speed = std::numbers::pi / 2;
+};
+
+// One job per room with active views in `plan`: entry and exit are its first and last views'
+// nodes in execution order, the search time its views' processing plus the head turns and
+// drives between them. Throws std::invalid_argument on a view at a node not in `graph`.
+std::vector<RoomJob> room_jobs(const ViewPlan& plan, const GraphIndex& graph,
+                               const SearchTimeModel& model = {});
 
 const char* to_string(AllocationRule rule);
 // "greedy" or "auction"; throws std::invalid_argument naming the text otherwise.

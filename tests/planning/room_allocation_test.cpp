@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <numbers>
 #include <numeric>
 #include <random>
 
@@ -157,6 +158,36 @@ TEST(RoomAllocationTest, RandomInstancesAssignEveryRoomOnce) {
     EXPECT_LE(makespan[1], 1.25 * makespan[0]) << "instance " << instance;
   }
   EXPECT_LT(auction_sum, greedy_sum);
+}
+
+View view_at(int node, int room, double pan, std::vector<int> objects) {
+  View v;
+  v.node_id = node;
+  v.room = room;
+  v.pan = pan;
+  v.objects = std::move(objects);
+  return v;
+}
+
+// A room's job from a plan: its first and last views' nodes, the processing of each view (2 s
+// per object), the head's turns (90 deg/s) and the drives between its nodes (0.5 m/s).
+TEST(RoomAllocationTest, RoomJobsFromAPlan) {
+  const GraphIndex g = line(6);
+  const double quarter = std::numbers::pi / 2;
+  const ViewPlan plan({"cup", "book"}, {view_at(1, 10, 0.0, {0, 1}), view_at(1, 10, quarter, {0}),
+                                        view_at(3, 10, quarter, {1}), view_at(5, 20, 0.0, {0})});
+  const std::vector<RoomJob> jobs = room_jobs(plan, g);
+  ASSERT_EQ(jobs.size(), 2u);
+  EXPECT_EQ(jobs[0].room, 10);
+  EXPECT_EQ(jobs[0].entry, g.index_of(1));
+  EXPECT_EQ(jobs[0].exit, g.index_of(3));
+  // 4 s + (2 s + a 1 s turn) + (2 s + a 4 s drive).
+  EXPECT_NEAR(jobs[0].search_seconds, 13.0, 1e-9);
+  EXPECT_EQ(jobs[1].room, 20);
+  EXPECT_NEAR(jobs[1].search_seconds, 2.0, 1e-9);
+
+  const ViewPlan stray({"cup"}, {view_at(42, 1, 0.0, {0})});
+  EXPECT_THROW(room_jobs(stray, g), std::invalid_argument);
 }
 
 TEST(RoomAllocationTest, BadInputIsNamed) {
