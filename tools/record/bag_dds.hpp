@@ -7,10 +7,12 @@
 
 #include <cstdint>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "components/runtime/qos.hpp"
+#include "idl/type_support.hpp"
 
 namespace lookout::bag {
 
@@ -60,6 +62,29 @@ dds_qos_t* replay_writer_qos(const std::vector<WriterQos>& writers);
 // of the type hold it. Throws std::runtime_error naming the type.
 const ddsi_sertype* sertype_of(dds_entity_t participant, const dds_topic_descriptor_t* descriptor,
                                const std::string& ros_name);
+
+// A message from a sample's CDR (encapsulation header included), through Cyclone's own
+// deserializer for T (sertype_of on `participant`); nothing when Cyclone refuses the bytes.
+template <class T>
+std::optional<T> from_cdr(dds_entity_t participant, const uint8_t* data, std::size_t size) {
+  using TS = idl::TypeSupport<T>;
+  const ddsi_sertype* st = sertype_of(participant, TS::descriptor(), TS::kRosName);
+  ddsrt_iovec_t iov;
+  iov.iov_base = const_cast<uint8_t*>(data);
+  iov.iov_len = static_cast<ddsrt_iov_len_t>(size);
+  ddsi_serdata* sd = ddsi_serdata_from_ser_iov(st, SDK_DATA, 1, &iov, size);
+  if (!sd) return std::nullopt;
+  typename TS::CType c{};
+  std::optional<T> out;
+  if (ddsi_serdata_to_sample(sd, &c, nullptr, nullptr)) {
+    T m;
+    TS::from_c(c, m);
+    out = std::move(m);
+  }
+  ddsi_serdata_unref(sd);
+  dds_sample_free(&c, TS::descriptor(), DDS_FREE_CONTENTS);
+  return out;
+}
 
 // The runtime QoS profile of matching_reader_qos.
 runtime::QosProfile matching_profile(const std::vector<WriterQos>& writers, int32_t depth);

@@ -18,22 +18,6 @@ namespace {
 
 using TS = idl::TypeSupport<sensor_msgs::msg::Image>;
 
-// The C++ message from a sample's CDR (encapsulation header included), through Cyclone.
-bool deserialize(const ddsi_sertype* sertype, const std::vector<uint8_t>& cdr,
-                 sensor_msgs::msg::Image& out) {
-  ddsrt_iovec_t iov;
-  iov.iov_base = const_cast<uint8_t*>(cdr.data());
-  iov.iov_len = static_cast<ddsrt_iov_len_t>(cdr.size());
-  ddsi_serdata* sd = ddsi_serdata_from_ser_iov(sertype, SDK_DATA, 1, &iov, cdr.size());
-  if (!sd) return false;
-  TS::CType c{};
-  const bool ok = ddsi_serdata_to_sample(sd, &c, nullptr, nullptr);
-  if (ok) TS::from_c(c, out);
-  ddsi_serdata_unref(sd);
-  dds_sample_free(&c, TS::descriptor(), DDS_FREE_CONTENTS);
-  return ok;
-}
-
 }  // namespace
 
 std::string recorded_topic_name(const std::string& name) {
@@ -89,12 +73,13 @@ RecordedImage read_recorded_image(const std::string& file, const std::string& to
                              (out.count == 1 ? "" : "s") + ", indexes from 0" + cut);
   }
   auto context = runtime::Context::create();
-  const ddsi_sertype* sertype = sertype_of(context->participant(), TS::descriptor(), TS::kRosName);
-  if (!deserialize(sertype, cdr, out.image)) {
+  auto image = from_cdr<sensor_msgs::msg::Image>(context->participant(), cdr.data(), cdr.size());
+  if (!image) {
     throw std::runtime_error(file + ": message " + std::to_string(index) + " on " + out.topic +
                              " is not a sensor_msgs/msg/Image Cyclone can deserialize (" +
                              std::to_string(cdr.size()) + " bytes)");
   }
+  out.image = std::move(*image);
   return out;
 }
 

@@ -11,7 +11,7 @@ lookout_add_gtest(record_recorder_component_test SOURCES recorder_component_test
 
 # lookout record and lookout play as a user runs them, against raw DDS publishers and readers.
 lookout_add_gtest(record_play_test SOURCES record_play_test.cpp
-                  LIBS lookout_mcap lookout_runtime TIMEOUT 600 LABELS integration)
+                  LIBS lookout_mcap lookout_bag_dds lookout_runtime TIMEOUT 600 LABELS integration)
 target_compile_definitions(record_play_test PRIVATE
                            LOOKOUT_RECORD="$<TARGET_FILE:lookout-record>"
                            LOOKOUT_PLAY="$<TARGET_FILE:lookout-play>")

@@ -25,6 +25,7 @@
 #include "idl/type_registry.hpp"
 #include "msg/all_types.hpp"
 #include "tests/integration/child_process.hpp"
+#include "tools/record/bag_dds.hpp"
 #include "tools/record/mcap.hpp"
 
 namespace {
@@ -145,49 +146,11 @@ class Dds {
   // A message from its recorded CDR, through Cyclone's own deserializer.
   template <class T>
   std::optional<T> decode(const uint8_t* data, std::size_t size) {
-    using TS = idl::TypeSupport<T>;
-    const ddsi_sertype* st = sertype<T>();
-    ddsrt_iovec_t iov;
-    iov.iov_base = const_cast<uint8_t*>(data);
-    iov.iov_len = static_cast<ddsrt_iov_len_t>(size);
-    ddsi_serdata* sd = ddsi_serdata_from_ser_iov(st, SDK_DATA, 1, &iov, size);
-    if (!sd) return std::nullopt;
-    typename TS::CType c{};
-    std::optional<T> out;
-    if (ddsi_serdata_to_sample(sd, &c, nullptr, nullptr)) {
-      T m;
-      TS::from_c(c, m);
-      out = m;
-    }
-    ddsi_serdata_unref(sd);
-    dds_sample_free(&c, TS::descriptor(), DDS_FREE_CONTENTS);
-    return out;
+    return bag::from_cdr<T>(participant(), data, size);
   }
 
  private:
-  // The sertype of T: that of a sample written and taken on a private topic.
-  template <class T>
-  const ddsi_sertype* sertype() {
-    const std::string key = idl::TypeSupport<T>::kRosName;
-    if (sertypes_.count(key)) return sertypes_[key];
-    std::string name = "record_test_" + key;
-    for (char& ch : name) ch = ch == '/' ? '_' : ch;
-    const dds_entity_t t = context_->topic(name, idl::TypeSupport<T>::descriptor());
-    const dds_entity_t w = dds_create_writer(participant(), t, nullptr, nullptr);
-    const dds_entity_t r = dds_create_reader(participant(), t, nullptr, nullptr);
-    write(w, T{});
-    ddsi_serdata* sd = nullptr;
-    dds_sample_info_t info;
-    EXPECT_EQ(dds_takecdr(r, &sd, 1, &info, DDS_ANY_STATE), 1);
-    const ddsi_sertype* st = sd ? sd->type : nullptr;
-    if (sd) ddsi_serdata_unref(sd);
-    dds_delete(r);
-    dds_delete(w);
-    return sertypes_[key] = st;
-  }
-
   std::shared_ptr<runtime::Context> context_;
-  std::map<std::string, const ddsi_sertype*> sertypes_;
 };
 
 bool wait_matched(dds_entity_t writer, std::chrono::seconds timeout = std::chrono::seconds(60)) {

@@ -47,23 +47,7 @@ nav_msgs::msg::OccupancyGrid grid() {
 
 template <class T>
 std::optional<T> decode(dds_entity_t participant, const mcap::Message& msg) {
-  using TS = idl::TypeSupport<T>;
-  const ddsi_sertype* st = bag::sertype_of(participant, TS::descriptor(), TS::kRosName);
-  ddsrt_iovec_t iov;
-  iov.iov_base = const_cast<uint8_t*>(msg.data);
-  iov.iov_len = static_cast<ddsrt_iov_len_t>(msg.size);
-  ddsi_serdata* sd = ddsi_serdata_from_ser_iov(st, SDK_DATA, 1, &iov, msg.size);
-  if (!sd) return std::nullopt;
-  typename TS::CType c{};
-  std::optional<T> out;
-  if (ddsi_serdata_to_sample(sd, &c, nullptr, nullptr)) {
-    T m;
-    TS::from_c(c, m);
-    out = m;
-  }
-  ddsi_serdata_unref(sd);
-  dds_sample_free(&c, TS::descriptor(), DDS_FREE_CONTENTS);
-  return out;
+  return bag::from_cdr<T>(participant, msg.data, msg.size);
 }
 
 runtime::NodeOptions recorder_options(const std::shared_ptr<runtime::Context>& c,
