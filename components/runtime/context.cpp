@@ -1,6 +1,7 @@
 #include "components/runtime/context.hpp"
 
 #include <fcntl.h>
+#include <malloc.h>
 #include <signal.h>
 #include <sys/socket.h>
 #include <unistd.h>
@@ -66,6 +67,27 @@ void warn_if_receive_buffer_is_small() {
       size / 1024, kWantedReceiveBuffer / 1024, kWantedReceiveBuffer);
 }
 
+// Over DDS every image is a fresh buffer of megabytes at each hop (Cyclone's reassembled sample,
+// the message). glibc maps a block that large anew for each malloc, or trims the heap under it
+// once freed, and the first touch of every page then faults: on this project's machine 6 MB
+// took 70-100 ms to copy into fresh memory against 0.4 ms into memory already mapped
+// (docs/BENCHMARKS.md, "Transport (runtime)"), more than a 30 Hz frame period. So a process that
+// uses DDS keeps freed blocks up to kRetainedBlockBytes in its heap for the next sample, and
+// returns heap memory to the kernel only when more than kHeapTrimBytes sit unused at its top.
+// 32 MiB is the most glibc accepts (half its per-thread heap); a 4K rgb8 image is 25 MB.
+constexpr int kRetainedBlockBytes = 32 * 1024 * 1024;
+constexpr int kHeapTrimBytes = 256 * 1024 * 1024;
+
+void keep_large_buffers_mapped() {
+  if (mallopt(M_MMAP_THRESHOLD, kRetainedBlockBytes) != 1 ||
+      mallopt(M_TRIM_THRESHOLD, kHeapTrimBytes) != 1) {
+    // As under AddressSanitizer, whose allocator ignores mallopt.
+    make_logger("dds")->debug(
+        "could not keep large freed buffers mapped (mallopt): every image received over DDS "
+        "pays its page faults anew");
+  }
+}
+
 }  // namespace
 
 std::shared_ptr<Context> Context::create(const ContextOptions& options) {
@@ -90,7 +112,10 @@ dds_entity_t Context::participant() {
         dds_create_participant(static_cast<dds_domainid_t>(domain_id_), nullptr, nullptr);
     check_dds(participant_, "creating the DDS participant on domain " + std::to_string(domain_id_));
     static std::once_flag warned;
-    std::call_once(warned, warn_if_receive_buffer_is_small);
+    std::call_once(warned, [] {
+      warn_if_receive_buffer_is_small();
+      keep_large_buffers_mapped();
+    });
   }
   return participant_;
 }
