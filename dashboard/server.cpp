@@ -39,6 +39,25 @@ bool write_all(mg_connection* conn, const std::string& s) {
 
 }  // namespace
 
+AuthResult check_request_token(const mg_connection* conn, std::string_view token) {
+  const mg_request_info* ri = mg_get_request_info(conn);
+  std::optional<std::string_view> authorization;
+  if (const char* h = mg_get_header(conn, "Authorization")) authorization = h;
+  std::optional<std::string> query_token;
+  if (ri != nullptr && ri->query_string != nullptr) {
+    char buffer[256];
+    const int n =
+        mg_get_var(ri->query_string, std::strlen(ri->query_string), "token", buffer, sizeof buffer);
+    if (n >= 0) {
+      query_token = std::string(buffer, static_cast<std::size_t>(n));
+    } else if (n == -2) {
+      query_token = std::string(sizeof buffer, '?');  // too long to be the token
+    }
+  }
+  return check_token(token, authorization,
+                     query_token ? std::optional<std::string_view>(*query_token) : std::nullopt);
+}
+
 int DashboardServer::on_log(const mg_connection* conn, const char* message) {
   const mg_context* ctx = conn != nullptr ? mg_get_context(conn) : nullptr;
   auto* self = ctx != nullptr ? static_cast<DashboardServer*>(mg_get_user_data(ctx)) : nullptr;
@@ -108,22 +127,7 @@ int DashboardServer::handle(mg_connection* conn) {
   const std::string method = ri->request_method != nullptr ? ri->request_method : "";
   const std::string uri = ri->local_uri != nullptr ? ri->local_uri : "";
 
-  std::optional<std::string_view> authorization;
-  if (const char* h = mg_get_header(conn, "Authorization")) authorization = h;
-  std::optional<std::string> query_token;
-  if (ri->query_string != nullptr) {
-    char buffer[256];
-    const int n =
-        mg_get_var(ri->query_string, std::strlen(ri->query_string), "token", buffer, sizeof buffer);
-    if (n >= 0) {
-      query_token = std::string(buffer, static_cast<std::size_t>(n));
-    } else if (n == -2) {
-      query_token = std::string(sizeof buffer, '?');  // too long to be the token
-    }
-  }
-  const AuthResult auth =
-      check_token(options_.token, authorization,
-                  query_token ? std::optional<std::string_view>(*query_token) : std::nullopt);
+  const AuthResult auth = check_request_token(conn, options_.token);
   if (auth != AuthResult::kAllowed) {
     ++refused_;
     log_->warn("refused {} {} from {}: {} token", method, uri, ri->remote_addr,

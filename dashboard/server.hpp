@@ -34,6 +34,10 @@ struct ServerOptions {
   int max_event_streams = 8;
 };
 
+// check_token on a request's "Authorization: Bearer T" header or its token=T query parameter
+// (the page, its event stream, and `lookout bridge`'s WebSocket all take the token so).
+AuthResult check_request_token(const mg_connection* conn, std::string_view token);
+
 // The page, built into the binary from dashboard/web/.
 std::string_view page_html();
 

@@ -10,6 +10,6 @@ if(TARGET lookout_sim_planning)
                                              lookout_planning_graph_file
                                              PRIVATE lookout_search_components lookout_vision)
 endif()
-foreach(tool topic record plan train render octomap vision eval search objects world graph)
+foreach(tool topic record bridge plan train render octomap vision eval search objects world graph)
   add_subdirectory(${tool})
 endforeach()

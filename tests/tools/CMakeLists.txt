@@ -36,6 +36,8 @@ endif()
 
 # lookout record and lookout play (issue 26): tests/tools/record.
 add_subdirectory(record)
+# lookout bridge, the Foxglove WebSocket (issue 26): tests/tools/bridge.
+add_subdirectory(bridge)
 
 # `lookout world map`, `lookout graph --map` and `lookout plan --map --graph --objects-file`
 # without a world (issue 24).
