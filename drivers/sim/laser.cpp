@@ -27,6 +27,9 @@ LaserScanner::LaserScanner(const World& world, LaserOptions options)
   };
   for (const auto& f : world.furniture) add_box(f.box);
   for (const auto& o : world.objects) add_box(o.box);
+  std::vector<RayGrid::Bounds> bounds;
+  for (const auto& s : segments_) bounds.push_back({s.a.cwiseMin(s.b), s.a.cwiseMax(s.b)});
+  grid_.emplace(bounds);
 }
 
 double LaserScanner::angle_min() const {
@@ -47,9 +50,10 @@ std::vector<float> LaserScanner::scan(const Pose2D& robot, std::uint64_t seed) c
     const double angle = robot.theta + angle_min() + i * angle_increment();
     const Eigen::Vector2d dir(std::cos(angle), std::sin(angle));
     double best = std::numeric_limits<double>::infinity();
-    for (const auto& s : segments_) {
+    grid_->cast(origin, dir, best, [&](std::uint32_t k) {
+      const Segment& s = segments_[k];
       if (auto t = ray_segment(origin, dir, s.a, s.b); t && *t < best) best = *t;
-    }
+    });
     if (options_.noise_sigma > 0 && std::isfinite(best)) best += noise(rng);
     if (best > options_.range_max || best < options_.range_min) {
       best = std::numeric_limits<double>::infinity();

@@ -6,11 +6,13 @@
 
 #include "drivers/sim/options.hpp"
 #include "drivers/sim/pose.hpp"
+#include "drivers/sim/ray_grid.hpp"
 #include "drivers/sim/world.hpp"
 
 #include <Eigen/Core>
 
 #include <cstdint>
+#include <optional>
 #include <vector>
 
 namespace lookout::sim {
@@ -33,6 +35,7 @@ class LaserScanner {
   };
   LaserOptions options_;
   std::vector<Segment> segments_;
+  std::optional<RayGrid> grid_;  // the segments by floor cell: a beam tests those near its path
 };
 
 }  // namespace lookout::sim
