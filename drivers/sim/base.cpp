@@ -14,46 +14,61 @@ SimBase::SimBase(const World& world, BaseOptions options)
   if (auto err = options_.validate()) {
     throw std::invalid_argument("base option " + err->key + ": " + err->message);
   }
-  const NavNode* start = graph_.find(world.start_node);
+  for (std::size_t i = 0; i < graph_.nodes.size(); ++i) index_.emplace(graph_.nodes[i].id, i);
+  adjacent_.resize(graph_.nodes.size());
+  for (const auto& e : graph_.edges) {
+    const auto a = index_.find(e.a), b = index_.find(e.b);
+    if (a == index_.end() || b == index_.end()) continue;
+    const double length =
+        (graph_.nodes[a->second].position - graph_.nodes[b->second].position).norm();
+    adjacent_[a->second].emplace_back(b->second, length);
+    if (a->second != b->second) adjacent_[b->second].emplace_back(a->second, length);
+  }
+  const NavNode* start = find_node(world.start_node);
   if (!start) throw std::invalid_argument("SimBase: the world's start node does not exist");
   pose_ = {start->position.x(), start->position.y(), world.start_yaw};
 }
 
+const NavNode* SimBase::find_node(int id) const {
+  const auto it = index_.find(id);
+  return it == index_.end() ? nullptr : &graph_.nodes[it->second];
+}
+
 std::optional<std::vector<int>> SimBase::shortest_path(int from, int to) const {
-  if (!graph_.find(from) || !graph_.find(to)) return std::nullopt;
-  std::map<int, double> dist;
-  std::map<int, int> prev;
-  using Item = std::pair<double, int>;
+  const auto f = index_.find(from), t = index_.find(to);
+  if (f == index_.end() || t == index_.end()) return std::nullopt;
+  constexpr double kUnreached = std::numeric_limits<double>::infinity();
+  std::vector<double> dist(graph_.nodes.size(), kUnreached);
+  std::vector<std::size_t> prev(graph_.nodes.size());
+  using Item = std::pair<double, int>;  // ordered by distance, then node id
   std::priority_queue<Item, std::vector<Item>, std::greater<>> open;
-  dist[from] = 0;
+  dist[f->second] = 0;
   open.push({0, from});
   while (!open.empty()) {
     const auto [d, id] = open.top();
     open.pop();
-    if (d > dist[id]) continue;
+    const std::size_t i = index_.at(id);
+    if (d > dist[i]) continue;
     if (id == to) break;
-    const Eigen::Vector2d p = graph_.find(id)->position;
-    for (const auto& e : graph_.edges) {
-      if (e.a != id && e.b != id) continue;
-      const int other = e.a == id ? e.b : e.a;
-      const double nd = d + (graph_.find(other)->position - p).norm();
-      auto it = dist.find(other);
-      if (it == dist.end() || nd < it->second) {
-        dist[other] = nd;
-        prev[other] = id;
-        open.push({nd, other});
+    for (const auto& [j, length] : adjacent_[i]) {
+      const double nd = d + length;
+      if (nd < dist[j]) {
+        dist[j] = nd;
+        prev[j] = i;
+        open.push({nd, graph_.nodes[j].id});
       }
     }
   }
-  if (!dist.count(to)) return std::nullopt;
+  if (dist[t->second] == kUnreached) return std::nullopt;
   std::vector<int> path{to};
-  while (path.back() != from) path.push_back(prev[path.back()]);
+  for (std::size_t i = t->second; i != f->second; i = prev[i])
+    path.push_back(graph_.nodes[prev[i]].id);
   return std::vector<int>(path.rbegin(), path.rend());
 }
 
 GoalResult SimBase::set_goal(int node) {
   GoalResult result;
-  if (!graph_.find(node)) {
+  if (!find_node(node)) {
     result.error = "node " + std::to_string(node) + " is not in the navigation graph";
   } else {
     // While driving, the robot is on the edge towards route_.front(): plan from there.
@@ -67,7 +82,7 @@ GoalResult SimBase::set_goal(int node) {
       result.path = *path;
       Eigen::Vector2d p(pose_.x, pose_.y);
       for (int id : *path) {
-        const Eigen::Vector2d q = graph_.find(id)->position;
+        const Eigen::Vector2d q = find_node(id)->position;
         result.length += (q - p).norm();
         p = q;
       }
@@ -82,7 +97,7 @@ GoalResult SimBase::set_goal(int node) {
   route_ = result.path;
   // The first path node is where we stand when idle: nothing to drive there.
   const Eigen::Vector2d here(pose_.x, pose_.y);
-  if ((graph_.find(route_.front())->position - here).norm() < 1e-9) {
+  if ((find_node(route_.front())->position - here).norm() < 1e-9) {
     current_node_ = route_.front();
     route_.erase(route_.begin());
   }
@@ -95,7 +110,7 @@ void SimBase::advance(double dt) {
   double step = dt * options_.speed;
   while (step > 0 && !route_.empty()) {
     const Eigen::Vector2d here(pose_.x, pose_.y);
-    const Eigen::Vector2d target = graph_.find(route_.front())->position;
+    const Eigen::Vector2d target = find_node(route_.front())->position;
     const Eigen::Vector2d delta = target - here;
     const double remaining = delta.norm();
     if (remaining > 1e-12) pose_.theta = std::atan2(delta.y(), delta.x());
@@ -131,7 +146,7 @@ double SimBase::time_to_arrival() const {
   double length = 0;
   Eigen::Vector2d p(pose_.x, pose_.y);
   for (int id : route_) {
-    const Eigen::Vector2d q = graph_.find(id)->position;
+    const Eigen::Vector2d q = find_node(id)->position;
     length += (q - p).norm();
     p = q;
   }

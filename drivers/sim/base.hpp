@@ -10,6 +10,8 @@
 
 #include <optional>
 #include <string>
+#include <unordered_map>
+#include <utility>
 #include <vector>
 
 namespace lookout::sim {
@@ -58,7 +60,13 @@ class SimBase {
   double distance_travelled() const { return distance_; }
 
  private:
+  const NavNode* find_node(int id) const;  // by id through index_, nullptr when absent
+
   const NavGraph graph_;
+  // Node ids to graph_.nodes indices, and each node's neighbours (index, edge length) in edge
+  // order: a path search visits each edge once instead of scanning every edge at every node.
+  std::unordered_map<int, std::size_t> index_;
+  std::vector<std::vector<std::pair<std::size_t, double>>> adjacent_;
   BaseOptions options_;
   Pose2D pose_;
   int current_node_;

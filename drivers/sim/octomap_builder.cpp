@@ -6,6 +6,8 @@
 #include <limits>
 #include <numbers>
 #include <stdexcept>
+#include <unordered_map>
+#include <vector>
 
 namespace lookout::sim {
 namespace {
@@ -32,7 +34,7 @@ std::optional<double> ray_box(const Eigen::Vector3d& o, const Eigen::Vector3d& d
 
 }  // namespace
 
-WorldRayCaster::WorldRayCaster(const World& world, bool include_objects)
+WorldRayCaster::WorldRayCaster(const World& world, bool include_objects, bool spatial_index)
     : walls_(world.walls), ceiling_(world.ceiling_height) {
   auto add = [&](const Box& b) {
     boxes_.push_back({b.position + Eigen::Vector3d(0, 0, b.height / 2.0), b.forward(),
@@ -41,6 +43,16 @@ WorldRayCaster::WorldRayCaster(const World& world, bool include_objects)
   for (const auto& f : world.furniture) add(f.box);
   if (include_objects)
     for (const auto& o : world.objects) add(o.box);
+  if (!spatial_index) return;
+  std::vector<RayGrid::Bounds> items;
+  for (const Wall& w : walls_) items.push_back({w.a.cwiseMin(w.b), w.a.cwiseMax(w.b)});
+  for (const Slab& b : boxes_) {
+    const Eigen::Vector2d f = b.forward, l(-f.y(), f.x());
+    const Eigen::Vector2d c = b.centre.head<2>();
+    const Eigen::Vector2d reach = (f * b.half.x()).cwiseAbs() + (l * b.half.y()).cwiseAbs();
+    items.push_back({c - reach, c + reach});
+  }
+  grid_.emplace(items);
 }
 
 std::optional<double> WorldRayCaster::hit_structures(const Eigen::Vector3d& origin,
@@ -48,21 +60,21 @@ std::optional<double> WorldRayCaster::hit_structures(const Eigen::Vector3d& orig
                                                      double max_range) const {
   double best = max_range;
   bool hit = false;
-  for (const Wall& w : walls_) {
+  auto test_wall = [&](const Wall& w) {
     // origin.xy + t dir.xy = a + s (b - a)
     const Eigen::Vector2d e = w.b - w.a;
     const double den = dir.x() * (-e.y()) - dir.y() * (-e.x());
-    if (std::abs(den) < 1e-15) continue;
+    if (std::abs(den) < 1e-15) return;
     const Eigen::Vector2d r = w.a - origin.head<2>();
     const double t = (r.x() * (-e.y()) - r.y() * (-e.x())) / den;
     const double s = (dir.x() * r.y() - dir.y() * r.x()) / den;
-    if (t <= 0.0 || t >= best || s < 0.0 || s > 1.0) continue;
+    if (t <= 0.0 || t >= best || s < 0.0 || s > 1.0) return;
     const double z = origin.z() + t * dir.z();
-    if (z < 0.0 || z > w.height) continue;
+    if (z < 0.0 || z > w.height) return;
     best = t;
     hit = true;
-  }
-  for (const Slab& b : boxes_) {
+  };
+  auto test_box = [&](const Slab& b) {
     const Eigen::Vector2d f = b.forward, l(-f.y(), f.x());
     const Eigen::Vector3d r = origin - b.centre;
     const Eigen::Vector3d o(f.dot(r.head<2>()), l.dot(r.head<2>()), r.z());
@@ -72,6 +84,18 @@ std::optional<double> WorldRayCaster::hit_structures(const Eigen::Vector3d& orig
       best = *t;
       hit = true;
     }
+  };
+  if (grid_) {
+    grid_->cast(origin.head<2>(), dir.head<2>(), best, [&](std::uint32_t i) {
+      if (i < walls_.size()) {
+        test_wall(walls_[i]);
+      } else {
+        test_box(boxes_[i - walls_.size()]);
+      }
+    });
+  } else {
+    for (const Wall& w : walls_) test_wall(w);
+    for (const Slab& b : boxes_) test_box(b);
   }
   if (!hit) return std::nullopt;
   return best;
@@ -114,6 +138,8 @@ std::unique_ptr<octomap::OcTree> build_octomap(const World& world,
   if (!(options.angular_step_deg > 0.0) || options.angular_step_deg > 45.0)
     throw std::invalid_argument("octomap builder: angular step must be in (0, 45] degrees");
   if (!(options.max_range > 0.0)) throw std::invalid_argument("octomap builder: max range <= 0");
+  if (!(options.sweep_spacing >= 0.0) || !std::isfinite(options.sweep_spacing))
+    throw std::invalid_argument("octomap builder: sweep spacing must be >= 0 m");
   const auto t0 = std::chrono::steady_clock::now();
   const WorldRayCaster caster(world, options.include_objects);
   auto tree = std::make_unique<octomap::OcTree>(options.resolution);
@@ -124,8 +150,32 @@ std::unique_ptr<octomap::OcTree> build_octomap(const World& world,
   // A hit point is moved a little past the surface so it lands in the surface's voxel.
   const double inside = std::min(1e-4, options.resolution / 100.0);
   OctoMapBuildStats st;
+  // The swept nodes by cell of sweep_spacing, so a node looks only at its 3 x 3 cells.
+  const double spacing = options.sweep_spacing;
+  std::unordered_map<std::uint64_t, std::vector<Eigen::Vector3d>> swept;
+  auto cell_key = [&](const Eigen::Vector3d& p, int dx, int dy) {
+    const auto cx = static_cast<std::int64_t>(std::floor(p.x() / spacing)) + dx;
+    const auto cy = static_cast<std::int64_t>(std::floor(p.y() / spacing)) + dy;
+    return (static_cast<std::uint64_t>(cx) << 32) ^ static_cast<std::uint32_t>(cy);
+  };
+  auto seen_from_a_sweep = [&](const Eigen::Vector3d& p) {
+    for (int dx = -1; dx <= 1; ++dx) {
+      for (int dy = -1; dy <= 1; ++dy) {
+        const auto it = swept.find(cell_key(p, dx, dy));
+        if (it == swept.end()) continue;
+        for (const auto& q : it->second) {
+          if ((q - p).norm() <= spacing && !caster.segment_blocked(q, p)) return true;
+        }
+      }
+    }
+    return false;
+  };
   for (const NavNode& node : world.graph.nodes) {
     const Eigen::Vector3d origin(node.position.x(), node.position.y(), height);
+    if (spacing > 0) {
+      if (seen_from_a_sweep(origin)) continue;
+      swept[cell_key(origin, 0, 0)].push_back(origin);
+    }
     octomap::Pointcloud cloud;
     cloud.reserve(static_cast<std::size_t>(n_az) * n_el);
     for (int i = 0; i < n_el; ++i) {

@@ -12,6 +12,7 @@
 #include <optional>
 #include <vector>
 
+#include "drivers/sim/ray_grid.hpp"
 #include "drivers/sim/world.hpp"
 
 namespace lookout::sim {
@@ -20,7 +21,10 @@ namespace lookout::sim {
 // quads from the floor to their height), furniture boxes and, optionally, the objects' boxes.
 class WorldRayCaster {
  public:
-  explicit WorldRayCaster(const World& world, bool include_objects = false);
+  // `spatial_index`: rays visit only the walls and boxes near their path (ray_grid.hpp); false
+  // tests every one (the reference the index is checked against).
+  explicit WorldRayCaster(const World& world, bool include_objects = false,
+                          bool spatial_index = true);
   // Distance along origin + t * dir (dir unit) to the first surface, within max_range.
   std::optional<double> first_hit(const Eigen::Vector3d& origin, const Eigen::Vector3d& dir,
                                   double max_range) const;
@@ -39,6 +43,7 @@ class WorldRayCaster {
                                        double max_range) const;
   std::vector<Wall> walls_;
   std::vector<Slab> boxes_;
+  std::optional<RayGrid> grid_;  // items: the walls, then the boxes
   double ceiling_ = 0.0;
 };
 
@@ -48,6 +53,9 @@ struct OctoMapBuildOptions {
   double max_range = 15.0;              // rays beyond it are dropped
   bool include_objects = false;         // the map of the room before the objects were placed
   std::optional<double> sensor_height;  // default: the camera's mount height
+  // A node this close to a node already swept, in its sight, is not swept again: a robot mapping
+  // a building stops every few metres, not at every node of the graph. 0: every node.
+  double sweep_spacing = 0.0;
 };
 
 struct OctoMapBuildStats {

@@ -16,6 +16,7 @@
 #include <limits>
 #include <optional>
 #include <random>
+#include <set>
 #include <stdexcept>
 
 namespace lookout::sim {
@@ -841,6 +842,233 @@ std::optional<Layout> try_layout(Rng& rng, int rooms, const std::vector<Chosen>&
   return w;
 }
 
+// A building (issue 25): branch corridors off a spine corridor, offices on both sides of each
+// branch, a doorway from each office to its corridor, corridors cut into segments by doorways
+// (fire doors) so each segment is a room of the graph. Each office is furnished and given its
+// nodes on its own (with only its own doors), so the work grows linearly with the rooms.
+// Pair heights are shared by all branches so back-to-back offices share their walls exactly.
+std::optional<Layout> try_building(Rng& rng, int offices, const std::vector<Chosen>& placed) {
+  constexpr double kCorridor = 2.0;
+  constexpr int kPairsPerSegment = 3;
+  Layout w;
+  w.ceiling = rng.metres(2.6, 2.9);
+  w.floor = {rng.integer(100, 150), rng.integer(90, 130), rng.integer(70, 110)};
+  w.ceiling_color = light(rng);
+  // Branches of `pairs` office pairs each: about square for any size.
+  const int pairs = std::max(1, static_cast<int>(std::lround(std::sqrt(offices) / 2.0)));
+  const int branches = (offices + 2 * pairs - 1) / (2 * pairs);
+  std::vector<double> ys{kCorridor};
+  for (int j = 0; j < pairs; ++j) ys.push_back(ys.back() + rng.metres(4.0, 6.0));
+  struct Slot {
+    GeneratedRoom rect;
+    bool left;  // the corridor is on its +x side
+    bool office;
+  };
+  std::vector<Slot> slots;
+  std::vector<double> x0s{0.0};
+  std::vector<GeneratedRoom> corridors;  // branch segments, then spine segments
+  struct Branch {
+    double xc;  // the corridor's -x side
+    int segments;
+  };
+  std::vector<Branch> branch_list;
+  int office_count = 0;
+  for (int b = 0; b < branches; ++b) {
+    const double x0 = x0s.back();
+    const double dl = rng.metres(5.0, 6.5), dr = rng.metres(5.0, 6.5);
+    const double xc = x0 + dl;
+    x0s.push_back(xc + kCorridor + dr);
+    int used_pairs = 0;
+    for (int j = 0; j < pairs && office_count < offices; ++j) {
+      ++used_pairs;
+      for (int side = 0; side < 2; ++side) {
+        const bool left = side == 0;
+        const bool office = office_count < offices;
+        if (office) ++office_count;
+        const Eigen::Vector2d mn(left ? x0 : xc + kCorridor, ys[static_cast<std::size_t>(j)]);
+        const Eigen::Vector2d mx(left ? xc : x0s.back(), ys[static_cast<std::size_t>(j) + 1]);
+        slots.push_back({{"", mn, mx}, left, office});
+      }
+    }
+    const int segments = (used_pairs + kPairsPerSegment - 1) / kPairsPerSegment;
+    for (int s = 0; s < segments; ++s) {
+      const int j1 = std::min(used_pairs, (s + 1) * kPairsPerSegment);
+      corridors.push_back({"corridor" + std::to_string(corridors.size() + 1),
+                           {xc, ys[static_cast<std::size_t>(s * kPairsPerSegment)]},
+                           {xc + kCorridor, ys[static_cast<std::size_t>(j1)]}});
+    }
+    branch_list.push_back({xc, segments});
+  }
+  for (int b = 0; b < branches; ++b) {
+    corridors.push_back({"corridor" + std::to_string(corridors.size() + 1),
+                         {x0s[static_cast<std::size_t>(b)], 0.0},
+                         {x0s[static_cast<std::size_t>(b) + 1], kCorridor}});
+  }
+  for (const auto& s : slots) {
+    if (s.office)
+      w.rooms.push_back({"room" + std::to_string(w.rooms.size() + 1), s.rect.min, s.rect.max});
+  }
+  const int first_corridor = static_cast<int>(w.rooms.size());
+  for (const auto& c : corridors) w.rooms.push_back(c);
+  // Walls, each once (shared walls are drawn by both sides, so keyed by their end points).
+  std::set<std::array<long, 4>> drawn;
+  auto add_wall = [&](Eigen::Vector2d a, Eigen::Vector2d b) {
+    if (b.x() < a.x() || (b.x() == a.x() && b.y() < a.y())) std::swap(a, b);
+    const std::array<long, 4> key{std::lround(a.x() * 1000), std::lround(a.y() * 1000),
+                                  std::lround(b.x() * 1000), std::lround(b.y() * 1000)};
+    if (!drawn.insert(key).second) return;
+    w.walls.push_back({"wall" + std::to_string(w.walls.size() + 1), a, b, light(rng)});
+  };
+  // A wall from a to b with a doorway centred at `at` along it (a door node there).
+  std::vector<std::array<int, 2>> door_rooms;  // per door node, the rooms it joins
+  auto add_door = [&](const Eigen::Vector2d& p, int room_a, int room_b) {
+    Node n;
+    n.door = true;
+    n.p = p;
+    n.door_rooms = {room_a, room_b};
+    w.nodes.push_back(n);
+  };
+  auto wall_with_door = [&](const Eigen::Vector2d& a, const Eigen::Vector2d& b, double at) {
+    const Eigen::Vector2d dir = (b - a).normalized();
+    add_wall(a, a + dir * (at - kDoorGap / 2));
+    add_wall(a + dir * (at + kDoorGap / 2), b);
+    return Eigen::Vector2d(a + dir * at);
+  };
+  auto corridor_of = [&](int branch, double y) {
+    int index = 0;
+    for (int b = 0; b < branch; ++b) index += branch_list[static_cast<std::size_t>(b)].segments;
+    int s = 0;
+    while (s + 1 < branch_list[static_cast<std::size_t>(branch)].segments &&
+           y > ys[static_cast<std::size_t>((s + 1) * kPairsPerSegment)])
+      ++s;
+    return first_corridor + index + s;
+  };
+  int office = 0;
+  const int slots_per_branch = 2 * pairs;
+  for (std::size_t i = 0; i < slots.size(); ++i) {
+    const Slot& s = slots[i];
+    const int branch = static_cast<int>(i) / slots_per_branch;
+    const Eigen::Vector2d mn = s.rect.min, mx = s.rect.max;
+    add_wall(mn, {mx.x(), mn.y()});
+    add_wall({mn.x(), mx.y()}, mx);
+    const double xs = s.left ? mn.x() : mx.x();  // the back wall
+    const double xd = s.left ? mx.x() : mn.x();  // the corridor's wall
+    add_wall({xs, mn.y()}, {xs, mx.y()});
+    if (!s.office) {
+      add_wall({xd, mn.y()}, {xd, mx.y()});
+      continue;
+    }
+    const double at = rng.metres(0.9, (mx.y() - mn.y()) - 0.9);
+    const auto p = wall_with_door({xd, mn.y()}, {xd, mx.y()}, at);
+    add_door(p, office, corridor_of(branch, p.y()));
+    ++office;
+  }
+  // Corridor segments: fire doors between them, an open end wall, the spine doorway below.
+  int corridor = first_corridor;
+  for (int b = 0; b < branches; ++b) {
+    const Branch& br = branch_list[static_cast<std::size_t>(b)];
+    for (int s = 0; s < br.segments; ++s, ++corridor) {
+      const GeneratedRoom& c = w.rooms[static_cast<std::size_t>(corridor)];
+      if (s + 1 < br.segments) {
+        const auto p = wall_with_door({br.xc, c.max.y()}, {br.xc + kCorridor, c.max.y()}, 1.0);
+        add_door(p, corridor, corridor + 1);
+      } else {
+        add_wall({br.xc, c.max.y()}, {br.xc + kCorridor, c.max.y()});
+      }
+    }
+  }
+  const int first_spine = corridor;
+  corridor = first_corridor;
+  for (int b = 0; b < branches; ++b) {
+    const Branch& br = branch_list[static_cast<std::size_t>(b)];
+    const double x0 = x0s[static_cast<std::size_t>(b)], x1 = x0s[static_cast<std::size_t>(b) + 1];
+    const int spine = first_spine + b;
+    add_wall({x0, 0.0}, {x1, 0.0});
+    add_wall({x0, kCorridor}, {br.xc, kCorridor});
+    add_wall({br.xc + kCorridor, kCorridor}, {x1, kCorridor});
+    const auto p = wall_with_door({br.xc, kCorridor}, {br.xc + kCorridor, kCorridor}, 1.0);
+    add_door(p, spine, corridor);
+    corridor += br.segments;
+    if (b == 0) add_wall({x0, 0.0}, {x0, kCorridor});
+    if (b + 1 == branches) {
+      add_wall({x1, 0.0}, {x1, kCorridor});
+    } else {
+      add_door(wall_with_door({x1, 0.0}, {x1, kCorridor}, 1.0), spine, spine + 1);
+    }
+  }
+  int next_id = 1;
+  for (auto& n : w.nodes) n.id = next_id++;
+  const std::size_t doors = w.nodes.size();
+  std::vector<std::vector<std::size_t>> doors_of(w.rooms.size());
+  for (std::size_t d = 0; d < doors; ++d) {
+    for (int r : w.nodes[d].door_rooms) doors_of[static_cast<std::size_t>(r)].push_back(d);
+  }
+  // Each room on its own: a layout of the room and its doors only, furnished, given nodes and
+  // edges, then merged (indices mapped back).
+  std::vector<Photo> clutter = clutter_photos();
+  rng.shuffle(clutter);
+  std::size_t clutter_next = 0;
+  for (std::size_t r = 0; r < w.rooms.size(); ++r) {
+    Layout local;
+    local.ceiling = w.ceiling;
+    local.rooms = {w.rooms[r]};
+    std::vector<std::size_t> global;  // local node index -> w.nodes index
+    for (std::size_t d : doors_of[r]) {
+      Node n = w.nodes[d];
+      n.door_rooms = {0, 0};
+      local.nodes.push_back(n);
+      global.push_back(d);
+    }
+    for (const auto& s : w.walls) {  // the room's own walls, for edge_clear
+      const auto& q = w.rooms[r];
+      auto inside = [&](const Eigen::Vector2d& p) {
+        return p.x() >= q.min.x() - 0.01 && p.x() <= q.max.x() + 0.01 &&
+               p.y() >= q.min.y() - 0.01 && p.y() <= q.max.y() + 0.01;
+      };
+      if (inside(s.a) && inside(s.b)) local.walls.push_back(s);
+    }
+    if (static_cast<int>(r) < first_corridor) furnish_room(local, 0, rng, clutter_next, clutter);
+    place_nodes(local, 0, rng);
+    if (local.nodes.size() == doors_of[r].size()) return std::nullopt;
+    if (!connect_graph(local)) return std::nullopt;
+    for (auto& p : local.pieces) {
+      p.room = static_cast<int>(r);
+      p.id = p.kind + std::to_string(w.pieces.size() + 1);
+      w.pieces.push_back(p);
+    }
+    for (std::size_t i = doors_of[r].size(); i < local.nodes.size(); ++i) {
+      Node n = local.nodes[i];
+      n.room = static_cast<int>(r);
+      global.push_back(w.nodes.size());
+      w.nodes.push_back(n);
+    }
+    std::set<std::pair<std::size_t, std::size_t>> seen;
+    for (const auto& [a, b] : local.edges) {
+      auto e =
+          std::minmax(global[static_cast<std::size_t>(a)], global[static_cast<std::size_t>(b)]);
+      if (seen.insert(e).second)
+        w.edges.emplace_back(static_cast<int>(e.first), static_cast<int>(e.second));
+    }
+  }
+  for (auto& n : w.nodes) {
+    if (!n.door) n.id = next_id++;
+  }
+  // Objects in offices drawn at random (a building has more rooms than objects).
+  for (std::size_t i = 0; i < placed.size(); ++i) {
+    const Kind& k = *placed[i].kind;
+    Obj o;
+    o.name = k.name;
+    bool ok = false;
+    for (int attempt = 0; attempt < 60 && !ok; ++attempt)
+      ok = place_object(w, o, k.photo, rng.integer(0, offices - 1), rng);
+    if (!ok) return std::nullopt;
+  }
+  for (std::size_t i = 0; i < w.objects.size(); ++i) {
+    if (!coverable(w, i)) return std::nullopt;
+  }
+  return w;
+}
+
 }  // namespace
 
 int default_generated_objects(int rooms) {
@@ -889,18 +1117,21 @@ GeneratedWorld generate_world(std::uint32_t seed, int rooms, int objects,
   rng.shuffle(rest);
   const std::size_t n_absent = std::min(rest.size(), static_cast<std::size_t>(rng.integer(1, 2)));
 
+  const bool building = options.building || rooms > kMaxGridRooms;
   std::optional<Layout> layout;
   for (int attempt = 0; attempt < 200 && !layout; ++attempt)
-    layout = try_layout(rng, rooms, placed);
+    layout = building ? try_building(rng, rooms, placed) : try_layout(rng, rooms, placed);
   if (!layout)
     throw std::runtime_error("world generator: seed " + std::to_string(seed) +
                              " found no layout that fits");
 
   GeneratedWorld out;
-  out.rooms = layout->rooms;
+  out.rooms.assign(layout->rooms.begin(), layout->rooms.begin() + rooms);
+  out.corridors.assign(layout->rooms.begin() + rooms, layout->rooms.end());
+  const bool flag = options.building && rooms <= kMaxGridRooms;
   out.world_yaml = "# Generated by `lookout world generate --seed " + std::to_string(seed) +
                    " --rooms " + std::to_string(rooms) + " --objects " + std::to_string(objects) +
-                   "` (docs/world_format.md, Generated worlds).\n" +
+                   (flag ? " --building" : "") + "` (docs/world_format.md, Generated worlds).\n" +
                    emit_world(*layout, seed, options) + "\n";
   std::vector<vision::ObjectEntry> entries;
   const std::string dir = options.photo_dir + "/";

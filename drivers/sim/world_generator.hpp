@@ -23,6 +23,8 @@ struct GeneratorOptions {
   std::string photo_dir = "/usr/share/doc/opencv-doc/examples/data";
   // The objects file's name as the world's `objects_file` key gives it (relative to the world).
   std::string objects_file = "objects.yaml";
+  // The building layout (corridors with offices on them) even for kMaxGridRooms rooms or fewer.
+  bool building = false;
 };
 
 // A room of a generated world: an axis-aligned rectangle (map frame, metres).
@@ -36,15 +38,21 @@ struct GeneratedWorld {
   std::string world_yaml;    // the world file's text (docs/world_format.md)
   std::string objects_yaml;  // the objects file's text (docs/objects_format.md)
   std::vector<GeneratedRoom> rooms;
-  std::vector<std::string> placed;  // names of the objects the world holds
-  std::vector<std::string> absent;  // in the objects file only
+  std::vector<GeneratedRoom> corridors;  // the building layout's corridor segments
+  std::vector<std::string> placed;       // names of the objects the world holds
+  std::vector<std::string> absent;       // in the objects file only
   // Placed objects the objects file trains from another photo than the one the world renders.
   std::vector<std::string> appearance_changed;
 };
 
 // Limits of generate_world's arguments.
 constexpr int kMinGeneratedRooms = 1;
-constexpr int kMaxGeneratedRooms = 6;
+constexpr int kMaxGeneratedRooms = 2000;
+// Up to this many rooms a grid of rooms with doorways between them; above it (or with
+// GeneratorOptions::building) a building: branch corridors off a spine corridor, offices on both
+// sides, one doorway from each office to its corridor, corridors cut into segments by doorways
+// (each a room of the graph); the `rooms` are the offices.
+constexpr int kMaxGridRooms = 6;
 constexpr int kMinGeneratedObjects = 1;
 constexpr int kMaxGeneratedObjects = 16;
 // Objects when none are asked for: three per room, at most kMaxGeneratedObjects.

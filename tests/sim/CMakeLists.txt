@@ -27,3 +27,12 @@ if(TARGET lookout_sim_planning)
                              PRIVATE LOOKOUT_TEST_WORK_DIR="${CMAKE_CURRENT_BINARY_DIR}/world_generator"
                                      LOOKOUT_SOURCE_DIR_DEFAULT="${PROJECT_SOURCE_DIR}")
 endif()
+
+# Generated buildings and the simulator's spatial indexes (issue 25): same answers as testing
+# every surface.
+if(TARGET lookout_sim_octomap)
+  lookout_add_gtest(sim_building_test SOURCES ${CMAKE_CURRENT_LIST_DIR}/building_test.cpp
+                    LIBS lookout_sim_generator lookout_sim_octomap)
+  target_compile_definitions(sim_building_test
+                             PRIVATE LOOKOUT_TEST_WORK_DIR="${CMAKE_CURRENT_BINARY_DIR}/building")
+endif()

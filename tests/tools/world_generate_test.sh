@@ -32,7 +32,7 @@ refused "--out is required" generate --seed 1
 refused "--seed: 'abc' is not a number" generate --seed abc --out "$work/w.yaml"
 refused "--seed: '-1' is not a whole number" generate --seed -1 --out "$work/w.yaml"
 refused "--rooms: '0' is not a whole number" generate --seed 1 --rooms 0 --out "$work/w.yaml"
-refused "--rooms: '7' is not a whole number" generate --seed 1 --rooms 7 --out "$work/w.yaml"
+refused "--rooms: '2001' is not a whole number" generate --seed 1 --rooms 2001 --out "$work/w.yaml"
 refused "--objects: '0' is not a whole number" generate --seed 1 --objects 0 --out "$work/w.yaml"
 refused "--objects: '2.5' is not a whole number" generate --seed 1 --objects 2.5 --out "$work/w.yaml"
 refused "unknown option --colour" generate --seed 1 --colour red --out "$work/w.yaml"

@@ -1,6 +1,6 @@
 // lookout-world: worlds nobody tuned for (issue 23; docs/world_format.md, Generated worlds).
 //
-//   lookout world generate --seed N [--rooms K] [--objects M] --out FILE
+//   lookout world generate --seed N [--rooms K] [--objects M] [--building] --out FILE
 //
 // writes the world FILE and its objects file beside it (FILE's stem + ".objects.yaml"), which
 // the world names with its `objects_file` key; the same seed writes the same bytes.
@@ -25,14 +25,17 @@ namespace {
 
 int usage(const std::string& error) {
   std::cerr << "lookout world: " << error
-            << "\nusage: lookout world generate --seed N [--rooms K] [--objects M] --out FILE\n"
+            << "\nusage: lookout world generate --seed N [--rooms K] [--objects M] [--building] "
+               "--out FILE\n"
                "       lookout world map --world FILE --out map.yaml [--resolution M]\n"
                "  --seed N     0.."
             << 0xffffffffu
             << " (the same seed gives the same world)\n"
                "  --rooms K    "
             << lookout::sim::kMinGeneratedRooms << ".." << lookout::sim::kMaxGeneratedRooms
-            << " (default 2)\n"
+            << " (default 2; above " << lookout::sim::kMaxGridRooms
+            << ": a building of corridors with the rooms on them)\n"
+               "  --building   the building layout for fewer rooms too\n"
                "  --objects M  objects placed, "
             << lookout::sim::kMinGeneratedObjects << ".." << lookout::sim::kMaxGeneratedObjects
             << " (default 3 per room); the objects file adds one or two absent ones\n"
@@ -118,6 +121,7 @@ int main(int argc, char** argv) {
     return usage(verb.empty() ? "a command is required" : "unknown command '" + verb + "'");
   long long seed = -1;
   int rooms = 2, objects = -1;
+  bool building = false;
   std::string out_file;
   try {
     for (int i = 2; i < argc; ++i) {
@@ -125,6 +129,10 @@ int main(int argc, char** argv) {
       if (flag == "--help" || flag == "-h") {
         usage("generated worlds with their objects files");
         return 0;
+      }
+      if (flag == "--building") {
+        building = true;
+        continue;
       }
       if (i + 1 >= argc) return usage(flag + " needs a value");
       const std::string value = argv[++i];
@@ -156,11 +164,14 @@ int main(int argc, char** argv) {
   try {
     sim::GeneratorOptions options;
     options.objects_file = out.stem().string() + ".objects.yaml";
+    options.building = building;
     const auto world =
         sim::generate_world(static_cast<std::uint32_t>(seed), rooms, objects, options);
     const auto objects_path = sim::write_generated_world(world, out, options);
     std::cout << "world: " << out.string() << "\nobjects file: " << objects_path.string()
-              << "\nrooms: " << world.rooms.size() << "\nplaced:";
+              << "\nrooms: " << world.rooms.size();
+    if (!world.corridors.empty()) std::cout << "\ncorridor segments: " << world.corridors.size();
+    std::cout << "\nplaced:";
     for (const auto& n : world.placed) std::cout << " " << n;
     std::cout << "\nabsent:";
     for (const auto& n : world.absent) std::cout << " " << n;
