@@ -5,7 +5,8 @@ idlc (Cyclone DDS) generates the C types and topic descriptors that go on the wi
 script generates, for the same IDL, the C++ structs that components use (std::string,
 std::vector, std::array, ROS 2 style names: sensor_msgs::msg::Image for the wire type
 sensor_msgs::msg::dds_::Image_) and their TypeSupport: conversion to the C type (borrowing
-buffers, no copy) and from it, and a readable printer.
+buffers, no copy) and from it, a visitor of the fields (which idl/cdr.hpp reads CDR with), and
+a readable printer.
 
 It reads the subset of IDL the project uses: modules, @final structs, constants in
 <Type>_Constants modules, primitive types, string, sequence<T>, fixed arrays, scoped names.
@@ -261,6 +262,15 @@ def emit_struct(s, constants):
         else:
             out.append(f"    copy_sequence(c.{member}, m.{member});")
     out.append("  }")
+    # visit: each field with its name, for code generic over every message (idl/cdr.hpp)
+    out.append("  // Calls f(name, field) for each field in order; M is Message or const Message.")
+    out.append("  template <class M, class F>")
+    out.append("  static void visit(M& m, F&& f) {")
+    if not s["members"]:
+        out.append("    (void)m; (void)f;")
+    for t, member, array in s["members"]:
+        out.append(f"    f(\"{member}\", m.{member});")
+    out.append("  }")
     # print
     out.append("  static void print(std::ostream& os, const Message& m, int indent) {")
     if not s["members"]:
@@ -358,6 +368,7 @@ def main():
                 "#include <vector>",
                 "",
                 f'#include "{stem}.h"',
+                '#include "idl/cdr.hpp"',
                 '#include "idl/type_support.hpp"',
             ]
             lines += [f'#include "msg/{inc}.hpp"' for inc in parsed.includes]

@@ -2,16 +2,17 @@
 # Fuzzes every parser of Lookout with libFuzzer (clang, AddressSanitizer, UndefinedBehaviorSanitizer):
 #   launch_scripts/fuzz.sh [SECONDS] [TARGET...]
 # SECONDS per target (default 300); targets default to all of tests/fuzz (world, launch,
-# vision_options, objects_file, object_database, octomap, cdr). Builds into build-fuzz/, grows
-# each corpus in build-fuzz/corpus/TARGET from the committed seeds in tests/fuzz/corpus/TARGET,
-# keeps what fails in build-fuzz/artifacts/TARGET/ and prints the executions run per target.
+# vision_options, objects_file, object_database, octomap, cdr, cdr_reader). Builds into
+# build-fuzz/, grows each corpus in build-fuzz/corpus/TARGET from the committed seeds in
+# tests/fuzz/corpus/TARGET, keeps what fails in build-fuzz/artifacts/TARGET/ and prints the
+# executions run per target.
 # Exits non-zero when any target found something. docs/RELIABILITY.md says what was found.
 set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 seconds=${1:-300}
 shift || true
 targets=("$@")
-[ ${#targets[@]} -gt 0 ] || targets=(world launch vision_options objects_file object_database octomap cdr)
+[ ${#targets[@]} -gt 0 ] || targets=(world launch vision_options objects_file object_database octomap cdr cdr_reader)
 
 build_dir=${LOOKOUT_FUZZ_BUILD_DIR:-$root/build-fuzz}
 LOOKOUT_BUILD_DIR="$build_dir" LOOKOUT_BUILD_TARGET=fuzzers \

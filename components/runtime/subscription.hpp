@@ -5,7 +5,8 @@
 //
 // Size limit: a sample from outside is taken serialized (dds_takecdr) and refused by its CDR size
 // (SubscriptionOptions::max_sample_bytes) before it is deserialized, so an oversized one costs
-// neither the C sample nor the C++ message. What it still costs is Cyclone's own reassembled copy
+// nothing more. An accepted one is read from Cyclone's buffer straight into the C++ message
+// (idl/cdr.hpp), with no C sample in between. What it still costs is Cyclone's own reassembled copy
 // of it (the serdata, made on receipt, before any reader sees it); only the domain-wide
 // Internal/MaxSampleSize of the Cyclone configuration refuses samples before that, at their first
 // fragment (config/cyclonedds_loopback.xml sets it). Samples published in this process are
@@ -28,6 +29,7 @@
 #include "components/runtime/logging.hpp"
 #include "components/runtime/names.hpp"
 #include "components/runtime/qos.hpp"
+#include "idl/cdr.hpp"
 #include "idl/type_support.hpp"
 #include "idl/validation.hpp"
 
@@ -197,6 +199,32 @@ class Subscription : public Executable, public IntraProcessSink {
     }
   };
 
+  // XCDR1 (what ROS 2 and this project write) straight from Cyclone's buffer into the message,
+  // one copy of an image's data; anything else through Cyclone's deserializer and the C sample.
+  // Returns what is wrong, or nothing.
+  static std::string deserialize(ddsi_serdata* sd, std::size_t size, T& m) {
+    ddsrt_iovec_t ref{};
+    ddsi_serdata* held = ddsi_serdata_to_ser_ref(sd, 0, size, &ref);
+    if (held == nullptr) return "its CDR could not be read";
+    const auto* bytes = static_cast<const uint8_t*>(ref.iov_base);
+    const std::size_t got = ref.iov_len;
+    std::string problem;
+    if (idl::cdr_encoding(bytes, got) != idl::CdrEncoding::kOther) {
+      try {
+        idl::read_cdr(bytes, got, m);
+      } catch (const idl::CdrError& e) {
+        problem = e.what();
+      }
+      ddsi_serdata_to_ser_unref(held, &ref);
+      return problem;
+    }
+    ddsi_serdata_to_ser_unref(held, &ref);
+    CSample c;
+    if (!ddsi_serdata_to_sample(sd, &c.c, nullptr, nullptr)) return "it could not be deserialized";
+    TS::from_c(c.c, m);
+    return problem;
+  }
+
   void take_remote() {
     SerdataRef sd;
     dds_sample_info_t info[1];
@@ -214,16 +242,8 @@ class Subscription : public Executable, public IntraProcessSink {
       return;
     }
     auto m = std::make_unique<T>();
-    std::string problem;
-    {
-      CSample c;
-      if (ddsi_serdata_to_sample(sd.d, &c.c, nullptr, nullptr)) {
-        TS::from_c(c.c, *m);
-        problem = idl::validate(*m);
-      } else {
-        problem = "it could not be deserialized";
-      }
-    }
+    std::string problem = deserialize(sd.d, size, *m);
+    if (problem.empty()) problem = idl::validate(*m);
     if (!problem.empty()) {
       rejected_.fetch_add(1);
       reject_log_.warn(*logger_, "dropped an invalid {} sample on '{}': {}", TS::kRosName, topic_,

@@ -20,6 +20,7 @@ lookout_add_fuzzer(objects_file lookout_vision)
 lookout_add_fuzzer(object_database lookout_vision)
 lookout_add_fuzzer(octomap lookout_planning_octomap)
 lookout_add_fuzzer(cdr lookout_idl)
+lookout_add_fuzzer(cdr_reader lookout_idl)
 # The generated C types and descriptors are lookout_idl's private part: the CDR harness needs them.
 target_link_libraries(fuzz_cdr PRIVATE lookout_idl_c)
 
