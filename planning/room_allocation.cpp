@@ -144,8 +144,25 @@ void auction(const Travel& travel, const std::vector<RoomJob>& jobs,
   }
 }
 
-// Moves one room at a time off the robot that finishes last, to the place of another robot's
-// route where it lowers the makespan most, until no move lowers it.
+Route without(const Travel& travel, const std::vector<RoomJob>& jobs,
+              const std::vector<RobotStart>& robots, std::size_t robot, const Route& route,
+              std::size_t k) {
+  Route out{route.jobs, 0.0};
+  out.jobs.erase(out.jobs.begin() + static_cast<std::ptrdiff_t>(k));
+  out.finish = finish_of(travel, jobs, robot, robots[robot].ready_seconds, out.jobs);
+  return out;
+}
+
+Route with(const Travel& travel, const std::vector<RoomJob>& jobs, std::size_t robot,
+           const Route& route, std::size_t job) {
+  const auto [finish, where] = best_insertion(travel, jobs, robot, route, job);
+  Route out{route.jobs, finish};
+  out.jobs.insert(out.jobs.begin() + static_cast<std::ptrdiff_t>(where), job);
+  return out;
+}
+
+// Takes rooms off the robot that finishes last, moving one to another robot or swapping one
+// with another robot's, wherever that lowers the makespan most, until nothing lowers it.
 void improve(const Travel& travel, const std::vector<RoomJob>& jobs,
              const std::vector<RobotStart>& robots, std::vector<Route>& routes) {
   const std::size_t limit = jobs.size() * robots.size() + 1;
@@ -156,37 +173,37 @@ void improve(const Travel& travel, const std::vector<RoomJob>& jobs,
     }
     const double makespan = routes[last].finish;
     double best = makespan;
-    std::size_t take = 0, to = 0, where = 0;
-    double best_from = 0.0, best_to = 0.0;
+    std::size_t other = 0;
+    Route best_last, best_other;
+    const auto consider = [&](std::size_t r, Route a, Route b) {
+      // The new makespan: the two changed routes against every other one.
+      double m = std::max(a.finish, b.finish);
+      for (std::size_t o = 0; o < routes.size(); ++o) {
+        if (o != last && o != r) m = std::max(m, routes[o].finish);
+      }
+      if (m < best - kGain) {
+        best = m;
+        other = r;
+        best_last = std::move(a);
+        best_other = std::move(b);
+      }
+    };
     for (std::size_t k = 0; k < routes[last].jobs.size(); ++k) {
-      std::vector<std::size_t> rest = routes[last].jobs;
-      rest.erase(rest.begin() + static_cast<std::ptrdiff_t>(k));
-      const double from_finish = finish_of(travel, jobs, last, robots[last].ready_seconds, rest);
+      const Route rest = without(travel, jobs, robots, last, routes[last], k);
+      const std::size_t job = routes[last].jobs[k];
       for (std::size_t r = 0; r < routes.size(); ++r) {
         if (r == last) continue;
-        const auto [to_finish, p] =
-            best_insertion(travel, jobs, r, routes[r], routes[last].jobs[k]);
-        // The new makespan: the two changed routes against every other one.
-        double m = std::max(from_finish, to_finish);
-        for (std::size_t o = 0; o < routes.size(); ++o) {
-          if (o != last && o != r) m = std::max(m, routes[o].finish);
-        }
-        if (m < best - kGain) {
-          best = m;
-          take = k;
-          to = r;
-          where = p;
-          best_from = from_finish;
-          best_to = to_finish;
+        consider(r, rest, with(travel, jobs, r, routes[r], job));
+        for (std::size_t m = 0; m < routes[r].jobs.size(); ++m) {
+          const Route their_rest = without(travel, jobs, robots, r, routes[r], m);
+          consider(r, with(travel, jobs, last, rest, routes[r].jobs[m]),
+                   with(travel, jobs, r, their_rest, job));
         }
       }
     }
     if (best >= makespan - kGain) return;
-    const std::size_t job = routes[last].jobs[take];
-    routes[last].jobs.erase(routes[last].jobs.begin() + static_cast<std::ptrdiff_t>(take));
-    routes[last].finish = best_from;
-    routes[to].jobs.insert(routes[to].jobs.begin() + static_cast<std::ptrdiff_t>(where), job);
-    routes[to].finish = best_to;
+    routes[last] = std::move(best_last);
+    routes[other] = std::move(best_other);
   }
 }
 

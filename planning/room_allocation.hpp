@@ -8,7 +8,8 @@
 // - Sequential auction: round by round every robot bids, for every unassigned room, its finish
 //   time with the room inserted at the best place of its route; the lowest bid wins the room
 //   (the minimax team objective of sequential single-item auctions). Then rooms move from the
-//   robot that finishes last to another while that brings the makespan down.
+//   robot that finishes last to another, or are swapped with another's, while that brings the
+//   makespan down.
 #pragma once
 
 #include <cstddef>
@@ -41,7 +42,8 @@ enum class AllocationRule { Greedy, SequentialAuction };
 struct AllocationOptions {
   AllocationRule rule = AllocationRule::SequentialAuction;
   double speed = 0.5;  // metres per second on the graph, the base's modeled speed
-  // After the auction, move rooms off the robot that finishes last while the makespan falls.
+  // After the auction, move or swap rooms off the robot that finishes last while the makespan
+  // falls.
   bool improve = true;
 };
 
