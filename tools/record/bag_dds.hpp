@@ -86,6 +86,25 @@ std::optional<T> from_cdr(dds_entity_t participant, const uint8_t* data, std::si
   return out;
 }
 
+// A message's CDR (encapsulation header included) as Cyclone serializes it with `sertype`
+// (sertype_of T); false, `out` empty, when it cannot.
+template <class T>
+bool to_cdr(const ddsi_sertype* sertype, const T& m, std::vector<uint8_t>& out) {
+  using TS = idl::TypeSupport<T>;
+  idl::BorrowArena arena;
+  typename TS::CType c{};
+  TS::to_c(m, c, arena);
+  ddsi_serdata* sd = ddsi_serdata_from_sample(sertype, SDK_DATA, &c);
+  if (!sd) {
+    out.clear();
+    return false;
+  }
+  out.resize(ddsi_serdata_size(sd));
+  ddsi_serdata_to_ser(sd, 0, out.size(), out.data());
+  ddsi_serdata_unref(sd);
+  return true;
+}
+
 // The runtime QoS profile of matching_reader_qos.
 runtime::QosProfile matching_profile(const std::vector<WriterQos>& writers, int32_t depth);
 

@@ -81,17 +81,7 @@ void Recorder::subscribe(const std::string& topic, uint16_t channel,
       create_subscription<T>(topic, qos, [this, channel, sertype](std::shared_ptr<const T> m) {
         // Only the pointer is queued here; the writer thread serializes.
         enqueue({channel, now_ns(), [m = std::move(m), sertype](std::vector<uint8_t>& out) {
-                   idl::BorrowArena arena;
-                   typename TS::CType c{};
-                   TS::to_c(*m, c, arena);
-                   ddsi_serdata* sd = ddsi_serdata_from_sample(sertype, SDK_DATA, &c);
-                   if (!sd) {
-                     out.clear();
-                     return;
-                   }
-                   out.resize(ddsi_serdata_size(sd));
-                   ddsi_serdata_to_ser(sd, 0, out.size(), out.data());
-                   ddsi_serdata_unref(sd);
+                   bag::to_cdr(sertype, *m, out);
                  }});
       });
   subscriptions_.push_back(sub);

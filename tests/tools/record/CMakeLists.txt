@@ -4,7 +4,8 @@ if(NOT TARGET lookout-record)
   return()
 endif()
 lookout_add_gtests(record LIBS lookout_mcap lookout_bag_dds lookout_idl
-                   EXCEPT record_play_test.cpp recorder_component_test.cpp)
+                   EXCEPT record_play_test.cpp recorder_component_test.cpp
+                        play_dashboard_test.cpp)
 # The Recorder component in one process with its publishers.
 lookout_add_gtest(record_recorder_component_test SOURCES recorder_component_test.cpp
                   LIBS lookout_record_components lookout_runtime)
@@ -25,3 +26,14 @@ add_test(NAME record_mcap_node_test
                  ${CMAKE_CURRENT_BINARY_DIR}/node $<TARGET_FILE:record_play_test>)
 set_tests_properties(record_mcap_node_test PROPERTIES ENVIRONMENT "${mcap_node_env}" TIMEOUT 600
                      SKIP_RETURN_CODE 77 LABELS integration)
+
+# lookout play of a recorded search drives the dashboard (its /api/state shows what was played).
+if(TARGET lookout_dashboard)
+  lookout_add_gtest(record_play_dashboard_test SOURCES play_dashboard_test.cpp
+                    LIBS lookout_mcap lookout_bag_dds lookout_runtime lookout_idl
+                         nlohmann_json::nlohmann_json TIMEOUT 200 LABELS integration)
+  target_compile_definitions(record_play_dashboard_test PRIVATE
+                             LOOKOUT_DASHBOARD="$<TARGET_FILE:lookout_dashboard>"
+                             LOOKOUT_PLAY="$<TARGET_FILE:lookout-play>")
+  add_dependencies(record_play_dashboard_test lookout_dashboard lookout-play)
+endif()
