@@ -1,12 +1,16 @@
 // bench_transport: publish-to-callback latency of images, intra-process and between two
-// processes over loopback DDS, against a bare two-thread condition-variable handoff measured in
-// the same run; and the cost of a publish with no remote reader.
+// processes over loopback DDS, against a bare two-thread condition-variable handoff and against
+// Cyclone's own ddsperf ping/pong (same configuration, same payload size) measured in the same
+// run; 1080p at 30 Hz to another process, best effort (lost frames) and reliable (backlog); and
+// the cost of a publish with no remote reader.
 //
-//   bench_transport [--count N]          (parent: runs everything, prints a table)
+//   bench_transport [--count N] [--dds-only]   (parent: runs everything, prints a table)
 //   bench_transport --role subscriber --width W --height H --count N   (the other process)
+//   bench_transport --role rate --qos sensor_data|default --count N    (the 30 Hz receiver)
 //
 // Latency = time the callback starts - time just before publish(), on the steady clock, which
 // on Linux is CLOCK_MONOTONIC and shared by every process of the machine.
+#include <fcntl.h>
 #include <signal.h>
 #include <spawn.h>
 #include <sys/wait.h>
@@ -220,6 +224,156 @@ int subscriber_role(uint32_t w, uint32_t h, int count) {
   return 0;
 }
 
+// Cyclone's own figure on the same configuration: ddsperf ping/pong round trip for a payload of
+// `bytes` (its KS topic: a sequence of octets), median of its per-second medians after the first
+// second. 0 when ddsperf is missing or prints nothing.
+double ddsperf_round_trip_us(std::size_t bytes, int seconds) {
+  const char* domain = std::getenv("LOOKOUT_DOMAIN_ID");
+  const std::string d = domain && *domain ? domain : "0";
+  const std::string secs = std::to_string(seconds + 2), size = std::to_string(bytes);
+  std::vector<std::string> pong_args = {"ddsperf", "-i", d, "-D", secs, "pong"};
+  std::vector<char*> pong_argv;
+  for (auto& a : pong_args) pong_argv.push_back(a.data());
+  pong_argv.push_back(nullptr);
+  posix_spawn_file_actions_t fa;
+  posix_spawn_file_actions_init(&fa);
+  posix_spawn_file_actions_addopen(&fa, 1, "/dev/null", O_WRONLY, 0);
+  pid_t pong;
+  if (posix_spawnp(&pong, "ddsperf", &fa, nullptr, pong_argv.data(), environ) != 0) {
+    posix_spawn_file_actions_destroy(&fa);
+    return 0;
+  }
+  posix_spawn_file_actions_destroy(&fa);
+  const std::string cmd = "ddsperf -i " + d + " -D " + std::to_string(seconds) + " ping size " +
+                          size + " waitset 2>/dev/null";
+  std::vector<double> medians;
+  if (FILE* f = popen(cmd.c_str(), "r")) {
+    char line[1024];
+    while (std::fgets(line, sizeof(line), f)) {
+      // "... size 230400 mean 95.1us min 80.2us 50% 91.0us 90% ..."
+      const char* p = std::strstr(line, " 50% ");
+      if (p && std::strstr(line, " size ")) medians.push_back(std::atof(p + 5));
+    }
+    pclose(f);
+  }
+  kill(pong, SIGTERM);
+  int status;
+  waitpid(pong, &status, 0);
+  if (medians.empty()) return 0;
+  // The first second holds the start-up (discovery, first allocations).
+  if (medians.size() > 2) medians.erase(medians.begin());
+  std::sort(medians.begin(), medians.end());
+  return medians[medians.size() / 2];
+}
+
+// ddsperf's own 30 Hz stream of `bytes` for `seconds` (pub and sub processes): what its
+// subscriber counts received and lost, from its last report. {0, 0} when ddsperf is missing.
+std::pair<std::size_t, std::size_t> ddsperf_30hz(std::size_t bytes, bool best_effort, int seconds) {
+  const char* domain = std::getenv("LOOKOUT_DOMAIN_ID");
+  const std::string d = domain && *domain ? domain : "0";
+  const std::string mode = best_effort ? " -u" : "";
+  const std::string sub =
+      "ddsperf" + mode + " -i " + d + " -D " + std::to_string(seconds + 3) + " sub 2>/dev/null";
+  const std::string pub = "ddsperf" + mode + " -i " + d + " -D " + std::to_string(seconds) +
+                          " pub 30Hz size " + std::to_string(bytes) + " >/dev/null 2>&1 &";
+  std::size_t received = 0, lost = 0;
+  if (FILE* f = popen(sub.c_str(), "r")) {
+    std::this_thread::sleep_for(300ms);
+    if (std::system(pub.c_str()) != 0) {
+      pclose(f);
+      return {0, 0};
+    }
+    char line[1024];
+    while (std::fgets(line, sizeof(line), f)) {
+      // "... size 6220800 total 147 lost 0 delta 11 lost 0 rate ..."
+      if (const char* p = std::strstr(line, " total ")) {
+        std::sscanf(p, " total %zu lost %zu", &received, &lost);
+      }
+    }
+    pclose(f);
+  }
+  return {received, lost};
+}
+
+// 1080p at 30 Hz to another process for `frames` frames: how many arrive, and the latency of
+// the first and the last third (a growing backlog shows as the last third's being larger).
+struct RateResult {
+  std::size_t sent = 0, received = 0;
+  double first_us = 0, last_us = 0;
+};
+
+RateResult at_30hz(const std::shared_ptr<Image>& base, const std::string& qos, int frames,
+                   const char* self) {
+  const std::string n = std::to_string(frames);
+  std::vector<std::string> args = {self, "--role", "rate", "--qos", qos, "--count", n};
+  std::vector<char*> argv;
+  for (auto& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  int pipefd[2];
+  if (pipe(pipefd) != 0) return {};
+  posix_spawn_file_actions_t fa;
+  posix_spawn_file_actions_init(&fa);
+  posix_spawn_file_actions_adddup2(&fa, pipefd[1], 1);
+  posix_spawn_file_actions_addclose(&fa, pipefd[0]);
+  pid_t pid;
+  posix_spawn(&pid, self, &fa, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&fa);
+  close(pipefd[1]);
+
+  auto c = Context::create();
+  auto node = std::make_shared<Node>(options(c, "bench_rate_pub"));
+  auto pub = node->create_publisher<Image>("/bench/rate_image", qos);
+  const auto until = Clock::now() + 20s;
+  while (pub->remote_subscription_count() == 0 && Clock::now() < until)
+    std::this_thread::sleep_for(10ms);
+  std::this_thread::sleep_for(500ms);
+  RateResult r;
+  auto next = Clock::now();
+  for (int i = 0; i < frames; ++i) {
+    std::this_thread::sleep_until(next);
+    next += std::chrono::microseconds(33333);
+    auto m = std::make_unique<Image>(*base);
+    m->header.frame_id = std::to_string(i);
+    stamp(*m, now_ns());
+    pub->publish(std::move(m));
+    ++r.sent;
+  }
+  int status;
+  waitpid(pid, &status, 0);
+  char buf[256] = {0};
+  const ssize_t got = read(pipefd[0], buf, sizeof(buf) - 1);
+  close(pipefd[0]);
+  if (got > 0) std::sscanf(buf, "%zu %lf %lf", &r.received, &r.first_us, &r.last_us);
+  return r;
+}
+
+int rate_role(const std::string& qos, int frames) {
+  auto c = Context::create();
+  auto node = std::make_shared<Node>(options(c, "bench_rate_sub"));
+  std::vector<std::pair<int, int64_t>> got;  // frame number, latency
+  auto last = Clock::now();
+  auto sub = node->create_subscription<Image>(
+      "/bench/rate_image", qos, [&](std::shared_ptr<const Image> m) {
+        got.emplace_back(std::atoi(m->header.frame_id.c_str()), now_ns() - stamp_ns(*m));
+        last = Clock::now();
+      });
+  Executor ex(c, 1);
+  ex.add_node(node);
+  // Until every frame came, or none for 2 s once the first did (the rest are lost).
+  ex.spin_until(
+      [&] {
+        return static_cast<int>(got.size()) >= frames || (!got.empty() && Clock::now() - last > 2s);
+      },
+      std::chrono::seconds(30 + frames / 10));
+  std::vector<int64_t> first, tail;
+  for (auto [i, ns] : got) {
+    if (i < frames / 3) first.push_back(ns);
+    if (i >= frames - frames / 3) tail.push_back(ns);
+  }
+  std::printf("%zu %.3f %.3f\n", got.size(), summarize(first).median_us, summarize(tail).median_us);
+  return 0;
+}
+
 // Median cost of one publish() call of a 1080p image.
 struct PublishCost {
   double no_remote_us, intra_only_us, with_remote_us;
@@ -291,6 +445,7 @@ int main(int argc, char** argv) {
   std::string role;
   bool dds_only = false;
   uint32_t w = 0, h = 0;
+  std::string qos = "default";
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     auto next = [&] { return i + 1 < argc ? std::string(argv[++i]) : std::string("0"); };
@@ -302,17 +457,20 @@ int main(int argc, char** argv) {
       w = static_cast<uint32_t>(std::stoul(next()));
     else if (a == "--height")
       h = static_cast<uint32_t>(std::stoul(next()));
+    else if (a == "--qos")
+      qos = next();
     else if (a == "--cost-reader")
       role = "cost-reader";
     else if (a == "--dds-only")
       dds_only = true;
     else {
-      std::cerr << "usage: bench_transport [--count N]\n";
+      std::cerr << "usage: bench_transport [--count N] [--dds-only]\n";
       return 2;
     }
   }
   if (role == "subscriber") return subscriber_role(w, h, count);
   if (role == "cost-reader") return cost_reader_role();
+  if (role == "rate") return rate_role(qos, count);
   spdlog::set_level(spdlog::level::warn);
   const char* self = "/proc/self/exe";
 
@@ -323,6 +481,7 @@ int main(int argc, char** argv) {
     std::shared_ptr<Image> image;
     std::vector<int64_t> cv, intra;
     Stats dds;
+    double ddsperf_rtt_us = 0;
   };
   std::vector<Row> rows;
   for (auto [width, height] : {std::pair{320u, 240u}, std::pair{1920u, 1080u}}) {
@@ -330,7 +489,8 @@ int main(int argc, char** argv) {
                     make_image(width, height),
                     {},
                     {},
-                    {}});
+                    {},
+                    0});
   }
   // The in-process cases alternate in rounds, so drift in the machine's load hits all alike.
   const int rounds = 5;
@@ -343,7 +503,12 @@ int main(int argc, char** argv) {
       r.intra.insert(r.intra.end(), intra.begin(), intra.end());
     }
   }
-  for (auto& r : rows) r.dds = inter_process(r.image, count, self);
+  // Lookout's DDS path and ddsperf alternate, so both see the same load.
+  const int ddsperf_seconds = count >= 200 ? 8 : 5;
+  for (auto& r : rows) {
+    r.ddsperf_rtt_us = ddsperf_round_trip_us(r.image->data.size(), ddsperf_seconds);
+    r.dds = inter_process(r.image, count, self);
+  }
   for (const auto& r : rows) {
     for (auto [name, s] :
          {std::pair{"condvar handoff", summarize(r.cv)},
@@ -351,7 +516,27 @@ int main(int argc, char** argv) {
       std::printf("%-10s %-22s %10.1f %10.1f %8zu\n", r.size.c_str(), name, s.median_us, s.p99_us,
                   s.n);
     }
+    std::printf("%-10s %-22s %10.1f\n", r.size.c_str(), "ddsperf round trip", r.ddsperf_rtt_us);
   }
+  // 30 Hz for 10 s (fewer in a smoke run).
+  const int frames = std::min(300, std::max(30, count / 3));
+  const auto full_hd = rows[1].image;
+  const RateResult best_effort = at_30hz(full_hd, "sensor_data", frames, self);
+  const RateResult reliable = at_30hz(full_hd, "default", frames, self);
+  const int stream_seconds = frames / 30;
+  const auto ddsperf_be = ddsperf_30hz(full_hd->data.size(), true, stream_seconds);
+  const auto ddsperf_rel = ddsperf_30hz(full_hd->data.size(), false, stream_seconds);
+  std::printf("\n1920x1080 at 30 Hz, %d frames:\n", frames);
+  for (auto [name, r] : {std::pair{"best effort", best_effort}, std::pair{"reliable", reliable}}) {
+    std::printf(
+        "  %-12s received %zu of %zu (%zu lost); latency median, first third %.1f us, last third "
+        "%.1f us\n",
+        name, r.received, r.sent, r.sent - std::min(r.sent, r.received), r.first_us, r.last_us);
+  }
+  std::printf(
+      "  ddsperf pub/sub 30 Hz, %d s: best effort received %zu, lost %zu; reliable received "
+      "%zu, lost %zu\n",
+      stream_seconds, ddsperf_be.first, ddsperf_be.second, ddsperf_rel.first, ddsperf_rel.second);
   const PublishCost cost = publish_cost(count, self);
   std::printf(
       "\n1920x1080 publish() call, median: no remote reader %.2f us, intra-process "
@@ -364,6 +549,16 @@ int main(int argc, char** argv) {
     std::printf("  %s DDS / intra median: %.1f (>= %s)\n", r.size.c_str(),
                 r.dds.median_us / summarize(r.intra).median_us, r.size == "320x240" ? "5" : "100");
   }
+  for (const auto& r : rows) {
+    // The goal: one way at most twice half of ddsperf's round trip, i.e. at most its round trip.
+    std::printf("  %s DDS one way / (ddsperf round trip / 2): %.2f (<= 2)\n", r.size.c_str(),
+                r.ddsperf_rtt_us > 0 ? r.dds.median_us / (r.ddsperf_rtt_us / 2) : 0.0);
+  }
+  std::printf("  1080p 30 Hz best effort lost: %zu (0)\n",
+              best_effort.sent - std::min(best_effort.sent, best_effort.received));
+  std::printf("  1080p 30 Hz reliable lost: %zu (0), last / first third latency %.2f (<= 2)\n",
+              reliable.sent - std::min(reliable.sent, reliable.received),
+              reliable.first_us > 0 ? reliable.last_us / reliable.first_us : 0.0);
   std::printf("  1080p / 320x240 intra median: %.2f (<= 1.5)\n",
               summarize(rows[1].intra).median_us / summarize(rows[0].intra).median_us);
   std::printf("  1080p publish, no remote reader / intra-only: %.2f (<= 2)\n",
