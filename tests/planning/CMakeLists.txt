@@ -38,6 +38,13 @@ if(TARGET lookout-plan)
   lookout_add_cli_test(planning_lookout_plan_cli_unknown_room
                        COMMAND lookout-plan --world ${_world} --rooms 1,3
                        OUTPUT "room 3 is not in the graph \\(rooms 0 to 2\\)" FAILS)
+  # Three rooms shared out between two robots: each rule gives every robot a room.
+  lookout_add_cli_test(planning_lookout_plan_cli_robots
+                       COMMAND lookout-plan --world ${_world} --robots 2
+                       OUTPUT "rooms to share: 3.*2 robots, greedy: makespan [0-9]+ s.*robot2: [0-9]+ s, rooms [0-9].*2 robots, auction: makespan [0-9]+ s.*robot2: [0-9]+ s, rooms [0-9]")
+  lookout_add_cli_test(planning_lookout_plan_cli_bad_robots
+                       COMMAND lookout-plan --world ${_world} --robots 0
+                       OUTPUT "--robots" FAILS)
 endif()
 
 # The OctoMap 3D-aware planner (issue 7): pieces on hand-made maps, and true coverage on the

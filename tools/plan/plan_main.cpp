@@ -3,11 +3,14 @@
 //                [--objects NAME,...] [--solver greedy|ilp] [--json OUT] [--png OUT]
 //                [--cell-size M] [--directions N] [--views-per-pair N] [--start NODE]
 //                [--rooms ID,...] [--planner grid|octomap] [--octomap FILE.bt|.ot] [--resolution M]
+//                [--robots N]
 // With --map and --objects-file it plans from what a robot has (a map_server map, an objects
 // file); the world then gives only the navigation graph, the start node and the camera. With
 // --graph (a navigation graph file, `lookout graph` writes one) or without a world, whose graph
 // is then built from the map, no world is needed: the camera is the paper's.
 // Prints one row per room like the paper's Table 1. Angles in the JSON are radians (map frame).
+// With --robots N it also shares the plan's rooms out among N robots starting at the start node
+// (planning/room_allocation) and prints the modeled makespan of each rule against one robot's.
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
@@ -28,6 +31,7 @@
 #include "drivers/sim/planning_map.hpp"
 #include "drivers/sim/world.hpp"
 #include "planning/grid_planner.hpp"
+#include "planning/room_allocation.hpp"
 #include "tools/cli.hpp"
 #include "tools/problem.hpp"
 #ifdef LOOKOUT_HAVE_GLPK
@@ -49,6 +53,7 @@ struct Args {
   std::vector<std::string> objects;
   std::vector<int> rooms;
   std::optional<int> start;
+  int robots = 0;
   planning::PlannerOptions options;
 };
 
@@ -59,6 +64,7 @@ const tools::Usage cli(
     "                    [--json OUT] [--png OUT] [--cell-size M] [--directions N]\n"
     "                    [--views-per-pair N] [--start NODE] [--rooms ID,...]\n"
     "                    [--planner grid|octomap] [--octomap FILE.bt|.ot] [--resolution M]\n"
+    "                    [--robots N]\n"
     "  without --world: --map and --objects-file, and --graph or a graph built from the map\n");
 
 [[noreturn]] void usage(const std::string& error) {
@@ -113,6 +119,8 @@ Args parse(int argc, char** argv) {
       a.options.views_per_pair = integer(key, value);
     } else if (key == "--start") {
       a.start = integer(key, value);
+    } else if (key == "--robots") {
+      a.robots = static_cast<int>(cli.integer(key, value, 1, 64));
     } else {
       usage("unknown option " + key);
     }
@@ -306,6 +314,42 @@ void write_outputs(const Args& args, const PlanReport& report, const planning::L
   if (!args.png.empty()) write_png(args.png, report, map, graph, options);
 }
 
+// The plan's rooms shared out among `robots` robots that all start where the plan starts: the
+// modeled makespan of each rule, against one robot visiting every room.
+void print_allocation(const planning::ViewPlan& plan, const planning::PlanningProblem& problem,
+                      int robots) {
+  const planning::GraphIndex graph(problem.graph);
+  const std::vector<planning::RoomJob> jobs = planning::room_jobs(plan, graph);
+  const std::size_t start = planning::start_index(graph, problem);
+  double work = 0.0;
+  for (const auto& j : jobs) work += j.search_seconds;
+  std::printf("rooms to share: %zu, modeled search time %.0f s in all (zoom frames not counted)\n",
+              jobs.size(), work);
+  const auto fleet = [&](int n) {
+    std::vector<planning::RobotStart> out;
+    for (int r = 0; r < n; ++r) out.push_back({"robot" + std::to_string(r + 1), start, 0.0});
+    return out;
+  };
+  planning::AllocationOptions one;
+  const double alone = planning::allocate_rooms(graph, jobs, fleet(1), one).makespan;
+  std::printf("1 robot: makespan %.0f s\n", alone);
+  for (const auto rule :
+       {planning::AllocationRule::Greedy, planning::AllocationRule::SequentialAuction}) {
+    planning::AllocationOptions options;
+    options.rule = rule;
+    const planning::RoomAllocation a =
+        planning::allocate_rooms(graph, jobs, fleet(robots), options);
+    std::printf("%d robots, %s: makespan %.0f s, %.2f of one robot's\n", robots,
+                planning::to_string(rule), a.makespan, a.makespan / alone);
+    for (std::size_t r = 0; r < a.routes.size(); ++r) {
+      std::printf("  robot%zu: %.0f s, rooms", r + 1, a.routes[r].finish_seconds);
+      for (int room : a.routes[r].rooms) std::printf(" %d", room);
+      std::printf("\n");
+    }
+    if (!a.unreachable.empty()) std::printf("  unreachable rooms: %zu\n", a.unreachable.size());
+  }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -364,6 +408,7 @@ int main(int argc, char** argv) {
                               "octomap",   [&op](std::size_t c) { return op.cells.at(c).centre; },
                               true};
       write_outputs(args, report, problem.map, problem.graph, options, seconds);
+      if (args.robots > 0) print_allocation(op.plan, problem, args.robots);
       return 0;
 #else
       throw std::invalid_argument("--planner octomap: built without OctoMap");
@@ -395,6 +440,7 @@ int main(int argc, char** argv) {
                             },
                             false};
     write_outputs(args, report, problem.map, problem.graph, options, seconds);
+    if (args.robots > 0) print_allocation(gp.plan, problem, args.robots);
   } catch (const std::exception& e) {
     std::cerr << "lookout-plan: " << e.what() << "\n";
     return 1;
