@@ -15,7 +15,8 @@ add_library(lookout_planning STATIC
   grid_planner.cpp
   view_planner.cpp
   exhaustive_planner.cpp
-  room_allocation.cpp)
+  room_allocation.cpp
+  fleet.cpp)
 target_include_directories(lookout_planning PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(lookout_planning PUBLIC Eigen3::Eigen)
 target_compile_features(lookout_planning PUBLIC cxx_std_20)
