@@ -10,7 +10,9 @@
 //
 // Latency = time the callback starts - time just before publish(), on the steady clock, which
 // on Linux is CLOCK_MONOTONIC and shared by every process of the machine.
+#include <dds/ddsi/ddsi_serdata.h>
 #include <fcntl.h>
+#include <malloc.h>
 #include <signal.h>
 #include <spawn.h>
 #include <sys/wait.h>
@@ -21,6 +23,7 @@
 #include <condition_variable>
 #include <cstdio>
 #include <cstring>
+#include <functional>
 #include <iostream>
 #include <mutex>
 #include <string>
@@ -374,6 +377,76 @@ int rate_role(const std::string& qos, int frames) {
   return 0;
 }
 
+// Where a received 1080p image's time goes once Cyclone has it: the serialized sample (taken
+// once from a writer and reader of one raw participant) deserialized into a fresh message again
+// and again, through Cyclone's C sample then from_c (the path before issue 25) and straight
+// from the CDR (idl::read_cdr, the subscriptions' path); each with glibc mapping large blocks
+// anew (its default) and with freed blocks kept (what the runtime sets, Context), in alternating
+// rounds. Medians in microseconds: {C sample, direct} x {fresh, kept}.
+struct DeserializeCost {
+  double c_fresh_us = 0, direct_fresh_us = 0, c_kept_us = 0, direct_kept_us = 0;
+};
+
+DeserializeCost deserialize_cost(const std::shared_ptr<const Image>& image, int count) {
+  using TS = lookout::idl::TypeSupport<Image>;
+  DeserializeCost cost;
+  const char* id = std::getenv("LOOKOUT_DOMAIN_ID");
+  const dds_entity_t pp =
+      dds_create_participant(id ? static_cast<dds_domainid_t>(std::atoi(id)) : 0, nullptr, nullptr);
+  const dds_entity_t topic =
+      dds_create_topic(pp, TS::descriptor(), "bench_deserialize", nullptr, nullptr);
+  dds_qos_t* q = dds_create_qos();
+  dds_qset_reliability(q, DDS_RELIABILITY_RELIABLE, DDS_SECS(1));
+  const dds_entity_t wr = dds_create_writer(pp, topic, q, nullptr);
+  const dds_entity_t rd = dds_create_reader(pp, topic, q, nullptr);
+  dds_delete_qos(q);
+  TS::CType c{};
+  lookout::idl::BorrowArena arena;
+  TS::to_c(*image, c, arena);
+  ddsi_serdata* sd = nullptr;
+  dds_sample_info_t info;
+  if (dds_write(wr, &c) < 0 || dds_takecdr(rd, &sd, 1, &info, 0) != 1) {
+    dds_delete(pp);
+    return cost;
+  }
+  auto through_c = [&] {
+    auto m = std::make_unique<Image>();
+    TS::CType cs{};
+    ddsi_serdata_to_sample(sd, &cs, nullptr, nullptr);
+    TS::from_c(cs, *m);
+    dds_sample_free(&cs, TS::descriptor(), DDS_FREE_CONTENTS);
+  };
+  auto direct = [&] {
+    auto m = std::make_unique<Image>();
+    ddsrt_iovec_t ref{};
+    ddsi_serdata* held = ddsi_serdata_to_ser_ref(sd, 0, ddsi_serdata_size(sd), &ref);
+    lookout::idl::read_cdr(static_cast<const uint8_t*>(ref.iov_base), ref.iov_len, *m);
+    ddsi_serdata_to_ser_unref(held, &ref);
+  };
+  std::vector<int64_t> c_fresh, direct_fresh, c_kept, direct_kept;
+  auto time = [](const std::function<void()>& f, std::vector<int64_t>& out) {
+    const int64_t t0 = now_ns();
+    f();
+    out.push_back(now_ns() - t0);
+  };
+  const int rounds = 5, n = std::max(2, count / rounds);
+  for (int round = 0; round < rounds; ++round) {
+    // glibc's defaults: blocks above 128 KiB mapped on malloc, the heap trimmed above 128 KiB.
+    mallopt(M_MMAP_THRESHOLD, 128 * 1024);
+    mallopt(M_TRIM_THRESHOLD, 128 * 1024);
+    for (int i = 0; i < n; ++i) time(through_c, c_fresh);
+    for (int i = 0; i < n; ++i) time(direct, direct_fresh);
+    mallopt(M_MMAP_THRESHOLD, 32 * 1024 * 1024);
+    mallopt(M_TRIM_THRESHOLD, 256 * 1024 * 1024);
+    for (int i = 0; i < n; ++i) time(through_c, c_kept);
+    for (int i = 0; i < n; ++i) time(direct, direct_kept);
+  }
+  ddsi_serdata_unref(sd);
+  dds_delete(pp);
+  return {summarize(c_fresh).median_us, summarize(direct_fresh).median_us,
+          summarize(c_kept).median_us, summarize(direct_kept).median_us};
+}
+
 // Median cost of one publish() call of a 1080p image.
 struct PublishCost {
   double no_remote_us, intra_only_us, with_remote_us;
@@ -537,6 +610,12 @@ int main(int argc, char** argv) {
       "  ddsperf pub/sub 30 Hz, %d s: best effort received %zu, lost %zu; reliable received "
       "%zu, lost %zu\n",
       stream_seconds, ddsperf_be.first, ddsperf_be.second, ddsperf_rel.first, ddsperf_rel.second);
+  const DeserializeCost des = deserialize_cost(rows[1].image, std::min(count, 200));
+  std::printf(
+      "\n1920x1080 received sample into a fresh message, median: C sample + from_c %.0f us, "
+      "direct %.0f us (memory mapped anew); C sample + from_c %.0f us, direct %.0f us (freed "
+      "blocks kept)\n",
+      des.c_fresh_us, des.direct_fresh_us, des.c_kept_us, des.direct_kept_us);
   const PublishCost cost = publish_cost(count, self);
   std::printf(
       "\n1920x1080 publish() call, median: no remote reader %.2f us, intra-process "
