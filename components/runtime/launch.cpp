@@ -115,11 +115,20 @@ QosProfile parse_qos(const YAML::Node& node, const std::string& where) {
 // `parameter_files: [FILE...]`: files that several launch files share, each a map from component
 // name to that component's parameters (as under `parameters`; "$(dirname)" is the parameter
 // file's own folder). Applied in order, then the component's own `parameters` win. A section
-// that names no component of the launch file is an error, as a parameter nothing declares is.
+// named as a component is written ("sim") applies to every component of that name, in whatever
+// namespace, so one file serves several robots; one named by its full name ("/robot2/sim")
+// applies to that component only and wins over the other. A section that names no component of
+// the launch file is an error, as a parameter nothing declares is.
 static void apply_parameter_files(LaunchDescription& d, const YAML::Node& files,
                                   const std::string& dir, const common::YamlReader& reader) {
   if (!files.IsSequence()) reader.fail(files, "parameter_files", "must be a list of file names");
-  std::vector<std::map<std::string, ParameterOverride>> from_files(d.components.size());
+  // [0]: sections by name, [1]: by full name, which win.
+  std::vector<std::map<std::string, ParameterOverride>> from_files[2] = {
+      std::vector<std::map<std::string, ParameterOverride>>(d.components.size()),
+      std::vector<std::map<std::string, ParameterOverride>>(d.components.size())};
+  const auto full_name = [](const ComponentSpec& c) {
+    return (c.namespace_ == "/" ? std::string() : c.namespace_) + "/" + c.name;
+  };
   for (std::size_t i = 0; i < files.size(); ++i) {
     const std::string key = "parameter_files[" + std::to_string(i) + "]";
     YAML::Node name = YAML::Clone(files[i]);
@@ -137,9 +146,13 @@ static void apply_parameter_files(LaunchDescription& d, const YAML::Node& files,
     preader.unique_keys(root, "");
     for (const auto& section : root) {
       const std::string component = preader.text(section.first, "(component)");
-      const auto it = std::find_if(d.components.begin(), d.components.end(),
-                                   [&](const ComponentSpec& c) { return c.name == component; });
-      if (it == d.components.end()) {
+      const bool by_full_name = !component.empty() && component.front() == '/';
+      std::vector<std::size_t> targets;
+      for (std::size_t c = 0; c < d.components.size(); ++c) {
+        const ComponentSpec& spec = d.components[c];
+        if ((by_full_name ? full_name(spec) : spec.name) == component) targets.push_back(c);
+      }
+      if (targets.empty()) {
         preader.fail(section.first, component,
                      "no component of that name in " + d.file + " takes these parameters");
       }
@@ -153,12 +166,15 @@ static void apply_parameter_files(LaunchDescription& d, const YAML::Node& files,
       } catch (const ParameterError& e) {
         throw LaunchError(e.what());
       }
-      auto& merged = from_files[static_cast<std::size_t>(it - d.components.begin())];
-      for (auto& [k, v] : values) merged[k] = std::move(v);
+      for (std::size_t c : targets) {
+        auto& merged = from_files[by_full_name ? 1 : 0][c];
+        for (const auto& [k, v] : values) merged[k] = v;
+      }
     }
   }
   for (std::size_t c = 0; c < d.components.size(); ++c) {
-    for (auto& [k, v] : from_files[c]) d.components[c].parameters.emplace(k, std::move(v));
+    for (auto& [k, v] : from_files[0][c]) from_files[1][c].emplace(k, std::move(v));
+    for (auto& [k, v] : from_files[1][c]) d.components[c].parameters.emplace(k, std::move(v));
   }
 }
 

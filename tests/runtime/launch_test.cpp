@@ -254,6 +254,36 @@ TEST(Launch, ParameterFilesAreSharedAndOverridden) {
   std::filesystem::remove_all(dir);
 }
 
+// Several robots from one parameter file: a section by name reaches the component of that name
+// in every namespace, one by full name only its own, and wins there.
+TEST(Launch, ParameterFilesReachEveryNamespaceAndFullNamesWin) {
+  const auto dir =
+      std::filesystem::temp_directory_path() / ("lookout-fleet-" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir / "p.yaml") << "/robot2/cam:\n  rate: 9\ncam:\n  rate: 5\n  size: 3\n";
+  std::ofstream(dir / "x.launch.yaml")
+      << "parameter_files: [p.yaml]\n"
+      << "components:\n  - {name: cam, namespace: /robot1, class: Cam}\n"
+      << "  - {name: cam, namespace: /robot2, class: Cam}\n";
+  const auto d = load_launch_file((dir / "x.launch.yaml").string(),
+                                  [](const std::string& c) { return c == "Cam"; });
+  ASSERT_EQ(d.components.size(), 2u);
+  EXPECT_EQ(d.components[0].parameters.at("rate").value.as<int>(), 5);
+  EXPECT_EQ(d.components[0].parameters.at("size").value.as<int>(), 3);
+  EXPECT_EQ(d.components[1].parameters.at("rate").value.as<int>(), 9);
+  EXPECT_EQ(d.components[1].parameters.at("size").value.as<int>(), 3);
+
+  std::ofstream(dir / "p.yaml") << "/robot3/cam:\n  rate: 9\n";
+  try {
+    load_launch_file((dir / "x.launch.yaml").string());
+    ADD_FAILURE() << "a full name no component has";
+  } catch (const LaunchError& e) {
+    EXPECT_NE(std::string(e.what()).find("/robot3/cam: no component"), std::string::npos)
+        << e.what();
+  }
+  std::filesystem::remove_all(dir);
+}
+
 // The two shipped search launch files are one search: the same components with the same
 // parameters (from one parameter file), in one process or two.
 TEST(Launch, ShippedSearchLaunchFilesShareTheirParameters) {
