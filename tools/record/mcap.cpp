@@ -158,17 +158,25 @@ Statistics parse_statistics(In& in) {
   return s;
 }
 
-const std::array<uint32_t, 256>& crc_table() {
-  static const std::array<uint32_t, 256> table = [] {
-    std::array<uint32_t, 256> t{};
+// Slicing by 8: table k gives the CRC of a byte followed by k zero bytes, so eight bytes are
+// folded in with eight lookups instead of one byte per lookup (the chunk CRC and the data
+// section CRC each pass over every recorded byte: byte by byte they were most of the recorder's
+// time on camera frames).
+using CrcTables = std::array<std::array<uint32_t, 256>, 8>;
+const CrcTables& crc_tables() {
+  static const CrcTables tables = [] {
+    CrcTables t{};
     for (uint32_t i = 0; i < 256; ++i) {
       uint32_t c = i;
       for (int k = 0; k < 8; ++k) c = (c & 1) ? 0xEDB88320u ^ (c >> 1) : c >> 1;
-      t[i] = c;
+      t[0][i] = c;
+    }
+    for (std::size_t k = 1; k < 8; ++k) {
+      for (uint32_t i = 0; i < 256; ++i) t[k][i] = (t[k - 1][i] >> 8) ^ t[0][t[k - 1][i] & 0xFF];
     }
     return t;
   }();
-  return table;
+  return tables;
 }
 
 }  // namespace
@@ -183,10 +191,20 @@ const char* opcode_name(uint8_t op) {
 }
 
 uint32_t crc32(const void* data, std::size_t size, uint32_t previous) {
-  const auto& t = crc_table();
+  const auto& t = crc_tables();
   uint32_t c = previous ^ 0xFFFFFFFFu;
   const auto* p = static_cast<const uint8_t*>(data);
-  for (std::size_t i = 0; i < size; ++i) c = t[(c ^ p[i]) & 0xFF] ^ (c >> 8);
+  auto word = [](const uint8_t* q) {
+    return static_cast<uint32_t>(q[0]) | static_cast<uint32_t>(q[1]) << 8 |
+           static_cast<uint32_t>(q[2]) << 16 | static_cast<uint32_t>(q[3]) << 24;
+  };
+  for (; size >= 8; size -= 8, p += 8) {
+    const uint32_t lo = c ^ word(p);
+    const uint32_t hi = word(p + 4);
+    c = t[7][lo & 0xFF] ^ t[6][(lo >> 8) & 0xFF] ^ t[5][(lo >> 16) & 0xFF] ^ t[4][lo >> 24] ^
+        t[3][hi & 0xFF] ^ t[2][(hi >> 8) & 0xFF] ^ t[1][(hi >> 16) & 0xFF] ^ t[0][hi >> 24];
+  }
+  for (; size > 0; --size, ++p) c = t[0][(c ^ *p) & 0xFF] ^ (c >> 8);
   return c ^ 0xFFFFFFFFu;
 }
 

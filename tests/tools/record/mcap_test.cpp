@@ -74,6 +74,14 @@ TEST(Crc32, IsZlibsCrc) {
   EXPECT_EQ(crc32("123456789", 9), 0xCBF43926u);
   EXPECT_EQ(crc32("56789", 5, crc32("1234", 4)), 0xCBF43926u);
   EXPECT_EQ(crc32("", 0), 0u);
+  // Eight bytes at a time (any length, any alignment) gives what one byte at a time gives.
+  std::vector<uint8_t> bytes(1003);
+  for (std::size_t i = 0; i < bytes.size(); ++i) bytes[i] = static_cast<uint8_t>(i * 131 + 7);
+  for (std::size_t start : {0, 1, 3}) {
+    uint32_t one_by_one = 0;
+    for (std::size_t i = start; i < bytes.size(); ++i) one_by_one = crc32(&bytes[i], 1, one_by_one);
+    EXPECT_EQ(crc32(bytes.data() + start, bytes.size() - start), one_by_one) << start;
+  }
 }
 
 TEST_F(Mcap, MagicHeaderFooterAndSummaryLayout) {
