@@ -8,3 +8,4 @@ if(LOOKOUT_BUILD_BENCHMARKS)
   set_tests_properties(bench_transport_smoke PROPERTIES ENVIRONMENT "${env}" TIMEOUT 300
                                                         LABELS "bench;slow")
 endif()
+add_subdirectory(building)  # the search on generated buildings; its smoke test always builds
