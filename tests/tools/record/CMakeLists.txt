@@ -4,7 +4,7 @@ if(NOT TARGET lookout-record)
   return()
 endif()
 lookout_add_gtests(record LIBS lookout_mcap lookout_bag_dds lookout_idl
-                   EXCEPT record_play_test.cpp recorder_component_test.cpp
+                   EXCEPT record_play_test.cpp recorder_component_test.cpp recorder_benchmark.cpp
                         play_dashboard_test.cpp)
 # The Recorder component in one process with its publishers.
 lookout_add_gtest(record_recorder_component_test SOURCES recorder_component_test.cpp
@@ -36,4 +36,15 @@ if(TARGET lookout_dashboard)
                              LOOKOUT_DASHBOARD="$<TARGET_FILE:lookout_dashboard>"
                              LOOKOUT_PLAY="$<TARGET_FILE:lookout-play>")
   add_dependencies(record_play_dashboard_test lookout_dashboard lookout-play)
+endif()
+
+# What recording costs per message (docs/BENCHMARKS.md, "Recording"); built into tests/bench so
+# launch_scripts/bench.sh runs it with the others.
+if(LOOKOUT_BUILD_BENCHMARKS)
+  find_package(benchmark REQUIRED)
+  add_executable(bench_recorder recorder_benchmark.cpp)
+  target_link_libraries(bench_recorder PRIVATE lookout_mcap lookout_bag_dds lookout_runtime
+                                               benchmark::benchmark)
+  set_target_properties(bench_recorder PROPERTIES RUNTIME_OUTPUT_DIRECTORY
+                                                  ${PROJECT_BINARY_DIR}/tests/bench)
 endif()
