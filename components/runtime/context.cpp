@@ -74,6 +74,8 @@ void warn_if_receive_buffer_is_small() {
 // (docs/BENCHMARKS.md, "Transport (runtime)"), more than a 30 Hz frame period. So a process that
 // uses DDS keeps freed blocks up to kRetainedBlockBytes in its heap for the next sample, and
 // returns heap memory to the kernel only when more than kHeapTrimBytes sit unused at its top.
+// This serves the processes on glibc's allocator (tools, dashboard, tests, benchmarks); the
+// container links jemalloc, which ignores mallopt and keeps freed extents for a while itself.
 // 32 MiB is the most glibc accepts (half its per-thread heap); a 4K rgb8 image is 25 MB.
 constexpr int kRetainedBlockBytes = 32 * 1024 * 1024;
 constexpr int kHeapTrimBytes = 256 * 1024 * 1024;
