@@ -86,6 +86,15 @@ GraphIndex::GraphIndex(const NavigationGraph& graph)
     adjacency_[a].emplace_back(b, len);
     adjacency_[b].emplace_back(a, len);
   }
+  std::vector<Eigen::Vector2d> all, rooms;
+  for (std::size_t i = 0; i < nodes_.size(); ++i) {
+    all.push_back(nodes_[i].position());
+    if (nodes_[i].is_door) continue;
+    rooms.push_back(nodes_[i].position());
+    room_nodes_.push_back(i);
+  }
+  all_nodes_ = NearestPointIndex(std::move(all));
+  room_node_index_ = NearestPointIndex(std::move(rooms));
 }
 
 std::size_t GraphIndex::index_of(int id) const {
@@ -132,19 +141,12 @@ std::vector<double> GraphIndex::dijkstra(std::size_t source,
 }
 
 std::size_t GraphIndex::nearest_node(const Eigen::Vector2d& p, bool skip_doors) const {
-  std::size_t best = nodes_.size();
-  double best_d = std::numeric_limits<double>::infinity();
-  for (std::size_t i = 0; i < nodes_.size(); ++i) {
-    if (skip_doors && nodes_[i].is_door) continue;
-    const double d = (nodes_[i].position() - p).squaredNorm();
-    if (d < best_d) {
-      best_d = d;
-      best = i;
-    }
-  }
-  if (best == nodes_.size())
+  const NearestPointIndex& index = skip_doors ? room_node_index_ : all_nodes_;
+  const std::size_t i = index.nearest(p);
+  if (i == index.size())
     throw std::invalid_argument("navigation graph: no non-door node to assign a point to");
-  return best;
+  // The room nodes keep the graph's order, so the lowest index among ties stays the lowest.
+  return skip_doors ? room_nodes_[i] : i;
 }
 
 }  // namespace lookout::planning

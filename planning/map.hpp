@@ -8,6 +8,7 @@
 #include <string>
 #include <unordered_map>
 #include <vector>
+#include "planning/nearest_point_index.hpp"
 
 namespace lookout::planning {
 
@@ -79,7 +80,8 @@ class GraphIndex {
   std::vector<double> path_distances(std::size_t source) const;
   // The shortest path from `from` to `to` (indices, both ends included); empty when unreachable.
   std::vector<std::size_t> shortest_path(std::size_t from, std::size_t to) const;
-  // Index of the node nearest to p (Euclidean), optionally ignoring door nodes. Throws
+  // Index of the node nearest to p (Euclidean; the lowest index among equally near ones),
+  // optionally ignoring door nodes, by a bucket grid (nearest_point_index.hpp). Throws
   // std::invalid_argument if there is no candidate.
   std::size_t nearest_node(const Eigen::Vector2d& p, bool skip_doors) const;
 
@@ -90,6 +92,10 @@ class GraphIndex {
   std::vector<NavigationNode> nodes_;
   std::unordered_map<int, std::size_t> by_id_;
   std::vector<std::vector<std::pair<std::size_t, double>>> adjacency_;
+  // nearest_node's spatial indexes: every node, and the non-door nodes (room_nodes_ maps the
+  // latter's positions back to node indices).
+  NearestPointIndex all_nodes_, room_node_index_;
+  std::vector<std::size_t> room_nodes_;
 };
 
 }  // namespace lookout::planning

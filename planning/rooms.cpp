@@ -62,64 +62,10 @@ std::vector<int> assign_features(const LineMap& map, const GraphIndex& graph,
 
 std::vector<int> assign_cells(const OccupancyGrid& grid, const GraphIndex& graph,
                               const RoomSegmentation& rooms) {
-  // Brute force over nodes per cell would be O(cells * nodes); a bucket grid keeps it near linear.
-  std::vector<std::size_t> room_nodes;
-  for (std::size_t n = 0; n < graph.size(); ++n)
-    if (!graph.node(n).is_door) room_nodes.push_back(n);
-  Eigen::Vector2d lo = graph.node(room_nodes[0]).position(), hi = lo;
-  for (std::size_t n : room_nodes) {
-    lo = lo.cwiseMin(graph.node(n).position());
-    hi = hi.cwiseMax(graph.node(n).position());
-  }
-  const double area = std::max((hi - lo).prod(), 1e-9);
-  const double bucket =
-      std::max(std::sqrt(area / static_cast<double>(room_nodes.size())) * 2.0, grid.resolution());
-  const int bw = static_cast<int>((hi.x() - lo.x()) / bucket) + 1;
-  const int bh = static_cast<int>((hi.y() - lo.y()) / bucket) + 1;
-  std::vector<std::vector<std::size_t>> buckets(static_cast<std::size_t>(bw) * bh);
-  auto bucket_of = [&](const Eigen::Vector2d& p, int& bx, int& by) {
-    bx = std::clamp(static_cast<int>(std::floor((p.x() - lo.x()) / bucket)), 0, bw - 1);
-    by = std::clamp(static_cast<int>(std::floor((p.y() - lo.y()) / bucket)), 0, bh - 1);
-  };
-  for (std::size_t n : room_nodes) {
-    int bx, by;
-    bucket_of(graph.node(n).position(), bx, by);
-    buckets[static_cast<std::size_t>(by) * bw + bx].push_back(n);
-  }
+  // The graph's bucket grid keeps this near linear (brute force is O(cells * nodes)).
   std::vector<int> out(grid.size(), -1);
-  for (std::size_t c = 0; c < grid.size(); ++c) {
-    const Eigen::Vector2d p = grid.centre(c);
-    int bx, by;
-    bucket_of(p, bx, by);
-    double best = std::numeric_limits<double>::infinity();
-    std::size_t best_node = room_nodes[0];
-    // Grow rings of buckets until no closer node can lie outside the searched square.
-    for (int ring = 0;; ++ring) {
-      for (int y = by - ring; y <= by + ring; ++y) {
-        for (int x = bx - ring; x <= bx + ring; ++x) {
-          if (x < 0 || y < 0 || x >= bw || y >= bh) continue;
-          if (std::max(std::abs(x - bx), std::abs(y - by)) != ring) continue;
-          for (std::size_t n : buckets[static_cast<std::size_t>(y) * bw + x]) {
-            const double d = (graph.node(n).position() - p).squaredNorm();
-            if (d < best || (d == best && n < best_node)) {
-              best = d;
-              best_node = n;
-            }
-          }
-        }
-      }
-      // Every node closer than `margin` has been seen; beyond the bucket grid there are none.
-      const double inf = std::numeric_limits<double>::infinity();
-      const double margin =
-          std::min({bx - ring <= 0 ? inf : p.x() - (lo.x() + (bx - ring) * bucket),
-                    bx + ring >= bw - 1 ? inf : (lo.x() + (bx + ring + 1) * bucket) - p.x(),
-                    by - ring <= 0 ? inf : p.y() - (lo.y() + (by - ring) * bucket),
-                    by + ring >= bh - 1 ? inf : (lo.y() + (by + ring + 1) * bucket) - p.y()});
-      if (std::isfinite(best) && std::sqrt(best) < margin) break;
-      if (margin == inf) break;
-    }
-    out[c] = rooms.room_of_node[best_node];
-  }
+  for (std::size_t c = 0; c < grid.size(); ++c)
+    out[c] = rooms.room_of_node[graph.nearest_node(grid.centre(c), true)];
   return out;
 }
 
