@@ -187,6 +187,19 @@ int main(int argc, char** argv) {
     subs.push_back(node->create_subscription<ViewPlan>(
         "/search/plan", rt::QosProfile::latched(),
         [&](const ViewPlan& p) { reject("/search/plan", state->on_plan(p)); }));
+    // A change missed (or changes since the whole plan went by before it joined): ask the
+    // planner for the whole plan, at most once a second.
+    auto plan_request = node->create_publisher<PlanRequest>("/search/plan_request");
+    auto asked = std::chrono::steady_clock::time_point{};
+    subs.push_back(node->create_subscription<ViewPlanChanges>(
+        "/search/plan_changes", rt::QosProfile::latched(64), [&](const ViewPlanChanges& c) {
+          reject("/search/plan_changes", state->on_plan_changes(c));
+          const auto now = std::chrono::steady_clock::now();
+          if (const auto r = state->plan_request(); r && now - asked > std::chrono::seconds(1)) {
+            asked = now;
+            plan_request->publish(*r);
+          }
+        }));
     subs.push_back(node->create_subscription<BaseState>(
         "/base/state", "default",
         [&](const BaseState& b) { reject("/base/state", state->on_base(b)); }));

@@ -218,30 +218,36 @@ std::string DashboardState::on_plan(const ViewPlan& p) {
   ++received_["plan"];
   // One planner sends its revisions in order (reliable DDS), so an older revision of the same
   // request comes from another planner: the search was restarted.
-  const bool restarted = plan_ && plan_->request_id == p.request_id && p.revision < plan_->revision;
+  const bool restarted =
+      plan_.has_plan() && plan_.request_id() == p.request_id && p.revision < plan_.revision();
   const bool other_request = request_id_ && *request_id_ != p.request_id &&
                              (!status_ || status_->request_id != p.request_id);
   if (restarted || other_request) new_search_locked(p.request_id);
   if (!request_id_) request_id_ = p.request_id;
-  // Known views keep their place and take the revision's status; those it leaves out are
-  // dropped from the plan; new ones follow.
-  std::map<uint32_t, const PlannedView*> in_revision;
-  for (const auto& v : p.views) in_revision[v.view_id] = &v;
-  for (auto& v : views_) {
-    const auto it = in_revision.find(v.view_id);
-    if (it == in_revision.end()) {
-      v.status = PlannedView::DROPPED;
-    } else {
-      v = *it->second;
-      in_revision.erase(it);
+  if (plan_.on_plan(p) == idl::PlanMirror::Result::kApplied) changed_locked();
+  return {};
+}
+
+std::string DashboardState::on_plan_changes(const ViewPlanChanges& c) {
+  std::lock_guard lock(mutex_);
+  for (const auto& v : c.changed_views) {
+    if (!finite(v.pan, v.tilt)) {
+      ++rejected_["plan_changes"];
+      return "view " + std::to_string(v.view_id) + " has a pan or tilt that is not finite";
     }
   }
-  for (const auto& v : p.views) {
-    if (in_revision.count(v.view_id)) views_.push_back(v);
-  }
-  plan_ = p;
-  changed_locked();
+  ++received_["plan_changes"];
+  if (plan_.on_changes(c) == idl::PlanMirror::Result::kApplied) changed_locked();
   return {};
+}
+
+std::optional<PlanRequest> DashboardState::plan_request() const {
+  std::lock_guard lock(mutex_);
+  if (!plan_.missing_revision()) return std::nullopt;
+  PlanRequest r;
+  r.request_id = plan_.has_plan() ? plan_.request_id() : request_id_.value_or(0);
+  r.revision = plan_.has_plan() ? plan_.revision() : 0;
+  return r;
 }
 
 std::string DashboardState::on_base(const BaseState& b) {
@@ -363,7 +369,6 @@ void DashboardState::new_search_locked(uint32_t request_id) {
   if (base_) path_.emplace_back(base_->pose.x, base_->pose.y);
   detections_.clear();
   plan_.reset();
-  views_.clear();
   // What the old search said is no yardstick for the new one.
   status_.reset();
 }
@@ -386,10 +391,10 @@ nlohmann::json DashboardState::to_json() const {
     j["map"] = nullptr;
   }
   j["graph"] = graph_ ? dashboard::to_json(*graph_) : json(nullptr);
-  if (plan_) {
+  if (plan_.has_plan()) {
     json views = json::array();
     std::size_t pending = 0, done = 0, dropped = 0;
-    for (const auto& v : views_) {
+    for (const auto& v : plan_.plan().views) {
       std::string state = view_status_name(v.status);
       if (looking_at_ && *looking_at_ == v.view_id) {
         state = "current";
@@ -408,11 +413,12 @@ nlohmann::json DashboardState::to_json() const {
                        {"covered_pairs", v.covered_pairs},
                        {"state", state}});
     }
-    j["plan"] = {{"request_id", plan_->request_id},
-                 {"revision", plan_->revision},
-                 {"planner", plan_->planner},
-                 {"total_pairs", plan_->total_pairs},
-                 {"uncovered_pairs", plan_->uncovered_pairs},
+    const ViewPlan& plan = plan_.plan();
+    j["plan"] = {{"request_id", plan.request_id},
+                 {"revision", plan.revision},
+                 {"planner", plan.planner},
+                 {"total_pairs", plan.total_pairs},
+                 {"uncovered_pairs", plan.uncovered_pairs},
                  {"views_pending", pending},
                  {"views_done", done},
                  {"views_dropped", dropped},

@@ -19,6 +19,7 @@
 #include <string>
 #include <vector>
 
+#include "idl/plan_mirror.hpp"
 #include "msg/all_types.hpp"
 
 namespace lookout::dashboard {
@@ -50,6 +51,10 @@ class DashboardState {
   std::string on_map(const nav_msgs::msg::OccupancyGrid& m, std::shared_ptr<const std::string> png);
   std::string on_graph(const lookout_msgs::msg::NavGraph& g);
   std::string on_plan(const lookout_msgs::msg::ViewPlan& p);
+  // The changes between whole plans (idl/plan_mirror.hpp); one missed shows in plan_request().
+  std::string on_plan_changes(const lookout_msgs::msg::ViewPlanChanges& c);
+  // When a plan revision was missed: the request for the whole plan to send the planner.
+  std::optional<lookout_msgs::msg::PlanRequest> plan_request() const;
   std::string on_base(const lookout_msgs::msg::BaseState& b);
   std::string on_ptz(const lookout_msgs::msg::PtzState& p);
   std::string on_status(const lookout_msgs::msg::SearchStatus& s);
@@ -79,10 +84,8 @@ class DashboardState {
   uint64_t map_seq_ = 0;
   std::shared_ptr<const std::string> map_png_;
   std::optional<lookout_msgs::msg::NavGraph> graph_;
-  std::optional<lookout_msgs::msg::ViewPlan> plan_;
-  // Every view of this search's plan revisions, in plan order: a later revision leaves out the
-  // views it no longer needs (objects found), which the page still shows, done or dropped.
-  std::vector<lookout_msgs::msg::PlannedView> views_;
+  // The plan with every view, done and dropped ones too, kept current from its changes.
+  idl::PlanMirror plan_;
   std::optional<lookout_msgs::msg::BaseState> base_;
   std::optional<lookout_msgs::msg::PtzState> ptz_;
   std::optional<lookout_msgs::msg::SearchStatus> status_;

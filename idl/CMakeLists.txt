@@ -28,7 +28,7 @@ add_custom_command(
   COMMENT "Generating C++ message types")
 add_custom_target(lookout_idl_cpp_generate DEPENDS ${cpp_outputs})
 
-add_library(lookout_idl STATIC validation.cpp type_registry.cpp names.cpp)
+add_library(lookout_idl STATIC validation.cpp type_registry.cpp names.cpp plan_mirror.cpp)
 # The generated C sources become part of this library only (not of its users).
 target_link_libraries(lookout_idl PRIVATE lookout_idl_c)
 target_link_libraries(lookout_idl PUBLIC CycloneDDS::ddsc)

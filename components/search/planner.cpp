@@ -2,7 +2,9 @@
 
 #include <chrono>
 #include <cmath>
+#include <map>
 #include <numbers>
+#include <tuple>
 #include <utility>
 
 #include "components/runtime/registry.hpp"
@@ -92,6 +94,13 @@ Planner::Planner(const runtime::NodeOptions& o) : Node(o) {
   if (!octomap_file.empty()) octree_ = planning::load_octomap(octomap_file);
   plan_pub_ =
       create_publisher<lookout_msgs::msg::ViewPlan>("search/plan", runtime::QosProfile::latched());
+  // The last 64 changes stay for late readers: one that joins takes the whole plan and the changes
+  // since; when they do not reach back to its revision (or a reader falls 64 behind) it asks.
+  changes_pub_ = create_publisher<lookout_msgs::msg::ViewPlanChanges>(
+      "search/plan_changes", runtime::QosProfile::latched(64));
+  subscriptions_.push_back(create_subscription<lookout_msgs::msg::PlanRequest>(
+      "search/plan_request", "default",
+      [this](const lookout_msgs::msg::PlanRequest& r) { on_plan_request(r); }));
   auto request_sub = create_subscription<lookout_msgs::msg::SearchRequest>(
       "planner/request", "default",
       [this](const lookout_msgs::msg::SearchRequest& r) { on_request(r); });
@@ -372,7 +381,10 @@ void Planner::handle_request(const lookout_msgs::msg::SearchRequest& request) {
   pairs_at_excluded_.clear();
   done_views_.clear();
   revision_ = 0;
-  view_id_base_ = 0;
+  views_.clear();
+  position_.clear();
+  plan_ids_.clear();
+  next_view_id_ = 0;
   replan(robot_node_);
 }
 
@@ -422,6 +434,7 @@ void Planner::replan(int start) {
   const double ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   have_plan_ = true;
+  number_views();
   logger().info("{} planner: {} views at {} nodes for {} objects in {:.1f} ms ({} pairs uncovered)",
                 planner_->name(), plan_.active_view_count(), plan_.node_order().size(),
                 p.objects.size(), ms, plan_.uncovered.size());
@@ -442,7 +455,8 @@ void Planner::publish_error(uint32_t request_id, const std::string& error) {
 void Planner::on_update(const lookout_msgs::msg::PlanUpdate& update) {
   std::lock_guard lock(mutex_);
   if (!have_plan_ || update.request_id != request_id_) return;
-  bool changed = false;
+  using PV = lookout_msgs::msg::PlannedView;
+  auto changes = std::make_unique<lookout_msgs::msg::ViewPlanChanges>();
   for (const auto& name : update.found_objects) {
     const auto it = std::find(objects_.begin(), objects_.end(), name);
     if (it == objects_.end()) continue;
@@ -452,9 +466,26 @@ void Planner::on_update(const lookout_msgs::msg::PlanUpdate& update) {
     const auto removal = plan_.remove_object(name);
     logger().info("'{}' found: removed from {} views, {} dropped", name, removal.touched.size(),
                   removal.dropped.size());
-    changed = true;
+    changes->removed_objects.push_back(name);
+    // Only the views that held the object change.
+    for (std::size_t v : removal.touched) {
+      PV& pv = views_[position_.at(plan_ids_[v])];
+      const bool drop = plan_.dropped(v) && pv.status != PV::DONE;
+      pv = planned_view(v, pv.view_id, drop ? PV::DROPPED : pv.status);
+      if (drop) {
+        changes->dropped_views.push_back(pv.view_id);
+      } else {
+        changes->changed_views.push_back(pv);
+      }
+    }
   }
-  for (uint32_t view : update.done_views) changed |= done_views_.insert(view).second;
+  for (uint32_t id : update.done_views) {
+    const auto at = position_.find(id);
+    if (at == position_.end() || views_[at->second].status == PV::DONE) continue;
+    done_views_.insert(id);
+    views_[at->second].status = PV::DONE;
+    changes->done_views.push_back(id);
+  }
   bool repair = false;
   for (int node : update.unreachable_nodes) {
     if (!excluded_nodes_.insert(node).second) continue;
@@ -470,15 +501,83 @@ void Planner::on_update(const lookout_msgs::msg::PlanUpdate& update) {
     }
   }
   if (repair) {
+    // A repaired plan is a whole plan of its own revision: what changed before it is in it.
     ++revision_;
-    view_id_base_ = revision_ * 100000;
     replan(update.robot_node);
     return;
   }
-  if (changed) {
-    ++revision_;
-    publish_plan("views done or object removed");
+  if (changes->done_views.empty() && changes->dropped_views.empty() &&
+      changes->changed_views.empty() && changes->removed_objects.empty())
+    return;
+  changes->header.frame_id = "map";
+  changes->request_id = request_id_;
+  changes->base_revision = revision_;
+  changes->revision = ++revision_;
+  logger().debug("plan revision {}: {} done, {} dropped, {} changed", revision_,
+                 changes->done_views.size(), changes->dropped_views.size(),
+                 changes->changed_views.size());
+  changes_pub_->publish(std::move(changes));
+}
+
+void Planner::on_plan_request(const lookout_msgs::msg::PlanRequest& request) {
+  std::lock_guard lock(mutex_);
+  // Readers that missed changes since the last whole plan get it once per revision.
+  if (!have_plan_ || request.request_id != request_id_ || revision_ == whole_revision_) return;
+  publish_plan("asked at revision " + std::to_string(request.revision));
+}
+
+lookout_msgs::msg::PlannedView Planner::planned_view(std::size_t v, uint32_t id,
+                                                     uint8_t status) const {
+  const auto& view = plan_.views()[v];
+  lookout_msgs::msg::PlannedView pv;
+  pv.view_id = id;
+  pv.node_id = view.node_id;
+  pv.room_id = view.room;
+  pv.pan = view.pan;
+  pv.tilt = view.tilt;
+  for (int o : view.objects)
+    pv.objects.push_back(plan_.object_names()[static_cast<std::size_t>(o)]);
+  pv.reach = view.reach;
+  pv.covered_pairs = static_cast<uint32_t>(view.pairs.size());
+  pv.status = status;
+  return pv;
+}
+
+void Planner::number_views() {
+  using PV = lookout_msgs::msg::PlannedView;
+  // A pending view the new plan makes again (same node, pan and tilt) keeps its id.
+  auto key = [](int node, double pan, double tilt) {
+    return std::tuple(node, std::lround(pan * 1e6), std::lround(tilt * 1e6));
+  };
+  std::map<std::tuple<int, long, long>, uint32_t> pending;
+  std::vector<PV> views;
+  for (PV& v : views_) {
+    if (v.status == PV::PENDING) {
+      pending.emplace(key(v.node_id, v.pan, v.tilt), v.view_id);
+      v.status = PV::DROPPED;  // unless the new plan keeps it, below
+    }
   }
+  std::set<uint32_t> kept;
+  plan_ids_.assign(plan_.views().size(), 0);
+  for (std::size_t v = 0; v < plan_.views().size(); ++v) {
+    const auto& view = plan_.views()[v];
+    const auto old = pending.find(key(view.node_id, view.pan, view.tilt));
+    if (old != pending.end() && !plan_.dropped(v)) {
+      plan_ids_[v] = old->second;
+      kept.insert(old->second);
+      pending.erase(old);
+    } else {
+      plan_ids_[v] = next_view_id_++;
+    }
+  }
+  for (PV& v : views_) {
+    if (!kept.count(v.view_id)) views.push_back(std::move(v));
+  }
+  for (std::size_t v = 0; v < plan_.views().size(); ++v)
+    views.push_back(planned_view(v, plan_ids_[v], plan_.dropped(v) ? PV::DROPPED : PV::PENDING));
+  views_ = std::move(views);
+  position_.clear();
+  for (std::size_t i = 0; i < views_.size(); ++i) position_[views_[i].view_id] = i;
 }
 
 void Planner::publish_plan(const std::string& why) {
@@ -489,26 +588,9 @@ void Planner::publish_plan(const std::string& why) {
   msg->planner = planner_->name();
   msg->horizontal_fov = options_.horizontal_fov;
   const auto& plan = plan_;
-  // Every view in execution order (the plan keeps a node's views together), dropped and done
-  // ones too, so that a dashboard joining late sees the whole plan.
-  for (std::size_t i = 0; i < plan.views().size(); ++i) {
-    const auto& v = plan.views()[i];
-    lookout_msgs::msg::PlannedView pv;
-    pv.view_id = view_id_base_ + static_cast<uint32_t>(i);
-    pv.node_id = v.node_id;
-    pv.room_id = v.room;
-    pv.pan = v.pan;
-    pv.tilt = v.tilt;
-    for (int o : v.objects) pv.objects.push_back(plan.object_names()[static_cast<std::size_t>(o)]);
-    pv.reach = v.reach;
-    pv.covered_pairs = static_cast<uint32_t>(v.pairs.size());
-    using PV = lookout_msgs::msg::PlannedView;
-    // A searched view stays done even when a later find leaves it with nothing to look for.
-    pv.status = done_views_.count(pv.view_id) ? PV::DONE
-                : plan.dropped(i)             ? PV::DROPPED
-                                              : PV::PENDING;
-    msg->views.push_back(std::move(pv));
-  }
+  // Every view in execution order, dropped and done ones too, so that a reader joining late sees
+  // the whole plan.
+  msg->views = views_;
   std::size_t pairs = plan.uncovered.size();
   for (const auto& v : plan.views()) pairs += v.pairs.size();
   msg->total_pairs = static_cast<uint32_t>(pairs);
@@ -520,6 +602,7 @@ void Planner::publish_plan(const std::string& why) {
   for (const auto& [object, cells] : pairs_at_excluded_)
     msg->pairs_at_unreachable_nodes.push_back({object, static_cast<uint32_t>(cells.size())});
   logger().debug("publishing plan revision {} ({}): {} views", revision_, why, msg->views.size());
+  whole_revision_ = revision_;
   plan_pub_->publish(std::move(msg));
 }
 

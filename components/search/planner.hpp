@@ -3,6 +3,8 @@
 //
 //   subscribes  planner/request       lookout_msgs/SearchRequest   default
 //               search/plan_update    lookout_msgs/PlanUpdate      default
+//               search/plan_request   lookout_msgs/PlanRequest     default (a reader that missed
+//                                                                  a change asks the whole plan)
 //               map                   nav_msgs/OccupancyGrid       latched (without `map_file`)
 //               nav_graph             lookout_msgs/NavGraph        latched (without `graph_file`
 //                                                                  or `build_graph_from_map`)
@@ -12,8 +14,16 @@
 //               camera/frame_info     lookout_msgs/CameraFrameInfo default (the head's limits and
 //                                                                  zoom, the camera's height)
 //               base/state            lookout_msgs/BaseState       default (the start node)
-//   publishes   search/plan           lookout_msgs/ViewPlan        latched
+//   publishes   search/plan           lookout_msgs/ViewPlan        latched: the whole plan, at
+//                                                                  (re)plan time and when asked
+//               search/plan_changes   lookout_msgs/ViewPlanChanges latched, the last 64: views
+//                                                                  done and dropped, against a
+//                                                                  revision
 //
+// Each done view or find is a change of one revision, sized by what it touches (a done view is
+// one id), so an update never costs the plan's size; readers apply it (idl/plan_mirror.hpp).
+// View ids are the planner's own and stay: a repaired plan gives a view it keeps (same node, pan
+// and tilt) its old id, new views new ids; the whole plan keeps the views done or dropped before.
 // A found unique object is removed from the plan (only the views holding it are touched);
 // an unreachable node is cut out of the graph and the rest of the search is re-planned from the
 // robot's node, so other nodes cover what they can. Planned views carry their pan as a bearing
@@ -40,6 +50,7 @@
 #include <mutex>
 #include <optional>
 #include <set>
+#include <unordered_map>
 
 #include "components/runtime/node.hpp"
 #include "components/search/object_catalogue.hpp"
@@ -83,6 +94,13 @@ class Planner : public runtime::Node {
   // Plans `objects_` in the requested rooms on the graph without the excluded nodes, from `start`.
   void replan(int start);
   void publish_plan(const std::string& why);
+  // A reader that missed a change asks: the whole plan again, once per revision.
+  void on_plan_request(const lookout_msgs::msg::PlanRequest& request);
+  // The published views after a (re)plan: those done or dropped before, then plan_'s, kept ones
+  // with their ids.
+  void number_views();
+  // The message of plan_'s view `v` (a position in plan_.views()) with id `id`.
+  lookout_msgs::msg::PlannedView planned_view(std::size_t v, uint32_t id, uint8_t status) const;
   // A plan without views that says why request `request_id` could not be planned.
   void publish_error(uint32_t request_id, const std::string& error);
   // The planner `name` names (empty: the launch file's), made on first use.
@@ -112,12 +130,19 @@ class Planner : public runtime::Node {
   std::map<std::string, std::set<std::size_t>> pairs_at_excluded_;
   std::set<uint32_t> done_views_;  // view ids the search manager has searched
   planning::ViewPlan plan_;
+  // The plan as published: views in execution order with their status, those done or dropped
+  // before a repair first; plan_ view v is views_[position_[plan_ids_[v]]].
+  std::vector<lookout_msgs::msg::PlannedView> views_;
+  std::unordered_map<uint32_t, std::size_t> position_;
+  std::vector<uint32_t> plan_ids_;
+  uint32_t next_view_id_ = 0;
   uint32_t request_id_ = 0;
   uint32_t revision_ = 0;
-  uint32_t view_id_base_ = 0;
+  uint32_t whole_revision_ = 0;  // of the last whole plan published
   int robot_node_ = -1;
   bool have_plan_ = false;
   std::shared_ptr<runtime::Publisher<lookout_msgs::msg::ViewPlan>> plan_pub_;
+  std::shared_ptr<runtime::Publisher<lookout_msgs::msg::ViewPlanChanges>> changes_pub_;
   std::shared_ptr<runtime::Publisher<lookout_msgs::msg::NavGraph>> graph_pub_;  // own graph only
   std::vector<std::shared_ptr<runtime::Executable>> subscriptions_;
 };

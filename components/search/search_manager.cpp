@@ -12,6 +12,7 @@
 #include "components/search/object_catalogue.hpp"
 #include "components/search/search_report.hpp"
 #include "idl/names.hpp"
+#include "idl/plan_mirror.hpp"
 
 namespace lookout::search {
 namespace {
@@ -101,6 +102,10 @@ SearchManager::SearchManager(const runtime::NodeOptions& o) : Node(o) {
   subscriptions_.push_back(create_subscription<lookout_msgs::msg::ViewPlan>(
       "search/plan", runtime::QosProfile::latched(),
       [this](const lookout_msgs::msg::ViewPlan& p) { on_plan(p); }));
+  subscriptions_.push_back(create_subscription<lookout_msgs::msg::ViewPlanChanges>(
+      "search/plan_changes", runtime::QosProfile::latched(64),
+      [this](const lookout_msgs::msg::ViewPlanChanges& c) { on_plan_changes(c); }));
+  plan_request_pub_ = create_publisher<lookout_msgs::msg::PlanRequest>("search/plan_request");
   subscriptions_.push_back(create_subscription<lookout_msgs::msg::BaseState>(
       "base/state", "default", [this](const lookout_msgs::msg::BaseState& s) { on_base(s); }));
   subscriptions_.push_back(create_subscription<lookout_msgs::msg::LookResult>(
@@ -188,8 +193,8 @@ void SearchManager::start(uint32_t request_id, std::vector<std::string> objects,
   rooms_ = std::move(rooms);
   planner_ = std::move(planner);
   failed_ = false;
-  plan_.reset();
-  min_revision_ = 0;
+  plan_.reset(request_id_);
+  awaiting_repair_ = false;
   done_views_.clear();
   skipped_views_.clear();
   completed_nodes_.clear();
@@ -235,7 +240,7 @@ void SearchManager::resume() {
 
 void SearchManager::skip_searched_views(bool first_plan) {
   std::vector<uint32_t> already;
-  for (const auto& v : plan_->views) {
+  for (const auto& v : plan_.plan().views) {
     if (v.status != lookout_msgs::msg::PlannedView::PENDING || done_views_.count(v.view_id))
       continue;
     const bool searched =
@@ -268,10 +273,10 @@ void SearchManager::skip_searched_views(bool first_plan) {
 void SearchManager::on_plan(const lookout_msgs::msg::ViewPlan& plan) {
   std::lock_guard lock(mutex_);
   if (state_ == State::kIdle || state_ == State::kDone || plan.request_id != request_id_) return;
-  if (plan.revision < min_revision_ || (plan_ && plan.revision < plan_->revision)) return;
   if (!plan.error.empty()) return finish("the planner could not plan it: " + plan.error, true);
-  const bool first = !plan_;
-  plan_ = plan;
+  const bool first = !plan_.has_plan();
+  if (plan_.on_plan(plan) != idl::PlanMirror::Result::kApplied) return;
+  awaiting_repair_ = false;  // a repair is a whole plan
   if (first) {
     std::size_t active = 0;
     std::set<int> nodes;
@@ -288,22 +293,51 @@ void SearchManager::on_plan(const lookout_msgs::msg::ViewPlan& plan) {
   if (state_ == State::kPlanning) advance();
 }
 
-std::optional<lookout_msgs::msg::PlannedView> SearchManager::next_view() const {
-  if (!plan_) return std::nullopt;
-  std::optional<lookout_msgs::msg::PlannedView> elsewhere;
-  for (const auto& v : plan_->views) {
-    if (v.status != lookout_msgs::msg::PlannedView::PENDING) continue;
-    if (done_views_.count(v.view_id) || skipped_views_.count(v.view_id)) continue;
-    if (completed_nodes_.count(v.node_id) && v.node_id != current_node_) continue;
-    bool wanted = false;
-    for (const auto& o : v.objects) {
-      wanted |= std::find(sought_.begin(), sought_.end(), o) != sought_.end();
-    }
-    if (!wanted) continue;
-    if (v.node_id == current_node_) return v;  // finish this node before driving on
-    if (!elsewhere) elsewhere = v;
+void SearchManager::on_plan_changes(const lookout_msgs::msg::ViewPlanChanges& changes) {
+  std::lock_guard lock(mutex_);
+  if (state_ == State::kIdle || state_ == State::kDone || changes.request_id != request_id_) return;
+  if (plan_.on_changes(changes) == idl::PlanMirror::Result::kGap) {
+    logger().debug("plan revision {} missed (change {} -> {}): asking for the whole plan",
+                   plan_.revision(), changes.base_revision, changes.revision);
   }
-  return elsewhere;
+}
+
+bool SearchManager::eligible(const lookout_msgs::msg::PlannedView& v) const {
+  if (v.status != lookout_msgs::msg::PlannedView::PENDING) return false;
+  if (done_views_.count(v.view_id) || skipped_views_.count(v.view_id)) return false;
+  if (completed_nodes_.count(v.node_id) && v.node_id != current_node_) return false;
+  for (const auto& o : v.objects) {
+    if (std::find(sought_.begin(), sought_.end(), o) != sought_.end()) return true;
+  }
+  return false;
+}
+
+std::optional<lookout_msgs::msg::PlannedView> SearchManager::next_view() {
+  if (!plan_.has_plan()) return std::nullopt;
+  const auto& views = plan_.plan().views;
+  if (order_.layout != plan_.layout()) {
+    // A whole plan: its views by node, and cursors from the start.
+    order_ = {};
+    order_.layout = plan_.layout();
+    for (std::size_t i = 0; i < views.size(); ++i) order_.at_node[views[i].node_id].push_back(i);
+  }
+  // A view passed over stays passed over (searched, skipped, at a node left behind, nothing
+  // sought, done or dropped), so each cursor only moves on: amortized O(1) per view.
+  auto next_at = [&](std::vector<std::size_t> const& at,
+                     std::size_t& cursor) -> std::optional<std::size_t> {
+    while (cursor < at.size() && !eligible(views[at[cursor]])) ++cursor;
+    if (cursor < at.size()) return at[cursor];
+    return std::nullopt;
+  };
+  // Finish this node before driving on.
+  if (const auto here = order_.at_node.find(current_node_); here != order_.at_node.end()) {
+    if (const auto i = next_at(here->second, order_.node_cursor[current_node_])) return views[*i];
+  }
+  while (order_.cursor < views.size() &&
+         (!eligible(views[order_.cursor]) || views[order_.cursor].node_id == current_node_))
+    ++order_.cursor;
+  if (order_.cursor < views.size()) return views[order_.cursor];
+  return std::nullopt;
 }
 
 void SearchManager::advance() {
@@ -344,11 +378,7 @@ void SearchManager::drive_to(int node, std::optional<double> heading) {
   waiting_since_ = runtime::Clock::now();
   if (!heading) {
     int room = -1;
-    if (plan_) {
-      for (const auto& v : plan_->views) {
-        if (v.node_id == node) room = v.room_id;
-      }
-    }
+    room = plan_.room_of_node(node);
     logger().info("room {}, driving to node {} ({} object(s) left)", room, node, sought_.size());
     publish_status("driving to node " + std::to_string(node));
   }
@@ -421,7 +451,7 @@ void SearchManager::node_unreachable(int node, const std::string& why) {
   u->request_id = request_id_;
   u->unreachable_nodes = {node};
   u->robot_node = current_node_;
-  min_revision_ = plan_ ? plan_->revision + 1 : 0;
+  awaiting_repair_ = true;
   state_ = State::kPlanning;
   waiting_since_ = runtime::Clock::now();
   update_pub_->publish(std::move(u));
@@ -512,13 +542,22 @@ void SearchManager::on_tick() {
     }
   }
   const double waited = std::chrono::duration<double>(now - waiting_since_).count();
+  // A change missed (a gap in the revisions): ask the planner for the whole plan until it comes.
+  if (plan_.missing_revision() && state_ != State::kIdle && state_ != State::kDone &&
+      now - last_plan_request_ > std::chrono::seconds(1)) {
+    last_plan_request_ = now;
+    lookout_msgs::msg::PlanRequest r;
+    r.request_id = request_id_;
+    r.revision = plan_.has_plan() ? plan_.revision() : 0;
+    plan_request_pub_->publish(std::move(r));
+  }
   switch (state_) {
     case State::kPlanning:
       // Ask (again) until the planner answers: over DDS it may not have been matched yet.
-      if (!plan_ || plan_->revision < min_revision_) {
+      if (!plan_.has_plan() || awaiting_repair_) {
         if (now - last_request_sent_ > std::chrono::seconds(1)) {
           last_request_sent_ = now;
-          if (!plan_) {
+          if (!plan_.has_plan()) {
             lookout_msgs::msg::SearchRequest r;
             r.request_id = request_id_;
             r.objects = requested_;
@@ -612,19 +651,12 @@ void SearchManager::publish_status(const std::string& message) {
   if (current_view_) {
     s->view_id = current_view_->view_id;
     s->room_id = current_view_->room_id;
-  } else if (plan_) {
+  } else if (plan_.has_plan()) {
     // Between views: the room of the node driven to, else of the node the robot is at.
-    const int node = state_ == State::kDriving ? goal_node_ : current_node_;
-    for (const auto& v : plan_->views) {
-      if (v.node_id == node) s->room_id = v.room_id;
-    }
+    s->room_id = plan_.room_of_node(state_ == State::kDriving ? goal_node_ : current_node_);
   }
   s->views_done = views_done_;
-  if (plan_) {
-    for (const auto& v : plan_->views) {
-      s->views_total += v.status != lookout_msgs::msg::PlannedView::DROPPED ? 1 : 0;
-    }
-  }
+  s->views_total = static_cast<uint32_t>(plan_.views_not_dropped());
   s->objects_left = sought_;
   for (const auto& f : found_) s->objects_found.push_back(f.msg.object);
   s->images_taken = images_;
@@ -655,7 +687,7 @@ SearchRecord SearchManager::record() const {
   r.searched_views = searched_views_;
   r.planner = planner_;
   for (const auto& f : found_) r.found.push_back(f.msg);
-  r.plan = plan_ ? &*plan_ : nullptr;
+  r.plan = plan_.has_plan() ? &plan_.plan() : nullptr;
   r.map = map_ ? &*map_ : nullptr;
   r.graph = graph_ ? &*graph_ : nullptr;
   r.ground_truth = ground_truth_ ? &*ground_truth_ : nullptr;

@@ -4,7 +4,8 @@
 // progress and results as they come.
 //
 //   subscribes  search/request     lookout_msgs/SearchRequest   default
-//               search/plan        lookout_msgs/ViewPlan        latched
+//               search/plan        lookout_msgs/ViewPlan        latched (the whole plan)
+//               search/plan_changes lookout_msgs/ViewPlanChanges latched, last 64 (done, dropped)
 //               base/state         lookout_msgs/BaseState       default
 //               vision/result      lookout_msgs/LookResult      default
 //               map, nav_graph     for map.png and scan matching (latched)
@@ -13,6 +14,7 @@
 //               sim/ground_truth   std_msgs/String (YAML); only for the report's error column
 //   publishes   planner/request    lookout_msgs/SearchRequest   default
 //               search/plan_update lookout_msgs/PlanUpdate      default
+//               search/plan_request lookout_msgs/PlanRequest    default (a change was missed)
 //               base/goal          lookout_msgs/NavGoal         default
 //               vision/look        lookout_msgs/LookRequest     default
 //               search/status      lookout_msgs/SearchStatus    default
@@ -26,10 +28,12 @@
 #include <mutex>
 #include <optional>
 #include <set>
+#include <unordered_map>
 
 #include "components/runtime/node.hpp"
 #include "components/search/scan_localizer.hpp"
 #include "components/search/search_report.hpp"
+#include "idl/plan_mirror.hpp"
 #include "msg/lookout_msgs.hpp"
 #include "msg/nav_msgs.hpp"
 #include "msg/std_msgs.hpp"
@@ -49,6 +53,10 @@ class SearchManager : public runtime::Node {
  private:
   void on_request(const lookout_msgs::msg::SearchRequest& request);
   void on_plan(const lookout_msgs::msg::ViewPlan& plan);
+  void on_plan_changes(const lookout_msgs::msg::ViewPlanChanges& changes);
+  // Whether the search would look at `view` now (pending, not searched, wanted, not at a node
+  // left behind). Once false it stays false for the rest of the plan's layout.
+  bool eligible(const lookout_msgs::msg::PlannedView& view) const;
   void on_base(const lookout_msgs::msg::BaseState& state);
   void on_result(const lookout_msgs::msg::LookResult& result);
   void on_tick();
@@ -72,7 +80,8 @@ class SearchManager : public runtime::Node {
   void write_results() const;
   void write_map_png() const;
   void print_summary() const;
-  std::optional<lookout_msgs::msg::PlannedView> next_view() const;
+  // The next view to search, moving cursors over views passed over for good.
+  std::optional<lookout_msgs::msg::PlannedView> next_view();
   double wall_time() const;
 
   // Parameters.
@@ -96,8 +105,14 @@ class SearchManager : public runtime::Node {
   std::vector<int32_t> rooms_;  // empty: every room
   std::string planner_;         // empty: the planner's own choice
   bool failed_ = false;
-  std::optional<lookout_msgs::msg::ViewPlan> plan_;
-  uint32_t min_revision_ = 0;
+  idl::PlanMirror plan_;
+  bool awaiting_repair_ = false;  // a node was found unreachable: wait for the repaired plan
+  struct ViewOrder {
+    uint64_t layout = 0;  // of plan_ when made
+    std::size_t cursor = 0;
+    std::unordered_map<int, std::vector<std::size_t>> at_node;  // positions in plan order
+    std::unordered_map<int, std::size_t> node_cursor;
+  } order_;
   std::set<uint32_t> done_views_;
   std::set<uint32_t> skipped_views_;
   std::set<int> completed_nodes_;
@@ -121,6 +136,7 @@ class SearchManager : public runtime::Node {
   runtime::Clock::time_point waiting_since_;
   runtime::Clock::time_point started_;
   runtime::Clock::time_point last_request_sent_;
+  runtime::Clock::time_point last_plan_request_;
   uint32_t views_done_ = 0;
   uint32_t images_ = 0;
   uint32_t zooms_ = 0;
@@ -132,6 +148,7 @@ class SearchManager : public runtime::Node {
 
   std::shared_ptr<runtime::Publisher<lookout_msgs::msg::SearchRequest>> planner_pub_;
   std::shared_ptr<runtime::Publisher<lookout_msgs::msg::PlanUpdate>> update_pub_;
+  std::shared_ptr<runtime::Publisher<lookout_msgs::msg::PlanRequest>> plan_request_pub_;
   std::shared_ptr<runtime::Publisher<lookout_msgs::msg::NavGoal>> goal_pub_;
   std::shared_ptr<runtime::Publisher<lookout_msgs::msg::LookRequest>> look_pub_;
   std::shared_ptr<runtime::Publisher<lookout_msgs::msg::SearchStatus>> status_pub_;

@@ -1,7 +1,9 @@
 // The planner component with a graph of its own (issue 24), in-process: from a graph file
 // (`graph_file`) or built from its map file (`build_graph_from_map`), without /nav_graph; the
 // robot's node is the graph's node nearest the pose on base/state; a bad graph file stops it at
-// start naming the file, line and key.
+// start naming the file, line and key. And the plan as it changes (issue 25): a done view is a
+// change of one id whatever the plan's size, and a reader that joins late, even after more changes
+// than the topic keeps, ends with the plan an early one holds.
 #include "components/search/planner.hpp"
 
 #include <gtest/gtest.h>
@@ -13,6 +15,7 @@
 
 #include "components/runtime/executor.hpp"
 #include "components/search/conversions.hpp"
+#include "idl/plan_mirror.hpp"
 #include "planning/graph_file.hpp"
 
 using namespace lookout::runtime;
@@ -66,8 +69,23 @@ struct Client {
     o.name = "client";
     node = std::make_shared<Node>(o);
     plans = node->create_subscription<lookout_msgs::msg::ViewPlan>(
-        "/search/plan", QosProfile::latched(),
-        [this](const lookout_msgs::msg::ViewPlan& p) { plan_log.push_back(p); });
+        "/search/plan", QosProfile::latched(), [this](const lookout_msgs::msg::ViewPlan& p) {
+          plan_log.push_back(p);
+          mirror.on_plan(p);
+        });
+    changes = node->create_subscription<lookout_msgs::msg::ViewPlanChanges>(
+        "/search/plan_changes", QosProfile::latched(64),
+        [this](const lookout_msgs::msg::ViewPlanChanges& c) {
+          change_log.push_back(c);
+          if (mirror.on_changes(c) == lookout::idl::PlanMirror::Result::kGap) {
+            lookout_msgs::msg::PlanRequest r;
+            r.request_id = c.request_id;
+            r.revision = mirror.has_plan() ? mirror.revision() : 0;
+            plan_request->publish(r);
+          }
+        });
+    plan_request = node->create_publisher<lookout_msgs::msg::PlanRequest>("/search/plan_request");
+    update = node->create_publisher<lookout_msgs::msg::PlanUpdate>("/search/plan_update");
     info =
         node->create_publisher<sensor_msgs::msg::CameraInfo>("/camera/camera_info", "sensor_data");
     frame = node->create_publisher<lookout_msgs::msg::CameraFrameInfo>("/camera/frame_info");
@@ -106,12 +124,17 @@ struct Client {
 
   std::shared_ptr<Node> node;
   std::shared_ptr<Subscription<lookout_msgs::msg::ViewPlan>> plans;
+  std::shared_ptr<Subscription<lookout_msgs::msg::ViewPlanChanges>> changes;
+  std::shared_ptr<Publisher<lookout_msgs::msg::PlanRequest>> plan_request;
+  std::shared_ptr<Publisher<lookout_msgs::msg::PlanUpdate>> update;
   std::shared_ptr<Publisher<sensor_msgs::msg::CameraInfo>> info;
   std::shared_ptr<Publisher<lookout_msgs::msg::CameraFrameInfo>> frame;
   std::shared_ptr<Publisher<lookout_msgs::msg::BaseState>> base;
   std::shared_ptr<Publisher<lookout_msgs::msg::SearchRequest>> request;
   std::shared_ptr<Publisher<nav_msgs::msg::OccupancyGrid>> map;
   std::vector<lookout_msgs::msg::ViewPlan> plan_log;
+  std::vector<lookout_msgs::msg::ViewPlanChanges> change_log;
+  lookout::idl::PlanMirror mirror;
 };
 
 // Plans with `params` and returns the plan (request 5).
@@ -198,4 +221,151 @@ TEST(PlannerGraph, ABadGraphFileStopsItAtStart) {
               std::string::npos)
         << e.what();
   }
+}
+
+namespace {
+
+// The planner of the five-node graph file with `params` added, and a client that asked request 5.
+struct PlanningRun {
+  explicit PlanningRun(std::map<std::string, std::string> params, int changes_kept = 64)
+      : dir(make_files()), context(Context::create()), client(context), executor(context) {
+    lookout::planning::NavigationGraph g;
+    g.nodes = {{10, 1.0, 1.5, false},
+               {11, 3.0, 1.5, false},
+               {12, 4.0, 1.5, true},
+               {13, 5.0, 1.5, false},
+               {14, 7.0, 1.5, false}};
+    g.edges = {{10, 11}, {11, 12}, {12, 13}, {13, 14}};
+    lookout::planning::write_graph_file(dir / "graph.yaml", g, "five nodes");
+    params["objects_file"] = (dir / "objects.yaml").string();
+    params["map_file"] = (dir / "map.yaml").string();
+    params["graph_file"] = (dir / "graph.yaml").string();
+    NodeOptions o = planner_options(context, params);
+    o.qos_overrides["/search/plan_changes"] = QosProfile::latched(changes_kept);
+    planner = std::make_shared<lookout::search::Planner>(o);
+    executor.add_node(planner);
+    executor.add_node(client.node);
+    client.ask(1.2, 1.4);
+    EXPECT_TRUE(executor.spin_until([&] { return client.mirror.has_plan(); }, 30s));
+  }
+
+  // Tells the planner `views` were searched, one update each as the search manager does, each
+  // after the change of the one before.
+  void search(const std::vector<uint32_t>& views) {
+    for (uint32_t id : views) {
+      const std::size_t before = client.change_log.size();
+      lookout_msgs::msg::PlanUpdate u;
+      u.request_id = 5;
+      u.done_views = {id};
+      u.robot_node = 10;
+      client.update->publish(u);
+      ASSERT_TRUE(
+          executor.spin_until([&] { return client.change_log.size() == before + 1; }, 30s));
+    }
+  }
+
+  std::vector<uint32_t> pending() const {
+    std::vector<uint32_t> ids;
+    for (const auto& v : client.mirror.plan().views)
+      if (v.status == lookout_msgs::msg::PlannedView::PENDING) ids.push_back(v.view_id);
+    return ids;
+  }
+
+  fs::path dir;
+  std::shared_ptr<Context> context;
+  Client client;
+  Executor executor;
+  std::shared_ptr<lookout::search::Planner> planner;
+};
+
+void expect_same_plan(const lookout_msgs::msg::ViewPlan& a, const lookout_msgs::msg::ViewPlan& b) {
+  EXPECT_EQ(a.revision, b.revision);
+  ASSERT_EQ(a.views.size(), b.views.size());
+  for (std::size_t i = 0; i < a.views.size(); ++i) {
+    EXPECT_EQ(a.views[i].view_id, b.views[i].view_id) << i;
+    EXPECT_EQ(a.views[i].status, b.views[i].status) << i;
+    EXPECT_EQ(a.views[i].objects, b.views[i].objects) << i;
+    EXPECT_EQ(a.views[i].node_id, b.views[i].node_id) << i;
+  }
+}
+
+}  // namespace
+
+TEST(PlanChanges, ADoneViewIsOneIdWhateverThePlansSize) {
+  PlanningRun small({});
+  PlanningRun large({{"views_per_pair", "3"}, {"cover_free_cells", "true"}});
+  const std::size_t n_small = small.pending().size(), n_large = large.pending().size();
+  ASSERT_GE(n_small, 2u);
+  ASSERT_GE(n_large, 2 * n_small) << "the second plan is not larger";
+  for (PlanningRun* run : {&small, &large}) {
+    const std::vector<uint32_t> ids = run->pending();
+    run->search(ids);
+    ASSERT_EQ(run->client.change_log.size(), ids.size());
+    for (std::size_t k = 0; k < ids.size(); ++k) {
+      const auto& c = run->client.change_log[k];
+      EXPECT_EQ(c.done_views, std::vector<uint32_t>{ids[k]});
+      EXPECT_TRUE(c.dropped_views.empty() && c.changed_views.empty() && c.removed_objects.empty());
+      EXPECT_EQ(c.revision, c.base_revision + 1);
+      EXPECT_EQ(c.base_revision, k);
+    }
+    // The whole plan went out once, at plan time; the reader's copy has every view done.
+    EXPECT_EQ(run->client.plan_log.size(), 1u);
+    EXPECT_TRUE(run->pending().empty());
+    EXPECT_FALSE(run->client.mirror.missing_revision());
+  }
+}
+
+TEST(PlanChanges, AFoundObjectDropsOnlyTheViewsThatHeldIt) {
+  PlanningRun run({});
+  const std::vector<uint32_t> ids = run.pending();
+  run.search({ids.front()});
+  lookout_msgs::msg::PlanUpdate u;
+  u.request_id = 5;
+  u.found_objects = {"rice"};
+  run.client.update->publish(u);
+  ASSERT_TRUE(run.executor.spin_until([&] { return run.client.change_log.size() == 2; }, 30s));
+  const auto& c = run.client.change_log.back();
+  EXPECT_EQ(c.removed_objects, std::vector<std::string>{"rice"});
+  // Every view looked for rice only: the pending ones are dropped, the searched one stays done.
+  EXPECT_EQ(c.dropped_views.size() + c.changed_views.size(), ids.size());
+  EXPECT_EQ(run.client.mirror.views_not_dropped(), 1u);
+  EXPECT_EQ(run.client.mirror.plan().views.at(*run.client.mirror.position(ids.front())).status,
+            lookout_msgs::msg::PlannedView::DONE);
+}
+
+TEST(PlanChanges, ALateReaderEndsWithTheEarlyReadersPlan) {
+  PlanningRun run({{"views_per_pair", "3"}, {"cover_free_cells", "true"}});
+  const std::vector<uint32_t> ids = run.pending();
+  ASSERT_GT(ids.size(), 2u);
+  // Joins after two changes: the latched whole plan and the changes since rebuild it.
+  run.search({ids[0], ids[1]});
+  Client late(run.context);
+  run.executor.add_node(late.node);
+  ASSERT_TRUE(run.executor.spin_until(
+      [&] { return late.mirror.has_plan() && late.mirror.revision() == 2; }, 30s));
+  expect_same_plan(late.mirror.plan(), run.client.mirror.plan());
+  EXPECT_EQ(run.client.plan_log.size(), 1u) << "nobody had to ask for the whole plan";
+  EXPECT_FALSE(late.mirror.missing_revision());
+  // Both follow the rest of the search.
+  run.search(std::vector<uint32_t>(ids.begin() + 2, ids.end()));
+  ASSERT_TRUE(run.executor.spin_until([&] { return late.mirror.revision() == ids.size(); }, 30s));
+  expect_same_plan(late.mirror.plan(), run.client.mirror.plan());
+}
+
+TEST(PlanChanges, AReaderThatMissedChangesAsksForTheWholePlan) {
+  // The topic keeps the last 2 changes (64 in a launch): a reader that joins after 4 gets the
+  // whole plan of revision 0 and changes from revision 2 on, sees the gap and asks.
+  PlanningRun run({}, 2);
+  const std::vector<uint32_t> ids = run.pending();
+  ASSERT_GE(ids.size(), 4u);
+  run.search({ids[0], ids[1], ids[2], ids[3]});
+  Client late(run.context);
+  run.executor.add_node(late.node);
+  ASSERT_TRUE(run.executor.spin_until(
+      [&] { return late.mirror.has_plan() && late.mirror.revision() == 4; }, 30s));
+  EXPECT_EQ(late.plan_log.front().revision, 0u);
+  EXPECT_EQ(run.client.plan_log.size(), 2u) << "the whole plan was sent again, once";
+  EXPECT_EQ(run.client.plan_log.back().revision, 4u);
+  expect_same_plan(late.mirror.plan(), run.client.mirror.plan());
+  EXPECT_FALSE(late.mirror.missing_revision());
 }

@@ -166,22 +166,44 @@ TEST(DashboardJson, ViewsAreMarkedCurrentThenDone) {
   EXPECT_EQ(j["plan"]["views_done"], 2);
   EXPECT_EQ(j["plan"]["views_pending"], 0);
   EXPECT_EQ(j["plan"]["views_dropped"], 1);
-  // A later revision that no longer needs view 1 (its objects were found): still shown, done.
-  auto revised = plan(1, 3);
-  revised.views.erase(revised.views.begin() + 1);
-  ASSERT_EQ(s.on_plan(revised), "");
+  // The planner's changes: views 0 and 1 searched, then a find drops view 0 (done: it stays
+  // done) and leaves view 1 with one object.
+  ViewPlanChanges c;
+  c.request_id = 1;
+  c.base_revision = 0;
+  c.revision = 1;
+  c.done_views = {0, 1};
+  ASSERT_EQ(s.on_plan_changes(c), "");
+  c.base_revision = 1;
+  c.revision = 2;
+  c.done_views.clear();
+  c.dropped_views = {0};
+  PlannedView changed = plan(1, 0).views[1];
+  changed.objects = {"cup"};
+  changed.status = PlannedView::DONE;
+  c.changed_views = {changed};
+  c.removed_objects = {"book"};
+  ASSERT_EQ(s.on_plan_changes(c), "");
+  EXPECT_FALSE(s.plan_request());
   j = s.to_json();
-  EXPECT_EQ(j["plan"]["revision"], 3);
+  EXPECT_EQ(j["plan"]["revision"], 2);
   EXPECT_EQ(j["plan"]["views"].size(), 3u);
-  EXPECT_EQ(view_state(j, 1), "done");
-  // The last revision of a finished search has no views left; what was seen stays.
-  auto last = plan(1, 4);
-  last.views.clear();
-  ASSERT_EQ(s.on_plan(last), "");
-  j = s.to_json();
   EXPECT_EQ(view_state(j, 0), "done");
   EXPECT_EQ(view_state(j, 1), "done");
-  EXPECT_EQ(view_state(j, 2), "dropped");
+  EXPECT_EQ(j["plan"]["views"][1]["objects"], json::array({"cup"}));
+  // A change against a revision it does not hold: a missed one; it asks for the whole plan.
+  c.base_revision = 5;
+  c.revision = 6;
+  ASSERT_EQ(s.on_plan_changes(c), "");
+  const auto asked = s.plan_request();
+  ASSERT_TRUE(asked);
+  EXPECT_EQ(asked->request_id, 1u);
+  EXPECT_EQ(asked->revision, 2u);
+  EXPECT_EQ(s.to_json()["plan"]["revision"], 2);
+  // The whole plan of revision 5 comes: the held change applies on it.
+  ASSERT_EQ(s.on_plan(plan(1, 5)), "");
+  EXPECT_FALSE(s.plan_request());
+  EXPECT_EQ(s.to_json()["plan"]["revision"], 6);
 }
 
 TEST(DashboardJson, AnOlderRevisionMeansTheSearchWasRestarted) {
