@@ -553,6 +553,25 @@ TEST(SimulatorComponentTest, BadParametersAreErrorsNamingTheKey) {
   EXPECT_NE(message({{"laser_frame", "''"}}).find("laser_frame"), std::string::npos);
 }
 
+// Several robots in one world start at nodes of their own; a node the graph lacks is named.
+TEST(SimulatorComponentTest, StartNodeParameterPlacesTheRobot) {
+  auto c = Context::create();
+  Simulator at_world_start(sim_options(c));
+  EXPECT_EQ(at_world_start.snapshot().node, 1);
+  Simulator at_three(sim_options(c, {{"start_node", "3"}}));
+  EXPECT_EQ(at_three.snapshot().node, 3);
+  EXPECT_NEAR(at_three.snapshot().base.x, 5.0, 1e-9);
+  EXPECT_NEAR(at_three.snapshot().base.y, 1.8, 1e-9);
+  try {
+    Simulator nowhere(sim_options(c, {{"start_node", "99"}}));
+    ADD_FAILURE() << "start_node 99 is not in office_room's graph";
+  } catch (const ParameterError& e) {
+    EXPECT_NE(std::string(e.what()).find("'start_node': node 99 is not in the graph"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
 TEST(SimulatorComponentTest, RegisteredForLaunchFiles) {
   ASSERT_TRUE(ComponentRegistry::instance().contains("lookout::sim::Simulator"));
   auto c = Context::create();

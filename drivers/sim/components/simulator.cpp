@@ -85,6 +85,9 @@ Simulator::Simulator(const runtime::NodeOptions& options) : Node(options) {
             "fail"})) {
     blocked_nodes_.insert(static_cast<int>(n));
   }
+  // Several robots in one world (issue 27) start at nodes of their own.
+  const int64_t start_node = declare_parameter<int64_t>(
+      "start_node", -1, {"node the robot starts at; -1: the world file's start.node"});
   const bool publish_truth =
       declare_parameter<bool>("publish_ground_truth", true,
                               {"publish object poses on sim/ground_truth (evaluation tools only)"});
@@ -114,7 +117,17 @@ Simulator::Simulator(const runtime::NodeOptions& options) : Node(options) {
                                   "): parameter 'world' is required (a world file path)");
   }
   // A malformed world throws WorldError, whose message is file:line: key: problem.
-  robot_ = std::make_unique<SimulatedRobot>(world_file);
+  World world = load_world(world_file);
+  if (start_node >= 0) {
+    if (start_node > std::numeric_limits<int>::max() ||
+        !world.graph.find(static_cast<int>(start_node))) {
+      throw runtime::ParameterError(
+          options.where.str() + ": component '" + name() + "': parameter 'start_node': node " +
+          std::to_string(start_node) + " is not in the graph of " + world_file);
+    }
+    world.start_node = static_cast<int>(start_node);
+  }
+  robot_ = std::make_unique<SimulatedRobot>(std::move(world));
   const World& w = robot_->world();
   draw_pose_error_locked();
 
