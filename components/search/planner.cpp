@@ -407,6 +407,20 @@ void Planner::replan(int start) {
     p.objects.push_back(m);
   }
   if (start >= 0 && !excluded_nodes_.count(start)) p.start_node = start;
+  // A repair plans only from the nodes the robot can still reach: a node cut off behind an
+  // unreachable one would get views it can never drive to.
+  if (p.start_node && !excluded_nodes_.empty()) {
+    const planning::GraphIndex graph(p.graph);
+    if (graph.contains(*p.start_node)) {
+      const std::vector<double> d = graph.path_distances(graph.index_of(*p.start_node));
+      std::set<int> cut;
+      for (std::size_t n = 0; n < graph.size(); ++n)
+        if (!std::isfinite(d[n])) cut.insert(graph.node(n).id);
+      std::erase_if(p.graph.nodes, [&](const auto& n) { return cut.count(n.id) > 0; });
+      std::erase_if(p.graph.edges,
+                    [&](const auto& e) { return cut.count(e.from) > 0 || cut.count(e.to) > 0; });
+    }
+  }
   const auto t0 = std::chrono::steady_clock::now();
   try {
     if (!room_nodes_.empty()) {

@@ -259,8 +259,7 @@ struct PlanningRun {
       u.done_views = {id};
       u.robot_node = 10;
       client.update->publish(u);
-      ASSERT_TRUE(
-          executor.spin_until([&] { return client.change_log.size() == before + 1; }, 30s));
+      ASSERT_TRUE(executor.spin_until([&] { return client.change_log.size() == before + 1; }, 30s));
     }
   }
 
@@ -368,4 +367,29 @@ TEST(PlanChanges, AReaderThatMissedChangesAsksForTheWholePlan) {
   EXPECT_EQ(run.client.plan_log.back().revision, 4u);
   expect_same_plan(late.mirror.plan(), run.client.mirror.plan());
   EXPECT_FALSE(late.mirror.missing_revision());
+}
+
+TEST(PlanRepair, PlansOnlyFromTheNodesStillReachable) {
+  // The door node 12 cannot be reached from node 10: the other room's nodes 13 and 14 are cut off
+  // with it, and the repaired plan has no view there.
+  PlanningRun run({});
+  std::set<int> before;
+  for (const auto& v : run.client.mirror.plan().views) before.insert(v.node_id);
+  ASSERT_TRUE(before.count(13) || before.count(14)) << "the first plan searches both rooms";
+  lookout_msgs::msg::PlanUpdate u;
+  u.request_id = 5;
+  u.unreachable_nodes = {12};
+  u.robot_node = 10;
+  run.client.update->publish(u);
+  ASSERT_TRUE(run.executor.spin_until([&] { return run.client.plan_log.size() == 2; }, 30s));
+  const auto& repaired = run.client.plan_log.back();
+  EXPECT_EQ(repaired.revision, 1u);
+  std::size_t pending = 0;
+  for (const auto& v : repaired.views) {
+    if (v.status != lookout_msgs::msg::PlannedView::PENDING) continue;
+    ++pending;
+    EXPECT_TRUE(v.node_id == 10 || v.node_id == 11)
+        << "view " << v.view_id << " at node " << v.node_id;
+  }
+  EXPECT_GT(pending, 0u);
 }
