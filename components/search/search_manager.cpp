@@ -44,6 +44,11 @@ SearchManager::SearchManager(const runtime::NodeOptions& o) : Node(o) {
     auto_rooms_.push_back(static_cast<int32_t>(r));
   }
   run_dir_ = declare_parameter<std::string>("run_dir", "", {"folder for results.json and map.png"});
+  results_period_ = declare_parameter<double>(
+      "results_period", 2.0,
+      {"seconds between rewrites of results.json while nothing is found (a find is written at "
+       "once); 0: after every view",
+       0.0, 3600.0});
   if (declare_parameter<bool>(
           "resume", false,
           {"carry on the search of run_dir's results.json (lookout_container --resume RUN_DIR)"})) {
@@ -144,7 +149,9 @@ SearchManager::SearchManager(const runtime::NodeOptions& o) : Node(o) {
 }
 
 SearchManager::~SearchManager() {
-  // Stopped mid-search (SIGINT): what was found is already in results.json; say so.
+  // Stopped mid-search (SIGINT): what was found is already in results.json, and the views
+  // searched since the last write go there now; say so.
+  if (results_dirty_) write_results();
   if (state_ != State::kIdle && state_ != State::kDone) {
     logger().warn("stopped during the search: {} object(s) found so far are in {}", found_.size(),
                   run_dir_.empty() ? "the log" : run_dir_ + "/results.json");
@@ -477,6 +484,7 @@ void SearchManager::on_result(const lookout_msgs::msg::LookResult& result) {
     skipped_views_.insert(result.view_id);
   }
   std::vector<std::string> removed;
+  const std::size_t found_before = found_.size();
   for (const auto& f : result.found) {
     auto it = std::find(sought_.begin(), sought_.end(), f.object);
     if (it == sought_.end()) continue;
@@ -497,7 +505,14 @@ void SearchManager::on_result(const lookout_msgs::msg::LookResult& result) {
       removed.push_back(f.object);
     }
   }
-  write_results();
+  // A find is on disk at once; the views searched since the last write go with the next one,
+  // at most results_period later: rewriting the whole record after every view made a search of
+  // V views write O(V^2) bytes (issue 25: 54 ms per view at 100 rooms).
+  if (found_.size() != found_before) {
+    write_results();
+  } else {
+    write_results_soon();
+  }
   if (!removed.empty() || result.status == L::COMPLETED) {
     auto u = std::make_unique<lookout_msgs::msg::PlanUpdate>();
     u->request_id = request_id_;
@@ -534,6 +549,7 @@ std::string SearchManager::place_from_refined_pose(lookout_msgs::msg::ObjectFoun
 void SearchManager::on_tick() {
   std::lock_guard lock(mutex_);
   const auto now = runtime::Clock::now();
+  if (results_dirty_) write_results_soon();
   if (state_ == State::kIdle && request_id_ == 0) {
     if (resumed_) {
       resume();
@@ -694,7 +710,17 @@ SearchRecord SearchManager::record() const {
   return r;
 }
 
-void SearchManager::write_results() const {
+void SearchManager::write_results_soon() {
+  results_dirty_ = true;
+  if (std::chrono::duration<double>(runtime::Clock::now() - results_written_).count() >=
+      results_period_) {
+    write_results();
+  }
+}
+
+void SearchManager::write_results() {
+  results_dirty_ = false;
+  results_written_ = runtime::Clock::now();
   if (run_dir_.empty()) return;
   // A failed write keeps the previous file (and every object it lists); the next write retries.
   if (const std::string error = write_results_file(record(), run_dir_); !error.empty()) {

@@ -21,7 +21,8 @@
 //               search/found       lookout_msgs/ObjectFound     reliable, transient local, keep all
 //
 // With `run_dir` set it writes results.json (rewritten as each object is found, so a stopped
-// run loses nothing) and, at the end, map.png.
+// run loses nothing found, and every `results_period` seconds with the views searched) and, at
+// the end, map.png.
 #pragma once
 
 #include <map>
@@ -77,7 +78,10 @@ class SearchManager : public runtime::Node {
   void publish_status(const std::string& message);
   // A plain record of the search so far, for the report (search_report.hpp).
   SearchRecord record() const;
-  void write_results() const;
+  // results.json now; write_results_soon() marks it out of date and writes it when the last
+  // write is results_period_ old (on_tick catches up on what is left).
+  void write_results();
+  void write_results_soon();
   void write_map_png() const;
   void print_summary() const;
   // The next view to search, moving cursors over views passed over for good.
@@ -90,6 +94,9 @@ class SearchManager : public runtime::Node {
   std::vector<std::string> auto_objects_;
   std::vector<int32_t> auto_rooms_;
   std::string run_dir_;
+  double results_period_ = 2.0;
+  bool results_dirty_ = false;
+  runtime::Clock::time_point results_written_;
   bool shutdown_when_done_ = false;
   double result_timeout_ = 120.0;
   double goal_timeout_ = 60.0;
