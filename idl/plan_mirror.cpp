@@ -5,7 +5,12 @@ namespace lookout::idl {
 using lookout_msgs::msg::PlannedView;
 
 void PlanMirror::reset(std::optional<uint32_t> request_id) {
+  // The layout counts on: a reader's cursors over the last search's plan must not pass for
+  // cursors over the next one's (the next search's first plan had the same layout, 1, and a
+  // search manager asked a second time found every view already passed over).
+  const uint64_t layout = layout_;
   *this = PlanMirror{};
+  layout_ = layout;
   only_request_ = request_id;
 }
 

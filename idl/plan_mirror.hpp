@@ -42,7 +42,7 @@ class PlanMirror {
   uint32_t request_id() const { return plan_.request_id; }
   // Changes held for revisions after a missing one: the reader should ask for the whole plan.
   bool missing_revision() const { return !held_.empty(); }
-  // Grows each time a whole plan is taken: view positions change only then.
+  // Grows each time a whole plan is taken, across reset() too: view positions change only then.
   uint64_t layout() const { return layout_; }
   // Position in plan().views of view `id`, if it is in the plan.
   std::optional<std::size_t> position(uint32_t view_id) const;

@@ -106,6 +106,19 @@ TEST(PlanMirror, ChangesBeforeTheirPlanWaitForIt) {
   EXPECT_EQ(status(m, 10), PlannedView::DONE);
 }
 
+// A new search's first plan is a new layout, though the mirror was reset in between: cursors a
+// reader kept over the last search's plan are not taken for cursors over this one.
+TEST(PlanMirror, ANewSearchsPlanIsANewLayout) {
+  PlanMirror m;
+  m.reset(1);
+  m.on_plan(plan(1, 0, 3));
+  const uint64_t first = m.layout();
+  m.reset(2);
+  EXPECT_FALSE(m.has_plan());
+  m.on_plan(plan(2, 0, 3));
+  EXPECT_NE(m.layout(), first);
+}
+
 TEST(PlanMirror, OldNewsAndOtherRequestsAreIgnored) {
   PlanMirror m;
   m.reset(1);
