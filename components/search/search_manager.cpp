@@ -116,6 +116,12 @@ SearchManager::SearchManager(const runtime::NodeOptions& o) : Node(o) {
   subscriptions_.push_back(create_subscription<lookout_msgs::msg::LookResult>(
       "vision/result", "default",
       [this](const lookout_msgs::msg::LookResult& r) { on_result(r); }));
+  // Reliable and volatile: it matches a coordinator's writer whether or not that one latches.
+  runtime::QosProfile elsewhere = runtime::QosProfile::defaults();
+  elsewhere.depth = 64;
+  subscriptions_.push_back(create_subscription<lookout_msgs::msg::ObjectFound>(
+      "search/found_elsewhere", elsewhere,
+      [this](const lookout_msgs::msg::ObjectFound& f) { on_found_elsewhere(f); }));
   subscriptions_.push_back(create_subscription<std_msgs::msg::String>(
       "sim/ground_truth", runtime::QosProfile::latched(), [this](const std_msgs::msg::String& s) {
         std::lock_guard lock(mutex_);
@@ -213,6 +219,7 @@ void SearchManager::start(uint32_t request_id, std::vector<std::string> objects,
     path_nodes_.push_back(base_->node_id);
   }
   found_.clear();
+  found_elsewhere_.clear();
   searched_views_.clear();
   resuming_ = false;
   robot_time_offset_ = robot_time_ = 0.0;
@@ -297,6 +304,8 @@ void SearchManager::on_plan(const lookout_msgs::msg::ViewPlan& plan) {
                   nodes.size(), plan.uncovered_pairs, plan.total_pairs);
   }
   if (resuming_) skip_searched_views(first);
+  // Found by another robot before the planner knew the request: its views leave this plan too.
+  if (first && !found_elsewhere_.empty()) send_plan_update(found_elsewhere_, {});
   if (state_ == State::kPlanning) advance();
 }
 
@@ -500,10 +509,7 @@ void SearchManager::on_result(const lookout_msgs::msg::LookResult& result) {
                   entry.msg.position.x, entry.msg.position.y, entry.msg.position.z, f.distance,
                   idl::distance_method_name(f.distance_method), placed);
     found_pub_->publish(entry.msg);
-    if (unique_.count(f.object)) {
-      sought_.erase(it);
-      removed.push_back(f.object);
-    }
+    if (stop_seeking(f.object)) removed.push_back(f.object);
   }
   // A find is on disk at once; the views searched since the last write go with the next one,
   // at most results_period later: rewriting the whole record after every view made a search of
@@ -514,15 +520,64 @@ void SearchManager::on_result(const lookout_msgs::msg::LookResult& result) {
     write_results_soon();
   }
   if (!removed.empty() || result.status == L::COMPLETED) {
-    auto u = std::make_unique<lookout_msgs::msg::PlanUpdate>();
-    u->request_id = request_id_;
-    u->found_objects = removed;
-    if (result.status == L::COMPLETED) u->done_views = {result.view_id};
-    u->robot_node = current_node_;
-    update_pub_->publish(std::move(u));
+    send_plan_update(std::move(removed), result.status == L::COMPLETED
+                                             ? std::vector<uint32_t>{result.view_id}
+                                             : std::vector<uint32_t>{});
   }
   current_view_.reset();
   advance();
+}
+
+bool SearchManager::stop_seeking(const std::string& object) {
+  if (!unique_.count(object)) return false;  // every instance is sought: it stays
+  const auto it = std::find(sought_.begin(), sought_.end(), object);
+  if (it == sought_.end()) return false;
+  sought_.erase(it);
+  return true;
+}
+
+void SearchManager::send_plan_update(std::vector<std::string> found_objects,
+                                     std::vector<uint32_t> done_views) {
+  auto u = std::make_unique<lookout_msgs::msg::PlanUpdate>();
+  u->request_id = request_id_;
+  u->found_objects = std::move(found_objects);
+  u->done_views = std::move(done_views);
+  u->robot_node = current_node_;
+  update_pub_->publish(std::move(u));
+}
+
+void SearchManager::on_found_elsewhere(const lookout_msgs::msg::ObjectFound& f) {
+  std::lock_guard lock(mutex_);
+  const auto& p = f.position;
+  if (f.object.empty() || !std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z)) {
+    logger().warn("ignored a find from another robot on search/found_elsewhere: {}",
+                  f.object.empty() ? "no object name"
+                                   : "'" + f.object + "' at a position that is not finite");
+    return;
+  }
+  if (state_ == State::kIdle || state_ == State::kDone) {
+    logger().info("ignored '{}' found by another robot: no search is running", f.object);
+    return;
+  }
+  if (std::find(requested_.begin(), requested_.end(), f.object) == requested_.end()) {
+    logger().info("ignored '{}' found by another robot: search {} does not look for it", f.object,
+                  request_id_);
+    return;
+  }
+  // A repeat, or an object whose every instance is sought (it stays sought).
+  if (!stop_seeking(f.object)) return;
+  found_elsewhere_.push_back(f.object);
+  logger().info(
+      "'{}' found by another robot at ({:.2f}, {:.2f}) m: no longer sought here "
+      "({} object(s) left)",
+      f.object, p.x, p.y, sought_.size());
+  // The same path as this robot's own finds: the planner drops its views.
+  send_plan_update({f.object}, {});
+  write_results_soon();
+  // The last one: the search ends as when this robot finds it (a view in flight is not waited
+  // for, nothing it could find is sought).
+  if (sought_.empty()) return finish("every object found");
+  publish_status("'" + f.object + "' found by another robot");
 }
 
 std::string SearchManager::place_from_refined_pose(lookout_msgs::msg::ObjectFound& found) {

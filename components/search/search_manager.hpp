@@ -8,6 +8,9 @@
 //               search/plan_changes lookout_msgs/ViewPlanChanges latched, last 64 (done, dropped)
 //               base/state         lookout_msgs/BaseState       default
 //               vision/result      lookout_msgs/LookResult      default
+//               search/found_elsewhere lookout_msgs/ObjectFound reliable: objects another robot
+//                                  found (the fleet coordinator forwards them); a unique one is
+//                                  no longer sought, but is not this robot's find
 //               map, nav_graph     for map.png and scan matching (latched)
 //               scan               sensor_msgs/LaserScan         sensor_data: the pose at each stop
 //                                  refined against the map (scan_localizer.hpp)
@@ -60,6 +63,12 @@ class SearchManager : public runtime::Node {
   bool eligible(const lookout_msgs::msg::PlannedView& view) const;
   void on_base(const lookout_msgs::msg::BaseState& state);
   void on_result(const lookout_msgs::msg::LookResult& result);
+  void on_found_elsewhere(const lookout_msgs::msg::ObjectFound& found);
+  // A unique object found (here or by another robot) is sought no more: no LookRequest names it
+  // again. Returns whether it was still sought.
+  bool stop_seeking(const std::string& object);
+  // Tells the planner what was found (its views leave the plan) and which views are done.
+  void send_plan_update(std::vector<std::string> found_objects, std::vector<uint32_t> done_views);
   void on_tick();
   // Carries on the search of results.json (`resume`): its request, what it found and searched.
   void resume();
@@ -125,6 +134,9 @@ class SearchManager : public runtime::Node {
   std::set<int> completed_nodes_;
   std::vector<int> unreachable_nodes_;
   std::vector<Found> found_;
+  // Unique objects of this search another robot found: not sought, not this robot's finds (not on
+  // search/found, not in results.json's "found").
+  std::vector<std::string> found_elsewhere_;
   std::optional<lookout_msgs::msg::BaseState> base_;
   double rest_since_ = 0.0;       // robot time the base last stopped; +inf while it drives
   uint32_t arrived_goal_id_ = 0;  // the goal that stop ended
