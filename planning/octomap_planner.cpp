@@ -468,6 +468,10 @@ class OctoMapSight final : public RoomSight {
   bool exists(std::size_t object, std::size_t c) const override {
     return !elig_[c][object].empty();
   }
+  // The cell's locations with room for the object: support locations stay between plans.
+  void locations(std::size_t object, std::size_t c, std::vector<std::size_t>& out) const override {
+    for (std::size_t b : elig_[c][object]) out.push_back(members_[b]);
+  }
 
   void seen_in(std::size_t node, std::size_t object, std::size_t c, std::vector<int>& directions,
                std::optional<double>& /*bearing*/) const override {
@@ -594,6 +598,7 @@ OctoMapPlan plan_views_octomap(const PlanningProblem& problem, const octomap::Oc
   out.plan = plan_rooms(setup, problem.objects, options, solver, [&](const Room& room) {
     return std::make_unique<OctoMapSight>(scene, room);
   });
+  for (const LocationCell& c : out.cells) out.plan.cell_locations.push_back(c.locations);
   return out;
 }
 

@@ -92,6 +92,14 @@ RemovalResult ViewPlan::remove_object(int object) {
   return result;
 }
 
+std::vector<std::size_t> ViewPlan::locations_of(std::size_t cell) const {
+  if (cell_locations.empty()) return {cell};
+  if (cell >= cell_locations.size())
+    throw std::out_of_range("view plan: no cell " + std::to_string(cell) + " of " +
+                            std::to_string(cell_locations.size()));
+  return cell_locations[cell];
+}
+
 RemovalResult ViewPlan::remove_object(const std::string& name) {
   auto it = std::find(object_names_.begin(), object_names_.end(), name);
   if (it == object_names_.end())

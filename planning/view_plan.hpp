@@ -72,6 +72,14 @@ class ViewPlan {
   std::vector<RoomStats> room_stats;
   std::vector<int> room_order;  // room ids in visiting order (rooms with views)
   std::vector<ObjectCellPair> uncovered;
+  // Per cell of the plan's pairs, the map locations it groups when a cell is not a location of
+  // its own (the OctoMap planner's location cells: support locations); empty for the grid
+  // planner's grid cells. Location ids stay between plans of one map, so that a repair names
+  // what was searched by them (PlanningProblem::searched).
+  std::vector<std::vector<std::size_t>> cell_locations;
+  // The locations of `cell`: cell_locations[cell], or the cell itself. Throws std::out_of_range
+  // on a cell beyond cell_locations.
+  std::vector<std::size_t> locations_of(std::size_t cell) const;
 
  private:
   std::vector<std::string> object_names_;

@@ -22,13 +22,17 @@ std::size_t start_index(const GraphIndex& graph, const PlanningProblem& problem)
   return 0;
 }
 
-std::vector<bool> rooms_to_search(const RoomSegmentation& rooms, const PlanningProblem& problem) {
+namespace {
+
+// Per room of `rooms`, whether `ids` (the problem's `what`) names it; `all` when `ids` is empty.
+std::vector<bool> named_rooms(const RoomSegmentation& rooms, const std::vector<int>& ids, bool all,
+                              const std::string& what) {
   const std::size_t n = rooms.rooms.size();
-  std::vector<bool> out(n, problem.rooms.empty());
-  for (int r : problem.rooms) {
+  std::vector<bool> out(n, all && ids.empty());
+  for (int r : ids) {
     if (r < 0 || static_cast<std::size_t>(r) >= n) {
       throw std::invalid_argument(
-          "planning problem: room " + std::to_string(r) + " is not in the graph (" +
+          "planning problem: " + what + " " + std::to_string(r) + " is not in the graph (" +
           (n == 1 ? std::string("room 0 only") : "rooms 0 to " + std::to_string(n - 1)) + ")");
     }
     out[static_cast<std::size_t>(r)] = true;
@@ -36,13 +40,50 @@ std::vector<bool> rooms_to_search(const RoomSegmentation& rooms, const PlanningP
   return out;
 }
 
+constexpr int kLocationBits = 40;
+
+std::uint64_t searched_key(std::size_t object, std::size_t location) {
+  return (static_cast<std::uint64_t>(object) << kLocationBits) | location;
+}
+
+}  // namespace
+
+std::vector<bool> rooms_to_search(const RoomSegmentation& rooms, const PlanningProblem& problem) {
+  return named_rooms(rooms, problem.rooms, true, "room");
+}
+
+SearchedPairs::SearchedPairs(const std::vector<ObjectCellPair>& searched, std::size_t objects) {
+  for (const ObjectCellPair& p : searched) {
+    if (p.object < 0 || static_cast<std::size_t>(p.object) >= objects)
+      throw std::invalid_argument("planning problem: a searched pair names object " +
+                                  std::to_string(p.object) + " of " + std::to_string(objects));
+    if (p.cell >> kLocationBits)
+      throw std::invalid_argument("planning problem: a searched pair names location " +
+                                  std::to_string(p.cell) + ", beyond 2^40");
+    ++times_[searched_key(static_cast<std::size_t>(p.object), p.cell)];
+  }
+}
+
+bool SearchedPairs::cover(const RoomSight& sight, std::size_t object, std::size_t c,
+                          int views_per_pair) const {
+  if (times_.empty()) return false;
+  std::vector<std::size_t> at;
+  sight.locations(object, c, at);
+  return !at.empty() && std::all_of(at.begin(), at.end(), [&](std::size_t l) {
+    const auto it = times_.find(searched_key(object, l));
+    return it != times_.end() && it->second >= views_per_pair;
+  });
+}
+
 PlanSetup set_up(const PlanningProblem& problem) {
   validate(problem.graph, problem.map);
-  PlanSetup s{GraphIndex(problem.graph), {}, {}, 0, {}};
+  PlanSetup s{GraphIndex(problem.graph), {}, {}, 0, {}, {}, {}};
   s.rooms = split_rooms(s.graph);
   for (std::size_t n = 0; n < s.graph.size(); ++n) s.node_ids.push_back(s.graph.node(n).id);
   s.start = start_index(s.graph, problem);
   s.searched = rooms_to_search(s.rooms, problem);
+  s.finished = named_rooms(s.rooms, problem.finished_rooms, false, "finished room");
+  s.searched_pairs = SearchedPairs(problem.searched, problem.objects.size());
   return s;
 }
 
@@ -121,16 +162,20 @@ int offered_direction(const std::vector<int>& directions, int n_directions,
 
 CandidateViews offer_views(const std::vector<std::size_t>& nodes, std::size_t objects,
                            const RoomSight& sight, const PlannerOptions& options,
-                           std::vector<ObjectCellPair>* pairs) {
+                           std::vector<ObjectCellPair>* pairs, const PairFilter& left_out) {
   const int n_dir = options.pan_directions;
   const std::size_t n_cells = sight.cells();
   if (objects * n_cells > 0xffffffffULL)
     throw std::invalid_argument("candidate views: too many (object, cell) pairs for 32-bit ids");
+  std::vector<bool> to_cover(objects * n_cells);  // object-major
+  for (std::size_t o = 0; o < objects; ++o)
+    for (std::size_t c = 0; c < n_cells; ++c)
+      to_cover[o * n_cells + c] = sight.exists(o, c) && !(left_out && left_out(o, c));
   if (pairs) {
     pairs->clear();
     for (std::size_t o = 0; o < objects; ++o)
       for (std::size_t c = 0; c < n_cells; ++c)
-        if (sight.exists(o, c)) pairs->push_back({static_cast<int>(o), c});
+        if (to_cover[o * n_cells + c]) pairs->push_back({static_cast<int>(o), c});
   }
   CandidateViews out;
   std::vector<std::vector<std::uint32_t>> per_dir(n_dir);
@@ -140,7 +185,7 @@ CandidateViews offer_views(const std::vector<std::size_t>& nodes, std::size_t ob
     std::uint32_t id = 0;  // counts existing pairs in the order `pairs` lists them
     for (std::size_t o = 0; o < objects; ++o) {
       for (std::size_t c = 0; c < n_cells; ++c) {
-        if (!sight.exists(o, c)) continue;
+        if (!to_cover[o * n_cells + c]) continue;
         dirs.clear();
         std::optional<double> bearing;
         sight.seen_in(node, o, c, dirs, bearing);
@@ -167,14 +212,21 @@ ViewPlan plan_rooms(const PlanSetup& setup, const std::vector<ObjectModel>& obje
   RoomNodeViews views_by_node(setup.rooms.rooms.size());
   std::vector<RoomStats> stats = room_stats(setup.rooms);
   std::vector<ObjectCellPair> uncovered;
-  for (const Room& room : setup.rooms.rooms) {
+  std::vector<bool> held(objects.size(), false);  // by a view of a room not finished
+  // Plans `room` for the pairs not searched yet, of the objects `wanted` lets through (all when
+  // null).
+  auto plan_room = [&](const Room& room, const std::vector<bool>* wanted) {
     const auto t0 = std::chrono::steady_clock::now();
     RoomStats& st = stats[static_cast<std::size_t>(room.id)];
-    if (!setup.searched[static_cast<std::size_t>(room.id)]) continue;
     const std::unique_ptr<RoomSight> sight = sight_of(room);
     st.area = sight->area();
     std::vector<ObjectCellPair> pair_of;  // cover id -> (object, room cell)
-    CandidateViews cands = offer_views(room.nodes, objects.size(), *sight, options, &pair_of);
+    const PairFilter left_out = [&](std::size_t o, std::size_t c) {
+      return (wanted && !(*wanted)[o]) ||
+             setup.searched_pairs.cover(*sight, o, c, options.views_per_pair);
+    };
+    CandidateViews cands =
+        offer_views(room.nodes, objects.size(), *sight, options, &pair_of, left_out);
     const SetCoverInstance inst{pair_of.size(), std::move(cands.pairs), options.views_per_pair};
     SetCoverResult cover = solver(inst);
     if (options.improve_by_swaps)
@@ -189,7 +241,10 @@ ViewPlan plan_rooms(const PlanSetup& setup, const std::vector<ObjectModel>& obje
     for (std::size_t k = 0; k < cover.chosen.size(); ++k) {
       const CandidateViews::Candidate& cand = cands.views[cover.chosen[k]];
       std::vector<ObjectCellPair> pairs;
-      for (std::uint32_t id : cover.contributed[k]) pairs.push_back(pair_of[id]);
+      for (std::uint32_t id : cover.contributed[k]) {
+        pairs.push_back(pair_of[id]);
+        held[static_cast<std::size_t>(pair_of[id].object)] = true;
+      }
       auto& at_node = views_by_node[static_cast<std::size_t>(room.id)][cand.node];
       for (const Shot& shot : sight->shots(cand.node, cand.pan, pairs)) {
         View v;
@@ -211,6 +266,20 @@ ViewPlan plan_rooms(const PlanSetup& setup, const std::vector<ObjectModel>& obje
     for (std::uint32_t id : cover.uncovered) uncovered.push_back(in_plan(pair_of[id]));
     st.uncovered_pairs = static_cast<int>(cover.uncovered.size());
     st.plan_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  };
+  for (const Room& room : setup.rooms.rooms) {
+    const auto r = static_cast<std::size_t>(room.id);
+    if (setup.searched[r] && !setup.finished[r]) plan_room(room, nullptr);
+  }
+  // A repair never sends the robot back into a finished room for an object that a room still to
+  // search can hold.
+  std::vector<bool> only_finished(objects.size());
+  for (std::size_t o = 0; o < objects.size(); ++o) only_finished[o] = !held[o];
+  if (std::find(only_finished.begin(), only_finished.end(), true) != only_finished.end()) {
+    for (const Room& room : setup.rooms.rooms) {
+      const auto r = static_cast<std::size_t>(room.id);
+      if (setup.searched[r] && setup.finished[r]) plan_room(room, &only_finished);
+    }
   }
   return assemble_plan(setup.graph, std::move(views_by_node), setup.start, objects,
                        std::move(stats), std::move(uncovered));

@@ -11,6 +11,7 @@
 #include <map>
 #include <memory>
 #include <optional>
+#include <unordered_map>
 #include <vector>
 
 #include "planning/map.hpp"
@@ -35,6 +36,14 @@ struct PlanningProblem {
   std::optional<int> start_node;
   // Rooms to search (ids of split_rooms(graph)); empty: every room.
   std::vector<int> rooms;
+  // What a repair keeps (issue 25). The (object, location) pairs already searched, one entry per
+  // node whose searched views covered the pair; a pair whose every location is listed
+  // views_per_pair times is covered and left out of the plan. Locations are ids that stay between
+  // plans of one map (ViewPlan::locations_of).
+  std::vector<ObjectCellPair> searched;
+  // Rooms already finished (ids of split_rooms(graph)), every view planned in them searched: they
+  // get views only for the objects that no other room to search can still hold.
+  std::vector<int> finished_rooms;
 };
 
 // GraphIndex position the robot starts from: problem.start_node, else the first non-door node.
@@ -45,6 +54,23 @@ std::size_t start_index(const GraphIndex& graph, const PlanningProblem& problem)
 // a room id that is not in the graph.
 std::vector<bool> rooms_to_search(const RoomSegmentation& rooms, const PlanningProblem& problem);
 
+class RoomSight;
+
+// The pairs a repair keeps (PlanningProblem::searched): how many nodes searched each (object,
+// location) pair.
+class SearchedPairs {
+ public:
+  SearchedPairs() = default;
+  // Throws std::invalid_argument naming a pair whose object is not one of `objects`.
+  SearchedPairs(const std::vector<ObjectCellPair>& searched, std::size_t objects);
+  bool empty() const { return times_.empty(); }
+  // Whether every location of the sight's pair (object, c) was searched `views_per_pair` times.
+  bool cover(const RoomSight& sight, std::size_t object, std::size_t c, int views_per_pair) const;
+
+ private:
+  std::unordered_map<std::uint64_t, int> times_;  // key: object << 40 | location
+};
+
 // What every planner reads from a problem first: the graph (validated against the map), its rooms
 // cut at the door nodes, where the robot starts and which rooms to search. Throws
 // std::invalid_argument naming a bad graph, a node outside the map, an unknown start node or room.
@@ -54,6 +80,8 @@ struct PlanSetup {
   std::vector<int> node_ids;   // GraphIndex position -> node id
   std::size_t start = 0;       // GraphIndex position
   std::vector<bool> searched;  // per room
+  std::vector<bool> finished;  // per room (PlanningProblem::finished_rooms)
+  SearchedPairs searched_pairs;
 };
 PlanSetup set_up(const PlanningProblem& problem);
 
@@ -98,6 +126,13 @@ class RoomSight {
   virtual std::size_t cell_id(std::size_t c) const = 0;
   // Whether (object, c) is a pair to cover at all.
   virtual bool exists(std::size_t /*object*/, std::size_t /*c*/) const { return true; }
+  // Appends the map locations that pair (object, c) stands for, in ids that stay between plans of
+  // one map (ViewPlan::locations_of; a repair names searched pairs by them): the cell itself,
+  // cell_id(c), unless a cell groups locations.
+  virtual void locations(std::size_t /*object*/, std::size_t c,
+                         std::vector<std::size_t>& out) const {
+    out.push_back(cell_id(c));
+  }
   // Appends to `directions` (empty on entry), ascending, the pan directions
   // (candidate_pan(k, options.pan_directions)) from which `node` (a GraphIndex position) sees
   // (object, c), and may set `bearing` to the pair's bearing from the node (offered_direction).
@@ -112,14 +147,18 @@ class RoomSight {
   virtual double area() const = 0;
 };
 
+// Whether a pair (object, room cell) of a sight is left out of the cover.
+using PairFilter = std::function<bool(std::size_t object, std::size_t c)>;
+
 // Candidate views of `nodes` (GraphIndex positions) over the sight's pairs: every node and pan
 // direction with the pairs it sees (with views_per_pair > 1 each pair in its offered_direction
-// only). Pair ids number the existing pairs object-major, so each view's come out ascending;
-// `pairs`, when given, receives each id's (object, room cell). Throws std::invalid_argument when
-// there are too many pairs for 32-bit ids.
+// only). Pair ids number the existing pairs that `left_out` keeps, object-major, so each view's
+// come out ascending; `pairs`, when given, receives each id's (object, room cell). Throws
+// std::invalid_argument when there are too many pairs for 32-bit ids.
 CandidateViews offer_views(const std::vector<std::size_t>& nodes, std::size_t objects,
                            const RoomSight& sight, const PlannerOptions& options,
-                           std::vector<ObjectCellPair>* pairs = nullptr);
+                           std::vector<ObjectCellPair>* pairs = nullptr,
+                           const PairFilter& left_out = {});
 
 // A cover planner's plan and what both cover planners compute it from, for display and tests.
 struct CoverPlan {
@@ -140,7 +179,9 @@ using SightOfRoom = std::function<std::unique_ptr<RoomSight>(const Room& room)>;
 // The per-room loop of the cover planners: for every room the problem searches, the candidate
 // views, the solver's cover of every pair views_per_pair times (improved by swaps or pruned, as
 // the options say), each chosen view's camera stops with the objects of their pairs and the room's
-// statistics; then the plan in execution order (assemble_plan).
+// statistics; then the plan in execution order (assemble_plan). Pairs already searched are left
+// out; a finished room is planned last, and only for the objects that no view of the other rooms
+// holds (none: its sight is not even made).
 ViewPlan plan_rooms(const PlanSetup& setup, const std::vector<ObjectModel>& objects,
                     const PlannerOptions& options, const SetCoverSolver& solver,
                     const SightOfRoom& sight_of);

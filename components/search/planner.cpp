@@ -380,6 +380,7 @@ void Planner::handle_request(const lookout_msgs::msg::SearchRequest& request) {
   excluded_nodes_.clear();
   pairs_at_excluded_.clear();
   done_views_.clear();
+  searched_.clear();
   revision_ = 0;
   views_.clear();
   position_.clear();
@@ -421,9 +422,21 @@ void Planner::replan(int start) {
                     [&](const auto& e) { return cut.count(e.from) > 0 || cut.count(e.to) > 0; });
     }
   }
+  // A repair keeps what was searched: the pairs done views covered, and the finished rooms.
+  std::size_t searched_pairs = 0;
+  for (std::size_t o = 0; o < p.objects.size(); ++o) {
+    const auto at = searched_.find(p.objects[o].name);
+    if (at == searched_.end()) continue;
+    for (const auto& [location, nodes] : at->second) {
+      ++searched_pairs;
+      for (std::size_t k = 0; k < nodes.size(); ++k)
+        p.searched.push_back({static_cast<int>(o), location});
+    }
+  }
+  const std::set<int> finished = finished_nodes();
   const auto t0 = std::chrono::steady_clock::now();
   try {
-    if (!room_nodes_.empty()) {
+    if (!room_nodes_.empty() || !finished.empty()) {
       const planning::GraphIndex graph(p.graph);
       const planning::RoomSegmentation rooms = planning::split_rooms(graph);
       std::set<int> wanted;
@@ -431,7 +444,12 @@ void Planner::replan(int start) {
         if (rooms.room_of_node[n] >= 0 && room_nodes_.count(graph.node(n).id))
           wanted.insert(rooms.room_of_node[n]);
       }
-      p.rooms.assign(wanted.begin(), wanted.end());
+      if (!room_nodes_.empty()) p.rooms.assign(wanted.begin(), wanted.end());
+      for (const planning::Room& room : rooms.rooms) {
+        if (std::all_of(room.nodes.begin(), room.nodes.end(),
+                        [&](std::size_t n) { return finished.count(graph.node(n).id) > 0; }))
+          p.finished_rooms.push_back(room.id);
+      }
     }
     if (!room_nodes_.empty() && p.rooms.empty()) {
       // Every node of the requested rooms cut off: nothing is left to plan there.
@@ -452,6 +470,25 @@ void Planner::replan(int start) {
   logger().info("{} planner: {} views at {} nodes for {} objects in {:.1f} ms ({} pairs uncovered)",
                 planner_->name(), plan_.active_view_count(), plan_.node_order().size(),
                 p.objects.size(), ms, plan_.uncovered.size());
+  if (searched_pairs > 0 || !p.finished_rooms.empty())
+    logger().info("repair kept what was searched: {} pairs left out, {} rooms finished",
+                  searched_pairs, p.finished_rooms.size());
+  // Why the robot goes back into a finished room: objects no room still to search can hold.
+  std::map<int, std::set<std::string>> again;
+  for (std::size_t v : plan_.active_views()) {
+    const auto& view = plan_.views()[v];
+    if (std::find(p.finished_rooms.begin(), p.finished_rooms.end(), view.room) ==
+        p.finished_rooms.end())
+      continue;
+    for (int o : view.objects)
+      again[view.room].insert(plan_.object_names()[static_cast<std::size_t>(o)]);
+  }
+  for (const auto& [room, names] : again) {
+    std::string list;
+    for (const auto& name : names) list += (list.empty() ? "" : ", ") + name;
+    logger().info("room {} was finished and is searched again: no room still to search can hold {}",
+                  room, list);
+  }
   publish_plan(revision_ == 0 ? "new request" : "repaired");
 }
 
@@ -516,6 +553,7 @@ void Planner::on_update(const lookout_msgs::msg::PlanUpdate& update) {
   }
   if (repair) {
     // A repaired plan is a whole plan of its own revision: what changed before it is in it.
+    keep_searched();
     ++revision_;
     replan(update.robot_node);
     return;
@@ -531,6 +569,55 @@ void Planner::on_update(const lookout_msgs::msg::PlanUpdate& update) {
                  changes->done_views.size(), changes->dropped_views.size(),
                  changes->changed_views.size());
   changes_pub_->publish(std::move(changes));
+}
+
+void Planner::keep_searched() {
+  // A pair is searched from a node once every view there at its pan that holds it is done: a
+  // level view and its tilt views see one pair at different heights. A node's views at one pan
+  // come one after another (assemble_plan).
+  const auto& views = plan_.views();
+  for (std::size_t begin = 0, end = 0; begin < views.size(); begin = end) {
+    std::map<std::pair<int, std::size_t>, bool> done;  // (object, cell) -> all its views done
+    for (end = begin; end < views.size() && views[end].node_id == views[begin].node_id &&
+                      views[end].pan == views[begin].pan;
+         ++end) {
+      const bool is_done = done_views_.count(plan_ids_[end]) > 0;
+      for (const auto& pair : views[end].pairs) {
+        const auto [at, fresh] = done.try_emplace({pair.object, pair.cell}, is_done);
+        if (!fresh) at->second = at->second && is_done;
+      }
+    }
+    for (const auto& [pair, all_done] : done) {
+      if (!all_done) continue;
+      auto& locations = searched_[plan_.object_names()[static_cast<std::size_t>(pair.first)]];
+      for (std::size_t l : plan_.locations_of(pair.second))
+        locations[l].insert(views[begin].node_id);
+    }
+  }
+}
+
+std::set<int> Planner::finished_nodes() const {
+  using PV = lookout_msgs::msg::PlannedView;
+  if (done_views_.empty()) return {};
+  // Rooms of the whole graph, so that a room whose unreachable node still had views to search is
+  // not finished.
+  const planning::GraphIndex graph(problem_.graph);
+  const planning::RoomSegmentation rooms = planning::split_rooms(graph);
+  std::vector<bool> searched(rooms.rooms.size(), false), open(rooms.rooms.size(), false);
+  for (const PV& v : views_) {
+    if (!graph.contains(v.node_id)) continue;
+    const int r = rooms.room_of_node[graph.index_of(v.node_id)];
+    if (r < 0) continue;
+    if (v.status == PV::DONE) searched[static_cast<std::size_t>(r)] = true;
+    if (v.status == PV::PENDING) open[static_cast<std::size_t>(r)] = true;
+  }
+  std::set<int> out;
+  for (const planning::Room& room : rooms.rooms) {
+    const auto r = static_cast<std::size_t>(room.id);
+    if (!searched[r] || open[r]) continue;
+    for (std::size_t n : room.nodes) out.insert(graph.node(n).id);
+  }
+  return out;
 }
 
 void Planner::on_plan_request(const lookout_msgs::msg::PlanRequest& request) {

@@ -26,9 +26,12 @@
 // and tilt) its old id, new views new ids; the whole plan keeps the views done or dropped before.
 // A found unique object is removed from the plan (only the views holding it are touched);
 // an unreachable node is cut out of the graph and the rest of the search is re-planned from the
-// robot's node, so other nodes cover what they can. Planned views carry their pan as a bearing
-// in the map frame; views come in execution order (room by room, node by node). A request that
-// cannot be planned (an unknown room, a bad map) gets a plan without views whose `error` says why.
+// robot's node, so other nodes cover what they can. A repair keeps what was searched: it plans
+// only the pairs no done view covered, and a room whose planned views are all done or dropped
+// (finished) gets views again only for an object that no room still to search can hold. Planned
+// views carry their pan as a bearing in the map frame; views come in execution order (room by room,
+// node by node). A request that cannot be planned (an unknown room, a bad map) gets a plan without
+// views whose `error` says why.
 //
 // The known objects come from the objects file `objects_file`; the map from `/map` (resampled to
 // `cell_size`: a cell is occupied when any map cell in it is) or a map_server file `map_file`;
@@ -91,8 +94,14 @@ class Planner : public runtime::Node {
   std::string missing_for(const std::string& planner_name) const;
   // With the mutex held: plans the waiting request once nothing is missing.
   void retry_waiting();
-  // Plans `objects_` in the requested rooms on the graph without the excluded nodes, from `start`.
+  // Plans `objects_` in the requested rooms on the graph without the excluded nodes, from `start`,
+  // leaving out the pairs searched_ holds and finished rooms (finished_nodes()).
   void replan(int start);
+  // Before a repair: the pairs plan_'s done views searched, into searched_.
+  void keep_searched();
+  // The node ids of the finished rooms of the whole graph: a view planned in each is done, and
+  // every one is done or dropped.
+  std::set<int> finished_nodes() const;
   void publish_plan(const std::string& why);
   // A reader that missed a change asks: the whole plan again, once per revision.
   void on_plan_request(const lookout_msgs::msg::PlanRequest& request);
@@ -129,6 +138,9 @@ class Planner : public runtime::Node {
   // (object, cell) pairs the views at excluded nodes were to cover, by object name.
   std::map<std::string, std::set<std::size_t>> pairs_at_excluded_;
   std::set<uint32_t> done_views_;  // view ids the search manager has searched
+  // By object name: the locations (ViewPlan::locations_of) done views searched, with the nodes
+  // they were searched from.
+  std::map<std::string, std::map<std::size_t, std::set<int>>> searched_;
   planning::ViewPlan plan_;
   // The plan as published: views in execution order with their status, those done or dropped
   // before a repair first; plan_ view v is views_[position_[plan_ids_[v]]].

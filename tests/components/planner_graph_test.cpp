@@ -8,6 +8,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -226,17 +227,22 @@ TEST(PlannerGraph, ABadGraphFileStopsItAtStart) {
 namespace {
 
 // The planner of the five-node graph file with `params` added, and a client that asked request 5.
+lookout::planning::NavigationGraph five_nodes() {
+  lookout::planning::NavigationGraph g;
+  g.nodes = {{10, 1.0, 1.5, false},
+             {11, 3.0, 1.5, false},
+             {12, 4.0, 1.5, true},
+             {13, 5.0, 1.5, false},
+             {14, 7.0, 1.5, false}};
+  g.edges = {{10, 11}, {11, 12}, {12, 13}, {13, 14}};
+  return g;
+}
+
 struct PlanningRun {
-  explicit PlanningRun(std::map<std::string, std::string> params, int changes_kept = 64)
+  explicit PlanningRun(std::map<std::string, std::string> params, int changes_kept = 64,
+                       const lookout::planning::NavigationGraph& g = five_nodes())
       : dir(make_files()), context(Context::create()), client(context), executor(context) {
-    lookout::planning::NavigationGraph g;
-    g.nodes = {{10, 1.0, 1.5, false},
-               {11, 3.0, 1.5, false},
-               {12, 4.0, 1.5, true},
-               {13, 5.0, 1.5, false},
-               {14, 7.0, 1.5, false}};
-    g.edges = {{10, 11}, {11, 12}, {12, 13}, {13, 14}};
-    lookout::planning::write_graph_file(dir / "graph.yaml", g, "five nodes");
+    lookout::planning::write_graph_file(dir / "graph.yaml", g, "test graph");
     params["objects_file"] = (dir / "objects.yaml").string();
     params["map_file"] = (dir / "map.yaml").string();
     params["graph_file"] = (dir / "graph.yaml").string();
@@ -261,6 +267,26 @@ struct PlanningRun {
       client.update->publish(u);
       ASSERT_TRUE(executor.spin_until([&] { return client.change_log.size() == before + 1; }, 30s));
     }
+  }
+
+  // Tells the planner `nodes` cannot be reached, the robot at `robot_node`, and waits for the
+  // repaired plan.
+  void cut(const std::vector<int>& nodes, int robot_node) {
+    const std::size_t before = client.plan_log.size();
+    lookout_msgs::msg::PlanUpdate u;
+    u.request_id = 5;
+    u.unreachable_nodes = nodes;
+    u.robot_node = robot_node;
+    client.update->publish(u);
+    ASSERT_TRUE(executor.spin_until([&] { return client.plan_log.size() == before + 1; }, 30s));
+  }
+
+  // The ids of the views at `nodes`, pending or not.
+  std::vector<uint32_t> views_at(const std::set<int>& nodes) const {
+    std::vector<uint32_t> ids;
+    for (const auto& v : client.mirror.plan().views)
+      if (nodes.count(v.node_id)) ids.push_back(v.view_id);
+    return ids;
   }
 
   std::vector<uint32_t> pending() const {
@@ -392,4 +418,81 @@ TEST(PlanRepair, PlansOnlyFromTheNodesStillReachable) {
         << "view " << v.view_id << " at node " << v.node_id;
   }
   EXPECT_GT(pending, 0u);
+}
+
+namespace {
+
+using PV = lookout_msgs::msg::PlannedView;
+
+// The pairs the repaired plan's pending views cover, level and tilt views each counted.
+uint32_t pending_pairs(const lookout_msgs::msg::ViewPlan& plan) {
+  uint32_t n = 0;
+  for (const auto& v : plan.views)
+    if (v.status == PV::PENDING) n += v.covered_pairs;
+  return n;
+}
+
+}  // namespace
+
+TEST(PlanRepair, KeepsWhatWasSearched) {
+  // Room 10-11 searched to the end and node 13's views done; then node 14 cannot be reached (15
+  // can, round it). The repair plans no view in the finished room and only the pairs no done view
+  // covered; the done views keep their ids and stay done.
+  lookout::planning::NavigationGraph g = five_nodes();
+  g.nodes.push_back({15, 6.0, 2.5, false});
+  g.edges.push_back({13, 15});
+  g.edges.push_back({15, 14});
+  PlanningRun run({}, 64, g);
+  const std::vector<uint32_t> done = run.views_at({10, 11, 13});
+  ASSERT_FALSE(run.views_at({10, 11}).empty());
+  ASSERT_FALSE(run.views_at({13}).empty());
+  ASSERT_FALSE(run.views_at({14}).empty()) << "node 14 had views to search";
+  run.search(done);
+  std::map<uint32_t, int> node_of;
+  for (const auto& v : run.client.mirror.plan().views) node_of[v.view_id] = v.node_id;
+  run.cut({14}, 13);
+  const auto& repaired = run.client.plan_log.back();
+  std::size_t kept_done = 0, pending = 0;
+  for (const auto& v : repaired.views) {
+    if (std::find(done.begin(), done.end(), v.view_id) != done.end()) {
+      EXPECT_EQ(v.status, PV::DONE) << "view " << v.view_id;
+      EXPECT_EQ(v.node_id, node_of.at(v.view_id));
+      ++kept_done;
+    }
+    if (v.status != PV::PENDING) continue;
+    ++pending;
+    EXPECT_NE(v.node_id, 14);
+    EXPECT_TRUE(v.node_id != 10 && v.node_id != 11)
+        << "view " << v.view_id << " at node " << v.node_id << " in the finished room";
+  }
+  EXPECT_EQ(kept_done, done.size());
+  EXPECT_GT(pending, 0u) << "node 14's pairs are planned from 13 or 15";
+  // Fewer pairs than the same cut planned before anything was searched.
+  PlanningRun fresh({}, 64, g);
+  fresh.cut({14}, 13);
+  EXPECT_LT(pending_pairs(repaired), pending_pairs(fresh.client.plan_log.back()));
+}
+
+TEST(PlanRepair, AFinishedRoomIsSearchedAgainOnlyForWhatOnlyItCanHold) {
+  // Room 10-11 searched to the end, then the door 12 cannot be reached: the other room is cut
+  // off, its cells fall to room 10-11, and no room still to search can hold the rice. The
+  // finished room is planned again, for those cells only: fewer pairs than a repair of the same
+  // cut planned before anything was searched.
+  PlanningRun fresh({});
+  fresh.cut({12}, 10);
+  const uint32_t all = pending_pairs(fresh.client.plan_log.back());
+  PlanningRun run({});
+  run.search(run.views_at({10, 11}));
+  run.cut({12}, 10);
+  const auto& repaired = run.client.plan_log.back();
+  std::size_t again = 0;
+  for (const auto& v : repaired.views) {
+    if (v.status != PV::PENDING) continue;
+    ++again;
+    EXPECT_TRUE(v.node_id == 10 || v.node_id == 11) << "view at node " << v.node_id;
+    EXPECT_EQ(v.objects, std::vector<std::string>{"rice"});
+  }
+  EXPECT_GT(again, 0u) << "the finished room is the only one left that can hold the rice";
+  EXPECT_GT(pending_pairs(repaired), 0u);
+  EXPECT_LT(pending_pairs(repaired), all) << "what was searched is planned again";
 }

@@ -1,7 +1,7 @@
 # Unit tests of the planning library (behaviour, never wall time) and its benchmark.
 lookout_add_gtests(planning LIBS lookout_planning
                    EXCEPT ilp_cover_test.cpp octomap_planner_test.cpp octomap_coverage_test.cpp
-                          graph_file_test.cpp)
+                          graph_file_test.cpp plan_repair_test.cpp)
 lookout_add_gtest(planning_graph_file_test SOURCES graph_file_test.cpp
                   LIBS lookout_planning_graph_file)
 if(TARGET lookout_planning_ilp)
@@ -51,6 +51,9 @@ endif()
 # shipped worlds (needs the simulator) as a regression of docs/EVALUATION.md.
 if(TARGET lookout_planning_octomap)
   lookout_add_gtest(planning_octomap_planner_test SOURCES octomap_planner_test.cpp
+                    LIBS lookout_planning_octomap)
+  # A repair keeps what was searched (issue 25), for the grid and the OctoMap planner.
+  lookout_add_gtest(planning_plan_repair_test SOURCES plan_repair_test.cpp
                     LIBS lookout_planning_octomap)
 endif()
 if(TARGET lookout_plan_coverage)
