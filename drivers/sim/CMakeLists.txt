@@ -13,6 +13,7 @@ add_library(lookout_sim_world
   laser.cpp
   laser_map.cpp
   base.cpp
+  reservations.cpp
   ptz.cpp
   ground_truth.cpp)
 target_include_directories(lookout_sim_world PUBLIC ${PROJECT_SOURCE_DIR} ${OpenCV_INCLUDE_DIRS})

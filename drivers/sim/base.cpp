@@ -34,7 +34,8 @@ const NavNode* SimBase::find_node(int id) const {
   return it == index_.end() ? nullptr : &graph_.nodes[it->second];
 }
 
-std::optional<std::vector<int>> SimBase::shortest_path(int from, int to) const {
+std::optional<std::vector<int>> SimBase::shortest_path(int from, int to,
+                                                       const std::set<int>& avoid) const {
   const auto f = index_.find(from), t = index_.find(to);
   if (f == index_.end() || t == index_.end()) return std::nullopt;
   constexpr double kUnreached = std::numeric_limits<double>::infinity();
@@ -51,6 +52,7 @@ std::optional<std::vector<int>> SimBase::shortest_path(int from, int to) const {
     if (d > dist[i]) continue;
     if (id == to) break;
     for (const auto& [j, length] : adjacent_[i]) {
+      if (graph_.nodes[j].id != to && avoid.count(graph_.nodes[j].id)) continue;
       const double nd = d + length;
       if (nd < dist[j]) {
         dist[j] = nd;
@@ -66,17 +68,18 @@ std::optional<std::vector<int>> SimBase::shortest_path(int from, int to) const {
   return std::vector<int>(path.rbegin(), path.rend());
 }
 
-GoalResult SimBase::set_goal(int node) {
+GoalResult SimBase::set_goal(int node, const std::set<int>& avoid) {
   GoalResult result;
   if (!find_node(node)) {
     result.error = "node " + std::to_string(node) + " is not in the navigation graph";
   } else {
     // While driving, the robot is on the edge towards route_.front(): plan from there.
     const int from = moving() ? route_.front() : current_node_;
-    const auto path = shortest_path(from, node);
+    const auto path = shortest_path(from, node, avoid);
     if (!path) {
       result.error =
           "node " + std::to_string(node) + " is not reachable from node " + std::to_string(from);
+      if (!avoid.empty()) result.error += " but through a node another robot holds";
     } else {
       result.accepted = true;
       result.path = *path;
@@ -135,6 +138,17 @@ GoalResult SimBase::drive_to(int node) {
   GoalResult r = set_goal(node);
   if (r.accepted) advance(time_to_arrival());
   return r;
+}
+
+std::optional<int> SimBase::next_node() const {
+  if (route_.empty()) return std::nullopt;
+  return route_.front();
+}
+
+double SimBase::time_to_next_node() const {
+  if (route_.empty()) return 0.0;
+  return (find_node(route_.front())->position - Eigen::Vector2d(pose_.x, pose_.y)).norm() /
+         options_.speed;
 }
 
 std::optional<int> SimBase::goal() const {

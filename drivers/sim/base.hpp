@@ -9,6 +9,7 @@
 #include "drivers/sim/world.hpp"
 
 #include <optional>
+#include <set>
 #include <string>
 #include <unordered_map>
 #include <utility>
@@ -33,12 +34,22 @@ class SimBase {
 
   const BaseOptions& options() const { return options_; }
 
-  // Shortest path between two nodes by edge length, or nothing if unreachable or unknown.
-  std::optional<std::vector<int>> shortest_path(int from, int to) const;
+  // Shortest path between two nodes by edge length, through none of `avoid` (but `to` itself), or
+  // nothing if unreachable or unknown.
+  std::optional<std::vector<int>> shortest_path(int from, int to,
+                                                const std::set<int>& avoid = {}) const;
 
   // Starts driving to `node`; rejects an unknown or unreachable node (the state then reports the
-  // error) and a goal while driving is replaced by the new one from the current position.
-  GoalResult set_goal(int node);
+  // error) and a goal while driving is replaced by the new one from the current position. The
+  // path goes through none of `avoid` (a node another robot holds).
+  GoalResult set_goal(int node, const std::set<int>& avoid = {});
+  // Drops the route; only between edges (after advance_to_next_node), where the robot stands at
+  // current_node().
+  void stop() { route_.clear(); }
+  // The next node of the route, if driving.
+  std::optional<int> next_node() const;
+  // Modeled seconds to the route's next node (advance() by that ends there: within 1e-9 m).
+  double time_to_next_node() const;
   // Advances modeled time by `dt` seconds (driving if there is a goal).
   void advance(double dt);
   // Drives to `node` until arrival; returns the result with the modeled time taken.

@@ -69,4 +69,18 @@ std::optional<OptionError> BaseOptions::validate() const {
   return check_range("speed", speed, 0.01, 5.0);
 }
 
+std::optional<OptionError> ReservationOptions::validate() const {
+  if (auto e = first_error({check_range("reservation_timeout", timeout, 0.1, 600.0),
+                            check_range("reservation_period", period, 0.01, 60.0),
+                            check_range("reservation_settle", settle, 0.0, 10.0)})) {
+    return e;
+  }
+  if (period >= timeout) {
+    return OptionError{"reservation_period",
+                       "must be shorter than reservation_timeout (" + std::to_string(timeout) +
+                           " s), or a live robot would be taken for a silent one"};
+  }
+  return std::nullopt;
+}
+
 }  // namespace lookout::sim

@@ -63,6 +63,17 @@ struct BaseOptions {
   std::optional<OptionError> validate() const;
 };
 
+// Node reservation between robots in one world (issue 27; drivers/sim/reservations.hpp). Wall
+// seconds: each robot's modeled clock is its own, so robots can only agree on the wall clock.
+struct ReservationOptions {
+  double timeout = 3.0;  // a robot not heard for this long holds nothing
+  double period = 1.0;   // a robot's reservation is published again this often (and on change)
+  // A robot enters a node only once its want of it has been out this long, so two robots that
+  // want a free node at once hear each other first (loopback latency is well under half of it).
+  double settle = 0.1;
+  std::optional<OptionError> validate() const;
+};
+
 // The camera these describe: image, field of view and mount from `camera`, zoom range and head
 // limits from `head`.
 inline CameraDescription camera_description(const CameraOptions& camera, const PtzOptions& head) {

@@ -36,3 +36,11 @@ if(TARGET lookout_sim_octomap)
   target_compile_definitions(sim_building_test
                              PRIVATE LOOKOUT_TEST_WORK_DIR="${CMAKE_CURRENT_BINARY_DIR}/building")
 endif()
+
+# Node reservation between robots in one world (issue 27): the rule, and two simulators in one
+# process.
+if(TARGET lookout_sim_components)
+  lookout_add_gtest(sim_reservation_test SOURCES ${CMAKE_CURRENT_LIST_DIR}/reservation_test.cpp
+                    LIBS "$<LINK_LIBRARY:WHOLE_ARCHIVE,lookout_sim_components>")
+  target_compile_definitions(sim_reservation_test PRIVATE LOOKOUT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endif()

@@ -56,8 +56,34 @@ GoalOutcome SimulatedRobot::drive_to(int node) {
   return out;
 }
 
+GoalOutcome SimulatedRobot::set_goal(int node, const std::set<int>& avoid) {
+  GoalOutcome out;
+  out.start_time = time_;
+  const GoalResult r = base_.set_goal(node, avoid);
+  out.accepted = r.accepted;
+  out.error = r.error;
+  out.path = r.path;
+  out.length = r.length;
+  out.duration = base_.time_to_arrival();
+  return out;
+}
+
+double SimulatedRobot::drive_to_next_node() {
+  const double dt = base_.time_to_next_node();
+  advance(dt);
+  return dt;
+}
+
 void SimulatedRobot::wait(double seconds) {
   advance(seconds);
+}
+
+void SimulatedRobot::hold(double seconds) {
+  if (!(seconds >= 0) || !std::isfinite(seconds)) {
+    throw std::invalid_argument("SimulatedRobot: modeled time must advance by a finite dt >= 0");
+  }
+  ptz_.advance(seconds);
+  time_ += seconds;
 }
 
 RobotSnapshot SimulatedRobot::snapshot() const {

@@ -71,10 +71,19 @@ class SimulatedRobot {
   PtzOutcome command_ptz(const PtzPose& target, uint32_t command_id);
   // Drives to a graph node along the shortest path and waits, in modeled time, until arrival.
   GoalOutcome drive_to(int node);
+  // Driving node by node (several robots, issue 27): the route to `node` (through none of
+  // `avoid`), then one edge at a time; nothing moves before drive_to_next_node.
+  GoalOutcome set_goal(int node, const std::set<int>& avoid = {});
+  // Drives to the route's next node, waiting in modeled time until arrival; returns the seconds.
+  double drive_to_next_node();
+  void stop() { base_.stop(); }
   // Turns the base in place (a pose goal's heading).
   void face(double heading) { base_.face(heading); }
   // Lets modeled time pass without motion (a pause, or processing a caller wants counted).
   void wait(double seconds);
+  // Modeled time passes with the base held at its node, its route kept (waiting for a node
+  // another robot holds); the head settles meanwhile.
+  void hold(double seconds);
 
   double time() const { return time_; }
   RobotSnapshot snapshot() const;

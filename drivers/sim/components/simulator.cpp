@@ -33,6 +33,11 @@ std::chrono::duration<double> period(double rate_hz) {
   return std::chrono::duration<double>(1.0 / rate_hz);
 }
 
+// Robots agree on the wall clock only: each one's modeled clock is its own.
+double wall_seconds() {
+  return std::chrono::duration<double>(runtime::Clock::now().time_since_epoch()).count();
+}
+
 }  // namespace
 
 Simulator::Simulator(const runtime::NodeOptions& options) : Node(options) {
@@ -88,6 +93,27 @@ Simulator::Simulator(const runtime::NodeOptions& options) : Node(options) {
   // Several robots in one world (issue 27) start at nodes of their own.
   const int64_t start_node = declare_parameter<int64_t>(
       "start_node", -1, {"node the robot starts at; -1: the world file's start.node"});
+  // Several robots in one world (issue 27): each robot's name is its namespace.
+  const bool reservation = declare_parameter<bool>(
+      "reservation", get_namespace() != "/",
+      {"reserve graph nodes against the other robots on /fleet/reservations (the robot's name is "
+       "its namespace); default: on under a namespace"});
+  ReservationOptions reservation_options;
+  reservation_options.timeout = declare_parameter<double>(
+      "reservation_timeout", reservation_options.timeout,
+      {"wall seconds after which a robot not heard holds no node", 0.1, 600.0});
+  reservation_options.period = declare_parameter<double>(
+      "reservation_period", reservation_options.period,
+      {"wall seconds between publications of this robot's reservation", 0.01, 60.0});
+  reservation_options.settle = declare_parameter<double>(
+      "reservation_settle", reservation_options.settle,
+      {"wall seconds a wanted node is published before the base drives into it", 0.0, 10.0});
+  if (reservation) {
+    if (get_namespace() == "/")
+      reject_parameter("reservation", "needs a namespace (the robot's name)");
+    if (auto err = reservation_options.validate()) reject_parameter(err->key, err->message);
+    reservations_.emplace(get_namespace().substr(1), reservation_options);
+  }
   const bool publish_truth =
       declare_parameter<bool>("publish_ground_truth", true,
                               {"publish object poses on sim/ground_truth (evaluation tools only)"});
@@ -178,6 +204,21 @@ Simulator::Simulator(const runtime::NodeOptions& options) : Node(options) {
       "base/goal", "default", [this](const lookout_msgs::msg::NavGoal& g) { on_goal(g); });
   wait_sub_ = create_subscription<builtin_interfaces::msg::Duration>(
       "sim/wait", "default", [this](const builtin_interfaces::msg::Duration& d) { on_wait(d); });
+  if (reservations_) {
+    reservation_pub_ = create_publisher<lookout_msgs::msg::NodeReservation>("/fleet/reservations");
+    reservation_sub_ = create_subscription<lookout_msgs::msg::NodeReservation>(
+        "/fleet/reservations", "default",
+        [this](const lookout_msgs::msg::NodeReservation& r) { on_reservation(r); });
+    drive_timer_ = create_timer(period(50.0), [this] {
+      std::lock_guard lock(mutex_);
+      try {
+        step_drive_locked();
+        publish_reservation_locked(true);
+      } catch (const std::exception& e) {
+        logger().error("driving node by node failed: {}", e.what());
+      }
+    });
+  }
   if (camera_rate > 0) camera_timer_ = create_timer(period(camera_rate), [this] { capture(); });
   if (scan_rate > 0) scan_timer_ = create_timer(period(scan_rate), [this] { scan(); });
   if (state_rate > 0) state_timer_ = create_timer(period(state_rate), [this] { publish_states(); });
@@ -338,7 +379,11 @@ void Simulator::publish_base_state_locked(const RobotSnapshot& s) {
   m.node_id = s.node;
   m.distance_travelled = s.distance_travelled;
   m.robot_time = s.time;
-  if (base_status_ == lookout_msgs::msg::BaseState::FAILED) m.error = base_error_;
+  if (base_status_ == lookout_msgs::msg::BaseState::FAILED) {
+    m.error = base_error_;
+  } else if (drive_) {
+    m.error = drive_->waiting;  // while it waits for another robot (no status of its own)
+  }
   base_state_pub_->publish(std::move(m));
 }
 
@@ -416,36 +461,150 @@ void Simulator::on_goal(const lookout_msgs::msg::NavGoal& g) {
       node.reset();
     }
     GoalOutcome out;
-    if (node) {
+    if (node && reservations_) {
+      // Node by node: the route now, each edge once its next node is free (step_drive_locked).
+      robot_->stop();
+      out = robot_->set_goal(*node);
+    } else if (node) {
       out = robot_->drive_to(*node);
-      error = out.error;
       // A pose goal's heading: the base turns in place once there.
       if (out.accepted && g.node_id < 0) robot_->face(g.pose.theta - pose_error_.theta);
     }
-    goal_id_ = g.goal_id;
+    if (node) error = out.error;
     if (!node || !out.accepted) {
-      logger().warn("base goal {} rejected: {}", g.goal_id, error);
-      base_status_ = BaseState::FAILED;
-      base_error_ = "goal " + std::to_string(g.goal_id) + " rejected: " + error;
-      publish_base_state_locked(robot_->snapshot());
-      return;
+      drive_.reset();
+      return fail_goal_locked(g.goal_id, error);
     }
+    goal_id_ = g.goal_id;
     if (out.duration > 0) {
       base_status_ = BaseState::MOVING;
       publish_base_state_locked(before);
     }
-    base_status_ = BaseState::ARRIVED;
-    if (out.duration > 0) draw_pose_error_locked();
-    publish_base_state_locked(robot_->snapshot());
-    logger().debug("base goal {}: node {}, {:.3f} m in {:.3f} s", g.goal_id, *node, out.length,
-                   out.duration);
-    if (frame_on_motion_) {
-      scan_locked();
-      capture_locked();
+    if (reservations_) {
+      drive_ = Drive{g.goal_id, *node, std::nullopt, before, wall_seconds(), wall_seconds(), ""};
+      if (g.node_id < 0) drive_->heading = g.pose.theta - pose_error_.theta;
+      return step_drive_locked();
     }
+    arrive_locked(g.goal_id, *node, out.length, out.duration);
   } catch (const std::exception& e) {
     logger().error("base goal {} failed: {}", g.goal_id, e.what());
   }
+}
+
+void Simulator::fail_goal_locked(uint32_t goal_id, const std::string& error) {
+  goal_id_ = goal_id;
+  logger().warn("base goal {} rejected: {}", goal_id, error);
+  base_status_ = BaseState::FAILED;
+  base_error_ = "goal " + std::to_string(goal_id) + " rejected: " + error;
+  publish_base_state_locked(robot_->snapshot());
+}
+
+void Simulator::arrive_locked(uint32_t goal_id, int node, double length, double duration) {
+  base_status_ = BaseState::ARRIVED;
+  if (duration > 0) draw_pose_error_locked();
+  publish_base_state_locked(robot_->snapshot());
+  logger().debug("base goal {}: node {}, {:.3f} m in {:.3f} s", goal_id, node, length, duration);
+  if (frame_on_motion_) {
+    scan_locked();
+    capture_locked();
+  }
+}
+
+std::string Simulator::waiting() const {
+  std::lock_guard lock(mutex_);
+  return drive_ ? drive_->waiting : "";
+}
+
+void Simulator::on_reservation(const lookout_msgs::msg::NodeReservation& r) {
+  std::lock_guard lock(mutex_);
+  const std::vector<int> nodes(r.nodes.begin(), r.nodes.end());
+  const std::string why = reservations_->hear(r.robot, nodes, wall_seconds(), [&](int n) {
+    return robot_->world().graph.find(n) != nullptr;
+  });
+  if (!why.empty() && ignored_reservations_.insert(why).second) {
+    logger().warn("ignored a reservation on /fleet/reservations: {}", why);
+  }
+}
+
+void Simulator::publish_reservation_locked(bool periodic) {
+  std::vector<int32_t> nodes{robot_->base().current_node()};
+  if (const auto next = robot_->base().next_node()) nodes.push_back(*next);
+  const double now = wall_seconds();
+  if (nodes == reserved_ && (!periodic || now - reserved_at_ < reservations_->options().period))
+    return;
+  const bool new_want = nodes.size() > 1 && (reserved_.size() < 2 || reserved_[1] != nodes[1]);
+  if (drive_ && new_want) drive_->want_since = now;
+  reserved_ = nodes;
+  reserved_at_ = now;
+  lookout_msgs::msg::NodeReservation m;
+  m.header.stamp = to_stamp(robot_->time());
+  m.header.frame_id = map_frame_;
+  m.robot = reservations_->self();
+  m.nodes = nodes;
+  reservation_pub_->publish(std::move(m));
+}
+
+void Simulator::step_drive_locked() {
+  if (!drive_) return;
+  const double now = wall_seconds();
+  const double waited = now - drive_->last_step;
+  drive_->last_step = now;
+  while (const auto next = robot_->base().next_node()) {
+    const int stands = robot_->base().current_node();
+    publish_reservation_locked(false);
+    if (!reservations_->any_live(now)) {
+      robot_->drive_to_next_node();  // alone in the world: the whole route at once, as before
+      continue;
+    }
+    const auto d = reservations_->decide(stands, *next, now);
+    using Kind = NodeReservations::Decision::Kind;
+    if (d.kind == Kind::kGo) {
+      if (now - drive_->want_since < reservations_->options().settle) return;
+      if (!drive_->waiting.empty()) {
+        logger().info("node {} is free: driving on", *next);
+        drive_->waiting.clear();
+      }
+      robot_->drive_to_next_node();
+      publish_reservation_locked(false);
+      if (robot_->base().moving()) return;  // one edge per step while other robots are about
+      break;
+    }
+    if (d.kind == Kind::kBackOff) {
+      logger().warn(
+          "deadlock at node {}: robot '{}' and this robot each wait for the other's node; this "
+          "robot (the larger name) routes around node {}",
+          stands, d.holder, *next);
+      robot_->stop();
+      const GoalOutcome around = robot_->set_goal(drive_->node, {*next});
+      if (!around.accepted) {
+        const uint32_t id = drive_->goal_id;
+        drive_.reset();
+        fail_goal_locked(id, "node " + std::to_string(*next) + " is held by robot '" + d.holder +
+                                 "', which waits for this robot's node " + std::to_string(stands) +
+                                 ", and " + around.error);
+        publish_reservation_locked(false);
+        return;
+      }
+      continue;
+    }
+    const std::string why =
+        "waiting at node " + std::to_string(stands) + ": node " + std::to_string(*next) +
+        (d.holder_stands ? " is held by robot '" : " is wanted first by robot '") + d.holder + "'";
+    // Modeled time passes while it waits, as much as the wall clock's.
+    robot_->hold(waited);
+    if (drive_->waiting != why) {
+      drive_->waiting = why;
+      logger().info("{}", why);
+      publish_base_state_locked(robot_->snapshot());
+    }
+    return;
+  }
+  const Drive done = *std::exchange(drive_, std::nullopt);
+  if (done.heading) robot_->face(*done.heading);
+  arrive_locked(done.goal_id, done.node,
+                robot_->base().distance_travelled() - done.before.distance_travelled,
+                robot_->time() - done.before.time);
+  publish_reservation_locked(false);
 }
 
 void Simulator::on_wait(const builtin_interfaces::msg::Duration& d) {

@@ -17,6 +17,12 @@
 //               base/goal           lookout_msgs/NavGoal              default
 //               sim/wait            builtin_interfaces/Duration       default: lets modeled
 //                                   time pass (processing a caller wants counted)
+//   and, with `reservation` on (several robots in one world, issue 27):
+//   publishes   /fleet/reservations lookout_msgs/NodeReservation      default: the node it
+//                                   stands at, then the next node of its path; on change and
+//                                   every reservation_period
+//   subscribes  /fleet/reservations the other robots' (reservations.hpp): the base drives node
+//                                   by node and waits at its node while the next one is held
 //
 // A frame and its CameraFrameInfo share the header stamp (modeled time); the info's
 // ptz.command_id and settled say which command the frame was taken after.
@@ -31,6 +37,7 @@
 
 #include "components/runtime/node.hpp"
 #include "drivers/sim/components/simulated_robot.hpp"
+#include "drivers/sim/reservations.hpp"
 #include "msg/builtin_interfaces.hpp"
 #include "msg/lookout_msgs.hpp"
 #include "msg/nav_msgs.hpp"
@@ -56,6 +63,8 @@ class Simulator : public runtime::Node {
   void capture();
   // Takes and publishes one laser scan of the current state.
   void scan();
+  // Why the base waits at its node (another robot holds the next one); empty while it drives.
+  std::string waiting() const;
 
  private:
   void on_ptz_command(const lookout_msgs::msg::PtzCommand& command);
@@ -74,6 +83,13 @@ class Simulator : public runtime::Node {
   Pose2D reported_pose_locked(const RobotSnapshot& s) const;
   void report_ptz_error_locked(uint32_t command_id, const std::string& what);
   std::optional<int> goal_node_locked(const lookout_msgs::msg::NavGoal& goal, std::string& error);
+  void fail_goal_locked(uint32_t goal_id, const std::string& error);
+  void arrive_locked(uint32_t goal_id, int node, double length, double duration);
+  // Node reservation: the drive in progress, one edge per step while other robots are about.
+  void on_reservation(const lookout_msgs::msg::NodeReservation& r);
+  void step_drive_locked();
+  // Publishes where the base stands and its next node, when that changed or `period` passed.
+  void publish_reservation_locked(bool periodic);
 
   std::string camera_frame_;
   std::string image_encoding_;
@@ -114,6 +130,23 @@ class Simulator : public runtime::Node {
   std::shared_ptr<runtime::Timer> camera_timer_;
   std::shared_ptr<runtime::Timer> scan_timer_;
   std::shared_ptr<runtime::Timer> state_timer_;
+  std::optional<NodeReservations> reservations_;  // absent: reservation off
+  struct Drive {
+    uint32_t goal_id = 0;
+    int node = -1;
+    std::optional<double> heading;  // a pose goal's, turned to on arrival
+    RobotSnapshot before;
+    double last_step = 0.0;   // wall seconds
+    double want_since = 0.0;  // wall seconds the next node was first published as wanted
+    std::string waiting;      // why it waits; empty while it drives
+  };
+  std::optional<Drive> drive_;
+  std::vector<int32_t> reserved_;               // as last published
+  double reserved_at_ = -1e300;                 // wall seconds
+  std::set<std::string> ignored_reservations_;  // each malformed kind logged once
+  std::shared_ptr<runtime::Publisher<lookout_msgs::msg::NodeReservation>> reservation_pub_;
+  std::shared_ptr<runtime::Subscription<lookout_msgs::msg::NodeReservation>> reservation_sub_;
+  std::shared_ptr<runtime::Timer> drive_timer_;
   std::string ptz_error_;   // why the last PTZ command was rejected; empty once one is taken
   std::string base_error_;  // why the last goal failed
 };
