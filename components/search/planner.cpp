@@ -433,9 +433,9 @@ void Planner::replan(int start) {
         p.searched.push_back({static_cast<int>(o), location});
     }
   }
-  const std::set<int> finished = finished_nodes();
   const auto t0 = std::chrono::steady_clock::now();
   try {
+    const std::set<int> finished = finished_nodes();
     if (!room_nodes_.empty() || !finished.empty()) {
       const planning::GraphIndex graph(p.graph);
       const planning::RoomSegmentation rooms = planning::split_rooms(graph);
