@@ -3,7 +3,9 @@
 //   lookout_dashboard [--domain N] [--listen 127.0.0.1:8080] [--token T] [--frame-rate HZ]
 //
 // It subscribes to the search's topics (any process layout: they are found by DDS discovery)
-// and never publishes anything, so the search never waits for it.
+// and, for several robots, to /fleet/report, /fleet/share and each reported robot's
+// /<robot>/base/state; it publishes only a request for the whole plan when it missed a change,
+// so the search never waits for it.
 #include <signal.h>
 
 #include <atomic>
@@ -13,6 +15,7 @@
 #include <memory>
 #include <mutex>
 #include <optional>
+#include <set>
 #include <string>
 #include <thread>
 
@@ -218,6 +221,24 @@ int main(int argc, char** argv) {
                      f.position.y, f.position.z);
           }
         }));
+    // Several robots (issue 27): each robot that reports on /fleet/report, and its own base
+    // under its namespace, subscribed to when it first reports.
+    std::set<std::string> robots_followed;
+    subs.push_back(node->create_subscription<FleetReport>(
+        "/fleet/report", "default", [&](const FleetReport& r) {
+          const std::string why = state->on_fleet_report(r);
+          reject("/fleet/report", why);
+          if (!why.empty() || !robots_followed.insert(r.robot).second) return;
+          log.info("robot '{}' of a fleet: following /{}/base/state", r.robot, r.robot);
+          const std::string robot = r.robot;
+          subs.push_back(node->create_subscription<BaseState>(
+              "/" + robot + "/base/state", "default", [&, robot](const BaseState& b) {
+                reject("/" + robot + "/base/state", state->on_robot_base(robot, b));
+              }));
+        }));
+    subs.push_back(node->create_subscription<FleetShare>(
+        "/fleet/share", rt::QosProfile::latched(),
+        [&](const FleetShare& f) { reject("/fleet/share", state->on_fleet_share(f)); }));
     subs.push_back(node->create_subscription<Detections>(
         "/search/detections", "sensor_data",
         [&](const Detections& d) { reject("/search/detections", state->on_detections(d)); }));

@@ -1,6 +1,8 @@
 #include "dashboard/dashboard_state.hpp"
 
 #include <algorithm>
+#include <cctype>
+#include <chrono>
 #include <cmath>
 
 #include "common/camera.hpp"
@@ -40,6 +42,37 @@ const char* step_name(uint8_t step) {
   }
   return "unknown";
 }
+
+// The path drawn: a point every 5 cm, the last kMaxPathPoints.
+void extend_path(std::deque<std::pair<double, double>>& path, const BaseState& b) {
+  if (path.empty() ||
+      std::hypot(path.back().first - b.pose.x, path.back().second - b.pose.y) >= 0.05) {
+    path.emplace_back(b.pose.x, b.pose.y);
+    if (path.size() > DashboardState::kMaxPathPoints) path.pop_front();
+  }
+}
+
+json path_json(const std::deque<std::pair<double, double>>& path) {
+  json a = json::array();
+  for (const auto& [x, y] : path) a.push_back({x, y});
+  return a;
+}
+
+// A robot's name is its namespace: a ROS name segment (a letter, then letters, digits, _).
+bool robot_name(const std::string& name) {
+  if (name.empty() || !std::isalpha(static_cast<unsigned char>(name[0]))) return false;
+  return std::all_of(name.begin(), name.end(), [](char c) {
+    return std::isalnum(static_cast<unsigned char>(c)) || c == '_';
+  });
+}
+
+double steady_seconds() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+// One colour per robot, by its place in name order (the page draws it).
+constexpr const char* kRobotColours[] = {"#1f77b4", "#d62728", "#2ca02c", "#9467bd",
+                                         "#ff7f0e", "#17becf", "#e377c2", "#8c564b"};
 
 }  // namespace
 
@@ -259,11 +292,7 @@ std::string DashboardState::on_base(const BaseState& b) {
   ++received_["base_state"];
   // Robot time is modeled from the simulator's start: going back means a new robot.
   if (base_ && b.robot_time + 1.0 < base_->robot_time) path_.clear();
-  if (path_.empty() ||
-      std::hypot(path_.back().first - b.pose.x, path_.back().second - b.pose.y) >= 0.05) {
-    path_.emplace_back(b.pose.x, b.pose.y);
-    if (path_.size() > kMaxPathPoints) path_.pop_front();
-  }
+  extend_path(path_, b);
   base_ = b;
   changed_locked();
   return {};
@@ -359,6 +388,79 @@ void DashboardState::on_frame(EncodedFrame frame) {
   changed_locked();
 }
 
+std::string DashboardState::on_fleet_report(const FleetReport& r) {
+  std::string why;
+  if (!robot_name(r.robot)) {
+    why = "robot name '" + r.robot + "' is not a namespace (a letter, then letters, digits, _)";
+  } else if (!std::isfinite(r.robot_time)) {
+    why = "robot '" + r.robot + "': its robot time is not finite";
+  }
+  for (const auto& f : r.found) {
+    if (why.empty() && (f.object.empty() || !finite(f.position.x, f.position.y, f.position.z)))
+      why = "robot '" + r.robot + "': a found object without a name or a finite position";
+  }
+  std::lock_guard lock(mutex_);
+  if (!why.empty()) {
+    ++rejected_["fleet_report"];
+    return why;
+  }
+  ++received_["fleet_report"];
+  FleetRobot& robot = fleet_[r.robot];
+  robot.report = r;
+  robot.heard = clock_ ? clock_() : steady_seconds();
+  changed_locked();
+  return {};
+}
+
+std::string DashboardState::on_fleet_share(const FleetShare& s) {
+  std::lock_guard lock(mutex_);
+  for (const auto& a : s.assignments) {
+    if (!robot_name(a.robot)) {
+      ++rejected_["fleet_share"];
+      return "robot name '" + a.robot + "' is not a namespace";
+    }
+  }
+  ++received_["fleet_share"];
+  // A share of an older revision of the same search is old news.
+  if (share_ && share_->request_id == s.request_id && s.revision < share_->revision) return {};
+  share_ = s;
+  changed_locked();
+  return {};
+}
+
+std::string DashboardState::on_robot_base(const std::string& name, const BaseState& b) {
+  std::lock_guard lock(mutex_);
+  const auto robot = fleet_.find(name);
+  if (robot == fleet_.end()) {
+    ++rejected_["robot_base_state"];
+    return "robot '" + name + "' has not reported on /fleet/report";
+  }
+  if (!finite(b.pose.x, b.pose.y, b.pose.theta)) {
+    ++rejected_["robot_base_state"];
+    return "robot '" + name + "': the pose is not finite";
+  }
+  ++received_["robot_base_state"];
+  FleetRobot& r = robot->second;
+  // Robot time going back: the robot was restarted, its path begins again.
+  if (r.base && b.robot_time + 1.0 < r.base->robot_time) r.path.clear();
+  extend_path(r.path, b);
+  r.base = b;
+  changed_locked();
+  return {};
+}
+
+std::vector<std::string> DashboardState::fleet_robots() const {
+  std::lock_guard lock(mutex_);
+  std::vector<std::string> names;
+  for (const auto& [name, robot] : fleet_) names.push_back(name);
+  return names;
+}
+
+void DashboardState::set_clock(std::function<double()> clock) {
+  std::lock_guard lock(mutex_);
+  clock_ = std::move(clock);
+}
+
 void DashboardState::new_search_locked(uint32_t request_id) {
   ++search_epoch_;
   request_id_ = request_id;
@@ -427,9 +529,7 @@ nlohmann::json DashboardState::to_json() const {
     j["plan"] = nullptr;
   }
   j["robot"] = base_ ? dashboard::to_json(*base_) : json(nullptr);
-  json path = json::array();
-  for (const auto& [x, y] : path_) path.push_back({x, y});
-  j["path"] = path;
+  j["path"] = path_json(path_);
   j["ptz"] = ptz_ ? dashboard::to_json(*ptz_) : json(nullptr);
   j["status"] = status_ ? dashboard::to_json(*status_) : json(nullptr);
   json found = json::array();
@@ -454,6 +554,42 @@ nlohmann::json DashboardState::to_json() const {
       j["frame_detections"] = dashboard::to_json(*it);
       break;
     }
+  }
+  // The fleet, when robots report (null for a single robot).
+  if (fleet_.empty()) {
+    j["fleet"] = nullptr;
+  } else {
+    const double now = clock_ ? clock_() : steady_seconds();
+    json robots = json::array();
+    std::size_t index = 0;
+    for (const auto& [name, r] : fleet_) {
+      json rooms = json::array();
+      if (share_) {
+        for (const auto& a : share_->assignments) {
+          if (a.robot == name) rooms = a.rooms;
+        }
+      }
+      json found = json::array();
+      for (const auto& f : r.report.found) found.push_back(dashboard::to_json(f));
+      robots.push_back({{"name", name},
+                        {"color", kRobotColours[index++ % std::size(kRobotColours)]},
+                        {"state", now - r.heard <= kRobotLostAfter ? "live" : "lost"},
+                        {"search_state", idl::search_state_name(r.report.state)},
+                        {"request_id", r.report.request_id},
+                        {"node", r.report.node_id},
+                        {"robot_time", number(r.report.robot_time)},
+                        {"searching", r.report.searching},
+                        {"rooms", rooms},
+                        {"rooms_done", r.report.rooms_done},
+                        {"found", found},
+                        {"base", r.base ? dashboard::to_json(*r.base) : json(nullptr)},
+                        {"path", path_json(r.path)}});
+    }
+    j["fleet"] = {{"robots", robots},
+                  {"leader", share_ ? json(share_->leader) : json(nullptr)},
+                  {"revision", share_ ? json(share_->revision) : json(nullptr)},
+                  {"unreachable_rooms", share_ ? json(share_->unreachable_rooms) : json::array()},
+                  {"makespan", share_ ? number(share_->makespan) : json(nullptr)}};
   }
   j["received"] = received_;
   j["rejected"] = rejected_;

@@ -3,6 +3,10 @@
 // out, no DDS, no HTTP; one mutex, so DDS callbacks, the frame encoder and HTTP threads may
 // call it at once.
 //
+// Several robots (issue 27): the robots seen on /fleet/report, each with its base (from
+// /<robot>/base/state) and path, its rooms (from /fleet/share) and what it found, live while its
+// reports keep coming. With no fleet report the state is a single robot's, as before.
+//
 // A new search resets what belongs to the old one (found objects, views done, path): a new
 // request id, a search that goes back to planning after it ended, or robot time that runs
 // backwards (the search was restarted).
@@ -10,6 +14,7 @@
 
 #include <cstdint>
 #include <deque>
+#include <functional>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -61,6 +66,15 @@ class DashboardState {
   std::string on_found(const lookout_msgs::msg::ObjectFound& f);
   std::string on_detections(const lookout_msgs::msg::Detections& d);
   void on_frame(EncodedFrame frame);
+  // A robot of a fleet: its report (/fleet/report), the leader's share of rooms (/fleet/share)
+  // and its base (/<robot>/base/state, for a robot already reported).
+  std::string on_fleet_report(const lookout_msgs::msg::FleetReport& r);
+  std::string on_fleet_share(const lookout_msgs::msg::FleetShare& s);
+  std::string on_robot_base(const std::string& robot, const lookout_msgs::msg::BaseState& b);
+  // The robots reported so far, in name order.
+  std::vector<std::string> fleet_robots() const;
+  // Seconds on a steady clock (robots are lost by it); tests set their own.
+  void set_clock(std::function<double()> clock);
 
   nlohmann::json to_json() const;
   // Grows with every change the page could show.
@@ -70,6 +84,9 @@ class DashboardState {
 
   static constexpr std::size_t kMaxPathPoints = 5000;
   static constexpr std::size_t kDetectionsKept = 16;
+  // A robot not reported for this long is lost: the fleet ledger's heartbeat_timeout default
+  // (planning/fleet.hpp).
+  static constexpr double kRobotLostAfter = 5.0;
 
  private:
   void new_search_locked(uint32_t request_id);
@@ -96,6 +113,15 @@ class DashboardState {
   std::deque<std::pair<double, double>> path_;
   std::deque<lookout_msgs::msg::Detections> detections_;  // newest last
   EncodedFrame frame_;
+  struct FleetRobot {
+    lookout_msgs::msg::FleetReport report;
+    double heard = 0.0;  // clock_ seconds
+    std::optional<lookout_msgs::msg::BaseState> base;
+    std::deque<std::pair<double, double>> path;
+  };
+  std::map<std::string, FleetRobot> fleet_;
+  std::optional<lookout_msgs::msg::FleetShare> share_;
+  std::function<double()> clock_;
   std::map<std::string, uint64_t> received_;
   std::map<std::string, uint64_t> rejected_;
 };

@@ -42,9 +42,13 @@
     }
     if (s.graph) for (const n of s.graph.nodes) grow(n.x, n.y, 1.0);
     if (s.robot && s.robot.x !== null) grow(s.robot.x, s.robot.y, 1.0);
+    for (const r of fleetRobots(s)) if (r.base && r.base.x !== null) grow(r.base.x, r.base.y, 1.0);
     if (!isFinite(lo[0])) return null;
     return { lo, hi };
   }
+
+  // The robots of a fleet (issue 27), none for a single robot.
+  function fleetRobots(s) { return s.fleet ? s.fleet.robots : []; }
 
   function viewFov(s) {
     // The planner's views are at the widest zoom; until the head's state gives that field of
@@ -182,6 +186,41 @@
       ctx.lineTo(rx + Math.cos(th) * Math.max(12, 0.35 * scale), ry - Math.sin(th) * Math.max(12, 0.35 * scale));
       ctx.stroke();
     }
+    // The robots of a fleet, each in its colour: path, what it found, body and heading; a lost
+    // robot is drawn hollow.
+    for (const r of fleetRobots(s)) {
+      if (r.path.length > 1) {
+        ctx.strokeStyle = r.color;
+        ctx.lineWidth = 2.5;
+        ctx.beginPath();
+        r.path.forEach(([x, y], i) => (i ? ctx.lineTo(X(x), Y(y)) : ctx.moveTo(X(x), Y(y))));
+        ctx.stroke();
+      }
+      ctx.font = "12px sans-serif";
+      for (const f of r.found) {
+        const [x, y] = f.position;
+        if (x === null || y === null) continue;
+        ctx.fillStyle = r.color;
+        ctx.fillRect(X(x) - 5, Y(y) - 5, 10, 10);
+        ctx.fillText(f.object, X(x) + 8, Y(y) + 4);
+      }
+      if (r.base && r.base.x !== null) {
+        const rx = X(r.base.x), ry = Y(r.base.y), th = r.base.theta || 0;
+        ctx.fillStyle = r.state === "live" ? r.color : "#fff";
+        ctx.strokeStyle = r.color;
+        ctx.lineWidth = 2;
+        ctx.beginPath();
+        ctx.arc(rx, ry, Math.max(6, 0.2 * scale), 0, 2 * Math.PI);
+        ctx.fill();
+        ctx.stroke();
+        ctx.beginPath();
+        ctx.moveTo(rx, ry);
+        ctx.lineTo(rx + Math.cos(th) * Math.max(12, 0.35 * scale), ry - Math.sin(th) * Math.max(12, 0.35 * scale));
+        ctx.stroke();
+        ctx.fillStyle = "#212529";
+        ctx.fillText(r.name, rx + 9, ry + 14);
+      }
+    }
     // Scale bar: one metre.
     ctx.fillStyle = "#212529";
     ctx.fillRect(12, h - 14, scale, 3);
@@ -286,6 +325,33 @@
     setText("found-count", state.found.length + (wanted ? " of " + wanted : ""));
   }
 
+  function drawFleet() {
+    const robots = fleetRobots(state);
+    $("fleet-panel").hidden = robots.length === 0;
+    const body = $("fleet-table").tBodies[0];
+    const rows = robots.map((r) => [
+      r.name, r.state, r.search_state, r.searching >= 0 ? String(r.searching) : "–",
+      r.rooms.join(", ") || "–", r.rooms_done.join(", ") || "–",
+      r.found.map((f) => f.object).join(", ") || "–", fmt(r.robot_time, 0) + " s", r.color]);
+    const key = JSON.stringify(rows);
+    if (body.dataset.key === key) return;
+    body.dataset.key = key;
+    body.replaceChildren(...rows.map((r) => {
+      const tr = document.createElement("tr");
+      tr.dataset.robot = r[0];
+      tr.dataset.state = r[1];
+      r.slice(0, -1).forEach((c, i) => {
+        const td = document.createElement("td");
+        td.textContent = c;
+        if (i === 0) td.style.color = r[r.length - 1];
+        tr.appendChild(td);
+      });
+      return tr;
+    }));
+    const f = state.fleet;
+    setText("fleet-caption", f && f.leader ? "leader " + f.leader + ", share " + f.revision : "");
+  }
+
   function apply(s) {
     state = s;
     document.body.dataset.version = String(s.version);
@@ -299,6 +365,7 @@
     }
     drawStatus();
     drawFound();
+    drawFleet();
     drawMap();
     drawCamera();
   }

@@ -167,6 +167,58 @@ TEST(DashboardProcess, ShowsLatchedAndLiveTopicsAndSurvivesBadSamples) {
   ex.remove_node(node);
 }
 
+// Several robots (issue 27): a robot reported on /fleet/report is followed on its own
+// /<robot>/base/state, and its rooms come from the latched /fleet/share.
+TEST(DashboardProcess, FollowsEveryRobotOfAFleet) {
+  auto c = Context::create();
+  NodeOptions o;
+  o.context = c;
+  o.name = "fake_fleet";
+  auto node = std::make_shared<Node>(o);
+  auto report_pub = node->create_publisher<lookout_msgs::msg::FleetReport>("/fleet/report");
+  auto share_pub = node->create_publisher<lookout_msgs::msg::FleetShare>("/fleet/share", "latched");
+  auto base_pub = node->create_publisher<lookout_msgs::msg::BaseState>("/robot2/base/state");
+  lookout_msgs::msg::FleetShare share;
+  share.request_id = 1;
+  share.leader = "robot2";
+  share.revision = 1;
+  share.assignments = {{"robot2", {3, 4}}};
+  share_pub->publish(share);
+
+  ChildProcess dash({LOOKOUT_DASHBOARD, "--listen", "127.0.0.1:0"});
+  const auto port = wait_for_port(dash);
+  ASSERT_TRUE(port) << dash.err();
+  Executor ex(c);
+  ex.add_node(node);
+  lookout_msgs::msg::FleetReport report;
+  report.robot = "robot2";
+  report.request_id = 1;
+  report.searching = 3;
+  report.found = {found("book", 1.0)};
+  lookout_msgs::msg::BaseState base;
+  base.pose.x = 4.5;
+  base.pose.y = 1.5;
+  json robot;
+  const auto deadline = std::chrono::steady_clock::now() + 30s;
+  while (std::chrono::steady_clock::now() < deadline) {
+    report_pub->publish(report);
+    base_pub->publish(base);
+    ex.spin_until([] { return false; }, 100ms);
+    const json s = state(*port);
+    if (s.is_null() || s["fleet"].is_null()) continue;
+    robot = s["fleet"]["robots"][0];
+    if (!robot["base"].is_null() && !robot["rooms"].empty()) break;
+  }
+  ASSERT_FALSE(robot.is_null()) << dash.err();
+  EXPECT_EQ(robot["name"], "robot2");
+  EXPECT_EQ(robot["state"], "live");
+  EXPECT_EQ(robot["base"]["x"], 4.5);
+  EXPECT_EQ(robot["rooms"], json::array({3, 4}));
+  EXPECT_EQ(robot["found"][0]["object"], "book");
+  EXPECT_EQ(dash.stop(), 0) << dash.err();
+  ex.remove_node(node);
+}
+
 TEST(DashboardProcess, RefusesToListenOffLoopbackWithoutAToken) {
   ChildProcess dash({LOOKOUT_DASHBOARD, "--listen", "0.0.0.0:0"});
   EXPECT_EQ(dash.wait(20s), 2);

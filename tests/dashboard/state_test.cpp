@@ -97,9 +97,9 @@ std::string view_state(const json& j, uint32_t id) {
 TEST(DashboardJson, EmptyStateHasEveryKeyThePageReads) {
   DashboardState s;
   const json j = s.to_json();
-  for (const char* key :
-       {"version", "search_epoch", "request_id", "map", "graph", "plan", "robot", "path", "ptz",
-        "status", "found", "frame", "detections", "frame_detections", "received", "rejected"}) {
+  for (const char* key : {"version", "search_epoch", "request_id", "map", "graph", "plan", "robot",
+                          "path", "ptz", "status", "found", "frame", "detections",
+                          "frame_detections", "fleet", "received", "rejected"}) {
     EXPECT_TRUE(j.contains(key)) << key;
   }
   EXPECT_TRUE(j["map"].is_null());
@@ -430,4 +430,104 @@ TEST(DashboardJson, TheHeadsWidestFieldOfViewIsItsViewAtZoomMinScaledBack) {
   EXPECT_NEAR(j["widest_horizontal_fov"].get<double>(), 0.8, 1e-9);
   p.zoom_min = 0.0;  // a head that has not said its range yet
   EXPECT_TRUE(to_json(p)["widest_horizontal_fov"].is_null());
+}
+
+// Several robots (issue 27): each robot reported on /fleet/report, with its base and path, its
+// rooms from the leader's share and what it found, live until its reports stop.
+FleetReport report(const std::string& robot, int searching, std::vector<ObjectFound> finds = {}) {
+  FleetReport r;
+  r.robot = robot;
+  r.request_id = 4;
+  r.node_id = 3;
+  r.robot_time = 120.0;
+  r.searching = searching;
+  r.rooms_done = {0};
+  r.found = std::move(finds);
+  r.state = SearchStatus::LOOKING;
+  return r;
+}
+
+TEST(DashboardJson, SingleRobotHasNoFleet) {
+  DashboardState s;
+  ASSERT_EQ(s.on_base(base(1.0, 1.8, 1)), "");
+  EXPECT_TRUE(s.to_json()["fleet"].is_null());
+  EXPECT_TRUE(s.fleet_robots().empty());
+}
+
+TEST(DashboardJson, EveryRobotOfAFleetWithItsPathRoomsAndFinds) {
+  DashboardState s;
+  double now = 100.0;
+  s.set_clock([&] { return now; });
+  ASSERT_EQ(s.on_fleet_report(report("robot2", 1)), "");
+  ASSERT_EQ(s.on_fleet_report(report("robot1", 2, {found(4, "book")})), "");
+  EXPECT_EQ(s.fleet_robots(), (std::vector<std::string>{"robot1", "robot2"}));
+  for (double x : {1.0, 1.5, 2.0}) ASSERT_EQ(s.on_robot_base("robot1", base(x, 1.8, x)), "");
+  ASSERT_EQ(s.on_robot_base("robot2", base(5.0, 1.0, 3)), "");
+  FleetShare share;
+  share.request_id = 4;
+  share.leader = "robot1";
+  share.revision = 2;
+  share.assignments = {{"robot1", {2, 5}}, {"robot2", {1, 3}}};
+  share.makespan = 900.0;
+  ASSERT_EQ(s.on_fleet_share(share), "");
+  FleetShare old = share;
+  old.revision = 1;
+  old.assignments = {{"robot1", {7}}};
+  ASSERT_EQ(s.on_fleet_share(old), "");  // old news: the share of revision 2 stands
+  // The root namespace's own topics are untouched by the fleet.
+  EXPECT_TRUE(s.to_json()["robot"].is_null());
+
+  json j = s.to_json()["fleet"];
+  ASSERT_EQ(j["robots"].size(), 2u);
+  const json& one = j["robots"][0];
+  EXPECT_EQ(one["name"], "robot1");
+  EXPECT_EQ(one["state"], "live");
+  EXPECT_EQ(one["search_state"], "looking");
+  EXPECT_EQ(one["searching"], 2);
+  EXPECT_EQ(one["rooms"], json::array({2, 5}));
+  EXPECT_EQ(one["rooms_done"], json::array({0}));
+  ASSERT_EQ(one["found"].size(), 1u);
+  EXPECT_EQ(one["found"][0]["object"], "book");
+  EXPECT_EQ(one["base"]["x"], 2.0);
+  EXPECT_EQ(one["path"], json::parse("[[1.0,1.8],[1.5,1.8],[2.0,1.8]]"));
+  const json& two = j["robots"][1];
+  EXPECT_EQ(two["rooms"], json::array({1, 3}));
+  EXPECT_TRUE(two["found"].empty());
+  EXPECT_NE(one["color"], two["color"]) << "a colour per robot";
+  EXPECT_EQ(j["leader"], "robot1");
+  EXPECT_EQ(j["revision"], 2);
+  EXPECT_EQ(j["makespan"], 900.0);
+
+  // robot2 falls silent: lost after 5 s, its path and rooms still shown; robot1 reports on.
+  now = 104.0;
+  ASSERT_EQ(s.on_fleet_report(report("robot1", 5)), "");
+  now = 106.0;
+  j = s.to_json()["fleet"];
+  EXPECT_EQ(j["robots"][0]["state"], "live");
+  EXPECT_EQ(j["robots"][1]["state"], "lost");
+  EXPECT_EQ(j["robots"][1]["base"]["x"], 5.0);
+  // And it comes back.
+  ASSERT_EQ(s.on_fleet_report(report("robot2", 3)), "");
+  EXPECT_EQ(s.to_json()["fleet"]["robots"][1]["state"], "live");
+}
+
+TEST(DashboardJson, BadFleetSamplesAreRefusedWithAReason) {
+  DashboardState s;
+  EXPECT_NE(s.on_fleet_report(report("", 1)), "");
+  EXPECT_NE(s.on_fleet_report(report("robot/1", 1)), "");
+  FleetReport nan_time = report("robot1", 1);
+  nan_time.robot_time = std::nan("");
+  EXPECT_NE(s.on_fleet_report(nan_time), "");
+  ObjectFound far = found(4, "cup");
+  far.position.x = INFINITY;
+  EXPECT_NE(s.on_fleet_report(report("robot1", 1, {far})), "");
+  EXPECT_EQ(s.on_robot_base("robot1", base(1, 1, 1)),
+            "robot 'robot1' has not reported on /fleet/report");
+  EXPECT_TRUE(s.to_json()["fleet"].is_null());
+  ASSERT_EQ(s.on_fleet_report(report("robot1", 1)), "");
+  EXPECT_NE(s.on_robot_base("robot1", base(NAN, 1, 1)), "");
+  FleetShare bad;
+  bad.assignments = {{"", {1}}};
+  EXPECT_NE(s.on_fleet_share(bad), "");
+  EXPECT_EQ(s.to_json()["rejected"]["fleet_report"], 4);
 }
