@@ -7,22 +7,28 @@
 // A process of its own (not the dashboard's): it subscribes only to what a client watches, and
 // the dashboard's page stays free of a second protocol. Topics are discovered as `lookout record`
 // discovers them; a topic's DDS reader exists while some client subscribes to it, so an unwatched
-// camera costs nothing. Samples are taken serialized (dds_takecdr) and never deserialized.
+// camera costs nothing. Samples are taken serialized (dds_takecdr) and never deserialized. Each
+// client has a bounded queue and a thread of its own that sends it (bridge::SendQueue), so a
+// client that reads slowly stalls neither the others nor the DDS readers.
 #include <civetweb.h>
 #include <dds/dds.h>
 #include <dds/ddsi/ddsi_serdata.h>
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
+#include <condition_variable>
 #include <cstdio>
 #include <cstdlib>
 #include <deque>
 #include <map>
+#include <memory>
 #include <mutex>
 #include <optional>
 #include <set>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "components/runtime/context.hpp"
@@ -102,7 +108,10 @@ class Bridge {
     runtime::check_dds(discovery_, "creating the discovery reader");
     waitset_ = dds_create_waitset(participant_);
   }
-  ~Bridge() { dds_delete(waitset_); }
+  ~Bridge() {
+    for (auto& [conn, c] : clients_) c->stop();
+    dds_delete(waitset_);
+  }
 
   const std::shared_ptr<spdlog::logger>& log() const { return log_; }
   dds_entity_t waitset() const { return waitset_; }
@@ -126,15 +135,25 @@ class Bridge {
   }
   static void on_close(const mg_connection* conn, void* self) {
     auto* b = static_cast<Bridge*>(self);
-    std::lock_guard lock(b->mu_);
-    if (b->clients_.erase(const_cast<mg_connection*>(conn))) {
-      b->log_->info("client {} left", mg_get_request_info(conn)->remote_addr);
+    std::shared_ptr<Client> c;
+    {
+      std::lock_guard lock(b->mu_);
+      const auto it = b->clients_.find(const_cast<mg_connection*>(conn));
+      if (it == b->clients_.end()) return;
+      c = it->second;
+      b->clients_.erase(it);
     }
+    // civetweb frees the connection after this returns: its sender must be done with it.
+    c->stop();
+    b->log_->info("client {} left ({} message(s) dropped for it)", c->address, c->dropped.load());
   }
 
-  // Advertises topics that appeared since the last call.
+  // Advertises topics that appeared since the last call, and unadvertises those whose last
+  // publisher is gone.
   void discover() {
-    for (const auto& [topic, t] : bag::discover(discovery_, participant_)) {
+    const auto found = bag::discover(discovery_, participant_);
+    unadvertise_gone(found);
+    for (const auto& [topic, t] : found) {
       std::lock_guard lock(mu_);
       if (topics_.count(topic) || skipped_.count(topic)) continue;
       if (!o_.topics.empty() && !o_.topics.count(topic)) continue;
@@ -154,8 +173,8 @@ class Bridge {
       by_channel_[x.channel.id] = topic;
       log_->info("advertising {} [{}] as channel {}", topic, type->ros_name, x.channel.id);
       for (auto& [conn, c] : clients_) {
-        send_text(conn, bridge::advertise_json({x.channel}));
-        c.advertised.insert(x.channel.id);
+        send_text(*c, bridge::advertise_json({x.channel}));
+        c->advertised.insert(x.channel.id);
       }
     }
   }
@@ -166,7 +185,7 @@ class Bridge {
     for (auto& [topic, x] : topics_) {
       bool watched = false;
       for (const auto& [conn, c] : clients_)
-        watched |= !c.session.subscriptions_of(x.channel.id).empty();
+        watched |= !c->session.subscriptions_of(x.channel.id).empty();
       if (watched && x.reader == 0) {
         const dds_entity_t dds_topic =
             dds_create_topic(participant_, x.type->descriptor,
@@ -208,7 +227,7 @@ class Bridge {
           Sample s{now_ns(), std::vector<uint8_t>(ddsi_serdata_size(sd))};
           ddsi_serdata_to_ser(sd, 0, s.cdr.size(), s.cdr.data());
           for (auto& [conn, c] : clients_) {
-            for (uint32_t id : c.session.subscriptions_of(x.channel.id)) send_sample(conn, id, s);
+            for (uint32_t id : c->session.subscriptions_of(x.channel.id)) send_sample(*c, x, id, s);
           }
           if (x.latched) {
             x.kept.push_back(std::move(s));
@@ -233,10 +252,93 @@ class Bridge {
     dds_entity_t reader = 0;
     std::deque<Sample> kept;  // latched topics: what a later subscriber is sent first
   };
+  // A client: its session under Bridge::mu_, its queue under its own lock, sent by its thread.
   struct Client {
+    mg_connection* conn = nullptr;
+    std::string address;
     bridge::ClientSession session;
     std::set<uint32_t> advertised;
+
+    std::mutex mu;
+    std::condition_variable cv;
+    bridge::SendQueue queue;
+    bool stopping = false;
+    bool failed = false;  // a write failed or it was given up: nothing more is sent
+    std::atomic<uint64_t> dropped{0};
+    std::thread sender;
+
+    void stop() {
+      {
+        std::lock_guard lock(mu);
+        stopping = true;
+      }
+      cv.notify_all();
+      if (sender.joinable()) sender.join();
+    }
   };
+
+  // Queues a frame for a client; never blocks on the network.
+  void send(Client& c, bridge::SendQueue::Frame f) {
+    {
+      std::lock_guard lock(c.mu);
+      if (c.stopping || c.failed) return;
+      const uint64_t dropped = c.queue.dropped();
+      if (!c.queue.push(std::move(f))) {
+        c.failed = true;
+        log_->warn("client {} reads nothing ({} MB waiting): given up", c.address,
+                   bridge::SendQueue::Limits{}.max_bytes >> 20);
+      }
+      c.dropped += c.queue.dropped() - dropped;
+    }
+    c.cv.notify_one();
+  }
+
+  // The client's thread: sends what is queued, one frame at a time.
+  void send_loop(Client& c) {
+    std::unique_lock lock(c.mu);
+    for (;;) {
+      c.cv.wait(lock, [&] { return c.stopping || (!c.failed && !c.queue.empty()); });
+      if (c.stopping) return;
+      const bridge::SendQueue::Frame f = *c.queue.pop();
+      lock.unlock();
+      const int n = mg_websocket_write(
+          c.conn, f.binary ? MG_WEBSOCKET_OPCODE_BINARY : MG_WEBSOCKET_OPCODE_TEXT,
+          reinterpret_cast<const char*>(f.bytes.data()), f.bytes.size());
+      lock.lock();
+      if (n < static_cast<int>(f.bytes.size()) || n <= 0) {
+        // A frame cut short leaves the stream unreadable: this client gets nothing more.
+        log_->warn("client {}: a write failed; nothing more is sent to it", c.address);
+        c.failed = true;
+      }
+    }
+  }
+
+  // Topics advertised whose publishers are all gone: unadvertised, their readers deleted (a
+  // topic that comes back is advertised again as a new channel).
+  void unadvertise_gone(const std::map<std::string, bag::DiscoveredTopic>& found) {
+    std::lock_guard lock(mu_);
+    std::vector<uint32_t> gone;
+    for (auto it = topics_.begin(); it != topics_.end();) {
+      if (found.count(it->first)) {
+        ++it;
+        continue;
+      }
+      Topic& x = it->second;
+      log_->info("unadvertising {} (channel {}): its publishers are gone", it->first, x.channel.id);
+      gone.push_back(x.channel.id);
+      if (x.reader != 0) dds_delete(x.reader);
+      by_channel_.erase(x.channel.id);
+      it = topics_.erase(it);
+    }
+    if (gone.empty()) return;
+    for (auto& [conn, c] : clients_) {
+      for (uint32_t id : gone) {
+        c->session.forget_channel(id);
+        c->advertised.erase(id);
+      }
+      send_text(*c, bridge::unadvertise_json(gone));
+    }
+  }
 
   void add_client(mg_connection* conn) {
     std::lock_guard lock(mu_);
@@ -244,14 +346,18 @@ class Bridge {
     log_->info(
         "client {} connected ({})", ri->remote_addr,
         ri->acceptedWebSocketSubprotocol ? ri->acceptedWebSocketSubprotocol : "no subprotocol");
-    Client& c = clients_[conn];
-    send_text(conn, bridge::server_info_json("lookout bridge", session_id_));
+    auto c = std::make_shared<Client>();
+    c->conn = conn;
+    c->address = std::string(ri->remote_addr) + ":" + std::to_string(ri->remote_port);
+    c->sender = std::thread([this, c = c.get()] { send_loop(*c); });
+    clients_[conn] = c;
+    send_text(*c, bridge::server_info_json("lookout bridge", session_id_));
     std::vector<bridge::Channel> channels;
     for (const auto& [topic, x] : topics_) {
       channels.push_back(x.channel);
-      c.advertised.insert(x.channel.id);
+      c->advertised.insert(x.channel.id);
     }
-    send_text(conn, bridge::advertise_json(channels));
+    send_text(*c, bridge::advertise_json(channels));
   }
 
   int client_data(mg_connection* conn, int bits, const uint8_t* data, size_t size) {
@@ -261,33 +367,33 @@ class Bridge {
     std::lock_guard lock(mu_);
     const auto it = clients_.find(conn);
     if (it == clients_.end()) return 1;
-    Client& c = it->second;
+    Client& c = *it->second;
     const auto r =
         opcode == MG_WEBSOCKET_OPCODE_TEXT
             ? c.session.handle_text(std::string_view(reinterpret_cast<const char*>(data), size),
                                     c.advertised)
             : c.session.handle_binary(data, size);
     for (const auto& reply : r.replies) {
-      log_->warn("client {}: {}", mg_get_request_info(conn)->remote_addr, reply);
-      send_text(conn, reply);
+      log_->warn("client {}: {}", c.address, reply);
+      send_text(c, reply);
     }
     // A latched topic already read: its kept samples first, as DDS gives them to a late reader.
     for (uint32_t channel : r.subscribed_channels) {
       const Topic& x = topics_.at(by_channel_.at(channel));
       for (uint32_t id : c.session.subscriptions_of(channel)) {
-        for (const auto& s : x.kept) send_sample(conn, id, s);
+        for (const auto& s : x.kept) send_sample(c, x, id, s);
       }
     }
     return 1;
   }
 
-  void send_text(mg_connection* conn, const std::string& text) {
-    mg_websocket_write(conn, MG_WEBSOCKET_OPCODE_TEXT, text.data(), text.size());
+  void send_text(Client& c, const std::string& text) {
+    send(c, {false, 0, false, std::vector<uint8_t>(text.begin(), text.end())});
   }
-  void send_sample(mg_connection* conn, uint32_t subscription, const Sample& s) {
-    const auto frame = bridge::message_data(subscription, s.received, s.cdr.data(), s.cdr.size());
-    mg_websocket_write(conn, MG_WEBSOCKET_OPCODE_BINARY,
-                       reinterpret_cast<const char*>(frame.data()), frame.size());
+  // Sensor data (a volatile topic) may be dropped for a slow client; a latched topic's not.
+  void send_sample(Client& c, const Topic& x, uint32_t subscription, const Sample& s) {
+    send(c, {true, x.channel.id, !x.latched,
+             bridge::message_data(subscription, s.received, s.cdr.data(), s.cdr.size())});
   }
 
   const Options& o_;
@@ -297,14 +403,13 @@ class Bridge {
   dds_entity_t discovery_ = 0;
   dds_entity_t waitset_ = 0;
   const std::string session_id_ = std::to_string(now_ns());
-  // Every write to a client happens under it, so one connection never gets two frames at once
-  // and a client that closed is never written to.
+  // Topics and clients' sessions; held only to queue, never while writing to a socket.
   std::mutex mu_;
   std::map<std::string, Topic> topics_;
   std::map<uint32_t, std::string> by_channel_;
   std::set<std::string> skipped_;
   uint32_t next_channel_ = 1;
-  std::map<mg_connection*, Client> clients_;
+  std::map<mg_connection*, std::shared_ptr<Client>> clients_;
 };
 
 int on_log(const mg_connection*, const char* message) {
@@ -335,7 +440,19 @@ int main(int argc, char** argv) {
     mg_init_library(0);
     if (!mg_check_feature(16)) throw std::runtime_error("this civetweb has no WebSocket support");
     const std::string ports = listen.civetweb_port();
-    const char* config[] = {"listening_ports", ports.c_str(), "num_threads", "8", nullptr};
+    // A write that cannot go on for 10 s fails (that client's thread gives it up); a client
+    // that answers nothing, not even pings every 5 s, is closed after five of them.
+    const char* config[] = {"listening_ports",
+                            ports.c_str(),
+                            "num_threads",
+                            "8",
+                            "request_timeout_ms",
+                            "10000",
+                            "enable_websocket_ping_pong",
+                            "yes",
+                            "websocket_timeout_ms",
+                            "5000",
+                            nullptr};
     mg_callbacks callbacks{};
     callbacks.log_message = &on_log;
     mg_init_data init{};

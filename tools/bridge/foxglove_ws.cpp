@@ -2,6 +2,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <limits>
 #include <optional>
 
@@ -160,6 +161,40 @@ std::vector<uint32_t> ClientSession::subscriptions_of(uint32_t channel) const {
 
 void ClientSession::forget_channel(uint32_t channel) {
   std::erase_if(by_id_, [&](const auto& e) { return e.second == channel; });
+}
+
+bool SendQueue::push(Frame f) {
+  if (given_up_) return false;
+  if (f.droppable && per_channel_[f.channel] >= limits_.per_channel) {
+    const auto oldest = std::find_if(frames_.begin(), frames_.end(), [&](const Frame& q) {
+      return q.droppable && q.channel == f.channel;
+    });
+    bytes_ -= oldest->bytes.size();
+    --per_channel_[f.channel];
+    frames_.erase(oldest);
+    ++dropped_;
+  }
+  if (bytes_ + f.bytes.size() > limits_.max_bytes) {
+    given_up_ = true;
+    dropped_ += frames_.size() + 1;
+    frames_.clear();
+    per_channel_.clear();
+    bytes_ = 0;
+    return false;
+  }
+  if (f.droppable) ++per_channel_[f.channel];
+  bytes_ += f.bytes.size();
+  frames_.push_back(std::move(f));
+  return true;
+}
+
+std::optional<SendQueue::Frame> SendQueue::pop() {
+  if (frames_.empty()) return std::nullopt;
+  Frame f = std::move(frames_.front());
+  frames_.pop_front();
+  bytes_ -= f.bytes.size();
+  if (f.droppable) --per_channel_[f.channel];
+  return f;
 }
 
 }  // namespace lookout::bridge

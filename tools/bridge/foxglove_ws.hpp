@@ -7,7 +7,9 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <deque>
 #include <map>
+#include <optional>
 #include <set>
 #include <string>
 #include <string_view>
@@ -66,6 +68,46 @@ class ClientSession {
 
  private:
   std::map<uint32_t, uint32_t> by_id_;  // subscription id -> channel id
+};
+
+// What is still to be sent to one client. The DDS thread only queues and the client's own thread
+// sends, so a client that reads slowly holds up neither the others nor the DDS readers. Bounded:
+// a channel of sensor data (volatile: a newer sample supersedes an older one, as for a
+// best-effort reader) keeps its newest `per_channel` frames, the oldest of it dropped first;
+// control messages and latched channels (map, plan, found objects: state a viewer would lose)
+// are never dropped, but a client with more than `max_bytes` waiting no longer reads at all and
+// is given up.
+class SendQueue {
+ public:
+  struct Limits {
+    std::size_t per_channel = 8;
+    std::size_t max_bytes = std::size_t{64} << 20;
+  };
+  struct Frame {
+    bool binary = false;
+    uint32_t channel = 0;    // binary Message Data: its channel
+    bool droppable = false;  // sensor data: the oldest of its channel may be dropped
+    std::vector<uint8_t> bytes;
+  };
+
+  SendQueue() = default;
+  explicit SendQueue(Limits limits) : limits_(limits) {}
+
+  // false: the client is over max_bytes and given up (nothing is queued for it any more).
+  bool push(Frame f);
+  std::optional<Frame> pop();
+  bool empty() const { return frames_.empty(); }
+  bool given_up() const { return given_up_; }
+  std::size_t bytes() const { return bytes_; }
+  uint64_t dropped() const { return dropped_; }
+
+ private:
+  Limits limits_;
+  std::deque<Frame> frames_;
+  std::map<uint32_t, std::size_t> per_channel_;  // droppable frames queued, by channel
+  std::size_t bytes_ = 0;
+  uint64_t dropped_ = 0;
+  bool given_up_ = false;
 };
 
 }  // namespace lookout::bridge

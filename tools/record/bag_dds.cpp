@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <sstream>
 #include <stdexcept>
+#include <vector>
 
 #include "components/runtime/names.hpp"
 
@@ -15,11 +16,19 @@ std::map<std::string, DiscoveredTopic> discover(dds_entity_t publication_reader,
   dds_instance_handle_t own = 0;
   if (own_participant > 0) dds_get_instance_handle(own_participant, &own);
   std::map<std::string, DiscoveredTopic> out;
-  constexpr int kBatch = 64;
-  void* samples[kBatch] = {nullptr};
-  dds_sample_info_t infos[kBatch];
-  // dds_read leaves the samples in the reader, so every call sees every known writer.
-  const dds_return_t n = dds_read(publication_reader, samples, infos, kBatch, kBatch);
+  // dds_read leaves the samples in the reader, so every call sees every known writer; a batch
+  // that comes back full may not hold them all, so it is read again with room for more.
+  std::vector<void*> samples;
+  std::vector<dds_sample_info_t> infos;
+  dds_return_t n = 0;
+  for (std::size_t batch = 256;; batch *= 2) {
+    samples.assign(batch, nullptr);
+    infos.resize(batch);
+    n = dds_read(publication_reader, samples.data(), infos.data(), batch,
+                 static_cast<uint32_t>(batch));
+    if (n < static_cast<dds_return_t>(batch)) break;
+    dds_return_loan(publication_reader, samples.data(), n);
+  }
   for (dds_return_t i = 0; i < n; ++i) {
     if (!infos[i].valid_data || infos[i].instance_state != DDS_IST_ALIVE) continue;
     const auto* ep = static_cast<const dds_builtintopic_endpoint_t*>(samples[i]);
@@ -51,7 +60,7 @@ std::map<std::string, DiscoveredTopic> discover(dds_entity_t publication_reader,
     t.type_name = ep->type_name;
     t.writers.push_back(w);
   }
-  if (n > 0) dds_return_loan(publication_reader, samples, n);
+  if (n > 0) dds_return_loan(publication_reader, samples.data(), n);
   return out;
 }
 

@@ -6,6 +6,15 @@ endif()
 lookout_add_gtest(bridge_foxglove_ws_test SOURCES foxglove_ws_test.cpp
                   LIBS lookout_foxglove_ws nlohmann_json::nlohmann_json)
 
+# The bridge as a process with WebSocket clients of the test's own: a client that never reads
+# holds up nobody, a topic whose publishers are gone is unadvertised.
+lookout_add_gtest(bridge_clients_test SOURCES bridge_clients_test.cpp
+                  LIBS lookout_runtime lookout_idl nlohmann_json::nlohmann_json TIMEOUT 200
+                  LABELS integration)
+target_compile_definitions(bridge_clients_test PRIVATE
+                           LOOKOUT_BRIDGE="$<TARGET_FILE:lookout-bridge>")
+add_dependencies(bridge_clients_test lookout-bridge)
+
 # @foxglove/ws-protocol's client against the bridge while lookout play publishes a recording
 # (npm packages installed into the build folder, as the dashboard's browser test does).
 lookout_dds_test_environment(bridge_node_env)

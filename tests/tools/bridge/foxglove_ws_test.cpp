@@ -135,3 +135,50 @@ TEST(FoxgloveWs, BadClientMessagesGetAStatusThatSaysWhat) {
 
 }  // namespace
 }  // namespace lookout::bridge
+
+namespace lookout::bridge {
+namespace {
+
+SendQueue::Frame frame(uint32_t channel, bool droppable, uint8_t tag, std::size_t size = 10) {
+  return {true, channel, droppable, std::vector<uint8_t>(size, tag)};
+}
+
+TEST(SendQueue, KeepsTheNewestFramesOfASensorChannel) {
+  SendQueue q({3, 1 << 20});
+  for (uint8_t i = 0; i < 5; ++i) ASSERT_TRUE(q.push(frame(1, true, i)));
+  ASSERT_TRUE(q.push(frame(2, true, 100)));
+  EXPECT_EQ(q.dropped(), 2u);
+  EXPECT_EQ(q.bytes(), 40u);
+  std::vector<uint8_t> order;
+  while (auto f = q.pop()) order.push_back(f->bytes[0]);
+  // The two oldest of channel 1 went; the others kept their order.
+  EXPECT_EQ(order, (std::vector<uint8_t>{2, 3, 4, 100}));
+  EXPECT_EQ(q.bytes(), 0u);
+}
+
+TEST(SendQueue, NeverDropsControlMessagesOrLatchedChannels) {
+  SendQueue q({1, 1 << 20});
+  ASSERT_TRUE(q.push({false, 0, false, {'a'}}));
+  for (uint8_t i = 0; i < 4; ++i) ASSERT_TRUE(q.push(frame(7, false, i)));
+  ASSERT_TRUE(q.push(frame(1, true, 50)));
+  ASSERT_TRUE(q.push(frame(1, true, 51)));
+  EXPECT_EQ(q.dropped(), 1u);
+  std::vector<uint8_t> order;
+  while (auto f = q.pop()) order.push_back(f->bytes[0]);
+  EXPECT_EQ(order, (std::vector<uint8_t>{'a', 0, 1, 2, 3, 51}));
+}
+
+TEST(SendQueue, GivesUpAClientOverItsBytes) {
+  SendQueue q({8, 100});
+  for (int i = 0; i < 9; ++i) ASSERT_TRUE(q.push(frame(7, false, 1)));
+  EXPECT_FALSE(q.given_up());
+  EXPECT_FALSE(q.push(frame(7, false, 1, 20)));  // 110 bytes: over
+  EXPECT_TRUE(q.given_up());
+  EXPECT_TRUE(q.empty());
+  EXPECT_EQ(q.bytes(), 0u);
+  EXPECT_FALSE(q.push({false, 0, false, {'a'}}));  // nothing more is queued for it
+  EXPECT_FALSE(q.pop());
+}
+
+}  // namespace
+}  // namespace lookout::bridge
