@@ -4,20 +4,22 @@
 // map, and decodes what arrives with @foxglove/rosmsg2-serialization: each message is one that
 // `lookout play` published from the recording (read here with @mcap/core). A client without the
 // token is refused; bad client messages get an error status and the bridge keeps streaming; after
-// unsubscribe no more images come.
-//   node bridge_node_test.mjs WS_URL TOKEN FILE.mcap EXPECTED.json
+// unsubscribe no more images come. Images and the map decode alike with ROS 2's own definitions
+// (@foxglove/rosmsg-msgs-common). When lookout play (PLAY_PID) ends, its topics are unadvertised.
+//   node bridge_node_test.mjs WS_URL TOKEN FILE.mcap EXPECTED.json PLAY_PID
 import assert from "node:assert/strict";
 import fs from "node:fs";
 import { createRequire } from "node:module";
 import path from "node:path";
 
-const [url, token, file, expectedFile] = process.argv.slice(2);
+const [url, token, file, expectedFile, playPid] = process.argv.slice(2);
 const require = createRequire(path.join(path.dirname(file), "package.json"));
 const { FoxgloveClient } = require("@foxglove/ws-protocol");
 const { WebSocket } = require("ws");
 const { McapIndexedReader } = require("@mcap/core");
 const { parse } = require("@foxglove/rosmsg");
 const { MessageReader } = require("@foxglove/rosmsg2-serialization");
+const { ros2humble } = require("@foxglove/rosmsg-msgs-common");
 
 const expected = JSON.parse(fs.readFileSync(expectedFile, "utf8"));
 const failures = [];
@@ -80,6 +82,8 @@ const subscriptionTopic = new Map();
 client.on("serverInfo", (i) => (serverInfo = i));
 client.on("advertise", (list) => list.forEach((c) => channels.set(c.topic, c)));
 client.on("status", (s) => statuses.push(s));
+const unadvertised = [];
+client.on("unadvertise", (ids) => unadvertised.push(...ids));
 client.on("error", (e) => console.log(`client error: ${e}`));
 client.on("message", (m) => {
   const topic = subscriptionTopic.get(m.subscriptionId);
@@ -137,6 +141,16 @@ await check("images, statuses and the latched map arrive and decode as published
   const g = decoded("/map")[0];
   assert.equal(g.info.width, expected.grid.width);
   assert.deepEqual([...g.data], expected.grid.data);
+  // What ROS 2's own definitions read from the same bytes.
+  for (const [t, root] of [["/camera/image_raw", "sensor_msgs/Image"],
+                           ["/map", "nav_msgs/OccupancyGrid"]]) {
+    const reader = new MessageReader(
+      [ros2humble[root], ...Object.values(ros2humble).filter((d) => d.name !== root)]);
+    const m = received.get(t)[0];
+    assert.deepEqual(
+      reader.readMessage(new Uint8Array(m.data.buffer, m.data.byteOffset, m.data.byteLength)),
+      decoded(t)[0], `${t} with ROS 2's ${root}`);
+  }
   const now = BigInt(Date.now()) * 1000000n;
   for (const m of received.get("/camera/image_raw")) {
     assert.ok(m.timestamp > now - 600n * 1000000000n && m.timestamp <= now + 1000000000n,
@@ -180,6 +194,12 @@ await check("after unsubscribe no more images come", async () => {
   await until("more statuses (still subscribed)",
               () => received.get("/search/status").length > statusBefore + 2);
   assert.equal(received.get("/camera/image_raw").length, settled);
+});
+
+await check("when lookout play ends, its topics are unadvertised", async () => {
+  process.kill(Number(playPid), "SIGTERM");
+  const ids = topics.map((t) => channels.get(t).id);
+  await until("the unadvertisements", () => ids.every((id) => unadvertised.includes(id)));
 });
 
 client.close();

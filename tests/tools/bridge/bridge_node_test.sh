@@ -19,7 +19,8 @@ done
 
 mkdir -p "$work"
 cp "$source_dir/tests/tools/bridge/package.json" "$work/package.json"
-for p in @foxglove/ws-protocol @foxglove/rosmsg2-serialization @mcap/core ws; do
+for p in @foxglove/ws-protocol @foxglove/rosmsg2-serialization @foxglove/rosmsg-msgs-common \
+  @mcap/core ws; do
   if [ ! -f "$work/node_modules/$p/package.json" ]; then
     echo "installing the Node packages into $work"
     (cd "$work" && npm install --no-audit --no-fund --loglevel=error)
@@ -50,7 +51,8 @@ pids+=($!)
 
 status=0
 NODE_PATH="$work/node_modules" node "$source_dir/tests/tools/bridge/bridge_node_test.mjs" \
-  "ws://127.0.0.1:$port/" "$token" "$work/run.mcap" "$work/run.mcap.expected.json" || status=$?
+  "ws://127.0.0.1:$port/" "$token" "$work/run.mcap" "$work/run.mcap.expected.json" "${pids[1]}" ||
+  status=$?
 kill -0 "${pids[0]}" 2> /dev/null || { echo "FAILED: lookout bridge died"; status=1; }
 echo "--- lookout bridge's log"
 cat "$work/bridge.log"

@@ -1,7 +1,10 @@
 // A Lookout recording read with @mcap/core, as Foxglove reads it: the indexed reader (summary,
 // chunk indexes, CRCs) and the stream reader (every record in order, chunk CRCs); every channel
 // and schema found, the message counts those published; an Image, an OccupancyGrid and a
-// SearchStatus decoded with @foxglove/rosmsg2-serialization from the schema text in the file.
+// SearchStatus decoded with @foxglove/rosmsg2-serialization with ROS 2's own message definitions
+// (Humble's, from @foxglove/rosmsg-msgs-common: sensor_msgs/Image, nav_msgs/OccupancyGrid, and the
+// std_msgs/Header a SearchStatus holds), as a ROS 2 node would read the bytes, and again from the
+// schema text in the file, as Foxglove reads them: the fields those published, both alike.
 // Every type's schema parses, and its CDR is what @foxglove/rosmsg2-serialization writes again for
 // the message it decoded (the .msg text and the IDL lay the bytes out alike).
 //   node mcap_node_test.mjs FILE.mcap EXPECTED.json [ALL_TYPES.mcap]
@@ -15,6 +18,7 @@ const require = createRequire(path.join(path.dirname(file), "package.json"));
 const { McapIndexedReader, McapStreamReader } = require("@mcap/core");
 const { parse } = require("@foxglove/rosmsg");
 const { MessageReader, MessageWriter } = require("@foxglove/rosmsg2-serialization");
+const { ros2humble } = require("@foxglove/rosmsg-msgs-common");
 
 const expected = JSON.parse(fs.readFileSync(expectedFile, "utf8"));
 const bytes = new Uint8Array(fs.readFileSync(file));
@@ -111,18 +115,29 @@ function assertReencodes(definitions, message, data, what) {
   assert.deepEqual([...again.subarray(4, n)], [...data.subarray(4, n)], what);
 }
 
-// Decoding with the schema text from the file, as Foxglove decodes ROS 2 messages.
-function decode(topic) {
+// ROS 2's own definitions (Humble) for a message whose root is `root`: a type of ROS 2's by its
+// name, or our own type's root definition with what it uses from ROS 2.
+function ros2Definitions(root) {
+  const own = typeof root === "string" ? ros2humble[root] : root;
+  assert.ok(own, `ROS 2 Humble defines ${root}`);
+  return [own, ...Object.values(ros2humble).filter((d) => d.name !== own.name)];
+}
+
+// Decoding with ROS 2's own definitions, and with the schema text from the file (as Foxglove
+// decodes ROS 2 messages): the same message either way.
+function decode(topic, ros2Root) {
   const c = byTopic.get(topic);
   const schema = indexed.schemasById.get(c.schemaId);
   const definitions = parse(new TextDecoder().decode(schema.data), { ros2: true });
   const data = firstMessage.get(topic).data;
-  const m = new MessageReader(definitions).readMessage(data);
+  const m = new MessageReader(ros2Definitions(ros2Root ?? definitions[0])).readMessage(data);
+  assert.deepEqual(new MessageReader(definitions).readMessage(data), m,
+                   `${topic}: the file's schema decodes what ROS 2's definitions decode`);
   assertReencodes(definitions, m, data, topic);
   return m;
 }
-check("a sensor_msgs/Image decodes with its fields", () => {
-  const m = decode("/camera/image_raw");
+check("a sensor_msgs/Image decodes with ROS 2's own definition, its fields as published", () => {
+  const m = decode("/camera/image_raw", "sensor_msgs/Image");
   const want = expected.image;
   assert.equal(m.header.stamp.sec, want.sec);
   // rosmsg2-serialization gives builtin_interfaces/Time as Foxglove's Time: {sec, nsec}.
@@ -135,8 +150,9 @@ check("a sensor_msgs/Image decodes with its fields", () => {
   assert.equal(m.step, want.step);
   assert.deepEqual([...m.data], want.data);
 });
-check("a nav_msgs/OccupancyGrid decodes with its fields", () => {
-  const m = decode("/map");
+check("a nav_msgs/OccupancyGrid decodes with ROS 2's own definition, its fields as published",
+      () => {
+  const m = decode("/map", "nav_msgs/OccupancyGrid");
   const want = expected.grid;
   assert.equal(m.header.stamp.sec, want.sec);
   assert.equal(m.header.frame_id, want.frame_id);
@@ -148,9 +164,11 @@ check("a nav_msgs/OccupancyGrid decodes with its fields", () => {
   assert.equal(m.info.origin.orientation.w, 1);
   assert.deepEqual([...m.data], want.data);
 });
-check("a lookout_msgs/SearchStatus decodes with its fields", () => {
+check("a lookout_msgs/SearchStatus (ROS 2's std_msgs/Header) decodes with its fields", () => {
   const m = decode("/search/status");
   const want = expected.status;
+  assert.equal(m.header.stamp.sec, want.sec);
+  assert.equal(m.header.frame_id, want.frame_id);
   assert.equal(m.request_id, want.request_id);
   assert.equal(m.state, want.state);
   assert.equal(m.room_id, want.room_id);

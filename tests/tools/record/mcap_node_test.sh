@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # A recording read by the tools robotics people use: @mcap/core (Foxglove's MCAP library) and
-# @foxglove/rosmsg + @foxglove/rosmsg2-serialization (its ROS 2 message decoding), from npm,
+# @foxglove/rosmsg + @foxglove/rosmsg2-serialization (its ROS 2 message decoding) with ROS 2's
+# own message definitions (@foxglove/rosmsg-msgs-common), from npm,
 # installed here into the build folder. Exits 77 (CTest: skipped) only when Node.js or npm are
 # not installed.
 #   mcap_node_test.sh SOURCE_DIR WORK_DIR RECORD_PLAY_TEST
@@ -18,11 +19,13 @@ done
 
 mkdir -p "$work"
 cp "$source_dir/tests/tools/record/package.json" "$work/package.json"
-if [ ! -f "$work/node_modules/@mcap/core/package.json" ] ||
-  [ ! -f "$work/node_modules/@foxglove/rosmsg2-serialization/package.json" ]; then
-  echo "installing @mcap/core and @foxglove/rosmsg2-serialization into $work"
-  (cd "$work" && npm install --no-audit --no-fund --loglevel=error)
-fi
+for p in @mcap/core @foxglove/rosmsg @foxglove/rosmsg2-serialization @foxglove/rosmsg-msgs-common; do
+  if [ ! -f "$work/node_modules/$p/package.json" ]; then
+    echo "installing the Node packages into $work"
+    (cd "$work" && npm install --no-audit --no-fund --loglevel=error)
+    break
+  fi
+done
 
 # A short run recorded by lookout record: the C++ test publishes it and keeps the file.
 rm -f "$work/run.mcap" "$work/run.mcap.expected.json" "$work/run.mcap.all_types.mcap"

@@ -231,7 +231,9 @@ void write_expected(const std::string& path) {
       << ", \"height\": " << g.info.height << ", \"origin_x\": " << g.info.origin.position.x
       << ", \"origin_y\": " << g.info.origin.position.y << ", \"data\": " << json_array(g.data)
       << "},\n"
-      << "  \"status\": {\"request_id\": " << st.request_id
+      << "  \"status\": {\"sec\": " << st.header.stamp.sec
+      << ", \"frame_id\": " << json_string(st.header.frame_id)
+      << ", \"request_id\": " << st.request_id
       << ", \"state\": " << static_cast<int>(st.state) << ", \"room_id\": " << st.room_id
       << ", \"node_id\": " << st.node_id << ", \"views_done\": " << st.views_done
       << ", \"views_total\": " << st.views_total << ", \"objects_left\": [\"book\", \"cup\"]"
