@@ -2,6 +2,8 @@
 
 #include <dds/ddsi/ddsi_serdata.h>
 
+#include <time.h>
+
 #include <chrono>
 #include <filesystem>
 
@@ -65,7 +67,8 @@ Recorder::~Recorder() {
   if (!writer_) return;  // it never ran: no file
   try {
     writer_->close();
-    logger().info("wrote {} message(s) to {} ({} dropped)", written_.load(), out_, dropped_.load());
+    logger().info("wrote {} message(s) to {} ({} dropped; its thread used {:.2f} s of CPU)",
+                  written_.load(), out_, dropped_.load(), thread_cpu_s_);
   } catch (const std::exception& e) {
     logger().error("{}", e.what());
   }
@@ -189,7 +192,13 @@ void Recorder::write_loop() {
       logger().error("recording stops: {}", e.what());
       full_ = true;
     }
-    if (stopping_) return;
+    if (stopping_) {
+      // What recording cost (serializing and writing; the executors only queue), for the log.
+      timespec cpu{};
+      clock_gettime(CLOCK_THREAD_CPUTIME_ID, &cpu);
+      thread_cpu_s_ = static_cast<double>(cpu.tv_sec) + static_cast<double>(cpu.tv_nsec) * 1e-9;
+      return;
+    }
   }
 }
 

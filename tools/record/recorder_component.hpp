@@ -63,6 +63,7 @@ class Recorder : public runtime::Node {
   bool stopping_ = false;
   bool full_ = false;
   std::atomic<uint64_t> written_{0}, dropped_{0};
+  double thread_cpu_s_ = 0;  // the writer thread's CPU, once it has ended
   std::thread thread_;
 };
 
