@@ -64,6 +64,10 @@ if(TARGET lookout_plan_coverage)
                              LOOKOUT_SOURCE_DIR_DEFAULT="${PROJECT_SOURCE_DIR}")
 endif()
 if(LOOKOUT_BUILD_BENCHMARKS AND TARGET lookout_plan_coverage)
+  # A repair after half a search, before and now (issue 25); a plain program: bench_plan_repair
+  # WORLD.yaml [RUNS].
+  add_executable(bench_plan_repair ${CMAKE_CURRENT_SOURCE_DIR}/bench_plan_repair.cpp)
+  target_link_libraries(bench_plan_repair PRIVATE lookout_plan_coverage)
   find_package(benchmark REQUIRED)
   add_executable(bench_octomap_planner ${CMAKE_CURRENT_SOURCE_DIR}/bench_octomap_planner.cpp)
   target_link_libraries(bench_octomap_planner PRIVATE lookout_plan_coverage benchmark::benchmark)
