@@ -290,20 +290,20 @@ std::vector<LocationCell> group_locations(const std::vector<SupportLocation>& lo
   return out;
 }
 
-bool ray_visible(const octomap::OcTree& tree, const Eigen::Vector3d& origin,
-                 const Eigen::Vector3d& target, const octomap::OcTreeKey& target_voxel,
-                 bool unknown_blocks) {
-  auto blocks = [&](const octomap::OcTreeKey& k) {
-    if (k == target_voxel) return false;
-    const octomap::OcTreeNode* n = tree.search(k);
-    if (!n) return unknown_blocks;
-    return tree.isNodeOccupied(n);
-  };
+namespace {
+
+// Whether no voxel on the segment origin -> target, its end voxel included, blocks (`blocks`:
+// key -> bool).
+template <class Blocks>
+bool segment_free(const octomap::OcTree& tree, const Eigen::Vector3d& origin,
+                  const Eigen::Vector3d& target, Blocks&& blocks) {
   const octomap::point3d o(static_cast<float>(origin.x()), static_cast<float>(origin.y()),
                            static_cast<float>(origin.z()));
   const octomap::point3d t(static_cast<float>(target.x()), static_cast<float>(target.y()),
                            static_cast<float>(target.z()));
-  octomap::KeyRay ray;
+  // A KeyRay holds room for 100,000 keys: made once per thread, not once per ray (millions of
+  // rays in a building).
+  thread_local octomap::KeyRay ray;
   if (!tree.computeRayKeys(o, t, ray)) return false;  // outside the tree's key range
   for (const octomap::OcTreeKey& k : ray)
     if (blocks(k)) return false;
@@ -311,6 +311,19 @@ bool ray_visible(const octomap::OcTree& tree, const Eigen::Vector3d& origin,
   octomap::OcTreeKey end;
   if (!tree.coordToKeyChecked(t, end)) return false;
   return !blocks(end);
+}
+
+}  // namespace
+
+bool ray_visible(const octomap::OcTree& tree, const Eigen::Vector3d& origin,
+                 const Eigen::Vector3d& target, const octomap::OcTreeKey& target_voxel,
+                 bool unknown_blocks) {
+  return segment_free(tree, origin, target, [&](const octomap::OcTreeKey& k) {
+    if (k == target_voxel) return false;
+    const octomap::OcTreeNode* n = tree.search(k);
+    if (!n) return unknown_blocks;
+    return tree.isNodeOccupied(n);
+  });
 }
 
 Eigen::Vector3d to_camera(const Eigen::Vector3d& camera, double pan, double tilt,
@@ -379,6 +392,48 @@ struct OctoMapScene {
   std::vector<std::vector<std::size_t>> locations;  // per room, indices into out.locations
 };
 
+// The OctoMap's state of every voxel in a box of keys, read once from its leaves: what
+// tree.search says of a voxel (no node: unknown) at an index instead of a 16-level descent. A
+// room's rays, from its nodes' cameras to its locations, stay inside the box of their end voxels.
+class VoxelStates {
+ public:
+  enum State : unsigned char { kUnknown, kFree, kOccupied };
+  VoxelStates(const octomap::OcTree& tree, const octomap::OcTreeKey& lo,
+              const octomap::OcTreeKey& hi)
+      : lo_(lo) {
+    for (int i = 0; i < 3; ++i) n_[i] = static_cast<std::size_t>(hi[i] - lo[i]) + 1;
+    states_.assign(n_[0] * n_[1] * n_[2], kUnknown);
+    const unsigned depth = tree.getTreeDepth();
+    for (auto it = tree.begin_leafs_bbx(lo, hi), end = tree.end_leafs_bbx(); it != end; ++it) {
+      const State st = tree.isNodeOccupied(*it) ? kOccupied : kFree;
+      const octomap::OcTreeKey first = it.getIndexKey();  // the leaf's lowest key
+      const unsigned span = 1u << (depth - it.getDepth());
+      unsigned from[3], to[3];  // the leaf's keys inside the box
+      for (int i = 0; i < 3; ++i) {
+        from[i] = std::max<unsigned>(first[i], lo[i]);
+        to[i] = std::min<unsigned>(first[i] + span - 1u, hi[i]);
+      }
+      for (unsigned z = from[2]; z <= to[2]; ++z)
+        for (unsigned y = from[1]; y <= to[1]; ++y)
+          for (unsigned x = from[0]; x <= to[0]; ++x) states_[index(x, y, z)] = st;
+    }
+  }
+  bool contains(const octomap::OcTreeKey& k) const {
+    for (int i = 0; i < 3; ++i)
+      if (k[i] < lo_[i] || static_cast<std::size_t>(k[i] - lo_[i]) >= n_[i]) return false;
+    return true;
+  }
+  State at(const octomap::OcTreeKey& k) const { return states_[index(k[0], k[1], k[2])]; }
+
+ private:
+  std::size_t index(unsigned x, unsigned y, unsigned z) const {
+    return ((z - lo_[2]) * n_[1] + (y - lo_[1])) * n_[0] + (x - lo_[0]);
+  }
+  octomap::OcTreeKey lo_;
+  std::size_t n_[3] = {0, 0, 0};
+  std::vector<State> states_;
+};
+
 // The OctoMap planner's visibility (issue 7): a room's locations grouped into cells, a cell seen
 // from a node in a pan direction when (cell_visible_fraction of) its locations with room for the
 // object are: the ray from the camera free, inside the frustum at a reachable tilt and at a
@@ -388,8 +443,7 @@ class OctoMapSight final : public RoomSight {
   OctoMapSight(OctoMapScene& scene, const Room& room)
       : s_(scene),
         members_(scene.locations[static_cast<std::size_t>(room.id)]),
-        local_(scene.cameras.size(), 0),
-        pos_of_(scene.out.locations.size(), 0) {
+        local_(scene.cameras.size(), 0) {
     const auto& locations = s_.out.locations;
     std::set<std::pair<int, int>> columns;
     for (std::size_t m : members_)
@@ -397,6 +451,8 @@ class OctoMapSight final : public RoomSight {
     const double res = s_.tree.getResolution();
     area_ = static_cast<double>(columns.size()) * res * res;
     for (std::size_t a = 0; a < room.nodes.size(); ++a) local_[room.nodes[a]] = a;
+    for (int dir = 0; dir < s_.options.pan_directions; ++dir)
+      pans_.push_back(candidate_pan(dir, s_.options.pan_directions));
 
     // Per room node and location: whether the object could be seen there at all (ray free, in
     // the frustum at the tilt that looks straight at it), its distance and its bearing.
@@ -404,6 +460,8 @@ class OctoMapSight final : public RoomSight {
     for (const auto& c : s_.out.constraints) max_reach = std::max(max_reach, c.max_distance());
     sight_.assign(room.nodes.size(), std::vector<Sight>(members_.size()));
     const auto rt0 = std::chrono::steady_clock::now();
+    const std::optional<VoxelStates> voxels = room_voxels(room);
+    const bool unknown_blocks = s_.octomap_options.unknown_blocks;
     for (std::size_t a = 0; a < room.nodes.size(); ++a) {
       const Eigen::Vector3d& cam = s_.cameras[room.nodes[a]];
       for (std::size_t b = 0; b < members_.size(); ++b) {
@@ -419,18 +477,29 @@ class OctoMapSight final : public RoomSight {
         const double tilt = clamp_tilt(elevation(cam, t), s_.options);
         if (!in_camera_view(cam, sg.bearing, tilt, t, s_.options)) continue;
         ++s_.out.rays_cast;
-        sg.visible = ray_visible(s_.tree, cam, t, locations[members_[b]].support,
-                                 s_.octomap_options.unknown_blocks);
+        const octomap::OcTreeKey& target_voxel = locations[members_[b]].support;
+        if (!voxels) {
+          sg.visible = ray_visible(s_.tree, cam, t, target_voxel, unknown_blocks);
+          continue;
+        }
+        // ray_visible's test, each voxel's state from the room's box.
+        sg.visible = segment_free(s_.tree, cam, t, [&](const octomap::OcTreeKey& k) {
+          if (k == target_voxel) return false;
+          if (!voxels->contains(k)) {
+            const octomap::OcTreeNode* n = s_.tree.search(k);
+            return n ? s_.tree.isNodeOccupied(n) : unknown_blocks;
+          }
+          const auto st = voxels->at(k);
+          return st == VoxelStates::kUnknown ? unknown_blocks : st == VoxelStates::kOccupied;
+        });
       }
     }
     s_.out.ray_seconds +=
         std::chrono::duration<double>(std::chrono::steady_clock::now() - rt0).count();
 
-    for (std::size_t b = 0; b < members_.size(); ++b) pos_of_[members_[b]] = b;
     std::vector<LocationCell> cells =
         group_locations(locations, members_, room.id, s_.octomap_options);
     const std::size_t n_obj = s_.objects.size();
-    const int n_dir = s_.options.pan_directions;
     if (s_.octomap_options.split_unseen_cells) {
       // Cells that no single candidate view sees whole are split into their locations, so what
       // can be seen of them is still planned for.
@@ -442,8 +511,7 @@ class OctoMapSight final : public RoomSight {
           if (e.empty()) continue;
           bool any = false;
           for (std::size_t a = 0; a < room.nodes.size() && !any; ++a)
-            for (int dir = 0; dir < n_dir && !any; ++dir)
-              any = sees(a, candidate_pan(dir, n_dir), e, o);
+            any = directions_seen(a, e, o, [](int) { return true; });
           whole = any;
         }
         if (whole || c.locations.size() == 1) {
@@ -475,10 +543,10 @@ class OctoMapSight final : public RoomSight {
 
   void seen_in(std::size_t node, std::size_t object, std::size_t c, std::vector<int>& directions,
                std::optional<double>& /*bearing*/) const override {
-    const std::size_t a = local_[node];
-    const int n_dir = s_.options.pan_directions;
-    for (int dir = 0; dir < n_dir; ++dir)
-      if (sees(a, candidate_pan(dir, n_dir), elig_[c][object], object)) directions.push_back(dir);
+    directions_seen(local_[node], elig_[c][object], object, [&](int dir) {
+      directions.push_back(dir);
+      return false;
+    });
   }
 
   // The farthest of the cell's locations with room for the object, from the node's camera.
@@ -505,15 +573,19 @@ class OctoMapSight final : public RoomSight {
     std::vector<int> by;
     const std::vector<double> tilts =
         select_tilts_for(s_.cameras[node], pan, points, s_.options, &by);
-    std::vector<std::set<std::size_t>> pairs_in(tilts.size());
-    for (std::size_t i = 0; i < points.size(); ++i)
-      if (by[i] >= 0) pairs_in[static_cast<std::size_t>(by[i])].insert(point_pair[i]);
+    // point_pair ascends, so each tilt's pairs come ascending: unique by their last.
+    std::vector<std::vector<std::size_t>> pairs_in(tilts.size());
+    for (std::size_t i = 0; i < points.size(); ++i) {
+      if (by[i] < 0) continue;
+      auto& in = pairs_in[static_cast<std::size_t>(by[i])];
+      if (in.empty() || in.back() != point_pair[i]) in.push_back(point_pair[i]);
+    }
     std::size_t level = 0;
     for (std::size_t t = 0; t < tilts.size(); ++t)
       if (pairs_in[t].size() > pairs_in[level].size()) level = t;
     std::vector<Shot> out;
     for (std::size_t t = 0; t < tilts.size(); ++t)
-      out.push_back({tilts[t], t != level, {pairs_in[t].begin(), pairs_in[t].end()}});
+      out.push_back({tilts[t], t != level, std::move(pairs_in[t])});
     return out;
   }
 
@@ -530,32 +602,77 @@ class OctoMapSight final : public RoomSight {
   std::vector<std::size_t> eligible(const LocationCell& c, std::size_t o) const {
     std::vector<std::size_t> e;
     for (std::size_t m : c.locations)
-      if (s_.out.locations[m].clearance + 1e-9 >= s_.objects[o].height) e.push_back(pos_of_[m]);
+      if (s_.out.locations[m].clearance + 1e-9 >= s_.objects[o].height) e.push_back(position(m));
     return e;
   }
 
-  // Whether room node a at `pan` sees enough of the members `e` for object o.
-  bool sees(std::size_t a, double pan, const std::vector<std::size_t>& e, std::size_t o) const {
+  // The voxel states of the box of the room's cameras and targets (its rays' end voxels), or
+  // nothing when a ray end is outside the tree's keys (ray_visible then says not visible).
+  std::optional<VoxelStates> room_voxels(const Room& room) const {
+    octomap::OcTreeKey lo(0xffff, 0xffff, 0xffff), hi(0, 0, 0);
+    bool any = false;
+    auto add = [&](const Eigen::Vector3d& p) {
+      octomap::OcTreeKey k;
+      if (!s_.tree.coordToKeyChecked(static_cast<float>(p.x()), static_cast<float>(p.y()),
+                                     static_cast<float>(p.z()), k))
+        return false;
+      for (int i = 0; i < 3; ++i) {
+        lo[i] = std::min(lo[i], k[i]);
+        hi[i] = std::max(hi[i], k[i]);
+      }
+      any = true;
+      return true;
+    };
+    for (std::size_t n : room.nodes)
+      if (!add(s_.cameras[n])) return std::nullopt;
+    for (std::size_t m : members_)
+      if (!add(s_.targets[m])) return std::nullopt;
+    if (!any) return std::nullopt;
+    return VoxelStates(s_.tree, lo, hi);
+  }
+
+  // Index into members_ (ascending) of location m: a per-room table over every location of the
+  // building made planning quadratic in rooms.
+  std::size_t position(std::size_t m) const {
+    return static_cast<std::size_t>(std::lower_bound(members_.begin(), members_.end(), m) -
+                                    members_.begin());
+  }
+
+  // Calls found(dir), ascending, for each pan direction from which room node a sees enough of
+  // the members `e` for object o, until found returns true; returns whether it did. One pass
+  // over the members for all directions: what does not depend on the pan (a free ray, a distance
+  // the object admits, a tilt the head reaches) is tested once, not once per direction.
+  template <class Found>
+  bool directions_seen(std::size_t a, const std::vector<std::size_t>& e, std::size_t o,
+                       Found&& found) const {
+    if (e.empty()) return false;
     const ObjectConstraints& oc = s_.out.constraints[o];
     const PlannerOptions& opt = s_.options;
-    std::size_t ok = 0;
+    const int n_dir = opt.pan_directions;
+    const double half_fov = opt.horizontal_fov / 2.0 + 1e-12;
+    thread_local std::vector<std::size_t> ok;
+    ok.assign(static_cast<std::size_t>(n_dir), 0);
     for (std::size_t b : e) {
       const Sight& sg = sight_[a][b];
-      if (sg.visible && oc.admits(sg.distance) &&
-          std::abs(wrap_angle(sg.bearing - pan)) <= opt.horizontal_fov / 2.0 + 1e-12 &&
-          (!opt.tilt_at_final_zoom ||
-           oc.tilt_reachable(std::atan2(sg.rise + s_.objects[o].height / 2.0, sg.horizontal),
-                             sg.distance, opt)))
-        ++ok;
+      if (!sg.visible || !oc.admits(sg.distance)) continue;
+      if (opt.tilt_at_final_zoom &&
+          !oc.tilt_reachable(std::atan2(sg.rise + s_.objects[o].height / 2.0, sg.horizontal),
+                             sg.distance, opt))
+        continue;
+      for (int dir = 0; dir < n_dir; ++dir)
+        if (std::abs(wrap_angle(sg.bearing - pans_[static_cast<std::size_t>(dir)])) <= half_fov)
+          ++ok[static_cast<std::size_t>(dir)];
     }
-    return !e.empty() &&
-           static_cast<double>(ok) >= s_.octomap_options.cell_visible_fraction * e.size() - 1e-9;
+    const double need = s_.octomap_options.cell_visible_fraction * e.size() - 1e-9;
+    for (int dir = 0; dir < n_dir; ++dir)
+      if (static_cast<double>(ok[static_cast<std::size_t>(dir)]) >= need && found(dir)) return true;
+    return false;
   }
 
   OctoMapScene& s_;
   const std::vector<std::size_t>& members_;
-  std::vector<std::size_t> local_;   // GraphIndex position -> index into room.nodes
-  std::vector<std::size_t> pos_of_;  // location -> index into members_
+  std::vector<std::size_t> local_;  // GraphIndex position -> index into room.nodes
+  std::vector<double> pans_;        // candidate_pan of each direction
   std::vector<std::vector<Sight>> sight_;
   std::vector<std::vector<std::vector<std::size_t>>> elig_;  // per room cell and object
   std::size_t cell_base_ = 0;

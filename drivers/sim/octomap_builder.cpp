@@ -32,6 +32,89 @@ std::optional<double> ray_box(const Eigen::Vector3d& o, const Eigen::Vector3d& d
   return t0 > 0.0 ? t0 : 0.0;
 }
 
+// One sweep into the tree as insertPointCloud(scan, origin, -1, lazy, discretize) puts it: each
+// hit's voxel once, the ray from the origin to that voxel's centre free, a voxel both hit and
+// passed through occupied; each free voxel then gets one miss and each hit voxel one hit. The same
+// sets and so the same tree, but kept in a flat array over the sweep's box of keys instead of
+// OctoMap's hash sets (which took about half of a building's OctoMap).
+class SweepUpdate {
+ public:
+  void insert(octomap::OcTree& tree, const octomap::Pointcloud& scan,
+              const octomap::point3d& origin) {
+    hits_.clear();
+    free_.clear();
+    outside_free_.clear();
+    outside_hit_.clear();
+    if (scan.size() == 0) return;
+    // The box: every ray runs between the origin's voxel and its end's.
+    octomap::OcTreeKey lo = tree.coordToKey(origin), hi = lo;
+    for (std::size_t i = 0; i < scan.size(); ++i) {
+      const octomap::OcTreeKey k = tree.coordToKey(scan[i]);
+      for (int a = 0; a < 3; ++a) {
+        lo[a] = std::min(lo[a], k[a]);
+        hi[a] = std::max(hi[a], k[a]);
+      }
+    }
+    lo_ = lo;
+    for (int a = 0; a < 3; ++a) n_[a] = static_cast<std::size_t>(hi[a] - lo[a]) + 1;
+    state_.assign(n_[0] * n_[1] * n_[2], kNone);
+    for (std::size_t i = 0; i < scan.size(); ++i) {
+      const octomap::OcTreeKey k = tree.coordToKey(scan[i]);
+      auto& st = state_[index(k)];  // k is inside the box: it made the box
+      if (st & kEnd) continue;
+      st |= kEnd;
+      const octomap::point3d centre = tree.keyToCoord(k);
+      if (tree.computeRayKeys(origin, centre, ray_)) {
+        for (const octomap::OcTreeKey& f : ray_) {
+          if (!inside(f)) {  // not expected (a ray stays between its ends' voxels), but exact
+            if (outside_free_.insert(f).second) free_.push_back(f);
+            continue;
+          }
+          auto& fs = state_[index(f)];
+          if (fs & kFree) continue;
+          fs |= kFree;
+          free_.push_back(f);
+        }
+      }
+      octomap::OcTreeKey e;
+      if (tree.coordToKeyChecked(centre, e)) {
+        if (!inside(e)) {
+          if (outside_hit_.insert(e).second) hits_.push_back(e);
+          continue;
+        }
+        auto& es = state_[index(e)];
+        if (!(es & kHit)) {
+          es |= kHit;
+          hits_.push_back(e);
+        }
+      }
+    }
+    for (const octomap::OcTreeKey& f : free_) {
+      const bool hit = inside(f) ? (state_[index(f)] & kHit) != 0 : outside_hit_.count(f) > 0;
+      if (!hit) tree.updateNode(f, false, true);
+    }
+    for (const octomap::OcTreeKey& h : hits_) tree.updateNode(h, true, true);
+  }
+
+ private:
+  enum : unsigned char { kNone = 0, kEnd = 1, kFree = 2, kHit = 4 };
+  bool inside(const octomap::OcTreeKey& k) const {
+    for (int a = 0; a < 3; ++a)
+      if (k[a] < lo_[a] || static_cast<std::size_t>(k[a] - lo_[a]) >= n_[a]) return false;
+    return true;
+  }
+  std::size_t index(const octomap::OcTreeKey& k) const {
+    return (static_cast<std::size_t>(k[2] - lo_[2]) * n_[1] + (k[1] - lo_[1])) * n_[0] +
+           (k[0] - lo_[0]);
+  }
+  octomap::OcTreeKey lo_;
+  std::size_t n_[3] = {0, 0, 0};
+  std::vector<unsigned char> state_;
+  std::vector<octomap::OcTreeKey> free_, hits_;
+  octomap::KeySet outside_free_, outside_hit_;
+  octomap::KeyRay ray_;
+};
+
 }  // namespace
 
 WorldRayCaster::WorldRayCaster(const World& world, bool include_objects, bool spatial_index)
@@ -170,6 +253,18 @@ std::unique_ptr<octomap::OcTree> build_octomap(const World& world,
     }
     return false;
   };
+  // Every sweep casts the same rays: their directions once, not a sine and cosine per ray.
+  std::vector<Eigen::Vector3d> directions;
+  directions.reserve(static_cast<std::size_t>(n_az) * static_cast<std::size_t>(n_el));
+  for (int i = 0; i < n_el; ++i) {
+    const double el = -std::numbers::pi / 2.0 + (i + 0.5) * std::numbers::pi / n_el;
+    for (int j = 0; j < n_az; ++j) {
+      const double az = 2.0 * std::numbers::pi * j / n_az;
+      directions.emplace_back(std::cos(el) * std::cos(az), std::cos(el) * std::sin(az),
+                              std::sin(el));
+    }
+  }
+  SweepUpdate update;
   for (const NavNode& node : world.graph.nodes) {
     const Eigen::Vector3d origin(node.position.x(), node.position.y(), height);
     if (spacing > 0) {
@@ -177,29 +272,25 @@ std::unique_ptr<octomap::OcTree> build_octomap(const World& world,
       swept[cell_key(origin, 0, 0)].push_back(origin);
     }
     octomap::Pointcloud cloud;
-    cloud.reserve(static_cast<std::size_t>(n_az) * n_el);
-    for (int i = 0; i < n_el; ++i) {
-      const double el = -std::numbers::pi / 2.0 + (i + 0.5) * std::numbers::pi / n_el;
-      for (int j = 0; j < n_az; ++j) {
-        const double az = 2.0 * std::numbers::pi * j / n_az;
-        const Eigen::Vector3d dir(std::cos(el) * std::cos(az), std::cos(el) * std::sin(az),
-                                  std::sin(el));
-        const auto t = caster.first_hit(origin, dir, options.max_range);
-        if (!t) continue;
-        const Eigen::Vector3d p = origin + (*t + inside) * dir;
-        cloud.push_back(static_cast<float>(p.x()), static_cast<float>(p.y()),
-                        static_cast<float>(p.z()));
-      }
+    cloud.reserve(directions.size());
+    for (const Eigen::Vector3d& dir : directions) {
+      const auto t = caster.first_hit(origin, dir, options.max_range);
+      if (!t) continue;
+      const Eigen::Vector3d p = origin + (*t + inside) * dir;
+      cloud.push_back(static_cast<float>(p.x()), static_cast<float>(p.y()),
+                      static_cast<float>(p.z()));
     }
     st.points += cloud.size();
     ++st.sweeps;
     // Lazy: inner nodes are brought up to date once at the end instead of after every voxel
     // update (the same map; the build took about a third less).
-    tree->insertPointCloud(
-        cloud,
-        octomap::point3d(static_cast<float>(origin.x()), static_cast<float>(origin.y()),
-                         static_cast<float>(origin.z())),
-        -1.0, true, true);
+    const octomap::point3d o(static_cast<float>(origin.x()), static_cast<float>(origin.y()),
+                             static_cast<float>(origin.z()));
+    if (options.flat_update) {
+      update.insert(*tree, cloud, o);
+    } else {
+      tree->insertPointCloud(cloud, o, -1.0, true, true);
+    }
   }
   tree->updateInnerOccupancy();
   tree->prune();

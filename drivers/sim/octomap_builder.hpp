@@ -1,7 +1,8 @@
 // A 3D OctoMap of a simulated world (issue 7), as a robot would build it: simulated depth sweeps
 // (a full sphere of rays from the camera's height) at every navigation node, each sweep inserted
-// with OctoMap's own insertPointCloud. Also the exact ray caster over the world's geometry that
-// the sweeps and the planners' true-coverage evaluation use.
+// as OctoMap's insertPointCloud inserts it (the same voxels updated, found without its hash sets).
+// Also the exact ray caster over the world's geometry that the sweeps and the planners'
+// true-coverage evaluation use.
 #pragma once
 
 #include <octomap/OcTree.h>
@@ -56,6 +57,10 @@ struct OctoMapBuildOptions {
   // A node this close to a node already swept, in its sight, is not swept again: a robot mapping
   // a building stops every few metres, not at every node of the graph. 0: every node.
   double sweep_spacing = 0.0;
+  // false: each sweep goes in through OctoMap's own insertPointCloud (discretized, lazy), the
+  // reference the builder's own update of the same voxels is checked against; the same map,
+  // slower (OctoMap's hash sets of keys).
+  bool flat_update = true;
 };
 
 struct OctoMapBuildStats {

@@ -103,5 +103,26 @@ TEST(OctoMapBuilderTest, SweepsMapTheFloorTheFurnitureAndFreeSpace) {
   EXPECT_THROW(sim::build_octomap(world, o), std::invalid_argument);
 }
 
+TEST(OctoMapBuilderTest, FlatUpdateBuildsOctoMapsOwnMap) {
+  // The builder's own per-sweep update against OctoMap's insertPointCloud of the same sweeps:
+  // the same tree, bit for bit (every voxel's log-odds and the pruned structure).
+  const sim::World world = sim::load_world(world_file("occluded_room"));
+  sim::OctoMapBuildOptions o;
+  o.angular_step_deg = 1.0;
+  o.resolution = 0.1;
+  const auto flat = sim::build_octomap(world, o);
+  o.flat_update = false;
+  const auto reference = sim::build_octomap(world, o);
+  EXPECT_GT(reference->getNumLeafNodes(), 1000u);
+  EXPECT_EQ(flat->getNumLeafNodes(), reference->getNumLeafNodes());
+  EXPECT_TRUE(planning::binary_data(*flat) == planning::binary_data(*reference));
+  std::size_t differ = 0;
+  for (auto it = reference->begin_leafs(), end = reference->end_leafs(); it != end; ++it) {
+    const auto* n = flat->search(it.getKey(), static_cast<unsigned>(it.getDepth()));
+    if (!n || n->getLogOdds() != it->getLogOdds()) ++differ;
+  }
+  EXPECT_EQ(differ, 0u);
+}
+
 }  // namespace
 }  // namespace lookout

@@ -2,7 +2,8 @@
 # manager, a vision stand-in that answers at once) on generated buildings (issue 25, part 3).
 add_executable(bench_building bench_building_main.cpp instant_vision.cpp)
 target_link_libraries(bench_building PRIVATE
-  lookout_runtime lookout_sim_generator lookout_sim_octomap nlohmann_json::nlohmann_json
+  lookout_runtime lookout_sim_generator lookout_sim_octomap lookout_sim_planning
+  lookout_planning_octomap lookout_tool_problem nlohmann_json::nlohmann_json
   "$<LINK_LIBRARY:WHOLE_ARCHIVE,lookout_sim_components>"
   "$<LINK_LIBRARY:WHOLE_ARCHIVE,lookout_search_components>")
 target_include_directories(bench_building PRIVATE ${PROJECT_SOURCE_DIR})

@@ -4,14 +4,18 @@
 // once), so the search's wall time is Lookout's own overhead, not the modeled robot's.
 //
 //   bench_building --rooms K [--seed N] [--objects M] [--dir DIR] [--octomap-resolution R]
-//                  [--sweep-spacing S] [--log-level LEVEL]
+//                  [--sweep-spacing S] [--octomap-step DEG] [--log-level LEVEL]
+//                  [--plan-only 1] [--octomap FILE]
 //
 // Prints, per stage: world generation, world loading, the OctoMap (built here with depth sweeps
 // every S metres, 4 by default, at R-metre voxels, 0.1 by default, and given to the planner as a
 // file, as a robot's stack would), each component's start (the simulator loads the world again
 // and builds its laser map, the planner reads the OctoMap), the first plan after the search
 // began, the search's wall time, the time inside vision, and the peak RSS of the process. Exit
-// status 0 when the search ended `done`, 1 otherwise, 2 on bad arguments.
+// status 0 when the search ended `done`, 1 otherwise, 2 on bad arguments. With --plan-only 1 the
+// OctoMap planner plans the building straight from the file (the planner component's options,
+// the world's walls and graph) and nothing is searched: the OctoMap and planning stages alone.
+// --octomap FILE: plan on that file (one an earlier run wrote) instead of building the OctoMap.
 #include <sys/resource.h>
 
 #include <chrono>
@@ -33,10 +37,13 @@
 #include "components/runtime/registry.hpp"
 #include "drivers/sim/laser_map.hpp"
 #include "drivers/sim/octomap_builder.hpp"
+#include "drivers/sim/planning_map.hpp"
 #include "drivers/sim/world.hpp"
 #include "drivers/sim/world_generator.hpp"
 #include "msg/lookout_msgs.hpp"
+#include "planning/octomap_planner.hpp"
 #include "tests/bench/building/instant_vision.hpp"
+#include "tools/problem.hpp"
 
 namespace {
 
@@ -47,6 +54,32 @@ double since(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
 }
 
+// FNV-1a over what a plan says (each view's node, pan, tilt, objects, reaches and pairs, in
+// order): two plans print the same digest only if they are the same, so a change made for speed
+// can be checked to plan the same views.
+std::uint64_t plan_digest(const planning::ViewPlan& plan) {
+  std::uint64_t h = 1469598103934665603ULL;
+  auto add = [&](const void* p, std::size_t n) {
+    for (std::size_t i = 0; i < n; ++i) {
+      h ^= static_cast<const unsigned char*>(p)[i];
+      h *= 1099511628211ULL;
+    }
+  };
+  for (const auto& v : plan.views()) {
+    add(&v.node_id, sizeof v.node_id);
+    add(&v.pan, sizeof v.pan);
+    add(&v.tilt, sizeof v.tilt);
+    add(&v.tilt_view, sizeof v.tilt_view);
+    for (int o : v.objects) add(&o, sizeof o);
+    for (double r : v.reach) add(&r, sizeof r);
+    for (const auto& p : v.pairs) {
+      add(&p.object, sizeof p.object);
+      add(&p.cell, sizeof p.cell);
+    }
+  }
+  return h;
+}
+
 double peak_rss_mb() {
   rusage usage{};
   getrusage(RUSAGE_SELF, &usage);
@@ -54,9 +87,11 @@ double peak_rss_mb() {
 }
 
 [[noreturn]] void usage_error(const std::string& what) {
-  std::cerr << "bench_building: " << what
-            << "\nusage: bench_building --rooms K [--seed N] [--objects M] [--dir DIR] "
-               "[--octomap-resolution R] [--sweep-spacing S] [--log-level LEVEL]\n";
+  std::cerr
+      << "bench_building: " << what
+      << "\nusage: bench_building --rooms K [--seed N] [--objects M] [--dir DIR] "
+         "[--octomap-resolution R] [--sweep-spacing S] [--octomap-step DEG] [--log-level LEVEL] "
+         "[--plan-only 1] [--octomap FILE]\n";
   std::exit(2);
 }
 
@@ -67,7 +102,10 @@ struct Args {
   std::filesystem::path dir;
   double octomap_resolution = 0.1;
   double sweep_spacing = 4.0;
+  double octomap_step = 0.5;  // degrees between rays of a sweep
   std::string log_level = "warn";
+  bool plan_only = false;
+  std::filesystem::path octomap;  // an OctoMap file to plan on instead of building one
 };
 
 Args parse_args(int argc, char** argv) {
@@ -87,8 +125,14 @@ Args parse_args(int argc, char** argv) {
       a.objects = static_cast<int>(x);
     } else if (s == "--octomap-resolution" && number && x >= 0.01) {
       a.octomap_resolution = x;
+    } else if (s == "--octomap-step" && number && x > 0) {
+      a.octomap_step = x;
     } else if (s == "--sweep-spacing" && number) {
       a.sweep_spacing = x;
+    } else if (s == "--plan-only" && number) {
+      a.plan_only = x != 0;
+    } else if (s == "--octomap") {
+      a.octomap = v;
     } else if (s == "--dir") {
       a.dir = v;
     } else if (s == "--log-level") {
@@ -155,11 +199,12 @@ int main(int argc, char** argv) {
               w.graph.nodes.size(), w.walls.size(), w.furniture.size());
   // The OctoMap a robot would have mapped, as a file for the planner (a robot's stack gives one
   // so), swept every sweep_spacing metres rather than at every node.
-  const auto octomap_file = dir / "building.bt";
-  {
+  const auto octomap_file = a.octomap.empty() ? dir / "building.bt" : a.octomap;
+  if (a.octomap.empty()) {
     sim::OctoMapBuildOptions b;
     b.resolution = a.octomap_resolution;
     b.sweep_spacing = a.sweep_spacing;
+    b.angular_step_deg = a.octomap_step;
     sim::OctoMapBuildStats stats;
     t = Clock::now();
     const auto tree = sim::build_octomap(w, b, &stats);
@@ -173,6 +218,28 @@ int main(int argc, char** argv) {
   }
 
   const std::string o = objects_file.string();
+  if (a.plan_only) {
+    // The planner component's options (below) on the world's camera, walls and graph.
+    planning::PlannerOptions po = sim::planner_options(w);
+    po.views_per_pair = 2;
+    po.detection_vote_cells = 2;
+    po.tilt_at_final_zoom = true;
+    po.cover_free_cells = true;
+    const auto problem =
+        tools::planning_problem(w, {world_file.string(), "", o, {}, "", {}}, po.cell_size);
+    t = Clock::now();
+    const std::shared_ptr<const octomap::OcTree> tree = planning::load_octomap(octomap_file);
+    std::printf("%-34s %8.2f s\n", "OctoMap file read", since(t));
+    t = Clock::now();
+    const auto plan = planning::plan_views_octomap(problem, *tree, po);
+    std::printf("%-34s %8.2f s  (%zu views, %zu locations, %zu cells, %zu rays in %.2f s)\n",
+                "plan (plan_views_octomap)", since(t), plan.plan.views().size(),
+                plan.locations.size(), plan.cells.size(), plan.rays_cast, plan.ray_seconds);
+    std::printf("%-34s %016llx\n", "plan digest",
+                static_cast<unsigned long long>(plan_digest(plan.plan)));
+    std::printf("%-34s %8.1f MB\n", "peak RSS", peak_rss_mb());
+    return 0;
+  }
   // The planner's parameters are launch_scripts/search.params.yaml's.
   const std::string launch =
       "executor: {threads: 2}\n"
