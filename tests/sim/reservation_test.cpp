@@ -234,6 +234,31 @@ TEST(SimReservation, DeadlockIsBrokenByTheLargerNameRoutingAround) {
   }));
 }
 
+TEST(SimReservation, DeadlockOverEachOthersNodeFailsTheLargerNamesGoal) {
+  auto c = Context::create();
+  // robot1 at 4 drives to 5, robot2 at 5 to 4: no way around the other's node.
+  auto one = robot(c, "/robot1", 4);
+  auto two = robot(c, "/robot2", 5);
+  Fleet fleet(c);
+  Executor ex(c);
+  for (auto n : std::vector<std::shared_ptr<Node>>{one, two, fleet.node}) ex.add_node(n);
+  hear_each_other(ex, *one, *two, fleet);
+  fleet.go("/robot1", 1, 5);
+  fleet.go("/robot2", 1, 4);
+  ASSERT_TRUE(spin_apart(ex, *one, *two, [&] {
+    const auto s = fleet.states.find("/robot2");
+    return s != fleet.states.end() && s->second.status == BaseState::FAILED;
+  }));
+  EXPECT_EQ(fleet.states["/robot2"].error,
+            "goal 1 rejected: node 4 is held by robot 'robot1', which waits in a ring with this "
+            "robot, and there is no way around it");
+  EXPECT_EQ(two->snapshot().node, 5);
+  // robot1 waits for robot2, which stays: it does not drive into node 5.
+  spin_apart(
+      ex, *one, *two, [] { return false; }, 1s);
+  EXPECT_EQ(one->waiting(), "waiting at node 4: node 5 is held by robot 'robot2'");
+}
+
 TEST(SimReservation, SilentRobotStopsBlockingAfterTheTimeoutAndMalformedOnesAreIgnored) {
   auto c = Context::create();
   auto one =

@@ -571,17 +571,19 @@ void Simulator::step_drive_locked() {
     }
     if (d.kind == Kind::kBackOff) {
       logger().warn(
-          "deadlock at node {}: robot '{}' and this robot each wait for the other's node; this "
-          "robot (the larger name) routes around node {}",
-          stands, d.holder, *next);
+          "deadlock at node {}: robots wait for each other's nodes in a ring (this one for node "
+          "{}, held by robot '{}'); this robot, the largest name of the ring, routes around it",
+          stands, *next, d.holder);
       robot_->stop();
       const GoalOutcome around = robot_->set_goal(drive_->node, {*next});
-      if (!around.accepted) {
+      // No way around: the node it wants is its goal, or every path passes it.
+      if (!around.accepted || robot_->base().next_node() == next) {
+        robot_->stop();
         const uint32_t id = drive_->goal_id;
         drive_.reset();
         fail_goal_locked(id, "node " + std::to_string(*next) + " is held by robot '" + d.holder +
-                                 "', which waits for this robot's node " + std::to_string(stands) +
-                                 ", and " + around.error);
+                                 "', which waits in a ring with this robot, and there is no "
+                                 "way around it");
         publish_reservation_locked(false);
         return;
       }
