@@ -38,3 +38,8 @@ endfunction()
 lookout_add_component_library(lookout_demo_components
   SOURCES demo/synthetic_camera.cpp demo/frame_rate_monitor.cpp)
 
+# Several robots, one search (issue 27, docs/FLEET.md): one coordinator per robot. It takes the
+# graph and plan conversions of the search components, so it links them as the container does.
+lookout_add_component_library(lookout_fleet_components
+  SOURCES fleet/coordinator.cpp fleet/fleet_messages.cpp
+  LIBS lookout_planning "$<LINK_LIBRARY:WHOLE_ARCHIVE,lookout_search_components>")

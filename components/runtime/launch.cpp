@@ -365,20 +365,32 @@ LaunchDescription load_launch_file(const std::string& path,
 }
 
 void LaunchDescription::set_parameter(const std::string& argument) {
+  // Every component of that name, in every namespace, as a parameter file's section reaches;
+  // a full name ("/robot2/sim.start_node:=5") only the one in that namespace.
+  std::optional<std::string> scope;
+  std::string rest = argument;
+  if (!argument.empty() && argument.front() == '/') {
+    const auto slash = argument.rfind('/', argument.find('.'));
+    scope = slash == 0 ? "/" : argument.substr(0, slash);
+    rest = argument.substr(slash + 1);
+  }
   // Not a structured binding: clang 14 (the fuzz build) cannot capture one in a lambda.
-  const auto parsed = parse_parameter_argument(argument);
+  const auto parsed = parse_parameter_argument(rest);
   const std::string& key = parsed.first;
   const auto dot = key.find('.');
-  const auto it =
-      dot == std::string::npos
-          ? components.end()
-          : std::find_if(components.begin(), components.end(),
-                         [&](const ComponentSpec& c) { return c.name == key.substr(0, dot); });
-  if (it == components.end() || dot + 1 == key.size()) {
-    throw LaunchError("--set " + argument + ": no component '" + key.substr(0, dot) + "' in " +
-                      file + " (write COMPONENT.KEY:=VALUE)");
+  bool any = false;
+  if (dot != std::string::npos && dot + 1 < key.size()) {
+    for (ComponentSpec& c : components) {
+      if (c.name != key.substr(0, dot) || (scope && c.namespace_ != *scope)) continue;
+      c.parameters[key.substr(dot + 1)] = parsed.second;
+      any = true;
+    }
   }
-  it->parameters[key.substr(dot + 1)] = parsed.second;
+  if (!any) {
+    throw LaunchError("--set " + argument + ": no component '" + scope.value_or("") +
+                      (scope && *scope != "/" ? "/" : "") + key.substr(0, dot) + "' in " + file +
+                      " (write COMPONENT.KEY:=VALUE)");
+  }
 }
 
 bool LaunchDescription::respawns(const std::string& process) const {

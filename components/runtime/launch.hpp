@@ -61,8 +61,9 @@ struct LaunchDescription {
   bool respawns(const std::string& process) const;
   double respawn_delay(const std::string& process) const;
   NodeOptions node_options(const ComponentSpec& spec, std::shared_ptr<Context> context) const;
-  // A command-line override, "COMPONENT.KEY:=VALUE" (lookout_container --set camera.rate:=10).
-  // Throws LaunchError naming the argument and the file when no component has that name, and
+  // A command-line override, "COMPONENT.KEY:=VALUE" (lookout_container --set camera.rate:=10),
+  // for every component of that name (one per namespace, as several robots have). Throws
+  // LaunchError naming the argument and the file when no component has that name, and
   // ParameterError when the argument is not key:=value.
   void set_parameter(const std::string& argument);
 };
