@@ -16,6 +16,7 @@
 // OctoMap planner plans the building straight from the file (the planner component's options,
 // the world's walls and graph) and nothing is searched: the OctoMap and planning stages alone.
 // --octomap FILE: plan on that file (one an earlier run wrote) instead of building the OctoMap.
+#include <malloc.h>
 #include <sys/resource.h>
 
 #include <chrono>
@@ -217,6 +218,9 @@ int main(int argc, char** argv) {
     }
   }
 
+  // The build's freed tree back to the system: a robot maps in a process of its own, and here
+  // the components' threads allocate from other malloc arenas, which would not reuse it.
+  malloc_trim(0);
   const std::string o = objects_file.string();
   if (a.plan_only) {
     // The planner component's options (below) on the world's camera, walls and graph.
