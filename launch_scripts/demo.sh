@@ -3,6 +3,7 @@
 # world for its objects, room by room, and reports where each one is.
 #   launch_scripts/demo.sh [--world FILE] [--objects-file FILE] [--objects A,B] [--rooms 0,2]
 #                          [--planner P] [--split] [--launch FILE] [--resume RUN_DIR] [--record]
+#                          [--robots N]
 # The simulator renders the world; the search knows only the objects file (default: the one the
 # world names, else the world's own objects written by `lookout objects` into the run folder), so
 # --objects-file can give it
@@ -12,6 +13,10 @@
 # on the search of an earlier run folder (killed, say): what it found stays found, the views it
 # searched are not searched again. --record records every topic to search.mcap in the run folder
 # (`lookout record`; open it in Foxglove, or play it back with `lookout play`).
+# --robots N (2..4): N robots search together (launch_scripts/fleet.launch.yaml, docs/FLEET.md),
+# each in its own container, on three_rooms.yaml unless --world says (a generated building:
+# `lookout world generate --seed S --rooms 12 --out b.yaml`); `lookout search` asks the fleet and
+# reports as with one robot; each robot's log is robotK.log in the run folder. 1: one robot.
 set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 world="$root/launch_scripts/worlds/office_room.yaml"
@@ -22,9 +27,11 @@ planner=""
 launch="$root/launch_scripts/sim_search.launch.yaml"
 resume=""
 record=0
+robots=1
+world_given=0
 while [ $# -gt 0 ]; do
   case "$1" in
-    --world) world=$(realpath "$2"); shift 2 ;;
+    --world) world=$(realpath "$2"); world_given=1; shift 2 ;;
     --objects) objects=$2; shift 2 ;;
     --objects-file) objects_file=$(realpath "$2"); shift 2 ;;
     --rooms) rooms=$2; shift 2 ;;
@@ -33,10 +40,16 @@ while [ $# -gt 0 ]; do
     --launch) launch=$(realpath "$2"); shift 2 ;;
     --resume) resume=$(realpath "$2"); shift 2 ;;
     --record) record=1; shift ;;
-    -h|--help) sed -n 2,15p "$0"; exit 0 ;;
+    --robots) robots=$2; shift 2 ;;
+    -h|--help) sed -n 2,20p "$0"; exit 0 ;;
     *) echo "demo.sh: unknown argument $1" >&2; exit 2 ;;
   esac
 done
+case "$robots" in
+  1) ;;
+  2|3|4) [ "$world_given" = 1 ] || world="$root/launch_scripts/worlds/three_rooms.yaml" ;;
+  *) echo "demo.sh: --robots must be 1 to 4, got $robots" >&2; exit 2 ;;
+esac
 [ -f "$world" ] || { echo "demo.sh: no world file $world" >&2; exit 2; }
 [ -z "$objects_file" ] || [ -f "$objects_file" ] ||
   { echo "demo.sh: no objects file $objects_file" >&2; exit 2; }
@@ -82,6 +95,49 @@ if [ "$record" = 1 ]; then
     echo "demo: recording in $mcap (lookout play $mcap)"
   }
   trap stop_recorder EXIT
+fi
+if [ "$robots" -gt 1 ]; then
+  # One container per robot, each its own vision database (trained at once, not shared).
+  fleet=(--set "sim.world:=$world" --set "planner.objects_file:=$objects_file"
+         --set "vision.objects_file:=$objects_file" --set "search.objects_file:=$objects_file"
+         --set "coordinator.objects_file:=$objects_file")
+  [ -n "$planner" ] && fleet+=(--set "planner.planner:=$planner")
+  # Robots start apart: fleet.params.yaml's nodes on three_rooms, else spread over the world's
+  # room nodes (robot1 at the world's start).
+  if [ "$(basename "$world")" != three_rooms.yaml ]; then
+    mapfile -t nodes < <(grep -E '^ *- *\{id: *[0-9]+, *position' "$world" | grep -v 'door: *true' |
+                         sed -E 's/.*id: *([0-9]+).*/\1/')
+    fleet+=(--set "/robot1/sim.start_node:=-1")
+    for k in $(seq 2 "$robots"); do
+      fleet+=(--set "/robot$k/sim.start_node:=${nodes[$(((k - 1) * ${#nodes[@]} / robots))]}")
+    done
+  fi
+  pids=()
+  stop_fleet() { for p in "${pids[@]}"; do kill -INT "$p" 2> /dev/null || true; done; wait || true; }
+  trap stop_fleet EXIT
+  for k in $(seq 1 "$robots"); do
+    "$build_dir/components/lookout_container" "$root/launch_scripts/fleet.launch.yaml" \
+      --process "robot$k" "${fleet[@]}" \
+      --set "/robot$k/vision.database:=$build_dir/object_db/$db_name-robot$k" \
+      > "$run_dir/robot$k.log" 2>&1 &
+    pids+=($!)
+  done
+  # `lookout search` gives up after 30 s unanswered: ask once every coordinator is up (the last
+  # component each container makes, after vision has trained).
+  echo "demo: $robots robots starting (logs: $run_dir/robot1.log ...)"
+  until [ "$(grep -l 'in the fleet: reports every' "$run_dir"/robot*.log | wc -l)" -ge "$robots" ]; do
+    for p in "${pids[@]}"; do
+      kill -0 "$p" 2> /dev/null || { echo "demo: a robot's container ended, see its log" >&2; exit 1; }
+    done
+    sleep 1
+  done
+  echo "demo: asking the fleet with lookout search"
+  search_args=()
+  [ -n "$objects" ] && search_args+=(--objects "$objects")
+  [ -n "$rooms" ] && search_args+=(--rooms "$rooms")
+  "$build_dir/tools/lookout-search" "${search_args[@]}" 2>&1 | tee -a "$run_dir/search.log"
+  echo "demo: the fleet's search in $run_dir/search.log, each robot's in $run_dir/robotK.log"
+  exit 0
 fi
 "$build_dir/components/lookout_container" "$launch" "${sets[@]}" 2>&1 | tee -a "$run_dir/search.log"
 echo "demo: results in $run_dir/results.json, map in $run_dir/map.png"
