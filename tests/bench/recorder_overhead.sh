@@ -2,11 +2,12 @@
 # What recording a whole search costs the search: the office_room search in the simulator
 # (sim_search.launch.yaml, as demo.sh runs it) run RUNS times each without a recorder, with the
 # Recorder component in its container (every topic, zero-copy), and with `lookout record --all`
-# beside it as a process of its own (demo.sh --record), the three alternating so the machine's
-# load falls on each alike. One line per run: wall time of the container, the robot time and the
-# objects found (results.json), the container's CPU, the recorder's CPU (the component's thread,
-# from its log; the process's, from /usr/bin/time), the file's size and messages. Then the
-# medians. A first search, not counted, writes the object database.
+# beside it as a process of its own (demo.sh --record), the three alternating (each round
+# starting with the next) so the machine's load falls on each alike. One line per run: wall time
+# of the container, the robot time, the objects found, views, images and zooms (results.json),
+# the container's CPU, the recorder's CPU (the component's thread, from its log; the process's,
+# from /proc), the file's size and messages. Then the medians. A first search, not counted,
+# writes the object database.
 #   tests/bench/recorder_overhead.sh [RUNS]    (default 5)
 #   LOOKOUT_BUILD_DIR (default build), LOOKOUT_DOMAIN_ID (default 19), CYCLONEDDS_URI (loopback)
 set -euo pipefail
@@ -73,16 +74,22 @@ r = json.load(open(sys.argv[1]))
 user, system = map(float, open(sys.argv[6]).read().split()[-2:])
 print(f"{sys.argv[2]:<10} {sys.argv[3]:>3} {float(sys.argv[5]) - float(sys.argv[4]):8.2f}"
       f" {r['robot_time_s']:8.1f} {len(r['found']):5d} {user + system:8.2f} {sys.argv[7]:>8}"
-      f" {sys.argv[8]:>5} {sys.argv[9]:>6}")
+      f" {sys.argv[8]:>5} {sys.argv[9]:>6} {r['views_processed']:5d} {r['images_taken']:6d}"
+      f" {r['zooms']:5d}")
 EOF
 }
 
 echo "# $(date -u '+%Y-%m-%d %H:%M UTC'); $(uptime)"
 echo "# $(git -C "$root" rev-parse --short HEAD); build $build_dir"
 run plain 0 > /dev/null  # the object database
-echo "variant      n   wall_s  robot_s found  cont_cpu  rec_cpu    MB   msgs"
+echo "variant      n   wall_s  robot_s found  cont_cpu  rec_cpu    MB   msgs views images zooms"
+variants=(plain component process)
 for n in $(seq 1 "$runs"); do
-  for v in plain component process; do run "$v" "$n" | tee -a "$work/lines"; done
+  # Each round starts with the next variant, so none always runs after the same one.
+  for k in 0 1 2; do
+    v=${variants[$(((n - 1 + k) % 3))]}
+    run "$v" "$n" | tee -a "$work/lines"
+  done
 done
 echo "# medians; $(uptime)"
 python3 - "$work/lines" << 'EOF'
