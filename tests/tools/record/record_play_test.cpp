@@ -233,10 +233,10 @@ void write_expected(const std::string& path) {
       << "},\n"
       << "  \"status\": {\"sec\": " << st.header.stamp.sec
       << ", \"frame_id\": " << json_string(st.header.frame_id)
-      << ", \"request_id\": " << st.request_id
-      << ", \"state\": " << static_cast<int>(st.state) << ", \"room_id\": " << st.room_id
-      << ", \"node_id\": " << st.node_id << ", \"views_done\": " << st.views_done
-      << ", \"views_total\": " << st.views_total << ", \"objects_left\": [\"book\", \"cup\"]"
+      << ", \"request_id\": " << st.request_id << ", \"state\": " << static_cast<int>(st.state)
+      << ", \"room_id\": " << st.room_id << ", \"node_id\": " << st.node_id
+      << ", \"views_done\": " << st.views_done << ", \"views_total\": " << st.views_total
+      << ", \"objects_left\": [\"book\", \"cup\"]"
       << ", \"objects_found\": [\"mug\"], \"robot_time\": " << st.robot_time
       << ", \"message\": " << json_string(st.message) << "}\n}\n";
 }
