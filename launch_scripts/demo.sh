@@ -114,8 +114,8 @@ if [ "$robots" -gt 1 ]; then
   fi
   pids=()
   stop_fleet() { for p in "${pids[@]}"; do kill -INT "$p" 2> /dev/null || true; done; wait || true; }
-  # After the robots, the recorder (--record), so it writes its summary: the trap is one.
-  trap 'stop_fleet; if [ -n "$recorder" ]; then stop_recorder; fi' EXIT
+  # The recorder (--record) first, so it writes its summary (stop_fleet's wait waits for it too).
+  trap 'if [ -n "$recorder" ]; then stop_recorder; fi; stop_fleet' EXIT
   for k in $(seq 1 "$robots"); do
     "$build_dir/components/lookout_container" "$root/launch_scripts/fleet.launch.yaml" \
       --process "robot$k" "${fleet[@]}" \
