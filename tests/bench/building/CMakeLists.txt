@@ -7,6 +7,10 @@ target_link_libraries(bench_building PRIVATE
   "$<LINK_LIBRARY:WHOLE_ARCHIVE,lookout_sim_components>"
   "$<LINK_LIBRARY:WHOLE_ARCHIVE,lookout_search_components>")
 target_include_directories(bench_building PRIVATE ${PROJECT_SOURCE_DIR})
+# lookout_tool_problem links the search components plainly; CMake refuses one library linked both
+# plainly and whole, so here it is whole everywhere (the components must register themselves).
+set_property(TARGET bench_building PROPERTY LINK_LIBRARY_OVERRIDE_lookout_search_components
+                                            WHOLE_ARCHIVE)
 # A smoke run so the harness cannot rot: three rooms, the search must end done.
 lookout_dds_test_environment(env)
 add_test(NAME bench_building_smoke COMMAND bench_building --rooms 3 --objects 2
