@@ -104,6 +104,7 @@ class Observer {
       keep(room_requests[r], "/" + r + "/search/request", deep);
       keep(looks[r], "/" + r + "/vision/look", deep);
       keep(elsewhere[r], "/" + r + "/search/found_elsewhere", deep);
+      keep(own_found[r], "/" + r + "/search/found", all);
     }
     executor_.add_node(node_);
   }
@@ -122,6 +123,7 @@ class Observer {
   std::map<std::string, std::vector<Heard<lookout_msgs::msg::LookRequest>>> looks;
   std::map<std::string, std::vector<Heard<lookout_msgs::msg::ObjectFound>>> elsewhere;
   std::map<std::string, std::vector<Heard<lookout_msgs::msg::FleetReport>>> reports;
+  std::map<std::string, std::vector<Heard<lookout_msgs::msg::ObjectFound>>> own_found;
 
   // The rooms the leaders ever gave `robot`.
   std::set<int> given(const std::string& robot) const {
@@ -272,6 +274,25 @@ TEST_F(TwoRobots, AFoundObjectIsNeverSoughtAgainByTheOtherRobot) {
       }
     }
   }
+  // A robot's own find: two seconds later (a report, a forward) the other robot's looks never
+  // name it. Without the forward it goes on looking, and finds it again.
+  std::size_t finds = 0;
+  for (const auto& finder : kRobots) {
+    for (const auto& f : observer_->own_found.at(finder)) {
+      ++finds;
+      for (const auto& other : kRobots) {
+        if (other == finder) continue;
+        for (const auto& l : observer_->looks.at(other)) {
+          if (l.at < f.at + 2.0) continue;
+          const auto& o = l.msg.objects;
+          EXPECT_EQ(std::count(o.begin(), o.end(), f.msg.object), 0)
+              << other << " looked for '" << f.msg.object << "' " << l.at - f.at << " s after "
+              << finder << " found it";
+        }
+      }
+    }
+  }
+  EXPECT_GT(finds, 0u);
   // Nor does any robot search a room for an object the fleet already found (each generated
   // object is unique).
   for (const auto& f : observer_->fleet_found) {
