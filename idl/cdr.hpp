@@ -4,9 +4,10 @@
 //
 // Every read is bounds-checked against the buffer; a sample that ends early, claims a sequence
 // longer than what is left, a string without its terminating NUL, or a boolean that is neither 0
-// nor 1 is refused with a CdrError naming the type, the field and the byte offset. XCDR2 (whose
-// 8-byte alignment and delimiter headers differ) is not read here: cdr_encoding() tells the
-// caller, which takes Cyclone's own deserializer for it.
+// nor 1 is refused with a CdrError naming the type, the field and the byte offset. Any other
+// encoding (XCDR2, whose 8-byte alignment and delimiter headers differ, or a parameter list) is
+// refused too, naming it: no writer of this project or of ROS 2 writes one, and Cyclone 0.10.2's
+// own deserializer reads past a truncated XCDR2 sample (docs/RELIABILITY.md).
 #pragma once
 
 #include <array>
@@ -15,6 +16,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
+#include <iterator>
 #include <stdexcept>
 #include <string>
 #include <type_traits>
@@ -36,6 +38,26 @@ inline CdrEncoding cdr_encoding(const uint8_t* bytes, std::size_t size) {
   if (bytes[1] == 0x01) return CdrEncoding::kXcdr1LittleEndian;  // CDR_LE
   if (bytes[1] == 0x00) return CdrEncoding::kXcdr1BigEndian;     // CDR_BE
   return CdrEncoding::kOther;
+}
+// The encapsulation a sample's first two bytes name (XTypes 1.3, 7.6.3.1.2), as errors give it.
+inline std::string cdr_encoding_name(const uint8_t* bytes, std::size_t size) {
+  if (size < 2) return "no encapsulation (" + std::to_string(size) + " byte(s))";
+  static const char* const kNames[] = {"XCDR1 big-endian",
+                                       "XCDR1 little-endian",
+                                       "XCDR1 parameter list big-endian",
+                                       "XCDR1 parameter list little-endian",
+                                       nullptr,
+                                       nullptr,
+                                       "XCDR2 big-endian",
+                                       "XCDR2 little-endian",
+                                       "XCDR2 delimited big-endian",
+                                       "XCDR2 delimited little-endian",
+                                       "XCDR2 parameter list big-endian",
+                                       "XCDR2 parameter list little-endian"};
+  char id[8];
+  std::snprintf(id, sizeof(id), "%02x %02x", bytes[0], bytes[1]);
+  const char* name = bytes[0] == 0 && bytes[1] < std::size(kNames) ? kNames[bytes[1]] : nullptr;
+  return std::string(name ? name : "an unknown encapsulation") + " (" + id + ")";
 }
 
 class CdrReader {
@@ -133,10 +155,8 @@ class CdrReader {
       throw CdrError(std::string(type_) + ": " + std::to_string(size) +
                      " byte(s), fewer than the 4 of the CDR encapsulation header");
     }
-    char id[8];
-    std::snprintf(id, sizeof(id), "%02x %02x", bytes[0], bytes[1]);
-    throw CdrError(std::string(type_) + ": encapsulation " + id +
-                   " is not XCDR1 (00 00 big-endian or 00 01 little-endian)");
+    throw CdrError(std::string(type_) + ": encapsulation " + cdr_encoding_name(bytes, size) +
+                   " is not XCDR1 (00 00 big-endian or 00 01 little-endian), the only one read");
   }
   template <class T>
   static T byteswap_value(T v) {

@@ -6,11 +6,12 @@
 // Size limit: a sample from outside is taken serialized (dds_takecdr) and refused by its CDR size
 // (SubscriptionOptions::max_sample_bytes) before it is deserialized, so an oversized one costs
 // nothing more. An accepted one is read from Cyclone's buffer straight into the C++ message
-// (idl/cdr.hpp), with no C sample in between. What it still costs is Cyclone's own reassembled copy
-// of it (the serdata, made on receipt, before any reader sees it); only the domain-wide
-// Internal/MaxSampleSize of the Cyclone configuration refuses samples before that, at their first
-// fragment (config/cyclonedds_loopback.xml sets it). Samples published in this process are
-// delivered as the publisher's buffer: nothing is allocated for them, no limit applies.
+// (idl/cdr.hpp), with no C sample in between; one that is not XCDR1 is dropped as invalid. What it
+// still costs is Cyclone's own reassembled copy of it (the serdata, made on receipt, before any
+// reader sees it); only the domain-wide Internal/MaxSampleSize of the Cyclone configuration refuses
+// samples before that, at their first fragment (config/cyclonedds_loopback.xml sets it). Samples
+// published in this process are delivered as the publisher's buffer: nothing is allocated for them,
+// no limit applies.
 #pragma once
 
 #include <dds/ddsi/ddsi_serdata.h>
@@ -34,6 +35,26 @@
 #include "idl/validation.hpp"
 
 namespace lookout::runtime {
+
+// A received sample (`size` bytes of CDR, as ddsi_serdata_size gives) read from Cyclone's buffer
+// straight into the message, one copy of an image's data. Only XCDR1 is read (what ROS 2 and this
+// project write); any other encoding is refused, naming it, never handed to Cyclone's own
+// deserializer, which reads past a truncated XCDR2 sample (docs/RELIABILITY.md). Returns what is
+// wrong, or nothing.
+template <class T>
+std::string read_serdata(ddsi_serdata* sd, std::size_t size, T& m) {
+  ddsrt_iovec_t ref{};
+  ddsi_serdata* held = ddsi_serdata_to_ser_ref(sd, 0, size, &ref);
+  if (held == nullptr) return "its CDR could not be read";
+  std::string problem;
+  try {
+    idl::read_cdr(static_cast<const uint8_t*>(ref.iov_base), ref.iov_len, m);
+  } catch (const idl::CdrError& e) {
+    problem = e.what();
+  }
+  ddsi_serdata_to_ser_unref(held, &ref);
+  return problem;
+}
 
 struct SubscriptionOptions {
   // Samples from other processes larger than this, serialized (CDR bytes), are refused before they
@@ -187,43 +208,12 @@ class Subscription : public Executable, public IntraProcessSink {
         s->topic, s->qos.describe(), offered, st.total_count);
   }
 
-  // Frees what Cyclone allocated in a deserialized C sample (sequence buffers, strings).
-  struct CSample {
-    typename TS::CType c{};
-    ~CSample() { dds_sample_free(&c, TS::descriptor(), DDS_FREE_CONTENTS); }
-  };
   struct SerdataRef {
     ddsi_serdata* d = nullptr;
     ~SerdataRef() {
       if (d) ddsi_serdata_unref(d);
     }
   };
-
-  // XCDR1 (what ROS 2 and this project write) straight from Cyclone's buffer into the message,
-  // one copy of an image's data; anything else through Cyclone's deserializer and the C sample.
-  // Returns what is wrong, or nothing.
-  static std::string deserialize(ddsi_serdata* sd, std::size_t size, T& m) {
-    ddsrt_iovec_t ref{};
-    ddsi_serdata* held = ddsi_serdata_to_ser_ref(sd, 0, size, &ref);
-    if (held == nullptr) return "its CDR could not be read";
-    const auto* bytes = static_cast<const uint8_t*>(ref.iov_base);
-    const std::size_t got = ref.iov_len;
-    std::string problem;
-    if (idl::cdr_encoding(bytes, got) != idl::CdrEncoding::kOther) {
-      try {
-        idl::read_cdr(bytes, got, m);
-      } catch (const idl::CdrError& e) {
-        problem = e.what();
-      }
-      ddsi_serdata_to_ser_unref(held, &ref);
-      return problem;
-    }
-    ddsi_serdata_to_ser_unref(held, &ref);
-    CSample c;
-    if (!ddsi_serdata_to_sample(sd, &c.c, nullptr, nullptr)) return "it could not be deserialized";
-    TS::from_c(c.c, m);
-    return problem;
-  }
 
   void take_remote() {
     SerdataRef sd;
@@ -242,7 +232,7 @@ class Subscription : public Executable, public IntraProcessSink {
       return;
     }
     auto m = std::make_unique<T>();
-    std::string problem = deserialize(sd.d, size, *m);
+    std::string problem = read_serdata(sd.d, size, *m);
     if (problem.empty()) problem = idl::validate(*m);
     if (!problem.empty()) {
       rejected_.fetch_add(1);

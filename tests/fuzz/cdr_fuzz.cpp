@@ -1,6 +1,8 @@
 // Raw CDR bytes as they arrive from the network, through Cyclone DDS's deserializer (its
 // normalization of the payload, then the read into the C sample) into a message type, then the
-// project's conversion and validation (what a subscription does before its callback).
+// project's conversion and validation. Subscriptions no longer read through Cyclone's deserializer
+// (they read XCDR1 only, with idl/cdr.hpp, which cdr_reader fuzzes); the normalization here still
+// runs on every sample Cyclone receives, and tools that take C samples still use the rest.
 //
 // $LOOKOUT_FUZZ_TYPE names the type ("sensor_msgs/msg/CameraInfo"); unset, the input's first
 // byte picks one of all the project's types. With $LOOKOUT_FUZZ_VIA_READER=1 the sample goes
@@ -125,7 +127,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   // XCDR2 (encapsulation 00 06..00 0b) is left out: Cyclone 0.10.2 reads past a truncated 8-byte
   // value of it (docs/RELIABILITY.md, pinned by Cdr.CycloneXcdr2TruncatedEightByteValuesPass-
   // ItsBoundsCheck), and fuzzing it finds only that known defect again (2026-12-21: a
-  // PoseWithCovariance, a 344-byte read past the payload in dds_stream_read_sample).
+  // PoseWithCovariance, a 344-byte read past the payload in dds_stream_read_sample). This target
+  // calls Cyclone's deserializer itself, so the subscriptions' refusal of XCDR2 does not apply.
   if (size >= 2 && data[0] == 0 && data[1] >= 0x06 && data[1] <= 0x0b) return 0;
   std::vector<unsigned char> bytes(data, data + size);
   ddsrt_iovec_t iov;

@@ -3,7 +3,8 @@
 // past a buffer once in 20,000 runs of the same input. Confirmed, and it is Cyclone's (0.10.2,
 // Debian 12): docs/RELIABILITY.md has the report. The read past is deterministic once the
 // payload ends at a guard page; through ASan it shows only when the read leaves mapped memory,
-// because Debian's libddsc is not instrumented.
+// because Debian's libddsc is not instrumented. The project's subscriptions read only XCDR1
+// (runtime::read_serdata), so whatever Cyclone's deserializer makes of XCDR2 never reaches them.
 #include <dds/dds.h>
 #include <dds/ddsi/ddsi_cdrstream.h>
 #include <dds/ddsi/ddsi_serdata.h>
@@ -13,15 +14,25 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <spdlog/sinks/ostream_sink.h>
+
 #include <bit>
+#include <chrono>
 #include <cstdint>
+#include <cstdlib>
 #include <cstring>
 #include <optional>
+#include <sstream>
 #include <string>
+#include <thread>
 #include <vector>
 
+#include "components/runtime/executor.hpp"
+#include "components/runtime/subscription.hpp"
 #include "idl/validation.hpp"
 #include "msg/all_types.hpp"
+#include "tests/integration/child_process.hpp"
+#include "tests/runtime/test_nodes.hpp"
 
 namespace {
 
@@ -102,11 +113,14 @@ std::vector<uint8_t> camera_info_bytes(Encoding e) {
   return w.bytes();
 }
 
-std::vector<uint8_t> pose_stamped_bytes(Encoding e) {
+std::vector<uint8_t> pose_stamped_bytes(Encoding e, const std::string& frame) {
   CdrWriter w(e);
-  w.header(7, 8, "map");
+  w.header(7, 8, frame);
   for (double v : {1.5, -2.5, 0.25, 0.0, 0.0, 0.6, 0.8}) w.f64(v);
   return w.bytes();
+}
+std::vector<uint8_t> pose_stamped_bytes(Encoding e) {
+  return pose_stamped_bytes(e, "map");
 }
 
 // A participant with a writer and a reader of T, and the sertype Cyclone deserializes T with.
@@ -144,8 +158,11 @@ class CdrPath {
   }
   ~CdrPath() { dds_delete(participant_); }
 
-  // The sample Cyclone reads from `bytes`, when it accepts them; through the reader or not.
+  // The sample read from `bytes`, when it is accepted: straight through Cyclone's deserializer
+  // (ddsi_serdata_to_sample), or through a real writer and reader and what a subscription reads
+  // with (dds_writecdr, dds_takecdr, runtime::read_serdata). problem() says why not, if known.
   std::optional<T> read(const std::vector<uint8_t>& bytes, bool via_reader) {
+    problem_.clear();
     if (sertype_ == nullptr) {
       ADD_FAILURE() << "no sertype";
       return std::nullopt;
@@ -155,32 +172,103 @@ class CdrPath {
     iov.iov_base = copy.data();
     iov.iov_len = static_cast<ddsrt_iov_len_t>(copy.size());
     ddsi_serdata* sd = ddsi_serdata_from_ser_iov(sertype_, SDK_DATA, 1, &iov, copy.size());
-    if (sd == nullptr) return std::nullopt;
-    typename TS::CType c{};
-    bool have = false;
-    if (via_reader) {
-      EXPECT_EQ(dds_writecdr(writer_, sd), 0);
-      void* samples[1] = {&c};
-      dds_sample_info_t info;
-      have = dds_take(reader_, samples, &info, 1, 1) == 1 && info.valid_data;
-    } else {
-      have = ddsi_serdata_to_sample(sd, &c, nullptr, nullptr);
-      ddsi_serdata_unref(sd);
+    if (sd == nullptr) {
+      problem_ = "refused by Cyclone";
+      return std::nullopt;
     }
     std::optional<T> out;
-    if (have) {
+    if (via_reader) {
+      EXPECT_EQ(dds_writecdr(writer_, sd), 0);
+      ddsi_serdata* taken = nullptr;
+      dds_sample_info_t info;
+      if (dds_takecdr(reader_, &taken, 1, &info, 0) == 1 && info.valid_data) {
+        T m;
+        problem_ = lookout::runtime::read_serdata(taken, ddsi_serdata_size(taken), m);
+        if (problem_.empty()) out = m;
+      }
+      if (taken != nullptr) ddsi_serdata_unref(taken);
+      return out;
+    }
+    typename TS::CType c{};
+    if (ddsi_serdata_to_sample(sd, &c, nullptr, nullptr)) {
       T m;
       TS::from_c(c, m);
       out = m;
     }
+    ddsi_serdata_unref(sd);
     dds_sample_free(&c, TS::descriptor(), DDS_FREE_CONTENTS);
     return out;
   }
+  const std::string& problem() const { return problem_; }
 
  private:
   dds_entity_t participant_ = 0, writer_ = 0, reader_ = 0;
   const ddsi_sertype* sertype_ = nullptr;
+  std::string problem_;
 };
+
+// The other process of Cdr.SubscriptionRefusesXcdr2FromAnotherProcess: this test binary run
+// again with $LOOKOUT_CDR_TEST_WRITER naming a topic writes raw PoseStamped samples there until it
+// is killed: whole XCDR2 of both byte orders and a native XCDR2 one cut 2 bytes short (which
+// Cyclone's receive path accepts as whole, its defect), all framed "map", then a whole XCDR1 one
+// framed "xcdr1". It runs before any test does (a global test environment), then exits.
+constexpr const char* kWriterVariable = "LOOKOUT_CDR_TEST_WRITER";
+
+[[noreturn]] void write_encodings_until_killed(const std::string& topic) {
+  using Pose = geometry_msgs::msg::PoseStamped;
+  using TS = TypeSupport<Pose>;
+  auto context = lookout::runtime::Context::create();
+  const dds_entity_t participant = context->participant();
+  const dds_entity_t t = context->topic(lookout::runtime::dds_topic_name(topic), TS::descriptor());
+  dds_qos_t* qos = dds_create_qos();
+  dds_qset_reliability(qos, DDS_RELIABILITY_RELIABLE, DDS_SECS(1));
+  const dds_entity_t writer = dds_create_writer(participant, t, qos, nullptr);
+  const dds_entity_t reader = dds_create_reader(participant, t, qos, nullptr);
+  dds_delete_qos(qos);
+  // The sertype Cyclone serializes with: that of a sample written and taken once (framed "",
+  // which the test ignores).
+  Pose empty;
+  BorrowArena arena;
+  typename TS::CType c{};
+  TS::to_c(empty, c, arena);
+  ddsi_serdata* sd = nullptr;
+  dds_sample_info_t info;
+  if (writer < 0 || reader < 0 || dds_write(writer, &c) < 0 ||
+      dds_takecdr(reader, &sd, 1, &info, 0) != 1) {
+    std::fprintf(stderr, "cdr_test writer: no DDS writer or sertype on %s\n", topic.c_str());
+    std::_Exit(2);
+  }
+  const ddsi_sertype* sertype = sd->type;
+  ddsi_serdata_unref(sd);
+  std::vector<std::vector<uint8_t>> samples = {pose_stamped_bytes({false, 2}),
+                                               pose_stamped_bytes({true, 2}),
+                                               pose_stamped_bytes({false, 2})};
+  samples.back().resize(samples.back().size() - 2);
+  samples.push_back(pose_stamped_bytes({false, 1}, "xcdr1"));
+  for (;;) {
+    for (auto& bytes : samples) {
+      ddsrt_iovec_t iov;
+      iov.iov_base = bytes.data();
+      iov.iov_len = static_cast<ddsrt_iov_len_t>(bytes.size());
+      ddsi_serdata* d = ddsi_serdata_from_ser_iov(sertype, SDK_DATA, 1, &iov, bytes.size());
+      if (d == nullptr || dds_writecdr(writer, d) < 0) {
+        std::fprintf(stderr, "cdr_test writer: a sample of %zu bytes was not written\n",
+                     bytes.size());
+        std::_Exit(3);
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+  }
+}
+
+class WriterProcess : public ::testing::Environment {
+ public:
+  void SetUp() override {
+    if (const char* topic = std::getenv(kWriterVariable)) write_encodings_until_killed(topic);
+  }
+};
+[[maybe_unused]] ::testing::Environment* const kWriterProcess =
+    ::testing::AddGlobalTestEnvironment(new WriterProcess);
 
 // What dds_stream_normalize_data (the check and byte swap of every received payload) does with
 // the first `n` payload bytes placed right before an unmapped page, in a child process.
@@ -240,8 +328,9 @@ Truncations truncations(const std::vector<uint8_t>& sample, Encoding e,
   return t;
 }
 
-// Whole samples of every encoding read back right, many times over, straight from the bytes and
-// through a real writer and reader.
+// Whole samples of every encoding read back right, many times over, straight from the bytes
+// through Cyclone's deserializer; through a real writer and reader, as a subscription reads them,
+// XCDR1 reads back right and XCDR2 is refused, naming its encoding.
 template <class T, class Check>
 void reads_back(std::vector<uint8_t> (*bytes_of)(Encoding), Check check) {
   CdrPath<T> path;
@@ -250,7 +339,16 @@ void reads_back(std::vector<uint8_t> (*bytes_of)(Encoding), Check check) {
     for (bool via_reader : {false, true}) {
       for (int run = 0; run < 2000; ++run) {
         const auto m = path.read(bytes, via_reader);
-        ASSERT_TRUE(m.has_value()) << e.name() << ", run " << run;
+        if (via_reader && e.xcdr == 2) {
+          ASSERT_FALSE(m.has_value()) << e.name() << ", run " << run;
+          // Cyclone swaps a payload to this machine's byte order on receipt, header included.
+          ASSERT_NE(path.problem().find("encapsulation XCDR2 little-endian (00 07)"),
+                    std::string::npos)
+              << path.problem();
+          ASSERT_NE(path.problem().find("is not XCDR1"), std::string::npos) << path.problem();
+          continue;
+        }
+        ASSERT_TRUE(m.has_value()) << e.name() << ", run " << run << ": " << path.problem();
         check(*m);
         EXPECT_EQ(validate(*m), "");
       }
@@ -298,6 +396,49 @@ TEST(Cdr, TruncatedXcdr1IsRefusedWithinTheBuffer) {
       EXPECT_FALSE(path.read(cut, true).has_value()) << e.name() << ", " << n << " bytes";
     }
   }
+}
+
+// A subscription refuses samples that are not XCDR1 from another process, whole or truncated,
+// as invalid, with the same rate-limited warning (naming the type, the topic and the encoding),
+// and still gets the XCDR1 samples between them. Before the refusal, the whole XCDR2 samples read
+// back through Cyclone's deserializer and reached the callback (and the truncated one read past
+// its end there).
+TEST(Cdr, SubscriptionRefusesXcdr2FromAnotherProcess) {
+  using Pose = geometry_msgs::msg::PoseStamped;
+  auto context = lookout::runtime::Context::create();
+  auto node = lookout::testing::make_node(context, "cdr_reader");
+  std::ostringstream log;
+  node->logger_ptr()->sinks().push_back(std::make_shared<spdlog::sinks::ostream_sink_mt>(log));
+  int xcdr1 = 0, xcdr2 = 0;
+  const std::string topic = "/cdr_test/encodings";
+  auto sub = node->create_subscription<Pose>(topic, "default", [&](const Pose& m) {
+    if (m.header.frame_id == "xcdr1") ++xcdr1;
+    if (m.header.frame_id == "map") ++xcdr2;
+  });
+  ::setenv(kWriterVariable, topic.c_str(), 1);
+  lookout::testing::ChildProcess writer({std::filesystem::read_symlink("/proc/self/exe").string()});
+  ::unsetenv(kWriterVariable);
+  lookout::runtime::Executor ex(context);
+  ex.add_node(node);
+  const auto start = std::chrono::steady_clock::now();
+  EXPECT_TRUE(ex.spin_until([&] { return xcdr1 >= 5 && sub->rejected_count() >= 15; },
+                            std::chrono::seconds(30)))
+      << writer.err() << "XCDR1 received " << xcdr1 << ", refused " << sub->rejected_count();
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  writer.signal(SIGKILL);
+  EXPECT_EQ(xcdr2, 0);
+  EXPECT_GE(xcdr1, 5);
+  node->logger_ptr()->flush();
+  const std::string text = log.str();
+  EXPECT_NE(text.find("dropped an invalid geometry_msgs/msg/PoseStamped sample on "
+                      "'/cdr_test/encodings': geometry_msgs/msg/PoseStamped: encapsulation XCDR2 "),
+            std::string::npos)
+      << text;
+  EXPECT_NE(text.find("is not XCDR1 (00 00 big-endian or 00 01 little-endian)"), std::string::npos)
+      << text;
+  const std::size_t warnings = lookout::testing::occurrences(text, "dropped an invalid");
+  EXPECT_LE(warnings, 2u + static_cast<std::size_t>(seconds)) << "one a second at most: " << text;
 }
 
 // Cyclone 0.10.2's defect, pinned so that the report in docs/RELIABILITY.md stays true: in XCDR2,
