@@ -1,12 +1,17 @@
 #include "planning/octomap_planner.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <chrono>
 #include <cmath>
+#include <condition_variable>
+#include <exception>
 #include <fstream>
 #include <map>
+#include <mutex>
 #include <set>
 #include <sstream>
+#include <thread>
 #include <tuple>
 
 namespace lookout::planning {
@@ -476,7 +481,7 @@ class OctoMapSight final : public RoomSight {
         if (dist == 0.0 || dist > max_reach) continue;
         const double tilt = clamp_tilt(elevation(cam, t), s_.options);
         if (!in_camera_view(cam, sg.bearing, tilt, t, s_.options)) continue;
-        ++s_.out.rays_cast;
+        ++rays_;
         const octomap::OcTreeKey& target_voxel = locations[members_[b]].support;
         if (!voxels) {
           sg.visible = ray_visible(s_.tree, cam, t, target_voxel, unknown_blocks);
@@ -494,12 +499,41 @@ class OctoMapSight final : public RoomSight {
         });
       }
     }
-    s_.out.ray_seconds +=
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - rt0).count();
+    ray_seconds_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - rt0).count();
+    // What does not depend on the cell, once per (node, location): the pan directions whose
+    // field of view holds its bearing, and per object whether it can be seen there at all (a
+    // free ray, a distance the object admits, a tilt the head reaches). The cells' tests only
+    // count them (they asked the same per cell, object and direction: most of the plan).
+    const std::size_t n_obj = s_.objects.size();
+    const int n_dir = s_.options.pan_directions;
+    const double half_fov = s_.options.horizontal_fov / 2.0 + 1e-12;
+    if (n_dir <= 64) dirs_.assign(room.nodes.size() * members_.size(), 0);
+    passes_.assign(room.nodes.size() * members_.size() * n_obj, 0);
+    for (std::size_t a = 0; a < room.nodes.size(); ++a) {
+      for (std::size_t b = 0; b < members_.size(); ++b) {
+        const Sight& sg = sight_[a][b];
+        if (!sg.visible) continue;
+        const std::size_t ab = a * members_.size() + b;
+        if (!dirs_.empty())
+          for (int dir = 0; dir < n_dir; ++dir)
+            if (std::abs(wrap_angle(sg.bearing - pans_[static_cast<std::size_t>(dir)])) <= half_fov)
+              dirs_[ab] |= std::uint64_t{1} << dir;
+        for (std::size_t o = 0; o < n_obj; ++o) {
+          // Only a location with room for the object is ever asked about.
+          if (locations[members_[b]].clearance + 1e-9 < s_.objects[o].height) continue;
+          const ObjectConstraints& oc = s_.out.constraints[o];
+          if (!oc.admits(sg.distance)) continue;
+          if (s_.options.tilt_at_final_zoom &&
+              !oc.tilt_reachable(std::atan2(sg.rise + s_.objects[o].height / 2.0, sg.horizontal),
+                                 sg.distance, s_.options))
+            continue;
+          passes_[ab * n_obj + o] = 1;
+        }
+      }
+    }
 
     std::vector<LocationCell> cells =
         group_locations(locations, members_, room.id, s_.octomap_options);
-    const std::size_t n_obj = s_.objects.size();
     if (s_.octomap_options.split_unseen_cells) {
       // Cells that no single candidate view sees whole are split into their locations, so what
       // can be seen of them is still planned for.
@@ -526,8 +560,17 @@ class OctoMapSight final : public RoomSight {
     elig_.resize(cells.size());
     for (std::size_t c = 0; c < cells.size(); ++c)
       for (std::size_t o = 0; o < n_obj; ++o) elig_[c].push_back(eligible(cells[c], o));
-    cell_base_ = s_.out.cells.size();
-    for (LocationCell& c : cells) s_.out.cells.push_back(std::move(c));
+    cells_ = std::move(cells);
+  }
+
+  // The room's cells into the plan's, numbered after those of the rooms placed before it. A
+  // sight can be made in any thread; rooms are placed in the order they are planned.
+  void place(OctoMapPlan& out) {
+    cell_base_ = out.cells.size();
+    for (LocationCell& c : cells_) out.cells.push_back(std::move(c));
+    cells_.clear();
+    out.rays_cast += rays_;
+    out.ray_seconds += ray_seconds_;
   }
 
   std::size_t cells() const override { return elig_.size(); }
@@ -646,19 +689,20 @@ class OctoMapSight final : public RoomSight {
   bool directions_seen(std::size_t a, const std::vector<std::size_t>& e, std::size_t o,
                        Found&& found) const {
     if (e.empty()) return false;
-    const ObjectConstraints& oc = s_.out.constraints[o];
     const PlannerOptions& opt = s_.options;
     const int n_dir = opt.pan_directions;
     const double half_fov = opt.horizontal_fov / 2.0 + 1e-12;
+    const std::size_t n_obj = s_.objects.size();
     thread_local std::vector<std::size_t> ok;
     ok.assign(static_cast<std::size_t>(n_dir), 0);
     for (std::size_t b : e) {
-      const Sight& sg = sight_[a][b];
-      if (!sg.visible || !oc.admits(sg.distance)) continue;
-      if (opt.tilt_at_final_zoom &&
-          !oc.tilt_reachable(std::atan2(sg.rise + s_.objects[o].height / 2.0, sg.horizontal),
-                             sg.distance, opt))
+      const std::size_t ab = a * members_.size() + b;
+      if (!passes_[ab * n_obj + o]) continue;
+      if (!dirs_.empty()) {
+        for (std::uint64_t m = dirs_[ab]; m != 0; m &= m - 1) ++ok[std::countr_zero(m)];
         continue;
+      }
+      const Sight& sg = sight_[a][b];
       for (int dir = 0; dir < n_dir; ++dir)
         if (std::abs(wrap_angle(sg.bearing - pans_[static_cast<std::size_t>(dir)])) <= half_fov)
           ++ok[static_cast<std::size_t>(dir)];
@@ -674,9 +718,94 @@ class OctoMapSight final : public RoomSight {
   std::vector<std::size_t> local_;  // GraphIndex position -> index into room.nodes
   std::vector<double> pans_;        // candidate_pan of each direction
   std::vector<std::vector<Sight>> sight_;
+  // Per (node, member): the directions holding its bearing (bit per direction, when at most 64);
+  // per (node, member, object): whether the object can be seen there at all.
+  std::vector<std::uint64_t> dirs_;
+  std::vector<unsigned char> passes_;
   std::vector<std::vector<std::vector<std::size_t>>> elig_;  // per room cell and object
+  std::vector<LocationCell> cells_;                          // until placed
   std::size_t cell_base_ = 0;
+  std::size_t rays_ = 0;
+  double ray_seconds_ = 0.0;
   double area_ = 0.0;
+};
+
+// Rooms' sights made ahead in worker threads (a room's rays and tests read only the map and the
+// scene) and handed out in the order the planning core asks for them; at most `window` wait,
+// which bounds the memory. A room not among `rooms`, or asked out of their order, is made by the
+// caller.
+class SightsAhead {
+ public:
+  SightsAhead(OctoMapScene& scene, std::vector<const Room*> rooms, unsigned threads)
+      : scene_(scene), rooms_(std::move(rooms)), slots_(rooms_.size()), window_(threads + 1) {
+    for (unsigned t = 0; t < threads; ++t) workers_.emplace_back([this] { work(); });
+  }
+  ~SightsAhead() {
+    {
+      std::lock_guard lock(mutex_);
+      stop_ = true;
+    }
+    taken_one_.notify_all();
+    for (auto& w : workers_) w.join();
+  }
+  SightsAhead(const SightsAhead&) = delete;
+  SightsAhead& operator=(const SightsAhead&) = delete;
+
+  std::unique_ptr<OctoMapSight> take(const Room& room) {
+    if (taken_ >= rooms_.size() || rooms_[taken_]->id != room.id)
+      return std::make_unique<OctoMapSight>(scene_, room);
+    Slot slot;
+    {
+      std::unique_lock lock(mutex_);
+      made_one_.wait(lock, [&] { return slots_[taken_].ready; });
+      slot = std::move(slots_[taken_]);
+      ++taken_;
+    }
+    taken_one_.notify_all();
+    if (slot.error) std::rethrow_exception(slot.error);
+    return std::move(slot.sight);
+  }
+
+ private:
+  struct Slot {
+    std::unique_ptr<OctoMapSight> sight;
+    std::exception_ptr error;
+    bool ready = false;
+  };
+  void work() {
+    for (;;) {
+      std::size_t k = 0;
+      {
+        std::unique_lock lock(mutex_);
+        taken_one_.wait(
+            lock, [&] { return stop_ || next_ >= rooms_.size() || next_ < taken_ + window_; });
+        if (stop_ || next_ >= rooms_.size()) return;
+        k = next_++;
+      }
+      Slot slot;
+      try {
+        slot.sight = std::make_unique<OctoMapSight>(scene_, *rooms_[k]);
+      } catch (...) {
+        slot.error = std::current_exception();
+      }
+      slot.ready = true;
+      {
+        std::lock_guard lock(mutex_);
+        slots_[k] = std::move(slot);
+      }
+      made_one_.notify_all();
+    }
+  }
+
+  OctoMapScene& scene_;
+  const std::vector<const Room*> rooms_;
+  std::vector<Slot> slots_;
+  const std::size_t window_;
+  std::mutex mutex_;
+  std::condition_variable made_one_, taken_one_;
+  std::size_t next_ = 0, taken_ = 0;  // taken_: read by take() alone without the mutex
+  bool stop_ = false;
+  std::vector<std::thread> workers_;
 };
 
 }  // namespace
@@ -711,9 +840,26 @@ OctoMapPlan plan_views_octomap(const PlanningProblem& problem, const octomap::Oc
     const int room = room_of_point(setup.graph, out.rooms, out.locations[k].top.head<2>());
     scene.locations[static_cast<std::size_t>(room)].push_back(k);
   }
-  // The grid planner's loop, cover and execution order, with 3D visibility.
+  // The grid planner's loop, cover and execution order, with 3D visibility. The sights of the
+  // rooms the loop plans first (those to search, not finished) are made ahead in threads while
+  // it covers the rooms before them: the same plan as in one thread, the cells placed in order.
+  const unsigned threads = octomap_options.threads > 0
+                               ? octomap_options.threads
+                               : std::max(1u, std::thread::hardware_concurrency());
+  std::optional<SightsAhead> ahead;
+  if (threads > 1) {
+    std::vector<const Room*> rooms;
+    for (const Room& room : setup.rooms.rooms) {
+      const auto r = static_cast<std::size_t>(room.id);
+      if (setup.searched[r] && !setup.finished[r]) rooms.push_back(&room);
+    }
+    ahead.emplace(scene, std::move(rooms), threads);
+  }
   out.plan = plan_rooms(setup, problem.objects, options, solver, [&](const Room& room) {
-    return std::make_unique<OctoMapSight>(scene, room);
+    std::unique_ptr<OctoMapSight> sight =
+        ahead ? ahead->take(room) : std::make_unique<OctoMapSight>(scene, room);
+    sight->place(out);
+    return sight;
   });
   for (const LocationCell& c : out.cells) out.plan.cell_locations.push_back(c.locations);
   return out;

@@ -45,6 +45,9 @@ struct OctoMapPlannerOptions {
   bool split_unseen_cells = true;
   // Unknown voxels block rays (pessimistic); by default they neither block nor support.
   bool unknown_blocks = false;
+  // Threads that make rooms' sights (their rays and visibility tests) ahead of the room being
+  // covered; the same plan for any count. 0: one per core; 1: each room in the caller's thread.
+  unsigned threads = 0;
 
   // Throws std::invalid_argument naming the first bad key and its allowed range.
   void validate() const;

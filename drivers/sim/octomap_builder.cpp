@@ -3,9 +3,13 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <condition_variable>
+#include <exception>
 #include <limits>
+#include <mutex>
 #include <numbers>
 #include <stdexcept>
+#include <thread>
 #include <unordered_map>
 #include <vector>
 
@@ -32,24 +36,39 @@ std::optional<double> ray_box(const Eigen::Vector3d& o, const Eigen::Vector3d& d
   return t0 > 0.0 ? t0 : 0.0;
 }
 
-// One sweep into the tree as insertPointCloud(scan, origin, -1, lazy, discretize) puts it: each
+// What one sweep changes in the tree, in the order insertPointCloud(scan, origin, -1, lazy,
+// discretize) changes it: a miss for each free voxel, then a hit for each hit voxel.
+struct SweepVoxels {
+  std::vector<octomap::OcTreeKey> free, hits;
+  std::size_t points = 0;
+};
+
+void apply(octomap::OcTree& tree, const SweepVoxels& v) {
+  for (const octomap::OcTreeKey& f : v.free) tree.updateNode(f, false, true);
+  for (const octomap::OcTreeKey& h : v.hits) tree.updateNode(h, true, true);
+}
+
+// One sweep's voxels as insertPointCloud(scan, origin, -1, lazy, discretize) finds them: each
 // hit's voxel once, the ray from the origin to that voxel's centre free, a voxel both hit and
-// passed through occupied; each free voxel then gets one miss and each hit voxel one hit. The same
-// sets and so the same tree, but kept in a flat array over the sweep's box of keys instead of
-// OctoMap's hash sets (which took about half of a building's OctoMap).
-class SweepUpdate {
+// passed through occupied. The same sets and so the same tree, but kept in a flat array over the
+// sweep's box of keys instead of OctoMap's hash sets (which took about half of a building's
+// OctoMap). `keys` only does the key arithmetic (its nodes are never read), so sweeps can be
+// found in threads while another one updates the tree.
+class SweepFinder {
  public:
-  void insert(octomap::OcTree& tree, const octomap::Pointcloud& scan,
-              const octomap::point3d& origin) {
-    hits_.clear();
+  void find(const octomap::OcTree& keys, const octomap::Pointcloud& scan,
+            const octomap::point3d& origin, SweepVoxels& out) {
+    out.free.clear();
+    out.hits.clear();
+    out.points = scan.size();
     free_.clear();
     outside_free_.clear();
     outside_hit_.clear();
     if (scan.size() == 0) return;
     // The box: every ray runs between the origin's voxel and its end's.
-    octomap::OcTreeKey lo = tree.coordToKey(origin), hi = lo;
+    octomap::OcTreeKey lo = keys.coordToKey(origin), hi = lo;
     for (std::size_t i = 0; i < scan.size(); ++i) {
-      const octomap::OcTreeKey k = tree.coordToKey(scan[i]);
+      const octomap::OcTreeKey k = keys.coordToKey(scan[i]);
       for (int a = 0; a < 3; ++a) {
         lo[a] = std::min(lo[a], k[a]);
         hi[a] = std::max(hi[a], k[a]);
@@ -59,12 +78,12 @@ class SweepUpdate {
     for (int a = 0; a < 3; ++a) n_[a] = static_cast<std::size_t>(hi[a] - lo[a]) + 1;
     state_.assign(n_[0] * n_[1] * n_[2], kNone);
     for (std::size_t i = 0; i < scan.size(); ++i) {
-      const octomap::OcTreeKey k = tree.coordToKey(scan[i]);
+      const octomap::OcTreeKey k = keys.coordToKey(scan[i]);
       auto& st = state_[index(k)];  // k is inside the box: it made the box
       if (st & kEnd) continue;
       st |= kEnd;
-      const octomap::point3d centre = tree.keyToCoord(k);
-      if (tree.computeRayKeys(origin, centre, ray_)) {
+      const octomap::point3d centre = keys.keyToCoord(k);
+      if (keys.computeRayKeys(origin, centre, ray_)) {
         for (const octomap::OcTreeKey& f : ray_) {
           if (!inside(f)) {  // not expected (a ray stays between its ends' voxels), but exact
             if (outside_free_.insert(f).second) free_.push_back(f);
@@ -77,23 +96,22 @@ class SweepUpdate {
         }
       }
       octomap::OcTreeKey e;
-      if (tree.coordToKeyChecked(centre, e)) {
+      if (keys.coordToKeyChecked(centre, e)) {
         if (!inside(e)) {
-          if (outside_hit_.insert(e).second) hits_.push_back(e);
+          if (outside_hit_.insert(e).second) out.hits.push_back(e);
           continue;
         }
         auto& es = state_[index(e)];
         if (!(es & kHit)) {
           es |= kHit;
-          hits_.push_back(e);
+          out.hits.push_back(e);
         }
       }
     }
     for (const octomap::OcTreeKey& f : free_) {
       const bool hit = inside(f) ? (state_[index(f)] & kHit) != 0 : outside_hit_.count(f) > 0;
-      if (!hit) tree.updateNode(f, false, true);
+      if (!hit) out.free.push_back(f);
     }
-    for (const octomap::OcTreeKey& h : hits_) tree.updateNode(h, true, true);
   }
 
  private:
@@ -110,7 +128,7 @@ class SweepUpdate {
   octomap::OcTreeKey lo_;
   std::size_t n_[3] = {0, 0, 0};
   std::vector<unsigned char> state_;
-  std::vector<octomap::OcTreeKey> free_, hits_;
+  std::vector<octomap::OcTreeKey> free_;
   octomap::KeySet outside_free_, outside_hit_;
   octomap::KeyRay ray_;
 };
@@ -264,14 +282,25 @@ std::unique_ptr<octomap::OcTree> build_octomap(const World& world,
                               std::sin(el));
     }
   }
-  SweepUpdate update;
+  // The sweeps' origins first: whether a node is swept depends on the sweeps before it.
+  struct Origin {
+    Eigen::Vector3d at;  // where the rays start
+    octomap::point3d o;  // the sweep's origin for the tree, as insertPointCloud takes it
+  };
+  std::vector<Origin> origins;
   for (const NavNode& node : world.graph.nodes) {
     const Eigen::Vector3d origin(node.position.x(), node.position.y(), height);
     if (spacing > 0) {
       if (seen_from_a_sweep(origin)) continue;
       swept[cell_key(origin, 0, 0)].push_back(origin);
     }
-    octomap::Pointcloud cloud;
+    origins.push_back(
+        {origin, octomap::point3d(static_cast<float>(origin.x()), static_cast<float>(origin.y()),
+                                  static_cast<float>(origin.z()))});
+  }
+  // One sweep's points: each ray's first hit, moved a little past the surface.
+  auto scan = [&](const Eigen::Vector3d& origin, octomap::Pointcloud& cloud) {
+    cloud.clear();
     cloud.reserve(directions.size());
     for (const Eigen::Vector3d& dir : directions) {
       const auto t = caster.first_hit(origin, dir, options.max_range);
@@ -280,17 +309,103 @@ std::unique_ptr<octomap::OcTree> build_octomap(const World& world,
       cloud.push_back(static_cast<float>(p.x()), static_cast<float>(p.y()),
                       static_cast<float>(p.z()));
     }
-    st.points += cloud.size();
-    ++st.sweeps;
-    // Lazy: inner nodes are brought up to date once at the end instead of after every voxel
-    // update (the same map; the build took about a third less).
-    const octomap::point3d o(static_cast<float>(origin.x()), static_cast<float>(origin.y()),
-                             static_cast<float>(origin.z()));
-    if (options.flat_update) {
-      update.insert(*tree, cloud, o);
-    } else {
-      tree->insertPointCloud(cloud, o, -1.0, true, true);
+  };
+  // Lazy: inner nodes are brought up to date once at the end instead of after every voxel
+  // update (the same map; the build took about a third less).
+  const std::size_t threads =
+      options.threads > 0 ? options.threads : std::max(1u, std::thread::hardware_concurrency());
+  if (!options.flat_update || threads == 1 || origins.size() < 2) {
+    SweepFinder finder;
+    SweepVoxels voxels;
+    octomap::Pointcloud cloud;
+    for (const Origin& o : origins) {
+      scan(o.at, cloud);
+      st.points += cloud.size();
+      ++st.sweeps;
+      if (options.flat_update) {
+        finder.find(*tree, cloud, o.o, voxels);
+        apply(*tree, voxels);
+      } else {
+        tree->insertPointCloud(cloud, o.o, -1.0, true, true);
+      }
     }
+  } else {
+    // Sweeps are independent until they reach the tree: `threads` workers cast each sweep's
+    // rays and find its voxels, and this thread updates the tree with them in sweep order, so
+    // the map is the one thread's. At most `window` sweeps wait, which bounds the memory.
+    const std::size_t n = origins.size(), window = 2 * threads;
+    std::vector<SweepVoxels> found(n);
+    std::vector<char> ready(n, 0);
+    std::mutex mutex;
+    std::condition_variable found_one, applied_one;
+    std::size_t next = 0, applied = 0;
+    bool stop = false;
+    std::exception_ptr error;
+    auto work = [&] {
+      SweepFinder finder;
+      const octomap::OcTree keys(options.resolution);
+      octomap::Pointcloud cloud;
+      for (;;) {
+        std::size_t s = 0;
+        {
+          std::unique_lock lock(mutex);
+          applied_one.wait(lock, [&] { return stop || next >= n || next < applied + window; });
+          if (stop || next >= n) return;
+          s = next++;
+        }
+        SweepVoxels v;
+        try {
+          scan(origins[s].at, cloud);
+          finder.find(keys, cloud, origins[s].o, v);
+        } catch (...) {
+          std::lock_guard lock(mutex);
+          if (!error) error = std::current_exception();
+          stop = true;
+          found_one.notify_all();
+          applied_one.notify_all();
+          return;
+        }
+        std::lock_guard lock(mutex);
+        found[s] = std::move(v);
+        ready[s] = 1;
+        found_one.notify_all();
+      }
+    };
+    std::vector<std::thread> workers;
+    auto finish = [&] {
+      {
+        std::lock_guard lock(mutex);
+        stop = true;
+      }
+      applied_one.notify_all();
+      for (auto& w : workers) w.join();
+      workers.clear();
+    };
+    try {
+      for (std::size_t w = 0; w < threads; ++w) workers.emplace_back(work);
+      for (std::size_t s = 0; s < n; ++s) {
+        SweepVoxels v;
+        {
+          std::unique_lock lock(mutex);
+          found_one.wait(lock, [&] { return stop || ready[s]; });
+          if (!ready[s]) break;  // a worker failed
+          v = std::move(found[s]);
+        }
+        apply(*tree, v);
+        st.points += v.points;
+        ++st.sweeps;
+        {
+          std::lock_guard lock(mutex);
+          applied = s + 1;
+        }
+        applied_one.notify_all();
+      }
+    } catch (...) {
+      finish();
+      throw;
+    }
+    finish();
+    if (error) std::rethrow_exception(error);
   }
   tree->updateInnerOccupancy();
   tree->prune();

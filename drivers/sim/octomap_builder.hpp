@@ -61,6 +61,9 @@ struct OctoMapBuildOptions {
   // reference the builder's own update of the same voxels is checked against; the same map,
   // slower (OctoMap's hash sets of keys).
   bool flat_update = true;
+  // Threads that cast the sweeps' rays and find their voxels while this one updates the tree
+  // in sweep order (the same map for any count); 0: one per core. 1: all in this thread.
+  unsigned threads = 0;
 };
 
 struct OctoMapBuildStats {

@@ -101,6 +101,22 @@ class RayGrid {
     }
   }
 
+  // Sets `out` to the items whose cells `b` overlaps, ascending and once each: every item whose
+  // bounds meet `b`, and some near it (a check of each against `b` itself stays the caller's).
+  void near(const Bounds& b, std::vector<std::uint32_t>& out) const {
+    out.clear();
+    if (items_.empty()) return;
+    const int x0 = clamp_x(b.min.x() - kPad), x1 = clamp_x(b.max.x() + kPad);
+    const int y0 = clamp_y(b.min.y() - kPad), y1 = clamp_y(b.max.y() + kPad);
+    for (int y = y0; y <= y1; ++y)
+      for (int x = x0; x <= x1; ++x) {
+        const std::size_t c = index(x, y);
+        out.insert(out.end(), items_.begin() + start_[c], items_.begin() + start_[c + 1]);
+      }
+    std::sort(out.begin(), out.end());
+    out.erase(std::unique(out.begin(), out.end()), out.end());
+  }
+
  private:
   static constexpr double kPad = 1e-6;  // an item on a cell edge is in the cells on both sides
   int clamp_x(double v) const {

@@ -1,6 +1,7 @@
 #include "drivers/sim/world.hpp"
 
 #include "drivers/sim/geometry.hpp"
+#include "drivers/sim/ray_grid.hpp"
 
 #include "common/yaml_reader.hpp"
 #include "planning/graph_file.hpp"
@@ -12,10 +13,12 @@
 #include <cmath>
 #include <fstream>
 #include <functional>
+#include <limits>
 #include <map>
 #include <numbers>
 #include <set>
 #include <sstream>
+#include <unordered_map>
 
 namespace lookout::sim {
 
@@ -369,6 +372,28 @@ World Parser::parse(const YAML::Node& root) {
 #undef LOOKOUT_INT_FIELD
 
 void Parser::validate_geometry(const World& w) const {
+  // Each node, edge and door is tested against the walls and furniture near it (ray_grid.hpp),
+  // in their order, so the first failure is the one testing every item gives: a building of a
+  // thousand rooms has thousands of each.
+  std::vector<RayGrid::Bounds> wall_bounds, furniture_bounds;
+  for (const Wall& wall : w.walls)
+    wall_bounds.push_back({wall.a.cwiseMin(wall.b), wall.a.cwiseMax(wall.b)});
+  for (const Furniture& f : w.furniture) {
+    RayGrid::Bounds b{Eigen::Vector2d::Constant(std::numeric_limits<double>::infinity()),
+                      Eigen::Vector2d::Constant(-std::numeric_limits<double>::infinity())};
+    for (const Eigen::Vector2d& c : f.box.footprint()) {
+      b.min = b.min.cwiseMin(c);
+      b.max = b.max.cwiseMax(c);
+    }
+    furniture_bounds.push_back(b);
+  }
+  const RayGrid walls(wall_bounds), furniture(furniture_bounds);
+  std::vector<std::uint32_t> near;
+  auto around = [](const Eigen::Vector2d& p, double r) {
+    return RayGrid::Bounds{p - Eigen::Vector2d::Constant(r), p + Eigen::Vector2d::Constant(r)};
+  };
+  std::unordered_map<int, const NavNode*> node_of;
+  for (const NavNode& n : w.graph.nodes) node_of.emplace(n.id, &n);
   for (std::size_t i = 0; i < w.objects.size(); ++i) {
     const SimObject& o = w.objects[i];
     const std::string key = "objects[" + std::to_string(i) + "].position";
@@ -397,14 +422,18 @@ void Parser::validate_geometry(const World& w) const {
     const NavNode& n = w.graph.nodes[i];
     const std::string key = "nodes[" + std::to_string(i) + "].position";
     const YAML::Node at = node_nodes_[i]["position"];
-    for (const Wall& wall : w.walls) {
+    walls.near(around(n.position, kNodeWallClearance), near);
+    for (std::uint32_t k : near) {
+      const Wall& wall = w.walls[k];
       if (point_segment_distance(n.position, wall.a, wall.b) < kNodeWallClearance) {
         fail(at, key,
              "node " + std::to_string(n.id) + " is closer than " +
                  std::to_string(kNodeWallClearance) + " m to wall '" + wall.id + "'");
       }
     }
-    for (const Furniture& f : w.furniture) {
+    furniture.near(around(n.position, 0.0), near);
+    for (std::uint32_t k : near) {
+      const Furniture& f = w.furniture[k];
       if (f.box.position.z() < 0.5 && point_in_polygon(n.position, f.box.footprint())) {
         fail(at, key, "node " + std::to_string(n.id) + " is inside furniture '" + f.id + "'");
       }
@@ -417,8 +446,10 @@ void Parser::validate_geometry(const World& w) const {
   }
   for (std::size_t i = 0; i < w.graph.edges.size(); ++i) {
     const NavEdge& e = w.graph.edges[i];
-    const Eigen::Vector2d a = w.graph.find(e.a)->position, b = w.graph.find(e.b)->position;
-    for (const Wall& wall : w.walls) {
+    const Eigen::Vector2d a = node_of.at(e.a)->position, b = node_of.at(e.b)->position;
+    walls.near({a.cwiseMin(b), a.cwiseMax(b)}, near);
+    for (std::uint32_t k : near) {
+      const Wall& wall = w.walls[k];
       if (segments_intersect(a, b, wall.a, wall.b)) {
         fail(edge_nodes_[i], "edges[" + std::to_string(i) + "]",
              "edge " + std::to_string(e.a) + "-" + std::to_string(e.b) + " crosses wall '" +
@@ -428,8 +459,10 @@ void Parser::validate_geometry(const World& w) const {
   }
   for (std::size_t i = 0; i < w.doors.size(); ++i) {
     const Door& d = w.doors[i];
-    const Eigen::Vector2d p = w.graph.find(d.node)->position;
-    for (const Wall& wall : w.walls) {
+    const Eigen::Vector2d p = node_of.at(d.node)->position;
+    walls.near(around(p, std::max(0.0, d.width / 2 - 0.01)), near);
+    for (std::uint32_t k : near) {
+      const Wall& wall = w.walls[k];
       if (point_segment_distance(p, wall.a, wall.b) < d.width / 2 - 0.01) {
         fail(door_nodes_[i]["width"] ? door_nodes_[i]["width"] : door_nodes_[i],
              "doors[" + std::to_string(i) + "].width",

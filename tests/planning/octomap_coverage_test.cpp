@@ -124,5 +124,74 @@ TEST(OctoMapBuilderTest, FlatUpdateBuildsOctoMapsOwnMap) {
   EXPECT_EQ(differ, 0u);
 }
 
+TEST(OctoMapBuilderTest, SweepsFoundInThreadsBuildTheOneThreadsMap) {
+  // Workers find sweeps' voxels while the caller updates the tree in sweep order: the same tree,
+  // bit for bit, for any worker count (three workers on a 2-core machine still interleave).
+  const sim::World world = sim::load_world(world_file("three_rooms"));
+  sim::OctoMapBuildOptions o;
+  o.angular_step_deg = 1.0;
+  o.resolution = 0.1;
+  o.threads = 1;
+  sim::OctoMapBuildStats serial_stats, threaded_stats;
+  const auto serial = sim::build_octomap(world, o, &serial_stats);
+  o.threads = 3;
+  const auto threaded = sim::build_octomap(world, o, &threaded_stats);
+  EXPECT_GT(serial_stats.sweeps, 3u);
+  EXPECT_EQ(threaded_stats.sweeps, serial_stats.sweeps);
+  EXPECT_EQ(threaded_stats.points, serial_stats.points);
+  EXPECT_GT(serial->getNumLeafNodes(), 1000u);
+  EXPECT_TRUE(planning::binary_data(*threaded) == planning::binary_data(*serial));
+  std::size_t differ = 0;
+  for (auto it = serial->begin_leafs(), end = serial->end_leafs(); it != end; ++it) {
+    const auto* n = threaded->search(it.getKey(), static_cast<unsigned>(it.getDepth()));
+    if (!n || n->getLogOdds() != it->getLogOdds()) ++differ;
+  }
+  EXPECT_EQ(differ, 0u);
+}
+
+TEST(OctoMapPlannerThreadsTest, SightsMadeAheadInThreadsGiveTheOneThreadsPlan) {
+  // Rooms' sights made in worker threads while the core covers the rooms before them: the same
+  // views (node, pan, tilt, pairs, reach), cells and ray count as one thread making each room
+  // when the core reaches it.
+  const sim::World world = sim::load_world(world_file("three_rooms"));
+  sim::OctoMapBuildOptions b;
+  b.resolution = 0.1;
+  b.angular_step_deg = 1.0;
+  const std::shared_ptr<const octomap::OcTree> tree = sim::build_octomap(world, b);
+  const auto problem = tools::planning_problem(world);
+  const auto options = robot_model(sim::planner_options(world));
+  planning::OctoMapPlannerOptions o;
+  o.threads = 1;
+  const auto one = planning::plan_views_octomap(problem, *tree, options, o);
+  o.threads = 2;
+  const auto two = planning::plan_views_octomap(problem, *tree, options, o);
+  o.threads = 5;
+  const auto five = planning::plan_views_octomap(problem, *tree, options, o);
+  ASSERT_GT(one.plan.views().size(), 20u);
+  EXPECT_GE(one.rooms.rooms.size(), 3u);
+  for (const auto* other : {&two, &five}) {
+    ASSERT_EQ(other->plan.views().size(), one.plan.views().size());
+    for (std::size_t v = 0; v < one.plan.views().size(); ++v) {
+      const auto& a = one.plan.views()[v];
+      const auto& c = other->plan.views()[v];
+      EXPECT_EQ(c.node_id, a.node_id) << "view " << v;
+      EXPECT_EQ(c.pan, a.pan) << "view " << v;
+      EXPECT_EQ(c.tilt, a.tilt) << "view " << v;
+      EXPECT_EQ(c.objects, a.objects) << "view " << v;
+      EXPECT_EQ(c.reach, a.reach) << "view " << v;
+      ASSERT_EQ(c.pairs.size(), a.pairs.size()) << "view " << v;
+      for (std::size_t q = 0; q < a.pairs.size(); ++q) {
+        EXPECT_EQ(c.pairs[q].object, a.pairs[q].object);
+        EXPECT_EQ(c.pairs[q].cell, a.pairs[q].cell);
+      }
+    }
+    ASSERT_EQ(other->cells.size(), one.cells.size());
+    for (std::size_t k = 0; k < one.cells.size(); ++k)
+      EXPECT_EQ(other->cells[k].locations, one.cells[k].locations) << "cell " << k;
+    EXPECT_EQ(other->rays_cast, one.rays_cast);
+    EXPECT_EQ(other->plan.uncovered.size(), one.plan.uncovered.size());
+  }
+}
+
 }  // namespace
 }  // namespace lookout

@@ -5,7 +5,7 @@
 //
 //   bench_building --rooms K [--seed N] [--objects M] [--dir DIR] [--octomap-resolution R]
 //                  [--sweep-spacing S] [--octomap-step DEG] [--log-level LEVEL]
-//                  [--plan-only 1] [--octomap FILE]
+//                  [--plan-only 1] [--octomap FILE] [--threads N]
 //
 // Prints, per stage: world generation, world loading, the OctoMap (built here with depth sweeps
 // every S metres, 4 by default, at R-metre voxels, 0.1 by default, and given to the planner as a
@@ -16,6 +16,9 @@
 // OctoMap planner plans the building straight from the file (the planner component's options,
 // the world's walls and graph) and nothing is searched: the OctoMap and planning stages alone.
 // --octomap FILE: plan on that file (one an earlier run wrote) instead of building the OctoMap.
+// --threads N: the OctoMap build's and (with --plan-only) the planner's threads, 0 (the default)
+// one per core, 1 all in one thread; the same map and plan for any N. Each stage prints its wall
+// time and the process's CPU time (user + system, every thread) over it.
 #include <malloc.h>
 #include <sys/resource.h>
 
@@ -81,6 +84,15 @@ std::uint64_t plan_digest(const planning::ViewPlan& plan) {
   return h;
 }
 
+// User plus system CPU time of the whole process (every thread), seconds: on a shared machine
+// the wall time says more of the load than of the code.
+double cpu_seconds() {
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  auto s = [](const timeval& t) { return static_cast<double>(t.tv_sec) + t.tv_usec * 1e-6; };
+  return s(usage.ru_utime) + s(usage.ru_stime);
+}
+
 double peak_rss_mb() {
   rusage usage{};
   getrusage(RUSAGE_SELF, &usage);
@@ -92,7 +104,7 @@ double peak_rss_mb() {
       << "bench_building: " << what
       << "\nusage: bench_building --rooms K [--seed N] [--objects M] [--dir DIR] "
          "[--octomap-resolution R] [--sweep-spacing S] [--octomap-step DEG] [--log-level LEVEL] "
-         "[--plan-only 1] [--octomap FILE]\n";
+         "[--plan-only 1] [--octomap FILE] [--threads N]\n";
   std::exit(2);
 }
 
@@ -107,6 +119,7 @@ struct Args {
   std::string log_level = "warn";
   bool plan_only = false;
   std::filesystem::path octomap;  // an OctoMap file to plan on instead of building one
+  unsigned threads = 0;           // the OctoMap build's and planner's (0: one per core)
 };
 
 Args parse_args(int argc, char** argv) {
@@ -132,6 +145,8 @@ Args parse_args(int argc, char** argv) {
       a.sweep_spacing = x;
     } else if (s == "--plan-only" && number) {
       a.plan_only = x != 0;
+    } else if (s == "--threads" && number) {
+      a.threads = static_cast<unsigned>(x);
     } else if (s == "--octomap") {
       a.octomap = v;
     } else if (s == "--dir") {
@@ -195,9 +210,11 @@ int main(int argc, char** argv) {
               generated.corridors.size(), a.seed, a.objects, world_file.c_str());
   std::printf("%-34s %8.2f s\n", "world generation", t_generate);
   t = Clock::now();
+  const double load_cpu0 = cpu_seconds();
   const sim::World w = sim::load_world(world_file);
-  std::printf("%-34s %8.2f s  (%zu nodes, %zu walls, %zu furniture)\n", "world loading", since(t),
-              w.graph.nodes.size(), w.walls.size(), w.furniture.size());
+  std::printf("%-34s %8.2f s  CPU %.2f s  (%zu nodes, %zu walls, %zu furniture)\n", "world loading",
+              since(t), cpu_seconds() - load_cpu0, w.graph.nodes.size(), w.walls.size(),
+              w.furniture.size());
   // The OctoMap a robot would have mapped, as a file for the planner (a robot's stack gives one
   // so), swept every sweep_spacing metres rather than at every node.
   const auto octomap_file = a.octomap.empty() ? dir / "building.bt" : a.octomap;
@@ -206,12 +223,14 @@ int main(int argc, char** argv) {
     b.resolution = a.octomap_resolution;
     b.sweep_spacing = a.sweep_spacing;
     b.angular_step_deg = a.octomap_step;
+    b.threads = a.threads;
     sim::OctoMapBuildStats stats;
     t = Clock::now();
+    const double cpu0 = cpu_seconds();
     const auto tree = sim::build_octomap(w, b, &stats);
-    std::printf("%-34s %8.2f s  (%zu sweeps, %zu points, %zu leaves, %.2f m voxels)\n", "OctoMap",
-                since(t), stats.sweeps, stats.points, tree->getNumLeafNodes(),
-                a.octomap_resolution);
+    std::printf("%-34s %8.2f s  CPU %.2f s  (%zu sweeps, %zu points, %zu leaves, %.2f m voxels)\n",
+                "OctoMap", since(t), cpu_seconds() - cpu0, stats.sweeps, stats.points,
+                tree->getNumLeafNodes(), a.octomap_resolution);
     if (!tree->writeBinary(octomap_file.string())) {
       std::fprintf(stderr, "bench_building: cannot write %s\n", octomap_file.c_str());
       return 1;
@@ -234,11 +253,16 @@ int main(int argc, char** argv) {
     t = Clock::now();
     const std::shared_ptr<const octomap::OcTree> tree = planning::load_octomap(octomap_file);
     std::printf("%-34s %8.2f s\n", "OctoMap file read", since(t));
+    planning::OctoMapPlannerOptions oo;
+    oo.threads = a.threads;
     t = Clock::now();
-    const auto plan = planning::plan_views_octomap(problem, *tree, po);
-    std::printf("%-34s %8.2f s  (%zu views, %zu locations, %zu cells, %zu rays in %.2f s)\n",
-                "plan (plan_views_octomap)", since(t), plan.plan.views().size(),
-                plan.locations.size(), plan.cells.size(), plan.rays_cast, plan.ray_seconds);
+    const double cpu0 = cpu_seconds();
+    const auto plan = planning::plan_views_octomap(problem, *tree, po, oo);
+    std::printf(
+        "%-34s %8.2f s  CPU %.2f s  (%zu views, %zu locations, %zu cells, %zu rays in %.2f "
+        "s of threads)\n",
+        "plan (plan_views_octomap)", since(t), cpu_seconds() - cpu0, plan.plan.views().size(),
+        plan.locations.size(), plan.cells.size(), plan.rays_cast, plan.ray_seconds);
     std::printf("%-34s %016llx\n", "plan digest",
                 static_cast<unsigned long long>(plan_digest(plan.plan)));
     std::printf("%-34s %8.1f MB\n", "peak RSS", peak_rss_mb());
@@ -285,8 +309,10 @@ int main(int argc, char** argv) {
     runtime::Executor executor(context, d.threads);
     for (const auto& n : nodes) executor.add_node(n);
     const auto spin_start = Clock::now();
+    const double spin_cpu = cpu_seconds();
     executor.spin();
     const double wall = since(spin_start);
+    const double search_cpu = cpu_seconds() - spin_cpu;
     for (const auto& n : nodes) executor.remove_node(n);
     {
       std::lock_guard lock(watch->mutex_);
@@ -301,7 +327,8 @@ int main(int argc, char** argv) {
       }
     }
     const double in_vision = vision ? vision->seconds_in_vision() : 0.0;
-    std::printf("%-34s %8.2f s\n", "search wall time", wall);
+    std::printf("%-34s %8.2f s  CPU %.2f s (the process, vision's stand-in included)\n",
+                "search wall time", wall, search_cpu);
     std::printf("%-34s %8.2f s  (%llu looks answered)\n", "search wall time outside vision",
                 wall - in_vision, static_cast<unsigned long long>(vision ? vision->answered() : 0));
     std::ifstream in(dir / "run" / "results.json");
@@ -320,5 +347,6 @@ int main(int argc, char** argv) {
     status = 1;
   }
   std::printf("%-34s %8.1f MB\n", "peak RSS", peak_rss_mb());
+  std::printf("%-34s %8.2f s\n", "process CPU (user + system)", cpu_seconds());
   return status;
 }
