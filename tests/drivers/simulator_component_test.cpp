@@ -192,12 +192,84 @@ TEST(SimulatorComponentTest, PtzCommandGivesASettledFrameTakenWhereCommanded) {
   EXPECT_NEAR(settled.pan, 60 * kDeg, 1e-12);
   EXPECT_EQ(settled.header.stamp, info.header.stamp);
 
-  // The same state again: only noise and lighting differ, far less than a new view.
+  // The same state again, nothing moved: the same frame, byte for byte (noise follows motions).
   sim->capture();
   ASSERT_TRUE(ex.spin_until([&] { return client.image_log.size() == 3; }, 10s));
+  EXPECT_EQ(client.image_log.back()->data, after->data);
+  // The same pose commanded again: a motion, new noise, far less of a change than a new view.
+  client.command(8, 60 * kDeg, -10 * kDeg, 3.0);
+  ASSERT_TRUE(ex.spin_until([&] { return client.image_log.size() == 4; }, 10s));
   const double noise_only = mean_abs_diff(*after, *client.image_log.back());
   EXPECT_GT(noise_only, 0.0);  // noise is on
   EXPECT_LT(noise_only, 0.5 * mean_abs_diff(*before, *after));
+}
+
+// The same commands give the same frames and scans however many free-running frames and scans
+// come between them (another camera_rate, a slower process): each frame's noise is drawn from
+// the motions so far, not from a count of the frames the wall clock let in. Before, a recorder
+// slowing the process changed every frame the search processed, and so its course (issue 26).
+TEST(SimulatorComponentTest, SameCommandsGiveTheSameFramesWhateverTheFreeRunningFramesBetween) {
+  struct Taken {
+    std::vector<std::shared_ptr<const Image>> frames;  // the first after each command
+    std::vector<std::vector<float>> scans;             // the first after each arrival
+  };
+  // `extra`: free-running frames and scans taken before each command, as a timer would.
+  const auto run = [](int extra) {
+    auto c = Context::create();
+    auto sim = std::make_shared<Simulator>(
+        sim_options(c, {{"pose_error_xy", "0.05"}, {"pose_error_theta_deg", "2"}}));
+    Client client(c);
+    Executor ex(c);
+    ex.add_node(sim);
+    ex.add_node(client.node);
+    Taken t;
+    const double pans[] = {10, -30, 45, 45, 0};
+    for (uint32_t k = 1; k <= 5; ++k) {
+      for (int i = 0; i < extra * static_cast<int>(k); ++i) {
+        const std::size_t scans = client.scan_log.size();
+        sim->capture();
+        sim->scan();
+        EXPECT_TRUE(ex.spin_until(
+            [&] {
+              return client.image_log.size() == sim->frames_published() &&
+                     client.scan_log.size() > scans;
+            },
+            10s));
+      }
+      if (k == 3) {
+        const std::size_t scans = client.scan_log.size();
+        client.go(k, 8);
+        EXPECT_TRUE(ex.spin_until(
+            [&] {
+              return client.last_base(k, BaseState::ARRIVED) && client.scan_log.size() > scans;
+            },
+            10s));
+        if (client.scan_log.size() > scans) t.scans.push_back(client.scan_log[scans].ranges);
+      }
+      const std::size_t images = client.image_log.size();
+      client.command(k, pans[k - 1] * kDeg, -5 * kDeg, k == 4 ? 2.0 : 1.0);
+      EXPECT_TRUE(ex.spin_until([&] { return client.image_log.size() > images; }, 10s));
+      if (client.image_log.size() > images) t.frames.push_back(client.image_log[images]);
+    }
+    // Standing where it arrived, after PTZ commands: the laser, on the base, gives the same scan.
+    const std::size_t scans = client.scan_log.size();
+    sim->scan();
+    EXPECT_TRUE(ex.spin_until([&] { return client.scan_log.size() > scans; }, 10s));
+    if (client.scan_log.size() > scans) t.scans.push_back(client.scan_log[scans].ranges);
+    return t;
+  };
+  const Taken plain = run(0), busy = run(3);
+  ASSERT_EQ(plain.frames.size(), 5u);
+  ASSERT_EQ(busy.frames.size(), 5u);
+  for (std::size_t k = 0; k < 5; ++k) {
+    EXPECT_EQ(plain.frames[k]->header.stamp, busy.frames[k]->header.stamp) << "command " << k + 1;
+    EXPECT_TRUE(plain.frames[k]->data == busy.frames[k]->data) << "command " << k + 1;
+  }
+  ASSERT_EQ(plain.scans.size(), 2u);
+  ASSERT_EQ(busy.scans.size(), 2u);
+  EXPECT_EQ(plain.scans[0], busy.scans[0]);
+  EXPECT_EQ(plain.scans[1], plain.scans[0]);
+  EXPECT_EQ(busy.scans[1], busy.scans[0]);
 }
 
 TEST(SimulatorComponentTest, FramesReachSubscribersZeroCopy) {

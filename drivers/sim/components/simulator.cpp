@@ -271,7 +271,8 @@ void Simulator::capture_locked() {
   if (camera_frames_ >= 0 && frame_seq_ >= static_cast<uint64_t>(camera_frames_)) return;
   const RobotSnapshot s = robot_->snapshot();
   const uint64_t seq = ++frame_seq_;
-  const cv::Mat frame = robot_->render(s, mix(noise_seed_, 1, seq));
+  // Noise follows the state, not the frame count: every frame between two motions is the same.
+  const cv::Mat frame = robot_->render(s, mix(noise_seed_, 1, motions_));
 
   std_msgs::msg::Header header;
   header.stamp = to_stamp(s.time);
@@ -313,7 +314,6 @@ void Simulator::capture_locked() {
 
 void Simulator::scan_locked() {
   const RobotSnapshot s = robot_->snapshot();
-  const uint64_t seq = ++scan_seq_;
   const LaserScanner& laser = robot_->laser();
   auto msg = std::make_unique<sensor_msgs::msg::LaserScan>();
   msg->header.stamp = to_stamp(s.time);
@@ -324,7 +324,7 @@ void Simulator::scan_locked() {
       static_cast<float>(laser.angle_min() + (laser.options().beams - 1) * laser.angle_increment());
   msg->range_min = static_cast<float>(laser.options().range_min);
   msg->range_max = static_cast<float>(laser.options().range_max);
-  msg->ranges = robot_->scan(s, mix(noise_seed_, 2, seq));
+  msg->ranges = robot_->scan(s, mix(noise_seed_, 2, drives_));
   scan_pub_->publish(std::move(msg));
 }
 
@@ -406,6 +406,7 @@ void Simulator::on_ptz_command(const lookout_msgs::msg::PtzCommand& c) {
       return;
     }
     ptz_error_.clear();
+    ++motions_;
     if (out.duration > 0) {
       RobotSnapshot moving = before;
       moving.ptz_command_id = c.command_id;
@@ -501,6 +502,8 @@ void Simulator::fail_goal_locked(uint32_t goal_id, const std::string& error) {
 
 void Simulator::arrive_locked(uint32_t goal_id, int node, double length, double duration) {
   base_status_ = BaseState::ARRIVED;
+  ++motions_;
+  ++drives_;
   if (duration > 0) draw_pose_error_locked();
   publish_base_state_locked(robot_->snapshot());
   logger().debug("base goal {}: node {}, {:.3f} m in {:.3f} s", goal_id, node, length, duration);
@@ -554,6 +557,8 @@ void Simulator::step_drive_locked() {
     publish_reservation_locked(false);
     if (!reservations_->any_live(now)) {
       robot_->drive_to_next_node();  // alone in the world: the whole route at once, as before
+      ++motions_;
+      ++drives_;
       continue;
     }
     const auto d = reservations_->decide(stands, *next, now);
@@ -565,6 +570,8 @@ void Simulator::step_drive_locked() {
         drive_->waiting.clear();
       }
       robot_->drive_to_next_node();
+      ++motions_;
+      ++drives_;
       publish_reservation_locked(false);
       if (robot_->base().moving()) return;  // one edge per step while other robots are about
       break;

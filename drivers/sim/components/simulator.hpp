@@ -109,7 +109,12 @@ class Simulator : public runtime::Node {
   mutable std::mutex mutex_;
   std::unique_ptr<SimulatedRobot> robot_;
   uint64_t frame_seq_ = 0;
-  uint64_t scan_seq_ = 0;
+  // Motions so far (PTZ commands taken, drives) and drives alone: a frame's noise is drawn from
+  // the first, a scan's from the second (the head does not move the laser), so what the sensors
+  // give for a scripted run does not depend on how many free-running frames and scans the wall
+  // clock let in between, nor on how fast the process ran.
+  uint64_t motions_ = 0;
+  uint64_t drives_ = 0;
   uint32_t goal_id_ = 0;
   uint8_t base_status_ = lookout_msgs::msg::BaseState::IDLE;
 
