@@ -52,6 +52,18 @@ void FleetLedger::heard(const RobotReport& report, double now) {
   robots_[report.robot] = Known{report, now};
 }
 
+void FleetLedger::add_done(const std::vector<int>& rooms) {
+  for (int room : rooms) {
+    try {
+      job(room);
+    } catch (const std::out_of_range&) {
+      throw std::invalid_argument("fleet: room " + std::to_string(room) +
+                                  " finished elsewhere is not a job");
+    }
+  }
+  done_.insert(rooms.begin(), rooms.end());
+}
+
 std::vector<std::string> FleetLedger::live(double now) const {
   std::vector<std::string> out;
   for (const auto& [name, known] : robots_) {

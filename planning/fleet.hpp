@@ -49,6 +49,11 @@ class FleetLedger {
   FleetLedger(std::string self, const GraphIndex& graph, std::vector<RoomJob> jobs,
               FleetOptions options = {});
 
+  // Rooms finished by robots no report names any more (a robot that came back in a new
+  // container forgot what it finished before). Throws std::invalid_argument on a room that is
+  // not a job.
+  void add_done(const std::vector<int>& rooms);
+
   // A report received at `now`. Throws std::invalid_argument naming the robot on a node outside
   // the graph, a room that is not a job, or a negative or non-finite time.
   void heard(const RobotReport& report, double now);

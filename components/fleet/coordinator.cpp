@@ -95,6 +95,15 @@ struct Coordinator::Search {
   std::vector<ObjectFound> own_finds;
   bool own_changed = true;
   double last_report = -1e9;
+  // Its views searched and planned and its images: the rooms it finished, then the room in
+  // progress (as its search manager's status says).
+  uint32_t views_done = 0, views_total = 0, images_taken = 0;
+  uint32_t room_views_done = 0, room_views_total = 0, room_images = 0;
+  // Joined while running without it (it came back): the leader's latest share then, to know
+  // which rooms the fleet finished (its own before it went are in no report any more).
+  bool joining = false;
+  std::optional<FleetShare> joined_share;
+  std::map<std::string, int> joined_searching;
 
   // The fleet.
   std::map<std::string, ObjectFound> finds;    // by find_key, every robot's
@@ -111,6 +120,7 @@ struct Coordinator::Search {
   std::string end_reason;
   std::string last_status;
   double status_at = -1e9;
+  double invited_at = -1e9;  // the request sent again to a robot that came back
 };
 
 Coordinator::Coordinator(const runtime::NodeOptions& o) : Node(o) {
@@ -164,6 +174,7 @@ Coordinator::Coordinator(const runtime::NodeOptions& o) : Node(o) {
   elsewhere.depth = 64;
   elsewhere_pub_ = create_publisher<ObjectFound>("search/found_elsewhere", elsewhere);
   planner_pub_ = create_publisher<SearchRequest>("planner/request");
+  invite_pub_ = create_publisher<SearchRequest>("/search/request");
 
   subscriptions_.push_back(create_subscription<SearchRequest>(
       "/search/request", "default", [this](const SearchRequest& r) { on_request(r); }));
@@ -247,9 +258,31 @@ void Coordinator::on_request(const SearchRequest& r) {
   search_->started = now();
   search_->base_time_at_start = base_time_;
   search_->plan_id = next_id();
-  logger().info("fleet search {} for {}{}: asking the planner for the rooms' costs", r.request_id,
-                joined(requested), r.rooms.empty() ? "" : " in rooms " + joined(r.rooms));
-  publish_fleet_status("planning the rooms' costs (robot " + options_.robot + ")");
+  const auto running = running_.find(r.request_id);
+  if (running != running_.end()) {
+    // It came back (a new container) into a search that ran without it: its modeled time goes
+    // on from the fleet's, so that neither the share nor the makespan count it as free earlier.
+    search_->base_time_at_start = base_time_ - running->second.robot_time;
+    search_->joining = true;
+    search_->joined_share = running->second.share;
+    search_->joined_searching = running->second.searching;
+    // What the fleet found, its own finds from before it went included (in no report any more).
+    for (const ObjectFound& f : running->second.published) {
+      const std::string key = find_key(f);
+      search_->finds.emplace(key, f);
+      search_->finder.emplace(key, "the fleet");
+      search_->published.insert(key);
+    }
+    logger().info(
+        "fleet search {} for {} runs without this robot (the fleet's robot time {:.0f} s): "
+        "joining it; asking the planner for the rooms' costs",
+        r.request_id, joined(requested), running->second.robot_time);
+  } else {
+    logger().info("fleet search {} for {}{}: asking the planner for the rooms' costs", r.request_id,
+                  joined(requested), r.rooms.empty() ? "" : " in rooms " + joined(r.rooms));
+    publish_fleet_status("planning the rooms' costs (robot " + options_.robot + ")");
+  }
+  running_.clear();
 }
 
 void Coordinator::on_plan(const lookout_msgs::msg::ViewPlan& plan) {
@@ -270,6 +303,17 @@ void Coordinator::on_plan(const lookout_msgs::msg::ViewPlan& plan) {
                                                        options_.fleet);
     logger().info("fleet search {}: {} rooms to share (modeled search time {})",
                   s.request.request_id, s.rooms.size(), costs);
+    if (s.joined_share) {
+      // Rooms in none of the leader's share, not unreachable and searched by nobody: finished.
+      std::set<int> done = s.rooms;
+      for (const auto& a : s.joined_share->assignments)
+        for (int room : a.rooms) done.erase(room);
+      for (int room : s.joined_share->unreachable_rooms) done.erase(room);
+      for (const auto& [robot, room] : s.joined_searching) done.erase(room);
+      s.ledger->add_done({done.begin(), done.end()});
+      logger().info("fleet search {}: the fleet already finished rooms {}", s.request.request_id,
+                    joined(std::vector<int>(done.begin(), done.end())));
+    }
   } catch (const std::invalid_argument& e) {
     s.failed = "the rooms cannot be planned: " + std::string(e.what());
     s.ledger.reset();
@@ -283,9 +327,37 @@ void Coordinator::on_plan(const lookout_msgs::msg::ViewPlan& plan) {
 
 void Coordinator::on_report(const FleetReport& r) {
   std::lock_guard lock(mutex_);
-  if (!search_ || !search_->ledger || r.robot == options_.robot) return;
+  if (r.robot == options_.robot) return;
+  if (!search_) {
+    if (r.request_id == 0) return;  // another robot with no search
+    Running& running = running_[r.request_id];
+    if (std::isfinite(r.robot_time))
+      running.robot_time = std::max(running.robot_time, r.robot_time);
+    if (r.searching >= 0) {
+      running.searching[r.robot] = r.searching;
+    } else {
+      running.searching.erase(r.robot);
+    }
+    return;
+  }
+  if (!search_->ledger) return;
   Search& s = *search_;
   if (r.request_id != s.request.request_id) {
+    const double t = now();
+    const std::vector<std::string> live = s.ledger->live(t);
+    if (r.request_id == 0 && !s.finished && s.ledger->leads(t) &&
+        std::find(live.begin(), live.end(), r.robot) == live.end() &&
+        t - s.invited_at >= options_.heartbeat_period) {
+      // A robot with no search reports (it came back in a new container): it joins the running
+      // search as if it had heard the request (every coordinator ignores a request it has).
+      // Only once it is lost, so that the share it joins with has given its room in progress
+      // to the others (the robot that came back cannot know that room).
+      logger().info("robot '{}' reports with no search: sending it fleet search {}", r.robot,
+                    s.request.request_id);
+      invite_pub_->publish(s.request);
+      s.invited_at = t;
+      return;
+    }
     logger().debug("/fleet/report of '{}': request {}, not {}; ignored", r.robot, r.request_id,
                    s.request.request_id);
     return;
@@ -333,7 +405,18 @@ void Coordinator::forward(const std::string& key) {
 
 void Coordinator::on_share(const FleetShare& share) {
   std::lock_guard lock(mutex_);
-  if (!search_ || !search_->ledger || share.request_id != search_->request.request_id) return;
+  if (!search_) {
+    auto& held = running_[share.request_id].share;
+    if (!held || share.revision > held->revision) held = share;
+    return;
+  }
+  if (share.request_id != search_->request.request_id) return;
+  if (!search_->ledger) {
+    // Joining: the latest share until its plan, to know where the fleet stands.
+    auto& held = search_->joined_share;
+    if (search_->joining && (!held || share.revision > held->revision)) held = share;
+    return;
+  }
   Search& s = *search_;
   try {
     check_share(share, s.rooms);
@@ -368,7 +451,14 @@ void Coordinator::on_status(const SearchStatus& status) {
   }
   if (status.state != s.state) s.own_changed = true;
   s.state = status.state;
+  s.room_views_done = status.views_done;
+  s.room_views_total = status.views_total;
+  s.room_images = status.images_taken;
   if (status.state < SearchStatus::DONE) return;
+  s.views_done += s.room_views_done;
+  s.views_total += s.room_views_total;
+  s.images_taken += s.room_images;
+  s.room_views_done = s.room_views_total = s.room_images = 0;
   if (status.state == SearchStatus::DONE) {
     logger().info("room {} searched: {}", room, status.message);
   } else {
@@ -395,8 +485,15 @@ void Coordinator::on_found(const ObjectFound& f) {
 
 void Coordinator::on_fleet_found(const ObjectFound& f) {
   std::lock_guard lock(mutex_);
-  if (search_ && f.request_id == search_->request.request_id)
-    search_->published.insert(find_key(f));
+  if (!search_) {
+    auto& published = running_[f.request_id].published;
+    const std::string key = find_key(f);
+    if (std::none_of(published.begin(), published.end(),
+                     [&](const ObjectFound& p) { return find_key(p) == key; }))
+      published.push_back(f);
+    return;
+  }
+  if (f.request_id == search_->request.request_id) search_->published.insert(find_key(f));
 }
 
 void Coordinator::report() {
@@ -411,6 +508,9 @@ void Coordinator::report() {
   m.rooms_done = s.rooms_done;
   m.found = s.own_finds;
   m.state = s.state;
+  m.views_done = s.views_done + s.room_views_done;
+  m.views_total = s.views_total + s.room_views_total;
+  m.images_taken = s.images_taken + s.room_images;
   const double t = now();
   try {
     s.ledger->heard(to_robot_report(m, *s.graph), t);
@@ -496,6 +596,17 @@ void Coordinator::send_room_request() {
 
 void Coordinator::on_tick() {
   std::lock_guard lock(mutex_);
+  if (!search_ && now() - hello_at_ >= options_.heartbeat_period) {
+    // With no search it reports too (request 0): a leader whose search runs without it sends
+    // it the request, so that a robot that came back rejoins at once.
+    FleetReport m;
+    m.robot = options_.robot;
+    m.node_id = node_id_;
+    m.searching = -1;
+    m.state = SearchStatus::IDLE;
+    report_pub_->publish(std::move(m));
+    hello_at_ = now();
+  }
   if (!search_ || !search_->failed.empty()) return;
   Search& s = *search_;
   const double t = now();
@@ -625,6 +736,15 @@ void Coordinator::publish_fleet_status(const std::string& message) {
   m.objects_left = s.ledger ? objects_left() : s.requested;
   for (const auto& [key, f] : s.finds) m.objects_found.push_back(f.object);
   m.robot_time = makespan();
+  // Every robot's views and images, a lost robot's to its last report.
+  m.views_done = s.views_done + s.room_views_done;
+  m.views_total = s.views_total + s.room_views_total;
+  m.images_taken = s.images_taken + s.room_images;
+  for (const auto& [robot, r] : s.reports) {
+    m.views_done += r.views_done;
+    m.views_total += r.views_total;
+    m.images_taken += r.images_taken;
+  }
   m.wall_time = now() - s.started;
   m.message = message;
   status_pub_->publish(std::move(m));

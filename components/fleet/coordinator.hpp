@@ -14,19 +14,23 @@
 //               search/plan             lookout_msgs/ViewPlan       latched (the room costs)
 //               nav_graph               lookout_msgs/NavGraph       latched
 //               base/state              lookout_msgs/BaseState      default (node, robot time)
-//   publishes   /fleet/report           every heartbeat_period and at every change
+//   publishes   /fleet/report           every heartbeat_period and at every change (with
+//                                       request 0 while it has no search)
 //               /fleet/share            latched, the leader only, a new revision at each change
 //               /search/status          latched, the leader only: the fleet's search
 //               /search/found           keep all, the leader only: each find of the fleet once
 //               search/request          its own search manager, one room at a time
 //               search/found_elsewhere  reliable: finds of the other robots, for its manager
 //               planner/request         its own planner, once per fleet request: the whole plan
+//               /search/request         the leader only: the running request again, when a
+//                                       robot with no search reports (it came back)
 //
 // The room costs come from its own robot's planner: it asks it for a plan of every requested
 // room (planner/request) and takes room_jobs from the plan on search/plan (the search manager
 // ignores a plan of a request that is not its own). A robot learns the world as a robot does.
 #pragma once
 
+#include <map>
 #include <memory>
 #include <mutex>
 #include <optional>
@@ -101,6 +105,16 @@ class Coordinator : public runtime::Node {
   double base_time_ = 0.0;  // its robot's modeled time, seconds
   uint32_t id_counter_ = 0;
   std::unique_ptr<Search> search_;
+  // Without a search of its own: what the fleet says of searches running without it (a robot
+  // that came back in a new container), by request id, so that it joins where they stand.
+  struct Running {
+    double robot_time = 0.0;                                // the largest robot time reported
+    std::map<std::string, int> searching;                   // robot -> the room it searches
+    std::optional<lookout_msgs::msg::FleetShare> share;     // the latest
+    std::vector<lookout_msgs::msg::ObjectFound> published;  // on /search/found
+  };
+  std::map<uint32_t, Running> running_;
+  double hello_at_ = -1e9;
 
   std::shared_ptr<runtime::Publisher<lookout_msgs::msg::FleetReport>> report_pub_;
   std::shared_ptr<runtime::Publisher<lookout_msgs::msg::FleetShare>> share_pub_;
@@ -109,6 +123,7 @@ class Coordinator : public runtime::Node {
   std::shared_ptr<runtime::Publisher<lookout_msgs::msg::SearchRequest>> room_pub_;
   std::shared_ptr<runtime::Publisher<lookout_msgs::msg::ObjectFound>> elsewhere_pub_;
   std::shared_ptr<runtime::Publisher<lookout_msgs::msg::SearchRequest>> planner_pub_;
+  std::shared_ptr<runtime::Publisher<lookout_msgs::msg::SearchRequest>> invite_pub_;
   std::vector<std::shared_ptr<runtime::Executable>> subscriptions_;
   std::shared_ptr<runtime::Timer> tick_;
 };

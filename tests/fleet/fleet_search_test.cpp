@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <cstdlib>
 #include <map>
+#include <memory>
 #include <set>
 #include <sstream>
 #include <string>
@@ -348,6 +349,49 @@ TEST(FleetKill, ALostLeadersRoomsAreTakenOverAndEveryObjectIsStillFound) {
   std::printf("robot1 killed in room(s) %zu; robot2 took them over: %s\n", left.size(),
               observer.fleet_status.back().msg.message.c_str());
   robot2.stop();
+}
+
+TEST(FleetRejoin, ARobotThatComesBackGetsARoomOfTheRunningSearch) {
+  const TempDir dir("lookout-fleet-rejoin");
+  const World w = generate(dir, 1000, 3, 3);
+  Observer observer;
+  const std::vector<std::string> sets = {"coordinator.heartbeat_timeout:=3"};
+  ChildProcess robot1(robot_args("robot1", w, sets));
+  auto robot2 = std::make_unique<ChildProcess>(robot_args("robot2", w, sets));
+  ASSERT_TRUE(wait_for_robots(observer, {&robot1, robot2.get()})) << logs(robot1) << logs(*robot2);
+  ChildProcess search({LOOKOUT_SEARCH_TOOL, "--timeout", "170"});
+  // robot2 is killed once it searches a room and started again at once: a new container, the
+  // same name, that never heard the request.
+  ASSERT_TRUE(observer.spin_until([&] { return !observer.room_requests["robot2"].empty(); }, 120s))
+      << search.out() << logs(*robot2);
+  observer.spin_until([] { return false; }, 2s);
+  robot2->signal(SIGKILL);
+  ASSERT_TRUE(robot2->wait(10s).has_value());
+  const double restarted_at = observer.now();
+  robot2 = std::make_unique<ChildProcess>(robot_args("robot2", w, sets));
+  observer.spin_until([&] { return search.wait(0ms).has_value(); }, 170s);
+  observer.spin_until([] { return false; }, 1s);
+  const std::string out = search.out() + search.err();
+  ASSERT_EQ(search.wait(1s), 0) << out << "robot1:\n"
+                                << logs(robot1) << "robot2:\n"
+                                << logs(*robot2);
+  for (const auto& o : w.placed)
+    EXPECT_TRUE(observer.found().count(o)) << o << " not found\n" << out << logs(robot1);
+  // The robot that came back asked its search manager for a room of the running search.
+  std::vector<int> after;
+  for (const auto& r : observer.room_requests["robot2"])
+    if (r.at > restarted_at) after.insert(after.end(), r.msg.rooms.begin(), r.msg.rooms.end());
+  EXPECT_FALSE(after.empty()) << "robot2 came back and got no room\nrobot1:\n"
+                              << logs(robot1) << "robot2:\n"
+                              << logs(*robot2);
+  ASSERT_FALSE(observer.fleet_status.empty());
+  EXPECT_EQ(observer.fleet_status.back().msg.state, lookout_msgs::msg::SearchStatus::DONE);
+  // The fleet's status counts every robot's views.
+  EXPECT_GT(observer.fleet_status.back().msg.views_total, 0u);
+  std::printf("robot2 came back and searched room(s) %zu; %s\n", after.size(),
+              observer.fleet_status.back().msg.message.c_str());
+  robot2->stop();
+  robot1.stop();
 }
 
 }  // namespace

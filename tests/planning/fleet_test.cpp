@@ -70,6 +70,19 @@ TEST_F(FleetTest, RoomsDoneOrBeingSearchedAreNotSharedAgain) {
   EXPECT_EQ(all(s), (std::vector<int>{4, 5, 6, 7, 8, 9}));
 }
 
+TEST_F(FleetTest, RoomsFinishedElsewhereAreNotSharedAgain) {
+  // robot1 came back in a new container: its report names none of the rooms it finished before.
+  FleetLedger ledger("robot1", graph_, jobs_);
+  ledger.heard(at("robot1", 2), 0.0);
+  ledger.heard(at("robot2", 9), 0.0);
+  ledger.add_done({1, 2, 3});
+  EXPECT_EQ(ledger.rooms_open(0.0), (std::vector<int>{4, 5, 6, 7, 8, 9}));
+  EXPECT_EQ(all(ledger.share(0.0)), (std::vector<int>{4, 5, 6, 7, 8, 9}));
+  ledger.add_done({4, 5, 6, 7, 8, 9});
+  EXPECT_TRUE(ledger.finished(0.0));
+  EXPECT_THROW(ledger.add_done({42}), std::invalid_argument);
+}
+
 TEST_F(FleetTest, ALostRobotLosesItsRoomsButNotWhatItFoundOrFinished) {
   FleetLedger ledger("robot2", graph_, jobs_, FleetOptions{5.0, {}});
   RobotReport one = at("robot1", 1, 20.0);
