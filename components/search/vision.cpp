@@ -30,6 +30,17 @@ uint8_t distance_method(const vision::DistanceEstimate& d) {
                                                                   : H::DISTANCE_SIFT_ROUGH;
 }
 
+// Stamps carry nanoseconds, the clock's sums doubles.
+constexpr double kClockTolerance = 1e-6;
+// Wall seconds a command waits for the simulator's clock before it goes anyway.
+constexpr double kClockWait = 1.0;
+
+// The same view of the same search asked again (not another view that reuses its id).
+bool same_look(const lookout_msgs::msg::LookRequest& a, const lookout_msgs::msg::LookRequest& b) {
+  return a.request_id == b.request_id && a.view_id == b.view_id && a.node_id == b.node_id &&
+         a.pan == b.pan && a.tilt == b.tilt && a.objects == b.objects;
+}
+
 }  // namespace
 
 Vision::Vision(const runtime::NodeOptions& o) : Node(o) {
@@ -109,6 +120,8 @@ Vision::Vision(const runtime::NodeOptions& o) : Node(o) {
   wait_pub_ = create_publisher<builtin_interfaces::msg::Duration>("sim/wait");
   look_sub_ = create_subscription<lookout_msgs::msg::LookRequest>(
       "vision/look", "default", [this](const lookout_msgs::msg::LookRequest& r) { on_look(r); });
+  ptz_state_sub_ = create_subscription<lookout_msgs::msg::PtzState>(
+      "ptz/state", "default", [this](const lookout_msgs::msg::PtzState& s) { on_ptz_state(s); });
   info_sub_ = create_subscription<lookout_msgs::msg::CameraFrameInfo>(
       "camera/frame_info", "default",
       [this](const lookout_msgs::msg::CameraFrameInfo& i) { on_frame_info(i); });
@@ -231,6 +244,11 @@ void Vision::on_look(const lookout_msgs::msg::LookRequest& request) {
       active_->request.view_id == request.view_id) {
     return;
   }
+  if (!active_ && last_result_ && same_look(last_request_, request)) {
+    logger().info("view {} asked again: answering with its result", request.view_id);
+    result_pub_->publish(last_result_);
+    return;
+  }
   if (active_)
     return reply_failed("vision is busy with view " + std::to_string(active_->request.view_id));
   for (const auto& name : request.objects) {
@@ -261,12 +279,27 @@ void Vision::command(const vision::CameraState& wanted, bool retry) {
   a.settled_info.reset();
   a.sent = runtime::Clock::now();
   if (!retry && state.zoom > 1.0 + 1e-9) ++a.zooms;
+  a.deferred = clock_seen_ + kClockTolerance < clock_needed_;
+  if (!a.deferred) send_command();
+}
+
+void Vision::send_command() {
+  Active& a = *active_;
+  a.deferred = false;
   lookout_msgs::msg::PtzCommand c;
   c.command_id = a.command_id;
-  c.pan = state.pan_rad;
-  c.tilt = state.tilt_rad;
-  c.zoom = state.zoom;
+  c.pan = a.pending.pan_rad;
+  c.tilt = a.pending.tilt_rad;
+  c.zoom = a.pending.zoom;
   ptz_pub_->publish(std::move(c));
+}
+
+void Vision::on_ptz_state(const lookout_msgs::msg::PtzState& state) {
+  std::lock_guard lock(mutex_);
+  clock_seen_ = std::max(clock_seen_, runtime::to_seconds(state.header.stamp));
+  if (active_ && active_->deferred && clock_seen_ + kClockTolerance >= clock_needed_) {
+    send_command();
+  }
 }
 
 void Vision::on_camera_info(const sensor_msgs::msg::CameraInfo& c) {
@@ -386,6 +419,7 @@ void Vision::model_processing(std::size_t objects) {
   Active& a = *active_;
   a.last_processing_s = processing_per_object_s_ * static_cast<double>(objects);
   if (a.last_processing_s <= 0.0) return;
+  clock_needed_ = runtime::to_seconds(a.last_stamp) + a.last_processing_s;
   wait_pub_->publish(runtime::to_stamp<builtin_interfaces::msg::Duration>(a.last_processing_s));
 }
 
@@ -508,8 +542,10 @@ void Vision::finish(uint8_t status, const std::string& error) {
     }
   }
   if (!error.empty()) logger().warn("view {}: {}", a.request.view_id, error);
+  last_request_ = a.request;
   active_.reset();
-  result_pub_->publish(std::move(r));
+  last_result_ = std::move(r);
+  result_pub_->publish(last_result_);
 }
 
 void Vision::on_watchdog() {
@@ -517,6 +553,15 @@ void Vision::on_watchdog() {
   if (!active_) return;
   const double waited =
       std::chrono::duration<double>(runtime::Clock::now() - active_->sent).count();
+  // No PTZ state shows the processing counted (no simulator, or its clock started again).
+  if (active_->deferred && waited >= kClockWait) {
+    clock_problems_.warn(logger(),
+                         "no PTZ state stamped after {:.3f} s (the modeled processing) within "
+                         "{:.0f} s: commanding the camera anyway",
+                         clock_needed_, kClockWait);
+    send_command();
+    return;
+  }
   if (waited < view_timeout_) return;
   if (active_->attempts < retries_) {
     ++active_->attempts;

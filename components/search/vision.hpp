@@ -6,6 +6,8 @@
 //               camera/image_raw      sensor_msgs/Image (zero-copy)  sensor_data
 //               camera/frame_info     lookout_msgs/CameraFrameInfo   default
 //               camera/camera_info    sensor_msgs/CameraInfo         sensor_data
+//               ptz/state             lookout_msgs/PtzState          default: the clock that
+//                                     counted the modeled processing (send_command)
 //   publishes   ptz/command           lookout_msgs/PtzCommand        default
 //               vision/result         lookout_msgs/LookResult        default
 //               search/detections     lookout_msgs/Detections        sensor_data (dashboards)
@@ -62,6 +64,7 @@ class Vision : public runtime::Node {
     std::size_t transitions_seen = 0;
     builtin_interfaces::msg::Time last_stamp;  // of the last frame used: the robot's time
     double last_processing_s = 0.0;            // modeled processing of that frame
+    bool deferred = false;  // the pending command waits for the simulator's clock (send_command)
   };
 
   void on_look(const lookout_msgs::msg::LookRequest& request);
@@ -75,6 +78,12 @@ class Vision : public runtime::Node {
   void on_watchdog();
   // `retry`: the same request again after a timeout (not another zoom).
   void command(const vision::CameraState& state, bool retry = false);
+  // Publishes the pending command. The modeled processing asked of the simulator's clock
+  // (sim/wait) and the next command are two topics, which its executor may take in either
+  // order: a command goes out once a PTZ state stamped after that processing shows the clock
+  // has counted it, so every frame's stamp, and the robot time, are the same in every run.
+  void send_command();
+  void on_ptz_state(const lookout_msgs::msg::PtzState& state);
   // With the lock held: pairs a settled frame_info with its image and runs one step.
   void try_process();
   void finish(uint8_t status, const std::string& error);
@@ -100,7 +109,15 @@ class Vision : public runtime::Node {
   std::mutex mutex_;
   runtime::RateLimitedLog bad_frames_{5.0};  // in-process frames that fail validation
   std::optional<Active> active_;
+  // The last view's result: the manager asks a view again when a reader joins its look topic
+  // (a recorder, `lookout topic echo`, a vision respawned), and a view already done is answered
+  // from it rather than looked at again (more frames, more robot time, a busy vision).
+  std::shared_ptr<const lookout_msgs::msg::LookResult> last_result_;
+  lookout_msgs::msg::LookRequest last_request_;  // the request it answered
   uint32_t next_command_id_ = 1;
+  double clock_needed_ = 0.0;  // modeled seconds: the last frame's stamp and its processing
+  double clock_seen_ = 0.0;    // the latest PTZ state's stamp
+  runtime::RateLimitedLog clock_problems_{30.0};
   // The last few images by stamp, so a frame_info and its image pair whatever their order.
   std::map<std::pair<int32_t, uint32_t>, std::shared_ptr<const sensor_msgs::msg::Image>> images_;
 
@@ -112,6 +129,7 @@ class Vision : public runtime::Node {
   std::shared_ptr<runtime::Subscription<sensor_msgs::msg::Image>> image_sub_;
   std::shared_ptr<runtime::Subscription<lookout_msgs::msg::CameraFrameInfo>> info_sub_;
   std::shared_ptr<runtime::Subscription<sensor_msgs::msg::CameraInfo>> camera_info_sub_;
+  std::shared_ptr<runtime::Subscription<lookout_msgs::msg::PtzState>> ptz_state_sub_;
   std::shared_ptr<runtime::Timer> watchdog_;
 };
 

@@ -18,6 +18,20 @@ target_compile_definitions(record_play_test PRIVATE
                            LOOKOUT_PLAY="$<TARGET_FILE:lookout-play>")
 add_dependencies(record_play_test lookout-record lookout-play)
 
+# A whole search (a small generated world) without a recorder, with the Recorder component and
+# with lookout record beside it: the same found objects, views and robot time. 134 s at load 16
+# (training the three objects is most of it).
+if(TARGET lookout_search_components AND TARGET lookout-world)
+  lookout_add_gtest(record_whole_search_test SOURCES record_whole_search_test.cpp
+                    LIBS nlohmann_json::nlohmann_json TIMEOUT 600 LABELS "integration;slow")
+  target_compile_definitions(record_whole_search_test PRIVATE
+                             LOOKOUT_SOURCE_DIR_PATH="${PROJECT_SOURCE_DIR}"
+                             LOOKOUT_CONTAINER="$<TARGET_FILE:lookout_container>"
+                             LOOKOUT_WORLD_TOOL="$<TARGET_FILE:lookout-world>"
+                             LOOKOUT_RECORD="$<TARGET_FILE:lookout-record>")
+  add_dependencies(record_whole_search_test lookout_container lookout-world lookout-record)
+endif()
+
 # The recording read by @mcap/core and decoded by @foxglove/rosmsg2-serialization (npm packages
 # installed into the build folder, as the dashboard's browser test does).
 lookout_dds_test_environment(mcap_node_env)
