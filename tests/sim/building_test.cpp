@@ -11,6 +11,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <map>
@@ -207,6 +208,39 @@ TEST(RayGrid, EmptyGridAndRaysFromOutside) {
   best = 25.0;
   grid.cast({-20, 0.5}, {1, 0}, best, [&](std::uint32_t i) { tested.insert(i); });
   EXPECT_TRUE(tested.empty());
+}
+
+TEST(RayGrid, NearHoldsEveryItemItsBoxMeetsOnceAscending) {
+  // What load_world's geometry checks rely on: every item whose bounds meet the query box is
+  // among near()'s, each once and in order, also for boxes partly or wholly outside the grid.
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> at(0.0, 40.0), size(0.0, 3.0), query(-5.0, 45.0);
+  std::vector<sim::RayGrid::Bounds> items;
+  for (int i = 0; i < 300; ++i) {
+    const Eigen::Vector2d lo(at(rng), at(rng));
+    items.push_back({lo, lo + Eigen::Vector2d(size(rng), size(rng) * (i % 3 == 0 ? 0.0 : 1.0))});
+  }
+  const sim::RayGrid grid(items);
+  std::vector<std::uint32_t> near;
+  std::size_t met = 0;
+  for (int q = 0; q < 500; ++q) {
+    const Eigen::Vector2d lo(query(rng), query(rng));
+    const sim::RayGrid::Bounds box{lo, lo + Eigen::Vector2d(size(rng), size(rng))};
+    grid.near(box, near);
+    EXPECT_TRUE(std::is_sorted(near.begin(), near.end()));
+    EXPECT_EQ(std::adjacent_find(near.begin(), near.end()), near.end());
+    for (std::uint32_t i = 0; i < items.size(); ++i) {
+      const auto& b = items[i];
+      if (b.max.x() < box.min.x() || b.min.x() > box.max.x() || b.max.y() < box.min.y() ||
+          b.min.y() > box.max.y())
+        continue;
+      ++met;
+      EXPECT_TRUE(std::binary_search(near.begin(), near.end(), i)) << "item " << i;
+    }
+  }
+  EXPECT_GT(met, 100u);
+  sim::RayGrid({}).near({{0, 0}, {1, 1}}, near);
+  EXPECT_TRUE(near.empty());
 }
 
 TEST(OctoMapBuild, SweepSpacingSweepsFewerNodesAndEveryRoomStillSeen) {
