@@ -1,6 +1,8 @@
-// CDR straight into the C++ messages: reads a serialized sample (XCDR1, either byte order, as
-// ROS 2 and Cyclone write a final type) into the generated struct with no C sample in between,
-// so a received image is copied once, from Cyclone's buffer into the message's vector.
+// CDR straight into the C++ messages and out of them: reads a serialized sample (XCDR1, either
+// byte order, as ROS 2 and Cyclone write a final type) into the generated struct with no C sample
+// in between, so a received image is copied once, from Cyclone's buffer into the message's vector;
+// and writes one (XCDR1 in this machine's byte order, the bytes Cyclone writes), the image data
+// referenced where the message holds it, so a published image is copied once, into Cyclone's.
 //
 // Every read is bounds-checked against the buffer; a sample that ends early, claims a sequence
 // longer than what is left, a string without its terminating NUL, or a boolean that is neither 0
@@ -229,6 +231,123 @@ template <Message T>
 void read_cdr(const uint8_t* bytes, std::size_t size, T& m) {
   CdrReader r(bytes, size, TypeSupport<T>::kRosName);
   read_cdr_field(r, TypeSupport<T>::kRosName, m);
+}
+
+// A sample as it is written: XCDR1 in this machine's byte order, the bytes Cyclone's own serializer
+// writes for a final type (padded to 4 bytes, the padding counted in the header's options). Runs
+// of numbers of at least kReferencedBytes (an image's data, a map's cells) are not copied: they
+// are referenced where the message holds them, so the sample is valid only while the message
+// lives; for_each_piece gives the pieces in order (as Cyclone takes them, an iovec list).
+class CdrWriter {
+ public:
+  static constexpr std::size_t kReferencedBytes = 4096;
+
+  CdrWriter()
+      : bytes_{0x00, std::endian::native == std::endian::little ? 0x01 : 0x00, 0x00, 0x00} {}
+
+  template <class T>
+  void primitive(T v) {
+    static_assert(std::is_arithmetic_v<T>);
+    align(sizeof(T));
+    append(&v, sizeof(T));
+  }
+  void boolean(bool v) {
+    const uint8_t b = v ? 1 : 0;
+    append(&b, 1);
+  }
+  void string(const std::string& s) {
+    primitive(static_cast<uint32_t>(s.size() + 1));  // CDR counts the terminating NUL
+    append(s.data(), s.size() + 1);
+  }
+  template <class T>
+  void numbers(const T* p, std::size_t n) {
+    if (n == 0) return;
+    align(sizeof(T));
+    const std::size_t bytes = n * sizeof(T);
+    if (bytes < kReferencedBytes) {
+      append(p, bytes);
+      return;
+    }
+    references_.push_back({bytes_.size(), p, bytes});
+    size_ += bytes;
+  }
+  // Ends the sample: pads it to 4 bytes, as DDSI requires. Nothing may be written after.
+  void finish() {
+    const auto pad = static_cast<uint8_t>((4 - size_ % 4) % 4);
+    static constexpr uint8_t kZeros[4] = {};
+    append(kZeros, pad);
+    bytes_[3] = pad;  // the options, big-endian: the low bits count the padding
+  }
+
+  // The whole sample's size, header included.
+  std::size_t size() const { return size_; }
+  // f(const uint8_t* data, std::size_t size) for each piece in order; the first holds the header.
+  template <class F>
+  void for_each_piece(F&& f) const {
+    std::size_t from = 0;
+    for (const Reference& r : references_) {
+      if (r.at > from) f(bytes_.data() + from, r.at - from);
+      f(static_cast<const uint8_t*>(r.data), r.size);
+      from = r.at;
+    }
+    if (bytes_.size() > from) f(bytes_.data() + from, bytes_.size() - from);
+  }
+  // The pieces copied into one buffer.
+  std::vector<uint8_t> bytes() const {
+    std::vector<uint8_t> out;
+    out.reserve(size_);
+    for_each_piece([&](const uint8_t* p, std::size_t n) { out.insert(out.end(), p, p + n); });
+    return out;
+  }
+
+ private:
+  // XCDR1 aligns every primitive to its size (at most 8), counted from the end of the header.
+  void align(std::size_t alignment) {
+    static constexpr uint8_t kZeros[8] = {};
+    append(kZeros, (alignment - (size_ - 4) % alignment) % alignment);
+  }
+  void append(const void* p, std::size_t n) {
+    const auto* b = static_cast<const uint8_t*>(p);
+    bytes_.insert(bytes_.end(), b, b + n);
+    size_ += n;
+  }
+  struct Reference {
+    std::size_t at;  // where in bytes_ the referenced run comes
+    const void* data;
+    std::size_t size;
+  };
+  std::vector<uint8_t> bytes_;
+  std::vector<Reference> references_;
+  std::size_t size_ = 4;
+};
+
+// Writes one field of any type the generator makes, in the order read_cdr_field reads it.
+template <class T>
+void write_cdr_field(CdrWriter& w, const T& v) {
+  if constexpr (Message<T>) {
+    TypeSupport<T>::visit(v, [&](const char*, const auto& member) { write_cdr_field(w, member); });
+  } else if constexpr (std::is_same_v<T, bool>) {
+    w.boolean(v);
+  } else if constexpr (std::is_arithmetic_v<T>) {
+    w.primitive(v);
+  } else if constexpr (std::is_same_v<T, std::string>) {
+    w.string(v);
+  } else {
+    using E = typename T::value_type;
+    if constexpr (!IsStdArray<T>::value) w.primitive(static_cast<uint32_t>(v.size()));
+    if constexpr (std::is_arithmetic_v<E> && !std::is_same_v<E, bool>) {
+      w.numbers(v.data(), v.size());
+    } else {
+      for (const auto& e : v) write_cdr_field(w, e);
+    }
+  }
+}
+
+// The whole sample of `m`, finished; it references `m`'s large runs of numbers.
+template <Message T>
+void write_cdr(const T& m, CdrWriter& w) {
+  write_cdr_field(w, m);
+  w.finish();
 }
 
 }  // namespace lookout::idl

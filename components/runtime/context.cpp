@@ -1,5 +1,6 @@
 #include "components/runtime/context.hpp"
 
+#include <dds/ddsi/ddsi_serdata.h>
 #include <fcntl.h>
 #include <malloc.h>
 #include <signal.h>
@@ -132,6 +133,35 @@ dds_entity_t Context::topic(const std::string& dds_name, const dds_topic_descrip
   check_dds(t, "creating DDS topic '" + dds_name + "' of type " + descriptor->m_typename);
   topics_[key] = t;
   return t;
+}
+
+const ddsi_sertype* Context::sertype(dds_entity_t topic, const dds_topic_descriptor_t* descriptor) {
+  const dds_entity_t pp = participant();
+  std::lock_guard lock(dds_mutex_);
+  if (auto it = sertypes_.find(topic); it != sertypes_.end()) return it->second;
+  // A writer and a reader that see only each other: nothing reaches this topic's subscribers.
+  const std::string partition = "lookout_sertype_probe_" + std::to_string(::getpid());
+  dds_qos_t* q = dds_create_qos();
+  dds_qset_reliability(q, DDS_RELIABILITY_RELIABLE, DDS_SECS(1));
+  dds_qset_history(q, DDS_HISTORY_KEEP_LAST, 1);
+  dds_qset_partition1(q, partition.c_str());
+  const dds_entity_t w = dds_create_writer(pp, topic, q, nullptr);
+  const dds_entity_t r = dds_create_reader(pp, topic, q, nullptr);
+  dds_delete_qos(q);
+  void* sample = dds_alloc(descriptor->m_size);  // zeroed: empty strings and sequences
+  const ddsi_sertype* found = nullptr;
+  ddsi_serdata* sd = nullptr;
+  dds_sample_info_t info;
+  if (w > 0 && r > 0 && dds_write(w, sample) >= 0 &&
+      dds_takecdr(r, &sd, 1, &info, DDS_ANY_STATE) == 1) {
+    found = sd->type;  // the topic keeps it
+    ddsi_serdata_unref(sd);
+  }
+  dds_free(sample);
+  if (r > 0) dds_delete(r);
+  if (w > 0) dds_delete(w);
+  if (found != nullptr) sertypes_[topic] = found;
+  return found;
 }
 
 dds_entity_t Context::shutdown_guard() {

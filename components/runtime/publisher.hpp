@@ -1,19 +1,45 @@
 // Publisher<T>: local subscriptions get the very buffer published (std::shared_ptr<const T>,
 // no copy, no serialization); DDS gets the message only when a reader in another process is
-// matched (latched topics always write, so the DDS history can serve late joiners).
+// matched (latched topics always write, so the DDS history can serve late joiners). To DDS the
+// message is written as CDR straight from the C++ message (idl/cdr.hpp), with no C sample and no
+// pass of Cyclone's serializer: an image's data is copied once, into Cyclone's sample.
 #pragma once
+
+#include <dds/ddsi/ddsi_serdata.h>
 
 #include <atomic>
 #include <memory>
 #include <string>
 #include <typeindex>
+#include <vector>
 
 #include "components/runtime/context.hpp"
+#include "components/runtime/logging.hpp"
 #include "components/runtime/names.hpp"
 #include "components/runtime/qos.hpp"
+#include "idl/cdr.hpp"
 #include "idl/type_support.hpp"
 
 namespace lookout::runtime {
+
+// A Cyclone sample of `sertype` (the topic's, Context::sertype) holding `m` as CDR written
+// straight from the message (idl::write_cdr): the pieces, an image's data where the message holds
+// it, are copied once into the sample, which Cyclone checks as it checks what arrives. Null when
+// Cyclone refuses it. The caller owns the reference (dds_writecdr takes it).
+template <idl::Message T>
+ddsi_serdata* serdata_of(const ddsi_sertype* sertype, const T& m) {
+  idl::CdrWriter w;
+  idl::write_cdr(m, w);
+  std::vector<ddsrt_iovec_t> pieces;
+  w.for_each_piece([&](const uint8_t* p, std::size_t n) {
+    ddsrt_iovec_t v;
+    v.iov_base = const_cast<uint8_t*>(p);
+    v.iov_len = static_cast<ddsrt_iov_len_t>(n);
+    pieces.push_back(v);
+  });
+  return ddsi_serdata_from_ser_iov(
+      sertype, SDK_DATA, static_cast<ddsrt_msg_iovlen_t>(pieces.size()), pieces.data(), w.size());
+}
 
 template <class T>
 class Publisher {
@@ -23,9 +49,8 @@ class Publisher {
   Publisher(std::shared_ptr<Context> context, std::string topic, QosProfile qos)
       : context_(std::move(context)), topic_(std::move(topic)), qos_(qos) {
     dds_qos_t* q = qos_.to_dds();
-    writer_ =
-        dds_create_writer(context_->participant(),
-                          context_->topic(dds_topic_name(topic_), TS::descriptor()), q, nullptr);
+    topic_entity_ = context_->topic(dds_topic_name(topic_), TS::descriptor());
+    writer_ = dds_create_writer(context_->participant(), topic_entity_, q, nullptr);
     dds_delete_qos(q);
     check_dds(writer_, "creating a DDS writer for '" + topic_ + "'");
     context_->add_local_publisher(topic_, typeid(T), this, qos_);
@@ -75,17 +100,35 @@ class Publisher {
 
  private:
   void write_dds(const T& message) {
-    typename TS::CType c{};
-    idl::BorrowArena arena;
-    TS::to_c(message, c, arena);
-    if (dds_write(writer_, &c) >= 0) dds_writes_.fetch_add(1);
+    const ddsi_sertype* sertype = sertype_.load();
+    if (sertype == nullptr) {
+      sertype = context_->sertype(topic_entity_, TS::descriptor());
+      if (sertype == nullptr) {
+        refused_log_.warn(*context_->logger(),
+                          "cannot learn how Cyclone serializes {} for '{}': a sample not sent",
+                          TS::kRosName, topic_);
+        return;
+      }
+      sertype_.store(sertype);
+    }
+    ddsi_serdata* sd = serdata_of(sertype, message);
+    if (sd == nullptr) {
+      refused_log_.warn(*context_->logger(),
+                        "Cyclone refused a {} sample written for '{}': not sent", TS::kRosName,
+                        topic_);
+      return;
+    }
+    if (dds_writecdr(writer_, sd) >= 0) dds_writes_.fetch_add(1);  // takes the reference
   }
 
   std::shared_ptr<Context> context_;
   std::string topic_;
   QosProfile qos_;
+  dds_entity_t topic_entity_ = 0;
   dds_entity_t writer_ = 0;
+  std::atomic<const ddsi_sertype*> sertype_{nullptr};  // learned on the first write to DDS
   std::atomic<uint64_t> dds_writes_{0};
+  RateLimitedLog refused_log_;
 };
 
 }  // namespace lookout::runtime

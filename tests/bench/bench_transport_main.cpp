@@ -382,9 +382,13 @@ int rate_role(const std::string& qos, int frames) {
 // and again, through Cyclone's C sample then from_c (the path before issue 25) and straight
 // from the CDR (idl::read_cdr, the subscriptions' path); each with glibc mapping large blocks
 // anew (its default) and with freed blocks kept (what the runtime sets, Context), in alternating
-// rounds. Medians in microseconds: {C sample, direct} x {fresh, kept}.
+// rounds. Medians in microseconds: {C sample, direct} x {fresh, kept}. The other way too, with
+// freed blocks kept: the message into a Cyclone sample through the C sample and Cyclone's
+// serializer (what dds_write did before issue 25's write path) and as CDR straight from the
+// message (idl::write_cdr, ddsi_serdata_from_ser_iov: what a Publisher hands dds_writecdr now).
 struct DeserializeCost {
   double c_fresh_us = 0, direct_fresh_us = 0, c_kept_us = 0, direct_kept_us = 0;
+  double serialize_c_us = 0, serialize_direct_us = 0;
 };
 
 DeserializeCost deserialize_cost(const std::shared_ptr<const Image>& image, int count) {
@@ -423,7 +427,16 @@ DeserializeCost deserialize_cost(const std::shared_ptr<const Image>& image, int 
     lookout::idl::read_cdr(static_cast<const uint8_t*>(ref.iov_base), ref.iov_len, *m);
     ddsi_serdata_to_ser_unref(held, &ref);
   };
-  std::vector<int64_t> c_fresh, direct_fresh, c_kept, direct_kept;
+  auto serialize_c = [&] {
+    TS::CType cs{};
+    lookout::idl::BorrowArena a;
+    TS::to_c(*image, cs, a);
+    ddsi_serdata_unref(ddsi_serdata_from_sample(sd->type, SDK_DATA, &cs));
+  };
+  auto serialize_direct = [&] {
+    ddsi_serdata_unref(lookout::runtime::serdata_of(sd->type, *image));
+  };
+  std::vector<int64_t> c_fresh, direct_fresh, c_kept, direct_kept, ser_c, ser_direct;
   auto time = [](const std::function<void()>& f, std::vector<int64_t>& out) {
     const int64_t t0 = now_ns();
     f();
@@ -440,11 +453,14 @@ DeserializeCost deserialize_cost(const std::shared_ptr<const Image>& image, int 
     mallopt(M_TRIM_THRESHOLD, 256 * 1024 * 1024);
     for (int i = 0; i < n; ++i) time(through_c, c_kept);
     for (int i = 0; i < n; ++i) time(direct, direct_kept);
+    for (int i = 0; i < n; ++i) time(serialize_c, ser_c);
+    for (int i = 0; i < n; ++i) time(serialize_direct, ser_direct);
   }
   ddsi_serdata_unref(sd);
   dds_delete(pp);
   return {summarize(c_fresh).median_us, summarize(direct_fresh).median_us,
-          summarize(c_kept).median_us, summarize(direct_kept).median_us};
+          summarize(c_kept).median_us,  summarize(direct_kept).median_us,
+          summarize(ser_c).median_us,   summarize(ser_direct).median_us};
 }
 
 // Median cost of one publish() call of a 1080p image.
@@ -616,6 +632,10 @@ int main(int argc, char** argv) {
       "direct %.0f us (memory mapped anew); C sample + from_c %.0f us, direct %.0f us (freed "
       "blocks kept)\n",
       des.c_fresh_us, des.direct_fresh_us, des.c_kept_us, des.direct_kept_us);
+  std::printf(
+      "1920x1080 message into a Cyclone sample, median: C sample + Cyclone's serializer %.0f us, "
+      "CDR straight from the message %.0f us (freed blocks kept)\n",
+      des.serialize_c_us, des.serialize_direct_us);
   const PublishCost cost = publish_cost(count, self);
   std::printf(
       "\n1920x1080 publish() call, median: no remote reader %.2f us, intra-process "
