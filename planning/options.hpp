@@ -18,6 +18,12 @@ struct PlannerOptions {
   // Views that must cover each (object, cell) pair before it is removed (2.1.4). Above 1 they
   // come from as many different nodes, so the pair is seen from several directions (5.4).
   int views_per_pair = 1;
+  // Beyond the paper, with views_per_pair > 1: the search goes in two passes. Pass 1 is a greedy
+  // cover of every pair once over each room's chosen views, in every room; pass 2 the rest of
+  // the chosen views, after it, so they look only for the objects pass 1 did not find and may
+  // return to a node (docs/EVALUATION.md, issue 23). Off: the paper's one pass, each node's
+  // views together.
+  bool second_pass = false;
   // Cells closer than this to a view's node get tilt views (2.1.5).
   double tilt_distance = 2.0;
   // Lower and upper bounds of where objects may be, height above floor (2.1.5).

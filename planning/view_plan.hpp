@@ -17,6 +17,9 @@ struct View {
   double pan = 0.0;   // bearing of the optical axis, map frame, rad
   double tilt = 0.0;  // rad, positive up
   bool tilt_view = false;
+  // The search pass the view belongs to (PlannerOptions::second_pass): 1, or 2 for a view that
+  // only a second look at its pairs needs.
+  int pass = 1;
   // Object indices (into ViewPlan::object_names) to search for, ascending.
   std::vector<int> objects;
   // Per entry of `objects`: the farthest of that object's planned locations from the camera,

@@ -106,28 +106,55 @@ std::vector<RoomStats> room_stats(const RoomSegmentation& rooms) {
   return stats;
 }
 
+std::vector<bool> first_pass(const SetCoverResult& cover, std::size_t pairs) {
+  SetCoverInstance once{pairs, cover.contributed, 1};
+  const SetCoverResult first = prune_redundant(once, lazy_greedy_cover(once));
+  std::vector<bool> in_first(cover.chosen.size(), false);
+  for (std::size_t k : first.chosen) in_first[k] = true;
+  return in_first;
+}
+
 ViewPlan assemble_plan(const GraphIndex& graph, RoomNodeViews views_by_node, std::size_t start,
                        const std::vector<ObjectModel>& objects, std::vector<RoomStats> stats,
                        std::vector<ObjectCellPair> uncovered) {
   const std::size_t n_rooms = views_by_node.size();
-  std::vector<std::vector<std::size_t>> to_visit(n_rooms);
+  int last_pass = 1;
   for (std::size_t r = 0; r < n_rooms; ++r) {
     if (r < stats.size()) stats[r].nodes_used = static_cast<int>(views_by_node[r].size());
     for (auto& [node, vs] : views_by_node[r]) {
-      to_visit[r].push_back(node);
       if (r < stats.size()) stats[r].searches += static_cast<int>(vs.size());
-      // Sweep the pan once per node: by pan, then tilt.
+      // Sweep the pan once per node and pass: by pan, then tilt.
       std::stable_sort(vs.begin(), vs.end(), [](const View& a, const View& b) {
-        return a.pan != b.pan ? a.pan < b.pan : a.tilt < b.tilt;
+        return a.pass != b.pass ? a.pass < b.pass
+               : a.pan != b.pan ? a.pan < b.pan
+                                : a.tilt < b.tilt;
       });
+      for (const View& v : vs) last_pass = std::max(last_pass, v.pass);
     }
   }
+  // Each pass visits its rooms and nodes in the one order, the next from where the last ended.
   std::vector<View> ordered;
   std::vector<int> room_order;
-  for (const RoomVisit& visit : order_visits(graph, to_visit, start)) {
-    room_order.push_back(visit.room);
-    for (std::size_t node : visit.nodes) {
-      for (View& v : views_by_node[visit.room][node]) ordered.push_back(std::move(v));
+  std::size_t from = start;
+  for (int pass = 1; pass <= last_pass; ++pass) {
+    std::vector<std::vector<std::size_t>> to_visit(n_rooms);
+    for (std::size_t r = 0; r < n_rooms; ++r) {
+      for (const auto& [node, vs] : views_by_node[r]) {
+        // A node without views stays in pass 1's order, as it always was.
+        if ((pass == 1 && vs.empty()) ||
+            std::any_of(vs.begin(), vs.end(), [&](const View& v) { return v.pass == pass; }))
+          to_visit[r].push_back(node);
+      }
+    }
+    for (const RoomVisit& visit : order_visits(graph, to_visit, from)) {
+      if (std::find(room_order.begin(), room_order.end(), visit.room) == room_order.end())
+        room_order.push_back(visit.room);
+      for (std::size_t node : visit.nodes) {
+        for (View& v : views_by_node[visit.room][node]) {
+          if (v.pass == pass) ordered.push_back(std::move(v));
+        }
+        from = node;
+      }
     }
   }
   std::vector<std::string> names;
@@ -238,6 +265,9 @@ ViewPlan plan_rooms(const PlanSetup& setup, const std::vector<ObjectModel>& obje
     auto in_plan = [&](const ObjectCellPair& p) {
       return ObjectCellPair{p.object, sight->cell_id(p.cell)};
     };
+    const std::vector<bool> in_first = options.second_pass && options.views_per_pair > 1
+                                           ? first_pass(cover, inst.num_elements)
+                                           : std::vector<bool>(cover.chosen.size(), true);
     for (std::size_t k = 0; k < cover.chosen.size(); ++k) {
       const CandidateViews::Candidate& cand = cands.views[cover.chosen[k]];
       std::vector<ObjectCellPair> pairs;
@@ -253,6 +283,7 @@ ViewPlan plan_rooms(const PlanSetup& setup, const std::vector<ObjectModel>& obje
         v.pan = cand.pan;
         v.tilt = shot.tilt;
         v.tilt_view = shot.tilt_view;
+        v.pass = in_first[k] ? 1 : 2;
         for (std::size_t q : shot.pairs) {
           v.pairs.push_back(in_plan(pairs[q]));
           v.objects.push_back(pairs[q].object);

@@ -93,10 +93,17 @@ using RoomNodeViews = std::vector<std::map<std::size_t, std::vector<View>>>;
 
 // The plan every planner returns: each node's views swept by pan then tilt, nodes visited next
 // closest room first and nearest node first from `start` (a GraphIndex position), and each
-// room's searches counted into `stats`.
+// room's searches counted into `stats`. Views of pass 2 (View::pass) come after every view of
+// pass 1, in the same order from where pass 1 ends: the plan returns to their nodes.
 ViewPlan assemble_plan(const GraphIndex& graph, RoomNodeViews views_by_node, std::size_t start,
                        const std::vector<ObjectModel>& objects, std::vector<RoomStats> stats,
                        std::vector<ObjectCellPair> uncovered);
+
+// Pass 1 of a search in two passes (PlannerOptions::second_pass): of a cover's chosen sets, a
+// greedy cover of every element once over what each chosen set contributed (pruned of sets it
+// does not need). Per chosen set (positions in cover.chosen), whether it is in pass 1; the others
+// only cover elements a second time.
+std::vector<bool> first_pass(const SetCoverResult& cover, std::size_t pairs);
 
 // The one rule for several views per pair (views_per_pair > 1): a pair's views must come from
 // different nodes (paper 5.4: a face is seen from some directions only), so a node offers each

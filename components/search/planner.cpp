@@ -43,6 +43,10 @@ Planner::Planner(const runtime::NodeOptions& o) : Node(o) {
                                                    {"candidate pan directions per node", 1, 360});
   options_.views_per_pair = declare_parameter<int>("views_per_pair", options_.views_per_pair,
                                                    {"views that must see each pair", 1, 10});
+  options_.second_pass = declare_parameter<bool>(
+      "second_pass", options_.second_pass,
+      {"views_per_pair > 1: search a cover of every pair once first, then the other views for the "
+       "objects not found (they may return to a node)"});
   options_.detection_vote_cells = declare_parameter<double>(
       "detection_vote_cells", options_.detection_vote_cells,
       {"vote cells the object's smaller side must span to be detected (paper: 1)", 1.0, 16.0});

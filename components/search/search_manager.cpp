@@ -321,7 +321,9 @@ void SearchManager::on_plan_changes(const lookout_msgs::msg::ViewPlanChanges& ch
 bool SearchManager::eligible(const lookout_msgs::msg::PlannedView& v) const {
   if (v.status != lookout_msgs::msg::PlannedView::PENDING) return false;
   if (done_views_.count(v.view_id) || skipped_views_.count(v.view_id)) return false;
-  if (completed_nodes_.count(v.node_id) && v.node_id != current_node_) return false;
+  if (order_.returns ? std::count(unreachable_nodes_.begin(), unreachable_nodes_.end(), v.node_id)
+                     : completed_nodes_.count(v.node_id) && v.node_id != current_node_)
+    return false;
   for (const auto& o : v.objects) {
     if (std::find(sought_.begin(), sought_.end(), o) != sought_.end()) return true;
   }
@@ -335,7 +337,18 @@ std::optional<lookout_msgs::msg::PlannedView> SearchManager::next_view() {
     // A whole plan: its views by node, and cursors from the start.
     order_ = {};
     order_.layout = plan_.layout();
-    for (std::size_t i = 0; i < views.size(); ++i) order_.at_node[views[i].node_id].push_back(i);
+    // The plan returns to a node when its pending views come back to it after another node's
+    // (done views of a repaired plan stay where they were).
+    std::set<int> left;
+    int last = -1;
+    for (std::size_t i = 0; i < views.size(); ++i) {
+      order_.at_node[views[i].node_id].push_back(i);
+      if (views[i].status != lookout_msgs::msg::PlannedView::PENDING || views[i].node_id == last)
+        continue;
+      if (last >= 0) left.insert(last);
+      last = views[i].node_id;
+      if (left.count(last)) order_.returns = true;
+    }
   }
   // A view passed over stays passed over (searched, skipped, at a node left behind, nothing
   // sought, done or dropped), so each cursor only moves on: amortized O(1) per view.
@@ -345,6 +358,12 @@ std::optional<lookout_msgs::msg::PlannedView> SearchManager::next_view() {
     if (cursor < at.size()) return at[cursor];
     return std::nullopt;
   };
+  // A plan that returns to nodes: its order, pass 1 before pass 2.
+  if (order_.returns) {
+    while (order_.cursor < views.size() && !eligible(views[order_.cursor])) ++order_.cursor;
+    if (order_.cursor < views.size()) return views[order_.cursor];
+    return std::nullopt;
+  }
   // Finish this node before driving on.
   if (const auto here = order_.at_node.find(current_node_); here != order_.at_node.end()) {
     if (const auto i = next_at(here->second, order_.node_cursor[current_node_])) return views[*i];

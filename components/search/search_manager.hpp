@@ -59,7 +59,8 @@ class SearchManager : public runtime::Node {
   void on_plan(const lookout_msgs::msg::ViewPlan& plan);
   void on_plan_changes(const lookout_msgs::msg::ViewPlanChanges& changes);
   // Whether the search would look at `view` now (pending, not searched, wanted, not at a node
-  // left behind). Once false it stays false for the rest of the plan's layout.
+  // left behind, or at an unreachable one when the plan returns to nodes). Once false it stays
+  // false for the rest of the plan's layout.
   bool eligible(const lookout_msgs::msg::PlannedView& view) const;
   void on_base(const lookout_msgs::msg::BaseState& state);
   void on_result(const lookout_msgs::msg::LookResult& result);
@@ -128,6 +129,9 @@ class SearchManager : public runtime::Node {
     std::size_t cursor = 0;
     std::unordered_map<int, std::vector<std::size_t>> at_node;  // positions in plan order
     std::unordered_map<int, std::size_t> node_cursor;
+    // The plan visits a node more than once (a later pass, PlannerOptions::second_pass): then its
+    // order is the search's, and a node left behind is returned to.
+    bool returns = false;
   } order_;
   std::set<uint32_t> done_views_;
   std::set<uint32_t> skipped_views_;

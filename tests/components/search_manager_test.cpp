@@ -1,6 +1,7 @@
 // The search manager in-process against a scripted robot (planner, base and vision played by the
 // test): objects another robot found (search/found_elsewhere, issue 27) leave this robot's search
-// as its own finds do, without being counted as its own.
+// as its own finds do, without being counted as its own; a plan in two passes (the planner's
+// second_pass) is searched in its order, returning to a node for what pass 1 did not find.
 #include "components/search/search_manager.hpp"
 
 #include <gtest/gtest.h>
@@ -77,6 +78,7 @@ struct Robot {
           s.goal_id = g.goal_id;
           s.status = lookout_msgs::msg::BaseState::ARRIVED;
           s.node_id = g.node_id;
+          if (g.node_id >= 0) goals.push_back(g.node_id);
           base_pub->publish(s);
         }));
     subs.push_back(node->create_subscription<lookout_msgs::msg::LookRequest>(
@@ -96,11 +98,14 @@ struct Robot {
     lookout_msgs::msg::ViewPlan p;
     p.request_id = r.request_id;
     p.revision = 1;
-    for (int node_id : {1, 2, 3}) {
+    if (layout.empty()) {
+      for (int node_id : {1, 2, 3}) layout.push_back({node_id, r.objects});
+    }
+    for (const auto& [node_id, objects] : layout) {
       lookout_msgs::msg::PlannedView v;
-      v.view_id = static_cast<uint32_t>(node_id);
+      v.view_id = static_cast<uint32_t>(p.views.size() + 1);
       v.node_id = node_id;
-      v.objects = r.objects;
+      v.objects = objects;
       p.views.push_back(v);
     }
     plan_pub->publish(p);
@@ -152,6 +157,10 @@ struct Robot {
   std::shared_ptr<Publisher<lookout_msgs::msg::ObjectFound>> elsewhere_pub;
   std::vector<std::shared_ptr<Executable>> subs;
   bool planned = false;
+  // The plan's views in order, (node, objects); empty: one view per node 1, 2, 3 for every
+  // object requested. View ids count from 1 in this order.
+  std::vector<std::pair<int, std::vector<std::string>>> layout;
+  std::vector<int> goals;  // nodes the base was sent to, in order
   std::vector<lookout_msgs::msg::PlanUpdate> updates;
   std::vector<lookout_msgs::msg::LookRequest> looks;
   std::vector<std::string> found;
@@ -227,4 +236,62 @@ TEST(SearchManagerFoundElsewhere, LastObjectFoundElsewhereEndsTheSearch) {
   EXPECT_EQ(robot.status->message, "every object found");
   EXPECT_EQ(robot.found, std::vector<std::string>{"rice"});
   EXPECT_EQ(robot.looks.size(), 2u);
+}
+
+// The planner's two passes (second_pass): pass 1 looks at nodes 1 and 2, pass 2 returns to node 1
+// and goes on to nodes 3 and 2. Pass 2 looks only for what pass 1 did not find, skips a view whose
+// objects were all found, and drives back to node 1, which the paper's order (every view of a node
+// before driving on, never back) would have searched at once, before pass 1 was over.
+TEST(SearchManagerPasses, SecondPassReturnsToANodeForTheObjectsNotFound) {
+  auto c = Context::create();
+  auto search = manager(c);
+  Robot robot(c);
+  robot.layout = {{1, {"rice", "book"}},  // view 1, pass 1
+                  {2, {"cup"}},           // view 2, pass 1
+                  {1, {"rice", "book"}},  // view 3, pass 2
+                  {3, {"rice"}},          // view 4, pass 2
+                  {2, {"cup"}}};          // view 5, pass 2
+  Executor ex(c);
+  ex.add_node(search);
+  ex.add_node(robot.node);
+  robot.request({"rice", "book", "cup"});
+  ASSERT_TRUE(ex.spin_until([&] { return robot.looks.size() == 1; }, 30s));
+  EXPECT_EQ(robot.looks[0].view_id, 1u);
+  robot.answer({"rice"});
+  ASSERT_TRUE(ex.spin_until([&] { return robot.looks.size() == 2; }, 30s));
+  EXPECT_EQ(robot.looks[1].view_id, 2u) << "pass 1 goes on to node 2 before node 1's pass 2";
+  robot.answer({});
+  ASSERT_TRUE(ex.spin_until([&] { return robot.looks.size() == 3; }, 30s));
+  EXPECT_EQ(robot.looks[2].view_id, 3u);
+  EXPECT_EQ(robot.looks[2].objects, std::vector<std::string>{"book"})
+      << "pass 2 looks only for what pass 1 did not find";
+  robot.answer({});
+  ASSERT_TRUE(ex.spin_until([&] { return robot.looks.size() == 4; }, 30s));
+  EXPECT_EQ(robot.looks[3].view_id, 5u) << "view 4 looks only for rice, found in pass 1";
+  EXPECT_EQ(robot.looks[3].objects, std::vector<std::string>{"cup"});
+  robot.answer({"cup"});
+  ASSERT_TRUE(ex.spin_until([&] { return robot.ended(); }, 30s));
+  EXPECT_EQ(robot.status->message, "every planned view searched");
+  EXPECT_EQ(robot.goals, (std::vector<int>{1, 2, 1, 2}));
+  EXPECT_EQ(robot.found, (std::vector<std::string>{"rice", "cup"}));
+}
+
+// A plan that visits each node once (the paper's) keeps the paper's order: every view of a node
+// before driving on, never back to a node left behind.
+TEST(SearchManagerPasses, OnePassFinishesEachNodeAndNeverReturns) {
+  auto c = Context::create();
+  auto search = manager(c);
+  Robot robot(c);
+  robot.layout = {{1, {"rice", "book"}}, {1, {"book"}}, {2, {"cup"}}, {2, {"book"}}};
+  Executor ex(c);
+  ex.add_node(search);
+  ex.add_node(robot.node);
+  robot.request({"rice", "book", "cup"});
+  for (std::size_t k = 1; k <= 4; ++k) {
+    ASSERT_TRUE(ex.spin_until([&] { return robot.looks.size() == k; }, 30s));
+    EXPECT_EQ(robot.looks[k - 1].view_id, k);
+    robot.answer({});
+  }
+  ASSERT_TRUE(ex.spin_until([&] { return robot.ended(); }, 30s));
+  EXPECT_EQ(robot.goals, (std::vector<int>{1, 2}));
 }
