@@ -19,17 +19,21 @@ target_compile_definitions(record_play_test PRIVATE
 add_dependencies(record_play_test lookout-record lookout-play)
 
 # A whole search (a small generated world) without a recorder, with the Recorder component and
-# with lookout record beside it: the same found objects, views and robot time. 134 s at load 16
-# (training the three objects is most of it).
-if(TARGET lookout_search_components AND TARGET lookout-world)
+# with lookout record beside it: the same found objects, views and robot time; that recording
+# played by lookout play to lookout_dashboard shows the search. 21 s at load 2, 134 s (without
+# the dashboard part) at load 16.
+if(TARGET lookout_search_components AND TARGET lookout-world AND TARGET lookout_dashboard)
   lookout_add_gtest(record_whole_search_test SOURCES record_whole_search_test.cpp
                     LIBS nlohmann_json::nlohmann_json TIMEOUT 600 LABELS "integration;slow")
   target_compile_definitions(record_whole_search_test PRIVATE
                              LOOKOUT_SOURCE_DIR_PATH="${PROJECT_SOURCE_DIR}"
                              LOOKOUT_CONTAINER="$<TARGET_FILE:lookout_container>"
                              LOOKOUT_WORLD_TOOL="$<TARGET_FILE:lookout-world>"
-                             LOOKOUT_RECORD="$<TARGET_FILE:lookout-record>")
-  add_dependencies(record_whole_search_test lookout_container lookout-world lookout-record)
+                             LOOKOUT_RECORD="$<TARGET_FILE:lookout-record>"
+                             LOOKOUT_PLAY="$<TARGET_FILE:lookout-play>"
+                             LOOKOUT_DASHBOARD="$<TARGET_FILE:lookout_dashboard>")
+  add_dependencies(record_whole_search_test lookout_container lookout-world lookout-record
+                   lookout-play lookout_dashboard)
 endif()
 
 # The recording read by @mcap/core and decoded by @foxglove/rosmsg2-serialization (npm packages

@@ -5,7 +5,8 @@
 // drew each frame's noise from the count of frames its wall-clock timer had let in (a recorder
 // slowing the process changed every frame vision processed, so the course of the search), and a
 // recorder's reader on vision/look made the manager ask the view again, which vision looked at
-// a second time.
+// a second time. Then the recording of the search by `lookout record`, played by `lookout play`,
+// drives the dashboard, which shows its found objects where the search's results put them.
 #include <gtest/gtest.h>
 #include <signal.h>
 
@@ -14,8 +15,11 @@
 #include <cmath>
 #include <fstream>
 #include <map>
+#include <optional>
 #include <string>
+#include <thread>
 
+#include "tests/dashboard/http_get.hpp"
 #include "tests/integration/child_process.hpp"
 
 using namespace lookout::testing;
@@ -64,6 +68,18 @@ Outcome search(const std::string& launch, const std::filesystem::path& run,
     o.found[f["object"].get<std::string>()] = f["position"].get<std::vector<double>>();
   }
   return o;
+}
+
+// The port the dashboard reports once it listens.
+std::optional<int> wait_for_port(ChildProcess& p) {
+  const std::string marker = "serving http://127.0.0.1:";
+  for (int i = 0; i < 400 && !p.wait(50ms); ++i) {
+    const std::string err = p.err();
+    if (const auto at = err.find(marker); at != std::string::npos) {
+      return std::stoi(err.substr(at + marker.size()));
+    }
+  }
+  return std::nullopt;
 }
 
 void expect_same_search(const Outcome& a, const Outcome& b, const std::string& what) {
@@ -121,6 +137,39 @@ TEST(RecordWholeSearch, SameSearchWithAndWithoutARecorder) {
   EXPECT_EQ(recorder.wait(30s), 0) << recorder.err();
   expect_same_search(alone, process, "with lookout record beside it");
   EXPECT_GT(std::filesystem::file_size(process_mcap), 100000u);
+
+  // The recording of that real search, played by lookout play, drives the dashboard: it shows
+  // the search's found objects where results.json has them, its plan, map, frame and robot time.
+  ChildProcess dash({LOOKOUT_DASHBOARD, "--listen", "127.0.0.1:0", "--frame-rate", "20"});
+  const auto port = wait_for_port(dash);
+  ASSERT_TRUE(port) << dash.err();
+  ChildProcess play({LOOKOUT_PLAY, process_mcap.string(), "--rate", "4", "--wait-for-subscribers",
+                     "--topics",
+                     "/map,/search/plan,/search/status,/search/found,/camera/image_raw"});
+  nlohmann::json state;
+  auto shown = [&](const nlohmann::json& s) {
+    return !s.is_null() && !s["plan"].is_null() && !s["status"].is_null() && !s["map"].is_null() &&
+           !s["frame"].is_null() && s["found"].size() == alone.found.size() &&
+           s["status"]["robot_time"] == process.results["robot_time_s"];
+  };
+  for (const auto deadline = std::chrono::steady_clock::now() + 120s;
+       std::chrono::steady_clock::now() < deadline && !shown(state);) {
+    const auto r = http_get(*port, "/api/state");
+    if (r.code == 200) state = nlohmann::json::parse(r.body);
+    std::this_thread::sleep_for(100ms);
+  }
+  ASSERT_TRUE(shown(state)) << "last state: " << state.dump().substr(0, 2000)
+                            << "\nplay: " << play.err();
+  EXPECT_EQ(play.wait(120s), 0) << play.err();
+  for (const auto& f : state["found"]) {
+    const std::string object = f["object"].get<std::string>();
+    ASSERT_TRUE(process.found.count(object)) << object;
+    for (int k = 0; k < 3; ++k) {
+      EXPECT_NEAR(f["position"][k].get<double>(), process.found.at(object)[k], 1e-6) << object;
+    }
+  }
+  EXPECT_FALSE(state["plan"]["views"].empty());
+  EXPECT_EQ(dash.stop(), 0) << dash.err();
 
   std::printf("generated world 1000: %zu found, %d views, %d images, %.3f s robot time\n",
               alone.found.size(), alone.results["views_processed"].get<int>(),
