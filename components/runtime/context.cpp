@@ -14,6 +14,7 @@
 #include <thread>
 
 #include "components/runtime/logging.hpp"
+#include "components/runtime/sertype.hpp"
 
 namespace lookout::runtime {
 
@@ -135,18 +136,16 @@ dds_entity_t Context::topic(const std::string& dds_name, const dds_topic_descrip
   return t;
 }
 
-const ddsi_sertype* Context::sertype(dds_entity_t topic, const dds_topic_descriptor_t* descriptor) {
-  const dds_entity_t pp = participant();
-  std::lock_guard lock(dds_mutex_);
-  if (auto it = sertypes_.find(topic); it != sertypes_.end()) return it->second;
+const ddsi_sertype* probe_sertype(dds_entity_t participant, dds_entity_t topic,
+                                  const dds_topic_descriptor_t* descriptor) {
   // A writer and a reader that see only each other: nothing reaches this topic's subscribers.
   const std::string partition = "lookout_sertype_probe_" + std::to_string(::getpid());
   dds_qos_t* q = dds_create_qos();
   dds_qset_reliability(q, DDS_RELIABILITY_RELIABLE, DDS_SECS(1));
   dds_qset_history(q, DDS_HISTORY_KEEP_LAST, 1);
   dds_qset_partition1(q, partition.c_str());
-  const dds_entity_t w = dds_create_writer(pp, topic, q, nullptr);
-  const dds_entity_t r = dds_create_reader(pp, topic, q, nullptr);
+  const dds_entity_t w = dds_create_writer(participant, topic, q, nullptr);
+  const dds_entity_t r = dds_create_reader(participant, topic, q, nullptr);
   dds_delete_qos(q);
   void* sample = dds_alloc(descriptor->m_size);  // zeroed: empty strings and sequences
   const ddsi_sertype* found = nullptr;
@@ -160,6 +159,14 @@ const ddsi_sertype* Context::sertype(dds_entity_t topic, const dds_topic_descrip
   dds_free(sample);
   if (r > 0) dds_delete(r);
   if (w > 0) dds_delete(w);
+  return found;
+}
+
+const ddsi_sertype* Context::sertype(dds_entity_t topic, const dds_topic_descriptor_t* descriptor) {
+  const dds_entity_t pp = participant();
+  std::lock_guard lock(dds_mutex_);
+  if (auto it = sertypes_.find(topic); it != sertypes_.end()) return it->second;
+  const ddsi_sertype* found = probe_sertype(pp, topic, descriptor);
   if (found != nullptr) sertypes_[topic] = found;
   return found;
 }

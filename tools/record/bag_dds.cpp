@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "components/runtime/names.hpp"
+#include "components/runtime/sertype.hpp"
 
 namespace lookout::bag {
 
@@ -195,24 +196,7 @@ const ddsi_sertype* sertype_of(dds_entity_t participant, const dds_topic_descrip
   const dds_entity_t topic =
       dds_create_topic(participant, descriptor, name.c_str(), nullptr, nullptr);
   if (topic < 0) throw std::runtime_error("cannot create a private topic for " + ros_name);
-  dds_qos_t* q = dds_create_qos();
-  dds_qset_reliability(q, DDS_RELIABILITY_RELIABLE, DDS_SECS(1));
-  dds_qset_history(q, DDS_HISTORY_KEEP_LAST, 1);
-  const dds_entity_t w = dds_create_writer(participant, topic, q, nullptr);
-  const dds_entity_t r = dds_create_reader(participant, topic, q, nullptr);
-  dds_delete_qos(q);
-  void* sample = dds_alloc(descriptor->m_size);  // zeroed: empty strings and sequences
-  const ddsi_sertype* out = nullptr;
-  ddsi_serdata* sd = nullptr;
-  dds_sample_info_t info;
-  if (w > 0 && r > 0 && dds_write(w, sample) >= 0 &&
-      dds_takecdr(r, &sd, 1, &info, DDS_ANY_STATE) == 1) {
-    out = sd->type;
-    ddsi_serdata_unref(sd);
-  }
-  dds_free(sample);
-  dds_delete(r);
-  dds_delete(w);
+  const ddsi_sertype* out = runtime::probe_sertype(participant, topic, descriptor);
   if (!out) throw std::runtime_error("cannot learn how Cyclone serializes " + ros_name);
   return out;
 }

@@ -5,7 +5,7 @@ if(NOT TARGET lookout-record)
 endif()
 lookout_add_gtests(record LIBS lookout_mcap lookout_bag_dds lookout_idl
                    EXCEPT record_play_test.cpp recorder_component_test.cpp recorder_benchmark.cpp
-                        play_dashboard_test.cpp)
+                        play_dashboard_test.cpp record_whole_search_test.cpp)
 # The Recorder component in one process with its publishers.
 lookout_add_gtest(record_recorder_component_test SOURCES recorder_component_test.cpp
                   LIBS lookout_record_components lookout_runtime)
