@@ -12,6 +12,7 @@
 #include "msg/all_types.hpp"
 #include "tests/dashboard/http_get.hpp"
 #include "tests/integration/child_process.hpp"
+#include "tests/integration/dashboard_port.hpp"
 
 using namespace lookout::runtime;
 using namespace lookout::testing;
@@ -19,17 +20,6 @@ using namespace std::chrono_literals;
 using nlohmann::json;
 
 namespace {
-
-// The port the dashboard reports once it listens.
-std::optional<int> wait_for_port(ChildProcess& p) {
-  const std::string marker = "serving http://127.0.0.1:";
-  for (int i = 0; i < 200 && !p.wait(50ms); ++i) {
-    const std::string err = p.err();
-    const auto at = err.find(marker);
-    if (at != std::string::npos) return std::stoi(err.substr(at + marker.size()));
-  }
-  return std::nullopt;
-}
 
 json state(int port) {
   const auto r = http_get(port, "/api/state");
@@ -91,7 +81,7 @@ TEST(DashboardProcess, ShowsLatchedAndLiveTopicsAndSurvivesBadSamples) {
   found_pub->publish(found("cup", 2.0));
 
   ChildProcess dash({LOOKOUT_DASHBOARD, "--listen", "127.0.0.1:0", "--frame-rate", "20"});
-  const auto port = wait_for_port(dash);
+  const auto port = wait_for_dashboard_port(dash);
   ASSERT_TRUE(port) << dash.err();
 
   Executor ex(c);
@@ -186,7 +176,7 @@ TEST(DashboardProcess, FollowsEveryRobotOfAFleet) {
   share_pub->publish(share);
 
   ChildProcess dash({LOOKOUT_DASHBOARD, "--listen", "127.0.0.1:0"});
-  const auto port = wait_for_port(dash);
+  const auto port = wait_for_dashboard_port(dash);
   ASSERT_TRUE(port) << dash.err();
   Executor ex(c);
   ex.add_node(node);

@@ -14,6 +14,7 @@
 #include "msg/all_types.hpp"
 #include "tests/dashboard/http_get.hpp"
 #include "tests/integration/child_process.hpp"
+#include "tests/integration/dashboard_port.hpp"
 #include "tools/record/bag_dds.hpp"
 #include "tools/record/mcap.hpp"
 
@@ -84,18 +85,6 @@ lookout_msgs::msg::PlannedView view(uint32_t id, int32_t node, double pan,
   return v;
 }
 
-// The port the dashboard reports once it listens.
-std::optional<int> wait_for_port(ChildProcess& p) {
-  const std::string marker = "serving http://127.0.0.1:";
-  for (int i = 0; i < 400 && !p.wait(50ms); ++i) {
-    const std::string err = p.err();
-    if (const auto at = err.find(marker); at != std::string::npos) {
-      return std::stoi(err.substr(at + marker.size()));
-    }
-  }
-  return std::nullopt;
-}
-
 }  // namespace
 
 TEST(PlayDashboard, APlayedSearchShowsItsPlanStatusAndFoundObjects) {
@@ -143,7 +132,7 @@ TEST(PlayDashboard, APlayedSearchShowsItsPlanStatusAndFoundObjects) {
   }
 
   ChildProcess dash({LOOKOUT_DASHBOARD, "--listen", "127.0.0.1:0", "--frame-rate", "20"});
-  const auto port = wait_for_port(dash);
+  const auto port = wait_for_dashboard_port(dash);
   ASSERT_TRUE(port) << dash.err();
   // Every played topic waits for the dashboard's reader, so nothing is published unseen.
   ChildProcess play({LOOKOUT_PLAY, file, "--wait-for-subscribers"});

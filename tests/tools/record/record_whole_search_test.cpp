@@ -21,6 +21,7 @@
 
 #include "tests/dashboard/http_get.hpp"
 #include "tests/integration/child_process.hpp"
+#include "tests/integration/dashboard_port.hpp"
 
 using namespace lookout::testing;
 using namespace std::chrono_literals;
@@ -68,18 +69,6 @@ Outcome search(const std::string& launch, const std::filesystem::path& run,
     o.found[f["object"].get<std::string>()] = f["position"].get<std::vector<double>>();
   }
   return o;
-}
-
-// The port the dashboard reports once it listens.
-std::optional<int> wait_for_port(ChildProcess& p) {
-  const std::string marker = "serving http://127.0.0.1:";
-  for (int i = 0; i < 400 && !p.wait(50ms); ++i) {
-    const std::string err = p.err();
-    if (const auto at = err.find(marker); at != std::string::npos) {
-      return std::stoi(err.substr(at + marker.size()));
-    }
-  }
-  return std::nullopt;
 }
 
 void expect_same_search(const Outcome& a, const Outcome& b, const std::string& what) {
@@ -141,7 +130,7 @@ TEST(RecordWholeSearch, SameSearchWithAndWithoutARecorder) {
   // The recording of that real search, played by lookout play, drives the dashboard: it shows
   // the search's found objects where results.json has them, its plan, map, frame and robot time.
   ChildProcess dash({LOOKOUT_DASHBOARD, "--listen", "127.0.0.1:0", "--frame-rate", "20"});
-  const auto port = wait_for_port(dash);
+  const auto port = wait_for_dashboard_port(dash);
   ASSERT_TRUE(port) << dash.err();
   ChildProcess play({LOOKOUT_PLAY, process_mcap.string(), "--rate", "4", "--wait-for-subscribers",
                      "--topics",
