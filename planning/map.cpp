@@ -105,39 +105,66 @@ std::size_t GraphIndex::index_of(int id) const {
 }
 
 std::vector<double> GraphIndex::path_distances(std::size_t source) const {
-  return dijkstra(source, nullptr);
+  NearestFirst search(*this);
+  search.start(source);
+  std::vector<double> dist(nodes_.size(), std::numeric_limits<double>::infinity());
+  while (const auto s = search.next()) dist[s->first] = s->second;
+  return dist;
 }
 
 std::vector<std::size_t> GraphIndex::shortest_path(std::size_t from, std::size_t to) const {
-  std::vector<std::size_t> previous;
-  if (!std::isfinite(dijkstra(from, &previous)[to])) return {};
+  // A settled node's path is final: the search stops at `to`.
+  NearestFirst search(*this);
+  search.start(from);
+  while (!search.settled(to) && search.next()) {
+  }
+  if (!search.settled(to)) return {};
   std::vector<std::size_t> path{to};
-  while (path.back() != from) path.push_back(previous[path.back()]);
+  while (path.back() != from) path.push_back(search.previous(path.back()));
   std::reverse(path.begin(), path.end());
   return path;
 }
 
-std::vector<double> GraphIndex::dijkstra(std::size_t source,
-                                         std::vector<std::size_t>* previous) const {
-  std::vector<double> dist(nodes_.size(), std::numeric_limits<double>::infinity());
-  if (previous) previous->assign(nodes_.size(), source);
-  using Item = std::pair<double, std::size_t>;
-  std::priority_queue<Item, std::vector<Item>, std::greater<>> queue;
-  dist[source] = 0.0;
-  queue.emplace(0.0, source);
-  while (!queue.empty()) {
-    auto [d, u] = queue.top();
-    queue.pop();
-    if (d > dist[u]) continue;
-    for (auto [v, w] : adjacency_[u]) {
-      if (d + w < dist[v]) {
-        dist[v] = d + w;
-        if (previous) (*previous)[v] = u;
-        queue.emplace(dist[v], v);
+NearestFirst::NearestFirst(const GraphIndex& graph)
+    : graph_(graph),
+      dist_(graph.size(), std::numeric_limits<double>::infinity()),
+      previous_(graph.size(), 0),
+      settled_(graph.size(), 0) {}
+
+void NearestFirst::start(std::size_t source) {
+  for (std::size_t n : reached_) {
+    dist_[n] = std::numeric_limits<double>::infinity();
+    settled_[n] = 0;
+  }
+  reached_.clear();
+  queue_ = {};
+  dist_[source] = 0.0;
+  previous_[source] = source;
+  reached_.push_back(source);
+  queue_.emplace(0.0, source);
+}
+
+std::optional<std::pair<std::size_t, double>> NearestFirst::next() {
+  while (!queue_.empty()) {
+    const auto [d, u] = queue_.top();
+    queue_.pop();
+    if (d > dist_[u] || settled_[u]) continue;
+    settled_[u] = 1;
+    for (const auto& [v, w] : graph_.neighbours(u)) {
+      if (d + w < dist_[v]) {
+        if (!std::isfinite(dist_[v])) reached_.push_back(v);
+        dist_[v] = d + w;
+        previous_[v] = u;
+        queue_.emplace(dist_[v], v);
       }
     }
+    return std::pair{u, d};
   }
-  return dist;
+  return std::nullopt;
+}
+
+double NearestFirst::distance(std::size_t n) const {
+  return settled_[n] ? dist_[n] : std::numeric_limits<double>::infinity();
 }
 
 std::size_t GraphIndex::nearest_node(const Eigen::Vector2d& p, bool skip_doors) const {

@@ -5,9 +5,13 @@
 
 #include <Eigen/Core>
 #include <cstddef>
+#include <optional>
+#include <queue>
 #include <string>
 #include <unordered_map>
+#include <utility>
 #include <vector>
+
 #include "planning/nearest_point_index.hpp"
 
 namespace lookout::planning {
@@ -86,9 +90,6 @@ class GraphIndex {
   std::size_t nearest_node(const Eigen::Vector2d& p, bool skip_doors) const;
 
  private:
-  // Dijkstra from `source`; `previous`, when given, gets each node's predecessor on its path.
-  std::vector<double> dijkstra(std::size_t source, std::vector<std::size_t>* previous) const;
-
   std::vector<NavigationNode> nodes_;
   std::unordered_map<int, std::size_t> by_id_;
   std::vector<std::vector<std::pair<std::size_t, double>>> adjacency_;
@@ -96,6 +97,34 @@ class GraphIndex {
   // latter's positions back to node indices).
   NearestPointIndex all_nodes_, room_node_index_;
   std::vector<std::size_t> room_nodes_;
+};
+
+// Dijkstra from one node that goes only as far as its caller asks: nodes come settled, nearest
+// first, each with its path distance and its predecessor on its path. Settled distances are
+// those of a search of the whole graph (the same order of settling, so the same sums), and a new
+// search resets only the nodes the last one reached: ordering a plan's visits searched the whole
+// building from every visited node, quadratic in rooms.
+class NearestFirst {
+ public:
+  explicit NearestFirst(const GraphIndex& graph);
+  // Starts a new search from `source` (GraphIndex position).
+  void start(std::size_t source);
+  // The next node settled and its path distance; nullopt once every reachable node is.
+  std::optional<std::pair<std::size_t, double>> next();
+  bool settled(std::size_t n) const { return settled_[n] != 0; }
+  // Path distance of node n once settled; +infinity before.
+  double distance(std::size_t n) const;
+  // Predecessor of settled node n on its path (the source for the source).
+  std::size_t previous(std::size_t n) const { return previous_[n]; }
+
+ private:
+  const GraphIndex& graph_;
+  std::vector<double> dist_;  // tentative until settled
+  std::vector<std::size_t> previous_;
+  std::vector<unsigned char> settled_;
+  std::vector<std::size_t> reached_;  // nodes whose entries the next start resets
+  using Item = std::pair<double, std::size_t>;
+  std::priority_queue<Item, std::vector<Item>, std::greater<>> queue_;
 };
 
 }  // namespace lookout::planning

@@ -72,44 +72,57 @@ std::vector<int> assign_cells(const OccupancyGrid& grid, const GraphIndex& graph
 std::vector<RoomVisit> order_visits(const GraphIndex& graph,
                                     const std::vector<std::vector<std::size_t>>& nodes_to_visit,
                                     std::size_t start) {
-  const double inf = std::numeric_limits<double>::infinity();
-  std::vector<bool> room_done(nodes_to_visit.size(), false);
-  for (std::size_t r = 0; r < nodes_to_visit.size(); ++r) room_done[r] = nodes_to_visit[r].empty();
+  const std::size_t n_rooms = nodes_to_visit.size();
+  std::vector<bool> room_done(n_rooms, false);
+  std::vector<std::vector<std::size_t>> rooms_of(graph.size());  // the rooms listing each node
+  for (std::size_t r = 0; r < n_rooms; ++r) {
+    room_done[r] = nodes_to_visit[r].empty();
+    for (std::size_t n : nodes_to_visit[r])
+      if (rooms_of[n].empty() || rooms_of[n].back() != r) rooms_of[n].push_back(r);
+  }
+  // Each search goes only as far as the next node to choose: the nearest room, then the room's
+  // nodes (searching the whole graph from every visited node was quadratic in rooms).
+  NearestFirst search(graph);
   std::vector<RoomVisit> out;
   std::size_t current = start;
   for (;;) {
-    const auto dist = graph.path_distances(current);
-    std::size_t best_room = nodes_to_visit.size();
-    double best = inf;
-    for (std::size_t r = 0; r < nodes_to_visit.size(); ++r) {
-      if (room_done[r]) continue;
-      for (std::size_t n : nodes_to_visit[r]) {
-        if (dist[n] < best) {
-          best = dist[n];
+    search.start(current);
+    // The room holding the nearest node to visit; among equally near ones the lowest-numbered.
+    std::size_t best_room = n_rooms;
+    double best = std::numeric_limits<double>::infinity();
+    while (const auto s = search.next()) {
+      if (s->second > best) break;
+      for (std::size_t r : rooms_of[s->first]) {
+        if (room_done[r]) continue;
+        if (s->second < best || r < best_room) {
+          best = s->second;
           best_room = r;
         }
       }
     }
-    if (best_room == nodes_to_visit.size()) break;
+    if (best_room == n_rooms) break;
     room_done[best_room] = true;
     RoomVisit visit{static_cast<int>(best_room), {}};
     std::vector<std::size_t> left = nodes_to_visit[best_room];
-    auto d = dist;
     while (!left.empty()) {
+      for (std::size_t n : left)
+        while (!search.settled(n) && search.next()) {
+        }
       auto it = std::min_element(left.begin(), left.end(), [&](std::size_t a, std::size_t b) {
-        return d[a] < d[b] || (d[a] == d[b] && a < b);
+        const double da = search.distance(a), db = search.distance(b);
+        return da < db || (da == db && a < b);
       });
-      if (!std::isfinite(d[*it])) break;
+      if (!std::isfinite(search.distance(*it))) break;
       current = *it;
       visit.nodes.push_back(current);
       left.erase(it);
-      d = graph.path_distances(current);
+      search.start(current);
     }
     // Nodes of a room that are unreachable from within it keep their given order.
     visit.nodes.insert(visit.nodes.end(), left.begin(), left.end());
     out.push_back(std::move(visit));
   }
-  for (std::size_t r = 0; r < nodes_to_visit.size(); ++r)
+  for (std::size_t r = 0; r < n_rooms; ++r)
     if (!room_done[r]) out.push_back(RoomVisit{static_cast<int>(r), nodes_to_visit[r]});
   return out;
 }

@@ -2,6 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
+#include <limits>
 #include <random>
 
 #include "tests/planning/test_maps.hpp"
@@ -115,6 +118,121 @@ TEST(RoomsTest, UnreachableRoomsComeLast) {
   ASSERT_EQ(order.size(), 2u);
   EXPECT_EQ(order[0].room, 0);
   EXPECT_EQ(order[1].room, 1);
+}
+
+// order_visits as it was, each step's distances from a search of the whole graph: the searches
+// that stop early must choose the same nodes, ties included.
+std::vector<RoomVisit> order_visits_whole_graph(const GraphIndex& graph,
+                                                const std::vector<std::vector<std::size_t>>& todo,
+                                                std::size_t start) {
+  std::vector<bool> done(todo.size());
+  for (std::size_t r = 0; r < todo.size(); ++r) done[r] = todo[r].empty();
+  std::vector<RoomVisit> out;
+  std::size_t current = start;
+  for (;;) {
+    const auto dist = graph.path_distances(current);
+    std::size_t best_room = todo.size();
+    double best = std::numeric_limits<double>::infinity();
+    for (std::size_t r = 0; r < todo.size(); ++r) {
+      if (done[r]) continue;
+      for (std::size_t n : todo[r]) {
+        if (dist[n] < best) {
+          best = dist[n];
+          best_room = r;
+        }
+      }
+    }
+    if (best_room == todo.size()) break;
+    done[best_room] = true;
+    RoomVisit visit{static_cast<int>(best_room), {}};
+    std::vector<std::size_t> left = todo[best_room];
+    auto d = dist;
+    while (!left.empty()) {
+      auto it = std::min_element(left.begin(), left.end(), [&](std::size_t a, std::size_t b) {
+        return d[a] < d[b] || (d[a] == d[b] && a < b);
+      });
+      if (!std::isfinite(d[*it])) break;
+      current = *it;
+      visit.nodes.push_back(current);
+      left.erase(it);
+      d = graph.path_distances(current);
+    }
+    visit.nodes.insert(visit.nodes.end(), left.begin(), left.end());
+    out.push_back(std::move(visit));
+  }
+  for (std::size_t r = 0; r < todo.size(); ++r)
+    if (!done[r]) out.push_back(RoomVisit{static_cast<int>(r), todo[r]});
+  return out;
+}
+
+TEST(RoomsTest, VisitsOrderedByNearSearchesAsByWholeGraphSearches) {
+  // Lattices of rooms (unit edges: many equal distances), some doors, some nodes cut off, rooms
+  // visiting some of their nodes, in shuffled order; starts anywhere.
+  std::mt19937 rng(11);
+  for (int trial = 0; trial < 200; ++trial) {
+    const int w = 3 + trial % 7, h = 2 + trial % 5;
+    NavigationGraph graph;
+    std::bernoulli_distribution door(0.15), cut(0.05), diagonal(0.2);
+    for (int y = 0; y < h; ++y)
+      for (int x = 0; x < w; ++x) graph.nodes.push_back(node(y * w + x, x, y, door(rng)));
+    for (int y = 0; y < h; ++y) {
+      for (int x = 0; x < w; ++x) {
+        const int id = y * w + x;
+        if (x + 1 < w && !cut(rng)) graph.edges.push_back({id, id + 1});
+        if (y + 1 < h && !cut(rng)) graph.edges.push_back({id, id + w});
+        if (x + 1 < w && y + 1 < h && diagonal(rng)) graph.edges.push_back({id, id + w + 1});
+      }
+    }
+    if (std::none_of(graph.nodes.begin(), graph.nodes.end(), [](auto& n) { return !n.is_door; }))
+      graph.nodes[0].is_door = false;
+    // Node order unrelated to place, so a room's number says nothing of its nodes' positions.
+    std::shuffle(graph.nodes.begin(), graph.nodes.end(), rng);
+    const GraphIndex g(graph);
+    const RoomSegmentation seg = split_rooms(g);
+    std::vector<std::vector<std::size_t>> todo(seg.rooms.size());
+    std::bernoulli_distribution keep(0.7);
+    for (const Room& room : seg.rooms) {
+      for (std::size_t n : room.nodes)
+        if (keep(rng)) todo[static_cast<std::size_t>(room.id)].push_back(n);
+      std::shuffle(todo[static_cast<std::size_t>(room.id)].begin(),
+                   todo[static_cast<std::size_t>(room.id)].end(), rng);
+    }
+    const std::size_t start = std::uniform_int_distribution<std::size_t>(0, g.size() - 1)(rng);
+    const auto want = order_visits_whole_graph(g, todo, start);
+    const auto got = order_visits(g, todo, start);
+    ASSERT_EQ(got.size(), want.size()) << "trial " << trial;
+    for (std::size_t k = 0; k < want.size(); ++k) {
+      EXPECT_EQ(got[k].room, want[k].room) << "trial " << trial << " visit " << k;
+      EXPECT_EQ(got[k].nodes, want[k].nodes) << "trial " << trial << " visit " << k;
+    }
+  }
+}
+
+TEST(RoomsTest, ShortestPathStopsAtItsEndWithTheWholeSearchsDistance) {
+  // A ladder with equal rungs: the path's length is the path distance, its steps are edges.
+  NavigationGraph graph;
+  for (int i = 0; i < 20; ++i) {
+    graph.nodes.push_back(node(i, i / 2, i % 2));
+    if (i >= 2) graph.edges.push_back({i - 2, i});
+    if (i % 2 == 1) graph.edges.push_back({i - 1, i});
+  }
+  graph.nodes.push_back(node(99, 50, 50));  // unreachable
+  const GraphIndex g(graph);
+  for (std::size_t from = 0; from < 20; ++from) {
+    const auto dist = g.path_distances(from);
+    for (std::size_t to = 0; to < 20; ++to) {
+      const auto path = g.shortest_path(from, to);
+      ASSERT_FALSE(path.empty());
+      EXPECT_EQ(path.front(), from);
+      EXPECT_EQ(path.back(), to);
+      double len = 0.0;
+      for (std::size_t k = 1; k < path.size(); ++k)
+        len += (g.node(path[k]).position() - g.node(path[k - 1]).position()).norm();
+      EXPECT_NEAR(len, dist[to], 1e-9) << from << " -> " << to;
+    }
+    EXPECT_TRUE(g.shortest_path(from, g.index_of(99)).empty());
+    EXPECT_TRUE(std::isinf(dist[g.index_of(99)]));
+  }
 }
 
 }  // namespace
