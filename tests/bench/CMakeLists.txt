@@ -9,3 +9,4 @@ if(LOOKOUT_BUILD_BENCHMARKS)
                                                         LABELS "bench;slow")
 endif()
 add_subdirectory(building)  # the search on generated buildings; its smoke test always builds
+add_subdirectory(fleet)  # the fleet benchmark's vision oracle and its container (issue 27)
