@@ -38,6 +38,11 @@ VisionOracle::VisionOracle(sim::World world, const std::string& objects_file,
   caster_ = std::make_unique<sim::WorldRayCaster>(world_, /*include_objects=*/true);
 }
 
+std::optional<Eigen::Vector2d> VisionOracle::node_position(int node) const {
+  if (const sim::NavNode* n = world_.graph.find(node)) return n->position;
+  return std::nullopt;
+}
+
 bool VisionOracle::knows(const std::string& object) const {
   return std::any_of(objects_.begin(), objects_.end(),
                      [&](const planning::ObjectModel& m) { return m.name == object; });
@@ -195,9 +200,14 @@ void OracleVision::on_frame_info(const lookout_msgs::msg::CameraFrameInfo& info)
   std::lock_guard lock(mutex_);
   if (!active_ || info.ptz.command_id != active_->command_id || !info.ptz.settled) return;
   const Active& a = *active_;
+  // The base stands at the view's node (the simulator drives to it exactly); the pose the frame
+  // reports carries the simulated localization's error, which would move the camera between runs
+  // and robots. Its heading has none (pose_error_theta is 0 unless a world sets it).
   const double theta = info.base_pose.theta;
+  const Eigen::Vector2d at = oracle_->node_position(a.request.node_id)
+                                 .value_or(Eigen::Vector2d(info.base_pose.x, info.base_pose.y));
   const Eigen::Vector3d camera = oracle_->camera_at(
-      info.base_pose.x, info.base_pose.y, theta,
+      at.x(), at.y(), theta,
       info.camera_height > 0 ? info.camera_height : oracle_->options().camera_height);
   const auto seen = oracle_->look(camera, theta + info.ptz.pan, info.ptz.tilt, a.request.objects);
 

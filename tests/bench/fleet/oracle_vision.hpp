@@ -11,7 +11,8 @@
 // found at its front face's true centre.
 //
 // As the vision component does, it commands the head to the view (pan and tilt relative to the
-// base, zoom 1) and waits for the settled frame, whose base pose and head state place the camera;
+// base, zoom 1) and waits for the settled frame: the camera stands at the view's node (the
+// base's true position), heading and head as the frame reports them;
 // it then asks the simulator's clock for `processing_time_per_object` seconds per sought object
 // (one image, as the real vision's first image at 1x; no zoom frames, which a plan's room costs do
 // not count either) on sim/wait, and stamps the result after them.
@@ -67,6 +68,8 @@ class VisionOracle {
   // The camera's optical centre for a base pose (map frame) and camera height: the world's
   // camera sits mount_forward ahead of the base centre.
   Eigen::Vector3d camera_at(double x, double y, double theta, double height) const;
+  // Where a node of the world's graph stands; nullopt for one it does not have.
+  std::optional<Eigen::Vector2d> node_position(int node) const;
   bool knows(const std::string& object) const;
   const planning::PlannerOptions& options() const { return options_; }
 

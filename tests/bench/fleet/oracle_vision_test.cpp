@@ -101,12 +101,15 @@ TEST(VisionOracle, DoesNotFindAnObjectOutOfRange) {
   EXPECT_EQ(sight_of_rice(oracle, aim_from(2.5, 2)), tools::Sight::kRange);
 }
 
-TEST(VisionOracle, PlacesTheCameraAheadOfTheBase) {
+TEST(VisionOracle, PlacesTheCameraAtTheNodeAheadOfTheBase) {
   sim::World w = room();
   w.camera.mount_forward = 0.2;
   const VisionOracle oracle(std::move(w), "", tools::shipped_search_planner_options());
   const Eigen::Vector3d c = oracle.camera_at(1, 2, std::numbers::pi / 2, 1.1);
   EXPECT_NEAR((c - Eigen::Vector3d(1, 2.2, 1.1)).norm(), 0.0, 1e-12);
+  ASSERT_TRUE(oracle.node_position(4));
+  EXPECT_NEAR((*oracle.node_position(4) - Eigen::Vector2d(1.2, 0.8)).norm(), 0.0, 1e-12);
+  EXPECT_FALSE(oracle.node_position(3));
   EXPECT_TRUE(oracle.knows("rice"));
   EXPECT_FALSE(oracle.knows("cup"));
 }
