@@ -5,7 +5,10 @@
 # world, and reports with `lookout eval search` (Markdown on stdout, report.md and report.json
 # in the output folder).
 #   launch_scripts/eval_search.sh [--seeds A..B] [--rooms K] [--objects M] [--baseline]
-#                                 [--out DIR] [--timeout S] [-- --set KEY:=VALUE ...]
+#                                 [--baseline-only] [--out DIR] [--timeout S] [-- --set KEY:=VALUE ...]
+# --baseline-only runs only the exhaustive search (into SEED/exhaustive/); a later run without
+# --baseline into the same --out folder reports against it, so the baseline, which no planner
+# option changes, can run ahead in another lane.
 # Seeds 0-99 are for development (tune on them); 1000 and up are test seeds that no default was
 # tuned on: report those. Default: --seeds 1000..1029, rooms and objects as the generator picks.
 set -euo pipefail
@@ -23,10 +26,11 @@ while [ $# -gt 0 ]; do
     --rooms) rooms=$2; shift 2 ;;
     --objects) objects=$2; shift 2 ;;
     --baseline) baseline=1; shift ;;
+    --baseline-only) baseline=2; shift ;;
     --out) out=$2; shift 2 ;;
     --timeout) timeout=$2; shift 2 ;;
     --) shift; extra=("$@"); break ;;
-    -h|--help) sed -n 2,10p "$0"; exit 0 ;;
+    -h|--help) sed -n 2,13p "$0"; exit 0 ;;
     *) echo "eval_search.sh: unknown argument $1" >&2; exit 2 ;;
   esac
 done
@@ -66,15 +70,18 @@ for seed in $(seq "$first" "$last"); do
   "$build_dir/tools/lookout-world" "${args[@]}" >"$dir/world.txt"
   objects_file="$dir/world.objects.yaml"
   start=$(date +%s)
-  search "$dir" "$dir/world.yaml" "$objects_file" "${extra[@]}"
-  if [ "$baseline" = 1 ]; then
+  [ "$baseline" = 2 ] || search "$dir" "$dir/world.yaml" "$objects_file" "${extra[@]}"
+  if [ "$baseline" -ge 1 ]; then
     search "$dir/exhaustive" "$dir/world.yaml" "$objects_file" --set "planner.planner:=exhaustive" \
       "${extra[@]}"
   fi
+  log="$dir/search.log"
+  [ "$baseline" = 2 ] && log="$dir/exhaustive/search.log"
   echo "eval: seed $seed ($(grep -E '^rooms:' "$dir/world.txt" | tr -d '\n'), $(($(date +%s) - start)) s):" \
-    "$(grep -E '^\s+[a-z_0-9]+ +(yes|no)' "$dir/search.log" | awk '{printf "%s %s, ", $1, $2}')" >&2
+    "$(grep -E '^\s+[a-z_0-9]+ +(yes|no)' "$log" | awk '{printf "%s %s, ", $1, $2}')" >&2
   [ -f "$dir/results.json" ] && dirs+=("$dir")
 done
+[ "$baseline" = 2 ] && { echo "eval: baselines in $out/seed_*/exhaustive" >&2; exit 0; }
 [ ${#dirs[@]} -gt 0 ] || { echo "eval_search.sh: no search ended with results" >&2; exit 1; }
 "$build_dir/tools/lookout-eval" search --json "$out/report.json" "${dirs[@]}" | tee "$out/report.md"
 echo "eval: report in $out/report.md" >&2

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <numbers>
 #include <stdexcept>
 #include <string>
 
@@ -314,6 +315,35 @@ ViewPlan plan_rooms(const PlanSetup& setup, const std::vector<ObjectModel>& obje
   }
   return assemble_plan(setup.graph, std::move(views_by_node), setup.start, objects,
                        std::move(stats), std::move(uncovered));
+}
+
+bool looks_meet(const LookWedge& a, const LookWedge& b, double margin, double max_range,
+                double step) {
+  const double a_range = std::min(a.range, max_range);
+  const double b_range = std::min(b.range, max_range);
+  const double apart = std::hypot(b.x - a.x, b.y - a.y);
+  // No point of `a` within b's range: beyond that distance from b, along any ray of a.
+  const double until = std::min(a_range, apart + b_range);
+  if (apart > a_range + b_range) return false;
+  const double a_half = a.half_fov + margin;
+  const double b_half = b.half_fov + margin;
+  const double max_gap = 5.0 * std::numbers::pi / 180.0;
+  const int rays = std::max(1, static_cast<int>(std::ceil(2.0 * a_half / max_gap))) + 1;
+  for (int k = 0; k < rays; ++k) {
+    const double bearing = a.pan - a_half + 2.0 * a_half * k / (rays - 1);
+    const double dx = std::cos(bearing);
+    const double dy = std::sin(bearing);
+    for (double t = 0.0; t <= until + 1e-9; t += step) {
+      const double px = a.x + t * dx - b.x;
+      const double py = a.y + t * dy - b.y;
+      const double r = std::hypot(px, py);
+      if (r > b_range) continue;
+      if (r < 1e-9 ||
+          std::fabs(std::remainder(std::atan2(py, px) - b.pan, 2.0 * std::numbers::pi)) <= b_half)
+        return true;
+    }
+  }
+  return false;
 }
 
 }  // namespace lookout::planning

@@ -8,6 +8,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <functional>
+#include <limits>
 #include <map>
 #include <memory>
 #include <optional>
@@ -192,5 +193,24 @@ using SightOfRoom = std::function<std::unique_ptr<RoomSight>(const Room& room)>;
 ViewPlan plan_rooms(const PlanSetup& setup, const std::vector<ObjectModel>& objects,
                     const PlannerOptions& options, const SetCoverSolver& solver,
                     const SightOfRoom& sight_of);
+
+// A look of the camera from one stop, on the floor plan (map frame): where the camera stands, the
+// direction it faces (pan), half its horizontal field of view, and how far it is planned to see
+// (metres; infinity: as far as the look goes). Its height and tilt are left out: two looks meet
+// whenever they do from above, so a check on them errs towards looking again.
+struct LookWedge {
+  double x = 0.0;
+  double y = 0.0;
+  double pan = 0.0;
+  double half_fov = 0.0;
+  double range = std::numeric_limits<double>::infinity();
+};
+
+// Whether some point of the floor plan lies in both looks (within `margin` radians more than
+// either's half field of view, for the pose's error), up to `max_range` metres from either
+// camera when a look's range is infinite. Sampled along rays of `a` every `step` metres and at
+// most 5 degrees apart, so it may miss a crossing smaller than that.
+bool looks_meet(const LookWedge& a, const LookWedge& b, double margin = 0.05,
+                double max_range = 20.0, double step = 0.1);
 
 }  // namespace lookout::planning

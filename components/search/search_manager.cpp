@@ -69,6 +69,10 @@ SearchManager::SearchManager(const runtime::NodeOptions& o) : Node(o) {
       declare_parameter<double>("pan_limit_deg", 70.0,
                                 {"camera pan beyond which the base turns instead", 0, 180}) *
       std::numbers::pi / 180.0;
+  second_look_needs_evidence_ = declare_parameter<bool>(
+      "second_look_needs_evidence", false,
+      {"in a plan's later pass (planner.second_pass), look for an object only where a view "
+       "searched before raised a hypothesis of it (vision's search/detections)"});
   if (declare_parameter<bool>("pose_refinement", true,
                               {"refine the pose estimate at each stop by matching a laser scan "
                                "against /map, and place found objects from it"})) {
@@ -116,6 +120,11 @@ SearchManager::SearchManager(const runtime::NodeOptions& o) : Node(o) {
   subscriptions_.push_back(create_subscription<lookout_msgs::msg::LookResult>(
       "vision/result", "default",
       [this](const lookout_msgs::msg::LookResult& r) { on_result(r); }));
+  if (second_look_needs_evidence_) {
+    subscriptions_.push_back(create_subscription<lookout_msgs::msg::Detections>(
+        "search/detections", "sensor_data",
+        [this](const lookout_msgs::msg::Detections& d) { on_detections(d); }));
+  }
   // Reliable and volatile: it matches a coordinator's writer whether or not that one latches.
   runtime::QosProfile elsewhere = runtime::QosProfile::defaults();
   elsewhere.depth = 64;
@@ -221,6 +230,8 @@ void SearchManager::start(uint32_t request_id, std::vector<std::string> objects,
   found_.clear();
   found_elsewhere_.clear();
   searched_views_.clear();
+  evidence_.clear();
+  look_origin_.clear();
   resuming_ = false;
   robot_time_offset_ = robot_time_ = 0.0;
   views_done_ = images_ = zooms_ = 0;
@@ -324,10 +335,53 @@ bool SearchManager::eligible(const lookout_msgs::msg::PlannedView& v) const {
   if (order_.returns ? std::count(unreachable_nodes_.begin(), unreachable_nodes_.end(), v.node_id)
                      : completed_nodes_.count(v.node_id) && v.node_id != current_node_)
     return false;
-  for (const auto& o : v.objects) {
-    if (std::find(sought_.begin(), sought_.end(), o) != sought_.end()) return true;
+  for (std::size_t k = 0; k < v.objects.size(); ++k) {
+    if (wanted(v, k)) return true;
   }
   return false;
+}
+
+bool SearchManager::wanted(const lookout_msgs::msg::PlannedView& v, std::size_t k) const {
+  if (std::find(sought_.begin(), sought_.end(), v.objects[k]) == sought_.end()) return false;
+  if (!second_look_needs_evidence_ || !order_.later_pass.count(v.view_id)) return true;
+  return evidence_near(v, k);
+}
+
+std::optional<std::pair<double, double>> SearchManager::node_position(int node) const {
+  if (!graph_) return std::nullopt;
+  for (const auto& n : graph_->nodes) {
+    if (n.id == node) return std::pair{n.x, n.y};
+  }
+  return std::nullopt;
+}
+
+bool SearchManager::evidence_near(const lookout_msgs::msg::PlannedView& v, std::size_t k) const {
+  const double fov = plan_.has_plan() ? plan_.plan().horizontal_fov : 0.0;
+  const auto at = node_position(v.node_id);
+  // Without the camera or the node's place nothing can be ruled out: look.
+  if (fov <= 0.0 || !at) return true;
+  const auto it = evidence_.find(v.objects[k]);
+  if (it == evidence_.end()) return false;
+  planning::LookWedge look{at->first, at->second, v.pan, fov / 2.0};
+  if (v.reach.size() == v.objects.size() && v.reach[k] > 0.0) look.range = v.reach[k];
+  return std::any_of(it->second.begin(), it->second.end(),
+                     [&](const auto& e) { return planning::looks_meet(e.second, look); });
+}
+
+void SearchManager::on_detections(const lookout_msgs::msg::Detections& d) {
+  std::lock_guard lock(mutex_);
+  if (state_ == State::kIdle || state_ == State::kDone || d.request_id != request_id_) return;
+  const auto origin = look_origin_.find(d.view_id);
+  const double fov = plan_.has_plan() ? plan_.plan().horizontal_fov : 0.0;
+  if (origin == look_origin_.end() || fov <= 0.0) return;
+  // The frame's own field of view: a zoomed frame points at its hypothesis.
+  planning::LookWedge w = origin->second;
+  w.pan = wrap(origin->second.pan + d.pan);
+  w.half_fov = std::atan(std::tan(fov / 2.0) / std::max(1.0, d.zoom));
+  for (const auto& h : d.hypotheses) {
+    auto [e, added] = evidence_[h.object].try_emplace(d.view_id, w);
+    if (!added && w.half_fov > e->second.half_fov) e->second = w;
+  }
 }
 
 std::optional<lookout_msgs::msg::PlannedView> SearchManager::next_view() {
@@ -348,6 +402,21 @@ std::optional<lookout_msgs::msg::PlannedView> SearchManager::next_view() {
       if (last >= 0) left.insert(last);
       last = views[i].node_id;
       if (left.count(last)) order_.returns = true;
+    }
+    // Every view from the first return on belongs to a later pass.
+    if (order_.returns) {
+      std::set<int> seen;
+      bool later = false;
+      last = -1;
+      for (const auto& v : views) {
+        if (v.status != lookout_msgs::msg::PlannedView::PENDING) continue;
+        if (!later && v.node_id != last) {
+          later = seen.count(v.node_id) > 0;
+          seen.insert(v.node_id);
+          last = v.node_id;
+        }
+        if (later) order_.later_pass.insert(v.view_id);
+      }
     }
   }
   // A view passed over stays passed over (searched, skipped, at a node left behind, nothing
@@ -429,19 +498,31 @@ void SearchManager::look(const lookout_msgs::msg::PlannedView& view) {
   req->tilt = view.tilt;
   req->node_id = view.node_id;
   const bool bounded = view.reach.size() == view.objects.size();
+  std::vector<std::string> no_evidence;  // sought, left out by the later pass
   for (std::size_t k = 0; k < view.objects.size(); ++k) {
     const auto& o = view.objects[k];
-    if (std::find(sought_.begin(), sought_.end(), o) == sought_.end()) continue;
+    if (!wanted(view, k)) {
+      if (std::find(sought_.begin(), sought_.end(), o) != sought_.end()) no_evidence.push_back(o);
+      continue;
+    }
     req->objects.push_back(o);
     if (bounded) req->reach.push_back(view.reach[k]);
   }
+  // Hypotheses of this view are placed from where the camera stands and the base faces now.
+  const auto at = node_position(view.node_id);
+  look_origin_[view.view_id] =
+      planning::LookWedge{at ? at->first : (base_ ? base_->pose.x : 0.0),
+                          at ? at->second : (base_ ? base_->pose.y : 0.0), heading, 0.0};
   current_view_ = view;
   state_ = State::kLooking;
   waiting_since_ = runtime::Clock::now();
   const std::string list = joined(req->objects, same);
-  logger().info("node {}, view {}: pan {:.0f} deg, tilt {:.0f} deg, looking for {}", view.node_id,
-                view.view_id, view.pan * 180 / std::numbers::pi, view.tilt * 180 / std::numbers::pi,
-                list);
+  logger().info(
+      "node {}, view {}: pan {:.0f} deg, tilt {:.0f} deg, looking for {}{}", view.node_id,
+      view.view_id, view.pan * 180 / std::numbers::pi, view.tilt * 180 / std::numbers::pi, list,
+      no_evidence.empty()
+          ? ""
+          : " (not for " + joined(no_evidence, same) + ": no hypothesis of it near this view)");
   publish_status("looking");
   look_matches_ = look_pub_->remote_subscriptions_ever();
   look_pub_->publish(std::move(req));

@@ -8,6 +8,8 @@
 //               search/plan_changes lookout_msgs/ViewPlanChanges latched, last 64 (done, dropped)
 //               base/state         lookout_msgs/BaseState       default
 //               vision/result      lookout_msgs/LookResult      default
+//               search/detections  lookout_msgs/Detections      sensor_data: vision's hypotheses,
+//                                  where a later pass looks again (second_look_needs_evidence)
 //               search/found_elsewhere lookout_msgs/ObjectFound reliable: objects another robot
 //                                  found (the fleet coordinator forwards them); a unique one is
 //                                  no longer sought, but is not this robot's find
@@ -41,6 +43,7 @@
 #include "msg/lookout_msgs.hpp"
 #include "msg/nav_msgs.hpp"
 #include "msg/std_msgs.hpp"
+#include "planning/view_planning.hpp"
 
 namespace lookout::search {
 
@@ -62,6 +65,14 @@ class SearchManager : public runtime::Node {
   // left behind, or at an unreachable one when the plan returns to nodes). Once false it stays
   // false for the rest of the plan's layout.
   bool eligible(const lookout_msgs::msg::PlannedView& view) const;
+  // Whether `view` is to look for its k-th object: still sought, and in a later pass
+  // (second_look_needs_evidence) only near a hypothesis of it that a view searched before raised.
+  bool wanted(const lookout_msgs::msg::PlannedView& view, std::size_t k) const;
+  // Whether a hypothesis of `object` from a view searched so far lies in `view`'s look for it.
+  bool evidence_near(const lookout_msgs::msg::PlannedView& view, std::size_t k) const;
+  void on_detections(const lookout_msgs::msg::Detections& detections);
+  // Where graph node `node` stands (the nav graph's), if known.
+  std::optional<std::pair<double, double>> node_position(int node) const;
   void on_base(const lookout_msgs::msg::BaseState& state);
   void on_result(const lookout_msgs::msg::LookResult& result);
   void on_found_elsewhere(const lookout_msgs::msg::ObjectFound& found);
@@ -111,6 +122,10 @@ class SearchManager : public runtime::Node {
   double result_timeout_ = 120.0;
   double goal_timeout_ = 60.0;
   double pan_limit_ = 1.2;
+  // A plan's later pass looks for an object only near a hypothesis of it from the views searched
+  // (docs/EVALUATION.md, issue 23): its pairs were all covered once already, so an object that
+  // gave no hypothesis there is unlikely there.
+  bool second_look_needs_evidence_ = false;
   std::optional<ScanLocalizer> localizer_;  // without it (pose_refinement off) the estimate stands
 
   std::mutex mutex_;
@@ -132,7 +147,14 @@ class SearchManager : public runtime::Node {
     // The plan visits a node more than once (a later pass, PlannerOptions::second_pass): then its
     // order is the search's, and a node left behind is returned to.
     bool returns = false;
+    // Views of a later pass: from the plan's first return to a node left behind on (the pass may
+    // begin a little earlier, at the node pass 1 ends at; those views count as pass 1's).
+    std::set<uint32_t> later_pass;
   } order_;
+  // Per object, where its hypotheses were: per view searched, the widest frame that held one.
+  std::map<std::string, std::map<uint32_t, planning::LookWedge>> evidence_;
+  // Per view looked at: where the camera stood and the base's heading then.
+  std::map<uint32_t, planning::LookWedge> look_origin_;
   std::set<uint32_t> done_views_;
   std::set<uint32_t> skipped_views_;
   std::set<int> completed_nodes_;

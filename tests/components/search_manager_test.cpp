@@ -1,7 +1,8 @@
 // The search manager in-process against a scripted robot (planner, base and vision played by the
 // test): objects another robot found (search/found_elsewhere, issue 27) leave this robot's search
 // as its own finds do, without being counted as its own; a plan in two passes (the planner's
-// second_pass) is searched in its order, returning to a node for what pass 1 did not find.
+// second_pass) is searched in its order, returning to a node for what pass 1 did not find, and
+// with second_look_needs_evidence only for objects a hypothesis of pass 1 puts near the view.
 #include "components/search/search_manager.hpp"
 
 #include <gtest/gtest.h>
@@ -12,6 +13,7 @@
 #include <fstream>
 #include <limits>
 #include <map>
+#include <numbers>
 
 #include "components/runtime/executor.hpp"
 
@@ -38,15 +40,18 @@ fs::path objects_file() {
   return dir / "objects.yaml";
 }
 
-std::shared_ptr<lookout::search::SearchManager> manager(const std::shared_ptr<Context>& c) {
+std::shared_ptr<lookout::search::SearchManager> manager(const std::shared_ptr<Context>& c,
+                                                        bool needs_evidence = false) {
   NodeOptions o;
   o.context = c;
   o.name = "search";
   o.class_name = "lookout::search::SearchManager";
   o.where = {"test.launch.yaml", 1};
-  const std::map<std::string, std::string> params{{"objects_file", objects_file().string()},
-                                                  {"auto_start", "false"},
-                                                  {"pose_refinement", "false"}};
+  const std::map<std::string, std::string> params{
+      {"objects_file", objects_file().string()},
+      {"auto_start", "false"},
+      {"pose_refinement", "false"},
+      {"second_look_needs_evidence", needs_evidence ? "true" : "false"}};
   for (const auto& [k, v] : params) o.parameters[k] = ParameterOverride{YAML::Load(v), o.where};
   return std::make_shared<lookout::search::SearchManager>(o);
 }
@@ -66,6 +71,10 @@ struct Robot {
     request_pub = node->create_publisher<lookout_msgs::msg::SearchRequest>("/search/request");
     elsewhere_pub =
         node->create_publisher<lookout_msgs::msg::ObjectFound>("/search/found_elsewhere");
+    graph_pub =
+        node->create_publisher<lookout_msgs::msg::NavGraph>("/nav_graph", QosProfile::latched());
+    detections_pub =
+        node->create_publisher<lookout_msgs::msg::Detections>("/search/detections", "sensor_data");
     subs.push_back(node->create_subscription<lookout_msgs::msg::SearchRequest>(
         "/planner/request", "default",
         [this](const lookout_msgs::msg::SearchRequest& r) { plan_for(r); }));
@@ -106,8 +115,10 @@ struct Robot {
       v.view_id = static_cast<uint32_t>(p.views.size() + 1);
       v.node_id = node_id;
       v.objects = objects;
+      if (pans.size() > p.views.size()) v.pan = pans[p.views.size()];
       p.views.push_back(v);
     }
+    p.horizontal_fov = horizontal_fov;
     plan_pub->publish(p);
   }
 
@@ -124,6 +135,33 @@ struct Robot {
     f.object = object;
     f.position.x = x;
     elsewhere_pub->publish(f);
+  }
+
+  // The nav graph: node id -> (x, y).
+  void graph(const std::map<int, std::pair<double, double>>& nodes) {
+    lookout_msgs::msg::NavGraph g;
+    for (const auto& [id, xy] : nodes) {
+      lookout_msgs::msg::NavNode n;
+      n.id = id;
+      n.x = xy.first;
+      n.y = xy.second;
+      g.nodes.push_back(n);
+    }
+    graph_pub->publish(g);
+  }
+
+  // Vision's hypothesis of `object` in a frame of the last look, at camera pan `pan` (relative to
+  // the base) and magnification `zoom`.
+  void hypothesis(const std::string& object, double pan, double zoom) {
+    lookout_msgs::msg::Detections d;
+    d.request_id = looks.back().request_id;
+    d.view_id = looks.back().view_id;
+    d.pan = pan;
+    d.zoom = zoom;
+    lookout_msgs::msg::Hypothesis h;
+    h.object = object;
+    d.hypotheses.push_back(h);
+    detections_pub->publish(d);
   }
 
   // Vision's answer to the last look, finding `objects`.
@@ -155,12 +193,16 @@ struct Robot {
   std::shared_ptr<Publisher<lookout_msgs::msg::LookResult>> result_pub;
   std::shared_ptr<Publisher<lookout_msgs::msg::SearchRequest>> request_pub;
   std::shared_ptr<Publisher<lookout_msgs::msg::ObjectFound>> elsewhere_pub;
+  std::shared_ptr<Publisher<lookout_msgs::msg::NavGraph>> graph_pub;
+  std::shared_ptr<Publisher<lookout_msgs::msg::Detections>> detections_pub;
   std::vector<std::shared_ptr<Executable>> subs;
   bool planned = false;
   // The plan's views in order, (node, objects); empty: one view per node 1, 2, 3 for every
   // object requested. View ids count from 1 in this order.
   std::vector<std::pair<int, std::vector<std::string>>> layout;
-  std::vector<int> goals;  // nodes the base was sent to, in order
+  std::vector<double> pans;     // per view of `layout`, map frame (default 0)
+  double horizontal_fov = 0.0;  // the plan's
+  std::vector<int> goals;       // nodes the base was sent to, in order
   std::vector<lookout_msgs::msg::PlanUpdate> updates;
   std::vector<lookout_msgs::msg::LookRequest> looks;
   std::vector<std::string> found;
@@ -294,4 +336,45 @@ TEST(SearchManagerPasses, OnePassFinishesEachNodeAndNeverReturns) {
   }
   ASSERT_TRUE(ex.spin_until([&] { return robot.ended(); }, 30s));
   EXPECT_EQ(robot.goals, (std::vector<int>{1, 2}));
+}
+
+// With second_look_needs_evidence, pass 2 looks for an object only where a hypothesis of pass 1
+// points: node 1 at (0, 0) raised one of the book towards +x (zoomed in) and none of rice or
+// the cup. Pass 2 at node 1 facing +x looks for the book only; at node 3 (0, 4) facing -y, for
+// the cup alone, it is skipped (no drive there); at node 2 (4, 0) facing node 1 (-x, across the
+// book's ray), for the book only.
+TEST(SearchManagerPasses, SecondPassLooksOnlyNearAHypothesisOfPassOne) {
+  auto c = Context::create();
+  auto search = manager(c, true);
+  Robot robot(c);
+  robot.layout = {{1, {"rice", "book", "cup"}},  // view 1, pass 1
+                  {2, {"cup"}},                  // view 2, pass 1
+                  {1, {"rice", "book"}},         // view 3, pass 2
+                  {3, {"cup"}},                  // view 4, pass 2
+                  {2, {"rice", "book"}}};        // view 5, pass 2
+  robot.pans = {0.0, std::numbers::pi / 2, 0.0, -std::numbers::pi / 2, std::numbers::pi};
+  robot.horizontal_fov = 60 * std::numbers::pi / 180;
+  robot.graph({{1, {0.0, 0.0}}, {2, {4.0, 0.0}}, {3, {0.0, 4.0}}});
+  Executor ex(c);
+  ex.add_node(search);
+  ex.add_node(robot.node);
+  robot.request({"rice", "book", "cup"});
+  ASSERT_TRUE(ex.spin_until([&] { return robot.looks.size() == 1; }, 30s));
+  robot.hypothesis("book", 0.0, 4.0);
+  ex.spin_until([] { return false; }, 200ms);  // delivered before the view's answer
+  robot.answer({});
+  ASSERT_TRUE(ex.spin_until([&] { return robot.looks.size() == 2; }, 30s));
+  EXPECT_EQ(robot.looks[1].view_id, 2u);
+  robot.answer({});
+  ASSERT_TRUE(ex.spin_until([&] { return robot.looks.size() == 3; }, 30s));
+  EXPECT_EQ(robot.looks[2].view_id, 3u);
+  EXPECT_EQ(robot.looks[2].objects, std::vector<std::string>{"book"})
+      << "rice gave no hypothesis in pass 1";
+  robot.answer({});
+  ASSERT_TRUE(ex.spin_until([&] { return robot.looks.size() == 4; }, 30s));
+  EXPECT_EQ(robot.looks[3].view_id, 5u) << "view 4 is for the cup alone, of which nothing was seen";
+  EXPECT_EQ(robot.looks[3].objects, std::vector<std::string>{"book"});
+  robot.answer({});
+  ASSERT_TRUE(ex.spin_until([&] { return robot.ended(); }, 30s));
+  EXPECT_EQ(robot.goals, (std::vector<int>{1, 2, 1, 2})) << "never driven to node 3";
 }

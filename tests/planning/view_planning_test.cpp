@@ -1,10 +1,13 @@
 // The planning core's two passes (PlannerOptions::second_pass): pass 1 covers every pair once, and
-// pass 2, the rest of the same views, comes after all of it.
+// pass 2, the rest of the same views, comes after all of it; whether two looks see a common place
+// (looks_meet, what a later pass's look asks of an earlier hypothesis).
 #include "planning/view_planning.hpp"
 
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
+#include <numbers>
 #include <set>
 #include <tuple>
 
@@ -79,6 +82,36 @@ TEST(SecondPassTest, OneViewPerPairHasNoSecondPass) {
   const ViewPlan plan = plan_views(corridor(), o).plan;
   ASSERT_FALSE(plan.views().empty());
   for (const View& v : plan.views()) EXPECT_EQ(v.pass, 1);
+}
+
+constexpr double kDeg = std::numbers::pi / 180.0;
+
+// Two cameras 4 m apart on the x axis, each 60 degrees wide: facing each other they see the
+// space between; both facing +y they see the same wall from 3.5 m on; back to back, nothing.
+TEST(LooksMeetTest, WedgesCrossWhereBothCamerasSee) {
+  const LookWedge a{0.0, 0.0, 0.0, 30 * kDeg};
+  EXPECT_TRUE(looks_meet(a, {4.0, 0.0, std::numbers::pi, 30 * kDeg}));
+  EXPECT_TRUE(looks_meet({0.0, 0.0, 90 * kDeg, 30 * kDeg}, {4.0, 0.0, 90 * kDeg, 30 * kDeg}));
+  EXPECT_FALSE(looks_meet({0.0, 0.0, std::numbers::pi, 30 * kDeg}, {4.0, 0.0, 0.0, 30 * kDeg}));
+  // Side by side, facing +y: the wedges cross from 2 / tan 30 = 3.46 m ahead on, 4 m from
+  // either camera; a look planned to reach 3 m does not get there, one of 4.5 m does.
+  EXPECT_FALSE(
+      looks_meet({0.0, 0.0, 90 * kDeg, 30 * kDeg}, {4.0, 0.0, 90 * kDeg, 30 * kDeg, 3.0}, 0.0));
+  EXPECT_TRUE(
+      looks_meet({0.0, 0.0, 90 * kDeg, 30 * kDeg}, {4.0, 0.0, 90 * kDeg, 30 * kDeg, 4.5}, 0.0));
+}
+
+// A narrow (zoomed) look at a hypothesis meets a wide look only where its ray passes through it,
+// and the pose's margin widens both.
+TEST(LooksMeetTest, ANarrowLookMeetsOnlyTheLooksItsRayCrosses) {
+  const LookWedge zoomed{0.0, 0.0, 0.0, 2 * kDeg};                            // towards +x
+  EXPECT_TRUE(looks_meet(zoomed, {3.0, -2.0, 90 * kDeg, 30 * kDeg}, 0.0));    // looks at (3, 0)
+  EXPECT_FALSE(looks_meet(zoomed, {3.0, -2.0, -90 * kDeg, 30 * kDeg}, 0.0));  // away from it
+  EXPECT_FALSE(looks_meet(zoomed, {3.0, 2.0, 90 * kDeg, 30 * kDeg}, 0.0));    // beside, away
+  // 2 m beside the ray, looking along it, 34 degrees wide: the ray is 2 m off its axis, so it
+  // is inside from 2 / tan 17 = 6.5 m on, within the default 20 m.
+  EXPECT_TRUE(looks_meet(zoomed, {3.0, 2.0, 0.0, 17 * kDeg}, 0.0));
+  EXPECT_FALSE(looks_meet(zoomed, {3.0, 2.0, 0.0, 17 * kDeg}, 0.0, 5.0));
 }
 
 }  // namespace
