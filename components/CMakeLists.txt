@@ -9,6 +9,7 @@ add_library(lookout_runtime STATIC
   runtime/parameters.cpp
   runtime/qos.cpp
   runtime/registry.cpp
+  runtime/serdata.cpp
   runtime/timer.cpp)
 target_link_libraries(lookout_runtime PUBLIC lookout_idl lookout_common CycloneDDS::ddsc
                                              spdlog::spdlog yaml-cpp Threads::Threads)

@@ -14,6 +14,7 @@
 #include <thread>
 
 #include "components/runtime/logging.hpp"
+#include "components/runtime/serdata.hpp"
 #include "components/runtime/sertype.hpp"
 
 namespace lookout::runtime {
@@ -162,13 +163,25 @@ const ddsi_sertype* probe_sertype(dds_entity_t participant, dds_entity_t topic,
   return found;
 }
 
-const ddsi_sertype* Context::sertype(dds_entity_t topic, const dds_topic_descriptor_t* descriptor) {
+dds_entity_t Context::writer_topic(const std::string& dds_name,
+                                   const dds_topic_descriptor_t* descriptor,
+                                   const ddsi_sertype** sertype) {
   const dds_entity_t pp = participant();
   std::lock_guard lock(dds_mutex_);
-  if (auto it = sertypes_.find(topic); it != sertypes_.end()) return it->second;
-  const ddsi_sertype* found = probe_sertype(pp, topic, descriptor);
-  if (found != nullptr) sertypes_[topic] = found;
-  return found;
+  auto key = std::make_pair(dds_name, std::string(descriptor->m_typename));
+  auto it = writer_topics_.find(key);
+  if (it == writer_topics_.end()) {
+    ddsi_sertype* st = new_cdr_sertype(descriptor->m_typename);
+    // Cyclone takes the sertype over, and answers with the one of the domain equal to it.
+    const dds_entity_t t =
+        dds_create_topic_sertype(pp, dds_name.c_str(), &st, nullptr, nullptr, nullptr);
+    if (t < 0) ddsi_sertype_free(st);
+    check_dds(t, "creating DDS topic '" + dds_name + "' of type " + descriptor->m_typename +
+                     " for writing");
+    it = writer_topics_.emplace(key, WriterTopic{t, st}).first;
+  }
+  *sertype = it->second.sertype;
+  return it->second.topic;
 }
 
 dds_entity_t Context::shutdown_guard() {

@@ -48,11 +48,11 @@ class Context : public std::enable_shared_from_this<Context> {
   dds_entity_t participant();
   // One DDS topic per (name, type) and participant.
   dds_entity_t topic(const std::string& dds_name, const dds_topic_descriptor_t* descriptor);
-  // The sertype Cyclone serializes `topic` with, which CDR written here is handed to Cyclone in
-  // (ddsi_serdata_from_ser_iov, dds_writecdr). Cyclone 0.10 has no call that gives it: it is
-  // learned once per topic from a sample written and taken in a partition no other process uses.
-  // Null when that fails (out of resources): the caller says so and tries again later.
-  const ddsi_sertype* sertype(dds_entity_t topic, const dds_topic_descriptor_t* descriptor);
+  // The topic a Publisher writes with: the same name and type name, but the project's own sertype
+  // (components/runtime/serdata.hpp), whose samples reference the message; `*sertype` is set to
+  // it. One per (name, type) and participant.
+  dds_entity_t writer_topic(const std::string& dds_name, const dds_topic_descriptor_t* descriptor,
+                            const ddsi_sertype** sertype);
 
   // Intra-process table. A topic keeps one C++ type; a second type is an error naming both.
   // Publishers and subscriptions match as DDS matches them (incompatible_policies): a pair that
@@ -115,7 +115,11 @@ class Context : public std::enable_shared_from_this<Context> {
   dds_entity_t participant_ = 0;
   dds_entity_t shutdown_guard_ = 0;
   std::map<std::pair<std::string, std::string>, dds_entity_t> topics_;
-  std::map<dds_entity_t, const ddsi_sertype*> sertypes_;
+  struct WriterTopic {
+    dds_entity_t topic;
+    const ddsi_sertype* sertype;
+  };
+  std::map<std::pair<std::string, std::string>, WriterTopic> writer_topics_;
 
   mutable std::mutex local_mutex_;
   std::map<std::string, LocalTopic> local_topics_;

@@ -2,7 +2,9 @@
 // no copy, no serialization); DDS gets the message only when a reader in another process is
 // matched (latched topics always write, so the DDS history can serve late joiners). To DDS the
 // message is written as CDR straight from the C++ message (idl/cdr.hpp), with no C sample and no
-// pass of Cyclone's serializer: an image's data is copied once, into Cyclone's sample.
+// pass of Cyclone's serializer, in a sample of the project's own sertype (serdata.hpp) that
+// references the message's image data and keeps the message alive: the data is sent from where
+// the message holds it, never copied into a sample.
 #pragma once
 
 #include <dds/ddsi/ddsi_serdata.h>
@@ -17,17 +19,30 @@
 #include "components/runtime/logging.hpp"
 #include "components/runtime/names.hpp"
 #include "components/runtime/qos.hpp"
+#include "components/runtime/serdata.hpp"
 #include "idl/cdr.hpp"
 #include "idl/type_support.hpp"
 
 namespace lookout::runtime {
 
-// A Cyclone sample of `sertype` (the topic's, Context::sertype) holding `m` as CDR written
-// straight from the message (idl::write_cdr): the pieces, an image's data where the message holds
-// it, are copied once into the sample, which Cyclone checks as it checks what arrives. Null when
-// Cyclone refuses it. The caller owns the reference (dds_writecdr takes it).
+// A Cyclone sample of `sertype` holding `m` as CDR written straight from the message
+// (idl::write_cdr). Of the project's sertype (Context::writer_topic), it references `m`'s image
+// data and keeps `owner` (which holds `m`; a copy of `m` when null) alive; of any other (the idlc
+// type's, as tests and tools have it), the pieces are copied into it, and Cyclone checks them as it
+// checks what arrives (null when it refuses them). The caller owns the reference (dds_writecdr
+// takes it).
 template <idl::Message T>
-ddsi_serdata* serdata_of(const ddsi_sertype* sertype, const T& m) {
+ddsi_serdata* serdata_of(const ddsi_sertype* sertype, const T& m,
+                         std::shared_ptr<const void> owner = nullptr) {
+  if (is_cdr_sertype(sertype)) {
+    if (!owner) {
+      auto copy = std::make_shared<const T>(m);
+      return serdata_of(sertype, *copy, copy);
+    }
+    idl::CdrWriter w;
+    idl::write_cdr(m, w);
+    return new_cdr_serdata(sertype, std::move(w), std::move(owner));
+  }
   idl::CdrWriter w;
   idl::write_cdr(m, w);
   std::vector<ddsrt_iovec_t> pieces;
@@ -49,7 +64,7 @@ class Publisher {
   Publisher(std::shared_ptr<Context> context, std::string topic, QosProfile qos)
       : context_(std::move(context)), topic_(std::move(topic)), qos_(qos) {
     dds_qos_t* q = qos_.to_dds();
-    topic_entity_ = context_->topic(dds_topic_name(topic_), TS::descriptor());
+    topic_entity_ = context_->writer_topic(dds_topic_name(topic_), TS::descriptor(), &sertype_);
     writer_ = dds_create_writer(context_->participant(), topic_entity_, q, nullptr);
     dds_delete_qos(q);
     check_dds(writer_, "creating a DDS writer for '" + topic_ + "'");
@@ -66,7 +81,7 @@ class Publisher {
     if (!message) return;
     // Local delivery first: it is the fast path, and must not wait for serialization.
     context_->publish_local(topic_, this, message);
-    if (qos_.transient_local() || remote_subscription_count() > 0) write_dds(*message);
+    if (qos_.transient_local() || remote_subscription_count() > 0) write_dds(std::move(message));
   }
   void publish(std::unique_ptr<T> message) {
     publish(std::shared_ptr<const T>(std::move(message)));
@@ -99,19 +114,8 @@ class Publisher {
   const QosProfile& qos() const { return qos_; }
 
  private:
-  void write_dds(const T& message) {
-    const ddsi_sertype* sertype = sertype_.load();
-    if (sertype == nullptr) {
-      sertype = context_->sertype(topic_entity_, TS::descriptor());
-      if (sertype == nullptr) {
-        refused_log_.warn(*context_->logger(),
-                          "cannot learn how Cyclone serializes {} for '{}': a sample not sent",
-                          TS::kRosName, topic_);
-        return;
-      }
-      sertype_.store(sertype);
-    }
-    ddsi_serdata* sd = serdata_of(sertype, message);
+  void write_dds(std::shared_ptr<const T> message) {
+    ddsi_serdata* sd = serdata_of(sertype_, *message, message);
     if (sd == nullptr) {
       refused_log_.warn(*context_->logger(),
                         "Cyclone refused a {} sample written for '{}': not sent", TS::kRosName,
@@ -126,7 +130,7 @@ class Publisher {
   QosProfile qos_;
   dds_entity_t topic_entity_ = 0;
   dds_entity_t writer_ = 0;
-  std::atomic<const ddsi_sertype*> sertype_{nullptr};  // learned on the first write to DDS
+  const ddsi_sertype* sertype_ = nullptr;  // the topic's, which keeps it
   std::atomic<uint64_t> dds_writes_{0};
   RateLimitedLog refused_log_;
 };

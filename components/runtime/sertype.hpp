@@ -1,7 +1,8 @@
-// The sertype Cyclone serializes a topic's samples with. CDR written by the project is handed to
-// Cyclone in it (ddsi_serdata_from_ser_iov, dds_writecdr), and a recording's bytes are turned
-// back into samples with it. Cyclone 0.10 has no call that gives a topic's sertype, so it is
-// learned from one sample written and taken in a partition no other process uses.
+// The sertype Cyclone serializes an idlc topic's samples with: a recording's bytes are turned back
+// into samples with it (ddsi_serdata_from_ser_iov, dds_writecdr). Publishers do not need it: they
+// write with the project's own sertype (serdata.hpp). Cyclone 0.10 has no call that gives a
+// topic's sertype, so it is learned from one sample written and taken in a partition no other
+// process uses.
 #pragma once
 
 #include <dds/dds.h>

@@ -32,6 +32,7 @@
 
 #include "components/runtime/executor.hpp"
 #include "components/runtime/node.hpp"
+#include "components/runtime/sertype.hpp"
 #include "msg/sensor_msgs.hpp"
 
 extern char** environ;
@@ -158,7 +159,8 @@ std::vector<int64_t> intra_process(const std::shared_ptr<const Image>& image, in
 
 // Between processes the time travels in the message: a fresh copy is stamped just before each
 // publish() (the copy is made before the stamp, so it is not counted).
-Stats inter_process(const std::shared_ptr<Image>& base, int count, const char* self) {
+Stats inter_process(const std::shared_ptr<Image>& base, int count, const char* self,
+                    std::chrono::microseconds gap = {}) {
   const std::string w = std::to_string(base->width), h = std::to_string(base->height),
                     n = std::to_string(count);
   std::vector<std::string> args = {self,       "--role", "subscriber", "--width", w,
@@ -184,7 +186,7 @@ Stats inter_process(const std::shared_ptr<Image>& base, int count, const char* s
   while (pub->remote_subscription_count() == 0 && Clock::now() < until)
     std::this_thread::sleep_for(10ms);
   std::this_thread::sleep_for(500ms);  // discovery settles both ways
-  const auto gap = base->data.size() > 1000000 ? 30ms : 2ms;
+  if (gap.count() == 0) gap = base->data.size() > 1000000 ? 30ms : 2ms;
   // A few more than asked: the subscriber stops at `count` and a lost one must not hang it.
   for (int i = 0; i < count + count / 10 + 5; ++i) {
     auto m = std::make_unique<Image>(*base);
@@ -227,14 +229,191 @@ int subscriber_role(uint32_t w, uint32_t h, int count) {
   return 0;
 }
 
+// Where one sample's one-way time goes (`--trace`): a publisher and a receiver that make the very
+// calls a Publisher and a Subscription make, timed between them. The publisher times
+// idl::write_cdr + ddsi_serdata_from_ser_iov (serdata_of) and dds_writecdr; the receiver stamps
+// the reader's data-available listener (Cyclone's receive thread, the sample in the reader's
+// history), the waitset's wake-up (the thread that takes), dds_takecdr, read_serdata (the copy into
+// the C++ message) and idl::validate, each as time since the stamp taken before serdata_of. The
+// rest of a Subscription's path (the executor's scan and dispatch) is the loopback DDS row minus
+// this total. Samples alternate between two writers of the topic: one of the project's sertype
+// (what a Publisher writes with) and one of the idlc type's, the CDR copied into its sample (what
+// a Publisher wrote before), so both are timed in one run.
+// One call per sample (they come far apart); Cyclone may call it after the waitset's thread has
+// already taken the sample, so the i-th call is matched with the i-th sample taken.
+std::mutex g_listener_mutex;
+std::vector<int64_t> g_listener_ns;
+
+void on_trace_data(dds_entity_t, void*) {
+  const int64_t t = now_ns();
+  std::lock_guard lock(g_listener_mutex);
+  g_listener_ns.push_back(t);
+}
+
+constexpr const char* kTraceTopic = "/bench/trace_image";
+
+int trace_receiver_role(uint32_t w, uint32_t h, int count) {
+  using TS = lookout::idl::TypeSupport<Image>;
+  auto c = Context::create();
+  const dds_entity_t topic = c->topic(dds_topic_name(kTraceTopic), TS::descriptor());
+  dds_qos_t* q = QosProfile::defaults().to_dds();
+  dds_listener_t* l = dds_create_listener(nullptr);
+  dds_lset_data_available(l, on_trace_data);
+  const dds_entity_t rd = dds_create_reader(c->participant(), topic, q, l);
+  dds_delete_listener(l);
+  dds_delete_qos(q);
+  const dds_entity_t cond = dds_create_readcondition(rd, DDS_ANY_STATE);
+  const dds_entity_t ws = dds_create_waitset(c->participant());
+  dds_waitset_attach(ws, cond, 0);
+  // Per kind of sample (0: written with the project's sertype, 1: copied into the idlc type's) and
+  // sample, ns since the publisher's stamp: listener, wake, take, read, validate.
+  std::vector<int64_t> at[2][5], t0s[2];
+  std::vector<std::size_t> taken[2];  // which listener call each sample kept was
+  const auto until = Clock::now() + 120s;
+  std::size_t taken_count = 0;
+  while ((static_cast<int>(at[0][1].size()) < count || static_cast<int>(at[1][1].size()) < count) &&
+         Clock::now() < until) {
+    if (dds_waitset_wait(ws, nullptr, 0, DDS_SECS(1)) <= 0) continue;
+    const int64_t wake = now_ns();
+    ddsi_serdata* sd = nullptr;
+    dds_sample_info_t info;
+    if (dds_takecdr(rd, &sd, 1, &info, DDS_ANY_STATE) != 1) continue;
+    const int64_t take = now_ns();
+    const std::size_t index = taken_count++;
+    if (!info.valid_data) {
+      ddsi_serdata_unref(sd);
+      continue;
+    }
+    auto m = std::make_unique<Image>();
+    const std::string problem = read_serdata(sd, ddsi_serdata_size(sd), *m);
+    const int64_t read = now_ns();
+    const std::string invalid = lookout::idl::validate(*m);
+    const int64_t valid = now_ns();
+    ddsi_serdata_unref(sd);
+    if (!problem.empty() || !invalid.empty() || m->width != w || m->height != h) continue;
+    const int64_t t0 = stamp_ns(*m);
+    const int kind = m->header.frame_id == "idlc" ? 1 : 0;
+    t0s[kind].push_back(t0);
+    taken[kind].push_back(index);
+    for (auto [k, t] :
+         {std::pair{1, wake}, std::pair{2, take}, std::pair{3, read}, std::pair{4, valid}}) {
+      at[kind][k].push_back(t - t0);
+    }
+  }
+  std::lock_guard lock(g_listener_mutex);
+  for (int kind = 0; kind < 2; ++kind) {
+    for (std::size_t i = 0; i < taken[kind].size(); ++i) {
+      if (taken[kind][i] < g_listener_ns.size()) {
+        at[kind][0].push_back(g_listener_ns[taken[kind][i]] - t0s[kind][i]);
+      }
+    }
+    for (auto& v : at[kind]) std::printf("%.3f ", summarize(v).median_us);
+    std::printf("%zu\n", at[kind][1].size());
+  }
+  return 0;
+}
+
+// Of each kind of sample: [0] the project's sertype (what a Publisher writes), [1] the CDR copied
+// into a sample of the idlc type's sertype (what a Publisher wrote before it), alternating.
+struct Trace {
+  double serdata_us[2] = {}, writecdr_us[2] = {};  // publisher, medians of each call
+  double at_us[2][5] = {};                         // receiver, medians since the stamp
+  std::size_t n[2] = {};
+};
+
+Trace trace_one_way(const std::shared_ptr<Image>& base, int count, std::chrono::microseconds gap,
+                    const char* self) {
+  using TS = lookout::idl::TypeSupport<Image>;
+  const std::string w = std::to_string(base->width), h = std::to_string(base->height),
+                    n = std::to_string(count);
+  std::vector<std::string> args = {self,       "--role", "trace",   "--width", w,
+                                   "--height", h,        "--count", n};
+  std::vector<char*> argv;
+  for (auto& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  int pipefd[2];
+  if (pipe(pipefd) != 0) return {};
+  posix_spawn_file_actions_t fa;
+  posix_spawn_file_actions_init(&fa);
+  posix_spawn_file_actions_adddup2(&fa, pipefd[1], 1);
+  posix_spawn_file_actions_addclose(&fa, pipefd[0]);
+  pid_t pid;
+  posix_spawn(&pid, self, &fa, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&fa);
+  close(pipefd[1]);
+
+  auto c = Context::create();
+  const ddsi_sertype* sertype[2] = {};
+  const dds_entity_t topic[2] = {
+      c->writer_topic(dds_topic_name(kTraceTopic), TS::descriptor(), &sertype[0]),
+      c->topic(dds_topic_name(kTraceTopic), TS::descriptor())};
+  sertype[1] = probe_sertype(c->participant(), topic[1], TS::descriptor());
+  dds_qos_t* q = QosProfile::defaults().to_dds();
+  const dds_entity_t wrs[2] = {dds_create_writer(c->participant(), topic[0], q, nullptr),
+                               dds_create_writer(c->participant(), topic[1], q, nullptr)};
+  dds_delete_qos(q);
+  auto matched = [](dds_entity_t wr) {
+    dds_publication_matched_status_t st{};
+    return dds_get_publication_matched_status(wr, &st) >= 0 && st.current_count > 0;
+  };
+  const auto until = Clock::now() + 20s;
+  while (!(matched(wrs[0]) && matched(wrs[1])) && Clock::now() < until)
+    std::this_thread::sleep_for(10ms);
+  std::this_thread::sleep_for(500ms);
+  std::vector<int64_t> ser[2], write[2];
+  for (int i = 0; i < 2 * (count + count / 10 + 5); ++i) {
+    const int kind = i % 2;
+    auto m = std::make_shared<Image>(*base);
+    m->header.frame_id = kind == 0 ? "own" : "idlc";
+    const int64_t t0 = now_ns();
+    stamp(*m, t0);
+    ddsi_serdata* sd = serdata_of(sertype[kind], *m, m);
+    const int64_t t1 = now_ns();
+    dds_writecdr(wrs[kind], sd);
+    const int64_t t2 = now_ns();
+    ser[kind].push_back(t1 - t0);
+    write[kind].push_back(t2 - t1);
+    std::this_thread::sleep_for(gap);
+    int status;
+    if (waitpid(pid, &status, WNOHANG) == pid) {
+      pid = -1;
+      break;
+    }
+  }
+  if (pid > 0) {
+    int status;
+    waitpid(pid, &status, 0);
+  }
+  char buf[1024] = {0};
+  const ssize_t r = read(pipefd[0], buf, sizeof(buf) - 1);
+  close(pipefd[0]);
+  Trace t;
+  for (int k = 0; k < 2; ++k) {
+    t.serdata_us[k] = summarize(ser[k]).median_us;
+    t.writecdr_us[k] = summarize(write[k]).median_us;
+  }
+  if (r > 0) {
+    std::sscanf(buf, "%lf %lf %lf %lf %lf %zu %lf %lf %lf %lf %lf %zu", &t.at_us[0][0],
+                &t.at_us[0][1], &t.at_us[0][2], &t.at_us[0][3], &t.at_us[0][4], &t.n[0],
+                &t.at_us[1][0], &t.at_us[1][1], &t.at_us[1][2], &t.at_us[1][3], &t.at_us[1][4],
+                &t.n[1]);
+  }
+  return t;
+}
+
 // Cyclone's own figure on the same configuration: ddsperf ping/pong round trip for a payload of
 // `bytes` (its KS topic: a sequence of octets), median of its per-second medians after the first
 // second. 0 when ddsperf is missing or prints nothing.
-double ddsperf_round_trip_us(std::size_t bytes, int seconds) {
+// `rate` ("500Hz") pings at that rate instead of upon each pong; `pong_mode` "waitset" has the
+// pong take on a thread woken by a waitset, as a Subscription does (ddsperf's default: a listener,
+// on Cyclone's receive thread).
+double ddsperf_round_trip_us(std::size_t bytes, int seconds, const std::string& rate = "",
+                             const std::string& pong_mode = "") {
   const char* domain = std::getenv("LOOKOUT_DOMAIN_ID");
   const std::string d = domain && *domain ? domain : "0";
   const std::string secs = std::to_string(seconds + 2), size = std::to_string(bytes);
   std::vector<std::string> pong_args = {"ddsperf", "-i", d, "-D", secs, "pong"};
+  if (!pong_mode.empty()) pong_args.push_back(pong_mode);
   std::vector<char*> pong_argv;
   for (auto& a : pong_args) pong_argv.push_back(a.data());
   pong_argv.push_back(nullptr);
@@ -247,8 +426,8 @@ double ddsperf_round_trip_us(std::size_t bytes, int seconds) {
     return 0;
   }
   posix_spawn_file_actions_destroy(&fa);
-  const std::string cmd = "ddsperf -i " + d + " -D " + std::to_string(seconds) + " ping size " +
-                          size + " waitset 2>/dev/null";
+  const std::string cmd = "ddsperf -i " + d + " -D " + std::to_string(seconds) + " ping " + rate +
+                          " size " + size + " waitset 2>/dev/null";
   std::vector<double> medians;
   if (FILE* f = popen(cmd.c_str(), "r")) {
     char line[1024];
@@ -388,7 +567,7 @@ int rate_role(const std::string& qos, int frames) {
 // message (idl::write_cdr, ddsi_serdata_from_ser_iov: what a Publisher hands dds_writecdr now).
 struct DeserializeCost {
   double c_fresh_us = 0, direct_fresh_us = 0, c_kept_us = 0, direct_kept_us = 0;
-  double serialize_c_us = 0, serialize_direct_us = 0;
+  double serialize_c_us = 0, serialize_direct_us = 0, serialize_referenced_us = 0;
 };
 
 DeserializeCost deserialize_cost(const std::shared_ptr<const Image>& image, int count) {
@@ -434,9 +613,15 @@ DeserializeCost deserialize_cost(const std::shared_ptr<const Image>& image, int 
     ddsi_serdata_unref(ddsi_serdata_from_sample(sd->type, SDK_DATA, &cs));
   };
   auto serialize_direct = [&] {
-    ddsi_serdata_unref(lookout::runtime::serdata_of(sd->type, *image));
+    ddsi_serdata_unref(lookout::runtime::serdata_of(sd->type, *image, image));
   };
-  std::vector<int64_t> c_fresh, direct_fresh, c_kept, direct_kept, ser_c, ser_direct;
+  // What a Publisher hands dds_writecdr since the project's own sertype: the image referenced.
+  ddsi_sertype* own = lookout::runtime::new_cdr_sertype(TS::descriptor()->m_typename);
+  auto serialize_referenced = [&] {
+    ddsi_serdata_unref(lookout::runtime::serdata_of(own, *image, image));
+  };
+  std::vector<int64_t> c_fresh, direct_fresh, c_kept, direct_kept, ser_c, ser_direct,
+      ser_referenced;
   auto time = [](const std::function<void()>& f, std::vector<int64_t>& out) {
     const int64_t t0 = now_ns();
     f();
@@ -455,12 +640,15 @@ DeserializeCost deserialize_cost(const std::shared_ptr<const Image>& image, int 
     for (int i = 0; i < n; ++i) time(direct, direct_kept);
     for (int i = 0; i < n; ++i) time(serialize_c, ser_c);
     for (int i = 0; i < n; ++i) time(serialize_direct, ser_direct);
+    for (int i = 0; i < n; ++i) time(serialize_referenced, ser_referenced);
   }
   ddsi_serdata_unref(sd);
+  ddsi_sertype_free(own);
   dds_delete(pp);
-  return {summarize(c_fresh).median_us, summarize(direct_fresh).median_us,
-          summarize(c_kept).median_us,  summarize(direct_kept).median_us,
-          summarize(ser_c).median_us,   summarize(ser_direct).median_us};
+  return {summarize(c_fresh).median_us,       summarize(direct_fresh).median_us,
+          summarize(c_kept).median_us,        summarize(direct_kept).median_us,
+          summarize(ser_c).median_us,         summarize(ser_direct).median_us,
+          summarize(ser_referenced).median_us};
 }
 
 // Median cost of one publish() call of a 1080p image.
@@ -527,12 +715,54 @@ int cost_reader_role() {
   return 0;
 }
 
+// `--trace`: the stage breakdown of one sample's one way, each size with the usual gap between
+// samples and with 200 us, beside ddsperf's round trip (its default, a waitset-woken pong, and
+// pings at the rate the gap gives) and the real Publisher/Subscription path, in one run.
+int trace_main(int count, const char* self) {
+  std::printf("bench_transport --trace: %d messages per case; medians in microseconds\n", count);
+  for (auto [width, height] : {std::pair{320u, 240u}, std::pair{1920u, 1080u}}) {
+    const auto image = make_image(width, height);
+    const std::size_t bytes = image->data.size();
+    const auto usual = bytes > 1000000 ? std::chrono::microseconds(30000) : 2000us;
+    // 1080p cannot come faster than every 30 ms without a backlog: only 320x240 is also sent
+    // every 200 us.
+    std::vector<std::chrono::microseconds> gaps = {usual};
+    if (bytes < 1000000) gaps.push_back(200us);
+    for (auto gap : gaps) {
+      const std::string hz = std::to_string(1000000 / (gap.count() + 1)) + "Hz";
+      const double rtt = ddsperf_round_trip_us(bytes, 5);
+      const double rtt_ws = ddsperf_round_trip_us(bytes, 5, "", "waitset");
+      const double rtt_rate = ddsperf_round_trip_us(bytes, 5, hz, "waitset");
+      const Stats real = inter_process(image, count, self, gap);
+      const Trace t = trace_one_way(image, count, gap, self);
+      std::printf("%ux%u, %lld us between samples (n %zu + %zu):\n", width, height,
+                  static_cast<long long>(gap.count()), t.n[0], t.n[1]);
+      std::printf(
+          "  ddsperf round trip: %.1f (pong listener), %.1f (pong waitset), %.1f (%s, "
+          "pong waitset)\n",
+          rtt, rtt_ws, rtt_rate, hz.c_str());
+      std::printf("  Publisher/Subscription one way: %.1f\n", real.median_us);
+      for (int k = 0; k < 2; ++k) {
+        std::printf("  %s: publisher: serdata_of %.1f, dds_writecdr %.1f\n",
+                    k == 0 ? "project's sertype" : "idlc sertype (copied)", t.serdata_us[k],
+                    t.writecdr_us[k]);
+        std::printf(
+            "    receiver, since the stamp: listener %.1f, waitset wake %.1f, dds_takecdr "
+            "%.1f, read_serdata %.1f, validate %.1f\n",
+            t.at_us[k][0], t.at_us[k][1], t.at_us[k][2], t.at_us[k][3], t.at_us[k][4]);
+      }
+      std::fflush(stdout);
+    }
+  }
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   int count = 1000;
   std::string role;
-  bool dds_only = false;
+  bool dds_only = false, trace = false;
   uint32_t w = 0, h = 0;
   std::string qos = "default";
   for (int i = 1; i < argc; ++i) {
@@ -552,6 +782,8 @@ int main(int argc, char** argv) {
       role = "cost-reader";
     else if (a == "--dds-only")
       dds_only = true;
+    else if (a == "--trace")
+      trace = true;
     else {
       std::cerr << "usage: bench_transport [--count N] [--dds-only]\n";
       return 2;
@@ -560,9 +792,11 @@ int main(int argc, char** argv) {
   if (role == "subscriber") return subscriber_role(w, h, count);
   if (role == "cost-reader") return cost_reader_role();
   if (role == "rate") return rate_role(qos, count);
+  if (role == "trace") return trace_receiver_role(w, h, count);
   spdlog::set_level(spdlog::level::warn);
   const char* self = "/proc/self/exe";
 
+  if (trace) return trace_main(count, self);
   std::printf("bench_transport: %d messages per case; latencies in microseconds\n", count);
   std::printf("%-10s %-22s %10s %10s %8s\n", "image", "path", "median", "p99", "n");
   struct Row {
@@ -634,8 +868,9 @@ int main(int argc, char** argv) {
       des.c_fresh_us, des.direct_fresh_us, des.c_kept_us, des.direct_kept_us);
   std::printf(
       "1920x1080 message into a Cyclone sample, median: C sample + Cyclone's serializer %.0f us, "
-      "CDR straight from the message %.0f us (freed blocks kept)\n",
-      des.serialize_c_us, des.serialize_direct_us);
+      "CDR straight from the message %.0f us (freed blocks kept); the project's sertype, the data "
+      "referenced %.1f us\n",
+      des.serialize_c_us, des.serialize_direct_us, des.serialize_referenced_us);
   const PublishCost cost = publish_cost(count, self);
   std::printf(
       "\n1920x1080 publish() call, median: no remote reader %.2f us, intra-process "
