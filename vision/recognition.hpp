@@ -50,7 +50,14 @@ struct Recognition {
   std::vector<cv::Point2f> outline;          // training ROI corners mapped (geometric check only)
   double outline_area_px = 0.0;              // area of the outline
   double aspect_change = 0.0;  // outline's width/height over the training region's (>= 1)
-  std::optional<double> outline_distance_m;   // distance_from_outline
+  // The largest over the smallest projective scale w of the homography at the training region's
+  // corners: the depth spread across the face its outline implies (outline_depth_spread). Far
+  // larger than a face of the object's size can show when the inliers leave the perspective free.
+  double depth_spread = 0.0;
+  // distance_from_outline of the outline's own corners, beside outline_distance_m (the one taken
+  // where the inliers are, local_outline): they part when the corners are extrapolated.
+  std::optional<double> corners_distance_m;
+  std::optional<double> outline_distance_m;   // distance_from_outline at the inliers
   std::optional<double> expected_distance_m;  // the estimate it was checked against
   int photo = 0;   // the training photo the decision is of (ObjectModel::photo)
   int photos = 1;  // how many the object has
@@ -61,7 +68,8 @@ std::string describe(const Recognition& recognition);
 
 // `image_features` may be given when already extracted from `image`. Set `skip_sanity` to run
 // SIFT regardless of the RFCH check (it is still computed and reported). With the geometric
-// check, the distance comes from the size of the mapped outline (distance_from_outline) when
+// check, the distance comes from the size of the mapped outline where its inliers are
+// (local_outline, distance_from_outline) when
 // enough inliers agree; `tilt_rad` is the camera's tilt for it; `expected_distance_m` (the
 // estimate that led to this frame, when there is one) is what the outline's size is checked
 // against. With several training photos each is checked (its own sanity check, matches and
@@ -85,6 +93,22 @@ std::vector<SiftMatch> geometric_inliers(const std::vector<SiftMatch>& matches,
 // Matches at distinct places: SIFT gives several keys at one point (one per orientation), and
 // their matches are one piece of evidence, not several.
 int distinct_matches(const std::vector<SiftMatch>& matches);
+
+// The depth spread the homography `h` (training photo to image) gives the face over the training
+// region `roi`: the largest over the smallest of its projective scales w = h31 x + h32 y + h33
+// at the region's corners (each corner's depth over the training origin's, as the image is the
+// camera's projection). Infinity when a corner is at or behind the camera (w <= 0) or `h` is
+// not a finite 3x3 matrix.
+double outline_depth_spread(const cv::Mat& h, const cv::Rect& roi);
+
+// The training region's corners mapped by the homography's first-order (affine) approximation
+// at `at` (training coordinates; recognize() gives it the inliers' centroid): the outline the
+// region would have at the scale and orientation the homography has where its matches are.
+// Inliers on a band of the photo constrain the homography's perspective poorly, and the real
+// outline's far corners, extrapolated with it, can make it twice as large on one side; at the
+// inliers the scale is what they measured. Empty when `h` is not a finite 3x3 matrix or `at` is
+// at or behind the camera.
+std::vector<cv::Point2f> local_outline(const cv::Mat& h, const cv::Rect& roi, cv::Point2f at);
 
 // Depth of an upright object's front face from its outline in the image (corners top-left,
 // top-right, bottom-right, bottom-left): f * H * cos(tilt) / mean vertical edge, or

@@ -5,7 +5,10 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <numbers>
 #include <string>
+#include <vector>
 
 #include "tests/vision/vision_test_support.hpp"
 
@@ -148,6 +151,89 @@ TEST(RecognitionDecision, FewInliersGiveTheOutlinesDistanceNotTheKeypointMedian)
   const double ratio = full.distance->distance_m / r.distance->distance_m;
   EXPECT_GT(ratio, 0.35);
   EXPECT_LT(ratio, 0.8);
+}
+
+// The failure of a held-out world's aloe (seed 1100, docs/EVALUATION.md, "A wrong distance"):
+// the 17 inliers of its frame (zoom 12.67, 7.13 m away, tilt -7.8 degrees), training photo
+// (264 x 240 px, 0.43 x 0.392 m) to image. They lie on a band a quarter of the photo tall, so the
+// homography's perspective is free: its outline's top edge came out twice its bottom one, and the
+// corners put the aloe at 4.7 m. At the inliers the homography's scale is what they measured.
+TEST(RecognitionDecision, TheOutlinesDistanceIsTakenWhereTheInliersAre) {
+  const float pairs[][4] = {{14.3f, 195.1f, 115.5f, 99.5f},  {21.4f, 180.9f, 121.9f, 84.1f},
+                            {24.0f, 148.3f, 123.1f, 49.8f},  {28.8f, 189.5f, 128.6f, 92.1f},
+                            {31.9f, 152.1f, 130.6f, 52.7f},  {43.4f, 150.9f, 141.2f, 50.2f},
+                            {65.5f, 161.8f, 161.0f, 59.1f},  {66.3f, 186.6f, 161.1f, 85.4f},
+                            {74.1f, 197.3f, 167.2f, 96.1f},  {75.8f, 178.9f, 169.6f, 76.9f},
+                            {84.4f, 156.7f, 176.8f, 52.1f},  {98.3f, 181.9f, 188.3f, 78.1f},
+                            {122.9f, 161.0f, 212.9f, 53.6f}, {135.8f, 166.8f, 225.9f, 58.3f},
+                            {182.6f, 174.4f, 267.3f, 61.5f}, {202.8f, 175.7f, 277.9f, 62.1f},
+                            {230.1f, 207.4f, 292.8f, 93.6f}};
+  std::vector<SiftMatch> matches;
+  cv::Point2f centroid(0, 0);
+  for (const auto& p : pairs) {
+    SiftMatch m;
+    m.training_point = {p[0], p[1]};
+    m.image_point = {p[2], p[3]};
+    matches.push_back(m);
+    centroid += m.training_point;
+  }
+  centroid *= 1.0f / static_cast<float>(matches.size());
+  ObjectModel aloe;
+  aloe.roi = cv::Rect(0, 0, 264, 240);
+  aloe.width_m = 0.43;
+  aloe.height_m = 0.392;
+  const double focal_px = 4606.8, tilt = -7.8 * std::numbers::pi / 180.0, truth_m = 7.13;
+  std::vector<cv::Point2f> outline;
+  cv::Mat h;
+  const auto inliers = geometric_inliers(matches, aloe, geometric(), &outline, &h);
+  ASSERT_GE(static_cast<int>(inliers.size()), 15);
+  // The symptom: a perspective no 0.4 m face 7 m away shows (w 1.7 times larger at one corner
+  // than another, where 1.04 is possible), and corners 1.3x too close (these 17 alone give
+  // 5.4 m; with the frame's 7 other matches RANSAC's fit gave 4.7 m).
+  EXPECT_GT(outline_depth_spread(h, aloe.roi), 1.5);
+  const auto corners = distance_from_outline(outline, aloe, focal_px, tilt);
+  ASSERT_TRUE(corners.has_value());
+  EXPECT_LT(*corners, 0.8 * truth_m);
+  // Where the inliers are: within 5% of the truth.
+  const auto local = local_outline(h, aloe.roi, centroid);
+  ASSERT_EQ(local.size(), 4u);
+  const auto at_inliers = distance_from_outline(local, aloe, focal_px, tilt);
+  ASSERT_TRUE(at_inliers.has_value());
+  EXPECT_NEAR(*at_inliers, truth_m, 0.05 * truth_m);
+}
+
+TEST(RecognitionDecision, TheLocalOutlineIsTheHomographysFirstOrderApproximation) {
+  const cv::Rect roi(0, 0, 200, 100);
+  // An affine homography is its own approximation, wherever it is taken.
+  const cv::Mat affine = (cv::Mat_<double>(3, 3) << 0.8, 0.1, 30, -0.05, 0.9, 20, 0, 0, 1);
+  std::vector<cv::Point2f> corners{{0, 0}, {200, 0}, {200, 100}, {0, 100}}, mapped;
+  cv::perspectiveTransform(corners, mapped, affine);
+  for (const cv::Point2f at : {cv::Point2f(0, 0), cv::Point2f(150, 70)}) {
+    const auto local = local_outline(affine, roi, at);
+    ASSERT_EQ(local.size(), 4u);
+    for (int i = 0; i < 4; ++i) EXPECT_LT(cv::norm(local[i] - mapped[i]), 1e-3) << i;
+  }
+  // With perspective (w = 1 + 0.01 y) the scale at y = 50 is the homography's there: the mapped
+  // point and its neighbours agree with the approximation to first order.
+  const cv::Mat tilted = (cv::Mat_<double>(3, 3) << 2, 0, 5, 0, 2, 7, 0, 0.01, 1);
+  EXPECT_DOUBLE_EQ(outline_depth_spread(tilted, roi), 2.0);
+  EXPECT_DOUBLE_EQ(outline_depth_spread(cv::Mat::eye(3, 3, CV_64F), roi), 1.0);
+  const cv::Point2f at(100, 50);
+  const auto local = local_outline(tilted, roi, at);
+  ASSERT_EQ(local.size(), 4u);
+  // The local outline is a parallelogram whose left edge rises by the homography's vertical
+  // scale at `at` times the region's height: d/dy of (2 y + 7) / (1 + 0.01 y) at y = 50 is
+  // (2 - 0.07) / 2.25.
+  EXPECT_NEAR(local[3].y - local[0].y, 100.0 * (2.0 - 0.07) / (1.5 * 1.5), 1e-3);
+  std::vector<cv::Point2f> c{at}, m;
+  cv::perspectiveTransform(c, m, tilted);
+  EXPECT_NEAR((local[0].x + local[2].x) / 2, m[0].x, 1e-3);
+  EXPECT_NEAR((local[0].y + local[2].y) / 2, m[0].y, 1e-3);
+  // A corner behind the camera has no depth spread; a point behind it no local outline.
+  const cv::Mat behind = (cv::Mat_<double>(3, 3) << 1, 0, 0, 0, 1, 0, -0.01, 0, 1);
+  EXPECT_TRUE(std::isinf(outline_depth_spread(behind, roi)));
+  EXPECT_TRUE(local_outline(behind, roi, cv::Point2f(150, 0)).empty());
+  EXPECT_TRUE(local_outline(cv::Mat(), roi, at).empty());
 }
 
 TEST(RecognitionDecision, EveryReasonHasAName) {
