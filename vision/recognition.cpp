@@ -195,8 +195,8 @@ RecognitionReason check_outline(Recognition& out, const ObjectModel& object,
   if (!out.corners_distance_m) return RecognitionReason::OutlineNotConvex;
   // The size where the matches are, not at the corners a loosely fitted perspective extrapolates
   // to: a held-out world's aloe 7.1 m away, matched on a band a quarter of its photo tall, had an
-  // outline whose top edge was twice its bottom one (depth spread 1.87, where a 0.4 m face at
-  // that distance spans 1.04) and whose corners put it at 4.7 m; at its inliers 7.0 m.
+  // outline whose top edge was twice its bottom one (depth spread 1.9, where a 0.43 x 0.39 m face
+  // at that distance spans at most 1.09) and whose corners put it at 4.7 m; at its inliers 7.0 m.
   out.depth_spread = outline_depth_spread(h, photo.roi);
   out.outline_distance_m =
       distance_from_outline(local_outline(h, photo.roi, inliers_at), object, focal, tilt_rad);

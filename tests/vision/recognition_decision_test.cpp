@@ -188,7 +188,7 @@ TEST(RecognitionDecision, TheOutlinesDistanceIsTakenWhereTheInliersAre) {
   const auto inliers = geometric_inliers(matches, aloe, geometric(), &outline, &h);
   ASSERT_GE(static_cast<int>(inliers.size()), 15);
   // The symptom: a perspective no 0.4 m face 7 m away shows (w 1.7 times larger at one corner
-  // than another, where 1.04 is possible), and corners 1.3x too close (these 17 alone give
+  // than another, where at most 1.09 is possible), and corners 1.3x too close (these 17 alone give
   // 5.4 m; with the frame's 7 other matches RANSAC's fit gave 4.7 m).
   EXPECT_GT(outline_depth_spread(h, aloe.roi), 1.5);
   const auto corners = distance_from_outline(outline, aloe, focal_px, tilt);
