@@ -228,9 +228,11 @@ int main(int argc, char** argv) {
     t = Clock::now();
     const double cpu0 = cpu_seconds();
     const auto tree = sim::build_octomap(w, b, &stats);
-    std::printf("%-34s %8.2f s  CPU %.2f s  (%zu sweeps, %zu points, %zu leaves, %.2f m voxels)\n",
-                "OctoMap", since(t), cpu_seconds() - cpu0, stats.sweeps, stats.points,
-                tree->getNumLeafNodes(), a.octomap_resolution);
+    std::printf(
+        "%-34s %8.2f s  CPU %.2f s  (%zu sweeps, %zu points, %zu leaves, %.2f m voxels, peak RSS "
+        "%.1f MB)\n",
+        "OctoMap", since(t), cpu_seconds() - cpu0, stats.sweeps, stats.points,
+        tree->getNumLeafNodes(), a.octomap_resolution, peak_rss_mb());
     if (!tree->writeBinary(octomap_file.string())) {
       std::fprintf(stderr, "bench_building: cannot write %s\n", octomap_file.c_str());
       return 1;
