@@ -22,6 +22,10 @@ using lookout_msgs::msg::ObjectFound;
 using lookout_msgs::msg::SearchRequest;
 using lookout_msgs::msg::SearchStatus;
 
+// Times a room whose nodes its robot could not all reach goes back to the fleet before it counts
+// as searched: a node held by another robot is refused only while it is held.
+constexpr int kRoomGiveBacks = 2;
+
 template <class T>
 std::string joined(const std::vector<T>& items) {
   std::string out;
@@ -89,6 +93,11 @@ struct Coordinator::Search {
   std::set<uint32_t> room_requests;  // every one of this search
   std::vector<std::string> room_objects;
   bool room_heard = false;  // its search manager answered the room's request
+  // Nodes of the room in progress its base could not reach (its search manager's plan updates):
+  // another robot's reservation can refuse a node for a while (drivers/sim/reservations.hpp), and
+  // a room ended so was not searched through.
+  std::set<int> room_unreachable;
+  std::map<int, int> rooms_given_back;  // room -> times given back to the fleet
   double room_asked = -1e9;
   uint8_t state = SearchStatus::IDLE;
   std::vector<int> rooms_done;
@@ -191,6 +200,12 @@ Coordinator::Coordinator(const runtime::NodeOptions& o) : Node(o) {
                                         [this](const SearchStatus& s) { on_status(s); }));
   subscriptions_.push_back(create_subscription<ObjectFound>(
       "search/found", keep_all_latched(), [this](const ObjectFound& f) { on_found(f); }));
+  subscriptions_.push_back(create_subscription<lookout_msgs::msg::PlanUpdate>(
+      "search/plan_update", "default", [this](const lookout_msgs::msg::PlanUpdate& u) {
+        std::lock_guard lock(mutex_);
+        if (!search_ || !search_->searching || u.request_id != search_->room_request) return;
+        search_->room_unreachable.insert(u.unreachable_nodes.begin(), u.unreachable_nodes.end());
+      }));
   subscriptions_.push_back(create_subscription<lookout_msgs::msg::ViewPlan>(
       "search/plan", runtime::QosProfile::latched(),
       [this](const lookout_msgs::msg::ViewPlan& p) { on_plan(p); }));
@@ -459,6 +474,23 @@ void Coordinator::on_status(const SearchStatus& status) {
   s.views_total += s.room_views_total;
   s.images_taken += s.room_images;
   s.room_views_done = s.room_views_total = s.room_images = 0;
+  const bool blocked = status.state == SearchStatus::DONE && !s.room_unreachable.empty() &&
+                       status.message != "every object found";
+  if (blocked && s.rooms_given_back[room] < kRoomGiveBacks) {
+    // Not searched through: the room goes back to the fleet (in no report's rooms done), and
+    // the leader's next share gives it out again, its objects still sought there.
+    ++s.rooms_given_back[room];
+    logger().warn(
+        "room {} ended with {} of its nodes unreachable ({}): given back to the fleet to search "
+        "again ({} of {})",
+        room, s.room_unreachable.size(), status.message, s.rooms_given_back[room], kRoomGiveBacks);
+    s.room_unreachable.clear();
+    s.searching.reset();
+    s.state = SearchStatus::IDLE;
+    s.own_changed = true;
+    s.changed = true;
+    return;
+  }
   if (status.state == SearchStatus::DONE) {
     logger().info("room {} searched: {}", room, status.message);
   } else {
@@ -574,6 +606,7 @@ void Coordinator::take_next_room() {
   s.room_requests.insert(s.room_request);
   s.room_objects = left;
   s.room_heard = false;
+  s.room_unreachable.clear();
   s.forwarded.clear();
   s.state = SearchStatus::PLANNING;
   logger().info("room {} (share {} of {}): searching it for {}", *room, share->second.revision,
