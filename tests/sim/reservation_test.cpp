@@ -234,9 +234,12 @@ TEST(SimReservation, DeadlockIsBrokenByTheLargerNameRoutingAround) {
   }));
 }
 
-TEST(SimReservation, DeadlockOverEachOthersNodeFailsTheLargerNamesGoal) {
+TEST(SimReservation, DeadlockOverEachOthersNodeIsBrokenByTheLargerNameSteppingAside) {
   auto c = Context::create();
-  // robot1 at 4 drives to 5, robot2 at 5 to 4: no way around the other's node.
+  // robot1 at 4 drives to 5, robot2 at 5 to 4: no way around the other's node. robot2 steps
+  // aside (5 -> 2), robot1 enters 5, and robot2 goes on to 4 around it (2 -> 1 -> 4). Giving the
+  // goal up instead made a fleet robot's search manager drop the node as unreachable, and its
+  // room ended unsearched.
   auto one = robot(c, "/robot1", 4);
   auto two = robot(c, "/robot2", 5);
   Fleet fleet(c);
@@ -245,18 +248,16 @@ TEST(SimReservation, DeadlockOverEachOthersNodeFailsTheLargerNamesGoal) {
   hear_each_other(ex, *one, *two, fleet);
   fleet.go("/robot1", 1, 5);
   fleet.go("/robot2", 1, 4);
-  ASSERT_TRUE(spin_apart(ex, *one, *two, [&] {
-    const auto s = fleet.states.find("/robot2");
-    return s != fleet.states.end() && s->second.status == BaseState::FAILED;
-  }));
-  EXPECT_EQ(fleet.states["/robot2"].error,
-            "goal 1 rejected: node 4 is held by robot 'robot1', which waits in a ring with this "
-            "robot, and there is no way around it");
-  EXPECT_EQ(two->snapshot().node, 5);
-  // robot1 waits for robot2, which stays: it does not drive into node 5.
-  spin_apart(
-      ex, *one, *two, [] { return false; }, 1s);
-  EXPECT_EQ(one->waiting(), "waiting at node 4: node 5 is held by robot 'robot2'");
+  bool failed = false;
+  ASSERT_TRUE(spin_apart(ex, *one, *two,
+                         [&] {
+                           const auto s = fleet.states.find("/robot2");
+                           failed = failed || (s != fleet.states.end() &&
+                                               s->second.status == BaseState::FAILED);
+                           return fleet.arrived("/robot1", 1, 5) && fleet.arrived("/robot2", 1, 4);
+                         }))
+      << "robot2: " << fleet.states["/robot2"].error;
+  EXPECT_FALSE(failed) << "robot2's goal was given up";
 }
 
 TEST(SimReservation, SilentRobotStopsBlockingAfterTheTimeoutAndMalformedOnesAreIgnored) {

@@ -583,9 +583,24 @@ void Simulator::step_drive_locked() {
           stands, *next, d.holder);
       robot_->stop();
       const GoalOutcome around = robot_->set_goal(drive_->node, {*next});
-      // No way around: the node it wants is its goal, or every path passes it.
+      // No way around: the node it wants is its goal, or every path passes it. Then it steps
+      // aside into a free neighbour, so that the other can pass, and makes for its goal again
+      // from there; failing the goal would make its search manager drop the node as unreachable.
       if (!around.accepted || robot_->base().next_node() == next) {
         robot_->stop();
+        if (const auto aside = drive_->steps_aside < kMaxStepsAside
+                                   ? free_neighbour_locked(stands, *next, drive_->node, now)
+                                   : std::nullopt) {
+          logger().warn(
+              "node {} is held by robot '{}' in a ring with no way around it: stepping "
+              "aside to node {}, then on to node {}",
+              *next, d.holder, *aside, drive_->node);
+          robot_->set_goal(*aside);
+          drive_->aside = true;
+          drive_->left = stands;
+          ++drive_->steps_aside;
+          continue;
+        }
         const uint32_t id = drive_->goal_id;
         drive_.reset();
         fail_goal_locked(id, "node " + std::to_string(*next) + " is held by robot '" + d.holder +
@@ -608,12 +623,48 @@ void Simulator::step_drive_locked() {
     }
     return;
   }
+  if (drive_->aside && robot_->base().current_node() != drive_->node) {
+    drive_->aside = false;
+    // Around the node it left where it can: the other robot may stay there (its goal).
+    GoalOutcome on = robot_->set_goal(drive_->node, {drive_->left});
+    if (!on.accepted) on = robot_->set_goal(drive_->node);
+    if (!on.accepted) {
+      const uint32_t id = drive_->goal_id;
+      drive_.reset();
+      fail_goal_locked(id, on.error);
+      publish_reservation_locked(false);
+      return;
+    }
+    return step_drive_locked();
+  }
   const Drive done = *std::exchange(drive_, std::nullopt);
   if (done.heading) robot_->face(*done.heading);
   arrive_locked(done.goal_id, done.node,
                 robot_->base().distance_travelled() - done.before.distance_travelled,
                 robot_->time() - done.before.time);
   publish_reservation_locked(false);
+}
+
+std::optional<int> Simulator::free_neighbour_locked(int stands, int wanted, int goal,
+                                                    double now) const {
+  // The free neighbour nearest the goal by the path that does not come back through `stands`
+  // (where the other robot is about to go); any free neighbour when none has such a path.
+  std::optional<int> best;
+  std::size_t best_hops = SIZE_MAX;
+  for (const NavEdge& e : robot_->world().graph.edges) {
+    if (e.a != stands && e.b != stands) continue;
+    const int n = e.a == stands ? e.b : e.a;
+    if (n == wanted || n == stands) continue;
+    if (reservations_->decide(stands, n, now).kind != NodeReservations::Decision::Kind::kGo)
+      continue;
+    const auto path = robot_->base().shortest_path(n, goal, {stands});
+    const std::size_t hops = path ? path->size() : SIZE_MAX - 1;
+    if (!best || hops < best_hops) {
+      best = n;
+      best_hops = hops;
+    }
+  }
+  return best;
 }
 
 void Simulator::on_wait(const builtin_interfaces::msg::Duration& d) {

@@ -88,6 +88,12 @@ class Simulator : public runtime::Node {
   // Node reservation: the drive in progress, one edge per step while other robots are about.
   void on_reservation(const lookout_msgs::msg::NodeReservation& r);
   void step_drive_locked();
+  // A neighbour of `stands` other than `wanted` that this robot may enter now, for stepping aside
+  // out of a ring of waiting robots; the one nearest `goal`.
+  std::optional<int> free_neighbour_locked(int stands, int wanted, int goal, double now) const;
+  // Steps aside per goal before it is given up: a ring that forms again and again is not waited
+  // out.
+  static constexpr int kMaxStepsAside = 3;
   // Publishes where the base stands and its next node, when that changed or `period` passed.
   void publish_reservation_locked(bool periodic);
 
@@ -144,6 +150,9 @@ class Simulator : public runtime::Node {
     double last_step = 0.0;   // wall seconds
     double want_since = 0.0;  // wall seconds the next node was first published as wanted
     std::string waiting;      // why it waits; empty while it drives
+    bool aside = false;       // stepping aside out of a ring: the goal is taken up again after
+    int steps_aside = 0;
+    int left = -1;  // the node it stepped aside from, which the other robot enters
   };
   std::optional<Drive> drive_;
   std::vector<int32_t> reserved_;               // as last published
