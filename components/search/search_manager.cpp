@@ -1,5 +1,6 @@
 #include "components/search/search_manager.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -867,8 +868,10 @@ SearchRecord SearchManager::record() const {
 
 void SearchManager::write_results_soon() {
   results_dirty_ = true;
-  if (std::chrono::duration<double>(runtime::Clock::now() - results_written_).count() >=
-      results_period_) {
+  // The record grows with the views searched (20 MB at 200,000 views): a period of at least ten
+  // times the last write's keeps writing under a tenth of the search's wall time.
+  const double period = std::max(results_period_, 10.0 * results_write_seconds_);
+  if (std::chrono::duration<double>(runtime::Clock::now() - results_written_).count() >= period) {
     write_results();
   }
 }
@@ -881,6 +884,8 @@ void SearchManager::write_results() {
   if (const std::string error = write_results_file(record(), run_dir_); !error.empty()) {
     logger().error("results.json not updated: {}", error);
   }
+  results_write_seconds_ =
+      std::chrono::duration<double>(runtime::Clock::now() - results_written_).count();
 }
 
 void SearchManager::write_map_png() const {

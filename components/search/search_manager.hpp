@@ -100,7 +100,8 @@ class SearchManager : public runtime::Node {
   // A plain record of the search so far, for the report (search_report.hpp).
   SearchRecord record() const;
   // results.json now; write_results_soon() marks it out of date and writes it when the last
-  // write is results_period_ old (on_tick catches up on what is left).
+  // write is results_period_ old, or ten times as old as it took (on_tick catches up on what is
+  // left).
   void write_results();
   void write_results_soon();
   void write_map_png() const;
@@ -118,6 +119,7 @@ class SearchManager : public runtime::Node {
   double results_period_ = 2.0;
   bool results_dirty_ = false;
   runtime::Clock::time_point results_written_;
+  double results_write_seconds_ = 0.0;  // wall time the last write took
   bool shutdown_when_done_ = false;
   double result_timeout_ = 120.0;
   double goal_timeout_ = 60.0;
