@@ -612,8 +612,8 @@ void SearchManager::on_result(const lookout_msgs::msg::LookResult& result) {
     found_pub_->publish(entry.msg);
     if (stop_seeking(f.object)) removed.push_back(f.object);
   }
-  // A find is on disk at once; the views searched since the last write go with the next one,
-  // at most results_period later: rewriting the whole record after every view made a search of
+  // A find is on disk at once; the views searched since the last write go with the next one
+  // (write_results_soon): rewriting the whole record after every view made a search of
   // V views write O(V^2) bytes (issue 25: 54 ms per view at 100 rooms).
   if (found_.size() != found_before) {
     write_results();
