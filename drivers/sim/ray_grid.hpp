@@ -33,8 +33,11 @@ class RayGrid {
     }
     lo_ -= Eigen::Vector2d::Constant(kPad);
     hi += Eigen::Vector2d::Constant(kPad);
-    nx_ = std::max(1, static_cast<int>(std::ceil((hi.x() - lo_.x()) / cell_)));
-    ny_ = std::max(1, static_cast<int>(std::ceil((hi.y() - lo_.y()) / cell_)));
+    // Larger cells where the extent would need more than kMaxCells a side (a malformed world's
+    // far coordinates): the hits are the same whatever the cell, and the cells stay countable.
+    cell_ = std::max(cell_, (hi - lo_).maxCoeff() / kMaxCells);
+    nx_ = cells((hi.x() - lo_.x()) / cell_);
+    ny_ = cells((hi.y() - lo_.y()) / cell_);
     // Two passes (count, then fill) into one flat array: no vector per cell.
     start_.assign(static_cast<std::size_t>(nx_) * static_cast<std::size_t>(ny_) + 1, 0);
     auto each_cell = [&](const Bounds& b, auto&& f) {
@@ -119,12 +122,19 @@ class RayGrid {
 
  private:
   static constexpr double kPad = 1e-6;  // an item on a cell edge is in the cells on both sides
-  int clamp_x(double v) const {
-    return std::clamp(static_cast<int>(std::floor((v - lo_.x()) / cell_)), 0, nx_ - 1);
+  static constexpr int kMaxCells = 4096;
+  // Cells a side for an extent of `n` cells, at least 1 (NaN gives 1).
+  static int cells(double n) {
+    return std::ceil(n) >= 1.0 ? static_cast<int>(std::min(std::ceil(n), double{kMaxCells})) : 1;
   }
-  int clamp_y(double v) const {
-    return std::clamp(static_cast<int>(std::floor((v - lo_.y()) / cell_)), 0, ny_ - 1);
+  // The cell of coordinate `v`, clamped to [0, n) before the cast: a far query (a malformed
+  // world's node) does not overflow int, and NaN gives 0.
+  int clamp_cell(double v, double lo, int n) const {
+    const double c = std::floor((v - lo) / cell_);
+    return c > 0.0 ? static_cast<int>(std::min(c, static_cast<double>(n - 1))) : 0;
   }
+  int clamp_x(double v) const { return clamp_cell(v, lo_.x(), nx_); }
+  int clamp_y(double v) const { return clamp_cell(v, lo_.y(), ny_); }
   std::size_t index(int x, int y) const {
     return static_cast<std::size_t>(y) * static_cast<std::size_t>(nx_) +
            static_cast<std::size_t>(x);

@@ -243,6 +243,28 @@ TEST(RayGrid, NearHoldsEveryItemItsBoxMeetsOnceAscending) {
   EXPECT_TRUE(near.empty());
 }
 
+TEST(RayGrid, FarCoordinatesOfAMalformedWorldStayInTheGrid) {
+  // A fuzzed world put a node at 7.8e97 m: its cell overflowed int (undefined behaviour, caught
+  // by UBSan in the world fuzz target). Far queries clamp to the edge cells, and far items make
+  // larger cells, not 10^97 of them; the hits are as without the far item.
+  const sim::RayGrid grid({{{10, 0}, {11, 1}}});
+  std::vector<std::uint32_t> near;
+  grid.near({{7.8e97, 7.8e97}, {7.9e97, 7.9e97}}, near);
+  EXPECT_EQ(near, std::vector<std::uint32_t>{0});
+  grid.near({{-7.8e97, -1}, {-7.7e97, 1}}, near);
+  EXPECT_EQ(near, std::vector<std::uint32_t>{0});
+  const sim::RayGrid far({{{10, 0}, {11, 1}}, {{-1e97, 5}, {-1e97, 6}}});
+  double best = 100.0;
+  std::set<std::uint32_t> tested;
+  far.cast({-20, 0.5}, {1, 0}, best, [&](std::uint32_t i) {
+    tested.insert(i);
+    if (i == 0) best = std::min(best, 30.0);
+  });
+  EXPECT_TRUE(tested.count(0));
+  far.near({{10, 0}, {11, 1}}, near);
+  EXPECT_TRUE(std::binary_search(near.begin(), near.end(), 0u));
+}
+
 TEST(OctoMapBuild, SweepSpacingSweepsFewerNodesAndEveryRoomStillSeen) {
   const sim::World w = building(4, 6, 2);
   sim::OctoMapBuildOptions every, spaced;
